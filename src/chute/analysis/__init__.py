@@ -1,0 +1,1 @@
+"""Analysis of measured jumps: stage detection and model fitting."""

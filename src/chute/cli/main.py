@@ -1,0 +1,85 @@
+"""Entry point of the ``chute`` command.
+
+Subcommands live in their own modules under :mod:`chute.cli`; each exposes
+``register(subparsers)`` that adds its parser and sets ``func`` (called with the parsed args,
+returning an exit status). Only the invoked subcommand's module is imported, so that a call
+pays for nothing it does not use.
+
+Exit status: 0 success; 2 bad input (one line on stderr naming the field, no traceback);
+1 the model could not reach its end state or another runtime failure (one line).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: subcommand -> module that registers it
+COMMANDS: dict[str, str] = {
+    "simulate": "chute.cli.simulate",
+    "v0": "chute.cli.simulate",
+    "canopies": "chute.cli.simulate",
+    "sweep": "chute.cli.sweep",
+    "scaling": "chute.cli.scaling",
+    "universal": "chute.cli.scaling",
+    "size-scaling": "chute.cli.scaling",
+    "k-scaling": "chute.cli.scaling",
+    "synth": "chute.cli.fit",
+    "fit": "chute.cli.fit",
+    "flysight": "chute.cli.flysight",
+}
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are a single line and exit status 2."""
+
+    def error(self, message: str) -> None:  # noqa: D401 - argparse API
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """Build the parser; with ``only``, import just the module of that subcommand."""
+    parser = OneLineParser(
+        prog="chute",
+        description="Parachute opening dynamics: Potvin's Ideal Parachute Model (IPM).",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
+    modules = [COMMANDS[only]] if only in COMMANDS else list(dict.fromkeys(COMMANDS.values()))
+    for name in modules:
+        try:
+            mod = importlib.import_module(name)
+        except ModuleNotFoundError as exc:  # a subcommand not built yet
+            if exc.name != name:
+                raise
+            continue
+        mod.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the ``chute`` command line; returns the exit status."""
+    from chute.errors import ChuteError, InputError
+
+    argv = sys.argv[1:] if argv is None else list(argv)
+    first = next((a for a in argv if not a.startswith("-")), None)
+    parser = build_parser(first)
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except InputError as exc:
+        print(f"chute {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except ChuteError as exc:
+        print(f"chute {args.command}: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"chute {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

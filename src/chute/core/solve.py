@@ -1,0 +1,437 @@
+"""Accurate single solves of the IPM slider-descent stage (dimensional and dimensionless).
+
+The solver is SciPy's ``solve_ivp`` (DOP853, tight tolerances) on the pure right-hand sides of
+:mod:`chute.core.ipm`, with two events: the terminal event ``Sigma = Sigma_f`` (end of slider
+descent) and the zero crossing of ``da/dt`` from + to - (local maxima of the deceleration, located
+by root-finding on the dense output, not on a grid). The peak deceleration is the largest of the
+value at t = 0, at each interior local maximum and at t_f; ``a_max_location`` says which.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from chute.core import ipm
+from chute.core.constants import G0
+from chute.core.inputs import t_f_estimate
+from chute.errors import InputError, ModelError
+
+DEFAULT_RTOL = 1e-11
+#: Number of samples of the returned time series (uniform in t, plus t_max inserted).
+DEFAULT_N_SAMPLES = 801
+
+
+def _check_positive(name: str, value: float, allow_zero: bool = False) -> float:
+    value = float(value)
+    if not math.isfinite(value):
+        raise InputError(name, f"must be a finite number, got {value}")
+    if allow_zero and value < 0.0:
+        raise InputError(name, f"must be >= 0, got {value:.6g}")
+    if not allow_zero and value <= 0.0:
+        raise InputError(name, f"must be > 0, got {value:.6g}")
+    return value
+
+
+@dataclass(frozen=True)
+class IPMParameters:
+    """Inputs of one IPM slider-descent solve, in SI.
+
+    Attributes
+    ----------
+    weight : float  Total suspended weight W (payload and parachute) [N].
+    density : float  Air density rho [kg/m^3].
+    v0 : float  Descent speed at the start of slider descent, positive downward [m/s].
+    k : float  Spreading-rate constant K of Eq. (6) [-].
+    sigma0 : float  Drag area at the start of slider descent Sigma0 [m^2].
+    sigma_f : float  Drag area at the end of slider descent Sigma_f = C_D(t_f) S_f [m^2].
+    mass : float or None  Total mass m [kg]; None means ``weight / G0``.
+    dsigma0 : float  Initial drag-area rate dSigma/dt(0) [m^2/s] (default 0).
+    """
+
+    weight: float
+    density: float
+    v0: float
+    k: float
+    sigma0: float
+    sigma_f: float
+    mass: float | None = None
+    dsigma0: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("weight", "density", "v0", "sigma0", "sigma_f"):
+            object.__setattr__(self, name, _check_positive(name, getattr(self, name)))
+        object.__setattr__(self, "k", _check_positive("k", self.k, allow_zero=True))
+        object.__setattr__(self, "dsigma0", _check_positive("dsigma0", self.dsigma0, True))
+        if self.mass is not None:
+            object.__setattr__(self, "mass", _check_positive("mass", self.mass))
+        if self.sigma_f <= self.sigma0:
+            raise InputError(
+                "sigma_f",
+                f"must be greater than sigma0 = {self.sigma0:.6g} m^2, got {self.sigma_f:.6g} m^2",
+            )
+
+    @property
+    def total_mass(self) -> float:
+        """Total mass [kg]: ``mass`` if given, else ``weight / G0``."""
+        return self.weight / G0 if self.mass is None else self.mass
+
+    @property
+    def g(self) -> float:
+        """Acceleration of gravity implied by weight and mass, W/m [m/s^2]."""
+        return self.weight / self.total_mass
+
+    @property
+    def r_p(self) -> float:
+        """R_p of Eq. (10) [-]."""
+        return ipm.r_p(self.density, self.k, self.v0, self.weight, self.g)
+
+    @property
+    def z0(self) -> float:
+        """Z0 = (v0/v_T)^2 with v_T the terminal speed under Sigma0 [-]."""
+        return ipm.z0(self.v0, self.weight, self.density, self.sigma0)
+
+    @property
+    def v_t(self) -> float:
+        """Terminal speed under Sigma0, sqrt(2W/(rho Sigma0)) [m/s]."""
+        return ipm.terminal_speed(self.weight, self.density, self.sigma0)
+
+
+@dataclass(frozen=True)
+class IPMSolution:
+    """Result of one IPM slider-descent solve. Speeds positive downward.
+
+    Attributes
+    ----------
+    params : IPMParameters  The inputs.
+    status : str  ``"sigma_f_reached"`` or ``"t_end_reached"`` (time-bounded run only).
+    message : str  Human-readable status.
+    t : ndarray  Sample times [s].
+    v : ndarray  Speed [m/s].
+    a : ndarray  Deceleration [m/s^2] (Eq. 1; positive = slowing).
+    a_g : ndarray  Deceleration in standard g [-].
+    sigma : ndarray  Drag area [m^2].
+    dsigma : ndarray  Drag-area rate [m^2/s].
+    a_max : float  Peak deceleration in slider descent [m/s^2].
+    a_max_g : float  Peak deceleration [g].
+    t_max : float  Time of the peak since the start of slider descent [s].
+    a_max_location : str  ``"start"`` (t = 0), ``"interior"`` or ``"end"`` (t = t_f).
+    t_f : float  End of the run: time Sigma reaches Sigma_f [s] (or t_end if not reached).
+    v_f : float  Speed at t_f [m/s].
+    t_f_estimate : float  Closed-form t_f of the erratum note (nan when K = 0) [s].
+    r_p : float  R_p, Eq. (10) [-].
+    z0 : float  (v0/v_T)^2 [-].
+    v_t : float  Terminal speed under Sigma0 [m/s].
+    eq3_ratio : float  Left side over right side of Eq. (3), the slow-opening quick-deceleration
+        condition ``(Sigma_f - Sigma0)/Sigma0 << (v0^2 - v_f^2)/v_f^2``; inf if v_f >= v0.
+    n_rhs : int  Right-hand-side evaluations.
+    """
+
+    params: IPMParameters
+    status: str
+    message: str
+    t: np.ndarray = field(repr=False)
+    v: np.ndarray = field(repr=False)
+    a: np.ndarray = field(repr=False)
+    a_g: np.ndarray = field(repr=False)
+    sigma: np.ndarray = field(repr=False)
+    dsigma: np.ndarray = field(repr=False)
+    a_max: float
+    a_max_g: float
+    t_max: float
+    a_max_location: str
+    t_f: float
+    v_f: float
+    t_f_estimate: float
+    r_p: float
+    z0: float
+    v_t: float
+    eq3_ratio: float
+    n_rhs: int
+
+    @property
+    def reached_sigma_f(self) -> bool:
+        """Whether the run ended at Sigma = Sigma_f."""
+        return self.status == "sigma_f_reached"
+
+
+def _default_time_bound(p: IPMParameters) -> float:
+    """Generous bound on the slider-descent time [s].
+
+    The speed can never fall below the terminal speed under Sigma_f, so Sigma grows at least as
+    fast as ``Sigma0 + K v_Tf^2 t^2 / 2``; the time that lower bound takes to reach Sigma_f, times
+    4, is a safe upper bound on t_f (plus a floor for tiny values).
+    """
+    v_tf = ipm.terminal_speed(p.weight, p.density, p.sigma_f)
+    if p.k > 0.0:
+        t_lower_bound = math.sqrt(2.0 * (p.sigma_f - p.sigma0) / (p.k * v_tf * v_tf))
+    else:
+        t_lower_bound = math.inf
+    if p.dsigma0 > 0.0:
+        t_lower_bound = min(t_lower_bound, (p.sigma_f - p.sigma0) / p.dsigma0)
+    return 4.0 * t_lower_bound + 1.0
+
+
+@dataclass(frozen=True)
+class _StageRun:
+    """What both the dimensional and the dimensionless solves need from one integration."""
+
+    sol: object
+    reached: bool
+    t_f: float
+    y0: np.ndarray
+    y_f: np.ndarray
+    a_max: float
+    t_max: float
+    where: str
+
+
+def _run_stage(fun, y0, args, t_bound, x_f, peak_fn, accel_fn, scale, rtol) -> _StageRun:
+    """Integrate ``fun`` from y0 until ``y[1] = x_f`` or ``t_bound``; locate the peak of accel_fn.
+
+    ``peak_fn(y)`` is a positive multiple of d(accel)/dt; its + to - zero crossings are the local
+    maxima, root-found on the dense output. The peak is the largest of the start value, the
+    interior maxima and the end value.
+    """
+
+    def ev_end(t, y, *a):
+        return y[1] - x_f
+
+    ev_end.terminal = True
+    ev_end.direction = 1.0
+
+    def ev_peak(t, y, *a):
+        return peak_fn(y)
+
+    ev_peak.direction = -1.0
+    sol = solve_ivp(
+        fun,
+        (0.0, t_bound),
+        y0,
+        method="DOP853",
+        args=(args,),
+        rtol=rtol,
+        atol=rtol * scale * 1e-3,
+        events=(ev_end, ev_peak),
+        dense_output=True,
+    )
+    if sol.status == -1:
+        raise ModelError(f"integration failed: {sol.message}")
+    reached = sol.t_events[0].size > 0
+    if reached:
+        t_f, y_f = float(sol.t_events[0][0]), np.array(sol.y_events[0][0], dtype=float)
+    else:
+        t_f, y_f = float(sol.t[-1]), sol.y[:, -1].copy()
+    candidates = [(accel_fn(y0), 0.0, "start")]
+    for tp, yp in zip(sol.t_events[1], sol.y_events[1], strict=True):
+        if 0.0 < tp < t_f:
+            candidates.append((accel_fn(yp), float(tp), "interior"))
+    candidates.append((accel_fn(y_f), t_f, "end"))
+    a_max, t_max, where = max(candidates, key=lambda c: c[0])
+    return _StageRun(sol, reached, t_f, y0, y_f, float(a_max), t_max, where)
+
+
+def _sample(run: _StageRun, n_samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Uniform samples of the dense solution on [0, t_f], with the interior peak inserted."""
+    t = np.linspace(0.0, run.t_f, n_samples)
+    if run.where == "interior":
+        t = np.insert(t, np.searchsorted(t, run.t_max), run.t_max)
+    y = run.sol.sol(t)
+    y[:, 0], y[:, -1] = run.y0, run.y_f
+    return t, y
+
+
+def solve_ipm(
+    params: IPMParameters,
+    *,
+    rtol: float = DEFAULT_RTOL,
+    t_end: float | None = None,
+    n_samples: int = DEFAULT_N_SAMPLES,
+) -> IPMSolution:
+    """Solve the IPM slider-descent stage from Sigma0 to Sigma_f.
+
+    Parameters
+    ----------
+    params : IPMParameters  The inputs [SI].
+    rtol : float  Relative tolerance of the integrator (absolute tolerances are scaled from it).
+    t_end : float, optional
+        Time bound [s]. Without it the run must reach Sigma_f (raises :class:`ModelError`
+        otherwise, e.g. for K = 0); with it the run stops at Sigma_f or at t_end, whichever comes
+        first, and ``status`` says which.
+    n_samples : int  Number of uniform samples in the returned series.
+
+    Raises
+    ------
+    ModelError
+        When Sigma_f is not reached (no t_end given) or the integrator fails.
+    """
+    p = params
+    mass = p.total_mass
+    args = (p.weight, mass, p.density, p.k)
+    bounded = t_end is not None
+    if bounded:
+        t_bound = _check_positive("t_end", t_end)
+    else:
+        t_bound = _default_time_bound(p)
+        if not math.isfinite(t_bound):
+            raise ModelError(
+                "the canopy never reaches full drag area: with K = 0 and dSigma/dt(0) = 0 the drag "
+                f"area stays at Sigma0 = {p.sigma0:.6g} m^2 < Sigma_f = {p.sigma_f:.6g} m^2 "
+                "(give a time bound t_end for a constant-area run)"
+            )
+
+    def peak(y):
+        # da/dt divided by the positive factor rho v / (2 m): dSigma/dt v + 2 Sigma dv/dt
+        v, sigma, dsigma = y
+        return dsigma * v + 2.0 * sigma * (p.weight - 0.5 * p.density * sigma * v * v) / mass
+
+    def decel(y):
+        return float(ipm.deceleration(y[0], y[1], p.weight, mass, p.density))
+
+    y0 = np.array([p.v0, p.sigma0, p.dsigma0])
+    scale = np.array([p.v0, p.sigma_f, max(p.dsigma0, p.k * p.v0 * p.v0 * 1e-2, 1e-300)])
+    run = _run_stage(ipm.rhs, y0, args, t_bound, p.sigma_f, peak, decel, scale, rtol)
+    t_f, y_f = run.t_f, run.y_f
+    if run.reached:
+        status, message = "sigma_f_reached", "slider descent complete: Sigma reached Sigma_f"
+    elif bounded:
+        status = "t_end_reached"
+        message = (
+            f"time bound t_end = {t_f:.6g} s reached before Sigma_f "
+            f"(Sigma = {y_f[1]:.6g} of {p.sigma_f:.6g} m^2)"
+        )
+    else:
+        raise ModelError(
+            f"the canopy never reaches full drag area: Sigma = {y_f[1]:.6g} m^2 < Sigma_f = "
+            f"{p.sigma_f:.6g} m^2 after {t_bound:.6g} s"
+        )
+    a_max, t_max, where = run.a_max, run.t_max, run.where
+    t, y = _sample(run, n_samples)
+    v, sigma, dsigma = y
+    a = ipm.deceleration(v, sigma, p.weight, mass, p.density)
+    v_f = float(y_f[0])
+    lhs = (p.sigma_f - p.sigma0) / p.sigma0
+    rhs3 = (p.v0**2 - v_f**2) / v_f**2
+    eq3 = lhs / rhs3 if rhs3 > 0 else math.inf
+    tfe = t_f_estimate(p.v0, p.k, p.sigma0, p.sigma_f, p.g) if p.k > 0 else math.nan
+    return IPMSolution(
+        params=p,
+        status=status,
+        message=message,
+        t=t,
+        v=v,
+        a=a,
+        a_g=a / G0,
+        sigma=sigma,
+        dsigma=dsigma,
+        a_max=a_max,
+        a_max_g=a_max / G0,
+        t_max=t_max,
+        a_max_location=where,
+        t_f=t_f,
+        v_f=v_f,
+        t_f_estimate=tfe,
+        r_p=p.r_p,
+        z0=p.z0,
+        v_t=p.v_t,
+        eq3_ratio=eq3,
+        n_rhs=int(run.sol.nfev),
+    )
+
+
+@dataclass(frozen=True)
+class DimensionlessSolution:
+    """Solution of the reduced dimensionless IPM (see :mod:`chute.core.ipm`). All [-].
+
+    Attributes
+    ----------
+    tau : ndarray  Dimensionless time t g / v0.
+    V : ndarray  v / v0.
+    X : ndarray  Drag area in units of 2W/(rho v0^2): X = rho Sigma v0^2/(2W) = (R_p/K) Xi.
+    A : ndarray  Deceleration in units of g: X V^2 - 1.
+    a_max : float  Peak of A (= a_max / g).
+    tau_max : float  tau at the peak (= t_max g / v0).
+    a_max_location : str  ``"start"``, ``"interior"`` or ``"end"``.
+    tau_f : float  tau at X = X_f (= t_f g / v0).
+    v_f : float  V at tau_f (= v_f / v0).
+    r_p, z0, sigma_ratio, dx0 : float  The inputs.
+    """
+
+    tau: np.ndarray = field(repr=False)
+    V: np.ndarray = field(repr=False)
+    X: np.ndarray = field(repr=False)
+    A: np.ndarray = field(repr=False)
+    a_max: float
+    tau_max: float
+    a_max_location: str
+    tau_f: float
+    v_f: float
+    r_p: float
+    z0: float
+    sigma_ratio: float
+    dx0: float
+
+    def xi(self, k: float) -> np.ndarray:
+        """The paper's dimensionless drag area Xi = Sigma g^2 / v0^4 = K X / R_p, for a given K."""
+        return k * self.X / self.r_p
+
+
+def solve_dimensionless(
+    r_p: float,
+    z0: float,
+    sigma_ratio: float,
+    dx0: float = 0.0,
+    *,
+    rtol: float = DEFAULT_RTOL,
+    n_samples: int = DEFAULT_N_SAMPLES,
+) -> DimensionlessSolution:
+    """Solve the reduced dimensionless IPM from X = Z0 to X = Z0 * sigma_ratio.
+
+    Parameters
+    ----------
+    r_p : float  R_p of Eq. (10) [-], > 0.
+    z0 : float  (v0/v_T)^2 [-], > 0.
+    sigma_ratio : float  Sigma_f / Sigma0 [-], > 1.
+    dx0 : float  dX/dtau at tau = 0 [-] (default 0).
+    """
+    r_p = _check_positive("r_p", r_p)
+    z0 = _check_positive("z0", z0)
+    sigma_ratio = _check_positive("sigma_ratio", sigma_ratio)
+    dx0 = _check_positive("dx0", dx0, allow_zero=True)
+    if sigma_ratio <= 1.0:
+        raise InputError("sigma_ratio", f"must be > 1, got {sigma_ratio:.6g}")
+    x_f = z0 * sigma_ratio
+
+    def peak(y):
+        vv, x, dx = y
+        return dx * vv + 2.0 * x * (1.0 - x * vv * vv)
+
+    def accel(y):
+        return float(y[1] * y[0] * y[0] - 1.0)
+
+    # the speed never falls below V_T(X_f) = 1/sqrt(X_f): same bound as the dimensional case
+    tau_bound = 4.0 * math.sqrt(2.0 * (x_f - z0) * x_f / r_p) + 1.0
+    y0 = np.array([1.0, z0, dx0])
+    scale = np.array([1.0, x_f, max(dx0, r_p * 1e-2)])
+    run = _run_stage(ipm.rhs_dimensionless, y0, r_p, tau_bound, x_f, peak, accel, scale, rtol)
+    if not run.reached:
+        raise ModelError(f"dimensionless run did not reach X_f = {x_f:.6g} by tau = {tau_bound:.6g}")
+    tau, y = _sample(run, n_samples)
+    return DimensionlessSolution(
+        tau=tau,
+        V=y[0],
+        X=y[1],
+        A=y[1] * y[0] ** 2 - 1.0,
+        a_max=run.a_max,
+        tau_max=run.t_max,
+        a_max_location=run.where,
+        tau_f=run.t_f,
+        v_f=float(run.y_f[0]),
+        r_p=r_p,
+        z0=z0,
+        sigma_ratio=sigma_ratio,
+        dx0=dx0,
+    )

@@ -1,0 +1,1 @@
+"""File input and output: riser-load CSV, FlySight logs, catalogs, sweep outputs."""

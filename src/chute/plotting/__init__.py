@@ -1,0 +1,1 @@
+"""Plots: functions that take and return matplotlib Axes (matplotlib is imported here only)."""

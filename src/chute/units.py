@@ -1,0 +1,139 @@
+"""Units at the edge: parse dimensional inputs with pint and hand SI floats to the core.
+
+Every dimensional input is a string with a unit (``"205 lb"``, ``"38 m/s"``, ``"20 ft^2"``,
+``"0.00211 slug/ft^3"``, ``"4000 ft"``) or a :class:`pint.Quantity`. A bare number for a
+dimensional quantity is refused with :class:`chute.errors.InputError`.
+
+Weight accepts a force (``lbf``, ``N``) or a mass (``lb``, ``kg``); a mass is turned into a weight
+with standard gravity G0 = 9.80665 m/s^2, as the field's "205 lb jumper" means 205 lbf.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import Any
+
+from chute.core.constants import G0
+from chute.errors import InputError
+
+#: dimension name -> (SI unit string, pint dimensionality string, examples for messages)
+DIMENSIONS: dict[str, tuple[str, str, str]] = {
+    "force": ("N", "[force]", "'205 lbf', '912 N'"),
+    "mass": ("kg", "[mass]", "'93 kg', '205 lb', '6.37 slug'"),
+    "speed": ("m/s", "[velocity]", "'38 m/s', '125 ft/s', '85 mph'"),
+    "area": ("m^2", "[area]", "'20 ft^2', '1.86 m^2'"),
+    "density": ("kg/m^3", "[density]", "'1.0874 kg/m^3', '0.00211 slug/ft^3'"),
+    "length": ("m", "[length]", "'4000 ft', '1219 m'"),
+    "time": ("s", "[time]", "'1.18 s', '250 ms'"),
+    "temperature_difference": ("K", "[temperature]", "'5 K', '-10 delta_degC'"),
+    "frequency": ("Hz", "1/[time]", "'1000 Hz'"),
+}
+
+
+@lru_cache(maxsize=1)
+def ureg():
+    """The shared pint UnitRegistry (created on first use; pint is imported lazily)."""
+    import pint
+
+    reg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    return reg
+
+
+def _to_quantity(value: Any, field: str, dimension: str):
+    reg = ureg()
+    examples = DIMENSIONS[dimension][2]
+    if isinstance(value, reg.Quantity):
+        return value
+    if isinstance(value, bool) or isinstance(value, (int, float)):
+        raise InputError(field, f"needs a unit (a {dimension}, e.g. {examples}); got bare {value!r}")
+    if not isinstance(value, str):
+        raise InputError(field, f"expected a quantity with a unit, e.g. {examples}; got {value!r}")
+    text = value.strip()
+    try:
+        q = reg.Quantity(text)
+    except Exception:  # pint raises several kinds of errors for unparsable text
+        raise InputError(
+            field, f"cannot read {value!r} as a {dimension}: expected e.g. {examples}"
+        ) from None
+    if not isinstance(q, reg.Quantity) or q.dimensionless:
+        raise InputError(field, f"needs a unit (a {dimension}, e.g. {examples}); got {value!r}")
+    return q
+
+
+def parse_quantity(value: Any, field: str, dimension: str) -> float:
+    """Parse a quantity with a unit and return its magnitude in SI [see DIMENSIONS].
+
+    Parameters
+    ----------
+    value : str or pint.Quantity  E.g. ``"125 ft/s"``.
+    field : str  Name of the input, used in error messages.
+    dimension : str  One of :data:`DIMENSIONS` (``"speed"``, ``"area"``, ...).
+
+    Raises
+    ------
+    InputError  For a bare number, an unreadable string, a wrong dimension or a non-finite value.
+    """
+    si_unit, dims, examples = DIMENSIONS[dimension]
+    q = _to_quantity(value, field, dimension)
+    if dimension == "temperature_difference":
+        try:
+            mag = q.to("delta_degC").magnitude
+        except Exception:
+            raise InputError(
+                field, f"{value!r} is not a {dimension}; expected e.g. {examples}"
+            ) from None
+    else:
+        if not q.check(dims):
+            raise InputError(
+                field, f"{value!r} is not a {dimension} (it is {q.dimensionality}); expected e.g. {examples}"
+            )
+        mag = q.to(si_unit).magnitude
+    mag = float(mag)
+    if not math.isfinite(mag):
+        raise InputError(field, f"must be finite, got {value!r}")
+    return mag
+
+
+def parse_weight(value: Any, field: str = "weight") -> float:
+    """Parse a weight [N]: a force, or a mass converted with standard gravity G0."""
+    q = _to_quantity(value, field, "force")
+    if q.check("[mass]"):
+        return parse_quantity(q, field, "mass") * G0
+    return parse_quantity(q, field, "force")
+
+
+def parse_mass(value: Any, field: str = "mass") -> float:
+    """Parse a mass [kg]: a mass, or a force converted with standard gravity G0."""
+    q = _to_quantity(value, field, "mass")
+    if q.check("[force]"):
+        return parse_quantity(q, field, "force") / G0
+    return parse_quantity(q, field, "mass")
+
+
+def parse_dimensionless(value: Any, field: str) -> float:
+    """Parse a dimensionless number (e.g. K); a string with a unit other than none is refused."""
+    if isinstance(value, bool):
+        raise InputError(field, f"expected a number, got {value!r}")
+    if isinstance(value, (int, float)):
+        mag = float(value)
+    else:
+        reg = ureg()
+        try:
+            q = value if isinstance(value, reg.Quantity) else reg.Quantity(str(value).strip())
+        except Exception:
+            raise InputError(field, f"expected a dimensionless number, got {value!r}") from None
+        if isinstance(q, reg.Quantity):
+            if not q.dimensionless:
+                raise InputError(field, f"is dimensionless; got {value!r} with unit {q.units}")
+            mag = float(q.to("dimensionless").magnitude)
+        else:
+            mag = float(q)
+    if not math.isfinite(mag):
+        raise InputError(field, f"must be finite, got {value!r}")
+    return mag
+
+
+def quantity(magnitude: float, unit: str):
+    """Attach a unit to an SI float (for API results), e.g. ``quantity(38.0, "m/s")``."""
+    return ureg().Quantity(magnitude, unit)
