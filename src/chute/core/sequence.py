@@ -1,0 +1,126 @@
+"""The opening from the start of early pressurization to the end of slider descent.
+
+Two stages, as the paper models them: early pressurization at a constant drag area Sigma0 for
+t_ep (the closed form behind Eq. 8), then the IPM slider-descent stage from v0 (Eqs. 1 and 6).
+Time zero is the start of early pressurization (the snatch peak on a riser-load record, line
+stretch on a FlySight log). Speeds positive downward.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from chute.core import ipm
+from chute.core.constants import G0
+from chute.core.inputs import v0_from_early_pressurization
+from chute.core.solve import DEFAULT_RTOL, IPMParameters, IPMSolution, solve_ipm
+
+
+def early_pressurization_speed(t, v_ff: float, sigma0: float, weight: float, density: float,
+                               mass: float | None = None):
+    """Speed during early pressurization under constant Sigma0 [m/s] (closed form of Eq. 8).
+
+    ``v(t) = v_T (1 + A e(t)) / (1 - A e(t))``, ``e(t) = exp(-2 (W/m) t / v_T)``,
+    ``A = (v_ff - v_T)/(v_ff + v_T)``; ``v(t_ep)`` is Eq. (8)'s v0.
+
+    Parameters
+    ----------
+    t : float or array  Time since the start of early pressurization [s], >= 0.
+    v_ff : float  Speed at the start of early pressurization [m/s].
+    sigma0 : float  Drag area [m^2].
+    weight : float  Total weight [N].
+    density : float  Air density [kg/m^3].
+    mass : float, optional  Total mass [kg]; default weight / G0.
+    """
+    mass = weight / G0 if mass is None else mass
+    v_t = ipm.terminal_speed(weight, density, sigma0)
+    a = (v_ff - v_t) / (v_ff + v_t)
+    e = np.exp(-2.0 * (weight / mass) * np.asarray(t, dtype=float) / v_t)
+    return v_t * (1.0 + a * e) / (1.0 - a * e)
+
+
+@dataclass(frozen=True)
+class OpeningHistory:
+    """Early pressurization followed by IPM slider descent, on one time axis.
+
+    Attributes
+    ----------
+    t : ndarray  Time since the start of early pressurization [s].
+    v : ndarray  Speed, positive downward [m/s].
+    a : ndarray  Deceleration [m/s^2] (positive = slowing).
+    a_g : ndarray  Deceleration [g].
+    sigma : ndarray  Drag area [m^2].
+    in_slider_descent : ndarray of bool  True from t_ep on.
+    v_ff : float  Speed at the start of early pressurization [m/s].
+    t_ep : float  Early-pressurization time [s].
+    v0 : float  Speed at the start of slider descent, Eq. (8) [m/s].
+    slider_descent : IPMSolution  The IPM solve (its times are relative to t_ep).
+    """
+
+    t: np.ndarray = field(repr=False)
+    v: np.ndarray = field(repr=False)
+    a: np.ndarray = field(repr=False)
+    a_g: np.ndarray = field(repr=False)
+    sigma: np.ndarray = field(repr=False)
+    in_slider_descent: np.ndarray = field(repr=False)
+    v_ff: float
+    t_ep: float
+    v0: float
+    slider_descent: IPMSolution
+
+    @property
+    def t_end(self) -> float:
+        """End of slider descent since the start of early pressurization [s]."""
+        return self.t_ep + self.slider_descent.t_f
+
+
+def opening_history(
+    v_ff: float,
+    t_ep: float,
+    weight: float,
+    density: float,
+    k: float,
+    sigma0: float,
+    sigma_f: float,
+    mass: float | None = None,
+    *,
+    n_ep: int = 200,
+    rtol: float = DEFAULT_RTOL,
+    n_samples: int = 801,
+) -> OpeningHistory:
+    """Compute the two-stage opening: constant Sigma0 for t_ep, then the IPM to Sigma_f.
+
+    Parameters
+    ----------
+    v_ff : float  Speed at the start of early pressurization [m/s].
+    t_ep : float  Early-pressurization time [s], >= 0.
+    weight : float  Total weight [N].
+    density : float  Air density [kg/m^3].
+    k : float  Spreading-rate constant [-].
+    sigma0, sigma_f : float  Initial and final drag areas [m^2].
+    mass : float, optional  Total mass [kg]; default weight / G0.
+    n_ep : int  Samples in the early-pressurization stage.
+    """
+    v0 = v0_from_early_pressurization(v_ff, t_ep, sigma0, weight, density, mass)
+    params = IPMParameters(weight, density, v0, k, sigma0, sigma_f, mass=mass)
+    sol = solve_ipm(params, rtol=rtol, n_samples=n_samples)
+    m = params.total_mass
+    t_ep_grid = np.linspace(0.0, t_ep, n_ep, endpoint=False) if t_ep > 0 else np.empty(0)
+    v_ep = early_pressurization_speed(t_ep_grid, v_ff, sigma0, weight, density, m)
+    a_ep = ipm.deceleration(v_ep, sigma0, weight, m, density)
+    t = np.concatenate([t_ep_grid, t_ep + sol.t])
+    a = np.concatenate([a_ep, sol.a])
+    return OpeningHistory(
+        t=t,
+        v=np.concatenate([v_ep, sol.v]),
+        a=a,
+        a_g=a / G0,
+        sigma=np.concatenate([np.full_like(t_ep_grid, sigma0), sol.sigma]),
+        in_slider_descent=np.concatenate([np.zeros(t_ep_grid.size, bool), np.ones(sol.t.size, bool)]),
+        v_ff=float(v_ff),
+        t_ep=float(t_ep),
+        v0=float(v0),
+        slider_descent=sol,
+    )
