@@ -1,5 +1,6 @@
 """chute: parachute opening dynamics, starting with Potvin's Ideal Parachute Model (IPM)."""
 
+from chute.api import Simulation, resolve_inputs, simulate
 from chute.core.solve import (
     DimensionlessSolution,
     IPMParameters,
@@ -18,6 +19,9 @@ __all__ = [
     "IPMSolution",
     "InputError",
     "ModelError",
+    "Simulation",
+    "resolve_inputs",
+    "simulate",
     "solve_dimensionless",
     "solve_ipm",
 ]

@@ -28,6 +28,7 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
     "time": ("s", "[time]", "'1.18 s', '250 ms'"),
     "temperature_difference": ("K", "[temperature]", "'5 K', '-10 delta_degC'"),
     "frequency": ("Hz", "1/[time]", "'1000 Hz'"),
+    "area_rate": ("m^2/s", "[area]/[time]", "'0.5 m^2/s', '5 ft^2/s'"),
 }
 
 
@@ -46,7 +47,9 @@ def _to_quantity(value: Any, field: str, dimension: str):
     if isinstance(value, reg.Quantity):
         return value
     if isinstance(value, bool) or isinstance(value, (int, float)):
-        raise InputError(field, f"needs a unit (a {dimension}, e.g. {examples}); got bare {value!r}")
+        raise InputError(
+            field, f"needs a unit (a {dimension}, e.g. {examples}); got bare {value!r}"
+        )
     if not isinstance(value, str):
         raise InputError(field, f"expected a quantity with a unit, e.g. {examples}; got {value!r}")
     text = value.strip()
@@ -86,7 +89,8 @@ def parse_quantity(value: Any, field: str, dimension: str) -> float:
     else:
         if not q.check(dims):
             raise InputError(
-                field, f"{value!r} is not a {dimension} (it is {q.dimensionality}); expected e.g. {examples}"
+                field,
+                f"{str(value)!r} is not a {dimension} (it is {q.dimensionality}); expected e.g. {examples}",
             )
         mag = q.to(si_unit).magnitude
     mag = float(mag)
@@ -97,18 +101,16 @@ def parse_quantity(value: Any, field: str, dimension: str) -> float:
 
 def parse_weight(value: Any, field: str = "weight") -> float:
     """Parse a weight [N]: a force, or a mass converted with standard gravity G0."""
-    q = _to_quantity(value, field, "force")
-    if q.check("[mass]"):
-        return parse_quantity(q, field, "mass") * G0
-    return parse_quantity(q, field, "force")
+    if _to_quantity(value, field, "force").check("[mass]"):
+        return parse_quantity(value, field, "mass") * G0
+    return parse_quantity(value, field, "force")
 
 
 def parse_mass(value: Any, field: str = "mass") -> float:
     """Parse a mass [kg]: a mass, or a force converted with standard gravity G0."""
-    q = _to_quantity(value, field, "mass")
-    if q.check("[force]"):
-        return parse_quantity(q, field, "force") / G0
-    return parse_quantity(q, field, "mass")
+    if _to_quantity(value, field, "mass").check("[force]"):
+        return parse_quantity(value, field, "force") / G0
+    return parse_quantity(value, field, "mass")
 
 
 def parse_dimensionless(value: Any, field: str) -> float:

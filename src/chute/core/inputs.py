@@ -16,7 +16,12 @@ from chute.core.ipm import terminal_speed
 
 
 def v0_from_early_pressurization(
-    v_ff: float, t_ep: float, sigma0: float, weight: float, density: float, mass: float | None = None
+    v_ff: float,
+    t_ep: float,
+    sigma0: float,
+    weight: float,
+    density: float,
+    mass: float | None = None,
 ) -> float:
     """Speed at the start of slider descent, Eq. (8) [m/s] (positive downward).
 

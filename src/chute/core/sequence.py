@@ -18,8 +18,9 @@ from chute.core.inputs import v0_from_early_pressurization
 from chute.core.solve import DEFAULT_RTOL, IPMParameters, IPMSolution, solve_ipm
 
 
-def early_pressurization_speed(t, v_ff: float, sigma0: float, weight: float, density: float,
-                               mass: float | None = None):
+def early_pressurization_speed(
+    t, v_ff: float, sigma0: float, weight: float, density: float, mass: float | None = None
+):
     """Speed during early pressurization under constant Sigma0 [m/s] (closed form of Eq. 8).
 
     ``v(t) = v_T (1 + A e(t)) / (1 - A e(t))``, ``e(t) = exp(-2 (W/m) t / v_T)``,
@@ -118,7 +119,9 @@ def opening_history(
         a=a,
         a_g=a / G0,
         sigma=np.concatenate([np.full_like(t_ep_grid, sigma0), sol.sigma]),
-        in_slider_descent=np.concatenate([np.zeros(t_ep_grid.size, bool), np.ones(sol.t.size, bool)]),
+        in_slider_descent=np.concatenate(
+            [np.zeros(t_ep_grid.size, bool), np.ones(sol.t.size, bool)]
+        ),
         v_ff=float(v_ff),
         t_ep=float(t_ep),
         v0=float(v0),

@@ -351,6 +351,7 @@ class DimensionlessSolution:
     tau : ndarray  Dimensionless time t g / v0.
     V : ndarray  v / v0.
     X : ndarray  Drag area in units of 2W/(rho v0^2): X = rho Sigma v0^2/(2W) = (R_p/K) Xi.
+    dX : ndarray  dX/dtau.
     A : ndarray  Deceleration in units of g: X V^2 - 1.
     a_max : float  Peak of A (= a_max / g).
     tau_max : float  tau at the peak (= t_max g / v0).
@@ -363,6 +364,7 @@ class DimensionlessSolution:
     tau: np.ndarray = field(repr=False)
     V: np.ndarray = field(repr=False)
     X: np.ndarray = field(repr=False)
+    dX: np.ndarray = field(repr=False)
     A: np.ndarray = field(repr=False)
     a_max: float
     tau_max: float
@@ -418,12 +420,15 @@ def solve_dimensionless(
     scale = np.array([1.0, x_f, max(dx0, r_p * 1e-2)])
     run = _run_stage(ipm.rhs_dimensionless, y0, r_p, tau_bound, x_f, peak, accel, scale, rtol)
     if not run.reached:
-        raise ModelError(f"dimensionless run did not reach X_f = {x_f:.6g} by tau = {tau_bound:.6g}")
+        raise ModelError(
+            f"dimensionless run did not reach X_f = {x_f:.6g} by tau = {tau_bound:.6g}"
+        )
     tau, y = _sample(run, n_samples)
     return DimensionlessSolution(
         tau=tau,
         V=y[0],
         X=y[1],
+        dX=y[2],
         A=y[1] * y[0] ** 2 - 1.0,
         a_max=run.a_max,
         tau_max=run.t_max,

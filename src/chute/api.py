@@ -1,0 +1,286 @@
+"""The notebook-facing API: quantities with units in, IPM results out.
+
+>>> from chute.api import simulate
+>>> sim = simulate(weight="205 lbf", altitude="4000 ft", v_ff="176 ft/s", t_ep="1.18 s",
+...                canopy="Sabre 150")
+>>> round(sim.solution.a_max_g, 2)  # doctest: +SKIP
+4.65
+
+Every dimensional input is a string with a unit or a pint Quantity (bare numbers are refused);
+K is dimensionless. Inputs not given come from the canopy (``canopy=``) or, failing that, from the
+paper's reference deployment (Sabre 150, standard brakes): see :mod:`chute.catalog`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from chute.catalog import get_canopy, reference_scenario
+from chute.core.atmosphere import isa_density
+from chute.core.constants import G0
+from chute.core.inputs import v0_from_early_pressurization
+from chute.core.solve import IPMParameters, IPMSolution, solve_ipm
+from chute.errors import InputError
+from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
+
+#: Eq. 3 ratio below which the slow-opening, quick-deceleration approximation is taken to hold.
+EQ3_HOLDS_BELOW = 0.1
+
+
+@dataclass(frozen=True)
+class ResolvedInputs:
+    """Inputs of one scenario after parsing and defaulting, in SI.
+
+    Attributes
+    ----------
+    params : IPMParameters  The slider-descent inputs.
+    v_ff : float or None  Free-fall speed at deployment [m/s] (None if v0 was given directly).
+    t_ep : float or None  Early-pressurization time [s] (None if v0 was given directly).
+    canopy : str  Catalog canopy whose values filled the gaps.
+    altitude : float or None  Altitude MSL [m] when density came from the ISA.
+    sources : dict  Input name -> where its value came from.
+    """
+
+    params: IPMParameters
+    v_ff: float | None
+    t_ep: float | None
+    canopy: str
+    altitude: float | None
+    sources: dict = field(default_factory=dict, compare=False)
+
+
+def resolve_inputs(
+    canopy: str | None = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v0: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    dsigma0: Any = None,
+) -> ResolvedInputs:
+    """Parse quantities with units, fill the gaps from the catalog, return SI inputs.
+
+    Parameters
+    ----------
+    canopy : str, optional  Catalog name (default: the reference scenario's Sabre 150).
+    weight : quantity, optional  Total weight (force, or mass times G0) [e.g. "205 lbf"].
+    mass : quantity, optional  Total mass [e.g. "93 kg"]; default weight / G0.
+    density : quantity, optional  Air density [e.g. "0.00211 slug/ft^3"]; or give ``altitude``.
+    altitude : quantity, optional  Altitude MSL for the ICAO standard atmosphere [e.g. "4000 ft"].
+    temperature_offset : quantity, optional  ISA temperature deviation [e.g. "10 K"], with altitude.
+    v0 : quantity, optional  Speed at the start of slider descent; or give v_ff and t_ep (Eq. 8).
+    v_ff : quantity, optional  Free-fall speed at deployment [e.g. "176 ft/s"].
+    t_ep : quantity, optional  Early-pressurization time [e.g. "1.18 s"].
+    k : number, optional  Spreading-rate constant K [-].
+    sigma0, sigma_f : quantity, optional  Drag areas before and after slider descent [e.g. "20 ft^2"].
+    dsigma0 : quantity, optional  Initial drag-area rate [e.g. "0 m^2/s"] (default 0).
+    """
+    ref = reference_scenario()
+    sources: dict[str, str] = {}
+    cat = get_canopy(canopy if canopy is not None else ref.canopy)
+    sources["canopy"] = "option" if canopy is not None else "reference scenario"
+    use_ref = canopy is None or cat.name == ref.canopy
+
+    def pick(name, given, parse, fallback, fallback_source):
+        if given is not None:
+            sources[name] = "option"
+            return parse(given)
+        sources[name] = fallback_source
+        return fallback
+
+    w = pick("weight", weight, lambda q: parse_weight(q, "weight"), None, "reference scenario")
+    m = parse_mass(mass, "mass") if mass is not None else None
+    if m is not None:
+        sources["mass"] = "option"
+    if w is None:
+        w = m * G0 if m is not None else ref.weight
+        if m is not None:
+            sources["weight"] = "mass x G0"
+
+    if density is not None and altitude is not None:
+        raise InputError("density", "give density or altitude, not both")
+    alt = None
+    if density is not None:
+        if temperature_offset is not None:
+            raise InputError("temperature_offset", "applies to altitude, not to a given density")
+        rho = parse_quantity(density, "density", "density")
+        sources["density"] = "option"
+    elif altitude is not None:
+        alt = parse_quantity(altitude, "altitude", "length")
+        d_t = 0.0
+        if temperature_offset is not None:
+            d_t = parse_quantity(temperature_offset, "temperature_offset", "temperature_difference")
+        try:
+            rho = isa_density(alt, d_t)
+        except ValueError as exc:
+            raise InputError("altitude", str(exc)) from None
+        sources["density"] = f"ICAO standard atmosphere at {alt:.6g} m, ISA{d_t:+g} K"
+    else:
+        if temperature_offset is not None:
+            raise InputError("temperature_offset", "needs altitude")
+        rho = ref.density
+        sources["density"] = "reference scenario"
+
+    catalog_src = f"catalog {cat.name}"
+    s0_default = ref.sigma0 if use_ref else cat.sigma0_m2
+    s0 = pick(
+        "sigma0",
+        sigma0,
+        lambda q: parse_quantity(q, "sigma0", "area"),
+        s0_default,
+        "reference scenario" if use_ref else catalog_src,
+    )
+    sf = pick(
+        "sigma_f",
+        sigma_f,
+        lambda q: parse_quantity(q, "sigma_f", "area"),
+        cat.sigma_f_m2,
+        catalog_src,
+    )
+    kk = pick("k", k, lambda q: parse_dimensionless(q, "k"), cat.k, catalog_src)
+    ds0 = 0.0
+    if dsigma0 is not None:
+        ds0 = parse_quantity(dsigma0, "dsigma0", "area_rate")
+        sources["dsigma0"] = "option"
+
+    for name, value in (("weight", w), ("density", rho), ("sigma0", s0)):
+        if not (math.isfinite(value) and value > 0):
+            raise InputError(name, f"must be > 0, got {value:.6g}")
+    if kk == 0.0 and ds0 == 0.0:
+        raise InputError("k", "must be > 0: with K = 0 and dSigma/dt(0) = 0 the canopy never opens")
+
+    if v0 is not None:
+        if v_ff is not None or t_ep is not None:
+            raise InputError("v0", "give v0, or v_ff and t_ep (Eq. 8), not both")
+        v0_si = parse_quantity(v0, "v0", "speed")
+        sources["v0"] = "option"
+        vff_si = tep_si = None
+    else:
+        vff_si = pick(
+            "v_ff",
+            v_ff,
+            lambda q: parse_quantity(q, "v_ff", "speed"),
+            ref.v_ff,
+            "reference scenario",
+        )
+        tep_si = pick(
+            "t_ep",
+            t_ep,
+            lambda q: parse_quantity(q, "t_ep", "time"),
+            ref.t_ep,
+            "reference scenario",
+        )
+        if not (math.isfinite(vff_si) and vff_si > 0):
+            raise InputError("v_ff", f"must be > 0, got {vff_si:.6g} m/s")
+        if not (math.isfinite(tep_si) and tep_si >= 0):
+            raise InputError("t_ep", f"must be >= 0, got {tep_si:.6g} s")
+        v0_si = v0_from_early_pressurization(vff_si, tep_si, s0, w, rho, m)
+        sources["v0"] = "Eq. (8) from v_ff and t_ep"
+    params = IPMParameters(w, rho, v0_si, kk, s0, sf, mass=m, dsigma0=ds0)
+    return ResolvedInputs(params, vff_si, tep_si, cat.name, alt, sources)
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """One IPM scenario: its inputs, the slider-descent solution and the validity diagnostics.
+
+    Attributes
+    ----------
+    inputs : ResolvedInputs  What was solved, with the source of each value.
+    solution : IPMSolution  The slider-descent solve.
+    early_pressurization_a_g : float or None  Deceleration at the start of early pressurization,
+        (1/2 rho Sigma0 v_ff^2 - W) / (m G0) [g] — the largest load of that stage under Eq. 8's
+        constant-Sigma0 assumption; None when v_ff is unknown.
+    eq3_status : str  "holds" (Eq. 3 ratio < 0.1), "marginal" (0.1-1) or "violated" (> 1).
+    warnings : tuple of str  Validity warnings in words.
+    """
+
+    inputs: ResolvedInputs
+    solution: IPMSolution
+    early_pressurization_a_g: float | None
+    eq3_status: str
+    warnings: tuple[str, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary, SI units in the key names."""
+        s, p = self.solution, self.inputs.params
+        return {
+            "a_max_g": s.a_max_g,
+            "a_max_m_s2": s.a_max,
+            "t_max_s": s.t_max,
+            "a_max_location": s.a_max_location,
+            "t_f_s": s.t_f,
+            "t_f_estimate_s": s.t_f_estimate,
+            "v0_m_s": p.v0,
+            "v_f_m_s": s.v_f,
+            "v_t_m_s": s.v_t,
+            "r_p": s.r_p,
+            "z0": s.z0,
+            "eq3_ratio": s.eq3_ratio,
+            "eq3_status": self.eq3_status,
+            "early_pressurization_a_g": self.early_pressurization_a_g,
+            "status": s.status,
+            "message": s.message,
+            "warnings": list(self.warnings),
+            "canopy": self.inputs.canopy,
+            "inputs": {
+                "weight_n": p.weight,
+                "mass_kg": p.total_mass,
+                "density_kg_m3": p.density,
+                "v0_m_s": p.v0,
+                "k": p.k,
+                "sigma0_m2": p.sigma0,
+                "sigma_f_m2": p.sigma_f,
+                "dsigma0_m2_s": p.dsigma0,
+                "v_ff_m_s": self.inputs.v_ff,
+                "t_ep_s": self.inputs.t_ep,
+                "altitude_m": self.inputs.altitude,
+            },
+            "sources": dict(self.inputs.sources),
+        }
+
+
+def diagnose(inputs: ResolvedInputs, solution: IPMSolution) -> Simulation:
+    """Attach the IPM's own validity diagnostics to a solve (paper: Eq. 3, early pressurization)."""
+    s, p = solution, inputs.params
+    warnings: list[str] = []
+    r3 = s.eq3_ratio
+    eq3 = "holds" if r3 < EQ3_HOLDS_BELOW else ("marginal" if r3 <= 1.0 else "violated")
+    if eq3 != "holds":
+        warnings.append(
+            f"Eq. 3 ratio {r3:.3g} ({eq3}): the slow-opening, quick-deceleration approximation behind "
+            "Eq. 6 needs it << 1"
+        )
+    ep_g = None
+    if inputs.v_ff is not None:
+        ep_g = (0.5 * p.density * p.sigma0 * inputs.v_ff**2 - p.weight) / (p.total_mass * G0)
+        if ep_g > s.a_max_g:
+            warnings.append(
+                f"early-pressurization load ({ep_g:.3g} g at 1/2 rho Sigma0 v_ff^2) exceeds the "
+                f"slider-descent peak ({s.a_max_g:.3g} g): the IPM does not give this opening shock"
+            )
+    if s.a_max_location == "start":
+        warnings.append("the peak is at the start of slider descent (t = 0): a(0) = (Z0 - 1) g")
+    elif s.a_max_location == "end":
+        warnings.append("the peak is at the end of slider descent (t = t_f): it depends on Sigma_f")
+    return Simulation(inputs, s, ep_g, eq3, tuple(warnings))
+
+
+def simulate(**kwargs: Any) -> Simulation:
+    """Resolve the inputs (see :func:`resolve_inputs`), solve the IPM and diagnose it.
+
+    Raises
+    ------
+    InputError  For a bad input (the message names the field).
+    ModelError  When the canopy never reaches Sigma_f.
+    """
+    inputs = resolve_inputs(**kwargs)
+    return diagnose(inputs, solve_ipm(inputs.params))

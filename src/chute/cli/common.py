@@ -1,0 +1,103 @@
+"""Options and helpers shared by the ``chute`` subcommands."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Any
+
+from chute.errors import InputError
+
+#: option dest -> keyword of chute.api.resolve_inputs
+SCENARIO_OPTIONS: dict[str, str] = {
+    "canopy": "canopy",
+    "weight": "weight",
+    "mass": "mass",
+    "density": "density",
+    "altitude": "altitude",
+    "temperature_offset": "temperature_offset",
+    "v0": "v0",
+    "v_ff": "v_ff",
+    "t_ep": "t_ep",
+    "k": "k",
+    "sigma0": "sigma0",
+    "sigma_f": "sigma_f",
+    "dsigma0": "dsigma0",
+}
+
+
+def option_name(field: str) -> str:
+    """The CLI spelling of an API field name: ``v_ff`` -> ``--v-ff``."""
+    return "--" + field.replace("_", "-") if not field.startswith("-") else field
+
+
+def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = True) -> None:
+    """Add the scenario options (all strings with units; parsed by :func:`resolve_args`)."""
+    g = parser.add_argument_group(
+        "scenario (quantities with units, e.g. '205 lbf', '38 m/s', '20 ft^2'; defaults: the "
+        "paper's Sabre 150 reference deployment)"
+    )
+    g.add_argument("--canopy", metavar="NAME", help="catalog canopy (see 'chute canopies')")
+    g.add_argument(
+        "--weight", metavar="Q", help="total suspended weight, e.g. '205 lbf' or '93 kg'"
+    )
+    g.add_argument("--mass", metavar="Q", help="total mass (default weight / 9.80665 m/s^2)")
+    air = g.add_mutually_exclusive_group()
+    air.add_argument("--density", metavar="Q", help="air density, e.g. '0.00211 slug/ft^3'")
+    air.add_argument("--altitude", metavar="Q", help="altitude MSL for the ISA, e.g. '4000 ft'")
+    g.add_argument(
+        "--temperature-offset", metavar="Q", help="ISA temperature deviation, e.g. '10 K'"
+    )
+    if include_v0:
+        g.add_argument("--v0", metavar="Q", help="speed at the start of slider descent")
+    g.add_argument("--v-ff", metavar="Q", help="free-fall speed at deployment (Eq. 8)")
+    g.add_argument("--t-ep", metavar="Q", help="early-pressurization time (Eq. 8)")
+    g.add_argument("--k", metavar="K", help="spreading-rate constant K (dimensionless)")
+    g.add_argument("--sigma0", metavar="Q", help="drag area before slider descent")
+    g.add_argument("--sigma-f", metavar="Q", help="drag area at the end of slider descent")
+    g.add_argument("--dsigma0", metavar="Q", help="initial drag-area rate (default '0 m^2/s')")
+
+
+def scenario_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    """The scenario options that were given, as keywords of :func:`chute.api.resolve_inputs`."""
+    return {
+        kw: getattr(args, dest)
+        for dest, kw in SCENARIO_OPTIONS.items()
+        if getattr(args, dest, None) is not None
+    }
+
+
+def cli_field(exc: InputError) -> InputError:
+    """Re-spell an API InputError's field as the CLI option (``v_ff`` -> ``--v-ff``)."""
+    if exc.field in SCENARIO_OPTIONS:
+        return InputError(option_name(exc.field), exc.message)
+    return exc
+
+
+def resolve_args(args: argparse.Namespace, **overrides: Any):
+    """Resolve the scenario options into :class:`chute.api.ResolvedInputs`."""
+    from chute.api import resolve_inputs
+
+    kwargs = scenario_kwargs(args)
+    kwargs.update({k: v for k, v in overrides.items() if v is not None})
+    try:
+        return resolve_inputs(**kwargs)
+    except InputError as exc:
+        raise cli_field(exc) from None
+
+
+def _clean(obj: Any) -> Any:
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def print_json(obj: Any) -> None:
+    """Print one JSON document to stdout (non-finite floats become null)."""
+    sys.stdout.write(json.dumps(_clean(obj), indent=2) + "\n")

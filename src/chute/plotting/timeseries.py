@@ -1,0 +1,97 @@
+"""Plots of one IPM slider-descent solve, in the style of the paper's Figs. 5-8."""
+
+from __future__ import annotations
+
+import os
+
+
+def _axes(ax):
+    if ax is None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots()
+    return ax
+
+
+def plot_deceleration(solution, ax=None, t_offset: float = 0.0, label: str = "IPM", **kw):
+    """Deceleration in g vs time, with the peak marked. Returns the Axes.
+
+    Parameters
+    ----------
+    solution : IPMSolution  The solve.
+    ax : matplotlib Axes, optional  Where to draw (a new figure if None).
+    t_offset : float  Added to the model's time axis [s] (e.g. t_ep to align with a record).
+    """
+    ax = _axes(ax)
+    s = solution
+    ax.plot(s.t + t_offset, s.a_g, label=label, **kw)
+    ax.plot(
+        [s.t_max + t_offset],
+        [s.a_max_g],
+        "o",
+        color=ax.lines[-1].get_color(),
+        label=f"a_max {s.a_max_g:.2f} g at {s.t_max:.3f} s",
+    )
+    ax.set_xlabel("time since start of slider descent [s]" if t_offset == 0 else "time [s]")
+    ax.set_ylabel("payload deceleration [g]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+def plot_speed(solution, ax=None, unit: str = "m/s", **kw):
+    """Descent speed vs time (m/s or ft/s). Returns the Axes."""
+    ax = _axes(ax)
+    f = {"m/s": 1.0, "ft/s": 1 / 0.3048}[unit]
+    ax.plot(solution.t, solution.v * f, **kw)
+    ax.set_xlabel("time since start of slider descent [s]")
+    ax.set_ylabel(f"descent speed [{unit}]")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+def plot_drag_area(solution, ax=None, unit: str = "m^2", **kw):
+    """Drag area Sigma = C_D S vs time (m^2 or ft^2). Returns the Axes."""
+    ax = _axes(ax)
+    f = {"m^2": 1.0, "ft^2": 1 / 0.3048**2}[unit]
+    ax.plot(solution.t, solution.sigma * f, **kw)
+    ax.set_xlabel("time since start of slider descent [s]")
+    ax.set_ylabel(f"drag area Sigma [{unit}]")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+def save_solution_figure(
+    solution, path: str | os.PathLike, title: str = "", field: str = "--plot"
+) -> None:
+    """Three stacked panels, a(t) in g, v(t), Sigma(t), written atomically as PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from chute.io.atomic import atomic_path
+
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 8))
+    plot_deceleration(solution, axes[0])
+    plot_speed(solution, axes[1])
+    plot_drag_area(solution, axes[2])
+    for ax in axes[:2]:
+        ax.set_xlabel("")
+    p = solution.params
+    axes[0].set_title(title or "IPM slider descent", fontsize="medium")
+    fig.text(
+        0.01,
+        0.005,
+        f"W {p.weight:.0f} N, rho {p.density:.4f} kg/m^3, v0 {p.v0:.2f} m/s, "
+        f"K {p.k:.4g}, Sigma0 {p.sigma0:.3g} m^2, Sigma_f {p.sigma_f:.3g} m^2, "
+        f"R_p {solution.r_p:.4g}",
+        fontsize="x-small",
+    )
+    fig.tight_layout(rect=(0, 0.02, 1, 1))
+    with atomic_path(path, field) as tmp:
+        fig.savefig(tmp, format="png", dpi=120)
+    plt.close(fig)

@@ -1,0 +1,16 @@
+"""Shared fixtures: the paper's reference deployment in SI (from the catalog, not hard-coded)."""
+
+import pytest
+
+from chute.catalog import get_canopy, reference_scenario
+from chute.core.inputs import v0_from_early_pressurization
+from chute.core.solve import IPMParameters
+
+
+@pytest.fixture(scope="session")
+def reference_params() -> IPMParameters:
+    """Sabre 150 reference deployment (paper, Size Scaling), v0 from Eq. 8."""
+    ref = reference_scenario()
+    can = get_canopy(ref.canopy)
+    v0 = v0_from_early_pressurization(ref.v_ff, ref.t_ep, ref.sigma0, ref.weight, ref.density)
+    return IPMParameters(ref.weight, ref.density, v0, can.k, ref.sigma0, can.sigma_f_m2)
