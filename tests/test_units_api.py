@@ -78,3 +78,29 @@ def test_catalog_canopy_fills_the_gaps():
     assert i.canopy == "Sabre 120"
     assert i.sources["k"] == "catalog Sabre 120"
     assert i.params.sigma_f == pytest.approx(2.5 * 120 * 0.3048**2)
+
+
+def test_sigma_from_areas_and_coefficients():
+    i = resolve_inputs(area="150 ft^2", cd_final=2.0, slider_area="3 ft^2", sigma0_factor=6)
+    assert i.params.sigma_f == pytest.approx(2.0 * 150 * 0.3048**2, rel=1e-12)
+    assert i.params.sigma0 == pytest.approx(6 * 3 * 0.3048**2, rel=1e-12)
+    with pytest.raises(InputError) as info:
+        resolve_inputs(area="150 ft^2", sigma_f="300 ft^2")
+    assert info.value.field == "area"
+    with pytest.raises(InputError) as info:
+        resolve_inputs(cd_final=2.0)
+    assert info.value.field == "cd_final"
+
+
+def test_eq7_estimate_is_dimensionless():
+    # Eq. 7 must give the same K whatever consistent units its inputs are in (SI vs imperial)
+    from chute.core.inputs import k_estimate
+
+    ft, slug = 0.3048, 14.5939029372
+    si = k_estimate(2.0, 1.0874, 2.5, 5.6, 1.858, 0.25, 3.0)
+    imp = k_estimate(
+        2.0, 1.0874 / slug * ft**3, 2.5 / ft, 5.6 / ft, 1.858 / ft**2, 0.25 / slug, 3.0 / ft
+    )
+    assert si == pytest.approx(imp, rel=1e-12)
+    # and F_K divides it (the paper's empirical factor, default 50)
+    assert k_estimate(2.0, 1.0874, 2.5, 5.6, 1.858, 0.25, 3.0, f_k=25.0) == pytest.approx(2 * si)

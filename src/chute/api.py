@@ -17,10 +17,11 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from chute.catalog import defaults as catalog_defaults
 from chute.catalog import get_canopy, reference_scenario
 from chute.core.atmosphere import isa_density
 from chute.core.constants import G0
-from chute.core.inputs import v0_from_early_pressurization
+from chute.core.inputs import sigma0_from_slider, sigma_f_from_area, v0_from_early_pressurization
 from chute.core.solve import IPMParameters, IPMSolution, solve_ipm
 from chute.errors import InputError
 from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
@@ -65,6 +66,10 @@ def resolve_inputs(
     sigma0: Any = None,
     sigma_f: Any = None,
     dsigma0: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
 ) -> ResolvedInputs:
     """Parse quantities with units, fill the gaps from the catalog, return SI inputs.
 
@@ -82,6 +87,10 @@ def resolve_inputs(
     k : number, optional  Spreading-rate constant K [-].
     sigma0, sigma_f : quantity, optional  Drag areas before and after slider descent [e.g. "20 ft^2"].
     dsigma0 : quantity, optional  Initial drag-area rate [e.g. "0 m^2/s"] (default 0).
+    area : quantity, optional  Canopy surface area S_f; then Sigma_f = cd_final x area.
+    cd_final : number, optional  C_D(t_f) for ``area`` [-] (default 2.5, the paper's 2-3).
+    slider_area : quantity, optional  Slider area; then Sigma0 = sigma0_factor x slider_area.
+    sigma0_factor : number, optional  Sigma0 / slider area [-] (default 6.5, the paper's 5-8).
     """
     ref = reference_scenario()
     sources: dict[str, str] = {}
@@ -131,19 +140,34 @@ def resolve_inputs(
 
     catalog_src = f"catalog {cat.name}"
     s0_default = ref.sigma0 if use_ref else cat.sigma0_m2
+    s0_source = "reference scenario" if use_ref else catalog_src
+    coeff = catalog_defaults()
+    if slider_area is not None:
+        if sigma0 is not None:
+            raise InputError("slider_area", "give sigma0 or slider_area, not both")
+        factor = coeff["sigma0_over_slider_area"]
+        if sigma0_factor is not None:
+            factor = _positive(parse_dimensionless(sigma0_factor, "sigma0_factor"), "sigma0_factor")
+        s0_default = sigma0_from_slider(parse_quantity(slider_area, "slider_area", "area"), factor)
+        s0_source = f"slider area x {factor:g} (Input Parameters: Sigma0 is 5-8 slider areas)"
+    elif sigma0_factor is not None:
+        raise InputError("sigma0_factor", "needs slider_area")
+    sf_default, sf_source = cat.sigma_f_m2, catalog_src
+    if area is not None:
+        if sigma_f is not None:
+            raise InputError("area", "give sigma_f or area, not both")
+        cd = coeff["cd_final"]
+        if cd_final is not None:
+            cd = _positive(parse_dimensionless(cd_final, "cd_final"), "cd_final")
+        sf_default = sigma_f_from_area(parse_quantity(area, "area", "area"), cd)
+        sf_source = f"C_D(t_f) {cd:g} x area (Final Drag Area)"
+    elif cd_final is not None:
+        raise InputError("cd_final", "needs area")
     s0 = pick(
-        "sigma0",
-        sigma0,
-        lambda q: parse_quantity(q, "sigma0", "area"),
-        s0_default,
-        "reference scenario" if use_ref else catalog_src,
+        "sigma0", sigma0, lambda q: parse_quantity(q, "sigma0", "area"), s0_default, s0_source
     )
     sf = pick(
-        "sigma_f",
-        sigma_f,
-        lambda q: parse_quantity(q, "sigma_f", "area"),
-        cat.sigma_f_m2,
-        catalog_src,
+        "sigma_f", sigma_f, lambda q: parse_quantity(q, "sigma_f", "area"), sf_default, sf_source
     )
     kk = pick("k", k, lambda q: parse_dimensionless(q, "k"), cat.k, catalog_src)
     ds0 = 0.0
@@ -246,6 +270,12 @@ class Simulation:
             },
             "sources": dict(self.inputs.sources),
         }
+
+
+def _positive(value: float, name: str) -> float:
+    if not value > 0:
+        raise InputError(name, f"must be > 0, got {value:.6g}")
+    return value
 
 
 def diagnose(inputs: ResolvedInputs, solution: IPMSolution) -> Simulation:

@@ -37,8 +37,10 @@ def ureg():
     """The shared pint UnitRegistry (created on first use; pint is imported lazily)."""
     import pint
 
-    reg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
-    return reg
+    try:  # pint's own definitions cache (user cache folder) cuts registry start-up ~10x
+        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    except Exception:  # an unwritable cache folder must not stop the program
+        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
 
 
 def _to_quantity(value: Any, field: str, dimension: str):

@@ -25,6 +25,10 @@ SCENARIO_OPTIONS: dict[str, str] = {
     "sigma0": "sigma0",
     "sigma_f": "sigma_f",
     "dsigma0": "dsigma0",
+    "area": "area",
+    "cd_final": "cd_final",
+    "slider_area": "slider_area",
+    "sigma0_factor": "sigma0_factor",
 }
 
 
@@ -58,6 +62,10 @@ def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = Tru
     g.add_argument("--sigma0", metavar="Q", help="drag area before slider descent")
     g.add_argument("--sigma-f", metavar="Q", help="drag area at the end of slider descent")
     g.add_argument("--dsigma0", metavar="Q", help="initial drag-area rate (default '0 m^2/s')")
+    g.add_argument("--area", metavar="Q", help="canopy area S_f: Sigma_f = C_D(t_f) x area")
+    g.add_argument("--cd-final", metavar="CD", help="C_D(t_f) with --area (default 2.5)")
+    g.add_argument("--slider-area", metavar="Q", help="slider area: Sigma0 = factor x slider area")
+    g.add_argument("--sigma0-factor", metavar="F", help="Sigma0 / slider area (default 6.5)")
 
 
 def scenario_kwargs(args: argparse.Namespace) -> dict[str, Any]:
