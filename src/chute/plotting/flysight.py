@@ -1,0 +1,127 @@
+"""Plots of a FlySight opening: measured and model speed and deceleration, stages marked.
+
+matplotlib is imported inside the functions (Agg backend), never when chute is imported.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _stages(ax, j, t0: float) -> None:
+    """Shade early pressurization and slider descent; mark deployment and the onset of glide."""
+    f, op = j.fit, j.opening
+    t_ls, t_sd = f.t_ls - t0, f.t_ls + f.t_ep - t0
+    ax.axvspan(t_ls, t_sd, color="tab:orange", alpha=0.12, lw=0, label="early pressurization")
+    ax.axvspan(
+        t_sd,
+        f.t_ls + f.history.t_end - t0,
+        color="tab:green",
+        alpha=0.10,
+        lw=0,
+        label="slider descent (model)",
+    )
+    ax.axvline(op.t_deploy - t0, color="k", ls=":", lw=1, label="deployment (detected)")
+    ax.axvline(op.t_end - t0, color="tab:purple", ls="--", lw=1, label="onset of glide")
+
+
+def plot_jump(j, axes=None):
+    """Speed (top) and deceleration (bottom) of one jump, model vs data.
+
+    Parameters
+    ----------
+    j : chute.analysis.flysight.JumpAnalysis  The analysed jump.
+    axes : sequence of 2 matplotlib Axes, optional  Where to draw; a new figure if None.
+
+    Returns
+    -------
+    The two Axes. Times are seconds since the detected deployment [s]; speeds [m/s];
+    decelerations [g].
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from chute.analysis.flysight import (
+        imu_deceleration_g,
+        model_speed,
+        moving_mean,
+        smoothed_derivative,
+        track_speed,
+    )
+    from chute.core.constants import G0
+
+    if axes is None:
+        fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7.5, 6.5), constrained_layout=True)
+    ax_v, ax_a = axes
+    op, f, tr = j.opening, j.fit, j.track
+    t0 = op.t_deploy
+    sel = (tr.t >= t0 - 3.0) & (tr.t <= op.t_end + 4.0)
+    t = tr.t[sel]
+    v = track_speed(tr, op.speed_kind, (op.wind_n, op.wind_e))[sel]
+    tm = np.linspace(t[0], t[-1], 600)
+    vm = model_speed(tm - f.t_ls, f.v_ff, f.t_ep, f.k, f.canopy)[0]
+    ax_v.plot(t - t0, v, "o", ms=3, color="tab:blue", label=f"GNSS {op.speed_kind} speed")
+    ax_v.plot(t - t0, tr.vel_d[sel], ".", ms=2, color="0.6", label="GNSS velD")
+    ax_v.plot(
+        t - t0,
+        tr.horizontal_speed[sel],
+        ".",
+        ms=2,
+        color="tab:olive",
+        label="GNSS horizontal speed",
+    )
+    ax_v.plot(tm - t0, vm, "-", color="tab:red", lw=1.5, label="IPM (fitted)")
+    _stages(ax_v, j, t0)
+    k_txt = "fixed" if f.k_fixed else f"+/- {f.sigma_k:.2g}"
+    ax_v.set_title(
+        f"{tr.path.split('/')[-1]}: t_ep {f.t_ep:.2f} s, v0 {f.v0:.1f} m/s, K {f.k:.3g} ({k_txt})",
+        fontsize=9,
+    )
+    ax_v.set_ylabel("speed [m/s]")
+    ax_v.legend(fontsize=7, loc="upper right")
+    a = -smoothed_derivative(t, v, op.half_width) / G0
+    ax_a.plot(t - t0, a, "o-", ms=3, lw=0.8, color="tab:blue", label="GNSS -d|V|/dt")
+    h = f.history
+    ax_a.plot(f.t_ls + h.t - t0, h.a_g, "-", color="tab:red", lw=1.5, label="IPM")
+    am = (
+        -smoothed_derivative(
+            t, model_speed(t - f.t_ls, f.v_ff, f.t_ep, f.k, f.canopy)[0], op.half_width
+        )
+        / G0
+    )
+    ax_a.plot(t - t0, am, "--", color="tab:red", lw=1, label="IPM, differentiated like the GNSS")
+    if j.imu is not None:
+        iw = (j.imu.t >= t[0]) & (j.imu.t <= t[-1])
+        ai = imu_deceleration_g(j.imu)
+        ax_a.plot(j.imu.t[iw] - t0, ai[iw], "-", color="0.6", lw=0.6, label="IMU |f| - 1 g")
+        ax_a.plot(
+            j.imu.t[iw] - t0,
+            moving_mean(j.imu.t, ai, op.half_width)[iw],
+            "-",
+            color="k",
+            lw=1,
+            label="IMU, moving mean",
+        )
+    _stages(ax_a, j, t0)
+    ax_a.axhline(0.0, color="0.8", lw=0.8)
+    ax_a.set_xlabel("time since deployment [s]")
+    ax_a.set_ylabel("deceleration [g]")
+    ax_a.legend(fontsize=7, loc="upper right")
+    return ax_v, ax_a
+
+
+def plot_jumps(jumps):
+    """One row of (speed, deceleration) per jump; returns the Figure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = len(jumps)
+    fig, axes = plt.subplots(n, 2, figsize=(13, 3.6 * n), squeeze=False, constrained_layout=True)
+    for j, row in zip(jumps, axes, strict=True):
+        plot_jump(j, row)
+        row[1].set_xlabel("time since deployment [s]")
+    return fig
