@@ -8,15 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from chute.analysis.flysight import (
-    FixedInputs,
-    analyse_jump,
-    detect_opening,
-    fit_opening,
-    model_speed,
-    smoothed_derivative,
-    track_speed,
-)
+from chute.analysis.flysight import detect_opening, smoothed_derivative, track_speed
+from chute.analysis.flysight_fit import FixedInputs, analyse_jump, fit_opening, model_speed
 from chute.catalog import get_canopy, reference_scenario
 from chute.cli.main import main
 from chute.core.atmosphere import isa_density

@@ -80,7 +80,7 @@ def register(subparsers) -> None:
 
 def _fixed_inputs(args, altitude_m: float, density: float | None = None):
     """Weight, density, Sigma0, Sigma_f from the options; returns (FixedInputs, sources)."""
-    from chute.analysis.flysight import FixedInputs
+    from chute.analysis.flysight_fit import FixedInputs
     from chute.catalog import defaults
     from chute.cli.common import resolve_args
     from chute.units import parse_dimensionless, parse_quantity
@@ -118,7 +118,7 @@ def _fixed_inputs(args, altitude_m: float, density: float | None = None):
 
 
 def _jump_dict(j, sources: dict, canopy: str) -> dict:
-    from chute.analysis.flysight import match_report
+    from chute.analysis.flysight_fit import match_report
     from chute.io.flysight import utc_iso
 
     op, f, h = j.opening, j.fit, j.fit.history
@@ -201,7 +201,8 @@ def _tracks_in(folder: Path) -> list[Path]:
 
 
 def _analyse(path: Path, args, sensor: Path | None, k=None, density=None, half_width=0.25):
-    from chute.analysis.flysight import analyse_jump, detect_opening
+    from chute.analysis.flysight import detect_opening
+    from chute.analysis.flysight_fit import analyse_jump
     from chute.io.flysight import read_sensor, read_track
     from chute.units import parse_dimensionless, parse_quantity
 

@@ -45,11 +45,11 @@ def plot_jump(j, axes=None):
 
     from chute.analysis.flysight import (
         imu_deceleration_g,
-        model_speed,
         moving_mean,
         smoothed_derivative,
         track_speed,
     )
+    from chute.analysis.flysight_fit import model_speed
     from chute.core.constants import G0
 
     if axes is None:
