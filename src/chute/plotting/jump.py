@@ -1,0 +1,93 @@
+"""Model vs measured deceleration of one jump, in the style of the paper's Figs. 5-8."""
+
+from __future__ import annotations
+
+import math
+import os
+
+
+def _axes(ax):
+    if ax is None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(7, 4))
+    return ax
+
+
+def plot_jump(comparison, ax=None, title: str | None = None, show_raw: bool = True):
+    """Payload deceleration in g vs time since the snatch peak: data, its trend and the model.
+
+    The slider-descent stage of the model (start to Sigma_f) is shaded; the early-pressurization
+    part of the model is dashed. Returns the Axes.
+
+    Parameters
+    ----------
+    comparison : JumpComparison  From :func:`chute.analysis.fit.compare` / ``predict_jump``.
+    ax : matplotlib Axes, optional  Where to draw (a new figure if None).
+    title : str, optional  Axes title (default: file name, good match or not).
+    show_raw : bool  Draw the raw data (thin grey) besides the 2.5 Hz trend.
+    """
+    import numpy as np
+
+    ax = _axes(ax)
+    c, m = comparison, comparison.metrics
+    t0 = c.t_snatch_s
+    t = c.t - t0
+    keep = (t >= -0.3) & (t <= c.window[1] - t0 + 0.5)
+    if show_raw:
+        ax.plot(t[keep], c.a_g_data[keep], color="0.65", lw=0.5, label="data (raw)")
+    ax.plot(t[keep], c.a_g_trend[keep], color="C0", lw=1.5, label="data (2.5 Hz trend)")
+    sd0 = c.t_sd_start_s - t0
+    sd1 = sd0 + c.solution.t_f
+    model = np.where(keep, c.a_g_model, np.nan)
+    ep = t < sd0
+    ax.plot(t[ep], model[ep], color="C3", lw=1.2, ls="--", label="model, early pressurization")
+    ax.plot(t[~ep], model[~ep], color="C3", lw=2.0, label=f"IPM, K = {c.k:.4g}")
+    ax.axvspan(sd0, sd1, color="C3", alpha=0.08, label="slider descent (model)")
+    ax.axvline(0.0, color="k", lw=0.8, ls=":")
+    ax.plot([c.solution.t_max + sd0], [m.a_max_g_model], "v", color="C3")
+    if math.isfinite(m.t_max_s_measured):
+        ax.plot([m.t_max_s_measured + sd0], [m.a_max_g_measured], "^", color="C0")
+    ax.set_xlabel("time since snatch peak [s]")
+    ax.set_ylabel("payload deceleration [g]")
+    verdict = "good match" if m.good_match else "no match"
+    ax.set_title(title or f"{c.file}: v0 {c.v0_m_s:.1f} m/s, {verdict}", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left")
+    return ax
+
+
+def save_jump_plots(comparisons, path: str | os.PathLike, field: str = "--plot") -> None:
+    """One panel per jump (reference first), written atomically as PNG (or any matplotlib format).
+
+    Parameters
+    ----------
+    comparisons : list of JumpComparison
+    path : path-like  Output image; the format follows the suffix (default PNG).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from chute.io.atomic import atomic_path
+
+    n = len(comparisons)
+    cols = 1 if n == 1 else 2
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(7 * cols, 3.8 * rows), squeeze=False)
+    for i, c in enumerate(comparisons):
+        title = None
+        if i == 0 and n > 1:
+            title = f"reference {c.file}: K = {c.k:.4g} fitted, v0 {c.v0_m_s:.1f} m/s"
+        plot_jump(c, axes[i // cols][i % cols], title=title)
+    for j in range(n, rows * cols):
+        axes[j // cols][j % cols].set_visible(False)
+    fig.tight_layout()
+    fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
+    with atomic_path(path, field) as tmp:
+        fig.savefig(tmp, format=fmt, dpi=110)
+    plt.close(fig)
