@@ -14,3 +14,17 @@ def reference_params() -> IPMParameters:
     can = get_canopy(ref.canopy)
     v0 = v0_from_early_pressurization(ref.v_ff, ref.t_ep, ref.sigma0, ref.weight, ref.density)
     return IPMParameters(ref.weight, ref.density, v0, can.k, ref.sigma0, can.sigma_f_m2)
+
+
+@pytest.fixture(scope="session")
+def reference_deployment() -> dict:
+    """The reference deployment as SI keywords: weight, density, v_ff, sigma0, sigma_f."""
+    ref = reference_scenario()
+    can = get_canopy(ref.canopy)
+    return dict(
+        weight=ref.weight,
+        density=ref.density,
+        v_ff=ref.v_ff,
+        sigma0=ref.sigma0,
+        sigma_f=can.sigma_f_m2,
+    )

@@ -18,20 +18,11 @@ from chute.analysis.fit import (
 from chute.analysis.match import estimate_line_frequency, line_filter
 from chute.analysis.stages import detect_stages
 from chute.analysis.synth import SynthConfig, _spring_response, synthesize, to_record
-from chute.catalog import get_canopy, reference_scenario
 
 
 @pytest.fixture(scope="module")
-def base():
-    ref = reference_scenario()
-    can = get_canopy(ref.canopy)
-    return dict(
-        weight=ref.weight,
-        density=ref.density,
-        v_ff=ref.v_ff,
-        sigma0=ref.sigma0,
-        sigma_f=can.sigma_f_m2,
-    )
+def base(reference_deployment):
+    return dict(reference_deployment)
 
 
 @pytest.fixture(scope="module")

@@ -7,21 +7,12 @@ import pytest
 
 from chute.analysis.stages import detect_stages, force_to_deceleration, lowpass, noise_sigma
 from chute.analysis.synth import SynthConfig, synthesize
-from chute.catalog import get_canopy, reference_scenario
 from chute.core.constants import G0
 
 
 @pytest.fixture(scope="module")
-def base():
-    ref = reference_scenario()
-    can = get_canopy(ref.canopy)
-    return dict(
-        weight=ref.weight,
-        density=ref.density,
-        v_ff=ref.v_ff,
-        sigma0=ref.sigma0,
-        sigma_f=can.sigma_f_m2,
-    )
+def base(reference_deployment):
+    return dict(reference_deployment)
 
 
 def test_force_to_deceleration():

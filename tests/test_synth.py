@@ -16,19 +16,10 @@ from chute.io.riser import read_riser_csv
 
 
 @pytest.fixture(scope="module")
-def base():
+def base(reference_deployment):
     """The paper's Sabre 150 reference deployment (catalog), as SynthConfig keywords."""
     ref = reference_scenario()
-    can = get_canopy(ref.canopy)
-    return dict(
-        weight=ref.weight,
-        density=ref.density,
-        v_ff=ref.v_ff,
-        t_ep=ref.t_ep,
-        k=can.k,
-        sigma0=ref.sigma0,
-        sigma_f=can.sigma_f_m2,
-    )
+    return dict(reference_deployment, t_ep=ref.t_ep, k=get_canopy(ref.canopy).k)
 
 
 def test_truth_is_the_ipm_from_eq8(base):
