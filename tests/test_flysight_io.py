@@ -1,7 +1,7 @@
 """FlySight readers: the shared samples parse (checked against pyflysight, an independent parser),
 skipped rows are reported, every error class is a one-line InputError, the IMU clock fit works."""
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -31,10 +31,10 @@ def _data_lines(path: Path) -> int:
 
 def test_parse_utc_matches_datetime():
     # Reference: the standard library's ISO parser on the same instant.
-    ref = datetime(2024, 9, 17, 19, 26, 1, 600000, tzinfo=timezone.utc).timestamp()
+    ref = datetime(2024, 9, 17, 19, 26, 1, 600000, tzinfo=UTC).timestamp()
     assert parse_utc("2024-09-17T19:26:01.600Z") == pytest.approx(ref, abs=1e-6)
     assert parse_utc("2019-05-25T17:46:49.60Z") == pytest.approx(
-        datetime(2019, 5, 25, 17, 46, 49, 600000, tzinfo=timezone.utc).timestamp(), abs=1e-6
+        datetime(2019, 5, 25, 17, 46, 49, 600000, tzinfo=UTC).timestamp(), abs=1e-6
     )
     assert utc_iso(ref) == "2024-09-17T19:26:01.600Z"
     for bad in ("2024-09-17T18:56:20.-002Z", "2024-09-17 18:56:20Z", "2024-13-17T18:56:20Z", ""):
@@ -44,7 +44,7 @@ def test_parse_utc_matches_datetime():
 
 def test_gps_epoch_constant():
     # GPS epoch 1980-01-06T00:00:00Z (GPS ICD).
-    assert GPS_EPOCH_POSIX == datetime(1980, 1, 6, tzinfo=timezone.utc).timestamp()
+    assert GPS_EPOCH_POSIX == datetime(1980, 1, 6, tzinfo=UTC).timestamp()
 
 
 @pytest.mark.parametrize("path", [FS2_TRACK, *FS1], ids=lambda p: p.name)

@@ -7,13 +7,12 @@ case-insensitively, ignoring spaces and punctuation (``"sabre150"`` finds ``"Sab
 from __future__ import annotations
 
 import re
+import tomllib
 from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Any
-
-import tomllib
 
 from chute.errors import InputError
 from chute.units import parse_quantity, parse_weight

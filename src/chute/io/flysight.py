@@ -44,7 +44,7 @@ import calendar
 import math
 import re
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -193,7 +193,7 @@ def parse_utc(text: str) -> float:
 
 def utc_iso(t_posix: float) -> str:
     """ISO 8601 UTC string with milliseconds, e.g. ``2024-09-17T19:26:01.600Z``."""
-    dt = datetime.fromtimestamp(round(t_posix, 3), tz=timezone.utc)
+    dt = datetime.fromtimestamp(round(t_posix, 3), tz=UTC)
     return dt.strftime("%Y-%m-%dT%H:%M:%S.") + f"{dt.microsecond // 1000:03d}Z"
 
 

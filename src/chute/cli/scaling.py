@@ -1,0 +1,378 @@
+"""``chute scaling``, ``chute universal``, ``chute size-scaling``, ``chute k-scaling``.
+
+Thin argparse front ends of :mod:`chute.analysis.scaling_fit`, :mod:`chute.core.universal`,
+:mod:`chute.studies.size_scaling` and :mod:`chute.studies.k_scaling`. Heavy imports (numpy,
+scipy, pandas, matplotlib) happen inside the command functions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from chute.errors import InputError
+
+
+def _add_scaling(sub) -> None:
+    p = sub.add_parser(
+        "scaling",
+        help="fit Eqs. 11-13 (a_max, t_max vs R_p) over a sweep; compare with the paper",
+        description="Fit a_max/g = c R_p^e and t_max g/v0 = c' R_p^e' (log-log least squares) over "
+        "a sweep of IPM designs, derive v0 = c'' R_p^e'' a_max t_max (Eq. 13), and print the "
+        "paper's published fits beside them.",
+    )
+    p.add_argument(
+        "--input", metavar="SWEEP", help="sweep file (.csv or .parquet from chute sweep)"
+    )
+    p.add_argument("--n", type=int, default=2000, help="designs of the own sweep (default 2000)")
+    p.add_argument("--seed", type=int, default=1, help="seed of the own sweep (default 1)")
+    p.add_argument(
+        "--all-peaks",
+        action="store_true",
+        help="also use lanes whose peak is at the start or the end of slider descent",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON to stdout")
+    p.add_argument("--plot", metavar="FILE", help="draw Fig. 9 (log-log cloud and fits) to FILE")
+    p.set_defaults(func=run_scaling)
+
+
+def _own_sweep(n: int, seed: int):
+    """The random designs of ``chute sweep --n N --seed S`` (default ranges), batch-solved."""
+    import numpy as np
+
+    from chute.studies.sweep import make_spec, solve_chunk
+
+    if n < 3:
+        raise InputError("--n", f"needs at least 3 designs, got {n}")
+    d = dict(solve_chunk(make_spec(n=n, seed=seed), 0, n))
+    d["ok"] = np.asarray(d["status"]) == 0
+    return d, "chute.studies.sweep default ranges, chute.core.batch.solve_batch"
+
+
+def _read_sweep(path: str):
+    import numpy as np
+
+    from chute.errors import InputError as IE
+
+    try:
+        import pandas as pd
+
+        df = pd.read_parquet(path) if path.lower().endswith(".parquet") else pd.read_csv(path)
+    except FileNotFoundError:
+        raise IE("--input", f"no such file {path!r}") from None
+    except Exception as exc:  # pandas raises many kinds for unreadable files
+        raise IE("--input", f"cannot read {path!r} as CSV or Parquet: {exc}") from None
+    need = ["v0_m_s", "r_p", "a_max_g", "t_max_s", "t_f_s"]
+    missing = [c for c in need if c not in df.columns]
+    if missing:
+        raise IE("--input", f"missing columns {', '.join(missing)} (expected a chute sweep file)")
+    d = {c: df[c].to_numpy(dtype=float) for c in df.columns if df[c].dtype.kind in "fiu"}
+    status = df["status"].to_numpy() if "status" in df.columns else None
+    ok = np.all(np.isfinite(np.column_stack([d[c] for c in need])), axis=1)
+    if status is not None:
+        ok &= (status == 0) | (status == "ok") if status.dtype.kind in "iuO" else status == 0
+    d["ok"] = ok
+    return d
+
+
+def run_scaling(args: argparse.Namespace) -> int:
+    """Run ``chute scaling``."""
+    import numpy as np
+
+    from chute.analysis.scaling_fit import fit_scaling_laws, published_laws, select_lanes
+    from chute.cli.common import print_json
+
+    if args.input:
+        d, source = _read_sweep(args.input), {"input": args.input}
+    else:
+        d, solver = _own_sweep(args.n, args.seed)
+        source = {"n_designs": args.n, "seed": args.seed, "solver": solver}
+    use, tau, excluded = select_lanes(
+        d["ok"], d["r_p"], d["a_max_g"], d["t_max_s"], d["t_f_s"], d["v0_m_s"], args.all_peaks
+    )
+    if use.sum() < 3:
+        raise InputError(
+            "--input" if args.input else "--n",
+            f"only {int(use.sum())} usable designs; a fit needs at least 3",
+        )
+    fits = fit_scaling_laws(d["r_p"][use], d["a_max_g"][use], tau[use])
+    pub = published_laws()
+    out = fits.to_dict()
+    for key in ("a_max", "t_max", "ipm"):
+        out[key]["published"] = pub[key]
+    out["excluded"] = excluded
+    out["source"] = source
+    if args.plot:
+        from chute.plotting.scaling import plot_fig9, save
+
+        save(plot_fig9(d["r_p"][use], d["a_max_g"][use], tau[use], fits), args.plot)
+    if args.json:
+        print_json(out)
+        return 0
+    w = sys.stdout.write
+    w(
+        f"IPM scaling laws from {fits.n} designs (R_p {fits.r_p_range[0]:.3g} .. "
+        f"{fits.r_p_range[1]:.3g}); excluded: "
+        + ", ".join(f"{k} {v}" for k, v in excluded.items())
+        + "\n"
+    )
+    w(f"{'law':34s} {'coefficient':>22s} {'exponent':>24s} {'R^2':>7s} {'rms log10':>9s}   paper\n")
+    names = {
+        "a_max": "a_max/g = c R_p^e (Eq. 11)",
+        "t_max": "t_max g/v0 = c' R_p^e' (Eq. 12)",
+        "ipm": "v0 = c'' R_p^e'' a t (Eq. 13)",
+    }
+    for key, f in (("a_max", fits.a_max), ("t_max", fits.t_max), ("ipm", fits.ipm)):
+        c_lo, c_hi = f.coefficient_ci95
+        e_lo, e_hi = f.exponent_ci95
+        w(
+            f"{names[key]:34s} {f.coefficient:7.4f} [{c_lo:6.4f},{c_hi:6.4f}] "
+            f"{f.exponent:+8.4f} [{e_lo:+.4f},{e_hi:+.4f}] {f.r_squared:7.4f} {f.rms_log10:9.4f}"
+            f"   {pub[key]['coefficient']:.3f} R_p^{pub[key]['exponent']:+.3f}\n"
+        )
+    v = fits.ipm(np.array([1e3, 1e4]))
+    w(f"Eq. 13 at R_p = 1e3, 1e4: v0 = {v[0]:.3f}, {v[1]:.3f} x a_max t_max (paper: ~2.2)\n")
+    if "solver" in source:
+        w(
+            f"sweep: {source['n_designs']} random designs, seed {source['seed']}, {source['solver']}\n"
+        )
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add the scaling commands."""
+    _add_scaling(subparsers)
+    _add_universal(subparsers)
+    _add_size_scaling(subparsers)
+    _add_k_scaling(subparsers)
+
+
+def _parse_sigmas(text: str) -> list[float]:
+    out = []
+    for part in text.split(","):
+        try:
+            value = float(part)
+        except ValueError:
+            raise InputError(
+                "--sigma", f"expected a number or a comma list like 0.8,0.89,1.2; got {text!r}"
+            ) from None
+        if not (value > 0 and value < float("inf")):
+            raise InputError("--sigma", f"scale factors must be finite and > 0, got {part!r}")
+        out.append(value)
+    return out
+
+
+def _add_size_scaling(sub) -> None:
+    from chute.cli.common import add_scenario_options
+
+    p = sub.add_parser(
+        "size-scaling",
+        help="size scaling of a_max, t_max (Eqs. 14-20, Fig. 10): power laws and simulation",
+        description="Chute 2 = chute 1 with all lengths x sigma (Sigma0, Sigma_f ~ sigma^2, "
+        "t_ep ~ sigma, K ~ sigma^3; v0 from Eq. 8, or v0 = v_ff for instant openings), by the "
+        "paper's power laws (Eqs. 15-18) and by full IPM simulation. Chute 1 defaults to the "
+        "catalog's Sabre 150 reference deployment.",
+    )
+    p.add_argument(
+        "--sigma",
+        default="0.89",
+        help="scale factor(s): one value or a comma list (default 0.89, Sabre 120/150)",
+    )
+    p.add_argument("--opening", choices=("nominal", "instant", "both"), default="both")
+    p.add_argument("--json", action="store_true", help="print JSON to stdout")
+    p.add_argument("--plot", metavar="FILE", help="draw Fig. 10 (a_max ratio vs sigma) to FILE")
+    add_scenario_options(p, include_v0=False)
+    p.set_defaults(func=run_size_scaling)
+
+
+def run_size_scaling(args: argparse.Namespace) -> int:
+    """Run ``chute size-scaling``."""
+    import numpy as np
+
+    from chute.cli.common import print_json, resolve_args
+    from chute.studies.size_scaling import from_resolved, large_sigma_limit, size_scaling
+
+    sigmas = _parse_sigmas(args.sigma)
+    ref = from_resolved(resolve_args(args))
+    openings = ("nominal", "instant") if args.opening == "both" else (args.opening,)
+    points = size_scaling(sigmas, ref, openings)
+    if args.plot:
+        from chute.plotting.scaling import plot_fig10, save
+
+        grid = np.geomspace(0.2, 3.0, 41)
+        dense = size_scaling(grid, ref, openings)
+        save(plot_fig10(dense, large_sigma_limit(np.geomspace(1.5, 3.0, 20), ref)), args.plot)
+    if args.json:
+        print_json([p.to_dict() for p in points])
+        return 0
+    w = sys.stdout.write
+    w(
+        f"chute 1: v0 = {ref.v0():.4g} m/s (Eq. 8; v_ff = {ref.v_ff:.4g} m/s, t_ep = "
+        f"{ref.t_ep:.4g} s), K = {ref.k:.4g}, Sigma0 = {ref.sigma0:.4g} m^2\n"
+    )
+    w(
+        f"{'sigma':>6s} {'opening':8s} {'method':11s} {'v0 ratio':>9s} {'a_max ratio':>12s} "
+        f"{'t_max ratio':>12s} {'a_max [g]':>10s} {'t_max [s]':>10s}  peak\n"
+    )
+    for p in points:
+        w(
+            f"{p.sigma:6.3f} {p.opening:8s} {p.method:11s} {p.v0_ratio:9.4f} {p.a_max_ratio:12.4f} "
+            f"{p.t_max_ratio:12.4f} {p.a_max_g:10.4f} {p.t_max:10.4f}  {p.a_max_location}\n"
+        )
+    return 0
+
+
+def _add_k_scaling(sub) -> None:
+    from chute.cli.common import add_scenario_options
+
+    p = sub.add_parser(
+        "k-scaling",
+        help="predict a_max, t_max at another rho K (Eqs. 21-22), by power law and simulation",
+        description="Given a_max and t_max of design 1 (measured: --a-max-g, --t-max; else "
+        "simulated from the scenario options), predict design 2 with another K and/or density at "
+        "the same W and v0: by Eqs. 21-22, and exactly by solving both designs.",
+    )
+    p.add_argument("--a-max-g", metavar="A", help="measured peak deceleration of design 1 [g]")
+    p.add_argument(
+        "--t-max", metavar="Q", help="measured time of the peak of design 1, e.g. '0.46 s'"
+    )
+    p.add_argument("--k2", metavar="K", help="K of design 2 (default: design 1's)")
+    air = p.add_mutually_exclusive_group()
+    air.add_argument("--density2", metavar="Q", help="air density of design 2")
+    air.add_argument("--altitude2", metavar="Q", help="altitude of design 2 (ISA)")
+    p.add_argument("--no-simulation", action="store_true", help="power law only")
+    p.add_argument("--json", action="store_true", help="print JSON to stdout")
+    add_scenario_options(p)
+    p.set_defaults(func=run_k_scaling)
+
+
+def run_k_scaling(args: argparse.Namespace) -> int:
+    """Run ``chute k-scaling``."""
+    from chute.cli.common import print_json, resolve_args
+    from chute.core.constants import G0
+    from chute.core.solve import solve_ipm
+    from chute.studies.k_scaling import k_scaling_power_law, k_scaling_simulation
+    from chute.units import parse_dimensionless, parse_quantity
+
+    p1 = resolve_args(args).params
+    k2 = p1.k if args.k2 is None else parse_dimensionless(args.k2, "--k2")
+    rho2 = p1.density
+    if args.density2 is not None:
+        rho2 = parse_quantity(args.density2, "--density2", "density")
+    elif args.altitude2 is not None:
+        from chute.core.atmosphere import isa_density
+
+        try:
+            rho2 = isa_density(parse_quantity(args.altitude2, "--altitude2", "length"))
+        except ValueError as exc:
+            raise InputError("--altitude2", str(exc)) from None
+    if (args.a_max_g is None) != (args.t_max is None):
+        raise InputError("--a-max-g", "give both --a-max-g and --t-max (measured), or neither")
+    if args.a_max_g is not None:
+        a1 = parse_dimensionless(args.a_max_g, "--a-max-g")
+        t1 = parse_quantity(args.t_max, "--t-max", "time")
+        source = "measured"
+    else:
+        s1 = solve_ipm(p1, n_samples=2)
+        a1, t1, source = s1.a_max / G0, s1.t_max, "simulated design 1"
+    results = [k_scaling_power_law(a1, t1, p1.density, p1.k, rho2, k2)]
+    if not args.no_simulation:
+        results.append(k_scaling_simulation(p1, rho2, k2, a1, t1))
+    if args.json:
+        print_json(
+            {
+                "design_1": source,
+                "k1": p1.k,
+                "k2": k2,
+                "density1": p1.density,
+                "density2": rho2,
+                "results": [r.to_dict() for r in results],
+            }
+        )
+        return 0
+    w = sys.stdout.write
+    w(
+        f"design 1 ({source}): a_max = {a1:.4g} g, t_max = {t1:.4g} s; rho K: "
+        f"{p1.density * p1.k:.4g} -> {rho2 * k2:.4g} kg/m^3 (x{rho2 * k2 / (p1.density * p1.k):.4g})\n"
+    )
+    for r in results:
+        w(
+            f"  {r.method:11s} a_max = {r.a_max_2_g:.4g} g (x{r.a_max_ratio:.4f}), "
+            f"t_max = {r.t_max_2:.4g} s (x{r.t_max_ratio:.4f})\n"
+        )
+    return 0
+
+
+def _add_universal(sub) -> None:
+    p = sub.add_parser(
+        "universal",
+        help="universal map lookup: A_max, tau_max, tau_f from (R_p, Z0, Sigma_f/Sigma0)",
+        description="Interpolate the packaged universal map of the dimensionless IPM "
+        "(new relative to the paper): a_max/g, t_max g/v0 and t_f g/v0 as functions of R_p, "
+        "Z0 = (v0/v_T)^2 and Sigma_f/Sigma0.",
+    )
+    p.add_argument("--r-p", required=True, help="R_p (one value or a comma list)")
+    p.add_argument("--z0", required=True, help="Z0 (one value or a comma list)")
+    p.add_argument("--sigma-ratio", required=True, help="Sigma_f/Sigma0 (value or comma list)")
+    p.add_argument("--check", action="store_true", help="also solve directly and report the error")
+    p.add_argument("--json", action="store_true", help="print JSON to stdout")
+    p.set_defaults(func=run_universal)
+
+
+def _floats(text: str, field: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",")]
+    except ValueError:
+        raise InputError(field, f"expected a number or a comma list, got {text!r}") from None
+
+
+def run_universal(args: argparse.Namespace) -> int:
+    """Run ``chute universal``."""
+    import numpy as np
+
+    from chute.cli.common import print_json
+    from chute.core.universal import universal_lookup
+
+    r_p = np.array(_floats(args.r_p, "--r-p"))
+    z0 = np.array(_floats(args.z0, "--z0"))
+    sr = np.array(_floats(args.sigma_ratio, "--sigma-ratio"))
+    r_p, z0, sr = np.broadcast_arrays(r_p, z0, sr)
+    res = universal_lookup(r_p, z0, sr)
+    rows = []
+    for i in range(r_p.size):
+        row = {
+            "r_p": float(r_p[i]),
+            "z0": float(z0[i]),
+            "sigma_ratio": float(sr[i]),
+            "a_max_g": float(res.a_max_g[i]),
+            "tau_max": float(res.tau_max[i]),
+            "tau_f": float(res.tau_f[i]),
+            "a_max_location": str(res.a_max_location[i]),
+        }
+        if args.check:
+            from chute.core.solve import solve_dimensionless
+
+            s = solve_dimensionless(r_p[i], z0[i], sr[i], rtol=1e-13, n_samples=2)
+            row["direct"] = {
+                "a_max_g": s.a_max,
+                "tau_max": s.tau_max,
+                "tau_f": s.tau_f,
+                "a_max_location": s.a_max_location,
+            }
+        rows.append(row)
+    if args.json:
+        print_json(rows)
+        return 0
+    for row in rows:
+        sys.stdout.write(
+            f"R_p {row['r_p']:.5g}  Z0 {row['z0']:.5g}  Sigma_f/Sigma0 {row['sigma_ratio']:.5g}: "
+            f"a_max/g {row['a_max_g']:.8g}  t_max g/v0 {row['tau_max']:.8g}  t_f g/v0 "
+            f"{row['tau_f']:.8g}  ({row['a_max_location']})\n"
+        )
+        if "direct" in row:
+            dd = row["direct"]
+            sys.stdout.write(
+                f"  direct solve: {dd['a_max_g']:.8g}  {dd['tau_max']:.8g}  "
+                f"{dd['tau_f']:.8g}  ({dd['a_max_location']})\n"
+            )
+    return 0

@@ -1,0 +1,209 @@
+"""Batch solver of the IPM slider-descent stage: many designs at once, same physics as solve_ipm.
+
+:func:`solve_batch` takes broadcastable SI arrays and returns, per design, the peak
+deceleration, its time, the end time of slider descent and a status code. It solves the
+reduced dimensionless IPM (see :mod:`chute.core.ipm`): with ``dSigma/dt(0) = 0`` a design's
+solution depends only on ``(R_p, Z0, Sigma_f/Sigma0)``, and the dimensional results follow by
+scaling (``a_max = A_max g``, ``t = tau v0 / g``, ``v = V v0`` with ``g = W/m``).
+
+The integrator (:mod:`chute.core.batch_kernel`) is a Taylor-series method of order 16 whose
+coefficients are exact (Cauchy products of the polynomial right-hand side), with the end event
+``Sigma = Sigma_f`` and the local maxima of the deceleration root-found on each step's
+polynomial. As in :func:`chute.core.solve.solve_ipm`, ``a_max`` is the largest of ``a(0)``,
+every interior local maximum and ``a(t_f)``; ``a_max_location`` says which.
+
+Status codes (:data:`STATUS_NAMES`): 0 ok; 1 Sigma_f never reached (K = 0); 2 invalid input
+(non-finite or non-positive values, ``sigma_f <= sigma0``, ``k < 0``); 3 numerical failure
+(step budget exhausted). Every output of a design whose status is not 0 is NaN (``r_p`` and
+``z0`` stay defined for status 1 and 3), and a bad design never affects the others.
+
+The kernel is JIT-compiled by numba on first use and cached on disk
+(:func:`ensure_cache_dir`), so later processes load the machine code instead of compiling.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from chute.errors import InputError
+
+STATUS_OK = 0
+STATUS_NOT_REACHED = 1
+STATUS_INVALID = 2
+STATUS_FAILED = 3
+#: status code -> meaning
+STATUS_NAMES = ("ok", "sigma_f_not_reached", "invalid_input", "numerical_failure")
+#: a_max_location code -> meaning (-1: no result)
+LOCATION_NAMES = ("start", "interior", "end")
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """Results of :func:`solve_batch`, arrays of the broadcast shape of the inputs.
+
+    Attributes
+    ----------
+    a_max_g : ndarray  Peak deceleration in slider descent [g] (NaN unless status is 0).
+    t_max_s : ndarray  Time of the peak since the start of slider descent [s].
+    t_f_s : ndarray  End of slider descent, Sigma = Sigma_f [s].
+    v_f : ndarray  Speed at t_f, positive downward [m/s].
+    r_p : ndarray  R_p of Eq. (10) [-] (NaN for invalid input).
+    z0 : ndarray  (v0/v_T)^2 [-] (NaN for invalid input).
+    status : ndarray of int8  0 ok, 1 Sigma_f not reached, 2 invalid input, 3 failure.
+    a_max_location : ndarray of int8  0 start (t = 0), 1 interior, 2 end (t = t_f), -1 none.
+    """
+
+    a_max_g: np.ndarray = field(repr=False)
+    t_max_s: np.ndarray = field(repr=False)
+    t_f_s: np.ndarray = field(repr=False)
+    v_f: np.ndarray = field(repr=False)
+    r_p: np.ndarray = field(repr=False)
+    z0: np.ndarray = field(repr=False)
+    status: np.ndarray = field(repr=False)
+    a_max_location: np.ndarray = field(repr=False)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Broadcast shape of the inputs."""
+        return self.status.shape
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Boolean mask of the designs solved to Sigma_f (status 0)."""
+        return self.status == STATUS_OK
+
+
+def _user_cache_dir() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "chute" / "numba"
+
+
+def ensure_cache_dir() -> str:
+    """Make sure numba can cache the compiled kernel; return the cache folder used.
+
+    numba caches beside the source (``chute/core/__pycache__``) when that folder is writable.
+    When it is not (e.g. a read-only site-packages) and ``NUMBA_CACHE_DIR`` is not set, this
+    points numba (and, through the environment, worker processes) at ``~/.cache/chute/numba``
+    (``$XDG_CACHE_HOME`` respected). Must run before :mod:`chute.core.batch_kernel` is
+    imported, which :func:`solve_batch` does.
+    """
+    from numba.core import config
+
+    if config.CACHE_DIR:
+        return str(config.CACHE_DIR)
+    here = Path(__file__).resolve().parent
+    pycache = here / "__pycache__"
+    try:
+        pycache.mkdir(exist_ok=True)
+        writable = os.access(pycache, os.W_OK)
+    except OSError:
+        writable = False
+    if writable:
+        return str(pycache)
+    folder = _user_cache_dir()
+    folder.mkdir(parents=True, exist_ok=True)
+    config.CACHE_DIR = str(folder)
+    os.environ.setdefault("NUMBA_CACHE_DIR", str(folder))
+    return str(folder)
+
+
+def _kernel():
+    ensure_cache_dir()
+    from chute.core import batch_kernel
+
+    return batch_kernel
+
+
+def _flat(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
+    """A C-contiguous float64 1-D array of the broadcast size, or of size 1 for a scalar."""
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError(name, f"expected numbers (an SI array), got {value!r:.60}") from None
+    if a.size == 1:
+        return np.ascontiguousarray(a.reshape(1))
+    if a.shape != shape:
+        a = np.broadcast_to(a, shape)
+    return np.ascontiguousarray(a).reshape(-1)
+
+
+def solve_batch(
+    weight,
+    density,
+    v0,
+    sigma0,
+    sigma_f,
+    k,
+    mass=None,
+    *,
+    parallel: bool = True,
+) -> BatchResult:
+    """Solve the IPM slider-descent stage for many designs (dSigma/dt(0) = 0).
+
+    Parameters
+    ----------
+    weight : array_like  Total suspended weight W [N].
+    density : array_like  Air density rho [kg/m^3].
+    v0 : array_like  Speed at the start of slider descent, positive downward [m/s].
+    sigma0 : array_like  Drag area at the start of slider descent [m^2].
+    sigma_f : array_like  Drag area at the end of slider descent [m^2].
+    k : array_like  Spreading-rate constant K of Eq. (6) [-].
+    mass : array_like, optional  Total mass [kg]; default ``weight / G0`` (so g = G0).
+    parallel : bool  Use all numba threads (default); False runs on the calling thread only,
+        for callers that parallelize themselves (e.g. Dask workers).
+
+    All arrays broadcast together (NumPy rules). Invalid designs are flagged in ``status``,
+    never raised, so that one bad design does not stop a sweep.
+
+    Returns
+    -------
+    BatchResult  Arrays of the broadcast shape.
+
+    Raises
+    ------
+    InputError  When the inputs are not numeric or do not broadcast.
+    """
+    names = ("weight", "density", "v0", "sigma0", "sigma_f", "k")
+    values = (weight, density, v0, sigma0, sigma_f, k)
+    raw = {n: v for n, v in zip(names, values, strict=True)}
+    if mass is not None:
+        raw["mass"] = mass
+    try:
+        shape = np.broadcast_shapes(*(np.shape(v) for v in raw.values()))
+    except ValueError:
+        shapes = ", ".join(f"{n}{np.shape(v)}" for n, v in raw.items())
+        raise InputError("solve_batch", f"inputs do not broadcast together: {shapes}") from None
+    flat = {n: _flat(n, v, shape) for n, v in raw.items()}
+    has_mass = mass is not None
+    m = flat["mass"] if has_mass else np.ones(1)
+    n = int(np.prod(shape, dtype=np.int64))
+    res = np.empty((6, n))
+    status = np.empty(n, dtype=np.int8)
+    loc = np.empty(n, dtype=np.int8)
+    if n:
+        args = [flat[x] for x in names]
+        kernel = _kernel()
+        if parallel:
+            import numba
+
+            # dynamic scheduling of the chunks: a thread slowed down by other processes does
+            # not hold the others back
+            with numba.parallel_chunksize(1):
+                kernel.solve_designs(*args, m, has_mass, res, status, loc)
+        else:
+            kernel.solve_designs_serial(*args, m, has_mass, res, status, loc)
+    cols = [res[j].reshape(shape) for j in range(6)]
+    return BatchResult(
+        a_max_g=cols[0],
+        t_max_s=cols[1],
+        t_f_s=cols[2],
+        v_f=cols[3],
+        r_p=cols[4],
+        z0=cols[5],
+        status=status.reshape(shape),
+        a_max_location=loc.reshape(shape),
+    )

@@ -1,0 +1,105 @@
+"""Scaling with the spreading-rate constant K at fixed W and v0 (the paper's Eqs. 21-22).
+
+Given a_max and t_max of design 1 (measured or simulated), predict those of design 2 that differs
+by its product rho K:
+
+- ``"power_law"``: ``a2 = a1 (rho2 K2/(rho1 K1))^0.332``, ``t2 = t1 (rho1 K1/(rho2 K2))^0.354``;
+- ``"simulation"``: the exact IPM ratio, solving both full designs (same W, v0, Sigma0, Sigma_f;
+  a change of rho also changes Z0 = rho Sigma0 v0^2/(2W), which the power law ignores), applied to
+  design 1's a_max and t_max.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from chute.core import scaling
+from chute.core.constants import G0
+from chute.core.solve import IPMParameters, solve_ipm
+from chute.errors import InputError
+
+
+@dataclass(frozen=True)
+class KScalingResult:
+    """Prediction for design 2 from design 1 by one method.
+
+    Attributes
+    ----------
+    method : str  ``"power_law"`` (Eqs. 21-22) or ``"simulation"``.
+    rho_k_ratio : float  (rho2 K2) / (rho1 K1) [-].
+    a_max_1_g, t_max_1 : float  Design 1's peak deceleration [g] and time of peak [s].
+    a_max_2_g, t_max_2 : float  Predicted design 2 values [g], [s].
+    a_max_ratio, t_max_ratio : float  Design 2 over design 1 [-].
+    """
+
+    method: str
+    rho_k_ratio: float
+    a_max_1_g: float
+    t_max_1: float
+    a_max_2_g: float
+    t_max_2: float
+    a_max_ratio: float
+    t_max_ratio: float
+
+    def to_dict(self) -> dict:
+        """Plain dictionary (for JSON)."""
+        return dict(self.__dict__)
+
+
+def _positive(name: str, value: float) -> float:
+    value = float(value)
+    if not (math.isfinite(value) and value > 0.0):
+        raise InputError(name, f"must be a finite number > 0, got {value!r}")
+    return value
+
+
+def k_scaling_power_law(
+    a_max_1_g: float, t_max_1: float, rho_1: float, k_1: float, rho_2: float, k_2: float
+) -> KScalingResult:
+    """Eqs. (21)-(22): design 2's a_max and t_max from design 1's, at fixed W and v0.
+
+    Parameters
+    ----------
+    a_max_1_g : float  Peak deceleration of design 1 [g].
+    t_max_1 : float  Time of the peak of design 1 [s].
+    rho_1, rho_2 : float  Air densities [kg/m^3].
+    k_1, k_2 : float  Spreading-rate constants [-].
+    """
+    a1, t1 = _positive("a_max", a_max_1_g), _positive("t_max", t_max_1)
+    rk1 = _positive("density", rho_1) * _positive("k", k_1)
+    rk2 = _positive("density2", rho_2) * _positive("k2", k_2)
+    a2 = float(scaling.a_max_k_scaled(a1, rk1, rk2))
+    t2 = float(scaling.t_max_k_scaled(t1, rk1, rk2))
+    return KScalingResult("power_law", rk2 / rk1, a1, t1, a2, t2, a2 / a1, t2 / t1)
+
+
+def k_scaling_simulation(
+    params_1: IPMParameters,
+    density_2: float | None = None,
+    k_2: float | None = None,
+    a_max_1_g: float | None = None,
+    t_max_1: float | None = None,
+    rtol: float = 1e-10,
+) -> KScalingResult:
+    """Exact K (and rho) scaling by solving both designs; same W, mass, v0, Sigma0, Sigma_f.
+
+    Parameters
+    ----------
+    params_1 : IPMParameters  Design 1 [SI].
+    density_2 : float, optional  Air density of design 2 [kg/m^3] (default: design 1's).
+    k_2 : float, optional  K of design 2 [-] (default: design 1's).
+    a_max_1_g, t_max_1 : float, optional
+        Measured a_max [g] and t_max [s] of design 1; the simulated ratios are applied to them.
+        Default: design 1's simulated values.
+    """
+    rho_2 = params_1.density if density_2 is None else _positive("density2", density_2)
+    kk_2 = params_1.k if k_2 is None else _positive("k2", k_2)
+    params_2 = replace(params_1, density=rho_2, k=kk_2)
+    s1 = solve_ipm(params_1, rtol=rtol, n_samples=2)
+    s2 = solve_ipm(params_2, rtol=rtol, n_samples=2)
+    ar, tr = s2.a_max / s1.a_max, s2.t_max / s1.t_max
+    a1 = s1.a_max / G0 if a_max_1_g is None else _positive("a_max", a_max_1_g)
+    t1 = s1.t_max if t_max_1 is None else _positive("t_max", t_max_1)
+    rkr = (rho_2 * kk_2) / (params_1.density * params_1.k)
+    return KScalingResult("simulation", rkr, a1, t1, a1 * ar, t1 * tr, ar, tr)
