@@ -36,7 +36,7 @@ from chute.analysis.match import (
     line_filter,
     match_metrics,
 )
-from chute.analysis.stages import Stages, detect_stages, force_to_deceleration
+from chute.analysis.stages import RiserMasses, Stages, detect_stages, force_to_deceleration
 from chute.core.constants import G0
 from chute.core.inputs import v0_from_early_pressurization
 from chute.core.sequence import early_pressurization_speed
@@ -54,7 +54,7 @@ LINE_FREQUENCY_DEFAULT_HZ = 6.0
 
 
 @dataclass(frozen=True)
-class Configuration:
+class Configuration(RiserMasses):
     """What is fixed across the jumps of one configuration [SI].
 
     Attributes
@@ -75,21 +75,6 @@ class Configuration:
     sigma_f: float
     mass: float | None = None
     payload_mass: float | None = None
-
-    @property
-    def total_mass(self) -> float:
-        """Total mass [kg]."""
-        return self.weight / G0 if self.mass is None else float(self.mass)
-
-    @property
-    def m_p(self) -> float:
-        """Payload mass on the risers [kg]."""
-        return self.total_mass if self.payload_mass is None else float(self.payload_mass)
-
-    @property
-    def g(self) -> float:
-        """W / m [m/s^2]."""
-        return self.weight / self.total_mass
 
 
 def two_stage_deceleration(

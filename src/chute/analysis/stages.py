@@ -46,6 +46,26 @@ PEAK_HEIGHT_FRACTION = 0.8
 END_FRACTION = 0.4
 
 
+class RiserMasses:
+    """Masses of a configuration with ``weight`` [N], ``mass`` [kg] or None and ``payload_mass``
+    [kg] or None (a mixin for the frozen dataclasses of the synthetic jump and the fit)."""
+
+    @property
+    def total_mass(self) -> float:
+        """Total mass m [kg]: ``mass`` if given, else W / G0."""
+        return self.weight / G0 if self.mass is None else float(self.mass)
+
+    @property
+    def m_p(self) -> float:
+        """Payload mass on the risers [kg]: ``payload_mass`` if given, else the total mass."""
+        return self.total_mass if self.payload_mass is None else float(self.payload_mass)
+
+    @property
+    def g(self) -> float:
+        """W / m [m/s^2]."""
+        return self.weight / self.total_mass
+
+
 def force_to_deceleration(force, payload_mass: float, g: float = G0):
     """Payload deceleration from the total riser force, ``a = F / m_p - g`` [m/s^2].
 

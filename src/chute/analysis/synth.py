@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from chute.core.constants import G0
+from chute.analysis.stages import RiserMasses
 from chute.core.sequence import early_pressurization_speed, opening_history
 from chute.errors import InputError
 
@@ -46,7 +46,7 @@ INTERNAL_RATE = 5000.0
 
 
 @dataclass(frozen=True)
-class SynthConfig:
+class SynthConfig(RiserMasses):
     """Parameters of one synthetic jump [SI].
 
     Attributes
@@ -129,16 +129,6 @@ class SynthConfig:
             raise InputError("rate", f"must be between 10 Hz and 100 kHz, got {self.rate:g} Hz")
         if self.sigma_f <= self.sigma0:
             raise InputError("sigma_f", "must be greater than sigma0")
-
-    @property
-    def total_mass(self) -> float:
-        """Total mass [kg]."""
-        return self.weight / G0 if self.mass is None else float(self.mass)
-
-    @property
-    def m_p(self) -> float:
-        """Payload mass on the risers [kg]."""
-        return self.total_mass if self.payload_mass is None else float(self.payload_mass)
 
     @property
     def snatch_force(self) -> float:
