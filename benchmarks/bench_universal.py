@@ -54,7 +54,8 @@ def main() -> None:
     ap.add_argument("--n-check", type=int, default=500)
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args()
-    from chute.core.solve import IPMParameters, solve_dimensionless, solve_ipm
+    from chute.core.dimensionless import solve_dimensionless
+    from chute.core.solve import IPMParameters, solve_ipm
     from chute.core.universal import universal_lookup
 
     rng = np.random.default_rng(args.seed)

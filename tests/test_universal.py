@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from chute.core import universal as U
-from chute.core.solve import IPMParameters, solve_dimensionless, solve_ipm
+from chute.core.dimensionless import solve_dimensionless
+from chute.core.solve import IPMParameters, solve_ipm
 from chute.core.universal import universal_lookup
 from chute.errors import InputError
 

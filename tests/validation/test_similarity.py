@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from chute.core.constants import G0
-from chute.core.solve import IPMParameters, solve_dimensionless, solve_ipm
+from chute.core.dimensionless import solve_dimensionless
+from chute.core.solve import IPMParameters, solve_ipm
 
 
 def _dimensionless_answers(s):

@@ -350,7 +350,7 @@ def run_universal(args: argparse.Namespace) -> int:
             "a_max_location": str(res.a_max_location[i]),
         }
         if args.check:
-            from chute.core.solve import solve_dimensionless
+            from chute.core.dimensionless import solve_dimensionless
 
             s = solve_dimensionless(r_p[i], z0[i], sr[i], rtol=1e-13, n_samples=2)
             row["direct"] = {
