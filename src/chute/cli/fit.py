@@ -104,25 +104,36 @@ def _scenario(args, skip: tuple[str, ...]):
     return resolve_args(args)
 
 
+def _configuration_kwargs(args: argparse.Namespace, inp) -> dict:
+    """The inputs shared by the synthetic jump and the fit, from the resolved scenario [SI]."""
+    from chute.units import parse_mass
+
+    p = inp.params
+    payload = parse_mass(args.payload_mass, "--payload-mass") if args.payload_mass else None
+    return dict(
+        weight=p.weight,
+        density=p.density,
+        v_ff=inp.v_ff,
+        sigma0=p.sigma0,
+        sigma_f=p.sigma_f,
+        mass=p.mass,
+        payload_mass=payload,
+    )
+
+
 def run_synth(args: argparse.Namespace) -> int:
     """Write the synthetic record and its truth."""
     from chute.analysis.synth import SynthConfig, synthesize, write_synthetic
-    from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
+    from chute.units import parse_dimensionless, parse_quantity, parse_weight
 
     inp = resolve_args(args)
     p = inp.params
     if inp.v_ff is None or inp.t_ep is None:
         raise InputError("--v-ff", "synth needs v_ff and t_ep (it computes v0 by Eq. 8)")
     cfg = SynthConfig(
-        weight=p.weight,
-        density=p.density,
-        v_ff=inp.v_ff,
+        **_configuration_kwargs(args, inp),
         t_ep=inp.t_ep,
         k=p.k,
-        sigma0=p.sigma0,
-        sigma_f=p.sigma_f,
-        mass=p.mass,
-        payload_mass=parse_mass(args.payload_mass, "--payload-mass") if args.payload_mass else None,
         rate=parse_quantity(args.rate, "--rate", "frequency"),
         noise=parse_weight(args.noise, "--noise"),
         f_n=parse_quantity(args.f_n, "--f-n", "frequency"),
@@ -150,21 +161,12 @@ def run_fit(args: argparse.Namespace) -> int:
     """Fit the reference, predict the others, print and plot."""
     from chute.analysis.fit import Configuration, fit_reference, predict_jump
     from chute.io.riser import read_riser_csv
-    from chute.units import parse_dimensionless, parse_mass, parse_quantity
+    from chute.units import parse_dimensionless, parse_quantity
 
     inp = _scenario(args, ("t_ep",))
-    p = inp.params
     if inp.v_ff is None:
         raise InputError("--v-ff", "fit needs the free-fall speed v_ff for Eq. 8")
-    cfg = Configuration(
-        weight=p.weight,
-        density=p.density,
-        v_ff=inp.v_ff,
-        sigma0=p.sigma0,
-        sigma_f=p.sigma_f,
-        mass=p.mass,
-        payload_mass=parse_mass(args.payload_mass, "--payload-mass") if args.payload_mass else None,
-    )
+    cfg = Configuration(**_configuration_kwargs(args, inp))
     lf = args.line_frequency.strip().lower()
     line = (
         "auto"
