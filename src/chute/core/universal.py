@@ -283,7 +283,7 @@ def universal_lookup(r_p, z0, sigma_ratio, outside: str = "raise") -> UniversalR
             ("sigma_ratio", sr_f[i], SIGMA_RATIO_MIN, SIGMA_RATIO_MAX),
         ):
             if not (lo <= v <= hi):
-                raise InputError(name, f"universal map covers {lo:g} to {hi:g}, got {v!r}")
+                raise InputError(name, f"universal map covers {lo:g} to {hi:g}, got {float(v):g}")
     elif outside not in ("raise", "nan"):
         raise InputError("outside", f"must be 'raise' or 'nan', got {outside!r}")
     t = load_table()
