@@ -6,6 +6,8 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from chute.cli.main import main
 from chute.core.solve import IPMParameters, solve_ipm
@@ -169,3 +171,45 @@ def test_bad_input_through_the_real_entry_point(tmp_path):
     assert p.returncode == 2
     assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
     assert target.read_text() == "precious"  # nothing already written is lost
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(
+    w=st.floats(400, 1500),
+    rho=st.floats(0.6, 1.3),
+    v0=st.floats(15, 80),
+    k=st.floats(0.005, 1.0),
+    s0=st.floats(0.3, 5.0),
+    ratio=st.floats(1.2, 60),
+)
+def test_json_matches_reference_for_any_valid_inputs(w, rho, v0, k, s0, ratio):
+    # `chute simulate --json` (default tolerance) against solve_ipm at rtol 1e-13, <= 1e-6 relative
+    import contextlib
+    import io
+
+    argv = [
+        "simulate",
+        "--json",
+        "--weight",
+        f"{w!r} N",
+        "--density",
+        f"{rho!r} kg/m^3",
+        "--v0",
+        f"{v0!r} m/s",
+        "--k",
+        repr(k),
+        "--sigma0",
+        f"{s0!r} m^2",
+        "--sigma-f",
+        f"{s0 * ratio!r} m^2",
+    ]
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert main(argv) == 0
+    d = json.loads(buf.getvalue())
+    ref = solve_ipm(IPMParameters(w, rho, v0, k, s0, s0 * ratio), rtol=1e-13)
+    assert d["a_max_location"] == ref.a_max_location
+    assert d["a_max_g"] == pytest.approx(ref.a_max_g, rel=1e-6)
+    assert d["t_f_s"] == pytest.approx(ref.t_f, rel=1e-6)
+    # (t_max is exactly 0 when the peak is at the start: compare on the scale of t_f there)
+    assert d["t_max_s"] == pytest.approx(ref.t_max, rel=1e-6, abs=1e-6 * ref.t_f)
