@@ -13,7 +13,6 @@ paper's reference deployment (Sabre 150, standard brakes): see :mod:`chute.catal
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -23,7 +22,7 @@ from chute.core.atmosphere import isa_density
 from chute.core.constants import G0
 from chute.core.inputs import sigma0_from_slider, sigma_f_from_area, v0_from_early_pressurization
 from chute.core.solve import IPMParameters, IPMSolution, solve_ipm
-from chute.errors import InputError
+from chute.errors import InputError, check_positive
 from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
 
 #: Eq. 3 ratio below which the slow-opening, quick-deceleration approximation is taken to hold.
@@ -142,27 +141,33 @@ def resolve_inputs(
     s0_default = ref.sigma0 if use_ref else cat.sigma0_m2
     s0_source = "reference scenario" if use_ref else catalog_src
     coeff = catalog_defaults()
-    if slider_area is not None:
-        if sigma0 is not None:
-            raise InputError("slider_area", "give sigma0 or slider_area, not both")
-        factor = coeff["sigma0_over_slider_area"]
-        if sigma0_factor is not None:
-            factor = _positive(parse_dimensionless(sigma0_factor, "sigma0_factor"), "sigma0_factor")
-        s0_default = sigma0_from_slider(parse_quantity(slider_area, "slider_area", "area"), factor)
+    from_slider = _area_from(
+        slider_area,
+        "slider_area",
+        sigma0,
+        "sigma0",
+        sigma0_factor,
+        "sigma0_factor",
+        coeff["sigma0_over_slider_area"],
+        sigma0_from_slider,
+    )
+    if from_slider is not None:
+        s0_default, factor = from_slider
         s0_source = f"slider area x {factor:g} (Input Parameters: Sigma0 is 5-8 slider areas)"
-    elif sigma0_factor is not None:
-        raise InputError("sigma0_factor", "needs slider_area")
     sf_default, sf_source = cat.sigma_f_m2, catalog_src
-    if area is not None:
-        if sigma_f is not None:
-            raise InputError("area", "give sigma_f or area, not both")
-        cd = coeff["cd_final"]
-        if cd_final is not None:
-            cd = _positive(parse_dimensionless(cd_final, "cd_final"), "cd_final")
-        sf_default = sigma_f_from_area(parse_quantity(area, "area", "area"), cd)
+    from_area = _area_from(
+        area,
+        "area",
+        sigma_f,
+        "sigma_f",
+        cd_final,
+        "cd_final",
+        coeff["cd_final"],
+        sigma_f_from_area,
+    )
+    if from_area is not None:
+        sf_default, cd = from_area
         sf_source = f"C_D(t_f) {cd:g} x area (Final Drag Area)"
-    elif cd_final is not None:
-        raise InputError("cd_final", "needs area")
     s0 = pick(
         "sigma0", sigma0, lambda q: parse_quantity(q, "sigma0", "area"), s0_default, s0_source
     )
@@ -176,8 +181,7 @@ def resolve_inputs(
         sources["dsigma0"] = "option"
 
     for name, value in (("weight", w), ("density", rho), ("sigma0", s0)):
-        if not (math.isfinite(value) and value > 0):
-            raise InputError(name, f"must be > 0, got {value:.6g}")
+        check_positive(name, value)
     if kk == 0.0 and ds0 == 0.0:
         raise InputError("k", "must be > 0: with K = 0 and dSigma/dt(0) = 0 the canopy never opens")
 
@@ -202,10 +206,8 @@ def resolve_inputs(
             ref.t_ep,
             "reference scenario",
         )
-        if not (math.isfinite(vff_si) and vff_si > 0):
-            raise InputError("v_ff", f"must be > 0, got {vff_si:.6g} m/s")
-        if not (math.isfinite(tep_si) and tep_si >= 0):
-            raise InputError("t_ep", f"must be >= 0, got {tep_si:.6g} s")
+        check_positive("v_ff", vff_si)
+        check_positive("t_ep", tep_si, allow_zero=True)
         v0_si = v0_from_early_pressurization(vff_si, tep_si, s0, w, rho, m)
         sources["v0"] = "Eq. (8) from v_ff and t_ep"
     params = IPMParameters(w, rho, v0_si, kk, s0, sf, mass=m, dsigma0=ds0)
@@ -272,10 +274,22 @@ class Simulation:
         }
 
 
-def _positive(value: float, name: str) -> float:
-    if not value > 0:
-        raise InputError(name, f"must be > 0, got {value:.6g}")
-    return value
+def _area_from(base, base_field, direct, direct_field, coeff, coeff_field, default_coeff, combine):
+    """A drag area derived from another area and a coefficient, e.g. Sigma_f = C_D(t_f) x area.
+
+    Returns ``(value [m^2], coefficient)``, or None when ``base`` is not given. Refuses the
+    derived value beside the direct one, and a coefficient without its base area.
+    """
+    if base is None:
+        if coeff is not None:
+            raise InputError(coeff_field, f"needs {base_field}")
+        return None
+    if direct is not None:
+        raise InputError(base_field, f"give {direct_field} or {base_field}, not both")
+    c = default_coeff
+    if coeff is not None:
+        c = check_positive(coeff_field, parse_dimensionless(coeff, coeff_field))
+    return combine(parse_quantity(base, base_field, "area"), c), c
 
 
 def diagnose(inputs: ResolvedInputs, solution: IPMSolution) -> Simulation:

@@ -6,6 +6,8 @@ stating the accepted range, so that the CLI can print it as a single line and ex
 
 from __future__ import annotations
 
+import math
+
 
 class ChuteError(Exception):
     """Base class of all chute errors."""
@@ -26,6 +28,25 @@ class InputError(ChuteError, ValueError):
         self.field = field
         self.message = message
         super().__init__(f"{field}: {message}")
+
+
+def check_positive(field: str, value: float, allow_zero: bool = False) -> float:
+    """``value`` as a float if it is finite and > 0 (>= 0 with ``allow_zero``), else InputError.
+
+    Parameters
+    ----------
+    field : str  Name of the input, for the message.
+    value : float  The value to check.
+    allow_zero : bool  Accept 0.
+    """
+    value = float(value)
+    if not math.isfinite(value):
+        raise InputError(field, f"must be a finite number, got {value}")
+    if allow_zero and value < 0.0:
+        raise InputError(field, f"must be >= 0, got {value:.6g}")
+    if not allow_zero and value <= 0.0:
+        raise InputError(field, f"must be > 0, got {value:.6g}")
+    return value
 
 
 class ModelError(ChuteError, RuntimeError):

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from chute.core import ipm
-from chute.core.solve import DEFAULT_N_SAMPLES, DEFAULT_RTOL, _check_positive, _run_stage, _sample
-from chute.errors import InputError, ModelError
+from chute.core.solve import DEFAULT_N_SAMPLES, DEFAULT_RTOL, _run_stage, _sample
+from chute.errors import InputError, ModelError, check_positive
 
 
 @dataclass(frozen=True)
@@ -73,10 +73,10 @@ def solve_dimensionless(
     sigma_ratio : float  Sigma_f / Sigma0 [-], > 1.
     dx0 : float  dX/dtau at tau = 0 [-] (default 0).
     """
-    r_p = _check_positive("r_p", r_p)
-    z0 = _check_positive("z0", z0)
-    sigma_ratio = _check_positive("sigma_ratio", sigma_ratio)
-    dx0 = _check_positive("dx0", dx0, allow_zero=True)
+    r_p = check_positive("r_p", r_p)
+    z0 = check_positive("z0", z0)
+    sigma_ratio = check_positive("sigma_ratio", sigma_ratio)
+    dx0 = check_positive("dx0", dx0, allow_zero=True)
     if sigma_ratio <= 1.0:
         raise InputError("sigma_ratio", f"must be > 1, got {sigma_ratio:.6g}")
     x_f = z0 * sigma_ratio

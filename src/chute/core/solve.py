@@ -18,22 +18,11 @@ from scipy.integrate import solve_ivp
 from chute.core import ipm
 from chute.core.constants import G0
 from chute.core.inputs import t_f_estimate
-from chute.errors import InputError, ModelError
+from chute.errors import InputError, ModelError, check_positive
 
 DEFAULT_RTOL = 1e-11
 #: Number of samples of the returned time series (uniform in t, plus t_max inserted).
 DEFAULT_N_SAMPLES = 801
-
-
-def _check_positive(name: str, value: float, allow_zero: bool = False) -> float:
-    value = float(value)
-    if not math.isfinite(value):
-        raise InputError(name, f"must be a finite number, got {value}")
-    if allow_zero and value < 0.0:
-        raise InputError(name, f"must be >= 0, got {value:.6g}")
-    if not allow_zero and value <= 0.0:
-        raise InputError(name, f"must be > 0, got {value:.6g}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -63,11 +52,11 @@ class IPMParameters:
 
     def __post_init__(self) -> None:
         for name in ("weight", "density", "v0", "sigma0", "sigma_f"):
-            object.__setattr__(self, name, _check_positive(name, getattr(self, name)))
-        object.__setattr__(self, "k", _check_positive("k", self.k, allow_zero=True))
-        object.__setattr__(self, "dsigma0", _check_positive("dsigma0", self.dsigma0, True))
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        object.__setattr__(self, "k", check_positive("k", self.k, allow_zero=True))
+        object.__setattr__(self, "dsigma0", check_positive("dsigma0", self.dsigma0, True))
         if self.mass is not None:
-            object.__setattr__(self, "mass", _check_positive("mass", self.mass))
+            object.__setattr__(self, "mass", check_positive("mass", self.mass))
         if self.sigma_f <= self.sigma0:
             raise InputError(
                 "sigma_f",
@@ -273,7 +262,7 @@ def solve_ipm(
     args = (p.weight, mass, p.density, p.k)
     bounded = t_end is not None
     if bounded:
-        t_bound = _check_positive("t_end", t_end)
+        t_bound = check_positive("t_end", t_end)
     else:
         t_bound = _default_time_bound(p)
         if not math.isfinite(t_bound):

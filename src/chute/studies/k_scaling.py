@@ -11,13 +11,12 @@ by its product rho K:
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 
 from chute.core import scaling
 from chute.core.constants import G0
 from chute.core.solve import IPMParameters, solve_ipm
-from chute.errors import InputError
+from chute.errors import check_positive
 
 
 @dataclass(frozen=True)
@@ -47,13 +46,6 @@ class KScalingResult:
         return dict(self.__dict__)
 
 
-def _positive(name: str, value: float) -> float:
-    value = float(value)
-    if not (math.isfinite(value) and value > 0.0):
-        raise InputError(name, f"must be a finite number > 0, got {value!r}")
-    return value
-
-
 def k_scaling_power_law(
     a_max_1_g: float, t_max_1: float, rho_1: float, k_1: float, rho_2: float, k_2: float
 ) -> KScalingResult:
@@ -66,9 +58,9 @@ def k_scaling_power_law(
     rho_1, rho_2 : float  Air densities [kg/m^3].
     k_1, k_2 : float  Spreading-rate constants [-].
     """
-    a1, t1 = _positive("a_max", a_max_1_g), _positive("t_max", t_max_1)
-    rk1 = _positive("density", rho_1) * _positive("k", k_1)
-    rk2 = _positive("density2", rho_2) * _positive("k2", k_2)
+    a1, t1 = check_positive("a_max", a_max_1_g), check_positive("t_max", t_max_1)
+    rk1 = check_positive("density", rho_1) * check_positive("k", k_1)
+    rk2 = check_positive("density2", rho_2) * check_positive("k2", k_2)
     a2 = float(scaling.a_max_k_scaled(a1, rk1, rk2))
     t2 = float(scaling.t_max_k_scaled(t1, rk1, rk2))
     return KScalingResult("power_law", rk2 / rk1, a1, t1, a2, t2, a2 / a1, t2 / t1)
@@ -93,13 +85,13 @@ def k_scaling_simulation(
         Measured a_max [g] and t_max [s] of design 1; the simulated ratios are applied to them.
         Default: design 1's simulated values.
     """
-    rho_2 = params_1.density if density_2 is None else _positive("density2", density_2)
-    kk_2 = params_1.k if k_2 is None else _positive("k2", k_2)
+    rho_2 = params_1.density if density_2 is None else check_positive("density2", density_2)
+    kk_2 = params_1.k if k_2 is None else check_positive("k2", k_2)
     params_2 = replace(params_1, density=rho_2, k=kk_2)
     s1 = solve_ipm(params_1, rtol=rtol, n_samples=2)
     s2 = solve_ipm(params_2, rtol=rtol, n_samples=2)
     ar, tr = s2.a_max / s1.a_max, s2.t_max / s1.t_max
-    a1 = s1.a_max / G0 if a_max_1_g is None else _positive("a_max", a_max_1_g)
-    t1 = s1.t_max if t_max_1 is None else _positive("t_max", t_max_1)
+    a1 = s1.a_max / G0 if a_max_1_g is None else check_positive("a_max", a_max_1_g)
+    t1 = s1.t_max if t_max_1 is None else check_positive("t_max", t_max_1)
     rkr = (rho_2 * kk_2) / (params_1.density * params_1.k)
     return KScalingResult("simulation", rkr, a1, t1, a1 * ar, t1 * tr, ar, tr)
