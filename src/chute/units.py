@@ -138,6 +138,15 @@ def parse_dimensionless(value: Any, field: str) -> float:
     return mag
 
 
+def from_si(value, dimension: str, unit: str):
+    """Express an SI value (float or array) of a dimension (see DIMENSIONS) in another unit.
+
+    E.g. ``from_si(39.06, "speed", "ft/s")`` -> 128.2. For display and for writing files.
+    """
+    si_unit = DIMENSIONS[dimension][0]
+    return ureg().Quantity(value, si_unit).to(unit).magnitude
+
+
 def quantity(magnitude: float, unit: str):
     """Attach a unit to an SI float (for API results), e.g. ``quantity(38.0, "m/s")``."""
     return ureg().Quantity(magnitude, unit)

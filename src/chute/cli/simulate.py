@@ -6,10 +6,7 @@ import argparse
 
 from chute.cli.common import add_scenario_options, cli_field, print_json, resolve_args
 from chute.errors import InputError
-
-FT = 0.3048
-LBF = 4.4482216152605
-SLUG_FT3 = 515.378818
+from chute.units import from_si
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -66,26 +63,26 @@ def summary_lines(sim) -> list[str]:
         "",
         "inputs",
         f"  canopy       {i.canopy}",
-        f"  weight W     {p.weight:.2f} N ({p.weight / LBF:.1f} lbf), mass {p.total_mass:.3f} kg",
-        f"  density rho  {p.density:.5f} kg/m^3 ({p.density / SLUG_FT3:.6f} slug/ft^3)"
+        f"  weight W     {p.weight:.2f} N ({from_si(p.weight, 'force', 'lbf'):.1f} lbf), mass {p.total_mass:.3f} kg",
+        f"  density rho  {p.density:.5f} kg/m^3 ({from_si(p.density, 'density', 'slug/ft^3'):.6f} slug/ft^3)"
         + (f", ISA at {i.altitude:.0f} m" if i.altitude is not None else ""),
     ]
     if i.v_ff is not None:
         lines.append(
-            f"  v0           {p.v0:.3f} m/s ({p.v0 / FT:.1f} ft/s) by Eq. 8 from v_ff {i.v_ff:.3f} m/s "
-            f"({i.v_ff / FT:.1f} ft/s) and t_ep {i.t_ep:.3f} s"
+            f"  v0           {p.v0:.3f} m/s ({from_si(p.v0, 'speed', 'ft/s'):.1f} ft/s) by Eq. 8 from v_ff {i.v_ff:.3f} m/s "
+            f"({from_si(i.v_ff, 'speed', 'ft/s'):.1f} ft/s) and t_ep {i.t_ep:.3f} s"
         )
     else:
-        lines.append(f"  v0           {p.v0:.3f} m/s ({p.v0 / FT:.1f} ft/s)")
+        lines.append(f"  v0           {p.v0:.3f} m/s ({from_si(p.v0, 'speed', 'ft/s'):.1f} ft/s)")
     lines += [
         f"  K            {p.k:.5g} ({i.sources.get('k', '')})",
-        f"  Sigma0       {p.sigma0:.4f} m^2 ({p.sigma0 / FT**2:.2f} ft^2)",
-        f"  Sigma_f      {p.sigma_f:.4f} m^2 ({p.sigma_f / FT**2:.2f} ft^2)",
+        f"  Sigma0       {p.sigma0:.4f} m^2 ({from_si(p.sigma0, 'area', 'ft^2'):.2f} ft^2)",
+        f"  Sigma_f      {p.sigma_f:.4f} m^2 ({from_si(p.sigma_f, 'area', 'ft^2'):.2f} ft^2)",
         "results (slider descent, Eqs. 1 and 6)",
         f"  a_max        {s.a_max_g:.4f} g = {s.a_max:.3f} m/s^2, {where}",
         f"  t_max        {s.t_max:.4f} s after the start of slider descent",
         f"  t_f          {s.t_f:.4f} s (closed-form estimate of the erratum note: {s.t_f_estimate:.4f} s)",
-        f"  v_f          {s.v_f:.3f} m/s ({s.v_f / FT:.1f} ft/s)",
+        f"  v_f          {s.v_f:.3f} m/s ({from_si(s.v_f, 'speed', 'ft/s'):.1f} ft/s)",
         f"  R_p          {s.r_p:.5g} (Eq. 10); Z0 = (v0/v_T)^2 = {s.z0:.4f}, v_T {s.v_t:.3f} m/s",
         f"  Eq. 3 ratio  {s.eq3_ratio:.3g} ({sim.eq3_status})",
     ]
@@ -154,8 +151,8 @@ def run_v0(args: argparse.Namespace) -> int:
         )
     else:
         print(
-            f"v0 {p.v0:.3f} m/s ({p.v0 / FT:.1f} ft/s); v_T under Sigma0 {v_t:.3f} m/s "
-            f"({v_t / FT:.1f} ft/s)"
+            f"v0 {p.v0:.3f} m/s ({from_si(p.v0, 'speed', 'ft/s'):.1f} ft/s); v_T under Sigma0 {v_t:.3f} m/s "
+            f"({from_si(v_t, 'speed', 'ft/s'):.1f} ft/s)"
         )
     return 0
 
@@ -191,8 +188,8 @@ def run_canopies(args: argparse.Namespace) -> int:
     )
     for c in cat:
         print(
-            f"{c.name:<14}{c.cells:>6}{c.area_m2 / FT**2:>10.0f}{c.sigma0_m2 / FT**2:>15.1f}"
-            f"{c.sigma_f_m2 / FT**2:>16.1f}{c.k:>8.4f}  {c.manufacturer}; {c.modifications}"
+            f"{c.name:<14}{c.cells:>6}{from_si(c.area_m2, 'area', 'ft^2'):>10.0f}{from_si(c.sigma0_m2, 'area', 'ft^2'):>15.1f}"
+            f"{from_si(c.sigma_f_m2, 'area', 'ft^2'):>16.1f}{c.k:>8.4f}  {c.manufacturer}; {c.modifications}"
         )
     print(
         "Values from the paper's Table 1 and text; Sigma0 and K partly assumed: "

@@ -39,6 +39,7 @@ import numpy as np
 
 from chute.core.constants import G0
 from chute.errors import InputError
+from chute.units import from_si
 
 #: default limit of consecutive missing values that are interpolated
 MAX_NAN_RUN = 1
@@ -283,11 +284,11 @@ def write_riser_csv(
     """
     from chute.io.atomic import atomic_open
 
-    factors = {"N": 1.0, "lbf": 1.0 / 4.4482216152605}
-    if units not in factors:
+    if units not in ("N", "lbf"):
         raise InputError("--units", f"must be 'N' or 'lbf', got {units!r}")
     names = list(channels)
-    cols = [np.asarray(t, float)] + [np.asarray(channels[n], float) * factors[units] for n in names]
+    force = [from_si(np.asarray(channels[n], float), "force", units) for n in names]
+    cols = [np.asarray(t, float)] + force
     header = ["time [s]"] + [f"{n} [{units}]" for n in names]
     fmts = ["%.6f"] + ["%.3f"] * len(names)
     if switch is not None:

@@ -45,8 +45,9 @@ def plot_deceleration(solution, ax=None, t_offset: float = 0.0, label: str = "IP
 def plot_speed(solution, ax=None, unit: str = "m/s", **kw):
     """Descent speed vs time (m/s or ft/s). Returns the Axes."""
     ax = _axes(ax)
-    f = {"m/s": 1.0, "ft/s": 1 / 0.3048}[unit]
-    ax.plot(solution.t, solution.v * f, **kw)
+    from chute.units import from_si
+
+    ax.plot(solution.t, from_si(solution.v, "speed", unit), **kw)
     ax.set_xlabel("time since start of slider descent [s]")
     ax.set_ylabel(f"descent speed [{unit}]")
     ax.grid(True, alpha=0.3)
@@ -56,8 +57,9 @@ def plot_speed(solution, ax=None, unit: str = "m/s", **kw):
 def plot_drag_area(solution, ax=None, unit: str = "m^2", **kw):
     """Drag area Sigma = C_D S vs time (m^2 or ft^2). Returns the Axes."""
     ax = _axes(ax)
-    f = {"m^2": 1.0, "ft^2": 1 / 0.3048**2}[unit]
-    ax.plot(solution.t, solution.sigma * f, **kw)
+    from chute.units import from_si
+
+    ax.plot(solution.t, from_si(solution.sigma, "area", unit), **kw)
     ax.set_xlabel("time since start of slider descent [s]")
     ax.set_ylabel(f"drag area Sigma [{unit}]")
     ax.grid(True, alpha=0.3)
