@@ -116,11 +116,16 @@ def _canopy(entry: dict[str, Any], cd_final: float) -> Canopy:
     )
 
 
-def canopies(path: str | None = None) -> list[Canopy]:
-    """All canopies of the catalog, in file order."""
+@lru_cache(maxsize=4)
+def _canopies(path: str | None) -> tuple[Canopy, ...]:
     raw = _raw(path)
     cd_final = float(_value(raw["defaults"]["cd_final"]))
-    return [_canopy(e, cd_final) for e in raw["canopy"]]
+    return tuple(_canopy(e, cd_final) for e in raw["canopy"])
+
+
+def canopies(path: str | None = None) -> list[Canopy]:
+    """All canopies of the catalog, in file order (parsed once per catalog file)."""
+    return list(_canopies(path))
 
 
 def get_canopy(name: str, path: str | None = None) -> Canopy:
@@ -165,6 +170,7 @@ class ReferenceScenario:
     provenance: dict = field(default_factory=dict, compare=False)
 
 
+@lru_cache(maxsize=4)
 def reference_scenario(path: str | None = None) -> ReferenceScenario:
     """The built-in default scenario: the paper's Sabre 150 reference deployment."""
     raw = _raw(path)["reference_scenario"]
