@@ -201,3 +201,28 @@ def test_cli_scaling_reads_a_sweep_file_and_plots(tmp_path, capsys):
     assert png.stat().st_size > 10_000
     code, _, err = _cli(capsys, ["scaling", "--input", str(tmp_path / "missing.csv")])
     assert code == 2 and "--input" in err
+
+
+def test_select_lanes_skips_unusable_lanes_without_dividing_by_them():
+    # reference: a sweep row of inf (what a mutated sweep file can hold, found by
+    # tests/test_fuzz.py) or an ok lane with v0 = 0 gives no t_max g/v0 (nan), is not used and is
+    # counted; the usable lane's tau is t_max G0 / v0 exactly
+    import warnings
+
+    from chute.analysis.scaling_fit import select_lanes
+
+    inf = math.inf
+    ok = np.array([False, True, True])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning from 0/0, inf/inf or x/0
+        use, tau, excluded = select_lanes(
+            ok,
+            r_p=np.array([inf, 300.0, 300.0]),
+            a_max_g=np.array([inf, 3.0, 3.0]),
+            t_max_s=np.array([inf, 0.5, 0.5]),
+            t_f_s=np.array([inf, 1.0, 1.0]),
+            v0_m_s=np.array([inf, 0.0, 40.0]),
+        )
+    assert use.tolist() == [False, False, True]
+    assert np.isnan(tau[:2]).all() and tau[2] == 0.5 * 9.80665 / 40.0
+    assert excluded == {"not_ok": 1, "non_positive": 1, "peak_at_start": 0, "peak_at_end": 0}

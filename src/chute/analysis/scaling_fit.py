@@ -272,14 +272,18 @@ def select_lanes(ok, r_p, a_max_g, t_max_s, t_f_s, v0_m_s, all_peaks: bool = Fal
     Returns
     -------
     (use : bool array, tau_max : array [-], excluded : dict reason -> count)
-        ``tau_max = t_max G0 / v0``: sweep files carry weight, not mass, so g = G0.
+        ``tau_max = t_max G0 / v0`` (nan on lanes that are not ok or hold a non-finite t_max,
+        or a v0 that is not finite and > 0; those count as ``non_positive`` when ok): sweep files
+        carry weight, not mass, so g = G0.
     """
     from chute.core.constants import G0
 
     ok = np.asarray(ok, dtype=bool)
     t_max, t_f = np.asarray(t_max_s, dtype=float), np.asarray(t_f_s, dtype=float)
+    v0 = np.asarray(v0_m_s, dtype=float)
     with np.errstate(invalid="ignore"):
         good = ok & (np.asarray(r_p) > 0) & (np.asarray(a_max_g) > 0) & (t_max >= 0)
+        good &= np.isfinite(t_max) & np.isfinite(v0) & (v0 > 0)
         at_start = good & (t_max <= 1e-12 * t_f)
         at_end = good & ~at_start & (t_max >= t_f * (1.0 - 1e-9))
     excluded = {"not_ok": int((~ok).sum()), "non_positive": int((ok & ~good).sum())}
@@ -290,4 +294,7 @@ def select_lanes(ok, r_p, a_max_g, t_max_s, t_f_s, v0_m_s, all_peaks: bool = Fal
         use = good & ~at_start & ~at_end
         excluded["peak_at_start"] = int(at_start.sum())
         excluded["peak_at_end"] = int(at_end.sum())
-    return use, t_max * G0 / np.asarray(v0_m_s, dtype=float), excluded
+    # only where t_max and v0 are finite and v0 > 0 (an unusable lane may hold inf or 0)
+    tau = np.full(t_max.shape, np.nan)
+    tau[good] = t_max[good] * G0 / v0[good]
+    return use, tau, excluded
