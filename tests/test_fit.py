@@ -9,12 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from chute.analysis.fit import (
-    Configuration,
-    fit_reference,
-    integrated_autocorrelation_time,
-    predict_jump,
-)
+from chute.analysis.fit import fit_reference, predict_jump
+from chute.analysis.fit_model import Configuration
+from chute.analysis.fit_stats import integrated_autocorrelation_time
 from chute.analysis.match import estimate_line_frequency, line_filter
 from chute.analysis.stages import detect_stages
 from chute.analysis.synth import SynthConfig, _spring_response, synthesize, to_record

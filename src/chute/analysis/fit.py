@@ -20,250 +20,47 @@ autocorrelation time of the residuals (sum over the initial positive sequence): 
 1000 Hz are strongly correlated (line oscillation, drag fluctuation), and the naive standard
 error would be too small by ``sqrt(tau_int)``. Both are reported.
 
-Match criterion: :mod:`chute.analysis.match`.
+Match criterion: :mod:`chute.analysis.match`. The model and the fixed inputs are in
+:mod:`chute.analysis.fit_model`, the result types and their JSON in
+:mod:`chute.analysis.fit_results`, the residual autocorrelation in :mod:`chute.analysis.fit_stats`;
+they are re-exported here.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
-from chute.analysis.match import (
-    MatchMetrics,
-    estimate_line_frequency,
-    line_filter,
-    match_metrics,
+from chute.analysis.fit_model import (
+    FIT_RTOL,
+    LINE_FREQUENCY_DEFAULT_HZ,
+    LINE_ZETA,
+    T_EP_RANGE_S,
+    Configuration,
+    two_stage_deceleration,
 )
-from chute.analysis.stages import RiserMasses, Stages, detect_stages, force_to_deceleration
+from chute.analysis.fit_results import JumpComparison, ReferenceFit
+from chute.analysis.fit_stats import integrated_autocorrelation_time
+from chute.analysis.match import estimate_line_frequency, line_filter, match_metrics
+from chute.analysis.stages import Stages, detect_stages, force_to_deceleration
 from chute.core.constants import G0
-from chute.core.inputs import v0_from_early_pressurization
-from chute.core.sequence import early_pressurization_speed
-from chute.core.solve import IPMParameters, IPMSolution, solve_ipm
 from chute.errors import InputError, ModelError
 
-#: integrator tolerance inside the fit (a_max, t_max agree with rtol=1e-11 to ~1e-9)
-FIT_RTOL = 1e-8
-#: how far the fitted t_ep may move from the detected one [s]
-T_EP_RANGE_S = 0.3
-#: damping ratio assumed for the line dynamics in the fit (the lag depends on f_n mostly)
-LINE_ZETA = 0.3
-#: line frequency assumed when "auto" finds no spectral peak (middle of the paper's 4-8 Hz)
-LINE_FREQUENCY_DEFAULT_HZ = 6.0
-
-
-@dataclass(frozen=True)
-class Configuration(RiserMasses):
-    """What is fixed across the jumps of one configuration [SI].
-
-    Attributes
-    ----------
-    weight : float  Total suspended weight W [N].
-    density : float  Air density rho [kg/m^3].
-    v_ff : float  Free-fall speed at deployment [m/s].
-    sigma0 : float  Drag area during early pressurization [m^2] (a starting value if fitted).
-    sigma_f : float  Drag area at the end of slider descent [m^2].
-    mass : float or None  Total mass [kg]; None means W / G0.
-    payload_mass : float or None  Mass on the risers m_p [kg]; None means the total mass.
-    """
-
-    weight: float
-    density: float
-    v_ff: float
-    sigma0: float
-    sigma_f: float
-    mass: float | None = None
-    payload_mass: float | None = None
-
-    def __post_init__(self) -> None:
-        self.check_payload_mass()
-
-
-def two_stage_deceleration(
-    t_rel: np.ndarray,
-    cfg: Configuration,
-    t_ep: float,
-    k: float,
-    sigma0: float,
-    rtol: float = FIT_RTOL,
-) -> tuple[np.ndarray, IPMSolution, float]:
-    """Model deceleration at times since the snatch peak [m/s^2], with the IPM solve and v0.
-
-    Early pressurization at Sigma0 from v_ff (closed form), IPM slider descent from Eq. 8's v0
-    to Sigma_f, then a fall at constant Sigma_f. Before 0 the value is that at 0.
-    """
-    m, w, rho = cfg.total_mass, cfg.weight, cfg.density
-    v0 = v0_from_early_pressurization(cfg.v_ff, t_ep, sigma0, w, rho, m)
-    sol = solve_ipm(
-        IPMParameters(w, rho, v0, k, sigma0, cfg.sigma_f, mass=m), rtol=rtol, n_samples=801
-    )
-    t_rel = np.asarray(t_rel, dtype=float)
-    a = np.empty_like(t_rel)
-    ep = t_rel < t_ep
-    v_ep = early_pressurization_speed(np.maximum(t_rel[ep], 0.0), cfg.v_ff, sigma0, w, rho, m)
-    a[ep] = (0.5 * rho * sigma0 * v_ep**2 - w) / m
-    sd = (t_rel >= t_ep) & (t_rel <= t_ep + sol.t_f)
-    a[sd] = np.interp(t_rel[sd] - t_ep, sol.t, sol.a)
-    after = t_rel > t_ep + sol.t_f
-    v_af = early_pressurization_speed(
-        t_rel[after] - t_ep - sol.t_f, sol.v_f, cfg.sigma_f, w, rho, m
-    )
-    a[after] = (0.5 * rho * cfg.sigma_f * v_af**2 - w) / m
-    return a, sol, v0
-
-
-def integrated_autocorrelation_time(r: np.ndarray) -> float:
-    """``tau_int = 1 + 2 sum_k rho_k`` over the initial positive sequence of lags [samples]."""
-    r = np.asarray(r, dtype=float) - np.mean(r)
-    n = r.size
-    if n < 4 or not np.any(r):
-        return 1.0
-    f = np.fft.rfft(r, 2 * n)
-    acf = np.fft.irfft(f * np.conj(f))[:n]
-    acf /= acf[0]
-    neg = np.flatnonzero(acf[1:] <= 0.0)
-    last = int(neg[0]) if neg.size else n - 1
-    return float(max(1.0, 1.0 + 2.0 * acf[1 : last + 1].sum()))
-
-
-@dataclass(frozen=True)
-class JumpComparison:
-    """Model vs data on one jump. Times in the file's time base unless stated.
-
-    Attributes
-    ----------
-    file : str  Record name.
-    t_ep_s : float  Early-pressurization time used by the model [s].
-    t_ep_detected_s : float  t_ep from stage detection [s].
-    v0_m_s : float  v0 from Eq. 8 with t_ep_s [m/s].
-    k : float  K used [-].
-    sigma0_m2 : float  Sigma0 used [m^2].
-    t_snatch_s, t_sd_start_s : float  Snatch peak and model start of slider descent [s].
-    window : tuple  Compared time span (start, end) [s].
-    metrics : MatchMetrics  a_max, t_max, curve agreement, good_match.
-    solution : IPMSolution  The model's slider-descent solve.
-    stages : Stages  What detection found.
-    t, a_g_data, a_g_trend, a_g_model : ndarray  Series for plots [s], [g].
-    """
-
-    file: str
-    t_ep_s: float
-    t_ep_detected_s: float
-    v0_m_s: float
-    k: float
-    sigma0_m2: float
-    t_snatch_s: float
-    t_sd_start_s: float
-    window: tuple[float, float]
-    metrics: MatchMetrics
-    solution: IPMSolution = field(repr=False)
-    stages: Stages = field(repr=False)
-    t: np.ndarray = field(repr=False)
-    a_g_data: np.ndarray = field(repr=False)
-    a_g_trend: np.ndarray = field(repr=False)
-    a_g_model: np.ndarray = field(repr=False)
-    interpolated: tuple = ()
-
-    @property
-    def interpolated_text(self) -> str | None:
-        """The missing or non-finite samples that were interpolated, in words (None if none)."""
-        if not self.interpolated:
-            return None
-        where = ", ".join(f"{c} at t = {t:.6g} s" for c, t in self.interpolated[:5])
-        more = f" and {len(self.interpolated) - 5} more" if len(self.interpolated) > 5 else ""
-        return (
-            f"{self.file}: {len(self.interpolated)} missing or non-finite force samples "
-            f"interpolated ({where}{more})"
-        )
-
-    def to_dict(self) -> dict:
-        """JSON-ready summary (keys of the ``chute fit --json`` output)."""
-        m = self.metrics
-        return {
-            "file": self.file,
-            "interpolated_samples": {
-                "count": len(self.interpolated),
-                "where": [{"column": c, "t_s": t} for c, t in self.interpolated[:1000]],
-            },
-            "t_ep_s": self.t_ep_s,
-            "t_ep_detected_s": self.t_ep_detected_s,
-            "v0_m_s": self.v0_m_s,
-            "a_max_g_measured": m.a_max_g_measured,
-            "a_max_g_model": m.a_max_g_model,
-            "t_max_s_measured": m.t_max_s_measured,
-            "t_max_s_model": m.t_max_s_model,
-            "nrmse": m.nrmse,
-            "envelope_fraction": m.envelope_fraction,
-            "good_match": m.good_match,
-            "match_notes": list(m.notes),
-            "t_snatch_s": self.t_snatch_s,
-            "t_sd_start_s": self.t_sd_start_s,
-            "t_f_s_model": self.solution.t_f,
-            "t_end_s_measured": self.stages.t_end - self.t_sd_start_s,
-            "stage_source": self.stages.source,
-        }
-
-
-@dataclass(frozen=True)
-class ReferenceFit:
-    """Result of the fit on the reference jump.
-
-    Attributes
-    ----------
-    comparison : JumpComparison  The reference jump with the fitted model.
-    k, k_stderr, k_stderr_naive : float  Fitted K and its standard errors (autocorrelation
-        corrected, and naive) [-].
-    sigma0_m2, sigma0_stderr_m2 : float  Sigma0 used and its standard error (nan if not fitted)
-        [m^2].
-    t_ep_s, t_ep_stderr_s : float  t_ep used and its standard error (nan if not fitted) [s].
-    t_ep_offset_s : float  Fitted minus detected t_ep, applied to predictions [s].
-    n_residuals : int  Samples in the fit window.
-    n_eff : float  Effective number of independent residuals.
-    rms_residual_g : float  Rms of the raw residuals [g].
-    fit_t_ep, fit_sigma0 : bool  What was fitted besides K.
-    nfev : int  Model evaluations.
-    line_frequency_hz : float  Line natural frequency used in the fit (nan: none) [Hz].
-    """
-
-    comparison: JumpComparison
-    k: float
-    k_stderr: float
-    k_stderr_naive: float
-    sigma0_m2: float
-    sigma0_stderr_m2: float
-    t_ep_s: float
-    t_ep_stderr_s: float
-    t_ep_offset_s: float
-    n_residuals: int
-    n_eff: float
-    rms_residual_g: float
-    fit_t_ep: bool
-    fit_sigma0: bool
-    nfev: int
-    line_frequency_hz: float = math.nan
-
-    def to_dict(self) -> dict:
-        """JSON-ready summary: the comparison keys plus k, k_stderr, ..."""
-        d = self.comparison.to_dict()
-        d.update(
-            {
-                "k": self.k,
-                "k_stderr": self.k_stderr,
-                "k_stderr_naive": self.k_stderr_naive,
-                "sigma0_m2": self.sigma0_m2,
-                "sigma0_stderr_m2": self.sigma0_stderr_m2,
-                "t_ep_stderr_s": self.t_ep_stderr_s,
-                "t_ep_offset_s": self.t_ep_offset_s,
-                "n_residuals": self.n_residuals,
-                "n_eff": self.n_eff,
-                "rms_residual_g": self.rms_residual_g,
-                "fit_t_ep": self.fit_t_ep,
-                "fit_sigma0": self.fit_sigma0,
-                "line_frequency_hz": self.line_frequency_hz,
-            }
-        )
-        return d
+__all__ = [
+    "FIT_RTOL",
+    "LINE_FREQUENCY_DEFAULT_HZ",
+    "LINE_ZETA",
+    "T_EP_RANGE_S",
+    "Configuration",
+    "JumpComparison",
+    "ReferenceFit",
+    "compare",
+    "fit_reference",
+    "integrated_autocorrelation_time",
+    "predict_jump",
+    "two_stage_deceleration",
+]
 
 
 def _data_g(force: np.ndarray, cfg: Configuration) -> np.ndarray:

@@ -26,11 +26,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from chute.analysis.fit import (
-    LINE_FREQUENCY_DEFAULT_HZ,
-    T_EP_RANGE_S,
-    integrated_autocorrelation_time,
-)
+from chute.analysis.fit_model import LINE_FREQUENCY_DEFAULT_HZ, T_EP_RANGE_S
+from chute.analysis.fit_stats import integrated_autocorrelation_time
 from chute.analysis.stages import Stages, detect_stages
 from chute.core.constants import G0
 from chute.core.opening import (

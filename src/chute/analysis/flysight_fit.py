@@ -33,14 +33,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from chute.analysis.fit import integrated_autocorrelation_time
+from chute.analysis.fit_stats import integrated_autocorrelation_time
 from chute.analysis.flysight import (
     Opening,
 )
 from chute.core.inputs import v0_from_early_pressurization
 from chute.core.sequence import early_pressurization_speed, opening_history
 from chute.errors import ModelError
-from chute.io.flysight import ImuRecord
+from chute.io.flysight_records import ImuRecord
 
 #: Seconds after line stretch that belong to the line-stretch spike (snatch) [s].
 SPIKE_WINDOW = 0.35

@@ -224,7 +224,7 @@ def run_synth(args: argparse.Namespace) -> int:
 
 def _run_synth_flysight(args: argparse.Namespace) -> int:
     """``chute synth --flysight DIR``: seeded synthetic FlySight 2 jumps."""
-    from chute.analysis.synth_flysight import write_synthetic_flysight
+    from chute.analysis.synth_flysight_write import write_synthetic_flysight
 
     if args.out is not None:
         raise InputError("--flysight", "writes a folder: give --flysight DIR without OUT.csv")

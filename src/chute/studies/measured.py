@@ -70,7 +70,7 @@ def riser_opening(
     (taken as line stretch, as in chute.core.sequence) to the detected end of inflation; the
     speed for the altitude loss is v_ff minus the integrated deceleration (vertical descent).
     """
-    from chute.analysis.fit import Configuration
+    from chute.analysis.fit_model import Configuration
     from chute.analysis.stages import detect_stages, force_to_deceleration
     from chute.io.riser import read_riser_csv
 
