@@ -2,8 +2,8 @@
 
 Usage: ``python benchmarks/bench_flysight_detection.py [--n 300] [--n-fit 40] [--out FILE]``.
 
-Every jump is drawn by ``chute.analysis.synth_flysight.random_config(seed)`` (free falls and
-hop-and-pops, 5/10 Hz GNSS, start-up rows, malformed timestamps, 13 Hz IMU with body motion, a
+Every jump is drawn by ``chute.analysis.synth_flysight_config.random_config(seed)`` (free falls
+and hop-and-pops, 5/10 Hz GNSS, start-up rows, malformed timestamps, 13 Hz IMU with body motion, a
 clock offset and drift and an outlying $TIME row, pilot-chute jerks, the snatch spike, the
 horizontal-speed dip at line stretch, the mid-opening drag dip, line oscillation, the surge to
 glide), written as FlySight 2 files, read back and analysed. Errors are against the generator's
@@ -22,7 +22,8 @@ from pathlib import Path
 
 def _speed(n: int = 20) -> dict:
     from chute.analysis.flysight import detect_opening
-    from chute.analysis.synth_flysight import generate_jump, random_config
+    from chute.analysis.synth_flysight import generate_jump
+    from chute.analysis.synth_flysight_config import random_config
     from chute.io.flysight import read_sensor, read_track
     from chute.io.flysight_write import write_fs2_sensor, write_fs2_track
 

@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 from chute.analysis.flysight import detect_opening, imu_gnss_lag, imu_peak_g
-from chute.analysis.synth_flysight import generate_jump, random_config, write_synthetic_flysight
+from chute.analysis.synth_flysight import generate_jump
+from chute.analysis.synth_flysight_config import random_config
+from chute.analysis.synth_flysight_write import write_synthetic_flysight
 from chute.cli.main import main
 from chute.errors import InputError
 from chute.io.flysight import read_sensor, read_track

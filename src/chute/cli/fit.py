@@ -283,7 +283,8 @@ def fit_jumps(args: argparse.Namespace):
 
     Returns ``(ReferenceFit, [JumpComparison], scenario warnings)``.
     """
-    from chute.analysis.fit import Configuration, fit_reference, predict_jump
+    from chute.analysis.fit import fit_reference, predict_jump
+    from chute.analysis.fit_model import Configuration
     from chute.io.riser import read_riser_csv
     from chute.units import parse_dimensionless, parse_quantity
 

@@ -19,7 +19,8 @@ import numpy as np
 def detection_errors(seed: int) -> dict:
     """Detection errors of one seeded jump (see :func:`detection_accuracy`)."""
     from chute.analysis.flysight import detect_opening, imu_peak_g
-    from chute.analysis.synth_flysight import generate_jump, random_config
+    from chute.analysis.synth_flysight import generate_jump
+    from chute.analysis.synth_flysight_config import random_config
     from chute.errors import ChuteError
     from chute.io.flysight import read_sensor, read_track
     from chute.io.flysight_write import write_fs2_sensor, write_fs2_track
@@ -104,9 +105,10 @@ def detection_accuracy(seeds, workers: int = 2) -> dict:
 def fit_errors(seed: int) -> dict:
     """Same-jump fit of one seeded jump against its truth (main peak, t_ls, t_ep, K)."""
     from chute.analysis.flysight_report import analyse_flysight
-    from chute.analysis.synth_flysight import generate_jump, random_config
+    from chute.analysis.synth_flysight import generate_jump
+    from chute.analysis.synth_flysight_config import random_config
     from chute.errors import ChuteError
-    from chute.io.flysight import parse_utc
+    from chute.io.flysight_parse import parse_utc
     from chute.io.flysight_write import write_fs2_sensor, write_fs2_track
 
     cfg = random_config(seed)
