@@ -8,13 +8,8 @@ import numpy as np
 import pytest
 
 from chute.errors import InputError
-from chute.io.flysight import (
-    GPS_EPOCH_POSIX,
-    parse_utc,
-    read_sensor,
-    read_track,
-    utc_iso,
-)
+from chute.io.flysight import GPS_EPOCH_POSIX, read_sensor, read_track
+from chute.io.flysight_parse import parse_utc, utc_iso
 
 DATA = Path(__file__).parent / "data" / "flysight"
 FS2_TRACK = DATA / "ssscoring-fs2" / "TRACK.CSV"

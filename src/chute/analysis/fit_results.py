@@ -1,4 +1,4 @@
-"""Result types of the riser-load fit and their JSON: :class:`JumpComparison`, :class:`ReferenceFit`.
+"""Result types of the riser-load fit and their JSON: JumpComparison and ReferenceFit.
 
 Each ``to_dict`` builds the keys of the ``chute fit --json`` output in one place.
 """

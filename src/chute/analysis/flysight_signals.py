@@ -11,7 +11,7 @@ import numpy as np
 
 from chute.core.constants import G0
 from chute.errors import InputError, ModelError
-from chute.io.flysight import GnssTrack, ImuRecord
+from chute.io.flysight_records import GnssTrack, ImuRecord
 
 SPEEDS = ("total", "vertical", "air")
 #: GNSS rows with a worse speed accuracy, or fewer satellites, are not used [m/s], [-].

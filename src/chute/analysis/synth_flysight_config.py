@@ -1,4 +1,4 @@
-"""Configuration of a synthetic FlySight jump: :class:`FlysightJumpConfig` and :func:`random_config`.
+"""Configuration of a synthetic FlySight jump: FlysightJumpConfig and random_config.
 
 The parameters of one jump (jumper, canopy, opening stages, GNSS and IMU artefacts, clocks) and
 the seeded draw of them from ranges typical of sport openings. What each parameter does is in

@@ -36,278 +36,54 @@ the files itself (plain Python line splitting and numpy; ~0.1 s for a 16 000-row
 Rows skipped (each reported in ``skipped`` with its line number and reason): malformed timestamps,
 wrong field counts, unreadable or non-finite numbers in a required column, and times that do not
 increase (duplicates or clock jumps backward).
+
+This module holds the two readers and the sensor-clock fit; the record types are in
+:mod:`chute.io.flysight_records` and the line-level parsing in :mod:`chute.io.flysight_parse`
+(both re-exported here).
 """
 
 from __future__ import annotations
 
-import calendar
-import math
-import re
-from dataclasses import dataclass, field
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 
 from chute.errors import InputError
+from chute.io.flysight_parse import (
+    IMU_REQUIRED,
+    TIME_REQUIRED,
+    TRACK_OPTIONAL,
+    TRACK_REQUIRED,
+    _check_columns,
+    _detect_format,
+    _fs2_header,
+    _number,
+    _parse_rows,
+    _read_lines,
+    parse_utc,
+    utc_iso,
+)
+from chute.io.flysight_records import GnssTrack, ImuRecord, SkippedRow
+
+__all__ = [
+    "GPS_EPOCH_POSIX",
+    "IMU_REQUIRED",
+    "SECONDS_PER_WEEK",
+    "TIME_REQUIRED",
+    "TRACK_OPTIONAL",
+    "TRACK_REQUIRED",
+    "GnssTrack",
+    "ImuRecord",
+    "SkippedRow",
+    "parse_utc",
+    "read_sensor",
+    "read_track",
+    "utc_iso",
+]
 
 #: GPS epoch 1980-01-06T00:00:00Z as POSIX seconds.
 GPS_EPOCH_POSIX = 315964800.0
 SECONDS_PER_WEEK = 604800.0
-
-#: Columns a track must have to be used by chute (others are optional and read as NaN if absent).
-TRACK_REQUIRED = ("time", "hMSL", "velN", "velE", "velD")
-TRACK_OPTIONAL = ("lat", "lon", "hAcc", "vAcc", "sAcc", "numSV")
-IMU_REQUIRED = ("time", "ax", "ay", "az")
-TIME_REQUIRED = ("time", "tow", "week")
-
-_ISO_UTC = re.compile(r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2})(?:\.(\d{1,9}))?Z$")
-
-
-@dataclass(frozen=True)
-class SkippedRow:
-    """One data row that was not used.
-
-    Attributes
-    ----------
-    line : int  Line number in the file (1-based).
-    reason : str  Why the row was skipped.
-    text : str  The row (truncated to 120 characters).
-    """
-
-    line: int
-    reason: str
-    text: str
-
-
-@dataclass(frozen=True)
-class GnssTrack:
-    """A FlySight GNSS track. Velocities are NED: ``vel_d`` positive downward.
-
-    Attributes
-    ----------
-    path : str  File read.
-    format : str  ``"FlySight 1"`` or ``"FlySight 2"``.
-    firmware : str  Firmware version from the header (empty for FlySight 1).
-    t : ndarray  UTC time of each solution, POSIX seconds [s].
-    lat, lon : ndarray  Latitude and longitude [deg] (NaN if absent).
-    h_msl : ndarray  Height above mean sea level [m].
-    vel_n, vel_e, vel_d : ndarray  North, east and down velocity [m/s].
-    h_acc, v_acc : ndarray  Horizontal and vertical position accuracy [m] (NaN if absent).
-    s_acc : ndarray  Speed accuracy [m/s] (NaN if absent).
-    num_sv : ndarray  Satellites used [-] (NaN if absent).
-    n_rows : int  Data rows in the file (used + skipped).
-    skipped : tuple of SkippedRow  Rows not used, with the reason.
-    """
-
-    path: str
-    format: str
-    firmware: str
-    t: np.ndarray = field(repr=False)
-    lat: np.ndarray = field(repr=False)
-    lon: np.ndarray = field(repr=False)
-    h_msl: np.ndarray = field(repr=False)
-    vel_n: np.ndarray = field(repr=False)
-    vel_e: np.ndarray = field(repr=False)
-    vel_d: np.ndarray = field(repr=False)
-    h_acc: np.ndarray = field(repr=False)
-    v_acc: np.ndarray = field(repr=False)
-    s_acc: np.ndarray = field(repr=False)
-    num_sv: np.ndarray = field(repr=False)
-    n_rows: int
-    skipped: tuple[SkippedRow, ...] = ()
-
-    @property
-    def speed(self) -> np.ndarray:
-        """Ground-relative 3-D speed sqrt(velN^2 + velE^2 + velD^2) [m/s]."""
-        return np.sqrt(self.vel_n**2 + self.vel_e**2 + self.vel_d**2)
-
-    @property
-    def horizontal_speed(self) -> np.ndarray:
-        """Horizontal ground speed sqrt(velN^2 + velE^2) [m/s]."""
-        return np.hypot(self.vel_n, self.vel_e)
-
-
-@dataclass(frozen=True)
-class ImuRecord:
-    """FlySight 2 IMU samples on the GNSS (UTC) clock.
-
-    Attributes
-    ----------
-    path : str  File read.
-    t : ndarray  UTC time of each sample, POSIX seconds [s] (from the ``$TIME`` clock fit).
-    t_sensor : ndarray  The sensor-clock time written in the file [s].
-    ax, ay, az : ndarray  Specific force along the sensor axes [g] (1 g = G0).
-    clock_offset : float  UTC minus sensor time at sensor time 0 [s] (the fitted line's intercept).
-    clock_drift_ppm : float  Sensor-clock rate error, (d utc / d t_sensor - 1) x 1e6 [ppm].
-    clock_residual_max : float  Largest residual of the ``$TIME`` rows about the fitted line [s].
-    n_time_rows : int  ``$TIME`` rows used in the clock fit.
-    leap_seconds : float  Leap seconds subtracted from GPS time [s].
-    n_rows : int  ``$IMU`` rows in the file (used + skipped).
-    skipped : tuple of SkippedRow  ``$IMU`` and ``$TIME`` rows not used, with the reason.
-    """
-
-    path: str
-    t: np.ndarray = field(repr=False)
-    t_sensor: np.ndarray = field(repr=False)
-    ax: np.ndarray = field(repr=False)
-    ay: np.ndarray = field(repr=False)
-    az: np.ndarray = field(repr=False)
-    clock_offset: float
-    clock_drift_ppm: float
-    clock_residual_max: float
-    n_time_rows: int
-    leap_seconds: float
-    n_rows: int
-    skipped: tuple[SkippedRow, ...] = ()
-
-    @property
-    def specific_force_g(self) -> np.ndarray:
-        """Magnitude of the specific force sqrt(ax^2 + ay^2 + az^2) [g] (orientation-free)."""
-        return np.sqrt(self.ax**2 + self.ay**2 + self.az**2)
-
-
-def parse_utc(text: str) -> float:
-    """Parse a FlySight UTC timestamp ``YYYY-MM-DDThh:mm:ss[.fff]Z`` to POSIX seconds [s].
-
-    Raises
-    ------
-    ValueError  For anything else, e.g. the malformed ``2024-09-17T18:56:41.-002Z``.
-    """
-    m = _ISO_UTC.match(text.strip())
-    if not m:
-        raise ValueError(f"malformed timestamp {text.strip()!r}")
-    y, mo, d, hh, mm, ss, frac = m.groups()
-    ymdhms = tuple(int(x) for x in (y, mo, d, hh, mm, ss))
-    if not (
-        1 <= ymdhms[1] <= 12
-        and 1 <= ymdhms[2] <= 31
-        and ymdhms[3] < 24
-        and ymdhms[4] < 60
-        and ymdhms[5] <= 60
-    ):
-        raise ValueError(f"malformed timestamp {text.strip()!r}")
-    whole = calendar.timegm(ymdhms + (0, 0, 0))
-    return float(whole) + (int(frac) / 10 ** len(frac) if frac else 0.0)
-
-
-def utc_iso(t_posix: float) -> str:
-    """ISO 8601 UTC string with milliseconds, e.g. ``2024-09-17T19:26:01.600Z``."""
-    dt = datetime.fromtimestamp(round(t_posix, 3), tz=UTC)
-    return dt.strftime("%Y-%m-%dT%H:%M:%S.") + f"{dt.microsecond // 1000:03d}Z"
-
-
-def _read_lines(path: str | Path, field_name: str) -> list[str]:
-    p = Path(path)
-    if p.is_dir():
-        raise InputError(field_name, f"{str(p)!r} is a folder; expected a FlySight CSV file")
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise InputError(field_name, f"cannot read {str(p)!r}: {exc.strerror}") from None
-    if b"\x00" in raw[:4096]:
-        raise InputError(field_name, f"{str(p)!r} is a binary file, not a FlySight CSV log")
-    return raw.decode("utf-8", errors="replace").splitlines()
-
-
-def _skip(line_no: int, reason: str, text: str) -> SkippedRow:
-    return SkippedRow(line_no, reason, text[:120])
-
-
-def _number(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value):
-        raise ValueError(text)
-    return value
-
-
-def _parse_rows(rows, columns, required, optional, time_parser):
-    """Parse ``(line_no, fields, text)`` rows; returns (dict of arrays, n_rows, skipped).
-
-    A row is kept when it has the header's field count, a readable time that increases, and
-    finite numbers in every required column; an unreadable optional value becomes NaN.
-    """
-    index = {name: i for i, name in enumerate(columns)}
-    wanted = [c for c in required if c != "time"] + [c for c in optional if c in index]
-    out = {c: [] for c in ("time", *wanted)}
-    skipped: list[SkippedRow] = []
-    last_t = -math.inf
-    n = 0
-    i_time = index["time"]
-    for line_no, fields, text in rows:
-        n += 1
-        if len(fields) != len(columns):
-            skipped.append(_skip(line_no, f"{len(fields)} fields, expected {len(columns)}", text))
-            continue
-        try:
-            t = time_parser(fields[i_time])
-        except ValueError:
-            skipped.append(_skip(line_no, f"malformed timestamp {fields[i_time]!r}", text))
-            continue
-        values = []
-        bad = None
-        for c in wanted:
-            try:
-                values.append(_number(fields[index[c]]))
-            except ValueError:
-                if c in required:
-                    bad = c
-                    break
-                values.append(math.nan)
-        if bad is not None:
-            skipped.append(_skip(line_no, f"bad number {fields[index[bad]]!r} in {bad}", text))
-            continue
-        if t <= last_t:
-            skipped.append(_skip(line_no, "time does not increase", text))
-            continue
-        last_t = t
-        out["time"].append(t)
-        for c, v in zip(wanted, values, strict=True):
-            out[c].append(v)
-    arrays = {c: np.asarray(v, dtype=float) for c, v in out.items()}
-    return arrays, n, skipped
-
-
-def _check_columns(columns, required, what: str, field_name: str) -> None:
-    missing = [c for c in required if c not in columns]
-    if missing:
-        raise InputError(
-            field_name,
-            f"{what} lacks column(s) {', '.join(missing)}; it needs {', '.join(required)}",
-        )
-
-
-def _fs2_header(lines: list[str], field_name: str, path: str):
-    """Split a FlySight 2 file: returns ({sensor: columns}, firmware, index of first data line)."""
-    columns: dict[str, list[str]] = {}
-    firmware = ""
-    for i, line in enumerate(lines):
-        parts = line.strip().rstrip(",").split(",")
-        if parts[0] == "$DATA":
-            return columns, firmware, i + 1
-        if parts[0].lstrip("\ufeff") == "$FLYS" and (len(parts) < 2 or parts[1].strip() != "1"):
-            version = parts[1].strip() if len(parts) > 1 else ""
-            raise InputError(
-                field_name,
-                f"{path!r}: unknown FlySight 2 format version {version!r} in '$FLYS' "
-                "(chute reads version 1)",
-            )
-        if parts[0] == "$COL" and len(parts) > 2:
-            columns[parts[1]] = [p.strip() for p in parts[2:]]
-        elif parts[0] == "$VAR" and len(parts) > 2 and parts[1] == "FIRMWARE_VER":
-            firmware = parts[2]
-    raise InputError(field_name, f"{path!r}: FlySight 2 header has no $DATA line")
-
-
-def _detect_format(lines: list[str]) -> str | None:
-    first = lines[0].strip().lstrip("\ufeff") if lines else ""
-    if first.startswith("$FLYS"):
-        return "FlySight 2"
-    names = [c.strip() for c in first.split(",")]
-    units = lines[1].strip() if len(lines) > 1 else ""
-    if names and names[0] == "time" and ("velD" in names or units.startswith(",(")):
-        return "FlySight 1"
-    return None
 
 
 def read_track(path: str | Path, field_name: str = "track") -> GnssTrack:

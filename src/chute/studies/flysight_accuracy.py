@@ -18,7 +18,8 @@ import numpy as np
 
 def detection_errors(seed: int) -> dict:
     """Detection errors of one seeded jump (see :func:`detection_accuracy`)."""
-    from chute.analysis.flysight import detect_opening, imu_peak_g
+    from chute.analysis.flysight import detect_opening
+    from chute.analysis.flysight_imu import imu_peak_g
     from chute.analysis.synth_flysight import generate_jump
     from chute.analysis.synth_flysight_config import random_config
     from chute.errors import ChuteError

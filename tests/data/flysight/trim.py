@@ -8,7 +8,8 @@ whose UTC time (GNSS rows) or sensor time mapped to UTC (SENSOR rows) falls insi
 import sys
 from pathlib import Path
 
-from chute.io.flysight import parse_utc, read_sensor
+from chute.io.flysight import read_sensor
+from chute.io.flysight_parse import parse_utc
 
 BEFORE, AFTER = 30.0, 20.0
 #: file -> rough start of the opening seen in the data (velD starts to fall), UTC

@@ -1,0 +1,171 @@
+"""Line-level parsing of FlySight CSV files: timestamps, header, rows, with skipped-row reports.
+
+What :func:`chute.io.flysight.read_track` and :func:`~chute.io.flysight.read_sensor` share: reading
+the file's lines (refusing folders and binary files), detecting FlySight 1 or 2, splitting a
+FlySight 2 header into its sensors' columns, and parsing data rows into arrays while recording
+every row skipped and why (:class:`~chute.io.flysight_records.SkippedRow`).
+"""
+
+from __future__ import annotations
+
+import calendar
+import math
+import re
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+
+from chute.errors import InputError
+from chute.io.flysight_records import SkippedRow
+
+#: Columns a track must have to be used by chute (others are optional and read as NaN if absent).
+TRACK_REQUIRED = ("time", "hMSL", "velN", "velE", "velD")
+TRACK_OPTIONAL = ("lat", "lon", "hAcc", "vAcc", "sAcc", "numSV")
+IMU_REQUIRED = ("time", "ax", "ay", "az")
+TIME_REQUIRED = ("time", "tow", "week")
+
+_ISO_UTC = re.compile(r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2})(?:\.(\d{1,9}))?Z$")
+
+
+def parse_utc(text: str) -> float:
+    """Parse a FlySight UTC timestamp ``YYYY-MM-DDThh:mm:ss[.fff]Z`` to POSIX seconds [s].
+
+    Raises
+    ------
+    ValueError  For anything else, e.g. the malformed ``2024-09-17T18:56:41.-002Z``.
+    """
+    m = _ISO_UTC.match(text.strip())
+    if not m:
+        raise ValueError(f"malformed timestamp {text.strip()!r}")
+    y, mo, d, hh, mm, ss, frac = m.groups()
+    ymdhms = tuple(int(x) for x in (y, mo, d, hh, mm, ss))
+    if not (
+        1 <= ymdhms[1] <= 12
+        and 1 <= ymdhms[2] <= 31
+        and ymdhms[3] < 24
+        and ymdhms[4] < 60
+        and ymdhms[5] <= 60
+    ):
+        raise ValueError(f"malformed timestamp {text.strip()!r}")
+    whole = calendar.timegm(ymdhms + (0, 0, 0))
+    return float(whole) + (int(frac) / 10 ** len(frac) if frac else 0.0)
+
+
+def utc_iso(t_posix: float) -> str:
+    """ISO 8601 UTC string with milliseconds, e.g. ``2024-09-17T19:26:01.600Z``."""
+    dt = datetime.fromtimestamp(round(t_posix, 3), tz=UTC)
+    return dt.strftime("%Y-%m-%dT%H:%M:%S.") + f"{dt.microsecond // 1000:03d}Z"
+
+
+def _read_lines(path: str | Path, field_name: str) -> list[str]:
+    p = Path(path)
+    if p.is_dir():
+        raise InputError(field_name, f"{str(p)!r} is a folder; expected a FlySight CSV file")
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise InputError(field_name, f"cannot read {str(p)!r}: {exc.strerror}") from None
+    if b"\x00" in raw[:4096]:
+        raise InputError(field_name, f"{str(p)!r} is a binary file, not a FlySight CSV log")
+    return raw.decode("utf-8", errors="replace").splitlines()
+
+
+def _skip(line_no: int, reason: str, text: str) -> SkippedRow:
+    return SkippedRow(line_no, reason, text[:120])
+
+
+def _number(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(text)
+    return value
+
+
+def _parse_rows(rows, columns, required, optional, time_parser):
+    """Parse ``(line_no, fields, text)`` rows; returns (dict of arrays, n_rows, skipped).
+
+    A row is kept when it has the header's field count, a readable time that increases, and
+    finite numbers in every required column; an unreadable optional value becomes NaN.
+    """
+    index = {name: i for i, name in enumerate(columns)}
+    wanted = [c for c in required if c != "time"] + [c for c in optional if c in index]
+    out = {c: [] for c in ("time", *wanted)}
+    skipped: list[SkippedRow] = []
+    last_t = -math.inf
+    n = 0
+    i_time = index["time"]
+    for line_no, fields, text in rows:
+        n += 1
+        if len(fields) != len(columns):
+            skipped.append(_skip(line_no, f"{len(fields)} fields, expected {len(columns)}", text))
+            continue
+        try:
+            t = time_parser(fields[i_time])
+        except ValueError:
+            skipped.append(_skip(line_no, f"malformed timestamp {fields[i_time]!r}", text))
+            continue
+        values = []
+        bad = None
+        for c in wanted:
+            try:
+                values.append(_number(fields[index[c]]))
+            except ValueError:
+                if c in required:
+                    bad = c
+                    break
+                values.append(math.nan)
+        if bad is not None:
+            skipped.append(_skip(line_no, f"bad number {fields[index[bad]]!r} in {bad}", text))
+            continue
+        if t <= last_t:
+            skipped.append(_skip(line_no, "time does not increase", text))
+            continue
+        last_t = t
+        out["time"].append(t)
+        for c, v in zip(wanted, values, strict=True):
+            out[c].append(v)
+    arrays = {c: np.asarray(v, dtype=float) for c, v in out.items()}
+    return arrays, n, skipped
+
+
+def _check_columns(columns, required, what: str, field_name: str) -> None:
+    missing = [c for c in required if c not in columns]
+    if missing:
+        raise InputError(
+            field_name,
+            f"{what} lacks column(s) {', '.join(missing)}; it needs {', '.join(required)}",
+        )
+
+
+def _fs2_header(lines: list[str], field_name: str, path: str):
+    """Split a FlySight 2 file: returns ({sensor: columns}, firmware, index of first data line)."""
+    columns: dict[str, list[str]] = {}
+    firmware = ""
+    for i, line in enumerate(lines):
+        parts = line.strip().rstrip(",").split(",")
+        if parts[0] == "$DATA":
+            return columns, firmware, i + 1
+        if parts[0].lstrip("\ufeff") == "$FLYS" and (len(parts) < 2 or parts[1].strip() != "1"):
+            version = parts[1].strip() if len(parts) > 1 else ""
+            raise InputError(
+                field_name,
+                f"{path!r}: unknown FlySight 2 format version {version!r} in '$FLYS' "
+                "(chute reads version 1)",
+            )
+        if parts[0] == "$COL" and len(parts) > 2:
+            columns[parts[1]] = [p.strip() for p in parts[2:]]
+        elif parts[0] == "$VAR" and len(parts) > 2 and parts[1] == "FIRMWARE_VER":
+            firmware = parts[2]
+    raise InputError(field_name, f"{path!r}: FlySight 2 header has no $DATA line")
+
+
+def _detect_format(lines: list[str]) -> str | None:
+    first = lines[0].strip().lstrip("\ufeff") if lines else ""
+    if first.startswith("$FLYS"):
+        return "FlySight 2"
+    names = [c.strip() for c in first.split(",")]
+    units = lines[1].strip() if len(lines) > 1 else ""
+    if names and names[0] == "time" and ("velD" in names or units.startswith(",(")):
+        return "FlySight 1"
+    return None
