@@ -8,15 +8,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from chute.analysis.flysight import detect_opening, smoothed_derivative, track_speed
+from chute.analysis.flysight import detect_opening
 from chute.analysis.flysight_fit import FixedInputs, fit_opening, model_speed
 from chute.analysis.flysight_jump import analyse_jump
+from chute.analysis.flysight_signals import smoothed_derivative, track_speed
 from chute.catalog import get_canopy, reference_scenario
 from chute.cli.main import main
 from chute.core.atmosphere import isa_density
 from chute.core.ipm import terminal_speed
 from chute.errors import ModelError
-from chute.io.flysight import GnssTrack, parse_utc, read_sensor, read_track
+from chute.io.flysight import read_sensor, read_track
+from chute.io.flysight_parse import parse_utc
+from chute.io.flysight_records import GnssTrack
 
 DATA = Path(__file__).parent / "data" / "flysight"
 FS2_TRACK = DATA / "ssscoring-fs2" / "TRACK.CSV"

@@ -8,7 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from chute.analysis.flysight import detect_opening, imu_gnss_lag, imu_peak_g
+from chute.analysis.flysight import detect_opening
+from chute.analysis.flysight_imu import imu_gnss_lag, imu_peak_g
 from chute.analysis.synth_flysight import generate_jump
 from chute.analysis.synth_flysight_config import random_config
 from chute.analysis.synth_flysight_write import write_synthetic_flysight

@@ -27,11 +27,12 @@ Detection (every threshold is a physical statement, not tuned to a file)
    stayed under the jumper's own drag ``c |V|^2`` (c the lowest ratio in the 6 s before the
    peak) times ``1 + deploy_rel`` (and ``deploy_g`` above it). A dip of the deceleration
    mid-opening is not quiet: the canopy's drag keeps |f| far above the jumper's own. With an
-   IMU the onset is refined by the IMU's step (:func:`_imu_onset`: the largest rise of |f|,
-   3 samples after minus 3 before): within -0.3/+0.4 s of the GNSS onset for a free fall, and
-   from up to 2.5 s before it for a hop-and-pop, whose weak early pressurization the GNSS
-   sees late (there the earliest rise of at least 70 % of the largest: slider descent's rise
-   after a short t_ep is often larger than line stretch's). ``v_ff`` is the speed of a line through the 0.6 s before the deployment.
+   IMU the onset is refined by the IMU's step (:func:`.flysight_imu.imu_onset`: the largest
+   rise of |f|, 3 samples after minus 3 before): within -0.3/+0.4 s of the GNSS onset for a
+   free fall, and from up to 2.5 s before it for a hop-and-pop, whose weak early
+   pressurization the GNSS sees late (there the earliest rise of at least 70 % of the largest:
+   slider descent's rise after a short t_ep is often larger than line stretch's). ``v_ff`` is
+   the speed of a line through the 0.6 s before the deployment.
 5. **Kind**: ``"hop_and_pop"`` when the deployment comes less than ``min_free_fall`` (8 s)
    after exit, or less than 12 s (about the time to approach terminal speed) without a steady
    fall (RMS slope of the speed or velD above ``steady_g``, 0.25 g, over the 2 s before);
@@ -42,16 +43,22 @@ Detection (every threshold is a physical statement, not tuned to a file)
    lowest value in the 10 s after the peak); with an IMU, not before the smoothed specific
    force has decayed to ``1 g + 30 %`` of the main peak's excess above 1 g. The horizontal speed
    is not used: it dips and recovers at line stretch on real logs.
+
+This module holds :func:`detect_opening`; its settings and result types are in
+:mod:`chute.analysis.flysight_types`, the IMU's part (onset, decay, peak, lag) in
+:mod:`chute.analysis.flysight_imu`, the signal processing in :mod:`chute.analysis.flysight_signals`
+(all re-exported here).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
-from chute.analysis.flysight_signals import (  # noqa: F401 (re-exported)
+from chute.analysis.flysight_imu import imu_decay, imu_gnss_lag, imu_onset, imu_peak_g
+from chute.analysis.flysight_signals import (
     NUM_SV_MIN,
     S_ACC_MAX,
     SPEEDS,
@@ -64,93 +71,37 @@ from chute.analysis.flysight_signals import (  # noqa: F401 (re-exported)
     smoothed_derivative,
     track_speed,
 )
+from chute.analysis.flysight_types import KINDS, DetectionSettings, Opening
 from chute.core.constants import G0
-from chute.errors import InputError, ModelError
-from chute.io.flysight import GnssTrack, ImuRecord
+from chute.errors import ModelError
+from chute.io.flysight_records import GnssTrack, ImuRecord
 
-KINDS = ("free_fall", "hop_and_pop")
+__all__ = [
+    "IMU_LOOKBACK",
+    "JUMPER_TERMINAL_SPEED",
+    "KINDS",
+    "NUM_SV_MIN",
+    "S_ACC_MAX",
+    "SPEEDS",
+    "DetectionSettings",
+    "Opening",
+    "detect_opening",
+    "gnss_specific_force_g",
+    "imu_deceleration_g",
+    "imu_gnss_lag",
+    "imu_peak_g",
+    "local_line",
+    "moving_mean",
+    "moving_median",
+    "quality_filter",
+    "smoothed_derivative",
+    "track_speed",
+]
+
 #: Fallback for the jumper's own drag, |f| = (|V| / v_t)^2 g, when no free fall precedes [m/s].
 JUMPER_TERMINAL_SPEED = 52.0
 #: How far before the GNSS estimate the IMU onset of a hop-and-pop is searched [s].
 IMU_LOOKBACK = 2.5
-
-
-@dataclass(frozen=True)
-class DetectionSettings:
-    """Thresholds of :func:`detect_opening` (see the module docstring for why each value).
-
-    Attributes
-    ----------
-    s_acc_max : float  Largest usable GNSS speed accuracy [m/s].
-    num_sv_min : int  Fewest usable satellites [-].
-    v_exit : float  Vertical speed marking exit from the aircraft [m/s].
-    f_open : float  GNSS specific force marking an opening [g].
-    v_canopy_max : float  Median vertical speed of canopy flight stays below [m/s].
-    deploy_rel : float  Relative rise of the specific force above the jumper's own drag that
-        marks the canopy's drag [-] (early pressurization at Sigma0 is 1.3-3x the jumper's drag
-        area on top of it).
-    deploy_g : float  The rise is at least this [g] (about 2x the GNSS noise of |f|).
-    quiet : float  Shortest quiet stretch before the deployment [s].
-    steady_g : float  Largest RMS slope of a steady free fall [g].
-    min_free_fall : float  Shortest exit-to-deployment time of a free fall [s].
-    half_width : float  Half-width of the differentiating window [s].
-    """
-
-    s_acc_max: float = S_ACC_MAX
-    num_sv_min: int = NUM_SV_MIN
-    v_exit: float = 10.0
-    f_open: float = 1.5
-    v_canopy_max: float = 12.0
-    deploy_rel: float = 0.6
-    deploy_g: float = 0.25
-    quiet: float = 0.5
-    steady_g: float = 0.25
-    min_free_fall: float = 8.0
-    half_width: float = 0.25
-
-
-@dataclass(frozen=True)
-class Opening:
-    """A detected opening. Times are UTC POSIX seconds [s].
-
-    Attributes
-    ----------
-    speed_kind : str  Which speed was used (``"total"``, ``"vertical"`` or ``"air"``).
-    kind : str  ``"free_fall"`` or ``"hop_and_pop"``.
-    t_exit : float  Exit from the aircraft [s].
-    t_deploy : float  Deployment: start of the canopy's drag (~ line stretch) [s].
-    t_peak : float  Time of the largest GNSS specific force of the opening [s].
-    t_end : float  End of the opening: speed settled into canopy flight [s].
-    v_ff : float  Speed at deployment [m/s].
-    free_fall_a_rms_g : float  RMS slope of the speed over the 2 s before deployment [g].
-    altitude_m : float  hMSL at t_deploy [m].
-    a_max_g : float  Largest GNSS deceleration -d|V|/dt in [t_deploy, t_end] [g].
-    half_width : float  Half-width of the differentiating window [s].
-    n_filtered : int  GNSS rows dropped by the quality filter.
-    wind_n, wind_e : float  Horizontal velocity removed as wind (``"air"`` only, else 0) [m/s].
-    notes : tuple of str  What the detection had to assume.
-    """
-
-    speed_kind: str
-    kind: str
-    t_exit: float
-    t_deploy: float
-    t_peak: float
-    t_end: float
-    v_ff: float
-    free_fall_a_rms_g: float
-    altitude_m: float
-    a_max_g: float
-    half_width: float
-    n_filtered: int = 0
-    wind_n: float = 0.0
-    wind_e: float = 0.0
-    notes: tuple[str, ...] = ()
-
-    @property
-    def duration(self) -> float:
-        """Opening duration, deployment to end of the opening [s]."""
-        return self.t_end - self.t_deploy
 
 
 def detect_opening(
@@ -276,13 +227,13 @@ def detect_opening(
         )
     if kind == "free_fall" and imu is not None:
         # free fall: the GNSS onset is good to ~0.1 s; the IMU step refines it nearby only
-        t_imu = _imu_onset(imu, t, s, ratio, t_dep, t_dep - 0.3, cfg, t_to=t_dep + 0.4)
+        t_imu = imu_onset(imu, t, s, ratio, t_dep, t_dep - 0.3, cfg, t_to=t_dep + 0.4)
         if t_imu != t_dep:
             t_dep = t_imu
             v_dep = _speed_at(t, v, t_dep)
     if kind == "hop_and_pop" and imu is not None:
         # no steady fall: the GNSS sees a weak early pressurization late; the IMU sees its step
-        t_imu = _imu_onset(
+        t_imu = imu_onset(
             imu, t, s, ratio, t_dep, max(t_exit + 0.3, t_dep - IMU_LOOKBACK), cfg, earliest=0.7
         )
         if t_imu != t_dep:
@@ -303,7 +254,7 @@ def detect_opening(
     settle = np.flatnonzero(after & (s_sm <= floor + tol))
     t_end = float(t[settle[0]])
     if imu is not None:
-        t_end = max(t_end, _imu_decay(imu, t_dep, t[i_pk] + 10.0, hw))
+        t_end = max(t_end, imu_decay(imu, t_dep, t[i_pk] + 10.0, hw))
     t_end = max(t_end, float(t[i_pk]) + 0.5)
     inwin = (t >= t_dep) & (t <= t_end)
     return Opening(
@@ -329,106 +280,3 @@ def _speed_at(t: np.ndarray, v: np.ndarray, t_dep: float) -> float:
     """Speed at deployment: a line through the 0.6 s before it, at t_dep [m/s]."""
     line = local_line(t, v, t_dep - 0.6, t_dep)
     return line[1] if line is not None else float(np.interp(t_dep, t, v))
-
-
-def _imu_decay(imu: ImuRecord, t0: float, t1: float, half_width: float) -> float:
-    """First time after the IMU's main peak in [t0, t1] that the smoothed |f| has decayed to
-    1 g + 30 % of the peak's excess [s] (t0 when the IMU has no samples there)."""
-    sel = (imu.t >= t0) & (imu.t <= t1)
-    if np.count_nonzero(sel) < 3:
-        return t0
-    ts = imu.t[sel]
-    fs = moving_mean(ts, imu.specific_force_g[sel], half_width)
-    j = int(np.argmax(fs))
-    level = 1.0 + 0.3 * (fs[j] - 1.0)
-    below = np.flatnonzero(fs[j:] <= level)
-    return float(ts[j + below[0]]) if below.size else float(ts[-1])
-
-
-def imu_peak_g(imu: ImuRecord, opening: Opening) -> float:
-    """Raw sensor peak: max |f| over [t_deploy - 0.5 s, t_end] [g] (no smoothing, 1 g included)."""
-    sel = (imu.t >= opening.t_deploy - 0.5) & (imu.t <= opening.t_end)
-    if not np.any(sel):
-        raise InputError("sensor", "the IMU has no samples inside the opening window")
-    return float(np.max(imu.specific_force_g[sel]))
-
-
-def imu_gnss_lag(
-    track: GnssTrack,
-    imu: ImuRecord,
-    opening: Opening,
-    half_width: float = 0.25,
-    max_lag: float = 1.0,
-    min_corr: float = 0.5,
-) -> float:
-    """Lag of the IMU specific force behind the GNSS one over the opening [s], or nan.
-
-    Both sides are the same physical quantity, ``|f|`` in g (the GNSS one from ``|dV/dt - g|``,
-    the IMU one averaged over the same +/- half_width); the lag maximises their correlation over
-    ``[t_deploy - 3 s, t_end + 3 s]``, refined by a parabola. nan ("not determined") when the
-    maximum is on the search limit or the correlation there is below ``min_corr``.
-    """
-    track, _ = quality_filter(track)
-    t = track.t
-    sel = (t >= opening.t_deploy - 3.0) & (t <= opening.t_end + 3.0)
-    if np.count_nonzero(sel) < 10:
-        return math.nan
-    f_gnss = gnss_specific_force_g(track, half_width)[sel]
-    f_imu = moving_mean(imu.t, imu.specific_force_g, half_width)
-    lags = np.arange(-max_lag, max_lag + 1e-9, 0.01)
-    cc = np.array(
-        [np.corrcoef(f_gnss, np.interp(t[sel] + lag, imu.t, f_imu))[0, 1] for lag in lags]
-    )
-    if not np.any(np.isfinite(cc)):
-        return math.nan
-    i = int(np.nanargmax(cc))
-    if i == 0 or i == lags.size - 1 or cc[i] < min_corr:
-        return math.nan
-    den = cc[i - 1] - 2 * cc[i] + cc[i + 1]
-    shift = 0.5 * (cc[i - 1] - cc[i + 1]) / den if den != 0 else 0.0
-    return float(lags[i] + shift * 0.01)
-
-
-def _imu_onset(
-    imu: ImuRecord,
-    t,
-    s,
-    ratio: float,
-    t_gnss: float,
-    t_from: float,
-    cfg: DetectionSettings,
-    t_to: float | None = None,
-    earliest: float | None = None,
-) -> float:
-    """Refine the deployment with the IMU: the largest rise of |f| near the GNSS estimate [s].
-
-    Line stretch is where the canopy's drag appears on the jumper: |f| steps up (and the snatch
-    spike sits on the step); the GNSS velocity, filtered by the receiver, blurs that over a few
-    tenths of a second. The rise of a sample is the mean |f| of it and the next two samples minus
-    the mean of the three before (about 0.23 s each at 13 Hz). The pilot chute and the bag lift
-    before line stretch jerk the jumper too, but by less. Searched from ``t_from`` (up to 2.5 s
-    before the GNSS estimate, never before exit) to 0.8 s after it (or ``t_to``); the rise must
-    exceed the jumper's own drag by ``deploy_rel`` (and ``deploy_g``), else ``t_gnss`` is kept.
-    With ``earliest``, the earliest rise of at least that fraction of the largest is taken.
-    """
-    sel = np.flatnonzero((imu.t >= t_from - 0.3) & (imu.t <= t_gnss + 1.1))
-    if sel.size < 8:
-        return t_gnss
-    ti = imu.t[sel]
-    fi = imu.specific_force_g[sel]
-    c = np.concatenate([[0.0], np.cumsum(fi)])
-    idx = np.arange(3, fi.size - 2)
-    rise = (c[idx + 3] - c[idx]) / 3.0 - (c[idx] - c[idx - 3]) / 3.0
-    ok = (ti[idx] >= t_from) & (ti[idx] <= (t_gnss + 0.8 if t_to is None else t_to))
-    base = ratio * np.interp(ti[idx], t, s) ** 2
-    need = np.maximum(base * cfg.deploy_rel, cfg.deploy_g)
-    score = np.where(ok & (rise > need), rise, -np.inf)
-    k = int(np.argmax(score))
-    if not np.isfinite(score[k]):
-        return t_gnss
-    if earliest is not None:
-        # the earliest rise of at least this fraction of the largest: line stretch, before the
-        # (often larger) rise of slider descent
-        k = int(np.flatnonzero(score >= earliest * score[k])[0])
-    i = idx[k]
-    return float(0.5 * (ti[i - 1] + ti[i]))

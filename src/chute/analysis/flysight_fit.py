@@ -34,9 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from chute.analysis.fit_stats import integrated_autocorrelation_time
-from chute.analysis.flysight import (
-    Opening,
-)
+from chute.analysis.flysight_types import Opening
 from chute.core.inputs import v0_from_early_pressurization
 from chute.core.sequence import early_pressurization_speed, opening_history
 from chute.errors import ModelError

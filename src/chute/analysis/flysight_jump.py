@@ -10,13 +10,14 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from chute.analysis.flysight import Opening, detect_opening, imu_gnss_lag, imu_peak_g
+from chute.analysis.flysight import detect_opening
 from chute.analysis.flysight_fit import (
     SPIKE_WINDOW,
     FixedInputs,
     OpeningFit,
     fit_opening,
 )
+from chute.analysis.flysight_imu import imu_gnss_lag, imu_peak_g
 from chute.analysis.flysight_signals import (
     gnss_specific_force_g,
     moving_mean,
@@ -24,8 +25,9 @@ from chute.analysis.flysight_signals import (
     smoothed_derivative,
     track_speed,
 )
+from chute.analysis.flysight_types import Opening
 from chute.core.constants import G0
-from chute.io.flysight import GnssTrack, ImuRecord
+from chute.io.flysight_records import GnssTrack, ImuRecord
 
 
 @dataclass(frozen=True)

@@ -46,7 +46,7 @@ def resolve_fixed(options: dict, altitude_m: float, density: float | None = None
     ``sources`` lists only the inputs the model uses.
     """
     from chute.analysis.flysight_fit import FixedInputs
-    from chute.api import resolve_inputs
+    from chute.api_inputs import resolve_inputs
     from chute.catalog import defaults
     from chute.cli.common import cli_field
     from chute.units import parse_dimensionless, parse_quantity
@@ -119,7 +119,7 @@ class FlysightReport:
 
     def to_dict(self) -> dict:
         """The ``chute flysight --json`` object of one jump (SI units in the key names)."""
-        from chute.io.flysight import utc_iso
+        from chute.io.flysight_parse import utc_iso
 
         j = self.jump
         op, f, h, pk = j.opening, j.fit, j.fit.history, j.peaks
@@ -230,7 +230,11 @@ def measured_deceleration(j) -> tuple[np.ndarray, np.ndarray, str]:
     IMU ``|f| - 1 g`` when a SENSOR.CSV was read, else minus the smoothed derivative of the GNSS
     speed; from 0.5 s before the deployment to the end of the opening.
     """
-    from chute.analysis.flysight import imu_deceleration_g, smoothed_derivative, track_speed
+    from chute.analysis.flysight_signals import (
+        imu_deceleration_g,
+        smoothed_derivative,
+        track_speed,
+    )
     from chute.core.constants import G0
 
     op = j.opening
@@ -339,8 +343,9 @@ def analyse_flysight(
     ------
     InputError  Bad option or file; ModelError  no opening, or the fit cannot reach Sigma_f.
     """
-    from chute.analysis.flysight import SPEEDS, detect_opening
+    from chute.analysis.flysight import detect_opening
     from chute.analysis.flysight_jump import analyse_jump
+    from chute.analysis.flysight_signals import SPEEDS
     from chute.io.flysight import read_sensor, read_track
 
     unknown = sorted(set(options) - set(OPTION_KEYS))
