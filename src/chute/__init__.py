@@ -14,7 +14,7 @@ __version__ = "0.1.0"
 #: public name -> module that defines it
 _EXPORTS = {
     "Simulation": "chute.api",
-    "resolve_inputs": "chute.api",
+    "resolve_inputs": "chute.api_inputs",
     "simulate": "chute.api",
     "BatchResult": "chute.core.batch",
     "solve_batch": "chute.core.batch",

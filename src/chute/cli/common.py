@@ -88,7 +88,7 @@ def cli_field(exc: InputError) -> InputError:
 
 def resolve_args(args: argparse.Namespace, **overrides: Any):
     """Resolve the scenario options into :class:`chute.api.ResolvedInputs`."""
-    from chute.api import resolve_inputs
+    from chute.api_inputs import resolve_inputs
 
     kwargs = scenario_kwargs(args)
     kwargs.update({k: v for k, v in overrides.items() if v is not None})

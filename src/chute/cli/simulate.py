@@ -136,7 +136,7 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 def run_v0(args: argparse.Namespace) -> int:
     """Run ``chute v0`` (Eq. 8)."""
-    from chute.api import resolve_inputs
+    from chute.api_inputs import resolve_inputs
     from chute.core.ipm import terminal_speed
 
     try:

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from chute.api import ResolvedInputs
+from chute.api_inputs import ResolvedInputs
 from chute.core.constants import G0
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import InputError

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from chute.api import ResolvedInputs
+from chute.api_inputs import ResolvedInputs
 from chute.core.constants import G0
 from chute.errors import InputError
 from chute.methods.human import ONSET_FILTER_HZ, HumanMetrics, human_metrics

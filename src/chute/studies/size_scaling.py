@@ -94,7 +94,7 @@ class ReferenceDeployment:
 
 def default_reference() -> ReferenceDeployment:
     """The catalog's reference deployment (the paper's Sabre 150, standard brakes)."""
-    from chute.api import resolve_inputs
+    from chute.api_inputs import resolve_inputs
 
     return from_resolved(resolve_inputs())
 

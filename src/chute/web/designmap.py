@@ -118,7 +118,7 @@ def design_grid(
 
 def design_map(params) -> dict:
     """The answer of ``/api/map`` for a query (see the module docstring)."""
-    from chute.api import resolve_inputs
+    from chute.api_inputs import resolve_inputs
     from chute.core.batch import solve_batch
     from chute.units import parse_quantity
 
