@@ -18,7 +18,7 @@ def _modules_after(code: str) -> set[str]:
 def test_core_is_free_of_units_and_plotting():
     mods = _modules_after(
         "import chute.core.solve, chute.core.inputs, chute.core.sequence, chute.core.atmosphere, "
-        "chute.core.opening, chute.core.opening_energy"
+        "chute.core.opening, chute.core.opening_solution, chute.core.opening_energy"
     )
     assert not {m for m in mods if m.split(".")[0] in {"pint", "matplotlib", "pandas"}}
 

@@ -23,11 +23,11 @@ from chute.core.constants import G0
 from chute.core.inputs import t_f_estimate
 from chute.core.opening import (
     OpeningParameters,
-    OpeningSolution,
     solve_opening,
     stiffness_from_ea,
     stiffness_from_frequency,
 )
+from chute.core.opening_solution import OpeningSolution
 from chute.errors import InputError, check_positive
 from chute.units import parse_angle, parse_dimensionless, parse_mass, parse_quantity
 
@@ -211,7 +211,7 @@ def resolve_opening(**kwargs: Any) -> tuple[Any, OpeningParameters, float | None
 
     Returns ``(ResolvedInputs, OpeningParameters, line frequency [Hz] or None, sources)``.
     """
-    from chute.api import resolve_inputs
+    from chute.api_inputs import resolve_inputs
 
     seq = {k: kwargs.pop(k) for k in list(kwargs) if k in SEQUENCE_OPTIONS}
     for name in ("v0", "dsigma0"):

@@ -33,10 +33,10 @@ from chute.core.constants import G0
 from chute.core.opening import (
     STAGES,
     OpeningParameters,
-    OpeningSolution,
     solve_opening,
     stiffness_from_frequency,
 )
+from chute.core.opening_solution import OpeningSolution
 from chute.errors import InputError, ModelError
 
 #: fit window: from this long after the aligned line stretch to this long after the detected end

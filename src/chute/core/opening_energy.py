@@ -19,8 +19,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import cumulative_simpson
 
-from chute.core.opening import OpeningSolution
 from chute.core.opening_model import _elastic, aero_areas
+from chute.core.opening_solution import OpeningSolution
 
 
 def energy_budget(solution: OpeningSolution, n_per_stage: int = 20001) -> dict[str, np.ndarray]:
