@@ -3,21 +3,24 @@
 Scenario: the reference canopy with W ~ normal(205 lbf, 15 lbf), v_ff ~ uniform(150, 190 ft/s),
 K ~ lognormal(0.0786, 0.3), altitude ~ uniform(0, 12000 ft) (density from the ISA per sample).
 
-- throughput: the full dispersion (sampling, Eq. 8, solve_batch with its distance series for
-  the altitude loss, statistics) against bare ``solve_batch`` (no distance) on the same designs
-  (the same SI arrays, generated outside the timer), chunk by chunk with the same chunk size;
-  and the same without the altitude loss (``--no-altitude-loss``); repeats alternate and the
-  best of each is kept (the machine is shared). Target ratio >= 0.8. Sobol' indices and the
-  human-factors subsample are fixed-size extras, off in these runs and timed apart.
+- throughput: the full dispersion (uniform numbers, inverse CDFs, ISA density, Eq. 8, the
+  batch solver with its distance series for the altitude loss, counts and histograms) against
+  bare ``solve_batch`` (no distance) on the same designs (the same SI arrays, generated outside
+  the timer), chunk by chunk with the same chunk size; also against ``solve_batch(...,
+  distance=True)``, the bare solve of the same outputs, and the dispersion without the altitude
+  loss. Repeats alternate and the best of each is kept (the machine is shared). Issue 10's
+  target: ratio >= 0.8. Sobol' indices and the human-factors subsample are fixed-size extras,
+  off in these runs and timed apart.
 - human: wall time of the human-factors block (the first 500 samples through solve_ipm and
   model_opening_human), per sample and against the 4e6-sample dispersion.
 - 1e7 samples: wall time of a 10^7-sample dispersion (binned percentiles), sensitivity off.
 - design: wall time of ``p99(a_max) <= 5 g`` over v_ff with a 10^5-sample dispersion per
   evaluation, and the number of evaluations (<= 40).
 
-Prints one JSON object (the load average is reported with the numbers).
+Prints one JSON object (the load average is reported with the numbers) and writes it to
+``--out`` (default benchmarks/dispersion.json; ``--out -`` only prints).
 
-Usage: python benchmarks/bench_dispersion.py [--quick] [--n N] [--n-big N] [--repeat R]
+Usage: python benchmarks/bench_dispersion.py [--quick] [--n N] [--n-big N] [--repeat R] [--out F]
 """
 
 from __future__ import annotations
@@ -53,6 +56,7 @@ def main() -> None:
     ap.add_argument("--n-design", type=int, help="samples per design evaluation (default 1e5)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--chunk-size", type=int, default=dp.DEFAULT_CHUNK)
+    ap.add_argument("--out", default="benchmarks/dispersion.json", help="JSON output ('-': none)")
     args = ap.parse_args()
     n = args.n or (200_000 if args.quick else 4_000_000)
     n_big = args.n_big or (1_000_000 if args.quick else 10_000_000)
@@ -69,12 +73,16 @@ def main() -> None:
 
     inputs = [dp.scenario_arrays(spec, dp.uniforms(spec, a, b)) for a, b in chunk_bounds(n, chunk)]
     no_loss = dataclasses.replace(spec, altitude_loss=False)
-    bare, full, lean = [], [], []
+    bare, bare_d, full, lean = [], [], [], []
     for _ in range(args.repeat):
-        t0 = time.perf_counter()
-        for x in inputs:
-            solve_batch(x["weight"], x["density"], x["v0"], x["sigma0"], x["sigma_f"], x["k"])
-        bare.append(time.perf_counter() - t0)
+        for distance, times in ((False, bare), (True, bare_d)):
+            t0 = time.perf_counter()
+            for x in inputs:
+                solve_batch(
+                    *(x[k] for k in ("weight", "density", "v0", "sigma0", "sigma_f", "k")),
+                    distance=distance,
+                )
+            times.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
         dp.run_dispersion(spec, chunk_size=chunk, sensitivity_n=0, human_n=0)
         full.append(time.perf_counter() - t0)
@@ -105,9 +113,12 @@ def main() -> None:
             "bare_samples_per_s": n / min(bare),
             "dispersion_samples_per_s": n / min(full),
             "ratio": min(bare) / min(full),
+            "bare_solve_batch_distance_s": min(bare_d),
+            "ratio_vs_solve_batch_with_distance": min(bare_d) / min(full),
             "dispersion_no_altitude_loss_s": min(lean),
             "ratio_no_altitude_loss": min(bare) / min(lean),
             "all_bare_s": bare,
+            "all_bare_distance_s": bare_d,
             "all_dispersion_s": full,
             "all_dispersion_no_altitude_loss_s": lean,
         },
@@ -134,11 +145,23 @@ def main() -> None:
             "evaluations": ans.evaluations,
             "seconds": design_s,
         },
+        "goal": {
+            "throughput_ratio_min": 0.8,
+            "big_run_s_max": 10.0,
+            "design_s": "seconds, not minutes",
+            "met": bool(min(bare) / min(full) >= 0.8 and big_s < 10.0),
+        },
         "cpu_count": os.cpu_count(),
         "load_average": list(os.getloadavg()),
         "numpy": np.__version__,
     }
-    print(json.dumps(out, indent=2))
+    text = json.dumps(out, indent=2)
+    print(text)
+    if args.out != "-":
+        from chute.io.atomic import atomic_open
+
+        with atomic_open(args.out, "w", field="--out") as fh:
+            fh.write(text + "\n")
 
 
 if __name__ == "__main__":

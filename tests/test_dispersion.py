@@ -332,14 +332,14 @@ def test_design_refusals_exit_2_one_line(capsys, args, words):
 
 def test_vectorized_eq8_is_the_core_closed_form():
     from chute.core.constants import G0
-    from chute.core.dispersion_kernel import eq8_many
+    from chute.core.dispersion_kernel import early_pressurization
     from chute.core.inputs import v0_from_early_pressurization
 
     rng = np.random.default_rng(0)
     vff, tep = rng.uniform(40, 60, 200), rng.uniform(0.0, 1.5, 200)
     w, rho = rng.uniform(700, 1100, 200), rng.uniform(0.9, 1.2, 200)
     for mass in (None, 95.0):
-        got = eq8_many(vff, tep, 1.86, w, rho, mass, G0)
+        got = early_pressurization(vff, tep, 1.86, w, rho, mass, G0)[0]
         ref = [
             v0_from_early_pressurization(*a, 1.86, b, c, mass)
             for a, b, c in zip(zip(vff, tep, strict=True), w, rho, strict=True)

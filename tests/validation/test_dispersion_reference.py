@@ -44,14 +44,11 @@ def test_percentiles_and_exceedance_match_a_plain_solve_ipm_loop():
     x = _samples(spec, n)
     a, tm, tf = [], [], []
     for i in range(n):
-        rho = x["density"] if np.ndim(x["density"]) == 0 else x["density"][i]
         p = IPMParameters(
-            weight=float(x["weight"][i]),
-            density=float(rho),
-            v0=float(x["v0"][i]),
-            k=float(x["k"][i]),
-            sigma0=float(x["sigma0"]),
-            sigma_f=float(x["sigma_f"]),
+            **{
+                name: float(np.broadcast_to(x[name], (n,))[i])
+                for name in ("weight", "density", "v0", "k", "sigma0", "sigma_f")
+            }
         )
         s = solve_ipm(p)
         a.append(s.a_max_g)
@@ -107,8 +104,8 @@ def test_altitude_loss_matches_an_independent_integration():
             x["density"][i],
             x["v_ff"][i],
             x["t_ep"][i],
-            x["sigma0"],
-            x["sigma_f"],
+            x["sigma0"][i],
+            x["sigma_f"][i],
             x["k"][i],
         )
         # slider descent: the batch solver's distance series (relative error ~1e-11, see
@@ -125,11 +122,11 @@ def test_altitude_loss_with_a_mass_other_than_weight_over_g0():
     for i in range(5):
         ref = _reference_loss(
             x["weight"][i],
-            x["density"],
+            x["density"][i],
             x["v_ff"][i],
             x["t_ep"][i],
-            x["sigma0"],
-            x["sigma_f"],
+            x["sigma0"][i],
+            x["sigma_f"][i],
             x["k"][i],
             m=97.0,
         )

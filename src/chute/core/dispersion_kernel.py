@@ -1,87 +1,72 @@
-"""numba kernels for dispersion studies: streaming histograms and per-sample post-processing.
+"""numba kernel of a dispersion chunk: inputs, solve and statistics in one pass over blocks.
 
-:func:`histogram_log` adds values into log-spaced bins (integer counts, so that adding chunk
-histograms in any order gives the same total whatever the chunking).
+:func:`disperse` takes a chunk's uniform numbers and, block by block of :data:`_CHUNK` samples
+on all numba threads (dynamically scheduled), while a block is in cache:
 
-:func:`opening_post` adds the closed-form fall of early pressurization to the slider-descent
-distance that :func:`chute.core.batch.solve_batch` integrates (``distance=True``: one more
-Taylor series of the same solve), and gives the early-pressurization load and the opening time.
+1. draws the inputs and applies the scenario rules
+   (:func:`chute.core.scenario_kernel._derive_block`: inverse CDFs, ISA density, Eq. 8 with the
+   early pressurization's fall and load at line stretch);
+2. solves the block with the batch solver's own :func:`chute.core.batch_kernel._solve_range`,
+   so every design's numbers are those :func:`chute.core.batch.solve_batch` gives;
+3. counts statuses, exceedances and early-pressurization peaks, and adds each output to its
+   histogram (or keeps the values, for exact percentiles).
+
+No per-sample array of inputs or outputs is written to memory (unless the values are kept),
+which is what makes the dispersion nearly as fast as the bare solve.
+
+Histogram bins are the leading bits of a value's IEEE-754 representation (the exponent and the
+first :data:`MANTISSA_BITS` bits of the mantissa): for positive doubles the bit pattern grows
+with the value, so a value's bin is one right shift away, with no logarithm, and a bin's
+relative width is at most ``2**-MANTISSA_BITS`` (1.22e-4). Each thread has its own
+histograms; counts are integers, so their sums do not depend on which thread took which block,
+nor on the chunking.
+
+:func:`early_pressurization` applies step 1's early-pressurization formulas to arrays.
+
+Developer note: numba's on-disk cache of :func:`_disperse_parallel` is keyed on this file only;
+after editing a kernel it calls in another module (chute.core.scenario_kernel,
+sampling_kernel, vmath, batch_kernel), delete ``chute/core/__pycache__/*.nb[ic]`` (or touch this
+file) so that it is compiled again.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numba
 import numpy as np
 
+from chute.core.batch import ensure_cache_dir
+from chute.core.scenario_kernel import _derive_block, _ep_block
+from chute.core.vmath import _float_to_bits
 
-@numba.njit(cache=True, nogil=True)
-def _hist_impl(values, log_lo, inv_width, nbins, counts, extremes):
-    for i in range(values.size):
-        x = values[i]
-        if not math.isfinite(x):
-            continue
-        if x < extremes[0]:
-            extremes[0] = x
-        if x > extremes[1]:
-            extremes[1] = x
-        if x <= 0.0:
-            counts[0] += 1
-            continue
-        j = int(math.floor((math.log(x) - log_lo) * inv_width)) + 1
-        if j < 1:
-            j = 0
-        elif j > nbins:
-            j = nbins + 1
-        counts[j] += 1
+ensure_cache_dir()  # before the batch kernel is imported (numba's cache folder)
+from chute.core.batch_kernel import _solve_range  # noqa: E402
+
+#: mantissa bits kept in a histogram bin (relative bin width <= 2**-13)
+MANTISSA_BITS = 13
+_SHIFT = 52 - MANTISSA_BITS
+_CHUNK = 2048
+_PARALLEL_MIN = 8192
 
 
-def histogram_log(values, lo: float, hi: float, counts: np.ndarray, extremes: np.ndarray) -> None:
-    """Add finite ``values`` to ``counts`` (int64, nbins + 2: underflow, bins, overflow) of
-    log-spaced bins over [lo, hi], and update ``extremes`` = [min, max] in place."""
-    nbins = counts.size - 2
-    log_lo = math.log(lo)
-    inv_width = nbins / (math.log(hi) - log_lo)
-    _hist_impl(
-        np.ascontiguousarray(values, dtype=np.float64), log_lo, inv_width, nbins, counts, extremes
-    )
+def bin_key(exponent: int) -> int:
+    """The bin key (leading bits) of the power of two ``2**exponent``."""
+    return (1023 + int(exponent)) << MANTISSA_BITS
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _post_range(lo, hi, w, mass, has_mass, rho, s0, v_ff, t_ep, t_f, d_sd, g0, loss, ep_g, t_open):
-    for i in range(lo, hi):
-        wi = w[i if w.size > 1 else 0]
-        m = mass[i if mass.size > 1 else 0] if has_mass else wi / g0
-        r = rho[i if rho.size > 1 else 0] * s0[i if s0.size > 1 else 0]
-        vf, te = v_ff[i if v_ff.size > 1 else 0], t_ep[i if t_ep.size > 1 else 0]
-        d = d_sd[i]  # slider descent [m] (NaN when not integrated)
-        if math.isfinite(vf):
-            v_t = math.sqrt(2.0 * wi / r)
-            tau = m / (r * v_t)
-            a = (vf - v_t) / (vf + v_t)
-            e = math.exp(-te / tau)
-            d += v_t * (te + 2.0 * tau * math.log((1.0 - a * e) / (1.0 - a)))
-            ep_g[i] = (0.5 * r * vf * vf - wi) / (m * g0)
-        else:
-            ep_g[i] = math.nan
-        loss[i] = d
-        t_open[i] = te + t_f[i]
+def bin_edges(e_lo: int, e_hi: int) -> np.ndarray:
+    """Edges ``2**e_lo .. 2**e_hi`` of the histogram bins of :func:`disperse` (nbins + 1)."""
+    keys = np.arange(bin_key(e_lo), bin_key(e_hi) + 1, dtype=np.int64)
+    return (keys << _SHIFT).view(np.float64)
 
 
-_POST_CHUNK = 4096
-
-
-@numba.njit(parallel=True, cache=True, nogil=True)
-def _post_parallel(*args):
-    n = args[-1].size
-    for c in numba.prange((n + _POST_CHUNK - 1) // _POST_CHUNK):
-        _post_range(c * _POST_CHUNK, min(n, (c + 1) * _POST_CHUNK), *args)
-
-
-@numba.njit(cache=True, nogil=True)
-def _post_serial(*args):
-    _post_range(0, args[-1].size, *args)
+def bin_index(value: float, e_lo: int, nbins: int) -> int:
+    """The bin of ``value`` in the counts of :func:`disperse` whose bins start at ``2**e_lo``
+    (0: below, including values <= 0; nbins + 1: at or above the top)."""
+    bits = int(np.array(float(value)).view(np.int64)) >> _SHIFT
+    return min(max(bits - bin_key(e_lo) + 1, 0), nbins + 1)
 
 
 def _vec(x) -> np.ndarray:
@@ -89,70 +74,212 @@ def _vec(x) -> np.ndarray:
     return np.ascontiguousarray(a.reshape(-1) if a.ndim else a.reshape(1))
 
 
-def opening_post(weight, mass, density, sigma0, v_ff, t_ep, t_f, d_sd, g0, parallel=True):
-    """Per sample: altitude loss from line stretch to t_f [m] (early pressurization by the
-    closed form of Eq. 8's fall, plus ``d_sd``, the distance of slider descent [m]), the
-    early-pressurization load [g] (NaN without v_ff) and the opening time t_ep + t_f [s].
-    Arrays of size n or 1; ``mass`` None means weight / g0."""
-    n = np.size(t_f)
-    loss, ep_g, t_open = np.empty(n), np.empty(n), np.empty(n)
-    has_mass = mass is not None
-    args = (
-        _vec(weight),
-        _vec(mass if has_mass else 1.0),
-        has_mass,
-        _vec(density),
-        _vec(sigma0),
-        _vec(v_ff),
-        _vec(t_ep),
-        _vec(t_f),
-        _vec(d_sd),
-        float(g0),
-        loss,
-        ep_g,
-        t_open,
-    )
-    (_post_parallel if parallel else _post_serial)(*args)
-    return loss, ep_g, t_open
+def early_pressurization(
+    v_ff, t_ep, sigma0, weight, density, mass, g0: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Early pressurization of many samples (arrays of size n or 1; ``mass`` None: W / g0),
+    by the kernel the dispersion uses (:func:`chute.core.scenario_kernel._ep_block`).
+
+    Parameters
+    ----------
+    v_ff : array  Speed at line stretch [m/s].
+    t_ep : array  Duration of early pressurization [s].
+    sigma0 : array  Drag area during early pressurization [m^2].
+    weight : array  Total weight W [N].
+    density : array  Air density [kg/m^3].
+    mass : array or None  Total mass [kg].
+    g0 : float  Standard gravity [m/s^2] (mass = W / g0 when ``mass`` is None).
+
+    Returns
+    -------
+    v0 : ndarray  Speed at the end of early pressurization, Eq. (8) [m/s].
+    distance : ndarray  Height fallen during early pressurization [m].
+    load_g : ndarray  Load at line stretch, (rho Sigma0 v_ff^2 / 2 - W) / (m g0) [g].
+    """
+    w = _vec(weight)
+    m = w / g0 if mass is None else _vec(mass)
+    arrays = np.broadcast_arrays(_vec(v_ff), _vec(t_ep), _vec(sigma0), w, _vec(density), m)
+    vf, te, s0, w, rho, m = (np.ascontiguousarray(a) for a in arrays)
+    v0, d_ep, ep_g = np.empty(vf.size), np.empty(vf.size), np.empty(vf.size)
+    _ep_block(w, m, rho, s0, vf, te, float(g0), v0, d_ep, ep_g)
+    return v0, d_ep, ep_g
+
+
+#: rows of the per-sample values of :func:`disperse` (chute.studies.dispersion_stats.OUTPUTS)
+N_OUTPUTS = 5
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _eq8_range(lo, hi, v_ff, t_ep, s0, w, rho, mass, has_mass, g0, out):
-    for i in range(lo, hi):
-        wi = w[i if w.size > 1 else 0]
-        m = mass[i if mass.size > 1 else 0] if has_mass else wi / g0
-        r = rho[i if rho.size > 1 else 0] * s0[i if s0.size > 1 else 0]
-        vf = v_ff[i if v_ff.size > 1 else 0]
-        v_t = math.sqrt(2.0 * wi / r)
-        a = (vf - v_t) / (vf + v_t)
-        e = math.exp(-v_t * t_ep[i if t_ep.size > 1 else 0] / (m / r))
-        out[i] = v_t * (1.0 + a * e) / (1.0 - a * e)
+def _disperse_block(start, stop, tid, u, codes, dists, emp, emp_at, slots, nominal, reps, flags,
+                    isa, pres, lnp, temp, g0, with_z, limits, key_lo, nbins, hist, ext, cnt,
+                    keep, values, status_all):  # fmt: skip
+    nb = stop - start
+    x = np.empty((11, nb))
+    _derive_block(start, stop, u, codes, dists, emp, emp_at, slots, nominal, reps, flags, isa,
+                  pres, lnp, temp, g0, x)  # fmt: skip
+    res = np.empty((7 if with_z else 6, nb))
+    st = np.empty(nb, dtype=np.int8)
+    loc = np.empty(nb, dtype=np.int8)
+    has_mass = flags[1] != 0.0
+    _solve_range(0, nb, x[0], x[2], x[3], x[4], x[5], x[6], x[1], has_mass, res, st, loc)
+    n_lim = limits.size
+    out = np.empty(N_OUTPUTS)
+    # this block's counts and extremes, added to the thread's row once at the end (a shared
+    # cache line written per sample by two threads would stall both)
+    c = np.zeros(cnt.shape[1], dtype=np.int64)
+    lo = np.full(N_OUTPUTS, math.inf)
+    hi = np.full(N_OUTPUTS, -math.inf)
+    for i in range(nb):
+        s = st[i]
+        c[s] += 1
+        if keep:
+            status_all[start + i] = s
+        t_f = res[2, i]
+        out[0] = res[0, i]
+        out[1] = res[1, i]
+        out[2] = t_f
+        out[3] = x[8, i] + t_f  # opening time t_ep + t_f
+        out[4] = res[6, i] + x[9, i] if with_z else math.nan  # altitude loss from line stretch
+        if keep:
+            for j in range(N_OUTPUTS):
+                values[j, start + i] = out[j]
+        if s != 0:
+            continue
+        a = out[0]
+        for k in range(n_lim):
+            c[4 + k] += a > limits[k]
+        e = x[10, i]
+        if math.isfinite(e):
+            c[5 + n_lim] += 1
+            c[4 + n_lim] += e > a
+        if keep:
+            continue
+        for j in range(N_OUTPUTS):
+            v = out[j]
+            if not math.isfinite(v):
+                continue
+            lo[j] = min(lo[j], v)
+            hi[j] = max(hi[j], v)
+            b = (_float_to_bits(v) >> _SHIFT) - key_lo[j] + 1
+            b = 0 if b < 1 else (nbins[j] + 1 if b > nbins[j] else b)
+            hist[tid, j, b] += 1
+    for k in range(c.size):
+        cnt[tid, k] += c[k]
+    for j in range(N_OUTPUTS):
+        ext[tid, j, 0] = min(ext[tid, j, 0], lo[j])
+        ext[tid, j, 1] = max(ext[tid, j, 1], hi[j])
 
 
-@numba.njit(parallel=True, cache=True, nogil=True)
-def _eq8_parallel(v_ff, t_ep, s0, w, rho, mass, has_mass, g0, out):
-    n = out.size
-    for c in numba.prange((n + _POST_CHUNK - 1) // _POST_CHUNK):
-        lo, hi = c * _POST_CHUNK, min(n, (c + 1) * _POST_CHUNK)
-        _eq8_range(lo, hi, v_ff, t_ep, s0, w, rho, mass, has_mass, g0, out)
+@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
+def _disperse_parallel(u, *args):
+    n = u.shape[1]
+    for c in numba.prange((n + _CHUNK - 1) // _CHUNK):
+        tid = numba.get_thread_id()
+        _disperse_block(c * _CHUNK, min(n, (c + 1) * _CHUNK), tid, u, *args)
 
 
-def eq8_many(v_ff, t_ep, sigma0, weight, density, mass, g0: float) -> np.ndarray:
-    """Eq. (8) for many samples [m/s]: the same closed form as
-    :func:`chute.core.inputs.v0_from_early_pressurization`, in one parallel pass (arrays of
-    size n or 1; ``mass`` None means weight / g0)."""
-    n = max(np.size(a) for a in (v_ff, t_ep, sigma0, weight, density))
-    out = np.empty(n)
-    has_mass = mass is not None
-    _eq8_parallel(
-        _vec(v_ff),
-        _vec(t_ep),
-        _vec(sigma0),
-        _vec(weight),
-        _vec(density),
-        _vec(mass if has_mass else 1.0),
-        has_mass,
-        float(g0),
-        out,
+@dataclass
+class ChunkCounts:
+    """What :func:`disperse` returns for one chunk of samples.
+
+    status_counts : int64[4]  Samples per status code (ok, not reached, invalid, failed).
+    exceed : int64 per limit  Solved samples with a_max_g > limit.
+    ep_peak, ep_known : int  Solved samples whose load at line stretch exceeds a_max_g, and
+        those where it is known (v_ff given).
+    hist : list of 5 (offset, int64 counts) or None  Each output's histogram
+        (the bins of :func:`bin_edges` from its ``e_lo``), only the bins from ``offset`` that
+        its values reach (from the bin of its minimum to that of its maximum); None when
+        ``keep_values``.
+    extremes : (5, 2) or None  [min, max] of each output over the solved samples.
+    values : (5, n) or None  Per-sample outputs (``keep_values``), NaN where not solved.
+    status : int8 (n,) or None  Per-sample status (``keep_values``).
+    """
+
+    status_counts: np.ndarray
+    exceed: np.ndarray
+    ep_peak: int
+    ep_known: int
+    hist: list | None
+    extremes: np.ndarray | None
+    values: np.ndarray | None
+    status: np.ndarray | None
+
+
+def disperse(
+    u: np.ndarray,
+    kernel_args: tuple,
+    *,
+    with_distance: bool,
+    limits_g: tuple[float, ...],
+    exponents: tuple[tuple[int, int], ...],
+    keep_values: bool,
+    parallel: bool = True,
+) -> ChunkCounts:
+    """Inputs, solve and statistics of a chunk of samples in one pass over blocks.
+
+    Parameters
+    ----------
+    u : ndarray (d, n)  Uniform numbers of the dispersed inputs.
+    kernel_args : tuple  The scenario as :func:`chute.core.scenario_kernel.derive_inputs`
+        takes it after ``u`` (codes ... g0).
+    with_distance : bool  Integrate the distance fallen (the altitude loss; else NaN).
+    limits_g : tuple of float  Exceedance limits on a_max [g].
+    exponents : 5 x (e_lo, e_hi)  Binned range of each output, powers of two (``bin_edges``).
+    keep_values : bool  Return the per-sample outputs instead of histograms.
+    parallel : bool  Blocks on all numba threads (dynamically scheduled) when there are at
+        least 8192 samples, else on one numba thread.
+
+    The outputs per sample, in order: a_max [g], t_max [s], t_f [s], t_ep + t_f [s], altitude
+    lost from line stretch to t_f [m] (the early pressurization's closed-form fall plus the
+    batch solver's distance series). Counts are integers, so their sum over the numba threads
+    does not depend on which thread took which block.
+    """
+    n = u.shape[1]
+    one_thread = not (parallel and n >= _PARALLEL_MIN)
+    # a row per possible numba thread id (rows never touched cost no memory: np.zeros)
+    threads = numba.config.NUMBA_NUM_THREADS
+    key_lo = np.array([bin_key(lo) for lo, _ in exponents], dtype=np.int64)
+    nbins = np.array([bin_key(hi) - bin_key(lo) for lo, hi in exponents], dtype=np.int64)
+    limits = np.asarray(limits_g, dtype=np.float64).reshape(-1)
+    hist = np.zeros((threads, N_OUTPUTS, 1 if keep_values else int(nbins.max()) + 2), np.int64)
+    ext = np.empty((threads, N_OUTPUTS, 2))
+    ext[..., 0], ext[..., 1] = math.inf, -math.inf
+    cnt = np.zeros((threads, 6 + limits.size), dtype=np.int64)
+    values = np.full((N_OUTPUTS, n if keep_values else 1), math.nan)
+    status = np.empty(n if keep_values else 1, dtype=np.int8)
+    args = (*kernel_args, bool(with_distance), limits, key_lo, nbins, hist, ext, cnt)
+    args = (*args, bool(keep_values), values, status)
+    if n:
+        # one compiled kernel (compiling it takes seconds): on this thread only, it runs with
+        # one numba thread, whose id is then 0
+        before = numba.get_num_threads()
+        if one_thread:
+            numba.set_num_threads(1)
+        try:
+            with numba.parallel_chunksize(1):
+                _disperse_parallel(np.ascontiguousarray(u, dtype=np.float64), *args)
+        finally:
+            numba.set_num_threads(before)
+    c = cnt.sum(axis=0)
+    k = limits.size
+    extremes = parts = None
+    if not keep_values:
+        extremes = np.stack([ext[:, :, 0].min(0), ext[:, :, 1].max(0)], 1)
+        parts = []
+        for j, (e_lo, _) in enumerate(exponents):
+            if not extremes[j, 0] <= extremes[j, 1]:  # nothing counted
+                parts.append((0, np.zeros(0, dtype=np.int64)))
+                continue
+            lo = bin_index(extremes[j, 0], e_lo, int(nbins[j]))
+            hi = bin_index(extremes[j, 1], e_lo, int(nbins[j]))
+            parts.append((lo, hist[:, j, lo : hi + 1].sum(axis=0)))
+    return ChunkCounts(
+        status_counts=c[:4].copy(),
+        exceed=c[4 : 4 + k].copy(),
+        ep_peak=int(c[4 + k]),
+        ep_known=int(c[5 + k]),
+        hist=parts,
+        extremes=extremes,
+        values=values if keep_values else None,
+        status=status if keep_values else None,
     )
-    return out

@@ -15,157 +15,134 @@ from scipy.special import ndtr
 
 from chute.core.constants import G0
 
-#: samples per seeded block
-BLOCK = 4096
 #: fewest samples solved on all numba threads
 PARALLEL_MIN = 8192
 #: altitude step of the ISA table used for many altitudes [m]
 ISA_STEP_M = 1.0
+#: spawn key of the stream of input j: (STREAM_KEY, j)
+STREAM_KEY = 3
 
 
-def uniforms(spec, start: int, stop: int) -> np.ndarray:
-    """The uniform numbers (d, stop - start) of samples start..stop-1, whatever the chunking."""
+def uniforms(spec, start: int, stop: int, parallel: bool = True) -> np.ndarray:
+    """The uniform numbers (d, stop - start) in [0, 1) of samples start..stop-1, whatever the
+    chunking (the kernels that read them keep them inside (0, 1)).
+
+    Input j has its own PCG64 stream, ``SeedSequence(seed, spawn_key=(STREAM_KEY, j))``, whose
+    i-th double is sample i's number (PCG64 draws one 64-bit output per double, and
+    ``advance(start)`` jumps to sample ``start`` in O(log start)); with ``parallel``, two
+    threads draw them (NumPy's generators release the GIL). With a rank correlation the numbers
+    are mapped to standard normals (:func:`chute.core.sampling_kernel.ndtri_many`), correlated
+    by the copula's Cholesky factor and mapped back (``ndtr``).
+    """
     d = len(spec.dists)
     out = np.empty((d, stop - start))
     if d == 0 or stop <= start:
         return out
-    for b in range(start // BLOCK, (stop - 1) // BLOCK + 1):
-        rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(1, b)))
-        lo, hi = max(start, b * BLOCK), min(stop, (b + 1) * BLOCK)
-        if spec.chol is None:
-            out[:, lo - start : hi - start] = rng.random((d, BLOCK))[
-                :, lo - b * BLOCK : hi - b * BLOCK
-            ]
-        else:
-            z = spec.chol @ rng.standard_normal((d, BLOCK))
-            out[:, lo - start : hi - start] = ndtr(z[:, lo - b * BLOCK : hi - b * BLOCK])
-    # ndtr of a normal can round to exactly 0 or 1: keep strictly inside (0, 1)
-    np.clip(out, 1e-300, 1.0 - 2.0**-53, out=out)
+
+    def draw(j: int) -> None:
+        bits = np.random.PCG64(np.random.SeedSequence(spec.seed, spawn_key=(STREAM_KEY, j)))
+        bits.advance(start)
+        np.random.Generator(bits).random(out=out[j])
+
+    if parallel and d > 1 and stop - start >= PARALLEL_MIN:
+        list(_pool().map(draw, range(d)))
+    else:
+        for j in range(d):
+            draw(j)
+    if spec.chol is not None:
+        from chute.core.sampling_kernel import ndtri_many
+
+        z = spec.chol @ ndtri_many(np.clip(out, 1e-300, 1.0 - 2.0**-53), parallel)
+        ndtr(z, out=out)
     return out
 
 
 @lru_cache(maxsize=1)
-def _isa_table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """ICAO atmosphere (ambiance) every ISA_STEP_M: altitude [m], ln pressure [ln Pa], T [K]."""
+def _pool():
+    from concurrent.futures import ThreadPoolExecutor
+
+    return ThreadPoolExecutor(max_workers=2, thread_name_prefix="chute-uniforms")
+
+
+@lru_cache(maxsize=1)
+def _isa_table() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """ICAO atmosphere (ambiance) every ISA_STEP_M: altitude [m], pressure [Pa], its log
+    [ln Pa], temperature [K]."""
     from ambiance import Atmosphere
 
     from chute.core.atmosphere import ALTITUDE_MAX_M, ALTITUDE_MIN_M
 
-    h = np.arange(ALTITUDE_MIN_M, ALTITUDE_MAX_M, ISA_STEP_M)
-    h = np.append(h, ALTITUDE_MAX_M)
+    n = round((ALTITUDE_MAX_M - ALTITUDE_MIN_M) / ISA_STEP_M)
+    h = ALTITUDE_MIN_M + ISA_STEP_M * np.arange(n + 1)  # uniform, ending on the range's top
+    assert h[-1] == ALTITUDE_MAX_M, "the ICAO range must be a whole number of table steps"
     atm = Atmosphere(h)
-    return h, np.log(atm.pressure), atm.temperature
+    return h, atm.pressure, np.log(atm.pressure), atm.temperature
 
 
-def isa_density_many(alt, d_t) -> np.ndarray:
+def isa_density_many(alt, d_t, parallel: bool = True) -> np.ndarray:
     """ISA (+ dT) density [kg/m^3] of many altitudes [m]: ambiance's pressure and temperature
     interpolated on a 1 m table (ln p and T linear; relative error < 1e-9, checked by the tests
     against chute.core.atmosphere.isa_density); NaN outside the ICAO range or for T <= 0."""
     from ambiance import CONST
 
-    from chute.core.atmosphere import ALTITUDE_MAX_M, ALTITUDE_MIN_M
+    from chute.core.sampling_kernel import isa_fill
 
-    alt, d_t = np.broadcast_arrays(np.asarray(alt, float), np.asarray(d_t, float))
-    good = np.isfinite(alt) & (alt >= ALTITUDE_MIN_M) & (alt <= ALTITUDE_MAX_M)
-    h, lnp, temp = _isa_table()
-    pos = (np.where(good, alt, 0.0) - h[0]) / ISA_STEP_M  # uniform table: no search
-    i = np.minimum(pos.astype(np.int64), h.size - 2)
-    f = (np.where(good, alt, 0.0) - h[i]) / (h[i + 1] - h[i])
-    t = temp[i] + f * (temp[i + 1] - temp[i]) + d_t
-    with np.errstate(all="ignore"):
-        rho = np.exp(lnp[i] + f * (lnp[i + 1] - lnp[i])) / (CONST.R * t)
-    return np.where(good & (t > 0.0), rho, np.nan)
+    h, pres, lnp, temp = _isa_table()
+    return isa_fill(alt, d_t, h[0], ISA_STEP_M, pres, lnp, temp, CONST.R, parallel)
 
 
-def scenario_arrays(spec, u: np.ndarray) -> dict[str, Any]:
-    """SI inputs of the samples whose uniforms are ``u`` (d, m): weight, mass (or None),
-    density, v0, sigma0, sigma_f, k, v_ff, t_ep (NaN when v0 was given)."""
+def kernel_args(spec) -> tuple:
+    """The spec encoded for :func:`chute.core.scenario_kernel.derive_inputs` (after ``u``)."""
+    from ambiance import CONST
+
+    from chute.core.scenario_kernel import ROLES
+
     nom = spec.nominal
-    s = {name: dist.ppf(u[j]) for j, (name, dist) in enumerate(spec.dists)}
-    rep = dict(zip(spec.names, spec.reps, strict=True))
-    m = u.shape[1]
-    if "weight" in s:
-        w = s["weight"]
-    elif "mass" in s and not nom.weight_given:
-        w = s["mass"] * G0
-    else:
-        w = np.full(m, nom.weight)
-    mass = s.get("mass", nom.mass)
-    if "density" in s:
-        rho = s["density"]
-    elif "altitude" in s or "temperature_offset" in s:
-        rho = isa_density_many(
-            s.get("altitude", nom.altitude), s.get("temperature_offset", nom.temperature_offset)
-        )
-    else:
-        rho = nom.density
-    sigma0 = s.get("sigma0", nom.sigma0)
-    for name in ("slider_area", "sigma0_factor"):
-        if name in s:
-            sigma0 = sigma0 * s[name] / rep[name]
-    sigma_f = s.get("sigma_f", nom.sigma_f)
-    for name in ("area", "cd_final"):
-        if name in s:
-            sigma_f = sigma_f * s[name] / rep[name]
-    k = s.get("k", nom.k) * nom.k_scale
-    if nom.v_ff is None:
-        v0 = s.get("v0", nom.v0)
-        v_ff = t_ep = np.full(m, np.nan)
-    else:
-        from chute.core.dispersion_kernel import eq8_many
-
-        v_ff = s.get("v_ff", np.full(m, nom.v_ff))
-        t_ep = s.get("t_ep", np.full(m, nom.t_ep))
-        v0 = eq8_many(v_ff, t_ep, sigma0, w, rho, mass, G0)
-    return dict(
-        weight=w,
-        mass=mass,
-        density=rho,
-        v0=v0,
-        sigma0=sigma0,
-        sigma_f=sigma_f,
-        k=k,
-        v_ff=v_ff,
-        t_ep=t_ep,
-    )
-
-
-def solve_samples(
-    x: dict[str, Any], parallel: bool = True, altitude_loss: bool = True
-) -> tuple[dict, np.ndarray, np.ndarray]:
-    """Solve samples (the dict of :func:`scenario_arrays`): per-sample outputs (:data:`OUTPUTS`),
-    status, and the early-pressurization load [g]."""
-    from chute.core.batch import solve_batch
-    from chute.core.dispersion_kernel import opening_post
-
-    m = np.size(x["v_ff"])
-    shape = (m,)
-    parallel = parallel and m >= PARALLEL_MIN  # threads cost more than they save on few samples
-    res = solve_batch(
-        np.broadcast_to(x["weight"], shape),
-        *(x[n] for n in ("density", "v0", "sigma0", "sigma_f", "k")),
-        mass=x["mass"],
-        parallel=parallel,
-        distance=altitude_loss,
-    )
-    d_sd = res.distance_m if altitude_loss else np.full(m, np.nan)
-    loss, ep_g, t_open = opening_post(
-        x["weight"],
-        x["mass"],
-        x["density"],
-        x["sigma0"],
-        x["v_ff"],
-        x["t_ep"],
-        res.t_f_s,
-        d_sd,
-        G0,
-        parallel=parallel,
-    )
-    outputs = {
-        "a_max_g": res.a_max_g,
-        "t_max_s": res.t_max_s,
-        "t_f_s": res.t_f_s,
-        "opening_time_s": t_open,
-        "altitude_loss_m": loss,
+    d = len(spec.dists)
+    rows = [dist.kernel_row() for _, dist in spec.dists]
+    codes = np.array([r[0] for r in rows], dtype=np.int64)
+    dists = np.array([r[1] for r in rows]).reshape(d, 7)
+    emp_at = np.cumsum([0] + [r[2].size for r in rows]).astype(np.int64)
+    emp = np.concatenate([r[2] for r in rows]) if rows else np.zeros(1)
+    slots = np.full(len(ROLES), -1, dtype=np.int64)
+    reps = np.full(len(ROLES), np.nan)
+    for j, (name, rep) in enumerate(zip(spec.names, spec.reps, strict=True)):
+        slots[ROLES.index(name)] = j
+        reps[ROLES.index(name)] = rep
+    fixed = {
+        "weight": nom.weight,
+        "mass": nom.mass,
+        "density": nom.density,
+        "altitude": nom.altitude,
+        "temperature_offset": nom.temperature_offset,
+        "v0": nom.v0,
+        "v_ff": nom.v_ff,
+        "t_ep": nom.t_ep,
+        "k": nom.k,
+        "sigma0": nom.sigma0,
+        "sigma_f": nom.sigma_f,
     }
-    return outputs, res.status, ep_g
+    nominal = np.array([np.nan if fixed.get(r) is None else float(fixed[r]) for r in ROLES])
+    has_mass = "mass" in spec.names or nom.mass is not None
+    flags = np.array([float(nom.weight_given), float(has_mass), float(nom.v_ff is not None)])
+    flags = np.append(flags, float(nom.k_scale))
+    h, pres, lnp, temp = _isa_table()
+    isa = np.array([h[0], ISA_STEP_M, CONST.R])
+    return codes, dists, emp, emp_at, slots, nominal, reps, flags, isa, pres, lnp, temp, G0
+
+
+def scenario_arrays(spec, u: np.ndarray, parallel: bool = True) -> dict[str, Any]:
+    """SI inputs of the samples whose uniforms are ``u`` (d, m): weight, mass (None when
+    neither given nor dispersed: W / g0), density, v0, sigma0, sigma_f, k, v_ff, t_ep (NaN
+    when v0 was given), and the early pressurization's fall ``ep_distance`` [m] (0 when v0 was
+    given) and load at line stretch ``ep_g`` [g] (NaN when v0 was given); arrays of m values
+    (:func:`chute.core.scenario_kernel.derive_inputs`, the rules of resolve_inputs)."""
+    from chute.core.scenario_kernel import OUT_ROWS, derive_inputs
+
+    args = kernel_args(spec)
+    u = np.ascontiguousarray(u, dtype=np.float64)
+    out = derive_inputs(u, *args, parallel=parallel)
+    x = dict(zip(OUT_ROWS, out, strict=True))
+    if args[7][1] == 0.0:  # no mass: the solver takes W / g0
+        x["mass"] = None
+    return x

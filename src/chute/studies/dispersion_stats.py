@@ -3,10 +3,12 @@
 - :class:`Accumulator` gathers the per-chunk results of a dispersion run. Up to
   :data:`EXACT_MAX` samples it keeps the values and gives exact percentiles (NumPy's linear
   interpolation between order statistics); above, memory stays bounded: each output goes into
-  :data:`HIST_BINS` log-spaced bins over a fixed range (relative bin width ~1.2e-4), and a
-  percentile is read inside its bin (values taken uniform in log within the bin), so its
-  relative error is below 1.2e-4. Counts are integers, so the totals and every number derived
-  from them are identical whatever the chunking or the order chunks arrive in.
+  bins that are the leading bits of its floating-point value
+  (:func:`chute.core.dispersion_kernel.disperse`: 8192 bins per octave over a fixed range of
+  powers of two, :data:`HIST_EXPONENTS`; relative bin width at most 2**-13 = 1.22e-4), and a
+  percentile is read inside its bin (values taken uniform within the bin), so its relative
+  error is below 1.22e-4. Counts are integers, so the totals and every number derived from
+  them are identical whatever the chunking or the order chunks arrive in.
 - :func:`wilson_interval`: the Wilson score interval of a binomial proportion (95 %).
 - :func:`sobol_indices`: first-order (Saltelli et al. 2010, Eq. (b) of their Table 2) and total
   (Jansen 1999) Sobol' indices, outputs centred on their mean, from two independent sample matrices A, B and the d matrices
@@ -24,17 +26,16 @@ import numpy as np
 
 #: Up to this many samples the values are kept and percentiles are exact.
 EXACT_MAX = 1 << 20
-#: Log-spaced bins per output above EXACT_MAX.
-HIST_BINS = 1 << 17
-#: output -> (lowest, highest) value binned [SI]; values outside fall in under/overflow bins
-HIST_RANGES = {
-    "a_max_g": (1e-4, 1e4),
-    "t_max_s": (1e-5, 1e3),
-    "t_f_s": (1e-5, 1e3),
-    "opening_time_s": (1e-5, 1e3),
-    "altitude_loss_m": (1e-3, 1e5),
+#: output -> binned range (2**lo, 2**hi) [SI] above EXACT_MAX; values outside fall in the
+#: under/overflow bins (a percentile there is clipped to the extremes seen)
+HIST_EXPONENTS = {
+    "a_max_g": (-14, 14),  # 6.1e-5 .. 16384 g
+    "t_max_s": (-17, 10),  # 7.6e-6 .. 1024 s
+    "t_f_s": (-17, 10),
+    "opening_time_s": (-17, 10),
+    "altitude_loss_m": (-10, 17),  # 9.8e-4 .. 131072 m
 }
-OUTPUTS = tuple(HIST_RANGES)
+OUTPUTS = tuple(HIST_EXPONENTS)
 Z95 = 1.959963984540054
 
 
@@ -60,44 +61,22 @@ class ChunkStats:
     exceed: np.ndarray  # int64 per limit: ok samples with a_max_g > limit
     ep_peak: int  # ok samples whose early-pressurization load exceeds the slider-descent peak
     ep_known: int  # ok samples with v_ff known (the criterion applies)
-    hist: dict[str, np.ndarray] | None = None
+    hist: dict[str, tuple[int, np.ndarray]] | None = None  # output -> (first bin, counts)
     extremes: dict[str, np.ndarray] | None = None
     values: dict[str, np.ndarray] | None = None
 
 
-def chunk_stats(
-    outputs: dict[str, np.ndarray],
-    status: np.ndarray,
-    ep_g: np.ndarray,
-    limits_g: tuple[float, ...],
-    keep_values: bool,
-) -> ChunkStats:
-    """Reduce one chunk's per-sample outputs to :class:`ChunkStats`."""
-    ok = status == 0
-    a = outputs["a_max_g"]
-    exceed = np.array([int(np.count_nonzero(ok & (a > lim))) for lim in limits_g], dtype=np.int64)
-    known = ok & np.isfinite(ep_g)
-    ep_peak = int(np.count_nonzero(known & (ep_g > a)))
-    st = np.bincount(status.astype(np.int64), minlength=4)[:4].astype(np.int64)
-    cs = ChunkStats(int(status.size), st, exceed, ep_peak, int(np.count_nonzero(known)))
-    if keep_values:
-        cs.values = {k: v[ok] for k, v in outputs.items()}
+def chunk_stats(counts) -> ChunkStats:
+    """:class:`ChunkStats` of one chunk from :func:`chute.core.dispersion_kernel.disperse`'s
+    counts (values of the solved samples, or each output's histogram)."""
+    st = counts.status_counts
+    cs = ChunkStats(int(st.sum()), st, counts.exceed, counts.ep_peak, counts.ep_known)
+    if counts.values is not None:
+        ok = counts.status == 0
+        cs.values = {name: counts.values[j][ok] for j, name in enumerate(OUTPUTS)}
         return cs
-    from concurrent.futures import ThreadPoolExecutor
-
-    from chute.core.dispersion_kernel import histogram_log
-
-    def one(name):
-        lo, hi = HIST_RANGES[name]
-        counts = np.zeros(HIST_BINS + 2, dtype=np.int64)
-        ext = np.array([math.inf, -math.inf])
-        histogram_log(outputs[name][ok], lo, hi, counts, ext)
-        return counts, ext
-
-    with ThreadPoolExecutor(max_workers=2) as pool:  # the kernel releases the GIL
-        done = dict(zip(OUTPUTS, pool.map(one, OUTPUTS), strict=True))
-    cs.hist = {k: v[0] for k, v in done.items()}
-    cs.extremes = {k: v[1] for k, v in done.items()}
+    cs.hist = dict(zip(OUTPUTS, counts.hist, strict=True))
+    cs.extremes = {name: counts.extremes[j].copy() for j, name in enumerate(OUTPUTS)}
     return cs
 
 
@@ -129,10 +108,10 @@ class Accumulator:
                 self.values[k].append(v)
         if cs.hist is not None:
             if self.hist is None:
-                self.hist = {k: np.zeros_like(v) for k, v in cs.hist.items()}
+                self.hist = {k: np.zeros(_n_bins(k) + 2, dtype=np.int64) for k in cs.hist}
                 self.extremes = {k: np.array([math.inf, -math.inf]) for k in cs.hist}
-            for k in cs.hist:
-                self.hist[k] += cs.hist[k]
+            for k, (first, counts) in cs.hist.items():
+                self.hist[k][first : first + counts.size] += counts
                 e = self.extremes[k]
                 e[0], e[1] = min(e[0], cs.extremes[k][0]), max(e[1], cs.extremes[k][1])
 
@@ -144,7 +123,7 @@ class Accumulator:
             return float(np.percentile(v, q)) if v.size else math.nan
         if self.hist is None:
             return math.nan
-        return _hist_percentile(self.hist[name], self.extremes[name], HIST_RANGES[name], q)
+        return _hist_percentile(self.hist[name], self.extremes[name], bin_edges_of(name), q)
 
     def percentiles(self, name: str, qs) -> list[float]:
         """Several percentiles of an output at once (one partition of the kept values)."""
@@ -163,7 +142,22 @@ class Accumulator:
         return np.concatenate(self.values[name]) if self.values[name] else np.empty(0)
 
 
-def _hist_percentile(counts, extremes, rng, q: float) -> float:
+def _n_bins(name: str) -> int:
+    from chute.core.dispersion_kernel import bin_key
+
+    e_lo, e_hi = HIST_EXPONENTS[name]
+    return bin_key(e_hi) - bin_key(e_lo)
+
+
+def bin_edges_of(name: str) -> np.ndarray:
+    """Edges of the bins of an output above EXACT_MAX [SI] (nbins + 1 values)."""
+    from chute.core.dispersion_kernel import bin_edges
+
+    return bin_edges(*HIST_EXPONENTS[name])
+
+
+def _hist_percentile(counts, extremes, edges, q: float) -> float:
+    """Percentile q of binned values (``counts``: under, bins of ``edges``, over)."""
     total = int(counts.sum())
     if total == 0:
         return math.nan
@@ -177,10 +171,9 @@ def _hist_percentile(counts, extremes, rng, q: float) -> float:
             return float(extremes[0])
         if j == counts.size - 1:
             return float(extremes[1])
-        before = int(cum[j - 1]) if j > 0 else 0
-        width = (math.log(rng[1]) - math.log(rng[0])) / (counts.size - 2)
-        pos = (rank - before + 0.5) / counts[j]
-        return float(np.clip(math.exp(math.log(rng[0]) + (j - 1 + pos) * width), *extremes))
+        pos = (rank - int(cum[j - 1]) + 0.5) / counts[j]
+        value = edges[j - 1] + pos * (edges[j] - edges[j - 1])
+        return float(np.clip(value, *extremes))
 
     a = at(lo_rank)
     if frac == 0.0 or lo_rank + 1 >= total:

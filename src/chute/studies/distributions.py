@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.special import ndtr, ndtri
+from scipy.special import ndtr
 
 from chute.errors import InputError
 
@@ -89,33 +89,39 @@ class Distribution:
         s = self.sample
         return np.searchsorted(s, x, side="right") / s.size
 
-    def _ppf_raw(self, u: np.ndarray) -> np.ndarray:
-        k, p = self.kind, self.params
-        if k == "normal":
-            return p[0] + p[1] * ndtri(u)
-        if k == "lognormal":
-            return p[0] * np.exp(p[1] * ndtri(u))
-        if k == "uniform":
-            return p[0] + u * (p[1] - p[0])
-        if k == "triangular":
-            lo, mode, hi = p
-            c = (mode - lo) / (hi - lo)
-            left = lo + np.sqrt(u * (hi - lo) * (mode - lo))
-            right = hi - np.sqrt((1.0 - u) * (hi - lo) * (hi - mode))
-            return np.where(u < c, left, right)
-        s = self.sample
-        idx = np.minimum((u * s.size).astype(np.int64), s.size - 1)
-        return s[idx]
+    def kernel_row(self) -> tuple[int, np.ndarray, np.ndarray]:
+        """(code, row, sample) of this distribution as the numba kernels read it
+        (:func:`chute.core.sampling_kernel.dist_row`): truncation as CDF values at the bounds."""
+        from chute.core.sampling_kernel import DIST_CODES, dist_row
 
-    def ppf(self, u: np.ndarray) -> np.ndarray:
-        """Inverse CDF on the truncated range [SI]: values for numbers ``u`` in (0, 1)."""
-        u = np.asarray(u, dtype=float)
-        if self.kind != "empirical" and (self.lo > -math.inf or self.hi < math.inf):
-            f_lo = float(self.cdf(np.array(self.lo))) if self.lo > -math.inf else 0.0
-            f_hi = float(self.cdf(np.array(self.hi))) if self.hi < math.inf else 1.0
-            u = f_lo + u * (f_hi - f_lo)
-            return np.clip(self._ppf_raw(u), self.lo, self.hi)
-        return self._ppf_raw(u)
+        f_lo, f_hi = 0.0, 1.0
+        if self.kind != "empirical":
+            if self.lo > -math.inf:
+                f_lo = float(self.cdf(np.array(self.lo)))
+            if self.hi < math.inf:
+                f_hi = float(self.cdf(np.array(self.hi)))
+        sample = np.zeros(1) if self.sample is None else self.sample
+        row = dist_row(self.params, f_lo, f_hi, self.lo, self.hi)
+        return DIST_CODES[self.kind], row, np.ascontiguousarray(sample, dtype=np.float64)
+
+    def ppf(self, u: np.ndarray, parallel: bool = True) -> np.ndarray:
+        """Inverse CDF on the truncated range [SI]: values for numbers ``u`` in (0, 1)
+        (:func:`chute.core.sampling_kernel.ppf_many`; ``parallel``: many numbers on all numba
+        threads)."""
+        from chute.core.sampling_kernel import ppf_many
+
+        _code, row, sample = self.kernel_row()
+        return ppf_many(
+            self.kind,
+            tuple(row[:3]),
+            u,
+            f_lo=row[3],
+            f_hi=row[4],
+            lo=row[5],
+            hi=row[6],
+            sample=sample,
+            parallel=parallel,
+        )
 
     def median(self) -> float:
         """The median of the (truncated) distribution [SI]."""
