@@ -75,13 +75,6 @@ from chute.studies.dispersion_stats import (
 )
 
 
-def sample_chunk(
-    spec: DispersionSpec, start: int, stop: int, parallel: bool = True
-) -> dict[str, Any]:
-    """SI inputs of samples start..stop-1 (``parallel``: on all numba threads)."""
-    return scenario_arrays(spec, uniforms(spec, start, stop, parallel), parallel)
-
-
 def chunk_task(spec: DispersionSpec, start: int, stop: int, parallel: bool = True):
     """Sample, solve and reduce samples start..stop-1 to :class:`ChunkStats` (a Dask task):
     the uniforms, then one pass of :func:`chute.core.dispersion_kernel.disperse` over blocks of
