@@ -80,8 +80,10 @@ def save_dispersion_figure(result, path) -> None:
         plot_exceedance(*hist, limits=result.exceedance, ax=axs[1])
     if result.sensitivity:
         plot_sensitivity(result.sensitivity, ax=axs[2])
-    else:
+    else:  # say why the panel is empty
         axs[2].set_axis_off()
+        note = "Sobol' indices not computed\n(--sensitivity-n 0, or no dispersed input)"
+        axs[2].text(0.5, 0.5, note, ha="center", va="center", transform=axs[2].transAxes)
     fig.suptitle(f"dispersion: {result.counts['ok']} samples, seed {result.spec.seed}")
     with atomic_path(path, "--plot") as tmp:
         fig.savefig(tmp, format="png", dpi=110)
