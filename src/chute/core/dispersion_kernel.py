@@ -1,7 +1,8 @@
 """numba kernel of a dispersion chunk: inputs, solve and statistics in one pass over blocks.
 
-:func:`disperse` takes a chunk's uniform numbers and, block by block of :data:`_CHUNK` samples
-on all numba threads (dynamically scheduled), while a block is in cache:
+:func:`disperse` takes a chunk's uniform numbers and, block by block of :data:`_CHUNK` samples,
+on one thread per core (each takes the next task of :data:`_TASK` samples when it is done; the
+kernel releases the GIL), while a block is in cache:
 
 1. draws the inputs and applies the scenario rules
    (:func:`chute.core.scenario_kernel._derive_block`: inverse CDFs, ISA density, Eq. 8 with the
@@ -23,7 +24,10 @@ nor on the chunking.
 
 :func:`early_pressurization` applies step 1's early-pressurization formulas to arrays.
 
-Developer note: numba's on-disk cache of :func:`_disperse_parallel` is keyed on this file only;
+Plain threads rather than a numba ``prange``: the same speed, and one compiled entry point
+instead of two (compiling the kernel with the batch solver inside takes seconds).
+
+Developer note: numba's on-disk cache of :func:`_disperse_range` is keyed on this file only;
 after editing a kernel it calls in another module (chute.core.scenario_kernel,
 sampling_kernel, vmath, batch_kernel), delete ``chute/core/__pycache__/*.nb[ic]`` (or touch this
 file) so that it is compiled again.
@@ -31,8 +35,12 @@ file) so that it is compiled again.
 
 from __future__ import annotations
 
+import itertools
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numba
 import numpy as np
@@ -170,12 +178,25 @@ def _disperse_block(start, stop, tid, u, codes, dists, emp, emp_at, slots, nomin
         ext[tid, j, 1] = max(ext[tid, j, 1], hi[j])
 
 
-@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def _disperse_parallel(u, *args):
-    n = u.shape[1]
-    for c in numba.prange((n + _CHUNK - 1) // _CHUNK):
-        tid = numba.get_thread_id()
-        _disperse_block(c * _CHUNK, min(n, (c + 1) * _CHUNK), tid, u, *args)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _disperse_range(start, stop, tid, u, *args):
+    """Samples start..stop-1, block by block, into row ``tid`` of the counts (releases the GIL,
+    so that threads run ranges side by side)."""
+    for b in range(start, stop, _CHUNK):
+        _disperse_block(b, min(stop, b + _CHUNK), tid, u, *args)
+
+
+#: samples per task handed to a worker thread (a few ms of work; tasks are taken in turn)
+_TASK = 8 * _CHUNK
+
+
+@lru_cache(maxsize=1)
+def _workers() -> ThreadPoolExecutor:
+    return ThreadPoolExecutor(max_workers=_n_workers(), thread_name_prefix="chute-disperse")
+
+
+def _n_workers() -> int:
+    return max(1, min(os.cpu_count() or 1, numba.config.NUMBA_NUM_THREADS))
 
 
 @dataclass
@@ -226,40 +247,42 @@ def disperse(
     limits_g : tuple of float  Exceedance limits on a_max [g].
     exponents : 5 x (e_lo, e_hi)  Binned range of each output, powers of two (``bin_edges``).
     keep_values : bool  Return the per-sample outputs instead of histograms.
-    parallel : bool  Blocks on all numba threads (dynamically scheduled) when there are at
-        least 8192 samples, else on one numba thread.
+    parallel : bool  Blocks on one thread per core when there are at least 8192 samples
+        (threads take tasks of :data:`_TASK` samples in turn), else on the calling thread.
 
     The outputs per sample, in order: a_max [g], t_max [s], t_f [s], t_ep + t_f [s], altitude
     lost from line stretch to t_f [m] (the early pressurization's closed-form fall plus the
-    batch solver's distance series). Counts are integers, so their sum over the numba threads
-    does not depend on which thread took which block.
+    batch solver's distance series). Counts are integers, so their sum over the threads does
+    not depend on which thread took which block.
     """
     n = u.shape[1]
-    one_thread = not (parallel and n >= _PARALLEL_MIN)
-    # a row per possible numba thread id (rows never touched cost no memory: np.zeros)
-    threads = numba.config.NUMBA_NUM_THREADS
+    workers = _n_workers() if parallel and n >= _PARALLEL_MIN else 1
     key_lo = np.array([bin_key(lo) for lo, _ in exponents], dtype=np.int64)
     nbins = np.array([bin_key(hi) - bin_key(lo) for lo, hi in exponents], dtype=np.int64)
     limits = np.asarray(limits_g, dtype=np.float64).reshape(-1)
-    hist = np.zeros((threads, N_OUTPUTS, 1 if keep_values else int(nbins.max()) + 2), np.int64)
-    ext = np.empty((threads, N_OUTPUTS, 2))
+    n_tasks = -(-n // _TASK)
+    # a row of counts per worker thread (summed at the end: integers, so in any order)
+    hist = np.zeros((workers, N_OUTPUTS, 1 if keep_values else int(nbins.max()) + 2), np.int64)
+    ext = np.empty((workers, N_OUTPUTS, 2))
     ext[..., 0], ext[..., 1] = math.inf, -math.inf
-    cnt = np.zeros((threads, 6 + limits.size), dtype=np.int64)
+    cnt = np.zeros((workers, 6 + limits.size), dtype=np.int64)
     values = np.full((N_OUTPUTS, n if keep_values else 1), math.nan)
     status = np.empty(n if keep_values else 1, dtype=np.int8)
-    args = (*kernel_args, bool(with_distance), limits, key_lo, nbins, hist, ext, cnt)
+    u = np.ascontiguousarray(u, dtype=np.float64)
+    args = (u, *kernel_args, bool(with_distance), limits, key_lo, nbins, hist, ext, cnt)
     args = (*args, bool(keep_values), values, status)
-    if n:
-        # one compiled kernel (compiling it takes seconds): on this thread only, it runs with
-        # one numba thread, whose id is then 0
-        before = numba.get_num_threads()
-        if one_thread:
-            numba.set_num_threads(1)
-        try:
-            with numba.parallel_chunksize(1):
-                _disperse_parallel(np.ascontiguousarray(u, dtype=np.float64), *args)
-        finally:
-            numba.set_num_threads(before)
+    tasks = itertools.count()  # next() is atomic under the GIL: each task is taken once
+
+    def worker(row: int) -> None:
+        for t in iter(tasks.__next__, None):
+            if t >= n_tasks:
+                return
+            _disperse_range(t * _TASK, min(n, (t + 1) * _TASK), row, *args)
+
+    if workers > 1:
+        list(_workers().map(worker, range(workers)))
+    else:
+        worker(0)
     c = cnt.sum(axis=0)
     k = limits.size
     extremes = parts = None
