@@ -26,7 +26,7 @@ from chute.core.sampling_kernel import ndtri, ndtri_many, ppf_many
 from chute.studies import dispersion as dp
 from chute.studies.dispersion_inputs import spec_from_scenario
 from chute.studies.dispersion_samples import kernel_args, scenario_arrays, uniforms
-from chute.studies.dispersion_stats import HIST_EXPONENTS, OUTPUTS
+from chute.studies.dispersion_stats import EXPONENTS, OUTPUTS
 
 SCENARIO = {
     "weight": "normal(205 lbf, 15 lbf)",
@@ -100,7 +100,7 @@ def test_fused_kernel_gives_the_batch_solvers_numbers():
     ref_d = solve_batch(
         *(x[k] for k in ("weight", "density", "v0", "sigma0", "sigma_f", "k")), distance=True
     )
-    ex = tuple(HIST_EXPONENTS[o] for o in OUTPUTS)
+    ex = EXPONENTS
     got = disperse(
         u, kernel_args(spec), with_distance=True, limits_g=(4.0, 5.0), exponents=ex,
         keep_values=True,
@@ -124,7 +124,7 @@ def test_fused_histograms_count_every_value_in_its_bin():
     n = 20_000
     spec = spec_from_scenario(SCENARIO, n=n, seed=4)
     u = uniforms(spec, 0, n)
-    ex = tuple(HIST_EXPONENTS[o] for o in OUTPUTS)
+    ex = EXPONENTS
     kept = disperse(
         u, kernel_args(spec), with_distance=True, limits_g=(), exponents=ex, keep_values=True
     )

@@ -46,6 +46,7 @@ import numba
 import numpy as np
 
 from chute.core.batch import ensure_cache_dir
+from chute.core.sampling_kernel import PARALLEL_MIN
 from chute.core.scenario_kernel import _derive_block, _ep_block
 from chute.core.vmath import _float_to_bits
 
@@ -56,7 +57,6 @@ from chute.core.batch_kernel import _solve_range  # noqa: E402
 MANTISSA_BITS = 13
 _SHIFT = 52 - MANTISSA_BITS
 _CHUNK = 2048
-_PARALLEL_MIN = 8192
 
 
 def bin_key(exponent: int) -> int:
@@ -132,8 +132,7 @@ def _disperse_block(start, stop, tid, u, codes, dists, emp, emp_at, slots, nomin
     _solve_range(0, nb, x[0], x[2], x[3], x[4], x[5], x[6], x[1], has_mass, res, st, loc)
     n_lim = limits.size
     out = np.empty(N_OUTPUTS)
-    # this block's counts and extremes, added to the thread's row once at the end (a shared
-    # cache line written per sample by two threads would stall both)
+    # this block's counts and extremes, added to the thread's row once at the end
     c = np.zeros(cnt.shape[1], dtype=np.int64)
     lo = np.full(N_OUTPUTS, math.inf)
     hi = np.full(N_OUTPUTS, -math.inf)
@@ -256,7 +255,7 @@ def disperse(
     not depend on which thread took which block.
     """
     n = u.shape[1]
-    workers = _n_workers() if parallel and n >= _PARALLEL_MIN else 1
+    workers = _n_workers() if parallel and n >= PARALLEL_MIN else 1
     key_lo = np.array([bin_key(lo) for lo, _ in exponents], dtype=np.int64)
     nbins = np.array([bin_key(hi) - bin_key(lo) for lo, hi in exponents], dtype=np.int64)
     limits = np.asarray(limits_g, dtype=np.float64).reshape(-1)

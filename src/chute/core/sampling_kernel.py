@@ -12,8 +12,11 @@
   exponential of the interpolated ln p is ``p_j exp(y)`` with ``|y| < 2e-4`` on a 1 m table,
   a fifth-order Taylor series (no call to ``exp``, so that the loop vectorizes).
 
-Large arrays run in parallel chunks (``prange``), small ones on the calling thread; each value is
-computed by the same scalar code either way, so the results do not depend on the path.
+:func:`ndtri_many` runs large arrays in parallel chunks (``prange``: the rank-correlated
+uniforms of a whole dispersion chunk), small ones on the calling thread; each value is computed
+by the same scalar code either way, so the results do not depend on the path. The other
+functions run on the calling thread: in a dispersion they run per block inside
+:func:`chute.core.dispersion_kernel.disperse`, which spreads the blocks over the cores.
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ import numpy as np
 
 from chute.core.vmath import exp_v
 
-#: values per parallel task; arrays smaller than PARALLEL_MIN run on the calling thread
+#: values per parallel task; fewer values than PARALLEL_MIN run on the calling thread (also the
+#: dispersion's rule)
 CHUNK = 4096
 PARALLEL_MIN = 8192
 
@@ -160,13 +164,6 @@ def _isa_block(alt, dt, h0, step, pres, lnp, temp, r_gas, out):
         out[i] = _isa_one(alt[i], dt, h0, step, h_max, pres, lnp, temp, r_gas)
 
 
-@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def _isa_parallel(*args):
-    n = args[-1].size
-    for c in numba.prange((n + CHUNK - 1) // CHUNK):
-        _isa_range(c * CHUNK, min(n, (c + 1) * CHUNK), *args)
-
-
 def isa_fill(
     altitude: np.ndarray,
     temperature_offset: np.ndarray,
@@ -176,7 +173,6 @@ def isa_fill(
     ln_pressure: np.ndarray,
     temperature: np.ndarray,
     r_gas: float,
-    parallel: bool = True,
 ) -> np.ndarray:
     """ISA (+ dT) density [kg/m^3] of many altitudes [m] from a uniform table.
 
@@ -188,7 +184,6 @@ def isa_fill(
     pressure, ln_pressure, temperature : ndarray  p [Pa], ln p and T [K] at the table's
         altitudes (ln p and T are interpolated linearly).
     r_gas : float  Specific gas constant of air [J/(kg K)].
-    parallel : bool  Use all numba threads for large arrays (else the calling thread only).
 
     Returns
     -------
@@ -199,10 +194,7 @@ def isa_fill(
     n = max(alt.size, d_t.size)
     out = np.empty(n)
     args = (alt, d_t, float(h0), float(step), pressure, ln_pressure, temperature, float(r_gas), out)
-    if parallel and n >= PARALLEL_MIN:
-        _isa_parallel(*args)
-    else:
-        _isa_range(0, n, *args)
+    _isa_range(0, n, *args)
     return out
 
 
@@ -258,18 +250,6 @@ def _ppf_block(code, dist, emp, u, out):
             out[i] = min(max(x, lo), hi)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _ppf_range(start, stop, code, dist, emp, u, out):
-    _ppf_block(code, dist, emp, u[start:stop], out[start:stop])
-
-
-@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def _ppf_parallel(code, dist, emp, u, out):
-    n = u.size
-    for c in numba.prange((n + CHUNK - 1) // CHUNK):
-        _ppf_range(c * CHUNK, min(n, (c + 1) * CHUNK), code, dist, emp, u, out)
-
-
 def ppf_many(
     kind: str,
     params: tuple[float, ...],
@@ -280,7 +260,6 @@ def ppf_many(
     lo: float = -math.inf,
     hi: float = math.inf,
     sample: np.ndarray | None = None,
-    parallel: bool = True,
 ) -> np.ndarray:
     """Inverse CDF of one distribution at numbers ``u`` in (0, 1).
 
@@ -295,20 +274,22 @@ def ppf_many(
         onto [f_lo, f_hi] first (not for an empirical sample).
     lo, hi : float  Truncation bounds [SI]: values are clipped to them.
     sample : ndarray, optional  Sorted empirical sample [SI].
-    parallel : bool  Use all numba threads for large arrays (else the calling thread only).
 
     Returns
     -------
     ndarray  Values [SI], of the shape of ``u``.
     """
+    row = dist_row(params, f_lo, f_hi, lo, hi)
+    return ppf_row(DIST_CODES[kind], row, sample_array(sample), u)
+
+
+def ppf_row(code: int, row: np.ndarray, sample: np.ndarray, u) -> np.ndarray:
+    """:func:`ppf_many` for a distribution already encoded as the kernels read it (its
+    :data:`DIST_CODES` code, :func:`dist_row` and :func:`sample_array`)."""
     arr = np.asarray(u, dtype=np.float64)
     flat = np.ascontiguousarray(arr).reshape(-1)
     out = np.empty(flat.size)
-    args = (DIST_CODES[kind], dist_row(params, f_lo, f_hi, lo, hi), _sample(sample), flat, out)
-    if parallel and flat.size >= PARALLEL_MIN:
-        _ppf_parallel(*args)
-    else:
-        _ppf_range(0, flat.size, *args)
+    _ppf_block(code, row, sample, flat, out)
     return out.reshape(arr.shape)
 
 
@@ -318,5 +299,6 @@ def dist_row(params, f_lo=0.0, f_hi=1.0, lo=-math.inf, hi=math.inf) -> np.ndarra
     return np.array(p + [float(f_lo), float(f_hi), float(lo), float(hi)])
 
 
-def _sample(sample) -> np.ndarray:
+def sample_array(sample) -> np.ndarray:
+    """An empirical sample as the kernels read it (a placeholder when there is none)."""
     return np.zeros(1) if sample is None else np.ascontiguousarray(sample, dtype=np.float64)

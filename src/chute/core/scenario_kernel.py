@@ -16,7 +16,7 @@ import math
 import numba
 import numpy as np
 
-from chute.core.sampling_kernel import CHUNK, PARALLEL_MIN, _isa_block, _isa_range, _ppf_block
+from chute.core.sampling_kernel import CHUNK, _isa_block, _isa_range, _ppf_block
 from chute.core.vmath import exp_v, log_v
 
 #: the inputs a scenario may disperse, in the order of the ``slots`` and ``nominal`` arrays
@@ -157,13 +157,6 @@ def _derive_range(start, stop, u, codes, dists, emp, emp_at, slots, nominal, rep
                       pres, lnp, temp, g0, out[:, b:e])  # fmt: skip
 
 
-@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def _derive_parallel(u, *args):
-    n = u.shape[1]
-    for c in numba.prange((n + CHUNK - 1) // CHUNK):
-        _derive_range(c * CHUNK, min(n, (c + 1) * CHUNK), u, *args)
-
-
 def derive_inputs(
     u: np.ndarray,
     codes: np.ndarray,
@@ -179,7 +172,6 @@ def derive_inputs(
     ln_pressure: np.ndarray,
     temperature: np.ndarray,
     g0: float,
-    parallel: bool = True,
 ) -> np.ndarray:
     """Solver inputs of many samples from their uniform numbers, in one pass over each block.
 
@@ -204,7 +196,6 @@ def derive_inputs(
     isa : (3,)  First altitude [m], step [m] and gas constant [J/(kg K)] of the ISA table;
         pressure [Pa], ln_pressure, temperature [K]: the table.
     g0 : float  Standard gravity [m/s^2].
-    parallel : bool  Use all numba threads for many samples (else the calling thread only).
 
     Returns
     -------
@@ -215,8 +206,5 @@ def derive_inputs(
     out = np.empty((len(OUT_ROWS), n))
     args = (codes, dists, emp, emp_at, slots, nominal, reps, flags, isa)
     args = (*args, pressure, ln_pressure, temperature, float(g0), out)
-    if parallel and n >= PARALLEL_MIN:
-        _derive_parallel(u, *args)
-    elif n:
-        _derive_range(0, n, u, *args)
+    _derive_range(0, n, u, *args)
     return out

@@ -66,7 +66,7 @@ from chute.studies.dispersion_spec import (  # noqa: F401  (re-exported)
 )
 from chute.studies.dispersion_stats import (
     EXACT_MAX,
-    HIST_EXPONENTS,
+    EXPONENTS,
     OUTPUTS,
     Accumulator,
     chunk_stats,
@@ -92,7 +92,7 @@ def reduce_uniforms(spec: DispersionSpec, u: np.ndarray, parallel: bool = True):
         kernel_args(spec),
         with_distance=spec.altitude_loss,
         limits_g=spec.limits_g,
-        exponents=tuple(HIST_EXPONENTS[name] for name in OUTPUTS),
+        exponents=EXPONENTS,
         keep_values=spec.n <= EXACT_MAX,
         parallel=parallel,
     )
@@ -191,7 +191,7 @@ def run_dispersion(
 
     t0 = time.perf_counter()
     acc = Accumulator(spec.limits_g)
-    if scheduler is None:  # each chunk on all numba threads, one after the other
+    if scheduler is None:  # each chunk on all cores, one after the other
         from chute.studies.sweep import chunk_bounds
 
         chunks = (chunk_task(spec, a, b) for a, b in chunk_bounds(spec.n, chunk_size))
@@ -296,7 +296,7 @@ def sensitivity(spec: DispersionSpec, n: int, parallel: bool = True) -> dict[str
             kernel_args(spec),
             with_distance=False,
             limits_g=(),
-            exponents=tuple(HIST_EXPONENTS[name] for name in OUTPUTS),
+            exponents=EXPONENTS,
             keep_values=True,
             parallel=parallel,
         )

@@ -14,9 +14,8 @@ import numpy as np
 from scipy.special import ndtr
 
 from chute.core.constants import G0
+from chute.core.sampling_kernel import PARALLEL_MIN
 
-#: fewest samples solved on all numba threads
-PARALLEL_MIN = 8192
 #: altitude step of the ISA table used for many altitudes [m]
 ISA_STEP_M = 1.0
 #: spawn key of the stream of input j: (STREAM_KEY, j)
@@ -79,7 +78,7 @@ def _isa_table() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     return h, atm.pressure, np.log(atm.pressure), atm.temperature
 
 
-def isa_density_many(alt, d_t, parallel: bool = True) -> np.ndarray:
+def isa_density_many(alt, d_t) -> np.ndarray:
     """ISA (+ dT) density [kg/m^3] of many altitudes [m]: ambiance's pressure and temperature
     interpolated on a 1 m table (ln p and T linear; relative error < 1e-9, checked by the tests
     against chute.core.atmosphere.isa_density); NaN outside the ICAO range or for T <= 0."""
@@ -88,7 +87,7 @@ def isa_density_many(alt, d_t, parallel: bool = True) -> np.ndarray:
     from chute.core.sampling_kernel import isa_fill
 
     h, pres, lnp, temp = _isa_table()
-    return isa_fill(alt, d_t, h[0], ISA_STEP_M, pres, lnp, temp, CONST.R, parallel)
+    return isa_fill(alt, d_t, h[0], ISA_STEP_M, pres, lnp, temp, CONST.R)
 
 
 def kernel_args(spec) -> tuple:
@@ -131,7 +130,7 @@ def kernel_args(spec) -> tuple:
     return codes, dists, emp, emp_at, slots, nominal, reps, flags, isa, pres, lnp, temp, G0
 
 
-def scenario_arrays(spec, u: np.ndarray, parallel: bool = True) -> dict[str, Any]:
+def scenario_arrays(spec, u: np.ndarray) -> dict[str, Any]:
     """SI inputs of the samples whose uniforms are ``u`` (d, m): weight, mass (None when
     neither given nor dispersed: W / g0), density, v0, sigma0, sigma_f, k, v_ff, t_ep (NaN
     when v0 was given), and the early pressurization's fall ``ep_distance`` [m] (0 when v0 was
@@ -141,7 +140,7 @@ def scenario_arrays(spec, u: np.ndarray, parallel: bool = True) -> dict[str, Any
 
     args = kernel_args(spec)
     u = np.ascontiguousarray(u, dtype=np.float64)
-    out = derive_inputs(u, *args, parallel=parallel)
+    out = derive_inputs(u, *args)
     x = dict(zip(OUT_ROWS, out, strict=True))
     if args[7][1] == 0.0:  # no mass: the solver takes W / g0
         x["mass"] = None

@@ -36,6 +36,8 @@ HIST_EXPONENTS = {
     "altitude_loss_m": (-10, 17),  # 9.8e-4 .. 131072 m
 }
 OUTPUTS = tuple(HIST_EXPONENTS)
+#: the binned ranges in the order of OUTPUTS (as chute.core.dispersion_kernel.disperse takes them)
+EXPONENTS = tuple(HIST_EXPONENTS[name] for name in OUTPUTS)
 Z95 = 1.959963984540054
 
 

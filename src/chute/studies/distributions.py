@@ -92,36 +92,26 @@ class Distribution:
     def kernel_row(self) -> tuple[int, np.ndarray, np.ndarray]:
         """(code, row, sample) of this distribution as the numba kernels read it
         (:func:`chute.core.sampling_kernel.dist_row`): truncation as CDF values at the bounds."""
-        from chute.core.sampling_kernel import DIST_CODES, dist_row
+        from chute.core.sampling_kernel import DIST_CODES, dist_row, sample_array
 
-        f_lo, f_hi = 0.0, 1.0
-        if self.kind != "empirical":
-            if self.lo > -math.inf:
-                f_lo = float(self.cdf(np.array(self.lo)))
-            if self.hi < math.inf:
-                f_hi = float(self.cdf(np.array(self.hi)))
-        sample = np.zeros(1) if self.sample is None else self.sample
-        row = dist_row(self.params, f_lo, f_hi, self.lo, self.hi)
-        return DIST_CODES[self.kind], row, np.ascontiguousarray(sample, dtype=np.float64)
+        row = dist_row(self.params, *self.truncation_cdf(), self.lo, self.hi)
+        return DIST_CODES[self.kind], row, sample_array(self.sample)
 
-    def ppf(self, u: np.ndarray, parallel: bool = True) -> np.ndarray:
+    def truncation_cdf(self) -> tuple[float, float]:
+        """(F(lo), F(hi)) of the untruncated CDF at the truncation bounds: (0, 1) when there are
+        none, and for an empirical sample (filtered to lo..hi when parsed)."""
+        if self.kind == "empirical":
+            return 0.0, 1.0
+        f_lo = float(self.cdf(np.array(self.lo))) if self.lo > -math.inf else 0.0
+        f_hi = float(self.cdf(np.array(self.hi))) if self.hi < math.inf else 1.0
+        return f_lo, f_hi
+
+    def ppf(self, u: np.ndarray) -> np.ndarray:
         """Inverse CDF on the truncated range [SI]: values for numbers ``u`` in (0, 1)
-        (:func:`chute.core.sampling_kernel.ppf_many`; ``parallel``: many numbers on all numba
-        threads)."""
-        from chute.core.sampling_kernel import ppf_many
+        (:func:`chute.core.sampling_kernel.ppf_row`)."""
+        from chute.core.sampling_kernel import ppf_row
 
-        _code, row, sample = self.kernel_row()
-        return ppf_many(
-            self.kind,
-            tuple(row[:3]),
-            u,
-            f_lo=row[3],
-            f_hi=row[4],
-            lo=row[5],
-            hi=row[6],
-            sample=sample,
-            parallel=parallel,
-        )
+        return ppf_row(*self.kernel_row(), u)
 
     def median(self) -> float:
         """The median of the (truncated) distribution [SI]."""
@@ -234,8 +224,7 @@ def parse_distribution(text: str, field: str, parse_value) -> Distribution:
     if kind != "empirical" and kind != "flysight":
         d = Distribution(kind, tuple(float(p) for p in params), lo, hi, None, text)
         if lo > -math.inf or hi < math.inf:
-            f_lo = float(d.cdf(np.array(lo))) if lo > -math.inf else 0.0
-            f_hi = float(d.cdf(np.array(hi))) if hi < math.inf else 1.0
+            f_lo, f_hi = d.truncation_cdf()
             if not f_hi - f_lo > 1e-12:
                 raise InputError(field, f"truncation lo..hi holds no probability in {text!r}")
         return d
