@@ -2,7 +2,7 @@
 
 Usage: ``python benchmarks/bench_flysight_detection.py [--n 300] [--n-fit 40] [--out FILE]``.
 
-Every jump is drawn by ``chute.analysis.synth_flysight_config.random_config(seed)`` (free falls
+Every jump is drawn by ``chute.flysight.synth.config.random_config(seed)`` (free falls
 and hop-and-pops, 5/10 Hz GNSS, start-up rows, malformed timestamps, 13 Hz IMU with body motion, a
 clock offset and drift and an outlying $TIME row, pilot-chute jerks, the snatch spike, the
 horizontal-speed dip at line stretch, the mid-opening drag dip, line oscillation, the surge to
@@ -21,9 +21,9 @@ from pathlib import Path
 
 
 def _speed(n: int = 20) -> dict:
-    from chute.analysis.flysight import detect_opening
-    from chute.analysis.synth_flysight import generate_jump
-    from chute.analysis.synth_flysight_config import random_config
+    from chute.flysight.detect import detect_opening
+    from chute.flysight.synth.config import random_config
+    from chute.flysight.synth.generate import generate_jump
     from chute.io.flysight import read_sensor, read_track
     from chute.io.flysight_write import write_fs2_sensor, write_fs2_track
 
@@ -48,7 +48,7 @@ def _speed(n: int = 20) -> dict:
 
 
 def main() -> None:
-    from chute.studies.flysight_accuracy import detection_accuracy, fit_accuracy
+    from chute.flysight.synth.accuracy import detection_accuracy, fit_accuracy
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, default=300, help="jumps for detection (default 300)")

@@ -29,8 +29,9 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=20)
     args = ap.parse_args()
-    from chute.api import diagnose, resolve_inputs
     from chute.core.solve import solve_ipm
+    from chute.scenario import resolve_inputs
+    from chute.simulation import diagnose
     from chute.studies.compare import compare
 
     inputs = resolve_inputs()

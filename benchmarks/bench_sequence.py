@@ -2,9 +2,9 @@
 
     python benchmarks/bench_sequence.py [--repeat 50] [--out FILE.json]
 
-Times ``chute.core.opening.solve_opening`` (the Sabre 150 reference deployment with the sequence
+Times ``chute.core.opening.solve.solve_opening`` (the Sabre 150 reference deployment with the sequence
 defaults: elastic lines at 6 Hz, line stretch to 4 s of glide, RK45 at rtol 1e-6) and the existing
-two-stage ``chute.core.sequence.opening_history`` (rtol 1e-11, its default) on the same scenario,
+two-stage ``chute.core.two_stage.opening_history`` (rtol 1e-11, its default) on the same scenario,
 best of ``--repeat`` interleaved runs after one warm-up each; also the rigid-line variant and a 200-solve batch
 with random K (seeded), the load of a fit. The issue's target is <= 20 ms per sequence solve.
 Prints one JSON document (and writes it with --out).
@@ -41,10 +41,10 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", help="also write the JSON here")
     args = ap.parse_args()
-    from chute.api_opening import resolve_opening
-    from chute.core.opening import solve_opening
-    from chute.core.sequence import opening_history
+    from chute.core.opening.solve import solve_opening
+    from chute.core.two_stage import opening_history
     from chute.io.atomic import atomic_path
+    from chute.opening_scenario import resolve_opening
 
     inputs, p, _, _ = resolve_opening()
     w = p.weight
@@ -65,7 +65,7 @@ def main() -> None:
     sol = solve_opening(p)
     out = {
         "scenario": f"{inputs.canopy} reference deployment, sequence defaults",
-        "baseline": "chute.core.sequence.opening_history (two-stage, rtol 1e-11)",
+        "baseline": "chute.core.two_stage.opening_history (two-stage, rtol 1e-11)",
         "baseline_s": t_base,
         "sequence_s": t_seq,
         "sequence_over_baseline": t_seq / t_base,

@@ -5,7 +5,7 @@
 - explorer update: ``GET /api/explore`` (what the page requests on every change: the
   ``chute simulate --json`` object and the time series) and ``GET /api/simulate``, through the
   ASGI app in process (Starlette's test client: request parsing, solve, serialization, response;
-  no network), each with a different weight, against a bare ``chute.api.simulate`` call with the
+  no network), each with a different weight, against a bare ``chute.simulation.simulate`` call with the
   same inputs, and against that call plus ``to_dict()`` and the JSON serializer (the work of
   ``chute simulate --json`` after start-up, which now includes the human-factors metrics of
   ``Simulation.to_dict``). Target: <= 50 ms.
@@ -53,9 +53,10 @@ def main() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         from starlette.testclient import TestClient
-    from chute.api import resolve_inputs, simulate
     from chute.core.batch import solve_batch
     from chute.io.jsonout import dumps
+    from chute.scenario import resolve_inputs
+    from chute.simulation import simulate
     from chute.web.app import create_app
     from chute.web.designmap import design_grid
 

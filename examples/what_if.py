@@ -14,8 +14,8 @@ slider-descent peak. How each change enters the model:
   `chute size-scaling` computes.
 """
 
-from chute.api import simulate
 from chute.catalog import get_canopy
+from chute.simulation import simulate
 
 K150 = get_canopy("Sabre 150").k
 CASES = {

@@ -183,9 +183,9 @@ def power_law_errors(sigma_ratio: float = 18.75, n_rp: int = 61, n_z0: int = 61)
     Sabre 150 reference set). The refit is a log-log least-squares fit of the map's own values
     over the grid points whose peak is interior.
     """
-    from chute.analysis.scaling_fit import fit_power_law
     from chute.core.scaling import EQ11_A_MAX, EQ12_T_MAX
     from chute.core.universal import universal_lookup
+    from chute.studies.scaling.fit import fit_power_law
 
     r_p = np.geomspace(U.R_P_MIN, U.R_P_MAX, n_rp)
     z0 = np.geomspace(U.Z0_MIN, U.Z0_MAX, n_z0)

@@ -1,4 +1,4 @@
-"""Generate ``src/chute/core/batch_kernel.py`` from ``scripts/batch_kernel.py.in``.
+"""Generate ``src/chute/core/kernels/batch_kernel.py`` from ``scripts/batch_kernel.py.in``.
 
 The Taylor-series step of the batch kernel is the recurrence of the reduced IPM
 (``V' = 1 - X V^2``, ``X'' = R_p V^2``, and the distance ``Z' = V``) unrolled on scalars to order 16, so that numba vectorizes
@@ -193,7 +193,7 @@ def render() -> str:
 
 
 def main(target: Path | None = None) -> None:
-    """Write the kernel to ``target`` (default: src/chute/core/batch_kernel.py), formatted."""
+    """Write the kernel to ``target`` (default: src/chute/core/kernels/batch_kernel.py), formatted."""
     target = target or ROOT / "src" / "chute" / "core" / "batch_kernel.py"
     target.write_text(render())
     config = str(ROOT / "pyproject.toml")  # the project's line length wherever target is

@@ -33,7 +33,7 @@ def reference_deployment() -> dict:
 @pytest.fixture(autouse=True)
 def _small_human_subsample(monkeypatch):
     """Dispersion runs in tests compute the human metrics on 8 samples unless a test asks for
-    more (the default 500 costs ~5 s a run); tests/test_dispersion_human.py checks the block."""
-    import chute.studies.dispersion_human as dh
+    more (the default 500 costs ~5 s a run); tests/studies/test_dispersion_human.py checks the block."""
+    import chute.studies.dispersion.human as dh
 
     monkeypatch.setattr(dh, "HUMAN_N", 8)

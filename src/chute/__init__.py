@@ -13,9 +13,9 @@ __version__ = "0.1.0"
 
 #: public name -> module that defines it
 _EXPORTS = {
-    "Simulation": "chute.api",
-    "resolve_inputs": "chute.api_inputs",
-    "simulate": "chute.api",
+    "Simulation": "chute.simulation",
+    "resolve_inputs": "chute.scenario",
+    "simulate": "chute.simulation",
     "BatchResult": "chute.core.batch",
     "solve_batch": "chute.core.batch",
     "DimensionlessSolution": "chute.core.dimensionless",

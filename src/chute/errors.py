@@ -54,7 +54,7 @@ def reject_quantity(field: str, value) -> None:
     """Refuse a value with units (a pint Quantity) where an SI number is expected.
 
     The SI core would otherwise strip the unit (``205 lbf`` taken as 205 N); give
-    ``q.to("N").magnitude`` or use the unit-aware API (:mod:`chute.api`).
+    ``q.to("N").magnitude`` or use the unit-aware API (:mod:`chute.simulation`).
     """
     if isinstance(value, list | tuple) and value:
         for item in value[:1000]:
@@ -63,7 +63,7 @@ def reject_quantity(field: str, value) -> None:
         raise InputError(
             field,
             f"got a quantity with units ({value!s:.40}); this SI function takes plain numbers in "
-            "SI units: pass e.g. q.to('N').magnitude, or use chute.api for quantities",
+            "SI units: pass e.g. q.to('N').magnitude, or use chute.simulation for quantities",
         )
 
 

@@ -8,7 +8,7 @@ tests/validation/test_classical_methods.py and tests/validation/test_human_metri
 
 import pytest
 
-from chute.api import resolve_inputs
+from chute.scenario import resolve_inputs
 from chute.studies.compare import compare
 
 GOLDEN_A_MAX_G = {"ipm": 4.646318, "pflanz": 4.111173, "knacke": 7.688993, "power_law": 4.461692}

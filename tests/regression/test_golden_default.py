@@ -6,7 +6,7 @@ unintended change. Validation against independent references is in tests/validat
 
 import pytest
 
-from chute.api import simulate
+from chute.simulation import simulate
 
 # chute 0.1.0, `chute simulate --json` on the built-in default (Sabre 150 reference deployment)
 GOLDEN = {

@@ -7,7 +7,7 @@ tests/validation/test_opening_reductions.py.
 
 import pytest
 
-from chute.api_opening import simulate_opening
+from chute.opening_scenario import simulate_opening
 
 # chute 0.1.0, `chute simulate --model sequence --json` (RK45, rtol 1e-6), Sabre 150 reference
 GOLDEN = {

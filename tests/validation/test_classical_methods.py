@@ -133,7 +133,7 @@ def test_power_law_with_gravity_conserves_momentum():
 def test_equivalent_n_fill_reproduces_ipm_t_max(reference_params):
     # The IPM's equivalent n_fill and j, fed back into the power-law model through Knacke's
     # t_f = n D_0 / v_s, reproduce the IPM's t_max (and its fill time).
-    from chute.api import resolve_inputs
+    from chute.scenario import resolve_inputs
     from chute.studies.compare import compare
 
     c = compare(resolve_inputs())

@@ -20,9 +20,9 @@ from scipy.integrate import solve_ivp
 
 from chute import IPMParameters, solve_ipm
 from chute.core.constants import G0
-from chute.studies import dispersion as dp
-from chute.studies.dispersion_inputs import spec_from_scenario
-from chute.studies.dispersion_stats import sobol_indices, wilson_interval
+from chute.studies.dispersion.inputs import spec_from_scenario
+from chute.studies.dispersion.run import run as dp
+from chute.studies.dispersion.stats import sobol_indices, wilson_interval
 
 SCENARIO = {
     "weight": "normal(205 lbf, 15 lbf)",
@@ -236,7 +236,7 @@ def test_an_input_a_max_does_not_depend_on_has_zero_indices():
 def test_tabulated_isa_density_matches_the_core_atmosphere():
     # reference: chute.core.atmosphere.isa_density (ambiance, ICAO 1993) point by point
     from chute.core.atmosphere import isa_density
-    from chute.studies.dispersion_samples import isa_density_many
+    from chute.studies.dispersion.samples import isa_density_many
 
     alt = np.concatenate([np.linspace(-5004.0, 81020.0, 301), [0.0, 11000.0, 20000.0, 1219.2]])
     for d_t in (0.0, 15.0, -20.0):

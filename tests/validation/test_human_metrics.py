@@ -137,9 +137,9 @@ def test_to_dict_has_exactly_the_issue_keys():
 def test_measured_riser_record_agrees_with_the_model_it_was_made_from(tmp_path):
     # A synthetic riser record generated from the reference IPM opening (truth known): its
     # measured human metrics recover the model's within the record's noise and line dynamics.
-    from chute.analysis.synth import SynthConfig, synthesize, write_synthetic
-    from chute.api import resolve_inputs
     from chute.catalog import get_canopy, reference_scenario
+    from chute.riser.synth import SynthConfig, synthesize, write_synthetic
+    from chute.scenario import resolve_inputs
     from chute.studies.compare import compare
     from chute.studies.measured import riser_opening
 

@@ -10,8 +10,8 @@ from scipy.optimize import brentq
 from chute.core import ipm
 from chute.core.constants import G0
 from chute.core.inputs import t_ep_from_v0, v0_from_early_pressurization
-from chute.core.sequence import early_pressurization_speed
 from chute.core.solve import IPMParameters, solve_ipm
+from chute.core.two_stage import early_pressurization_speed
 
 
 def test_constant_drag_area_matches_closed_form_behind_eq8(reference_params):

@@ -1,7 +1,7 @@
-"""The whole-opening model (chute.core.opening) against independent references.
+"""The whole-opening model (chute.core.opening.solve) against independent references.
 
 - Rigid massless lines, zero canopy mass, no payload drag, vertical path, no lift: the model is
-  the two-stage model chute.core.sequence.opening_history (Eq. 8's closed form, then the IPM
+  the two-stage model chute.core.two_stage.opening_history (Eq. 8's closed form, then the IPM
   solved by chute.core.solve at rtol 1e-11), to solver tolerance.
 - Elastic lines converge to rigid lines as the stiffness grows (quasi-static limit, error ~ 1/k).
 - The snatch through an undamped line with no drag: the closed-form spring-mass impact, peak force
@@ -20,9 +20,10 @@ import math
 import numpy as np
 import pytest
 
-from chute.core.opening import OpeningParameters, solve_opening, stiffness_from_frequency
-from chute.core.opening_energy import energy_budget
-from chute.core.sequence import opening_history
+from chute.core.opening.energy import energy_budget
+from chute.core.opening.model import OpeningParameters, stiffness_from_frequency
+from chute.core.opening.solve import solve_opening
+from chute.core.two_stage import opening_history
 
 M_P, M_C = 90.0, 3.0
 

@@ -1,4 +1,4 @@
-"""Validation of chute.core.vmath's vectorizable exp and log against NumPy's.
+"""Validation of chute.studies.dispersion.vmath's vectorizable exp and log against NumPy's.
 
 Reference: numpy.exp and numpy.log (correctly rounded to within 1 ulp on this platform);
 chute's versions are promised within 1 ulp (exp) and 2 ulp (log), with the edge values of
@@ -11,7 +11,7 @@ import numba
 import numpy as np
 import pytest
 
-from chute.core.vmath import exp_v, log_v
+from chute.studies.dispersion.vmath import exp_v, log_v
 
 
 @numba.njit

@@ -2,7 +2,7 @@
 
 The server is the real ``chute serve`` command in a subprocess on a free port of 127.0.0.1. The
 tests load the page, change the weight and check that the a_max shown is the one chute's API
-computes for that input (``chute.api.simulate`` in this process, not the page's own request),
+computes for that input (``chute.simulation.simulate`` in this process, not the page's own request),
 follow the state kept in the URL, toggle the units, show an error beside its field, draw the
 design map, and upload the shared FlySight sample and see the fit. Screenshots go to
 ``test-artifacts/browser/`` (ignored by git) for a person to look at.
@@ -24,7 +24,7 @@ from pathlib import Path
 
 import pytest
 
-from chute.api import simulate
+from chute.simulation import simulate
 
 pytestmark = pytest.mark.browser
 

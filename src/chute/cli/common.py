@@ -8,7 +8,7 @@ from typing import Any
 
 from chute.errors import InputError
 
-#: option dest -> keyword of chute.api.resolve_inputs
+#: option dest -> keyword of chute.simulation.resolve_inputs
 SCENARIO_OPTIONS: dict[str, str] = {
     "canopy": "canopy",
     "weight": "weight",
@@ -71,7 +71,7 @@ def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = Tru
 
 
 def scenario_kwargs(args: argparse.Namespace) -> dict[str, Any]:
-    """The scenario options that were given, as keywords of :func:`chute.api.resolve_inputs`."""
+    """The scenario options that were given, as keywords of :func:`chute.simulation.resolve_inputs`."""
     return {
         kw: getattr(args, dest)
         for dest, kw in SCENARIO_OPTIONS.items()
@@ -87,8 +87,8 @@ def cli_field(exc: InputError) -> InputError:
 
 
 def resolve_args(args: argparse.Namespace, **overrides: Any):
-    """Resolve the scenario options into :class:`chute.api.ResolvedInputs`."""
-    from chute.api_inputs import resolve_inputs
+    """Resolve the scenario options into :class:`chute.simulation.ResolvedInputs`."""
+    from chute.scenario import resolve_inputs
 
     kwargs = scenario_kwargs(args)
     kwargs.update({k: v for k, v in overrides.items() if v is not None})

@@ -2,7 +2,7 @@
 
 Any scenario option may hold a distribution instead of a quantity, e.g.
 ``--weight "normal(205 lbf, 15 lbf)"``, ``--v-ff "uniform(150 ft/s, 190 ft/s)"``,
-``--k "lognormal(0.08, 0.3)"`` (see :mod:`chute.studies.distributions`).
+``--k "lognormal(0.08, 0.3)"`` (see :mod:`chute.studies.dispersion.distributions`).
 """
 
 from __future__ import annotations
@@ -101,7 +101,7 @@ def register(sub) -> None:
 
 
 def _spec(args, n_default: int):
-    from chute.studies import dispersion_inputs as di
+    from chute.studies.dispersion.run import inputs as di
 
     cfg = di.load_config(args.config) if args.config else {}
     scenario = {k: str(v) for k, v in dict(cfg.get("scenario", {})).items()}
@@ -153,9 +153,10 @@ def run_dispersion_cmd(args: argparse.Namespace) -> int:
 
 
 def dispersion_result(args: argparse.Namespace, progress=None, keep_values: bool | None = None):
-    """The :class:`chute.studies.dispersion` result of the parsed ``chute dispersion`` options."""
+    """The :class:`chute.studies.dispersion.run` result of the parsed ``chute dispersion`` options."""
     from chute.errors import InputError
-    from chute.studies.dispersion import DEFAULT_CHUNK, DEFAULT_SENSITIVITY_N, run_dispersion
+    from chute.studies.dispersion.run import run_dispersion
+    from chute.studies.dispersion.spec import DEFAULT_CHUNK, DEFAULT_SENSITIVITY_N
     from chute.units import parse_quantity
 
     spec, chunk, cfg, _ = _spec(args, 10_000)
@@ -184,7 +185,7 @@ def dispersion_result(args: argparse.Namespace, progress=None, keep_values: bool
 
 
 def summary_lines(res) -> list[str]:
-    """Readable summary of a :class:`~chute.studies.dispersion.DispersionResult`."""
+    """Readable summary of a :class:`~chute.studies.dispersion.run.DispersionResult`."""
     c, p = res.counts, res.percentiles
     a = p["a_max_g"]
     lines = [
@@ -251,8 +252,8 @@ def _unit_formatter(text: str, dim: str):
 def run_design_cmd(args: argparse.Namespace) -> int:
     """Run ``chute design``."""
     from chute.errors import InputError
-    from chute.studies import design as ds
-    from chute.studies.dispersion_inputs import value_parser
+    from chute.studies.dispersion.inputs import value_parser
+    from chute.studies.dispersion.run import design as ds
 
     spec, chunk, _, scenario = _spec(args, 100_000)
     fixed_by = {"altitude": "density", "sigma0": "slider_area", "slider_area": "sigma0"}

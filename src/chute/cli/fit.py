@@ -182,7 +182,7 @@ def _option_errors(run):
 @_option_errors
 def run_synth(args: argparse.Namespace) -> int:
     """Write the synthetic record and its truth."""
-    from chute.analysis.synth import SynthConfig, synthesize, write_synthetic
+    from chute.riser.synth import SynthConfig, synthesize, write_synthetic
     from chute.units import parse_dimensionless, parse_quantity, parse_weight
 
     if args.flysight is not None:
@@ -224,7 +224,7 @@ def run_synth(args: argparse.Namespace) -> int:
 
 def _run_synth_flysight(args: argparse.Namespace) -> int:
     """``chute synth --flysight DIR``: seeded synthetic FlySight 2 jumps."""
-    from chute.analysis.synth_flysight_write import write_synthetic_flysight
+    from chute.flysight.synth.write import write_synthetic_flysight
 
     if args.out is not None:
         raise InputError("--flysight", "writes a folder: give --flysight DIR without OUT.csv")
@@ -283,9 +283,9 @@ def fit_jumps(args: argparse.Namespace):
 
     Returns ``(ReferenceFit, [JumpComparison], scenario warnings)``.
     """
-    from chute.analysis.fit import fit_reference, predict_jump
-    from chute.analysis.fit_model import Configuration
     from chute.io.riser import read_riser_csv
+    from chute.riser.fit import fit_reference, predict_jump
+    from chute.riser.fit_model import Configuration
     from chute.units import parse_dimensionless, parse_quantity
 
     sequence_kwargs(args, skip=("line_frequency",))  # refuses sequence options with --model ipm

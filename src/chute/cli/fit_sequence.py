@@ -12,9 +12,9 @@ from chute.errors import InputError
 
 def run_fit_sequence(args: argparse.Namespace) -> int:
     """Fit K (and t_ep, Sigma0, the line frequency as asked) over the whole opening."""
-    from chute.analysis.fit_sequence import fit_sequence
-    from chute.api_opening import resolve_opening
     from chute.io.riser import read_riser_csv
+    from chute.opening_scenario import resolve_opening
+    from chute.riser.fit_sequence import fit_sequence
     from chute.units import parse_quantity
 
     for name in ("predict", "payload_mass", "t_ep"):

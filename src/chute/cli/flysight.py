@@ -18,8 +18,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from chute.analysis.flysight_report import DEFAULT_CD0, OPTION_KEYS
 from chute.errors import InputError
+from chute.flysight.report import DEFAULT_CD0, OPTION_KEYS
 
 
 def register(subparsers) -> None:
@@ -104,9 +104,9 @@ def _say_defaults(d: dict) -> None:
 
 def run_flysight(args: argparse.Namespace) -> int:
     """Run ``chute flysight``; returns the exit status."""
-    from chute.analysis.flysight_population import analyse_flysight_folder
-    from chute.analysis.flysight_report import analyse_flysight
     from chute.cli.common import check_outputs, print_json
+    from chute.flysight.population import analyse_flysight_folder
+    from chute.flysight.report import analyse_flysight
 
     path = Path(args.path)
     if not path.exists():

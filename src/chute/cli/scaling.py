@@ -1,6 +1,6 @@
 """``chute scaling`` and ``chute universal`` (size and K scaling: :mod:`chute.cli.size_scaling`).
 
-Thin argparse front ends of :mod:`chute.analysis.scaling_fit` and :mod:`chute.core.universal`.
+Thin argparse front ends of :mod:`chute.studies.scaling.fit` and :mod:`chute.core.universal`.
 Heavy imports (numpy, scipy, pandas, matplotlib) happen inside the command functions.
 """
 
@@ -88,8 +88,8 @@ def run_scaling(args: argparse.Namespace) -> int:
     """Run ``chute scaling``."""
     import numpy as np
 
-    from chute.analysis.scaling_fit import fit_scaling_laws, published_laws, select_lanes
     from chute.cli.common import check_outputs, print_json
+    from chute.studies.scaling.fit import fit_scaling_laws, published_laws, select_lanes
 
     check_outputs(args, plot="plot")
     if args.input:

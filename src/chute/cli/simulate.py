@@ -59,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def summary_lines(sim) -> list[str]:
-    """The readable summary of a :class:`chute.api.Simulation`; the first line is the answer."""
+    """The readable summary of a :class:`chute.simulation.Simulation`; the first line is the answer."""
     s, p, i = sim.solution, sim.inputs.params, sim.inputs
     where = {
         "start": "at the start of slider descent",
@@ -110,8 +110,8 @@ def summary_lines(sim) -> list[str]:
 
 def run_simulate(args: argparse.Namespace) -> int:
     """Run ``chute simulate``."""
-    from chute.api import diagnose
     from chute.core.solve import solve_ipm
+    from chute.simulation import diagnose
 
     check_outputs(args, csv="csv", plot="plot")
     if args.model == "sequence":
@@ -136,8 +136,8 @@ def run_simulate(args: argparse.Namespace) -> int:
 
 def run_v0(args: argparse.Namespace) -> int:
     """Run ``chute v0`` (Eq. 8)."""
-    from chute.api_inputs import resolve_inputs
     from chute.core.ipm import terminal_speed
+    from chute.scenario import resolve_inputs
 
     try:
         i = resolve_inputs(

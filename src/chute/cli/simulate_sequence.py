@@ -7,7 +7,7 @@ import argparse
 from chute.cli.common import cli_field, option_name, print_json, scenario_kwargs
 from chute.errors import InputError
 
-#: option dest -> keyword of chute.api_opening.resolve_opening
+#: option dest -> keyword of chute.opening_scenario.resolve_opening
 _OPTIONS = (
     ("canopy_mass", "Q", "canopy mass with lines and slider (default '3 kg')"),
     ("line_frequency", "Q", "line/riser axial natural frequency (default '6 Hz')"),
@@ -58,7 +58,7 @@ def sequence_kwargs(args: argparse.Namespace, skip: tuple[str, ...] = ()) -> dic
 
 def run_sequence(args: argparse.Namespace) -> int:
     """Run ``chute simulate --model sequence``."""
-    from chute.api_opening import simulate_opening
+    from chute.opening_scenario import simulate_opening
 
     kw = scenario_kwargs(args)
     kw.update(sequence_kwargs(args))

@@ -1,5 +1,5 @@
 """``chute size-scaling`` and ``chute k-scaling``: thin front ends of
-:mod:`chute.studies.size_scaling` and :mod:`chute.studies.k_scaling`. Heavy imports happen
+:mod:`chute.studies.scaling.size` and :mod:`chute.studies.scaling.k`. Heavy imports happen
 inside the command functions.
 """
 
@@ -61,7 +61,7 @@ def run_size_scaling(args: argparse.Namespace) -> int:
 
     from chute import envelope
     from chute.cli.common import check_outputs, print_json, resolve_args
-    from chute.studies.size_scaling import from_resolved, large_sigma_limit, size_scaling
+    from chute.studies.scaling.size import from_resolved, large_sigma_limit, size_scaling
 
     check_outputs(args, plot="plot")
     sigmas = _parse_sigmas(args.sigma)
@@ -146,7 +146,7 @@ def run_k_scaling(args: argparse.Namespace) -> int:
     from chute.cli.common import print_json, resolve_args
     from chute.core.constants import G0
     from chute.core.solve import solve_ipm
-    from chute.studies.k_scaling import k_scaling_power_law, k_scaling_simulation
+    from chute.studies.scaling.k import k_scaling_power_law, k_scaling_simulation
     from chute.units import parse_dimensionless, parse_quantity
 
     inputs = resolve_args(args)

@@ -7,7 +7,7 @@ reduced dimensionless IPM (see :mod:`chute.core.ipm`): with ``dSigma/dt(0) = 0``
 solution depends only on ``(R_p, Z0, Sigma_f/Sigma0)``, and the dimensional results follow by
 scaling (``a_max = A_max g``, ``t = tau v0 / g``, ``v = V v0`` with ``g = W/m``).
 
-The integrator (:mod:`chute.core.batch_kernel`) is a Taylor-series method of order 16 whose
+The integrator (:mod:`chute.core.kernels.batch_kernel`) is a Taylor-series method of order 16 whose
 coefficients are exact (Cauchy products of the polynomial right-hand side), with the end event
 ``Sigma = Sigma_f`` and the local maxima of the deceleration root-found on each step's
 polynomial. As in :func:`chute.core.solve.solve_ipm`, ``a_max`` is the largest of ``a(0)``,
@@ -93,7 +93,7 @@ def ensure_cache_dir() -> str:
     numba caches beside the source (``chute/core/__pycache__``) when that folder is writable.
     When it is not (e.g. a read-only site-packages) and ``NUMBA_CACHE_DIR`` is not set, this
     points numba (and, through the environment, worker processes) at ``~/.cache/chute/numba``
-    (``$XDG_CACHE_HOME`` respected). Must run before :mod:`chute.core.batch_kernel` is
+    (``$XDG_CACHE_HOME`` respected). Must run before :mod:`chute.core.kernels.batch_kernel` is
     imported, which :func:`solve_batch` does.
     """
     from numba.core import config
@@ -118,7 +118,7 @@ def ensure_cache_dir() -> str:
 
 def _kernel():
     ensure_cache_dir()
-    from chute.core import batch_kernel
+    from chute.core.kernels import batch_kernel
 
     return batch_kernel
 

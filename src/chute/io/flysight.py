@@ -61,25 +61,8 @@ from chute.io.flysight_parse import (
     _parse_rows,
     _read_lines,
     parse_utc,
-    utc_iso,
 )
 from chute.io.flysight_records import GnssTrack, ImuRecord, SkippedRow
-
-__all__ = [
-    "GPS_EPOCH_POSIX",
-    "IMU_REQUIRED",
-    "SECONDS_PER_WEEK",
-    "TIME_REQUIRED",
-    "TRACK_OPTIONAL",
-    "TRACK_REQUIRED",
-    "GnssTrack",
-    "ImuRecord",
-    "SkippedRow",
-    "parse_utc",
-    "read_sensor",
-    "read_track",
-    "utc_iso",
-]
 
 #: GPS epoch 1980-01-06T00:00:00Z as POSIX seconds.
 GPS_EPOCH_POSIX = 315964800.0

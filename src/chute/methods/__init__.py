@@ -8,24 +8,3 @@
 
 Sources and assumptions are in each module's docstrings and in docs/methods.md.
 """
-
-from chute.methods.human import HumanMetrics, dri, human_metrics
-from chute.methods.knacke import CANOPY_TABLE, RAM_AIR_ENTRY, fill_time, knacke_force
-from chute.methods.pflanz import mass_ratio, opening_load_factor, pflanz_force, tau_peak
-from chute.methods.power_law import PowerLawSolution, solve_power_law
-
-__all__ = [
-    "CANOPY_TABLE",
-    "RAM_AIR_ENTRY",
-    "HumanMetrics",
-    "PowerLawSolution",
-    "dri",
-    "fill_time",
-    "human_metrics",
-    "knacke_force",
-    "mass_ratio",
-    "opening_load_factor",
-    "pflanz_force",
-    "solve_power_law",
-    "tau_peak",
-]

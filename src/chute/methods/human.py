@@ -11,7 +11,7 @@ Metrics
 - **onset rate** [g/s]: the largest da/dt, on the raw samples (first differences) and on a
   filtered signal: the history resampled uniformly at its median step and low-passed by a
   zero-phase 2nd-order Butterworth at ``onset_filter_hz`` (default 3 Hz, run forward and back:
-  4th-order magnitude response; :func:`chute.analysis.stages.lowpass`), then differentiated by
+  4th-order magnitude response; :func:`chute.signal.lowpass`), then differentiated by
   central differences. Why 3 Hz: on the reference deployment it keeps the IPM's own onset within
   4 % (13.6 vs 14.2 g/s raw) while attenuating the 4-8 Hz line/riser oscillation of a riser
   record by 0.24-0.01 in power (on a synthetic riser record of the same jump: 18.6 g/s filtered
@@ -234,7 +234,7 @@ def time_above(t, y, level: float) -> float:
 
 def onset_rates(t, a_g, cutoff_hz: float = ONSET_FILTER_HZ) -> tuple[float, float]:
     """Largest onset rate [g/s] of the raw samples and of the filtered signal: (raw, filtered)."""
-    from chute.analysis.stages import lowpass
+    from chute.signal import lowpass
 
     t = np.asarray(t, dtype=float)
     a_g = np.asarray(a_g, dtype=float)
@@ -344,7 +344,7 @@ def with_early_pressurization(p, v_ff, t_ep, t, v, a, sigma, n_ep: int = 200):
     Returns ``(t, v, a, sigma, t_line_stretch)``, line stretch at -t_ep; without v_ff and t_ep
     the history is returned as is (line stretch unknown: t[0]).
     """
-    from chute.core.sequence import early_pressurization_speed
+    from chute.core.two_stage import early_pressurization_speed
 
     t, v, a, sigma = (np.asarray(x, dtype=float) for x in (t, v, a, sigma))
     if v_ff is None or t_ep is None or t_ep <= 0:

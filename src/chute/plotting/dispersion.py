@@ -68,7 +68,7 @@ def plot_sensitivity(sensitivity: dict, ax=None):
 
 
 def save_dispersion_figure(result, path) -> None:
-    """Write the three panels of a :class:`~chute.studies.dispersion.DispersionResult` to a PNG
+    """Write the three panels of a :class:`~chute.studies.dispersion.run.DispersionResult` to a PNG
     (atomic write)."""
     from chute.io.atomic import atomic_path
 

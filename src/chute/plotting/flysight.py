@@ -30,7 +30,7 @@ def plot_jump(j, axes=None):
 
     Parameters
     ----------
-    j : chute.analysis.flysight.JumpAnalysis  The analysed jump.
+    j : chute.flysight.detect.JumpAnalysis  The analysed jump.
     axes : sequence of 2 matplotlib Axes, optional  Where to draw; a new figure if None.
 
     Returns
@@ -43,7 +43,7 @@ def plot_jump(j, axes=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from chute.analysis.flysight_signals import gnss_specific_force_g, moving_mean, track_speed
+    from chute.flysight.signals import gnss_specific_force_g, moving_mean, track_speed
 
     if axes is None:
         fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7.5, 6.5), constrained_layout=True)

@@ -25,7 +25,7 @@ def plot_jump(comparison, ax=None, title: str | None = None, show_raw: bool = Tr
 
     Parameters
     ----------
-    comparison : JumpComparison  From :func:`chute.analysis.fit.compare` / ``predict_jump``.
+    comparison : JumpComparison  From :func:`chute.riser.fit.compare` / ``predict_jump``.
     ax : matplotlib Axes, optional  Where to draw (a new figure if None).
     title : str, optional  Axes title (default: file name, good match or not).
     show_raw : bool  Draw the raw data (thin grey) besides the 2.5 Hz trend.

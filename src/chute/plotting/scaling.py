@@ -33,7 +33,7 @@ def plot_fig9(r_p, a_max_g, tau_max, fits=None, published=True, axes=None):
     Parameters
     ----------
     r_p, a_max_g, tau_max : arrays  R_p [-], a_max/g [-], t_max g/v0 [-] of the designs.
-    fits : chute.analysis.scaling_fit.ScalingFits, optional  Fitted laws to draw.
+    fits : chute.studies.scaling.fit.ScalingFits, optional  Fitted laws to draw.
     published : bool  Also draw the paper's Eqs. 11-12 (dashed).
     axes : pair of Axes, optional  Where to draw (left: a_max, right: t_max).
 
@@ -86,8 +86,8 @@ def plot_fig10(points, large_sigma=None, ax=None, quantity: str = "a_max_ratio")
 
     Parameters
     ----------
-    points : list of chute.studies.size_scaling.SizeScalingPoint
-    large_sigma : dict, optional  :func:`chute.studies.size_scaling.large_sigma_limit` output.
+    points : list of chute.studies.scaling.size.SizeScalingPoint
+    large_sigma : dict, optional  :func:`chute.studies.scaling.size.large_sigma_limit` output.
     ax : Axes, optional
     quantity : str  ``"a_max_ratio"`` (Fig. 10) or ``"t_max_ratio"`` / ``"v0_ratio"``.
 

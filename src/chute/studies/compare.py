@@ -27,7 +27,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from chute.api_inputs import ResolvedInputs
 from chute.core.constants import G0
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import InputError
@@ -43,6 +42,7 @@ from chute.methods.knacke import (
 )
 from chute.methods.pflanz import mass_ratio, opening_load_factor, pflanz_force, tau_peak
 from chute.methods.power_law import PowerLawSolution, solve_power_law
+from chute.scenario import ResolvedInputs
 from chute.studies.measured import MeasuredOpening
 
 METHOD_NAMES = ("ipm", "pflanz", "knacke", "power_law")
@@ -211,7 +211,7 @@ def compare(
 
     Parameters
     ----------
-    inputs : ResolvedInputs  The scenario (:func:`chute.api.resolve_inputs`).
+    inputs : ResolvedInputs  The scenario (:func:`chute.simulation.resolve_inputs`).
     area : float, optional  Canopy area S_0 for D_0 [m^2] (default: the catalog canopy's area).
     canopy_type : str  Knacke table entry ("ram-air" uses the flat circular entry, an assumption).
     n_fill : float, optional  Fill constant n [-] (default: the table's).

@@ -7,10 +7,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from chute.api_inputs import ResolvedInputs
 from chute.core.constants import G0
 from chute.errors import InputError
 from chute.methods.human import ONSET_FILTER_HZ, HumanMetrics, human_metrics
+from chute.scenario import ResolvedInputs
 
 
 @dataclass(frozen=True)
@@ -65,14 +65,14 @@ def riser_opening(
 ) -> MeasuredOpening:
     """A riser-load record (:func:`chute.io.riser.read_riser_csv`) as a measured opening.
 
-    Stages by :func:`chute.analysis.stages.detect_stages` (as ``chute fit``); a = F/m_p - g;
+    Stages by :func:`chute.riser.stages.detect_stages` (as ``chute fit``); a = F/m_p - g;
     time zero at the detected start of slider descent; the opening runs from the snatch peak
-    (taken as line stretch, as in chute.core.sequence) to the detected end of inflation; the
+    (taken as line stretch, as in chute.core.two_stage) to the detected end of inflation; the
     speed for the altitude loss is v_ff minus the integrated deceleration (vertical descent).
     """
-    from chute.analysis.fit_model import Configuration
-    from chute.analysis.stages import detect_stages, force_to_deceleration
     from chute.io.riser import read_riser_csv
+    from chute.riser.fit_model import Configuration
+    from chute.riser.stages import detect_stages, force_to_deceleration
 
     p = inputs.params
     if inputs.v_ff is None:
@@ -136,16 +136,16 @@ def flysight_opening(
     limit_altitude_loss: float | None = None,
 ) -> MeasuredOpening:
     """A FlySight log as a measured opening: the one adapter onto chute's FlySight analysis
-    (:func:`chute.analysis.flysight_fit.analyse_jump`; re-point here when that API changes).
+    (:func:`chute.flysight.fit.analyse_jump`; re-point here when that API changes).
 
     The measured deceleration is the IMU's |f| - 1 g when a SENSOR.CSV is given, else minus the
     smoothed derivative of the GNSS speed; time zero at the fitted start of slider descent
     (t_ls + t_ep); opening from the fitted line stretch t_ls to the detected onset of glide;
     altitude loss from hMSL.
     """
-    from chute.analysis.flysight_fit import FixedInputs
-    from chute.analysis.flysight_jump import analyse_jump
-    from chute.analysis.flysight_report import jump_human, measured_deceleration
+    from chute.flysight.fit import FixedInputs
+    from chute.flysight.jump import analyse_jump
+    from chute.flysight.report import jump_human, measured_deceleration
     from chute.io.flysight import read_sensor, read_track
 
     p = inputs.params

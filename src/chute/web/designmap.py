@@ -118,8 +118,8 @@ def design_grid(
 
 def design_map(params) -> dict:
     """The answer of ``/api/map`` for a query (see the module docstring)."""
-    from chute.api_inputs import resolve_inputs
     from chute.core.batch import solve_batch
+    from chute.scenario import resolve_inputs
     from chute.units import parse_quantity
 
     check_known(params, SCENARIO_FIELDS + MAP_FIELDS)
@@ -191,9 +191,9 @@ def design_map(params) -> dict:
 
 def scaling_view(params, n: int = 61) -> dict:
     """a_max vs R_p: Eq. 11 (Fig. 9), the exact curve at the design's Z0 and Sigma_f/Sigma0."""
-    from chute.api import simulate
     from chute.core.batch import solve_batch
     from chute.core.scaling import EQ11_A_MAX
+    from chute.simulation import simulate
 
     check_known(params, SCENARIO_FIELDS)
     sim = simulate(**scenario_kwargs(params))

@@ -41,7 +41,7 @@ UNIT_SYSTEMS: dict[str, dict[str, str]] = {
 
 def simulation(params) -> object:
     """Solve the scenario of a query (``chute simulate``'s one entry point)."""
-    from chute.api import simulate
+    from chute.simulation import simulate
 
     check_known(params, SCENARIO_FIELDS + ("download",))
     return simulate(**scenario_kwargs(params))

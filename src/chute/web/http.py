@@ -39,7 +39,7 @@ def check_known(params: Mapping[str, str], allowed: Iterable[str]) -> None:
 
 
 def scenario_kwargs(params: Mapping[str, str]) -> dict[str, str]:
-    """The scenario fields given (non-empty), as keywords of :func:`chute.api.resolve_inputs`."""
+    """The scenario fields given (non-empty), as keywords of :func:`chute.simulation.resolve_inputs`."""
     return {k: params[k] for k in SCENARIO_FIELDS if k in params and params[k].strip() != ""}
 
 

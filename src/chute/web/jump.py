@@ -42,7 +42,7 @@ MAX_UPLOAD_BYTES = 20 * 1024 * 1024
 
 def analyse_upload(track_path: Path, sensor_path: Path | None, options: dict[str, str]):
     """One uploaded jump through ``chute flysight``'s entry point: ``(json object, [jump])``."""
-    from chute.analysis.flysight_report import analyse_flysight
+    from chute.flysight.report import analyse_flysight
 
     rep = analyse_flysight(track_path, sensor_path, **options)
     return rep.to_dict(), [rep.jump]
@@ -106,7 +106,7 @@ def _safe_name(name: str) -> str:
 
 def flysight_from_form(files, fields, with_plot: bool = False) -> dict:
     """Analyse the uploaded jump (see the module docstring) in a private temporary folder."""
-    from chute.analysis.flysight_report import OPTION_KEYS
+    from chute.flysight.report import OPTION_KEYS
 
     check_known({**files, **fields}, ("track", "sensor") + tuple(OPTION_KEYS))
     if "track" not in files:

@@ -1,1 +1,0 @@
-"""Analysis of measured jumps: stage detection and model fitting."""

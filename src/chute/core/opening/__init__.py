@@ -1,0 +1,1 @@
+"""chute.core.opening.solve."""

@@ -1,0 +1,255 @@
+"""FlySight openings: quality filter, detection of the deployment and of the end of the opening.
+
+Which speed is fitted, and why
+------------------------------
+The IPM is one-dimensional: ``m dv/dt = W - 1/2 rho Sigma v^2`` along a vertical path. While the
+canopy only drags (no lift), the along-path equation of a 3-D jump is ``m d|V|/dt = W cos(gamma)
+- D`` (gamma: path angle from the vertical): it departs from Eq. 1 by ``W (1 - cos gamma)`` only,
+while the vertical one departs by ``D (1 - cos gamma)``, several times more. Lift turns the
+velocity without changing ``|V|``. chute therefore fits the **3-D speed** (``speed="total"``;
+``"vertical"`` fits velD; ``"air"`` removes the free-fall horizontal velocity as wind).
+
+Detection (every threshold is a physical statement, not tuned to a file)
+-----------------------------------------------------------------------
+1. **Quality filter.** Rows whose own accuracy fields say they are poor are dropped before any
+   search: ``sAcc > s_acc_max`` (2 m/s) or ``numSV < num_sv_min`` (6), where the fields exist.
+   FlySight start-up rows (a few satellites, sAcc of 3-40 m/s, wild velocities) go this way.
+2. **Exit**: the first time velD stays above ``v_exit`` (10 m/s) for 1 s; an aircraft climbing or
+   descending stays below it, a jumper passes it about 1 s after leaving the door.
+3. **Opening**: the first time after exit where the GNSS specific force ``|dV/dt - g|`` (slope of
+   a line over +/- half_width) exceeds ``f_open`` (1.5 g; steady fall and flight are 1 g, an
+   aircraft turn at 45 deg bank 1.4 g) *and* the jumper then flies a canopy: the median velD over
+   the 2-12 s that follow is below ``v_canopy_max`` (12 m/s). A speed-skydiving flare, or a
+   tracker's flare, followed by more fast fall is not taken. The peak ``t_peak`` is the largest
+   specific force within 6 s of that point.
+4. **Deployment** = the start of the canopy's drag on the jumper: the end of the last quiet
+   stretch (``quiet``, 0.5 s) before the peak during which the specific force (moving median)
+   stayed under the jumper's own drag ``c |V|^2`` (c the lowest ratio in the 6 s before the
+   peak) times ``1 + deploy_rel`` (and ``deploy_g`` above it). A dip of the deceleration
+   mid-opening is not quiet: the canopy's drag keeps |f| far above the jumper's own. With an
+   IMU the onset is refined by the IMU's step (:func:`.flysight_imu.imu_onset`: the largest
+   rise of |f|, 3 samples after minus 3 before): within -0.3/+0.4 s of the GNSS onset for a
+   free fall, and from up to 2.5 s before it for a hop-and-pop, whose weak early
+   pressurization the GNSS sees late (there the earliest rise of at least 70 % of the largest:
+   slider descent's rise after a short t_ep is often larger than line stretch's). ``v_ff`` is
+   the speed of a line through the 0.6 s before the deployment.
+5. **Kind**: ``"hop_and_pop"`` when the deployment comes less than ``min_free_fall`` (8 s)
+   after exit, or less than 12 s (about the time to approach terminal speed) without a steady
+   fall (RMS slope of the speed or velD above ``steady_g``, 0.25 g, over the 2 s before);
+   otherwise ``"free_fall"``. v_ff is then the speed at deployment, not a terminal speed, and a
+   note says so (also for a free fall that was not steady: a flare, a track).
+6. **End of the opening** = the speed settling into canopy flight: the first time after the peak
+   that the speed is within ``max(1 m/s, 10 %)`` of the opening's drop above its floor (its
+   lowest value in the 10 s after the peak); with an IMU, not before the smoothed specific
+   force has decayed to ``1 g + 30 %`` of the main peak's excess above 1 g. The horizontal speed
+   is not used: it dips and recovers at line stretch on real logs.
+
+This module holds :func:`detect_opening`; its settings and result types are in
+:mod:`chute.flysight.types`, the IMU's part (onset, decay, peak, lag) in
+:mod:`chute.flysight.imu`, the signal processing in :mod:`chute.flysight.signals`
+(all re-exported here).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from chute.core.constants import G0
+from chute.errors import ModelError
+from chute.flysight.imu import imu_decay, imu_onset
+from chute.flysight.signals import (
+    gnss_specific_force_g,
+    local_line,
+    moving_median,
+    quality_filter,
+    smoothed_derivative,
+    track_speed,
+)
+from chute.flysight.types import DetectionSettings, Opening
+from chute.io.flysight_records import GnssTrack, ImuRecord
+
+#: Fallback for the jumper's own drag, |f| = (|V| / v_t)^2 g, when no free fall precedes [m/s].
+JUMPER_TERMINAL_SPEED = 52.0
+#: How far before the GNSS estimate the IMU onset of a hop-and-pop is searched [s].
+IMU_LOOKBACK = 2.5
+
+
+def detect_opening(
+    track: GnssTrack,
+    speed: str = "total",
+    *,
+    imu: ImuRecord | None = None,
+    settings: DetectionSettings | None = None,
+    half_width: float | None = None,
+) -> Opening:
+    """Find exit, deployment, peak and end of the main opening (method: module docstring).
+
+    Parameters
+    ----------
+    track : GnssTrack  The FlySight track (unfiltered: the quality filter is applied here).
+    speed : str  ``"total"`` (default), ``"vertical"`` or ``"air"``.
+    imu : ImuRecord, optional  On the GNSS clock; refines the end of the opening.
+    settings : DetectionSettings, optional  Thresholds (defaults documented there).
+    half_width : float, optional  Overrides ``settings.half_width`` [s].
+
+    Raises
+    ------
+    ModelError  When no exit or no opening followed by canopy flight is found.
+    """
+    cfg = settings or DetectionSettings()
+    if half_width is not None:
+        cfg = replace(cfg, half_width=half_width)
+    hw = cfg.half_width
+    track_speed(track, speed)  # validates the name
+    track, n_bad = quality_filter(track, cfg.s_acc_max, cfg.num_sv_min)
+    t, vd = track.t, track.vel_d
+    notes = []
+    if n_bad:
+        notes.append(
+            f"{n_bad} GNSS rows dropped by the accuracy filter (sAcc > {cfg.s_acc_max:g} m/s "
+            f"or numSV < {cfg.num_sv_min})"
+        )
+    vd_s = moving_median(t, vd, hw)
+    # 2. exit: velD above v_exit for 1 s
+    fast = vd_s > cfg.v_exit
+    t_exit = None
+    for i in np.flatnonzero(fast & ~np.concatenate([[False], fast[:-1]])):
+        run = (t >= t[i]) & (t <= t[i] + 1.0)
+        if np.all(fast[run]) and t[run][-1] >= t[i] + 0.8:
+            t_exit = float(t[i])
+            break
+    if t_exit is None:
+        raise ModelError(
+            f"no exit found: velD never stays above {cfg.v_exit:g} m/s for 1 s "
+            "(no jump in this log?)"
+        )
+    # 3. opening: specific force above f_open, then canopy flight
+    f_g = gnss_specific_force_g(track, hw)
+    i_open = None
+    for i in np.flatnonzero((t > t_exit) & (f_g > cfg.f_open)):
+        after = (t >= t[i] + 2.0) & (t <= t[i] + 12.0)
+        if np.count_nonzero(after) >= 5 and np.median(vd[after]) < cfg.v_canopy_max:
+            i_open = int(i)
+            break
+    if i_open is None:
+        raise ModelError(
+            f"no opening found: no specific force above {cfg.f_open:g} g after exit followed by "
+            f"canopy flight (median velD below {cfg.v_canopy_max:g} m/s)"
+        )
+    win = (t >= t[i_open]) & (t <= t[i_open] + 6.0)
+    i_pk = int(np.flatnonzero(win)[np.argmax(f_g[win])])
+    # 4. deployment: the end of the last quiet stretch of the specific force before the peak
+    s = track.speed
+    t_lo = max(t_exit + 0.5, t[i_pk] - 12.0)
+    # the jumper's own drag, |f| = c |V|^2: c is the lowest (moving-median) ratio between exit
+    # and the peak (at most 6 s before it: a speed skydiver's run is faster), i.e. before the
+    # canopy adds its drag
+    f_q = moving_median(t, f_g, hw)
+    base = (t >= max(t_lo, t[i_pk] - 6.0)) & (t <= t[i_pk] - 0.5)
+    ratio = float(np.min(f_q[base] / s[base] ** 2)) if np.count_nonzero(base) >= 3 else math.nan
+    if not (math.isfinite(ratio) and ratio > 0):
+        ratio = 1.0 / JUMPER_TERMINAL_SPEED**2
+    f_base = ratio * s**2
+    f_thr = np.maximum(f_base * (1.0 + cfg.deploy_rel), f_base + cfg.deploy_g)
+    quiet = f_q < f_thr
+    i_d = None
+    for i in range(i_pk, -1, -1):
+        if t[i] < t_lo:
+            break
+        run = (t >= t[i] - cfg.quiet) & (t <= t[i])
+        if quiet[i] and np.all(quiet[run]):
+            i_d = i
+            break
+    if i_d is None:
+        i_d = int(np.searchsorted(t, t_lo))
+        notes.append(
+            "no quiet free fall found before the opening: the deployment is placed "
+            f"{t[i_d] - t_exit:.1f} s after exit"
+        )
+    j = min(i_d + 1, t.size - 1)
+    d0, d1 = f_q[i_d] - f_thr[i_d], f_q[j] - f_thr[j]
+    frac = d0 / (d0 - d1) if d1 != d0 and d0 < 0 < d1 else 0.0
+    t_dep = float(t[i_d] + frac * (t[j] - t[i_d]))
+    wind = (0.0, 0.0)
+    if speed == "air":
+        ff = (t >= t_dep - 1.0) & (t < t_dep)
+        wind = (float(np.mean(track.vel_n[ff])), float(np.mean(track.vel_e[ff])))
+        notes.append(
+            f"wind taken as the free-fall horizontal velocity N {wind[0]:.2f}, E {wind[1]:.2f} m/s"
+        )
+    v = track_speed(track, speed, wind)
+    v_dep = _speed_at(t, v, t_dep)
+    # 5. kind
+    pre = (t >= t_dep - 2.0) & (t < t_dep - 0.1)
+    a_fit = -smoothed_derivative(t, v, hw) / G0
+    ff_a = float(np.sqrt(np.mean(a_fit[pre] ** 2))) if np.count_nonzero(pre) >= 3 else math.inf
+    vd_a = -smoothed_derivative(t, vd, hw) / G0
+    vd_rms = float(np.sqrt(np.mean(vd_a[pre] ** 2))) if np.count_nonzero(pre) >= 3 else math.inf
+    steady = ff_a < cfg.steady_g and vd_rms < cfg.steady_g
+    fell = t_dep - t_exit
+    kind = (
+        "hop_and_pop" if fell < cfg.min_free_fall or (not steady and fell < 12.0) else "free_fall"
+    )
+    if kind == "free_fall" and not steady:
+        notes.append(
+            f"no steady free fall before deployment (RMS slope {ff_a:.2f} g; a flare or a track?): "
+            "v_ff is the speed at deployment"
+        )
+    if kind == "free_fall" and imu is not None:
+        # free fall: the GNSS onset is good to ~0.1 s; the IMU step refines it nearby only
+        t_imu = imu_onset(imu, t, s, ratio, t_dep, t_dep - 0.3, cfg, t_to=t_dep + 0.4)
+        if t_imu != t_dep:
+            t_dep = t_imu
+            v_dep = _speed_at(t, v, t_dep)
+    if kind == "hop_and_pop" and imu is not None:
+        # no steady fall: the GNSS sees a weak early pressurization late; the IMU sees its step
+        t_imu = imu_onset(
+            imu, t, s, ratio, t_dep, max(t_exit + 0.3, t_dep - IMU_LOOKBACK), cfg, earliest=0.7
+        )
+        if t_imu != t_dep:
+            t_dep = t_imu
+            v_dep = _speed_at(t, v, t_dep)
+    if kind == "hop_and_pop":
+        notes.append(
+            f"hop-and-pop (deployment {t_dep - t_exit:.1f} s after exit, no steady free fall): "
+            "v_ff is the speed at deployment, not a terminal speed"
+        )
+    # 6. end of the opening: the speed settles into canopy flight
+    s_sm = moving_median(t, v, hw)
+    after = (t > t[i_pk]) & (t <= t[i_pk] + 10.0)
+    if not np.any(after):
+        raise ModelError("no opening found: the log ends at the opening's peak")
+    floor = float(np.min(s_sm[after]))
+    tol = max(1.0, 0.1 * (v_dep - floor))
+    settle = np.flatnonzero(after & (s_sm <= floor + tol))
+    t_end = float(t[settle[0]])
+    if imu is not None:
+        t_end = max(t_end, imu_decay(imu, t_dep, t[i_pk] + 10.0, hw))
+    t_end = max(t_end, float(t[i_pk]) + 0.5)
+    inwin = (t >= t_dep) & (t <= t_end)
+    return Opening(
+        speed_kind=speed,
+        kind=kind,
+        t_exit=t_exit,
+        t_deploy=float(t_dep),
+        t_peak=float(t[i_pk]),
+        t_end=t_end,
+        v_ff=float(v_dep),
+        free_fall_a_rms_g=ff_a,
+        altitude_m=float(np.interp(t_dep, t, track.h_msl)),
+        a_max_g=float(np.max(a_fit[inwin])) if np.any(inwin) else float(a_fit[i_pk]),
+        half_width=hw,
+        n_filtered=n_bad,
+        wind_n=wind[0],
+        wind_e=wind[1],
+        notes=tuple(notes),
+    )
+
+
+def _speed_at(t: np.ndarray, v: np.ndarray, t_dep: float) -> float:
+    """Speed at deployment: a line through the 0.6 s before it, at t_dep [m/s]."""
+    line = local_line(t, v, t_dep - 0.6, t_dep)
+    return line[1] if line is not None else float(np.interp(t_dep, t, v))

@@ -1,0 +1,368 @@
+"""FlySight openings: the two-stage IPM fitted to what the sensors measure, and the peaks.
+
+Method (detection, which speed): see :mod:`chute.flysight.detect`.
+
+Model
+-----
+Time zero is the start of early pressurization ``t_ls`` (line stretch). The model speed is ``v_ff``
+before it, Eq. 8's closed form under Sigma0 for ``t_ep``, the IPM slider descent to Sigma_f
+(:func:`chute.core.two_stage.opening_history`), then a fall at constant Sigma_f. The model specific
+force, what an IMU on the jumper reads, is ``|f| = D/m = (a + g)/g`` in g along the IPM's vertical
+path (drag is the only non-gravitational force); before ``t_ls`` it is the measured free-fall level
+(median IMU ``|f|`` over the second before deployment).
+
+Fit
+---
+Parameters ``t_ls``, ``t_ep`` and ``log K`` (K held in predictions). Residuals: the GNSS speed from
+1 s before deployment to the end of the opening, each divided by its own ``sAcc`` (floor 0.1 m/s);
+with an IMU, also the IMU ``|f|`` over the same window, divided by the IMU channel's own scatter
+about the model (estimated from a first pass: the 4-8 Hz line oscillation and the canopy's rocking,
+not the sensor's noise, dominate it). scipy ``least_squares``, soft-L1 loss (the line-stretch spike
+and the surge to glide are outside the model and must not pull it), 3 starts of t_ep.
+
+Uncertainties: ``cov = s^2 (J^T J)^-1`` with ``s^2`` the weighted residual variance, times the
+integrated autocorrelation time of the residuals (samples are not independent). A parameter at a
+bound, or an ill-conditioned fit (condition number of ``J^T J`` above 1e10 or a correlation above
+0.995), has no uncertainty: it is null, and ``notes`` says why.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from chute.core.inputs import v0_from_early_pressurization
+from chute.core.two_stage import early_pressurization_speed, opening_history
+from chute.errors import ModelError
+from chute.flysight.types import Opening
+from chute.io.flysight_records import ImuRecord
+from chute.signal import integrated_autocorrelation_time
+
+#: Seconds after line stretch that belong to the line-stretch spike (snatch) [s].
+SPIKE_WINDOW = 0.35
+K_BOUNDS = (1e-4, 10.0)
+T_EP_MAX = 5.0
+#: t_ls is searched within this many seconds of the detected deployment [s].
+T_LS_RANGE = (-0.6, 1.5)
+
+
+@dataclass(frozen=True)
+class FixedInputs:
+    """The fixed inputs of a fit, in SI.
+
+    Attributes
+    ----------
+    weight : float  Total weight [N].
+    density : float  Air density [kg/m^3].
+    sigma0 : float  Drag area during early pressurization [m^2].
+    sigma_f : float  Drag area at the end of slider descent [m^2].
+    mass : float or None  Total mass [kg]; None means weight / G0.
+    """
+
+    weight: float
+    density: float
+    sigma0: float
+    sigma_f: float
+    mass: float | None = None
+
+
+def model_speed(t_rel, v_ff: float, t_ep: float, k: float, c: FixedInputs, *, rtol: float = 1e-9):
+    """Model speed at times ``t_rel`` since the start of early pressurization [m/s].
+
+    Returns ``(v, history)`` with the :class:`~chute.core.two_stage.OpeningHistory`.
+    """
+    hist = opening_history(
+        v_ff, t_ep, c.weight, c.density, k, c.sigma0, c.sigma_f, c.mass, n_ep=60, rtol=rtol,
+        n_samples=241,
+    )  # fmt: skip
+    return model_speed_at(np.asarray(t_rel, float), hist, c), hist
+
+
+def model_speed_at(t_rel: np.ndarray, hist, c: FixedInputs) -> np.ndarray:
+    v = np.interp(t_rel, hist.t, hist.v)
+    v[t_rel < 0] = hist.v_ff
+    after = t_rel > hist.t_end
+    if np.any(after):
+        v[after] = early_pressurization_speed(
+            t_rel[after] - hist.t_end, hist.slider_descent.v_f, c.sigma_f, c.weight, c.density,
+            c.mass,
+        )  # fmt: skip
+    return v
+
+
+def model_specific_force_g(t_rel: np.ndarray, hist, c: FixedInputs, f_pre: float) -> np.ndarray:
+    """Model ``|f|`` [g] at ``t_rel`` [s]: ``f_pre`` before 0, drag / weight after (Eq. 1)."""
+    t_rel = np.asarray(t_rel, float)
+    v = model_speed_at(t_rel, hist, c)
+    sigma = np.where(t_rel < hist.t_end, np.interp(t_rel, hist.t, hist.sigma), c.sigma_f)
+    f = 0.5 * c.density * sigma * v**2 / c.weight
+    return np.where(t_rel < 0, f_pre, f)
+
+
+class IPMHistory:
+    """The two-stage model's :class:`~chute.core.two_stage.OpeningHistory` with the speed and the
+    specific force at any time since line stretch (the interface the fit uses for any model:
+    ``speed(t_rel)`` [m/s], ``force_g(t_rel, f_pre)`` [g]; the history's attributes pass through).
+    """
+
+    def __init__(self, hist, c: FixedInputs) -> None:
+        self.hist, self.c = hist, c
+
+    def __getattr__(self, name: str):
+        if name in ("hist", "c"):  # not set yet (unpickling)
+            raise AttributeError(name)
+        return getattr(self.hist, name)
+
+    @property
+    def v0(self) -> float:
+        """Speed at the start of slider descent [m/s] (Eq. 8)."""
+        return self.hist.v0
+
+    def speed(self, t_rel) -> np.ndarray:
+        """Model speed at ``t_rel`` since line stretch [m/s]."""
+        return model_speed_at(np.atleast_1d(np.asarray(t_rel, float)), self.hist, self.c)
+
+    def force_g(self, t_rel, f_pre: float) -> np.ndarray:
+        """Model |f| at ``t_rel`` [g], ``f_pre`` before line stretch."""
+        return model_specific_force_g(np.atleast_1d(t_rel), self.hist, self.c, f_pre)
+
+
+def ipm_model(c: FixedInputs):
+    """The two-stage IPM as a fit model: ``run(v_ff, t_ep, k) -> IPMHistory``."""
+
+    def run(v_ff: float, t_ep: float, k: float) -> IPMHistory:
+        hist = opening_history(
+            v_ff, t_ep, c.weight, c.density, k, c.sigma0, c.sigma_f, c.mass, n_ep=60, rtol=1e-9,
+            n_samples=241,
+        )  # fmt: skip
+        return IPMHistory(hist, c)
+
+    return run
+
+
+@dataclass(frozen=True)
+class OpeningFit:
+    """IPM fitted to one measured opening.
+
+    Attributes
+    ----------
+    t_ls : float  Start of early pressurization (~line stretch), UTC POSIX [s].
+    t_ep : float  Early-pressurization time [s].
+    k : float  Spreading-rate constant K [-].
+    v0 : float  Speed at the start of slider descent, Eq. 8 [m/s].
+    v_ff : float  Speed at deployment [m/s].
+    sigma_t_ls, sigma_t_ep, sigma_k, sigma_v0 : float  1-sigma uncertainties [s, s, -, m/s]; nan
+        when held fixed, at a bound or not identifiable (see ``notes``).
+    corr_t_ep_k : float  Correlation of t_ep and K (nan when K is fixed).
+    k_fixed : bool  Whether K was held (prediction from a reference).
+    uses_imu : bool  Whether the IMU |f| was fitted with the GNSS speed.
+    rms : float  RMS GNSS speed residual [m/s].
+    rms_imu_g : float  RMS IMU residual [g] (nan without IMU).
+    n_points : int  GNSS samples fitted.
+    n_imu_points : int  IMU samples fitted.
+    at_bound : tuple of str  Parameters that ended at a bound.
+    notes : tuple of str  Identifiability warnings.
+    f_pre : float  Specific force before line stretch used by the model [g].
+    t_data, v_data, v_model : ndarray  Fitted GNSS samples [s, m/s, m/s].
+    history : IPMHistory or SequenceHistory  The model at the best fit (time since t_ls).
+    canopy : FixedInputs  The fixed inputs.
+    model : str  ``"ipm"`` (two-stage) or ``"sequence"`` (whole-opening model).
+    """
+
+    t_ls: float
+    t_ep: float
+    k: float
+    v0: float
+    v_ff: float
+    sigma_t_ls: float
+    sigma_t_ep: float
+    sigma_k: float
+    sigma_v0: float
+    corr_t_ep_k: float
+    k_fixed: bool
+    uses_imu: bool
+    rms: float
+    rms_imu_g: float
+    n_points: int
+    n_imu_points: int
+    at_bound: tuple[str, ...]
+    notes: tuple[str, ...]
+    f_pre: float
+    t_data: np.ndarray = field(repr=False)
+    v_data: np.ndarray = field(repr=False)
+    v_model: np.ndarray = field(repr=False)
+    history: object = field(repr=False)
+    canopy: FixedInputs = field(repr=False)
+    model: str = "ipm"
+
+    def specific_force_g(self, t: np.ndarray) -> np.ndarray:
+        """Model |f| at UTC times ``t`` [g]."""
+        return self.history.force_g(np.asarray(t) - self.t_ls, self.f_pre)
+
+
+def fit_opening(
+    t: np.ndarray,
+    v: np.ndarray,
+    opening: Opening,
+    canopy: FixedInputs,
+    *,
+    s_acc: np.ndarray | None = None,
+    imu: ImuRecord | None = None,
+    k: float | None = None,
+    k_start: float = 0.03,
+    t_ep_max: float = T_EP_MAX,
+    model=None,
+) -> OpeningFit:
+    """Fit t_ls, t_ep and K (t_ls and t_ep with ``k`` given) to the GNSS speed and the IMU |f|.
+
+    Parameters
+    ----------
+    t, v : ndarray  GNSS sample times (UTC POSIX) [s] and the speed to fit [m/s].
+    opening : Opening  The detection (window, v_ff).
+    canopy : FixedInputs  Weight, density, Sigma0, Sigma_f [SI].
+    s_acc : ndarray, optional  GNSS speed accuracy of each sample [m/s] (weights; default 0.3).
+    imu : ImuRecord, optional  Fit the IMU specific force too (on the GNSS clock).
+    k : float, optional  Hold K at this value [-].
+    k_start : float  Initial K [-].
+    t_ep_max : float  Upper bound of t_ep [s].
+    model : callable, optional  ``model(v_ff, t_ep, k)`` returning a history with ``speed`` and
+        ``force_g`` (default :func:`ipm_model` of ``canopy``; see also
+        :func:`chute.flysight.sequence.sequence_model`).
+    """
+    from scipy.optimize import least_squares
+
+    run_model = model or ipm_model(canopy)
+    sel = (t >= opening.t_deploy - 1.0) & (t <= opening.t_end)
+    td, vd = np.asarray(t[sel], float), np.asarray(v[sel], float)
+    sa = np.full(td.size, 0.3) if s_acc is None else np.asarray(s_acc, float)[sel]
+    w_v = 1.0 / np.maximum(np.where(np.isfinite(sa), sa, 0.3), 0.1)
+    n_par = 2 if k is not None else 3
+    if td.size <= n_par + 1:
+        raise ModelError(f"only {td.size} samples in the opening window: too few to fit")
+    ti = fi = np.empty(0)
+    f_pre = 1.0
+    if imu is not None:
+        isel = (imu.t >= opening.t_deploy - 0.5) & (imu.t <= opening.t_end)
+        ti, fi = imu.t[isel], imu.specific_force_g[isel]
+        pre = (imu.t >= opening.t_deploy - 1.5) & (imu.t <= opening.t_deploy - 0.3)
+        if np.count_nonzero(pre):
+            f_pre = float(np.median(imu.specific_force_g[pre]))
+    t_ref, v_ff = opening.t_deploy, opening.v_ff
+    w_f = [1.0 / 0.3]  # first pass; then the IMU channel's own scatter
+
+    def unpack(x):
+        return x[0] - 1.0 + t_ref, x[1] - 1.0, (k if k is not None else math.exp(x[2]))
+
+    def parts(x):
+        t_ls, t_ep, kk = unpack(x)
+        hist = run_model(v_ff, t_ep, kk)
+        rv = hist.speed(td - t_ls) - vd
+        rf = hist.force_g(ti - t_ls, f_pre) - fi if ti.size else np.empty(0)
+        return rv, rf, hist
+
+    def resid(x):
+        rv, rf, _ = parts(x)
+        return np.concatenate([rv * w_v, rf * w_f[0]])
+
+    lo = [1.0 + T_LS_RANGE[0], 1.0] + ([] if k is not None else [math.log(K_BOUNDS[0])])
+    hi = [1.0 + T_LS_RANGE[1], 1.0 + t_ep_max] + ([] if k is not None else [math.log(K_BOUNDS[1])])
+    t_ep0 = 0.4 * min(opening.duration, t_ep_max)
+    kx = [] if k is not None else [math.log(k_start)]
+    best = None
+    for n_pass in range(2 if imu is not None else 1):
+        starts = [[1.0, 1.0 + f * t_ep0, *kx] for f in (1.0, 0.25, 1.8)]
+        if best is not None:
+            starts = [list(best.x)]
+        found = None
+        for start in starts:
+            start = np.clip(start, np.array(lo) + 1e-9, np.array(hi) - 1e-9)
+            try:
+                r = least_squares(
+                    resid, start, bounds=(lo, hi), diff_step=1e-4, loss="soft_l1", f_scale=2.0,
+                    x_scale=[0.1, 0.1, 0.5][:n_par],
+                )  # fmt: skip
+            except ModelError:
+                continue
+            if found is None or r.cost < found.cost:
+                found = r
+        if found is None:
+            raise ModelError("the fit failed: the model did not reach Sigma_f for any start")
+        best = found
+        if imu is not None and n_pass == 0 and ti.size:
+            rf = parts(best.x)[1]
+            w_f[0] = 1.0 / max(float(np.sqrt(np.mean(rf**2))), 0.05)
+    t_ls, t_ep, kk = unpack(best.x)
+    rv, rf, hist = parts(best.x)
+    notes: list[str] = []
+    names = ["t_ls", "t_ep", "k"][:n_par]
+    span = np.array(hi) - np.array(lo)
+    at_bound = tuple(
+        n
+        for n, x, a, b, s in zip(names, best.x, lo, hi, span, strict=True)
+        if min(x - a, b - x) < 1e-3 * s
+    )
+    for n in at_bound:
+        notes.append(f"{n} ended at a bound of its search range: its value is not determined")
+    # weighted covariance, inflated by the residuals' autocorrelation time
+    r_all = np.concatenate([rv * w_v, rf * w_f[0]])
+    dof = max(r_all.size - n_par, 1)
+    s2 = float(np.sum(r_all**2) / dof)
+    tau = max(integrated_autocorrelation_time(rv * w_v), 1.0)
+    jtj = best.jac.T @ best.jac
+    cond = float(np.linalg.cond(jtj)) if np.all(np.isfinite(jtj)) else math.inf
+    try:
+        cov = s2 * tau * np.linalg.inv(jtj)
+    except np.linalg.LinAlgError:
+        cov = np.full((n_par, n_par), np.nan)
+    sig = np.sqrt(np.clip(np.diag(cov), 0, None))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(sig, sig)
+    off = np.abs(corr[np.triu_indices(n_par, 1)])
+    ill = cond > 1e10 or (off.size and np.nanmax(off) > 0.995)
+    if ill:
+        notes.append(
+            f"ill-conditioned fit (condition number {cond:.2g}, largest correlation "
+            f"{np.nanmax(off):.3f}): the uncertainties are not reported"
+        )
+        sig[:] = np.nan
+    for i, n in enumerate(names):
+        if n in at_bound:
+            sig[i] = np.nan
+    v0 = hist.v0
+    dv0 = (
+        v0_from_early_pressurization(
+            v_ff, t_ep + 1e-4, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
+        )
+        - v0_from_early_pressurization(
+            v_ff, t_ep, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
+        )
+    ) / 1e-4
+    return OpeningFit(
+        t_ls=t_ls,
+        t_ep=t_ep,
+        k=kk,
+        v0=v0,
+        v_ff=v_ff,
+        sigma_t_ls=float(sig[0]),
+        sigma_t_ep=float(sig[1]),
+        sigma_k=float(kk * sig[2]) if k is None else math.nan,
+        sigma_v0=float(abs(dv0) * sig[1]),
+        corr_t_ep_k=float(corr[1, 2]) if k is None and np.isfinite(sig[1] * sig[2]) else math.nan,
+        k_fixed=k is not None,
+        uses_imu=imu is not None and ti.size > 0,
+        rms=float(np.sqrt(np.mean(rv**2))),
+        rms_imu_g=float(np.sqrt(np.mean(rf**2))) if rf.size else math.nan,
+        n_points=int(td.size),
+        n_imu_points=int(ti.size),
+        at_bound=at_bound,
+        notes=tuple(notes),
+        f_pre=f_pre,
+        t_data=td,
+        v_data=vd,
+        v_model=rv + vd,
+        history=hist,
+        model=getattr(hist, "name", "ipm"),
+        canopy=canopy,
+    )

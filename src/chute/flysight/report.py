@@ -1,0 +1,373 @@
+"""The FlySight workflow: one jump or a folder of jumps, from files to the JSON chute prints.
+
+:func:`analyse_flysight` (one jump) and :func:`analyse_flysight_folder` (a population, optionally
+with a reference jump whose K predicts the others) are the library entry points; ``chute
+flysight`` and the web page call them and print their ``to_dict()``.
+
+Inputs are strings with units, as in :func:`chute.simulation.simulate`: ``weight="190 lbf"``,
+``canopy="Sabre 120"``, ``sigma0="16 ft^2"``, ``sigma_f="300 ft^2"``, ``area="120 ft^2"`` (then
+Sigma0 = cd0 x area, Sigma_f = cd_final x area), ``density`` or ``altitude`` (default: the ISA at
+the deployment hMSL), ``k`` (hold K).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from chute.errors import InputError
+
+#: Sigma0 / S of the paper's Sabre 150 reference set (20 ft^2 / 150 ft^2), used with ``area``.
+DEFAULT_CD0 = 20.0 / 150.0
+#: Inputs that fix the model (the rest of a scenario, v_ff, t_ep and K, come from the jump).
+FIXED_KEYS = ("canopy", "weight", "mass", "density", "sigma0", "sigma_f")
+OPTION_KEYS = (
+    "canopy", "weight", "mass", "density", "altitude", "temperature_offset", "sigma0", "sigma_f",
+    "area", "cd0", "cd_final", "k", "speed", "half_width", "leap_seconds", "model",
+    "canopy_mass", "line_frequency", "line_damping", "glide_ratio",
+)  # fmt: skip
+#: Options of the whole-opening model (``model="sequence"``), passed to its resolver.
+SEQUENCE_KEYS = ("canopy_mass", "line_frequency", "line_damping", "glide_ratio")
+
+
+def _option(name: str) -> str:
+    return "--" + name.replace("_", "-")
+
+
+def resolve_fixed(options: dict, altitude_m: float, density: float | None = None):
+    """Weight, density, Sigma0, Sigma_f from the options; returns (FixedInputs, sources, label).
+
+    ``label`` is the catalog canopy whose values were used, or ``"custom"`` when Sigma0 and
+    Sigma_f both came from the options (or from ``area``) and no ``canopy`` was named.
+    ``sources`` lists only the inputs the model uses.
+    """
+    from chute.catalog import defaults
+    from chute.cli.common import cli_field
+    from chute.flysight.fit import FixedInputs
+    from chute.scenario import resolve_inputs
+    from chute.units import parse_dimensionless, parse_quantity
+
+    o = {k: v for k, v in options.items() if v is not None}
+    if "area" in o and ("sigma0" in o or "sigma_f" in o):
+        raise InputError("--area", "give --area (with --cd0/--cd-final) or --sigma0/--sigma-f")
+    if "area" not in o and ("cd0" in o or "cd_final" in o):
+        raise InputError("--cd0" if "cd0" in o else "--cd-final", "needs --area")
+    kw = {k: o[k] for k in ("canopy", "weight", "mass", "density", "altitude") if k in o}
+    if "temperature_offset" in o:
+        kw["temperature_offset"] = o["temperature_offset"]
+    src_extra = {}
+    if "area" in o:
+        area = parse_quantity(o["area"], "--area", "area")
+        cd0 = parse_dimensionless(o["cd0"], "--cd0") if "cd0" in o else DEFAULT_CD0
+        cdf = (
+            parse_dimensionless(o["cd_final"], "--cd-final")
+            if "cd_final" in o
+            else defaults()["cd_final"]
+        )
+        kw["sigma0"], kw["sigma_f"] = f"{cd0 * area!r} m^2", f"{cdf * area!r} m^2"
+        src_extra = {"sigma0": f"--area x cd0 {cd0:.4g}", "sigma_f": f"--area x cd_final {cdf:g}"}
+    else:
+        kw.update({k: o[k] for k in ("sigma0", "sigma_f") if k in o})
+    if density is not None:
+        kw.pop("altitude", None)
+        kw["density"] = f"{density!r} kg/m^3"
+    elif "density" not in kw and "altitude" not in kw:
+        kw["altitude"] = f"{altitude_m!r} m"
+    try:
+        res = resolve_inputs(**kw)
+    except InputError as exc:
+        raise cli_field(exc) from None
+    sources = {k: v for k, v in res.sources.items() if k in FIXED_KEYS}
+    sources.update(src_extra)
+    if density is not None:
+        sources["density"] = "the reference jump's"
+    elif "density" not in o and "altitude" not in o:
+        sources["density"] = f"ISA at the deployment hMSL {altitude_m:.0f} m"
+    custom = "canopy" not in o and ("area" in o or ("sigma0" in o and "sigma_f" in o))
+    label = "custom" if custom else res.canopy
+    if custom:
+        sources.pop("canopy", None)
+    if "mass" not in o:
+        sources.pop("mass", None)
+    p = res.params
+    return FixedInputs(p.weight, p.density, p.sigma0, p.sigma_f, p.mass), sources, label
+
+
+def defaults_used(sources: dict) -> list[str]:
+    """The inputs whose value was defaulted (from the reference scenario or the catalog)."""
+    return sorted(k for k, v in sources.items() if v == "reference scenario" or "catalog" in v)
+
+
+@dataclass(frozen=True)
+class FlysightReport:
+    """One analysed jump with the inputs used.
+
+    Attributes
+    ----------
+    jump : JumpAnalysis  Detection, fit and peaks.
+    sources : dict  Where each fixed input came from.
+    canopy : str  Catalog canopy used, or ``"custom"``.
+    """
+
+    jump: Any = field(repr=False)
+    sources: dict
+    canopy: str
+
+    def to_dict(self) -> dict:
+        """The ``chute flysight --json`` object of one jump (SI units in the key names)."""
+        from chute.io.flysight_parse import utc_iso
+
+        j = self.jump
+        op, f, h, pk = j.opening, j.fit, j.fit.history, j.peaks
+        skipped = list(j.track.skipped) + (list(j.imu.skipped) if j.imu is not None else [])
+        t_sd = f.t_ls + f.t_ep
+        t_meas = pk.t_imu_main if math.isfinite(pk.t_imu_main) else pk.t_gnss_peak
+        main_err = (
+            (pk.model_main_g_smoothed - pk.imu_main_g_smoothed) / pk.imu_main_g_smoothed
+            if j.imu is not None
+            else (pk.model_a_max_g_gnss - pk.gnss_a_max_g) / pk.gnss_a_max_g
+        )
+        return {
+            "file": j.track.path,
+            "format": j.track.format,
+            "firmware": j.track.firmware,
+            "kind": op.kind,
+            "exit_utc": utc_iso(op.t_exit),
+            "deployment_utc": utc_iso(op.t_deploy),
+            "line_stretch_utc": utc_iso(f.t_ls),
+            "end_of_opening_utc": utc_iso(op.t_end),
+            "v_ff_m_s": f.v_ff,
+            "t_ep_s": f.t_ep,
+            "t_ep_sigma_s": f.sigma_t_ep,
+            "v0_m_s": f.v0,
+            "v0_sigma_m_s": f.sigma_v0,
+            "k": f.k,
+            "k_sigma": f.sigma_k,
+            "k_fixed": f.k_fixed,
+            "corr_t_ep_k": f.corr_t_ep_k,
+            "t_ls_sigma_s": f.sigma_t_ls,
+            "r_p": h.slider_descent.r_p,
+            "at_bound": list(f.at_bound),
+            "fitted_to": "GNSS speed + IMU |f|" if f.uses_imu else "GNSS speed",
+            "model": f.model,
+            "imu_peak_g": pk.imu_peak_g,
+            "imu_line_stretch_peak_g": pk.imu_spike_g,
+            "imu_main_peak_g": pk.imu_main_g,
+            "imu_main_peak_g_smoothed": pk.imu_main_g_smoothed,
+            "model_main_peak_g_smoothed": pk.model_main_g_smoothed,
+            "model_line_stretch_peak_g": pk.model_spike_g,
+            "model_peak_at": pk.model_peak_at,
+            "main_peak_error": main_err,
+            "model_reproduces": _reproduces(main_err, pk),
+            "a_max_g_model": float(np.max(h.a_g)),
+            "a_max_g_model_slider_descent": h.slider_descent.a_max_g,
+            "a_max_g_model_smoothed": j.a_max_g_model_same_basis,
+            "a_max_g_measured": j.a_max_g_measured,
+            "a_max_g_measured_source": "IMU |f| - 1 g, main peak, mean over +/- half-width"
+            if j.imu is not None
+            else "GNSS -d|V|/dt",
+            "a_max_g_gnss": pk.gnss_a_max_g,
+            "a_max_g_model_gnss": pk.model_a_max_g_gnss,
+            "basis": "imu" if j.imu is not None else "gnss",
+            "imu_gnss_lag_s": j.imu_lag,
+            "t_max_s_measured": t_meas - t_sd,
+            "t_max_s_model": h.slider_descent.t_max,
+            "opening_duration_s": op.duration,
+            "model_opening_duration_s": h.t_end,
+            "model_slider_descent_s": h.slider_descent.t_f,
+            "speed_fitted": op.speed_kind,
+            "fit_rms_m_s": f.rms,
+            "fit_rms_imu_g": f.rms_imu_g,
+            "fit_points": f.n_points,
+            "fit_imu_points": f.n_imu_points,
+            "free_fall_a_rms_g": op.free_fall_a_rms_g,
+            "altitude_m": op.altitude_m,
+            "gnss_rows_filtered": op.n_filtered,
+            "smoothing": f"slope of a line over +/- {op.half_width:g} s (GNSS); mean over "
+            f"+/- {op.half_width:g} s (IMU)",
+            "canopy": self.canopy,
+            "inputs": {
+                "weight_n": j.given.weight,
+                "density_kg_m3": j.given.density,
+                "sigma0_m2": j.given.sigma0,
+                "sigma_f_m2": j.given.sigma_f,
+                "payload_drag_area_m2": j.payload_drag_area,
+            },
+            "sources": self.sources,
+            "defaults_used": defaults_used(self.sources),
+            "skipped_rows": {
+                "track": len(j.track.skipped),
+                "sensor": len(j.imu.skipped) if j.imu is not None else 0,
+                "examples": [f"line {s.line}: {s.reason}" for s in skipped[:5]],
+            },
+            "human": jump_human(j).to_dict(),
+            "notes": list(j.notes),
+        }
+
+
+#: Relative agreement under which a model peak "reproduces" a measured one [-].
+REPRODUCES_WITHIN = 0.2
+
+
+def _reproduces(main_err: float, pk) -> list[str]:
+    """Which measured peaks the model reproduces within REPRODUCES_WITHIN (same bases)."""
+    out = []
+    if math.isfinite(main_err) and abs(main_err) <= REPRODUCES_WITHIN:
+        out.append("main_peak")
+    spike = pk.imu_spike_g
+    if math.isfinite(spike) and abs(pk.model_spike_g - spike) <= REPRODUCES_WITHIN * spike:
+        out.append("line_stretch_spike")
+    return out
+
+
+def measured_deceleration(j) -> tuple[np.ndarray, np.ndarray, str]:
+    """The measured deceleration over the opening: (t [s, UTC POSIX], a [m/s^2], what it is).
+
+    IMU ``|f| - 1 g`` when a SENSOR.CSV was read, else minus the smoothed derivative of the GNSS
+    speed; from 0.5 s before the deployment to the end of the opening.
+    """
+    from chute.core.constants import G0
+    from chute.flysight.signals import (
+        imu_deceleration_g,
+        smoothed_derivative,
+        track_speed,
+    )
+
+    op = j.opening
+    if j.imu is not None:
+        t_all, a_all = j.imu.t, imu_deceleration_g(j.imu) * G0
+        kind = "IMU |f| - 1 g"
+    else:
+        v = track_speed(j.track, op.speed_kind, (op.wind_n, op.wind_e))
+        t_all, a_all = j.track.t, -smoothed_derivative(j.track.t, v, op.half_width)
+        kind = f"GNSS speed derivative (+/- {op.half_width:g} s)"
+    sel = (t_all >= op.t_deploy - 0.5) & (t_all <= op.t_end) & np.isfinite(a_all)
+    return t_all[sel], a_all[sel], kind
+
+
+def jump_human(j, **limits: Any):
+    """Human-factors metrics (:func:`chute.methods.human.human_metrics`) of a measured jump.
+
+    Line stretch is the fitted ``t_ls``, the end of the opening the detected one; the altitude
+    lost between them comes from the GNSS hMSL. ``limits``: ``onset_filter_hz``,
+    ``limit_opening_time`` [s], ``limit_altitude_loss`` [m].
+    """
+    from dataclasses import replace
+
+    from chute.methods.human import human_metrics
+
+    op, fit = j.opening, j.fit
+    t, a, kind = measured_deceleration(j)
+    h_ls, h_end = np.interp([fit.t_ls, op.t_end], j.track.t, j.track.h_msl)
+    h = human_metrics(
+        t,
+        a,
+        t_line_stretch=fit.t_ls,
+        t_open=op.t_end,
+        notes=(f"FlySight: {kind}; line stretch = fitted t_ls; end = detected end of opening",),
+        **limits,
+    )
+    return replace(h, altitude_loss_m=float(h_ls - h_end))
+
+
+def _parse_common(options: dict):
+    from chute.units import parse_dimensionless, parse_quantity
+
+    hw = parse_quantity(options.get("half_width") or "0.25 s", "--half-width", "time")
+    if not 0.05 <= hw <= 2.0:
+        raise InputError("--half-width", f"must be between 0.05 s and 2 s, got {hw:g} s")
+    leap = parse_quantity(options.get("leap_seconds") or "0 s", "--leap-seconds", "time")
+    if not 0.0 <= leap <= 60.0:
+        raise InputError("--leap-seconds", f"must be between 0 s and 60 s, got {leap:g} s")
+    k = options.get("k")
+    k = parse_dimensionless(k, "--k") if k is not None else None
+    if k is not None and not K_RANGE[0] <= k <= K_RANGE[1]:
+        raise InputError("--k", f"must be between {K_RANGE[0]:g} and {K_RANGE[1]:g}, got {k:g}")
+    speed = options.get("speed") or "total"
+    return hw, leap, k, speed
+
+
+K_RANGE = (1e-4, 10.0)
+
+
+def _sequence_base(fixed, options: dict):
+    """OpeningParameters of the whole-opening model for these fixed inputs (SI) and options."""
+    from chute.cli.common import cli_field
+    from chute.opening_scenario import resolve_opening
+
+    kw = {
+        "weight": f"{fixed.weight!r} N",
+        "density": f"{fixed.density!r} kg/m^3",
+        "sigma0": f"{fixed.sigma0!r} m^2",
+        "sigma_f": f"{fixed.sigma_f!r} m^2",
+        "v_ff": "50 m/s",  # placeholders: v_ff, t_ep and K are set from the jump
+        "t_ep": "1 s",
+        **{key: options[key] for key in SEQUENCE_KEYS if options.get(key) is not None},
+    }
+    if fixed.mass is not None:
+        kw["mass"] = f"{fixed.mass!r} kg"
+    try:
+        return resolve_opening(**kw)[1]
+    except InputError as exc:
+        raise cli_field(exc) from None
+
+
+def analyse_flysight(
+    track: str | os.PathLike,
+    sensor: str | os.PathLike | None = None,
+    *,
+    k_fixed: float | None = None,
+    density: float | None = None,
+    fit_imu: bool = True,
+    **options: Any,
+) -> FlysightReport:
+    """Analyse one FlySight jump: read, detect, fit the IPM, compare the peaks.
+
+    Parameters
+    ----------
+    track : path  FlySight 1 or 2 track CSV.
+    sensor : path, optional  FlySight 2 SENSOR.CSV (IMU).
+    k_fixed : float, optional  Hold K at this SI value (prediction mode) [-].
+    density : float, optional  Air density to use [kg/m^3] (prediction mode).
+    fit_imu : bool  Fit the IMU |f| with the GNSS speed (default True).
+    **options : str  The ``chute flysight`` options with underscores, as strings with units
+        (``weight``, ``canopy``, ``sigma0``, ``sigma_f``, ``area``, ``cd0``, ``cd_final``,
+        ``mass``, ``density``, ``altitude``, ``temperature_offset``, ``k``, ``speed``,
+        ``half_width``, ``leap_seconds``).
+
+    Raises
+    ------
+    InputError  Bad option or file; ModelError  no opening, or the fit cannot reach Sigma_f.
+    """
+    from chute.flysight.detect import detect_opening
+    from chute.flysight.jump import analyse_jump
+    from chute.flysight.signals import SPEEDS
+    from chute.io.flysight import read_sensor, read_track
+
+    unknown = sorted(set(options) - set(OPTION_KEYS))
+    if unknown:
+        raise InputError(unknown[0], f"unknown option; accepted: {', '.join(OPTION_KEYS)}")
+    hw, leap, k, speed = _parse_common(options)
+    if speed not in SPEEDS:
+        raise InputError("--speed", f"must be one of {', '.join(SPEEDS)}, got {speed!r}")
+    tr = read_track(track, "track")
+    imu = read_sensor(sensor, leap, "--sensor") if sensor is not None else None
+    op = detect_opening(tr, speed, imu=imu, half_width=hw)
+    fixed, sources, label = resolve_fixed(options, op.altitude_m, density)
+    kk = k_fixed if k_fixed is not None else k
+    model = options.get("model") or "ipm"
+    if model not in ("ipm", "sequence"):
+        raise InputError("--model", f"must be 'ipm' or 'sequence', got {model!r}")
+    seq_given = [key for key in SEQUENCE_KEYS if options.get(key) is not None]
+    if model == "ipm" and seq_given:
+        raise InputError(_option(seq_given[0]), "applies to --model sequence only")
+    sequence = _sequence_base(fixed, options) if model == "sequence" else None
+    j = analyse_jump(
+        tr, fixed, imu, speed=speed, k=kk, half_width=hw, opening=op, fit_imu=fit_imu,
+        sequence=sequence,
+    )  # fmt: skip
+    return FlysightReport(j, sources, label)

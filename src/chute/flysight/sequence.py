@@ -1,0 +1,79 @@
+"""The whole-opening model (:mod:`chute.core.opening.solve`) as the model of a FlySight fit.
+
+``chute flysight --model sequence`` fits t_ls, t_ep and K of the two-body sequence model (payload
+and canopy on elastic lines, the snatch at line stretch, early pressurization, slider descent by
+Eq. 6 on the canopy's airspeed, the surge to glide) instead of the two-stage IPM. The payload's
+specific force of that model, ``imu_g``, is what the IMU on the jumper reads, line-stretch spike
+included; its speed ``speed_p`` is what the GNSS reads. The path angle at line stretch is the
+measured one (velD over the horizontal speed at deployment) and the payload drag area the one
+measured in free fall; the other sequence inputs are the model's documented defaults unless
+given (docs/sequence.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from types import SimpleNamespace
+
+import numpy as np
+
+from chute.core import ipm
+
+
+class SequenceHistory:
+    """A sequence solve seen by the fit: ``speed(t_rel)`` [m/s], ``force_g(t_rel, f_pre)`` [g]
+    and the attributes the FlySight report reads (``t``, ``v``, ``a_g``, ``sigma``, ``t_end``,
+    ``v_ff``, ``t_ep``, ``v0``, ``slider_descent`` with ``r_p``, ``a_max_g``, ``t_max``, ``t_f``,
+    ``v_f``). Times since line stretch [s]."""
+
+    name = "sequence"
+
+    def __init__(self, sol, p) -> None:
+        self.sol, self.p = sol, p
+        self.t, self.v, self.a_g, self.sigma = sol.t, sol.speed_p, sol.decel_g, sol.sigma
+        self.t_end, self.v_ff, self.t_ep = sol.t_full, p.v_ff, p.t_ep
+        self.v0 = float(sol.at(p.t_ep)["speed_p"][0])
+        sd = sol.stage_of("slider_descent")
+        w = (p.m_p + p.m_c) * p.g
+        self.slider_descent = SimpleNamespace(
+            r_p=ipm.r_p(p.density, p.k, self.v0, w, p.g),
+            a_max_g=sd.peak_g,
+            t_max=sd.t_peak - p.t_ep,
+            t_f=sol.t_full - p.t_ep,
+            v_f=sol.v_f,
+        )
+
+    def _at(self, t_rel, key: str, before: float) -> np.ndarray:
+        t = np.atleast_1d(np.asarray(t_rel, float))
+        out = np.full(t.shape, before)
+        m = t >= 0
+        if np.any(m):
+            out[m] = self.sol.at(np.minimum(t[m], self.sol.t[-1]))[key]
+        return out
+
+    def speed(self, t_rel) -> np.ndarray:
+        """Payload speed at ``t_rel`` since line stretch [m/s] (v_ff before)."""
+        return self._at(t_rel, "speed_p", self.v_ff)
+
+    def force_g(self, t_rel, f_pre: float) -> np.ndarray:
+        """Payload |f| at ``t_rel`` [g] (``f_pre`` before line stretch)."""
+        return self._at(t_rel, "imu_g", f_pre)
+
+
+def sequence_model(base):
+    """``run(v_ff, t_ep, k) -> SequenceHistory`` on the :class:`OpeningParameters` ``base``."""
+    from chute.core.opening.solve import solve_opening
+
+    def run(v_ff: float, t_ep: float, k: float) -> SequenceHistory:
+        p = replace(base, v_ff=v_ff, t_ep=t_ep, k=k)
+        return SequenceHistory(solve_opening(p), p)
+
+    return run
+
+
+def path_angle(track, t: float) -> float:
+    """Path angle below the horizontal at time ``t`` from the GNSS velocity [rad]."""
+    vd = float(np.interp(t, track.t, track.vel_d))
+    vh = float(np.interp(t, track.t, track.horizontal_speed))
+    return math.atan2(max(vd, 0.0), vh)

@@ -1,0 +1,169 @@
+"""Configuration of a synthetic FlySight jump: FlysightJumpConfig and random_config.
+
+The parameters of one jump (jumper, canopy, opening stages, GNSS and IMU artefacts, clocks) and
+the seeded draw of them from ranges typical of sport openings. What each parameter does is in
+:mod:`chute.flysight.synth.generate` (the generator).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Start of the generated log (UTC POSIX): 2025-06-01T15:00:00Z (an arbitrary date).
+LOG_START_POSIX = 1748790000.0
+
+
+@dataclass(frozen=True)
+class FlysightJumpConfig:
+    """Parameters of one synthetic FlySight jump [SI]. Build it with :func:`random_config`.
+
+    Attributes
+    ----------
+    kind : str  ``"free_fall"`` or ``"hop_and_pop"``.
+    weight : float  Exit weight [N].
+    sigma0, sigma_f : float  Drag areas of early pressurization and full inflation [m^2].
+    k : float  Spreading-rate constant K of Eq. 6 [-].
+    t_ep : float  Early-pressurization time [s].
+    cda_jumper : float  Jumper's drag area in free fall [m^2].
+    cda_pc : float  Pilot chute and bag drag area before line stretch [m^2].
+    pc_jerk_g : float  Height of the three jerks of pilot-chute inflation and bag lift [g]
+        (real logs show |f| bumps of 0.5-1.5 g in the second before line stretch).
+    t_pc : float  Pilot-chute throw to line stretch [s].
+    delay : float  Exit to line stretch [s].
+    airspeed_exit : float  Aircraft airspeed at exit [m/s].
+    wind : float  Horizontal wind along the track [m/s].
+    heading : float  Track heading [rad] (splits x into north and east).
+    exit_altitude : float  Exit altitude MSL [m].
+    snatch_g : float  Height of the snatch spike [g].
+    snatch_duration : float  Its duration [s].
+    hdip : float  Depth of the horizontal-speed dip at line stretch [m/s].
+    dip_depth : float  Fraction of Sigma0 lost in the mid-opening dip [-].
+    dip_at, dip_width : float  Its centre after line stretch and its width [s].
+    osc_rel, osc_freq : float  Line oscillation: relative amplitude [-] and frequency [Hz].
+    sigma_glide, glide_ratio, tau_glide : float  Flying canopy drag area [m^2], L/D [-] and the
+        time constant of the surge [s].
+    gnss_rate : float  GNSS rate [Hz] (5 or 10).
+    gnss_tau : float  Receiver filter time constant [s].
+    s_acc : float  GNSS speed accuracy in steady flight [m/s].
+    n_startup : int  Poor-accuracy rows at the start of the log.
+    n_malformed : int  Rows with a malformed timestamp.
+    imu_noise : float  IMU noise per axis [g].
+    imu_motion : float  RMS of the jumper's own body motion seen by the IMU per axis [g]
+        (correlated over ~0.2 s; real free-fall logs scatter by 0.1-0.3 g about 1 g).
+    clock_offset : float  UTC minus sensor time [s].
+    clock_drift_ppm : float  Sensor clock rate error [ppm].
+    time_outlier : float  Error of the outlying $TIME row [s].
+    ride : float  Log time in the aircraft before exit [s].
+    seed : int  Seed of the noise generator.
+    """
+
+    kind: str
+    weight: float
+    sigma0: float
+    sigma_f: float
+    k: float
+    t_ep: float
+    cda_jumper: float
+    cda_pc: float
+    pc_jerk_g: float
+    t_pc: float
+    delay: float
+    airspeed_exit: float
+    wind: float
+    heading: float
+    exit_altitude: float
+    snatch_g: float
+    snatch_duration: float
+    hdip: float
+    dip_depth: float
+    dip_at: float
+    dip_width: float
+    osc_rel: float
+    osc_freq: float
+    sigma_glide: float
+    glide_ratio: float
+    tau_glide: float
+    gnss_rate: float
+    gnss_tau: float
+    s_acc: float
+    n_startup: int
+    n_malformed: int
+    imu_noise: float
+    imu_motion: float
+    clock_offset: float
+    clock_drift_ppm: float
+    time_outlier: float
+    ride: float
+    seed: int
+
+
+def random_config(
+    seed: int, kind: str | None = None, canopy_seed: int | None = None
+) -> FlysightJumpConfig:
+    """A jump drawn from ranges typical of sport openings (9-cell 120 ft^2, ~190 lbf).
+
+    Parameters
+    ----------
+    seed : int  Seed of the ``numpy.random.Generator`` that draws the parameters (and, through
+        ``FlysightJumpConfig.seed``, the noise).
+    kind : str, optional  Force ``"free_fall"`` or ``"hop_and_pop"`` (default: 60/40 at random).
+    canopy_seed : int, optional  Draw the jumper and canopy (weight, S, Sigma0, Sigma_f, K) from
+        this seed instead: jumps with the same ``canopy_seed`` are one jumper on one canopy
+        (a population to predict from a reference jump), differing in everything else.
+    """
+    rng = np.random.default_rng(seed)
+    if kind is None:
+        kind = "free_fall" if rng.random() < 0.6 else "hop_and_pop"
+    crng = rng if canopy_seed is None else np.random.default_rng([canopy_seed, 7])
+    area = 120.0 * 0.09290304 * crng.uniform(0.9, 1.1)  # S [m^2]
+    weight = crng.uniform(160.0, 220.0) * 4.4482216152605
+    rho_ref = 1.06
+    v_term = rng.uniform(47.0, 57.0)  # free-fall speed at about 1.5 km
+    sigma0 = area * crng.uniform(0.09, 0.14)
+    sigma_f = area * crng.uniform(2.2, 2.8)
+    k = float(np.exp(crng.uniform(np.log(0.005), np.log(0.06))))
+    return FlysightJumpConfig(
+        kind=kind,
+        weight=weight,
+        sigma0=sigma0,
+        sigma_f=sigma_f,
+        k=k,
+        t_ep=rng.uniform(0.3, 1.8),
+        cda_jumper=2.0 * weight / (rho_ref * v_term**2),
+        cda_pc=rng.uniform(0.02, 0.12),
+        pc_jerk_g=rng.uniform(0.3, 1.5),
+        t_pc=rng.uniform(0.4, 1.0),
+        delay=rng.uniform(25.0, 55.0) if kind == "free_fall" else rng.uniform(1.5, 5.0),
+        airspeed_exit=rng.uniform(35.0, 45.0),
+        wind=rng.uniform(-8.0, 8.0),
+        heading=rng.uniform(0.0, 2.0 * math.pi),
+        exit_altitude=rng.uniform(3500.0, 4200.0)
+        if kind == "free_fall"
+        else rng.uniform(1200.0, 1800.0),
+        snatch_g=rng.uniform(0.3, 1.5),
+        snatch_duration=rng.uniform(0.08, 0.2),
+        hdip=rng.uniform(1.0, 4.0),
+        dip_depth=rng.uniform(0.0, 0.9),
+        dip_at=rng.uniform(0.2, 0.6),
+        dip_width=rng.uniform(0.15, 0.4),
+        osc_rel=rng.uniform(0.05, 0.25),
+        osc_freq=rng.uniform(4.0, 8.0),
+        sigma_glide=rng.uniform(3.0, 4.5),
+        glide_ratio=rng.uniform(2.0, 3.0),
+        tau_glide=rng.uniform(0.6, 1.5),
+        gnss_rate=5.0 if rng.random() < 0.5 else 10.0,
+        gnss_tau=rng.uniform(0.05, 0.2),
+        s_acc=rng.uniform(0.2, 0.5),
+        n_startup=int(rng.integers(5, 40)),
+        n_malformed=int(rng.integers(0, 4)),
+        imu_noise=rng.uniform(0.01, 0.04),
+        imu_motion=rng.uniform(0.03, 0.15),
+        clock_offset=LOG_START_POSIX - rng.uniform(10.0, 30000.0),
+        clock_drift_ppm=rng.uniform(-30.0, 30.0),
+        time_outlier=rng.choice([-1.0, 1.0]) * rng.uniform(0.8, 1.2),
+        ride=rng.uniform(15.0, 40.0),
+        seed=int(rng.integers(0, 2**31)),
+    )

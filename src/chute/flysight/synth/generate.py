@@ -1,0 +1,310 @@
+"""Synthetic FlySight 2 jumps: a seeded generator of TRACK + SENSOR data with real-log artefacts.
+
+What is simulated
+-----------------
+A point-mass jumper in the vertical plane of the aircraft's track (x forward, z down), with a
+constant horizontal wind along x, integrated by a fixed-step RK4 (1 ms, numba) from exit to 20 s
+after full inflation. The specific force (non-gravitational force per unit mass, what an IMU
+reads) is
+
+- **free fall / hop-and-pop**: the jumper's drag ``1/2 rho CdA_j |V|^2 / m`` along ``-V/|V|``
+  (``V`` the air velocity), from an exit at the aircraft's airspeed, horizontal. A free fall
+  lasts long enough to reach a steady speed; a hop-and-pop deploys 1.5-5 s after exit;
+- **pilot chute and bag** (``t_pc`` to line stretch): an extra drag area ``cda_pc`` and three
+  short jerks of ``pc_jerk_g`` (pilot-chute inflation, pin, bag lift);
+- **line stretch** (``t_ls``, the truth of the deployment time): a half-sine **snatch spike**
+  along ``-V`` (amplitude ``snatch_g``, ``snatch_duration`` long) and a sideways doublet that
+  makes the **horizontal speed dip and recover** (``hdip``, as real logs show at line stretch);
+- **early pressurization** at ``Sigma0`` for ``t_ep``, with a **mid-opening dip** of the drag
+  (``dip_depth`` of Sigma0 removed over ``dip_width`` s, ``dip_at`` s after line stretch: the
+  deceleration falls below 0.5 g there, as on real openings between the snatch and the main peak);
+- **slider descent** by Eq. 6, ``d2Sigma/dt2 = K |V|^2``, from Sigma0 at rest to Sigma_f;
+- **surge to glide** after full inflation: the drag area relaxes from Sigma_f to the flying
+  canopy's ``sigma_glide`` and lift ``glide_ratio x sigma_glide`` perpendicular to ``V`` builds
+  up, both with time constant ``tau_glide``: the path turns toward a steady glide;
+- a **4-8 Hz line/riser oscillation**: the canopy drag times ``1 + osc_rel sin(2 pi f t)`` from
+  line stretch to the end of the surge.
+
+The air density follows the ISA troposphere with altitude. The GNSS sees the ground velocity
+through a first-order receiver filter (time constant ``gnss_tau``) plus white noise of
+``s_acc / sqrt(3)`` per axis, at 5 or 10 Hz; the log starts with **poor-accuracy start-up rows**
+(large sAcc, few satellites, wild velocities, among them a fake fast-fall-then-stop excursion) and
+carries a few **malformed timestamps** (``...:20.-002Z``). The IMU (about 13 Hz, jittered) reads
+the specific force plus white noise in a slowly turning sensor frame, on a sensor clock with an
+offset and a drift, tied to GPS time by 1 Hz ``$TIME`` rows of which one is **an outlier** (about
+1 s off).
+
+Truth (:class:`FlysightTruth`): the deployment (line stretch) time and speed, the kind of jump, the
+raw IMU peak over the opening, the parameters.
+
+This module holds the generator (:func:`generate_jump`) and its result types; the configuration
+and its random draw are in :mod:`chute.flysight.synth.config`, writing the files in
+:mod:`chute.flysight.synth.write` (all re-exported here).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from chute.core.constants import G0
+from chute.flysight.synth.config import (
+    LOG_START_POSIX,
+    FlysightJumpConfig,
+)
+
+#: FlySight 2 IMU period [s] (about 13 Hz, as on the shared SENSOR.CSV).
+IMU_PERIOD = 0.0769
+DT = 1e-3  # integration step [s]
+
+
+@dataclass(frozen=True)
+class FlysightTruth:
+    """What the generator put in, on the UTC POSIX clock [s] and in SI.
+
+    Attributes
+    ----------
+    kind : str  ``"free_fall"`` or ``"hop_and_pop"``.
+    t_exit, t_line_stretch, t_full : float  Exit, line stretch (= deployment), full inflation [s].
+    t_speed_floor : float  Time of the lowest 3-D ground speed after line stretch [s].
+    v_ff : float  3-D ground speed at line stretch [m/s].
+    v_ff_air : float  Airspeed at line stretch [m/s].
+    density : float  Air density at line stretch [kg/m^3].
+    altitude_m : float  Altitude MSL at line stretch [m].
+    imu_peak_g : float  Largest recorded |f| from line stretch - 0.5 s to the speed floor [g].
+    imu_main_peak_g : float  The same after the snatch spike (from line stretch + 0.35 s) [g].
+    spike_peak_g : float  Largest recorded |f| within 0.35 s of line stretch [g].
+    config : dict  The :class:`FlysightJumpConfig`.
+    """
+
+    kind: str
+    t_exit: float
+    t_line_stretch: float
+    t_full: float
+    t_speed_floor: float
+    v_ff: float
+    v_ff_air: float
+    density: float
+    altitude_m: float
+    imu_peak_g: float
+    imu_main_peak_g: float
+    spike_peak_g: float
+    config: dict = field(repr=False)
+
+
+@dataclass(frozen=True)
+class SyntheticFlysight:
+    """Arrays of one synthetic log (before formatting as text).
+
+    Attributes
+    ----------
+    gnss : dict  ``t`` (UTC POSIX), ``vel_n``, ``vel_e``, ``vel_d``, ``h_msl``, ``lat``, ``lon``,
+        ``h_acc``, ``v_acc``, ``s_acc``, ``num_sv`` arrays; ``malformed`` row indices.
+    imu : dict  ``t_sensor``, ``ax``, ``ay``, ``az``, ``wx``, ``wy``, ``wz``, ``temperature``.
+    time_rows : dict  ``t_sensor``, ``tow``, ``week`` of the $TIME rows.
+    truth : FlysightTruth
+    """
+
+    gnss: dict = field(repr=False)
+    imu: dict = field(repr=False)
+    time_rows: dict = field(repr=False)
+    truth: FlysightTruth
+
+
+def _isa_density(h: float) -> float:
+    """ISA troposphere density [kg/m^3] at altitude h [m] (valid below 11 km)."""
+    return 1.225 * (1.0 - 2.25577e-5 * h) ** 4.2559
+
+
+def generate_jump(cfg: FlysightJumpConfig) -> SyntheticFlysight:
+    """Simulate one jump and sample it as a FlySight 2 would (see the module docstring)."""
+    rng = np.random.default_rng(cfg.seed)
+    mass = cfg.weight / G0
+    t_exit = LOG_START_POSIX + cfg.ride
+    t_ls = t_exit + cfg.delay
+    p = np.array(
+        [
+            mass,
+            cfg.cda_jumper,
+            cfg.cda_pc,
+            t_ls - cfg.t_pc - t_exit,
+            t_ls - t_exit,
+            cfg.t_ep,
+            cfg.sigma0,
+            cfg.k,
+            cfg.sigma_f,
+            -1.0,  # t_full, set by the integrator
+            cfg.snatch_g * G0,
+            cfg.snatch_duration,
+            2.0 * cfg.hdip / 0.6,  # doublet amplitude for a dip of ~hdip over 0.6 s
+            0.6,
+            cfg.dip_depth,
+            cfg.dip_at,
+            cfg.dip_width,
+            cfg.osc_rel,
+            cfg.osc_freq,
+            cfg.sigma_glide,
+            cfg.glide_ratio,
+            cfg.tau_glide,
+            cfg.pc_jerk_g * G0,
+        ]
+    )
+    # Relative times inside the kernel keep float resolution at 1 ms steps.
+    t_end = cfg.delay + cfg.t_ep + 30.0
+    from chute.flysight.synth.kernel import integrator
+
+    integrate = integrator()
+    ts, us, ws, hs, fxs, fzs, _ = integrate(
+        p, cfg.airspeed_exit, 0.0, cfg.exit_altitude, 0.0, t_end, DT, cfg.k, cfg.sigma_f, G0
+    )
+    if p[9] < 0.0:
+        raise RuntimeError("synthetic jump never reached Sigma_f (K too small for 30 s)")
+    t_full = t_exit + p[9]
+    ts = ts + t_exit
+    ug = us + cfg.wind  # ground velocity along x
+    # Aircraft ride before exit: constant ground velocity, climbing slowly.
+    t_ride = np.arange(LOG_START_POSIX, t_exit, DT)
+    ug = np.concatenate([np.full(t_ride.size, cfg.airspeed_exit + cfg.wind), ug])
+    wg = np.concatenate([np.full(t_ride.size, -1.0), ws])
+    hh = np.concatenate([cfg.exit_altitude - 1.0 * (t_exit - t_ride), hs])
+    fx = np.concatenate([np.zeros(t_ride.size), fxs])
+    fz = np.concatenate([np.full(t_ride.size, -G0), fzs])
+    tt = np.concatenate([t_ride, ts])
+
+    # GNSS: first-order receiver filter of the ground velocity, then sampling and noise.
+    from scipy.signal import lfilter
+
+    alpha = DT / (cfg.gnss_tau + DT)
+
+    def filt(x):
+        return lfilter([alpha], [1.0, alpha - 1.0], x, zi=[x[0] * (1 - alpha)])[0]
+
+    uf, wf = filt(ug), filt(wg)
+    step = 1.0 / cfg.gnss_rate
+    tg = np.arange(LOG_START_POSIX, tt[-1], step)
+    idx = np.minimum(np.searchsorted(tt, tg), tt.size - 1)
+    speed = np.hypot(ug, wg)
+    dyn = np.abs(np.gradient(speed[idx], tg))  # sAcc grows with the dynamics, as on real logs
+    s_acc = cfg.s_acc + 0.03 * dyn + 0.05 * rng.random(tg.size)
+    sig_c = s_acc / math.sqrt(3.0)
+    n = tg.size
+    vx = uf[idx] + sig_c * rng.standard_normal(n)
+    vy = sig_c * rng.standard_normal(n)
+    vd = wf[idx] + sig_c * rng.standard_normal(n)
+    ch, sh = math.cos(cfg.heading), math.sin(cfg.heading)
+    vel_n, vel_e = vx * ch - vy * sh, vx * sh + vy * ch
+    h_msl = hh[idx] + 1.0 * rng.standard_normal(n)
+    num_sv = np.clip(np.round(14 + 2 * rng.standard_normal(n)), 8, 22)
+    h_acc = 2.0 + rng.random(n)
+    v_acc = 3.0 + rng.random(n)
+    # Start-up rows: poor accuracy and wild values, among them a fast-fall-then-stop excursion.
+    m = min(cfg.n_startup, n // 4)
+    s_acc[:m] = rng.uniform(3.0, 40.0, m)
+    num_sv[:m] = rng.integers(3, 6, m)
+    h_acc[:m] = rng.uniform(50.0, 600.0, m)
+    v_acc[:m] = rng.uniform(50.0, 600.0, m)
+    vel_n[:m] = rng.normal(0.0, 10.0, m)
+    vel_e[:m] = rng.normal(0.0, 10.0, m)
+    vd_junk = rng.normal(0.0, 3.0, m)
+    vd_junk[: m // 2] += 45.0
+    vel_d = vd.copy()
+    vel_d[:m] = vd_junk
+    h_msl[:m] += rng.normal(0.0, 80.0, m)
+    lat0, lon0 = 41.4, -88.8
+    north = np.cumsum(vel_n) * step
+    east = np.cumsum(vel_e) * step
+    lat = lat0 + north / 111_320.0
+    lon = lon0 + east / (111_320.0 * math.cos(math.radians(lat0)))
+    candidates = np.arange(m + 1, n - 1)
+    malformed = np.sort(rng.choice(candidates, size=cfg.n_malformed, replace=False))
+
+    # IMU: specific force in a slowly turning sensor frame, jittered ~13 Hz samples.
+    t_imu_utc = np.cumsum(np.full(int((tt[-1] - tt[0]) / IMU_PERIOD), IMU_PERIOD))
+    t_imu_utc = tt[0] + t_imu_utc + rng.uniform(-0.003, 0.003, t_imu_utc.size)
+    t_imu_utc = t_imu_utc[t_imu_utc < tt[-1]]
+    j = np.minimum(np.searchsorted(tt, t_imu_utc), tt.size - 1)
+    f_vec = np.stack([fx[j], np.zeros(j.size), fz[j]]) / G0  # [g], in the x-y-z frame
+    ang = np.cumsum(rng.normal(0.0, 0.05, (3, j.size)), axis=1)
+    from scipy.signal import lfilter as _lf
+
+    beta = IMU_PERIOD / 0.2  # body motion: first-order noise with a 0.2 s correlation time
+    motion = _lf([math.sqrt(2 * beta)], [1.0, beta - 1.0], rng.standard_normal((3, j.size)))
+    f_s = (
+        _rotate(f_vec, ang)
+        + cfg.imu_motion * motion
+        + cfg.imu_noise * rng.standard_normal((3, j.size))
+    )
+    rate = 1.0 + cfg.clock_drift_ppm * 1e-6
+    t_sensor = (t_imu_utc - cfg.clock_offset) / rate
+    t_time_utc = np.arange(math.ceil(tt[0]), tt[-1], 1.0)
+    gps = t_time_utc - 315964800.0  # no leap seconds, as chute reads it by default
+    week = np.floor(gps / 604800.0)
+    tow = gps - week * 604800.0
+    t_sensor_time = (t_time_utc - cfg.clock_offset) / rate
+    k_out = int(rng.integers(1, max(2, t_time_utc.size - 1)))
+    tow[k_out] += cfg.time_outlier
+
+    # Truth.
+    i_ls = int(np.searchsorted(tt, t_ls))
+    after = (tt >= t_ls) & (tt <= t_full + 10.0)
+    sp_g = np.hypot(ug, wg)
+    i_floor = int(np.flatnonzero(after)[np.argmin(sp_g[after])])
+    fmag = np.sqrt(np.sum(f_s**2, axis=0))
+    win = (t_imu_utc >= t_ls - 0.5) & (t_imu_utc <= tt[i_floor])
+    spike = (t_imu_utc >= t_ls - 0.5) & (t_imu_utc < t_ls + 0.35)
+    main = (t_imu_utc >= t_ls + 0.35) & (t_imu_utc <= tt[i_floor])
+    truth = FlysightTruth(
+        kind=cfg.kind,
+        t_exit=float(t_exit),
+        t_line_stretch=float(t_ls),
+        t_full=float(t_full),
+        t_speed_floor=float(tt[i_floor]),
+        v_ff=float(sp_g[i_ls]),
+        v_ff_air=float(np.hypot(us, ws)[int(np.searchsorted(ts, t_ls))]),
+        density=_isa_density(float(hh[i_ls])),
+        altitude_m=float(hh[i_ls]),
+        imu_peak_g=float(np.max(fmag[win])),
+        imu_main_peak_g=float(np.max(fmag[main])),
+        spike_peak_g=float(np.max(fmag[spike])),
+        config=asdict(cfg),
+    )
+    gnss = dict(
+        t=tg,
+        lat=lat,
+        lon=lon,
+        h_msl=h_msl,
+        vel_n=vel_n,
+        vel_e=vel_e,
+        vel_d=vel_d,
+        h_acc=h_acc,
+        v_acc=v_acc,
+        s_acc=s_acc,
+        num_sv=num_sv,
+        malformed=malformed,
+    )
+    gyro = rng.normal(0.0, 2.0, (3, j.size))
+    imu = dict(
+        t_sensor=t_sensor,
+        ax=f_s[0],
+        ay=f_s[1],
+        az=f_s[2],
+        wx=gyro[0],
+        wy=gyro[1],
+        wz=gyro[2],
+        temperature=np.full(j.size, 25.0),
+    )
+    return SyntheticFlysight(gnss, imu, dict(t_sensor=t_sensor_time, tow=tow, week=week), truth)
+
+
+def _rotate(v: np.ndarray, ang: np.ndarray) -> np.ndarray:
+    """Rotate each column of v (3 x n) by the Euler angles in ang (3 x n) [rad]."""
+    a, b, c = ang
+    ca, sa, cb, sb, cc, sc = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(c), np.sin(c)
+    x, y, z = v
+    # rotation about x by a, then y by b, then z by c
+    y, z = ca * y - sa * z, sa * y + ca * z
+    x, z = cb * x + sb * z, -sb * x + cb * z
+    x, y = cc * x - sc * y, sc * x + cc * y
+    return np.stack([x, y, z])

@@ -1,0 +1,287 @@
+"""Scenario inputs of the notebook-facing API: quantities with units in, SI inputs out.
+
+:func:`resolve_inputs` parses every dimensional input (a string with a unit or a pint Quantity;
+bare numbers are refused), fills the gaps from the canopy catalog or the paper's reference
+deployment, checks each value against :mod:`chute.envelope` and returns :class:`ResolvedInputs`
+with the source of every value. :mod:`chute.simulation` solves and diagnoses them (and re-exports both).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from chute import envelope
+from chute.catalog import defaults as catalog_defaults
+from chute.catalog import get_canopy, reference_scenario
+from chute.core.atmosphere import isa_density
+from chute.core.constants import G0
+from chute.core.inputs import sigma0_from_slider, sigma_f_from_area, v0_from_early_pressurization
+from chute.core.solve import IPMParameters
+from chute.errors import InputError, check_positive
+from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
+
+
+@dataclass(frozen=True)
+class ResolvedInputs:
+    """Inputs of one scenario after parsing and defaulting, in SI.
+
+    Attributes
+    ----------
+    params : IPMParameters  The slider-descent inputs.
+    v_ff : float or None  Free-fall speed at deployment [m/s] (None if v0 was given directly).
+    t_ep : float or None  Early-pressurization time [s] (None if v0 was given directly).
+    canopy : str  Catalog canopy whose values filled the gaps.
+    altitude : float or None  Altitude MSL [m] when density came from the ISA.
+    sources : dict  Input name -> where its value came from.
+    warnings : tuple of str  Inputs outside their usual range (:mod:`chute.envelope`).
+    """
+
+    params: IPMParameters
+    v_ff: float | None
+    t_ep: float | None
+    canopy: str
+    altitude: float | None
+    sources: dict = field(default_factory=dict, compare=False)
+    warnings: tuple[str, ...] = field(default=(), compare=False)
+
+
+def resolve_inputs(
+    canopy: str | None = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v0: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    dsigma0: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+) -> ResolvedInputs:
+    """Parse quantities with units, fill the gaps from the catalog, return SI inputs.
+
+    Parameters
+    ----------
+    canopy : str, optional  Catalog name (default: the reference scenario's Sabre 150).
+    weight : quantity, optional  Total weight (force, or mass times G0) [e.g. "205 lbf"].
+    mass : quantity, optional  Total mass [e.g. "93 kg"]; default weight / G0.
+    density : quantity, optional  Air density [e.g. "0.00211 slug/ft^3"]; or give ``altitude``.
+    altitude : quantity, optional  Altitude MSL for the ICAO standard atmosphere [e.g. "4000 ft"].
+    temperature_offset : quantity, optional  ISA temperature deviation [e.g. "10 K"], with altitude.
+    v0 : quantity, optional  Speed at the start of slider descent; or give v_ff and t_ep (Eq. 8).
+    v_ff : quantity, optional  Free-fall speed at deployment [e.g. "176 ft/s"].
+    t_ep : quantity, optional  Early-pressurization time [e.g. "1.18 s"].
+    k : number, optional  Spreading-rate constant K [-].
+    sigma0, sigma_f : quantity, optional  Drag areas before and after slider descent [e.g. "20 ft^2"].
+    dsigma0 : quantity, optional  Initial drag-area rate [e.g. "0 m^2/s"] (default 0).
+    area : quantity, optional  Canopy surface area S_f; then Sigma_f = cd_final x area.
+    cd_final : number, optional  C_D(t_f) for ``area`` [-] (default 2.5, the paper's 2-3).
+    slider_area : quantity, optional  Slider area; then Sigma0 = sigma0_factor x slider_area.
+    sigma0_factor : number, optional  Sigma0 / slider area [-] (default 6.5, the paper's 5-8).
+    gravity : quantity, optional  Local gravity [e.g. "9.81 m/s^2"] relating weight and mass
+        (default standard gravity G0).
+
+    Every value is checked against :mod:`chute.envelope`: impossible values raise InputError
+    naming the field; unusual ones are listed in ``warnings``.
+    """
+    ref = reference_scenario()
+    sources: dict[str, str] = {}
+    if canopy is not None and not isinstance(canopy, str):
+        raise InputError("canopy", f"expected a catalog name (a string), got {canopy!r:.60}")
+    cat = get_canopy(canopy if canopy is not None else ref.canopy)
+    sources["canopy"] = "option" if canopy is not None else "reference scenario"
+    use_ref = canopy is None or cat.name == ref.canopy
+
+    def pick(name, given, parse, fallback, fallback_source):
+        if given is not None:
+            sources[name] = "option"
+            return parse(given)
+        sources[name] = fallback_source
+        return fallback
+
+    warn: list[str] = []
+    g_loc = G0
+    if gravity is not None:
+        g_loc = parse_quantity(gravity, "gravity", "acceleration")
+        warn += envelope.check_all({"gravity": (g_loc, "gravity")})
+        sources["gravity"] = "option"
+    w = pick(
+        "weight", weight, lambda q: parse_weight(q, "weight", g_loc), None, "reference scenario"
+    )
+    if w is not None:
+        warn += envelope.check_all({"weight": (w, "weight")})
+    m = parse_mass(mass, "mass", g_loc) if mass is not None else None
+    if m is not None:
+        sources["mass"] = "option"
+        warn += envelope.check_all({"mass": (m, "mass")})
+    if w is None:
+        w = m * g_loc if m is not None else ref.weight
+        if m is not None:
+            sources["weight"] = "mass x G0" if gravity is None else "mass x gravity"
+    elif m is not None:
+        gw = envelope.check_gravity(w, m, g_loc, "mass", "gravity" if gravity else "")
+        warn += [gw] if gw else []
+    if m is None and gravity is not None:
+        m = w / g_loc
+
+    if density is not None and altitude is not None:
+        raise InputError("density", "give density or altitude, not both")
+    alt = None
+    if density is not None:
+        if temperature_offset is not None:
+            raise InputError("temperature_offset", "applies to altitude, not to a given density")
+        rho = parse_quantity(density, "density", "density")
+        warn += envelope.check_all({"density": (rho, "density")})
+        sources["density"] = "option"
+    elif altitude is not None:
+        alt = parse_quantity(altitude, "altitude", "length")
+        d_t = 0.0
+        if temperature_offset is not None:
+            d_t = parse_quantity(temperature_offset, "temperature_offset", "temperature_difference")
+        warn += envelope.check_all(
+            {"altitude": (alt, "altitude"), "temperature_offset": (d_t, "temperature_offset")}
+        )
+        try:
+            rho = isa_density(alt, d_t)
+        except ValueError as exc:
+            raise InputError("altitude", str(exc)) from None
+        sources["density"] = f"ICAO standard atmosphere at {alt:.6g} m, ISA{d_t:+g} K"
+    else:
+        if temperature_offset is not None:
+            raise InputError("temperature_offset", "needs altitude")
+        rho = ref.density
+        sources["density"] = "reference scenario"
+
+    catalog_src = f"catalog {cat.name}"
+    s0_default = ref.sigma0 if use_ref else cat.sigma0_m2
+    s0_source = "reference scenario" if use_ref else catalog_src
+    coeff = catalog_defaults()
+    from_slider = _area_from(
+        slider_area,
+        "slider_area",
+        sigma0,
+        "sigma0",
+        sigma0_factor,
+        "sigma0_factor",
+        coeff["sigma0_over_slider_area"],
+        sigma0_from_slider,
+        warn,
+    )
+    if from_slider is not None:
+        s0_default, factor = from_slider
+        s0_source = f"slider area x {factor:g} (Input Parameters: Sigma0 is 5-8 slider areas)"
+    sf_default, sf_source = cat.sigma_f_m2, catalog_src
+    from_area = _area_from(
+        area,
+        "area",
+        sigma_f,
+        "sigma_f",
+        cd_final,
+        "cd_final",
+        coeff["cd_final"],
+        sigma_f_from_area,
+        warn,
+    )
+    if from_area is not None:
+        sf_default, cd = from_area
+        sf_source = f"C_D(t_f) {cd:g} x area (Final Drag Area)"
+    s0 = pick(
+        "sigma0", sigma0, lambda q: parse_quantity(q, "sigma0", "area"), s0_default, s0_source
+    )
+    sf = pick(
+        "sigma_f", sigma_f, lambda q: parse_quantity(q, "sigma_f", "area"), sf_default, sf_source
+    )
+    kk = pick("k", k, lambda q: parse_dimensionless(q, "k"), cat.k, catalog_src)
+    ds0 = 0.0
+    if dsigma0 is not None:
+        ds0 = parse_quantity(dsigma0, "dsigma0", "area_rate")
+        sources["dsigma0"] = "option"
+    given = {
+        "sigma0": (s0, "slider_area" if slider_area is not None else "sigma0"),
+        "sigma_f": (sf, "area" if area is not None else "sigma_f"),
+        "k": (kk, "k"),
+        "dsigma0": (ds0, "dsigma0"),
+    }
+    warn += envelope.check_all(given)
+
+    for name, value in (("weight", w), ("density", rho), ("sigma0", s0)):
+        check_positive(name, value)
+    if kk == 0.0 and ds0 == 0.0:
+        raise InputError("k", "must be > 0: with K = 0 and dSigma/dt(0) = 0 the canopy never opens")
+
+    if v0 is not None:
+        if v_ff is not None or t_ep is not None:
+            raise InputError("v0", "give v0, or v_ff and t_ep (Eq. 8), not both")
+        v0_si = parse_quantity(v0, "v0", "speed")
+        warn += envelope.check_all({"v0": (v0_si, "v0")})
+        sources["v0"] = "option"
+        vff_si = tep_si = None
+    else:
+        vff_si = pick(
+            "v_ff",
+            v_ff,
+            lambda q: parse_quantity(q, "v_ff", "speed"),
+            ref.v_ff,
+            "reference scenario",
+        )
+        tep_si = pick(
+            "t_ep",
+            t_ep,
+            lambda q: parse_quantity(q, "t_ep", "time"),
+            ref.t_ep,
+            "reference scenario",
+        )
+        warn += envelope.check_all({"v_ff": (vff_si, "v_ff"), "t_ep": (tep_si, "t_ep")})
+        v0_si = v0_from_early_pressurization(vff_si, tep_si, s0, w, rho, m)
+        sources["v0"] = "Eq. (8) from v_ff and t_ep"
+        try:  # a derived v0 out of range is the inputs' doing: say so, do not refuse
+            _warn(warn, envelope.check("v0", v0_si, "Eq. 8's v0"))
+        except InputError:
+            warn.append(
+                f"Eq. 8's v0 = {v0_si:.6g} m/s from v_ff, t_ep, Sigma0 and W is beyond "
+                f"{envelope.ENVELOPE['v0'].high:g} m/s, where the IPM's incompressible air fails"
+            )
+    if sf <= s0:
+        field_f = "sigma_f" if sigma_f is not None else ("area" if area is not None else "sigma0")
+        raise InputError(
+            field_f, f"Sigma_f = {sf:.6g} m^2 must be greater than Sigma0 = {s0:.6g} m^2"
+        )
+    params = IPMParameters(w, rho, v0_si, kk, s0, sf, mass=m, dsigma0=ds0)
+    warn += envelope.check_dimensionless(params.r_p, params.z0, sf / s0)
+    return ResolvedInputs(params, vff_si, tep_si, cat.name, alt, sources, tuple(warn))
+
+
+def _area_from(
+    base, base_field, direct, direct_field, coeff, coeff_field, default_coeff, combine, warn
+):
+    """A drag area derived from another area and a coefficient, e.g. Sigma_f = C_D(t_f) x area.
+
+    Returns ``(value [m^2], coefficient)``, or None when ``base`` is not given. Refuses the
+    derived value beside the direct one, and a coefficient without its base area.
+    """
+    if base is None:
+        if coeff is not None:
+            raise InputError(coeff_field, f"needs {base_field}")
+        return None
+    if direct is not None:
+        raise InputError(base_field, f"give {direct_field} or {base_field}, not both")
+    c = default_coeff
+    if coeff is not None:
+        c = parse_dimensionless(coeff, coeff_field)
+        _warn(warn, envelope.check(coeff_field, c))
+    base_si = parse_quantity(base, base_field, "area")
+    _warn(warn, envelope.check(base_field, base_si))
+    return combine(base_si, c), c
+
+
+def _warn(warn: list[str], message: str | None) -> None:
+    if message:
+        warn.append(message)

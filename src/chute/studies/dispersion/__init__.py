@@ -1,0 +1,1 @@
+"""chute.studies.dispersion.run."""

@@ -1,0 +1,218 @@
+"""Units at the edge of the dispersion and design studies: scenario strings -> SI specs.
+
+A scenario is the keywords of :func:`chute.simulation.resolve_inputs` (quantities with units), any of
+which (see :data:`chute.studies.dispersion.run.INPUTS`) may instead hold a distribution string
+(:mod:`chute.studies.dispersion.distributions`). The fixed values and each distribution's median are
+resolved once by resolve_inputs (same defaults, same checks, same messages as ``chute
+simulate``); the samples then follow the same rules in SI (:func:`scenario_arrays`).
+
+Accelerations (``--limit``, ``--target``) are written in g (standard gravity, ``"5 g"``: in
+this context ``g`` is g0 = 9.80665 m/s^2, not the gram) or in any acceleration unit
+(``"49 m/s^2"``, ``"160 ft/s^2"``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from chute.core.constants import G0
+from chute.errors import InputError
+from chute.studies.dispersion.distributions import looks_like_distribution, parse_distribution
+from chute.studies.dispersion.spec import INPUTS, Nominal, make_spec
+
+#: dimension -> SI unit written when a median is handed to resolve_inputs
+_SI_TEXT = {
+    "force": "N",
+    "mass": "kg",
+    "density": "kg/m^3",
+    "length": "m",
+    "temperature_difference": "delta_degC",
+    "speed": "m/s",
+    "time": "s",
+    "area": "m^2",
+}
+
+
+def option(name: str) -> str:
+    """CLI spelling of a scenario keyword (``v_ff`` -> ``--v-ff``)."""
+    return "--" + name.replace("_", "-")
+
+
+def value_parser(name: str):
+    """``(value, field) -> float [SI]`` for a scenario input (refuses missing or wrong units)."""
+    from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
+
+    dim = INPUTS[name]
+    if dim == "force":
+        return parse_weight
+    if dim == "mass":
+        return parse_mass
+    if dim == "dimensionless":
+        return parse_dimensionless
+    return lambda v, f: parse_quantity(v, f, dim)
+
+
+def si_text(name: str, value: float) -> Any:
+    """An SI value written back as a quantity string resolve_inputs accepts."""
+    dim = INPUTS[name]
+    return value if dim == "dimensionless" else f"{value!r} {_SI_TEXT[dim]}"
+
+
+def parse_acceleration_g(value: Any, field: str) -> float:
+    """An acceleration in g (``"5 g"`` is 5 g0; ``"49 m/s^2"``) [g]."""
+    from chute.units import ureg
+
+    text = str(value).strip()
+    parts = text.split()
+    if len(parts) == 2 and parts[1] in ("g", "G", "g0", "g_0"):
+        text = f"{parts[0]} g_0"
+    reg = ureg()
+    try:
+        q = reg.Quantity(text)
+    except Exception:
+        raise InputError(
+            field, f"cannot read {value!r}: expected e.g. '5 g' or '49 m/s^2'"
+        ) from None
+    if not isinstance(q, reg.Quantity) or q.dimensionless:
+        raise InputError(field, f"needs a unit, e.g. '5 g' or '49 m/s^2'; got {value!r}")
+    if not q.check("[acceleration]"):
+        raise InputError(
+            field, f"{value!r} is not an acceleration; expected e.g. '5 g' or '49 m/s^2'"
+        )
+    g = float(q.to("m/s^2").magnitude) / G0
+    if not math.isfinite(g):
+        raise InputError(field, f"must be finite, got {value!r}")
+    return g
+
+
+def split_scenario(scenario: dict[str, Any]):
+    """(fixed keywords for resolve_inputs with medians substituted, {name: Distribution})."""
+    fixed, dists = {}, {}
+    for name, value in scenario.items():
+        if value is None:
+            continue
+        if looks_like_distribution(value):
+            if name not in INPUTS:
+                raise InputError(option(name), "cannot hold a distribution")
+            d = parse_distribution(value, option(name), value_parser(name))
+            dists[name] = d
+            fixed[name] = si_text(name, d.median())
+        else:
+            fixed[name] = value
+    return fixed, dists
+
+
+def resolve_nominal(fixed: dict[str, Any]) -> Nominal:
+    """The nominal scenario [SI] through :func:`chute.simulation.resolve_inputs`."""
+    from chute.cli.common import cli_field
+    from chute.scenario import resolve_inputs
+    from chute.units import parse_quantity
+
+    try:
+        r = resolve_inputs(**fixed)
+    except InputError as exc:
+        raise cli_field(exc) from None
+    p = r.params
+    if p.dsigma0 != 0.0:
+        raise InputError(
+            "--dsigma0", "dispersion and design solve with dSigma/dt(0) = 0 (the batch solver)"
+        )
+    d_t = 0.0
+    if fixed.get("temperature_offset") is not None:
+        d_t = parse_quantity(
+            fixed["temperature_offset"], "--temperature-offset", "temperature_difference"
+        )
+    return Nominal(
+        weight=p.weight,
+        mass=p.mass,
+        density=p.density,
+        v0=p.v0,
+        v_ff=r.v_ff,
+        t_ep=r.t_ep,
+        k=p.k,
+        sigma0=p.sigma0,
+        sigma_f=p.sigma_f,
+        altitude=r.altitude,
+        temperature_offset=d_t,
+        weight_given=fixed.get("weight") is not None or fixed.get("mass") is None,
+    )
+
+
+def parse_rank_correlation(items) -> dict[tuple[str, str], float]:
+    """``["weight,v_ff=0.5", ...]`` or ``{"weight,v_ff": 0.5}`` -> {(a, b): rho}."""
+    out: dict[tuple[str, str], float] = {}
+    pairs = (
+        items.items() if isinstance(items, dict) else (str(s).split("=", 1) for s in items or [])
+    )
+    for pair in pairs:
+        try:
+            key, rho = pair
+            a, b = (x.strip().replace("-", "_") for x in str(key).split(","))
+            out[(a, b)] = float(rho)
+        except ValueError:
+            raise InputError(
+                "--rank-correlation", f"expected 'NAME,NAME=RHO', got {pair!r}"
+            ) from None
+    return out
+
+
+def spec_from_scenario(
+    scenario: dict[str, Any],
+    *,
+    n: int,
+    seed: int = 0,
+    limits: list | tuple = (),
+    rank_correlation=None,
+    percentiles=None,
+    altitude_loss: bool = True,
+):
+    """A :class:`~chute.studies.dispersion.run.DispersionSpec` from scenario strings.
+
+    Parameters
+    ----------
+    scenario : dict  resolve_inputs keywords; values are quantities or distribution strings.
+    n, seed : int  Samples, seed.
+    limits : list  Exceedance limits, accelerations (``"5 g"``).
+    rank_correlation : list of 'A,B=RHO' or dict, optional  Spearman rank correlations.
+    percentiles : tuple of float, optional  Percentiles reported (default 50, 90, 99, 99.9).
+    altitude_loss : bool  Compute the altitude lost during the opening (default True).
+    """
+    fixed, dists = split_scenario(scenario)
+    nominal = resolve_nominal(fixed)
+    kw = {} if percentiles is None else {"percentiles": tuple(percentiles)}
+    kw["altitude_loss"] = altitude_loss
+    return make_spec(
+        nominal,
+        dists,
+        n=n,
+        seed=seed,
+        limits_g=tuple(parse_acceleration_g(x, "--limit") for x in limits),
+        rank_correlation=parse_rank_correlation(rank_correlation) if rank_correlation else None,
+        **kw,
+    )
+
+
+def load_config(path: str) -> dict[str, Any]:
+    """Read a dispersion TOML file: ``[scenario]`` name = "quantity or distribution", ``n``,
+    ``seed``, ``limits = ["5 g", ...]``, ``chunk_size``, ``sensitivity_n``, ``human_n``,
+    ``[rank_correlation]`` "a,b" = rho."""
+    from chute.studies.sweep_config import read_toml
+
+    allowed = {
+        "scenario",
+        "n",
+        "seed",
+        "limits",
+        "chunk_size",
+        "sensitivity_n",
+        "human_n",
+        "rank_correlation",
+    }
+    data = read_toml(path)
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise InputError(
+            f"--config {unknown[0]}", f"unknown key; expected one of {sorted(allowed)}"
+        )
+    return data

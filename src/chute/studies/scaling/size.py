@@ -1,0 +1,239 @@
+"""Size scaling around a reference deployment (the paper's Eqs. 14-20 and Fig. 10).
+
+All construction lengths of chute 1 are multiplied by sigma to give chute 2. Following the paper
+("Size Scaling"): ``Sigma0 -> sigma^2 Sigma0``, ``Sigma_f -> sigma^2 Sigma_f``, ``K -> sigma^3 K``
+(Eq. 14), and
+
+- **nominal** openings: ``t_ep -> sigma t_ep`` with the same v_ff, W and rho, v0 from Eq. (8);
+- **instant** openings (line dumps): ``v0 = v_ff`` for both chutes.
+
+Two methods: ``"power_law"`` (Eqs. 15-16, or 17-18 for instant openings, with the paper's
+exponents; v0 from Eq. 8) and ``"simulation"`` (full IPM solves of both designs). The paper's
+reference set states v0 = 125 ft/s, but Eq. (8) with its inputs gives 128.2 ft/s; both chutes'
+v0 come from Eq. (8) here so that the ratios are those of one consistent model (a ratio of 1 at
+sigma = 1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from chute.core import scaling
+from chute.core.inputs import v0_from_early_pressurization
+from chute.core.ipm import terminal_speed
+from chute.core.solve import IPMParameters, IPMSolution, solve_ipm
+from chute.errors import InputError
+
+OPENINGS = ("nominal", "instant")
+METHODS = ("power_law", "simulation")
+
+
+@dataclass(frozen=True)
+class ReferenceDeployment:
+    """A deployment described from free fall: Eq. (8) inputs plus the IPM's inputs, in SI.
+
+    Attributes
+    ----------
+    weight : float  Total suspended weight W [N].
+    density : float  Air density rho [kg/m^3].
+    v_ff : float  Free-fall speed at the start of early pressurization [m/s].
+    t_ep : float  Early-pressurization time [s].
+    k : float  Spreading-rate constant K [-].
+    sigma0 : float  Drag area before slider descent [m^2].
+    sigma_f : float  Drag area at the end of slider descent [m^2].
+    mass : float or None  Total mass [kg] (None: W / G0).
+    """
+
+    weight: float
+    density: float
+    v_ff: float
+    t_ep: float
+    k: float
+    sigma0: float
+    sigma_f: float
+    mass: float | None = None
+
+    def v0(self, opening: str = "nominal") -> float:
+        """Speed at the start of slider descent [m/s]: Eq. (8), or v_ff for an instant opening."""
+        if opening == "instant":
+            return self.v_ff
+        return v0_from_early_pressurization(
+            self.v_ff, self.t_ep, self.sigma0, self.weight, self.density, self.mass
+        )
+
+    @property
+    def v_t(self) -> float:
+        """Terminal speed under Sigma0 [m/s]."""
+        return terminal_speed(self.weight, self.density, self.sigma0)
+
+    def parameters(self, opening: str = "nominal") -> IPMParameters:
+        """The IPM inputs of this deployment."""
+        return IPMParameters(
+            self.weight,
+            self.density,
+            self.v0(opening),
+            self.k,
+            self.sigma0,
+            self.sigma_f,
+            mass=self.mass,
+        )
+
+    def scaled(self, sigma: float) -> ReferenceDeployment:
+        """The same design with all lengths times sigma (Sigma ~ sigma^2, t_ep ~ sigma, K ~ sigma^3)."""
+        sigma = _check_sigma(sigma)
+        return replace(
+            self,
+            t_ep=self.t_ep * sigma,
+            k=float(scaling.k_size_scaled(self.k, sigma)),
+            sigma0=self.sigma0 * sigma**2,
+            sigma_f=self.sigma_f * sigma**2,
+        )
+
+
+def default_reference() -> ReferenceDeployment:
+    """The catalog's reference deployment (the paper's Sabre 150, standard brakes)."""
+    from chute.scenario import resolve_inputs
+
+    return from_resolved(resolve_inputs())
+
+
+def from_resolved(resolved) -> ReferenceDeployment:
+    """A :class:`ReferenceDeployment` from :class:`chute.simulation.ResolvedInputs` (needs v_ff, t_ep)."""
+    p = resolved.params
+    if resolved.v_ff is None or resolved.t_ep is None:
+        raise InputError("v0", "size scaling needs v_ff and t_ep (Eq. 8), not v0 directly")
+    return ReferenceDeployment(
+        p.weight, p.density, resolved.v_ff, resolved.t_ep, p.k, p.sigma0, p.sigma_f, p.mass
+    )
+
+
+def _check_sigma(sigma: float) -> float:
+    sigma = float(sigma)
+    if not (np.isfinite(sigma) and sigma > 0.0):
+        raise InputError("sigma", f"the scale factor must be a finite number > 0, got {sigma!r}")
+    return sigma
+
+
+@dataclass(frozen=True)
+class SizeScalingPoint:
+    """Chute 2 (lengths x sigma) relative to chute 1, by one method.
+
+    Attributes
+    ----------
+    sigma : float  Length scale factor [-].
+    opening : str  ``"nominal"`` or ``"instant"``.
+    method : str  ``"power_law"`` (Eqs. 15-18) or ``"simulation"`` (full IPM solves).
+    v0_ratio : float  v0 of chute 2 over chute 1 [-].
+    a_max_ratio : float  Peak deceleration ratio [-].
+    t_max_ratio : float  Time-of-peak ratio [-].
+    v0 : float  v0 of chute 2 [m/s].
+    a_max_g : float  Peak deceleration of chute 2 [g] (power law: ratio x simulated chute 1).
+    t_max : float  Time of the peak of chute 2 [s] (power law: ratio x simulated chute 1).
+    a_max_location : str  Where the simulated peak of chute 2 is (``""`` for the power law).
+    """
+
+    sigma: float
+    opening: str
+    method: str
+    v0_ratio: float
+    a_max_ratio: float
+    t_max_ratio: float
+    v0: float
+    a_max_g: float
+    t_max: float
+    a_max_location: str = ""
+
+    def to_dict(self) -> dict:
+        """Plain dictionary (for JSON)."""
+        return dict(self.__dict__)
+
+
+def _solve(ref: ReferenceDeployment, opening: str, rtol: float) -> IPMSolution:
+    return solve_ipm(ref.parameters(opening), rtol=rtol, n_samples=2)
+
+
+def size_scaling(
+    sigmas,
+    reference: ReferenceDeployment | None = None,
+    openings=OPENINGS,
+    methods=METHODS,
+    rtol: float = 1e-10,
+) -> list[SizeScalingPoint]:
+    """Size-scaling ratios of chute 2 (lengths x sigma) to chute 1, for each sigma.
+
+    Parameters
+    ----------
+    sigmas : float or sequence of float  Length scale factors [-], > 0.
+    reference : ReferenceDeployment, optional  Chute 1 (default: :func:`default_reference`).
+    openings : sequence of str  Among ``"nominal"``, ``"instant"``.
+    methods : sequence of str  Among ``"power_law"``, ``"simulation"``.
+    rtol : float  Solver tolerance of the simulations.
+
+    Returns
+    -------
+    list of SizeScalingPoint  Ordered by sigma, then opening, then method.
+    """
+    ref = default_reference() if reference is None else reference
+    sig = [_check_sigma(s) for s in np.atleast_1d(np.asarray(sigmas, dtype=float))]
+    for o in openings:
+        if o not in OPENINGS:
+            raise InputError("opening", f"must be one of {', '.join(OPENINGS)}, got {o!r}")
+    for m in methods:
+        if m not in METHODS:
+            raise InputError("method", f"must be one of {', '.join(METHODS)}, got {m!r}")
+    base = {o: _solve(ref, o, rtol) for o in openings}
+    out: list[SizeScalingPoint] = []
+    for s in sig:
+        chute2 = ref.scaled(s)
+        for o in openings:
+            b = base[o]
+            v0_1, v0_2 = ref.v0(o), chute2.v0(o)
+            for m in methods:
+                if m == "power_law":
+                    if o == "instant":  # Eqs. 17-18
+                        ar = float(scaling.a_max_instant_scaled(1.0, s))
+                        tr = float(scaling.t_max_instant_scaled(1.0, s))
+                    else:  # Eqs. 15-16
+                        ar = float(scaling.a_max_size_scaled(1.0, v0_1, v0_2, s))
+                        tr = float(scaling.t_max_size_scaled(1.0, v0_1, v0_2, s))
+                    out.append(
+                        SizeScalingPoint(
+                            s, o, m, v0_2 / v0_1, ar, tr, v0_2, ar * b.a_max_g, tr * b.t_max
+                        )
+                    )
+                else:
+                    sol = _solve(chute2, o, rtol)
+                    out.append(
+                        SizeScalingPoint(
+                            s,
+                            o,
+                            m,
+                            v0_2 / v0_1,
+                            sol.a_max / b.a_max,
+                            sol.t_max / b.t_max,
+                            v0_2,
+                            sol.a_max_g,
+                            sol.t_max,
+                            sol.a_max_location,
+                        )
+                    )
+    return out
+
+
+def large_sigma_limit(sigmas, reference: ReferenceDeployment | None = None) -> dict:
+    """Eqs. (19)-(20): the large-sigma limit of nominal size scaling (v0_2 -> v_T2 = v_T1/sigma).
+
+    Returns
+    -------
+    dict  ``{"sigma", "a_max_ratio", "t_max_ratio"}`` arrays [-].
+    """
+    ref = default_reference() if reference is None else reference
+    s = np.asarray(sigmas, dtype=float)
+    v0_1, v_t = ref.v0("nominal"), ref.v_t
+    return {
+        "sigma": s,
+        "a_max_ratio": scaling.a_max_large_sigma(1.0, v0_1, v_t, s),
+        "t_max_ratio": scaling.t_max_large_sigma(1.0, v0_1, v_t, s),
+    }

@@ -1,0 +1,262 @@
+"""FlySight opening detection and IPM fit: recovery of known parameters from synthetic FlySight-like
+data, and the shared samples (deployment inside the opening visible in the data, IMU/GNSS clock
+agreement, fitted line stretch vs the IMU snatch spike, CLI JSON)."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from chute.catalog import get_canopy, reference_scenario
+from chute.cli.main import main
+from chute.core.atmosphere import isa_density
+from chute.core.ipm import terminal_speed
+from chute.errors import ModelError
+from chute.flysight.detect import detect_opening
+from chute.flysight.fit import FixedInputs, fit_opening, model_speed
+from chute.flysight.jump import analyse_jump
+from chute.flysight.signals import smoothed_derivative, track_speed
+from chute.io.flysight import read_sensor, read_track
+from chute.io.flysight_parse import parse_utc
+from chute.io.flysight_records import GnssTrack
+
+DATA = Path(__file__).parents[1] / "data" / "flysight"
+FS2_TRACK = DATA / "ssscoring-fs2" / "TRACK.CSV"
+FS2_SENSOR = DATA / "ssscoring-fs2" / "SENSOR.CSV"
+FS1 = sorted((DATA / "ssscoring-fs1").glob("*.[cC][sS][vV]"))
+
+
+def _reference_inputs(density=None) -> FixedInputs:
+    ref = reference_scenario()
+    can = get_canopy(ref.canopy)
+    return FixedInputs(ref.weight, density or ref.density, ref.sigma0, can.sigma_f_m2)
+
+
+def test_smoothed_derivative_exact_on_polynomials():
+    # A straight-line fit gives the exact slope of a line, and of a parabola at the centre of a
+    # symmetric window (the quadratic term is orthogonal to t there).
+    rng = np.random.default_rng(4)
+    t = np.cumsum(rng.uniform(0.08, 0.3, 60))
+    np.testing.assert_allclose(smoothed_derivative(t, 3.0 - 2.5 * t, 0.25), -2.5, rtol=1e-10)
+    tu = np.arange(0, 5, 0.1)
+    d = smoothed_derivative(tu, tu**2, 0.25)
+    np.testing.assert_allclose(d[5:-5], 2 * tu[5:-5], rtol=1e-9)
+
+
+def _synthetic_track(t_ep, k, c, v_ff=55.0, noise=0.0, seed=0, rate=10.0) -> tuple:
+    """velN/velE/velD at ``rate`` Hz from the two-stage model, with the glide starting at the end
+    of slider descent (horizontal speed growing 5 m/s per s while |V| follows the model)."""
+    t_ls = parse_utc("2024-09-17T19:26:01.600Z") + 0.037  # line stretch between two samples
+    tt = np.arange(-6.0, 10.0, 1.0 / rate)
+    v, hist = model_speed(tt, v_ff, t_ep, k, c, rtol=1e-12)
+    vh = np.clip(5.0 * (tt - hist.t_end), 0.0, None)
+    vh = np.minimum(vh, 0.8 * v)
+    rng = np.random.default_rng(seed)
+    vn = vh + noise * rng.standard_normal(tt.size)
+    ve = noise * rng.standard_normal(tt.size)
+    vd = np.sqrt(v**2 - vh**2) + noise * rng.standard_normal(tt.size)
+    n = tt.size
+    nan = np.full(n, np.nan)
+    track = GnssTrack(
+        "synthetic",
+        "synthetic",
+        "",
+        tt + t_ls,
+        nan,
+        nan,
+        1000.0 - np.cumsum(vd) / rate,
+        vn,
+        ve,
+        vd,
+        nan,
+        nan,
+        nan,
+        nan,
+        n,
+    )
+    return track, t_ls, hist
+
+
+def test_fit_recovers_known_parameters_noise_free():
+    # Exact model data at 10 Hz: the fit is limited only by the sampling of the start of the
+    # opening, the solver tolerance and the model's interpolation (241 samples), so recovery
+    # must be tight (it is exact to ~1e-4 in practice; the bounds leave a margin for that).
+    c = _reference_inputs()
+    track, t_ls, hist = _synthetic_track(0.6, 0.02, c)
+    op = detect_opening(track)
+    assert t_ls - 0.2 < op.t_deploy < t_ls + 0.2
+    fit = fit_opening(track.t, track_speed(track), op, c)
+    assert fit.t_ls == pytest.approx(t_ls, abs=0.005)
+    assert fit.t_ep == pytest.approx(0.6, abs=0.005)
+    assert fit.k == pytest.approx(0.02, rel=0.01)
+    assert fit.v0 == pytest.approx(hist.v0, abs=0.05)
+    assert fit.rms < 0.02
+
+
+@pytest.mark.parametrize("rate,seed", [(10.0, 11), (5.0, 12)])
+def test_fit_recovers_known_parameters_with_gnss_noise(rate, seed):
+    # GNSS-like white noise of 0.4 m/s per velocity component (FlySight sAcc during the shared
+    # openings is 0.3-0.7 m/s). Recovery is checked against the fit's own 1-sigma uncertainty
+    # (within 3 sigma), and the uncertainty must be small enough for the numbers to mean something.
+    c = _reference_inputs()
+    t_ep, k = 0.8, 0.03
+    track, t_ls, hist = _synthetic_track(t_ep, k, c, noise=0.4, seed=seed, rate=rate)
+    op = detect_opening(track)
+    fit = fit_opening(track.t, track_speed(track), op, c)
+    assert abs(fit.t_ep - t_ep) <= 3 * fit.sigma_t_ep
+    assert abs(fit.k - k) <= 3 * fit.sigma_k
+    assert abs(fit.t_ls - t_ls) <= 3 * fit.sigma_t_ls
+    assert fit.sigma_t_ep < 0.25 and fit.sigma_k < 0.5 * k
+    assert 0.25 < fit.rms < 0.6  # the noise level, not a misfit
+
+
+def test_prediction_with_fixed_k_recovers_t_ep():
+    c = _reference_inputs()
+    track, t_ls, _ = _synthetic_track(0.9, 0.03, c, noise=0.3, seed=5)
+    fit = fit_opening(track.t, track_speed(track), detect_opening(track), c, k=0.03)
+    assert fit.k_fixed and fit.k == 0.03
+    assert abs(fit.t_ep - 0.9) <= 3 * fit.sigma_t_ep and fit.sigma_t_ep < 0.1
+
+
+def test_no_opening_is_a_model_error():
+    c = _reference_inputs()
+    track, _, _ = _synthetic_track(0.6, 0.02, c)
+    keep = track.t < track.t[0] + 5.0  # free fall only
+    cut = GnssTrack(
+        *[
+            getattr(track, f)[keep]
+            if isinstance(getattr(track, f), np.ndarray)
+            else getattr(track, f)
+            for f in GnssTrack.__dataclass_fields__
+        ]
+    )
+    with pytest.raises(ModelError, match="no opening found"):
+        detect_opening(cut)
+
+
+@pytest.fixture(scope="module")
+def fs2_jump():
+    track = read_track(FS2_TRACK)
+    op = detect_opening(track)
+    return analyse_jump(
+        track, _reference_inputs(isa_density(op.altitude_m)), read_sensor(FS2_SENSOR), opening=op
+    )
+
+
+def test_fs2_deployment_inside_visible_opening(fs2_jump):
+    # tests/data/flysight README (from the shared data README): velD falls from about 55 to
+    # 19 m/s in about 1.5 s near 19:26:01.6Z.
+    op = fs2_jump.opening
+    assert parse_utc("2024-09-17T19:26:00.9Z") < op.t_deploy < parse_utc("2024-09-17T19:26:02.2Z")
+    assert 1.0 < op.duration < 3.0
+    assert 50.0 < op.v_ff < 60.0
+
+
+@pytest.mark.parametrize("path", FS1, ids=lambda p: p.name)
+def test_fs1_deployment_inside_visible_opening(path):
+    # The opening seen in the raw data, by a rule independent of the detector: the last sample
+    # with velD > 50 m/s before velD first drops below 15 m/s (README: from 50-60 m/s to under
+    # 15 m/s within 3-5 s). The deployment must lie at most 1 s before it and before the drop.
+    track = read_track(path)
+    vd, t = track.vel_d, track.t
+    i15 = int(np.argmax((vd < 15) & (np.arange(vd.size) > np.argmax(vd))))
+    i50 = int(np.nonzero(vd[:i15] > 50)[0][-1])
+    assert t[i15] - t[i50] < 6.0
+    op = detect_opening(track)
+    assert t[i50] - 1.0 <= op.t_deploy <= t[i15]
+    # The end of the opening is the speed settling into canopy flight: after the peak, and
+    # near the first velD < 15 m/s (within the 3-9 s openings of real logs).
+    assert op.t_deploy < op.t_peak < op.t_end
+    assert t[i15] - 1.0 <= op.t_end <= t[i15] + 8.0
+    assert 45.0 < op.v_ff < 70.0
+
+
+def test_fs2_imu_clock_agrees_with_gnss(fs2_jump):
+    # The shared data README: with the $TIME rows and no leap-second correction, the IMU lines up
+    # with the GNSS-derived acceleration (lag about 0 s). An 18 s leap-second error would show.
+    assert abs(fs2_jump.imu_lag) < 0.15
+
+
+def test_fs2_fitted_line_stretch_matches_imu_snatch(fs2_jump):
+    # Independent check of t_ls: the snatch at line stretch is the largest raw IMU spike near
+    # the deployment; the fit of the GNSS speed alone must place t_ls within 2 IMU samples.
+    j = fs2_jump
+    imu = j.imu
+    w = (imu.t > j.opening.t_deploy - 0.5) & (imu.t < j.opening.t_deploy + 0.8)
+    a = imu.specific_force_g - 1.0
+    t_spike = imu.t[w][np.argmax(a[w])]
+    assert abs(t_spike - j.fit.t_ls) < 0.16
+
+
+def test_fs2_fit_is_plausible(fs2_jump):
+    f = fs2_jump.fit
+    c = f.canopy
+    # Eq. 8: v0 lies between the terminal speed under Sigma0 and v_ff.
+    assert terminal_speed(c.weight, c.density, c.sigma0) < f.v0 <= f.v_ff
+    assert f.rms < 1.5  # about 2-3 x the GNSS speed accuracy (sAcc 0.3-0.7 m/s here)
+    assert 0.0 <= f.t_ep < 2.0 and f.k > 0
+    # the model's peak seen through the GNSS differentiator vs the GNSS peak: within 1 g
+    assert abs(fs2_jump.peaks.model_a_max_g_gnss - fs2_jump.peaks.gnss_a_max_g) < 1.0
+
+
+def test_cli_json_single_jump(capsys):
+    rc = main(
+        [
+            "flysight",
+            str(FS2_TRACK),
+            "--sensor",
+            str(FS2_SENSOR),
+            "--json",
+            "--weight",
+            "90 kg",
+            "--canopy",
+            "Sabre 150",
+        ]
+    )
+    assert rc == 0
+    d = json.loads(capsys.readouterr().out)
+    for key in (
+        "deployment_utc",
+        "v_ff_m_s",
+        "t_ep_s",
+        "v0_m_s",
+        "k",
+        "a_max_g_model",
+        "a_max_g_measured",
+        "opening_duration_s",
+    ):
+        assert d[key] is not None, key
+    assert d["deployment_utc"].startswith("2024-09-17T19:26:0")
+    assert d["a_max_g_measured_source"].startswith("IMU")
+    assert d["inputs"]["weight_n"] == pytest.approx(90 * 9.80665)
+    assert d["sources"]["weight"] == "option"
+
+
+@pytest.mark.slow
+def test_cli_folder_with_reference_and_plot(tmp_path, capsys):
+    png = tmp_path / "jumps.png"
+    rc = main(["flysight", str(DATA), "--reference", str(FS2_TRACK), "--json", "--plot", str(png)])
+    assert rc == 0
+    d = json.loads(capsys.readouterr().out)
+    assert len(d["predictions"]) == len(FS1)
+    ref = d["reference"]
+    rho_ref = ref["inputs"]["density_kg_m3"]
+    for p in d["predictions"]:
+        if "error" in p:
+            continue
+        # Eq. 7: K is proportional to rho; each jump has its own ISA density
+        assert p["k"] == pytest.approx(ref["k"] * p["density_kg_m3"] / rho_ref, rel=1e-12)
+        assert p["a_max_g_model"] is not None and p["a_max_g_measured"] is not None
+    assert set(d["skill"]) >= {"model", "baseline_mean_of_others", "baseline_v_ff_squared"}
+    assert d["summary"]["n_files"] == len(FS1) + 1
+    assert png.stat().st_size > 10_000
+
+
+def test_cli_errors(tmp_path, capsys):
+    assert main(["flysight", str(tmp_path / "nope.csv")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert main(["flysight", str(FS2_TRACK), "--area", "150 ft^2", "--sigma0", "2 m^2"]) == 2
+    assert main(["flysight", str(FS2_TRACK), "--weight", "90"]) == 2  # bare number refused
+    err = capsys.readouterr().err
+    assert "weight" in err and "Traceback" not in err
