@@ -194,7 +194,7 @@ def render() -> str:
 
 def main(target: Path | None = None) -> None:
     """Write the kernel to ``target`` (default: src/chute/core/kernels/batch_kernel.py), formatted."""
-    target = target or ROOT / "src" / "chute" / "core" / "batch_kernel.py"
+    target = target or ROOT / "src" / "chute" / "core" / "kernels" / "batch_kernel.py"
     target.write_text(render())
     config = str(ROOT / "pyproject.toml")  # the project's line length wherever target is
     cmd = [sys.executable, "-m", "ruff", "format", "-q", "--config", config, str(target)]
