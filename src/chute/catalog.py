@@ -144,6 +144,37 @@ def canopies(path: str | None = None) -> list[Canopy]:
     return list(_canopies(path))
 
 
+@dataclass(frozen=True)
+class Catalog:
+    """The canopy catalog as one result (:func:`chute.api.canopies`).
+
+    Attributes
+    ----------
+    canopies : tuple of Canopy  In file order.
+    """
+
+    canopies: tuple[Canopy, ...]
+
+    def to_dict(self) -> list[dict]:
+        """The list ``chute canopies --json`` prints (SI units in the key names)."""
+        return [c.to_dict() for c in self.canopies]
+
+    def to_frame(self):
+        """One row a canopy (pandas DataFrame; provenance and notes left out)."""
+        import pandas as pd
+
+        rows = [
+            {k: v for k, v in c.to_dict().items() if k not in ("provenance", "notes")}
+            for c in self.canopies
+        ]
+        return pd.DataFrame(rows)
+
+
+def catalog(path: str | None = None) -> Catalog:
+    """The whole catalog as a :class:`Catalog`."""
+    return Catalog(_canopies(path))
+
+
 def get_canopy(name: str, path: str | None = None) -> Canopy:
     """The canopy called ``name`` (case, spaces and punctuation ignored).
 

@@ -98,6 +98,20 @@ class OpeningSimulation:
     warnings: tuple[str, ...]
     sources: dict = field(default_factory=dict, compare=False)
 
+    def to_frame(self):
+        """The whole-opening time series (the ``--csv`` columns, units in the names)."""
+        import pandas as pd
+
+        from chute.io.opening import COLUMNS, opening_columns
+
+        return pd.DataFrame(opening_columns(self.solution), columns=list(COLUMNS))
+
+    def plot(self, ax=None, **kw):
+        """The payload's deceleration and specific force [g] on ``ax``; returns the axes."""
+        from chute.plotting.opening import plot_opening_loads
+
+        return plot_opening_loads(self.solution, ax=ax, **kw)
+
     def human(self, **kwargs: Any):
         """Human-factors metrics (:func:`chute.methods.human.human_metrics`) of the payload's
         deceleration along its path, from line stretch; the opening ends when Sigma reaches

@@ -285,3 +285,47 @@ def _area_from(
 def _warn(warn: list[str], message: str | None) -> None:
     if message:
         warn.append(message)
+
+
+@dataclass(frozen=True)
+class EarlyPressurization:
+    """Eq. 8 for one scenario (:func:`chute.api.v0`).
+
+    Attributes
+    ----------
+    inputs : ResolvedInputs  What went in, in SI.
+    v_t : float  Terminal speed under Sigma0, sqrt(2 W / (rho Sigma0)) [m/s].
+    """
+
+    inputs: ResolvedInputs
+    v_t: float
+
+    @property
+    def v0(self) -> float:
+        """Speed at the start of slider descent [m/s] (Eq. 8)."""
+        return self.inputs.params.v0
+
+    def to_dict(self) -> dict[str, Any]:
+        """What ``chute v0 --json`` prints (SI units in the key names)."""
+        i, p = self.inputs, self.inputs.params
+        return {
+            "v0_m_s": p.v0,
+            "v_t_m_s": self.v_t,
+            "v_ff_m_s": i.v_ff,
+            "t_ep_s": i.t_ep,
+            "sigma0_m2": p.sigma0,
+            "weight_n": p.weight,
+            "mass_kg": p.total_mass,
+            "density_kg_m3": p.density,
+            "warnings": list(i.warnings),
+        }
+
+
+def early_pressurization(**kwargs: Any) -> EarlyPressurization:
+    """Resolve v_ff, t_ep, Sigma0, W and the air (keywords of :func:`resolve_inputs`), apply
+    Eq. 8 and return v0 with the terminal speed under Sigma0."""
+    from chute.core.ipm import terminal_speed
+
+    i = resolve_inputs(**kwargs)
+    p = i.params
+    return EarlyPressurization(i, terminal_speed(p.weight, p.density, p.sigma0))

@@ -95,6 +95,20 @@ class Simulation:
             "human": self.human().to_dict(),
         }
 
+    def to_frame(self):
+        """The slider-descent time series (the ``--csv`` columns, units in the names)."""
+        import pandas as pd
+
+        from chute.io.timeseries import COLUMNS, timeseries_columns
+
+        return pd.DataFrame(timeseries_columns(self.solution), columns=list(COLUMNS))
+
+    def plot(self, ax=None, **kw):
+        """a(t) [g] of the slider descent on ``ax`` (new axes if None); returns the axes."""
+        from chute.plotting.timeseries import plot_deceleration
+
+        return plot_deceleration(self.solution, ax=ax, **kw)
+
     def human(self, **kwargs: Any):
         """Human-factors metrics of this opening (:func:`chute.methods.human.model_opening_human`;
         ``kwargs``: fill_fraction, onset_filter_hz, limit_opening_time, limit_altitude_loss)."""

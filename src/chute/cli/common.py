@@ -31,9 +31,61 @@ SCENARIO_OPTIONS: dict[str, str] = {
 }
 
 
-def option_name(field: str) -> str:
-    """The CLI spelling of an API field name: ``v_ff`` -> ``--v-ff``."""
-    return "--" + field.replace("_", "-") if not field.startswith("-") else field
+#: API field -> its CLI spelling, where that is not ``--`` + the field with dashes (positional
+#: arguments, renamed options). ``(command, field)`` keys apply to one command only. This is the
+#: one place where the library's field names (``v_ff``) become the command line's (``--v-ff``).
+OPTION_NAMES: dict[str | tuple[str, str], str] = {}
+
+
+def option_name(field: str, command: str | None = None) -> str:
+    """The CLI spelling of an API field name: ``v_ff`` -> ``--v-ff`` (see :data:`OPTION_NAMES`).
+
+    A field that is already an option (``--x``), a positional's metavar (``FILE``) or a path is
+    returned unchanged.
+    """
+    if (command, field) in OPTION_NAMES:
+        return OPTION_NAMES[(command, field)]
+    if field in OPTION_NAMES:
+        return OPTION_NAMES[field]
+    if (
+        not field
+        or field.startswith("-")
+        or not field.replace("_", "").isalnum()
+        or field.isupper()
+    ):
+        return field
+    return "--" + field.replace("_", "-")
+
+
+def api_kwargs(args: argparse.Namespace, func, skip: tuple[str, ...] = ()) -> dict[str, Any]:
+    """The options given (not None) whose dest is a keyword of the ``chute.api`` function
+    ``func``: the CLI's whole translation of a command line into a library call."""
+    import inspect
+
+    names = inspect.signature(func).parameters
+    return {
+        k: v
+        for k, v in vars(args).items()
+        if k in names and k not in skip and v is not None and k != "func"
+    }
+
+
+def api_default(func, name: str) -> Any:
+    """The library's default of keyword ``name`` of ``chute.api`` function ``func`` (for help
+    texts: defaults live once, in the library)."""
+    from chute.api import defaults
+
+    return defaults(func)[name]
+
+
+def print_warnings(warnings, command: str | None = None) -> None:
+    """Print a result's warnings on stderr, each field re-spelled as its option."""
+    prog = f"chute {command}" if command else "chute"
+    for text in warnings:
+        name, _, rest = text.partition(" ")
+        if name.replace("_", "").isalnum() and name in SCENARIO_OPTIONS:
+            text = f"{option_name(name, command)} {rest}"
+        print(f"{prog}: warning: {text}", file=sys.stderr)
 
 
 def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = True) -> None:
@@ -138,3 +190,54 @@ def print_json(obj: Any) -> None:
     from chute.io.jsonout import dumps
 
     sys.stdout.write(dumps(obj))
+
+
+#: option dest -> keyword of chute.api.simulate with model 'sequence'
+_OPTIONS = (
+    ("canopy_mass", "Q", "canopy mass with lines and slider (default '3 kg')"),
+    ("line_frequency", "Q", "line/riser axial natural frequency (default '6 Hz')"),
+    ("line_ea", "Q", "axial stiffness EA of all lines in parallel (instead of --line-frequency)"),
+    ("line_damping", "X", "damping ratio of the line mode (default 0.15)"),
+    ("path_angle", "Q", "path angle below the horizontal at line stretch (default '90 deg')"),
+    ("glide_ratio", "X", "glide ratio of the flying canopy (default 2.5; 0 = no lift)"),
+    ("snatch_speed", "Q", "canopy speed below the jumper's at line stretch (default '10 m/s')"),
+    ("line_length", "Q", "payload-to-canopy rest length (default '3 m')"),
+    ("apparent_mass_coeff", "X", "c_a in m_a = c_a rho Sigma^1.5 (default 0.02)"),
+    ("payload_drag_area", "Q", "jumper's drag area (default '0.5 m^2')"),
+    ("glide_sink", "Q", "steady vertical speed in glide (default '5 m/s')"),
+    ("glide_tau", "Q", "time constant of the surge to flying coefficients (default '1 s')"),
+    ("glide_duration", "Q", "time simulated after full inflation (default '4 s')"),
+    ("fill_time", "Q", "drag area grows linearly to Sigma0 over this time (default '0 s')"),
+)
+
+
+def add_sequence_options(parser: argparse.ArgumentParser, skip: tuple[str, ...] = ()) -> None:
+    """Add the ``--model`` choice and the sequence-only options (but those in ``skip``)."""
+    parser.add_argument(
+        "--model",
+        choices=("ipm", "sequence"),
+        default="ipm",
+        help="ipm (default): early pressurization + IPM slider descent; sequence: line stretch, "
+        "snatch, early pressurization, slider descent and glide, two bodies on elastic lines",
+    )
+    g = parser.add_argument_group("--model sequence (see docs/sequence.md)")
+    for dest, metavar, text in _OPTIONS:
+        if dest in skip:
+            continue
+        g.add_argument(option_name(dest), dest=dest, metavar=metavar, help=text)
+    g.add_argument(
+        "--rigid-lines", action="store_true", default=None, help="rigid lines (one body)"
+    )
+
+
+def sequence_kwargs(args: argparse.Namespace, skip: tuple[str, ...] = ()) -> dict:
+    """The sequence options given, as keywords; refused with ``--model ipm``."""
+    given = {d: getattr(args, d) for d, _, _ in _OPTIONS if getattr(args, d, None) is not None}
+    if skip:
+        given = {d: v for d, v in given.items() if d not in skip}
+    if args.rigid_lines:
+        given["rigid_lines"] = True
+    if args.model != "sequence" and given:
+        name = option_name(next(iter(given)))
+        raise InputError(name, "applies to --model sequence only")
+    return given

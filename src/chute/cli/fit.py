@@ -9,12 +9,13 @@ import sys
 
 from chute.cli.common import (
     add_scenario_options,
+    add_sequence_options,
     check_outputs,
     option_name,
     print_json,
     resolve_args,
+    sequence_kwargs,
 )
-from chute.cli.simulate_sequence import add_sequence_options, sequence_kwargs
 from chute.errors import InputError
 
 

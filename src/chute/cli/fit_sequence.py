@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from chute.cli.common import cli_field, option_name, print_json, scenario_kwargs
-from chute.cli.simulate_sequence import sequence_kwargs
+from chute.cli.common import cli_field, option_name, print_json, scenario_kwargs, sequence_kwargs
 from chute.errors import InputError
 
 

@@ -18,8 +18,8 @@ import sys
 #: subcommand -> module that registers it
 COMMANDS: dict[str, str] = {
     "simulate": "chute.cli.simulate",
-    "v0": "chute.cli.simulate",
-    "canopies": "chute.cli.simulate",
+    "v0": "chute.cli.v0",
+    "canopies": "chute.cli.canopies",
     "sweep": "chute.cli.sweep",
     "scaling": "chute.cli.scaling",
     "universal": "chute.cli.scaling",
@@ -104,7 +104,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except InputError as exc:
-        print(f"chute {args.command}: error: {exc}", file=sys.stderr)
+        from chute.cli.common import option_name
+
+        field = option_name(exc.field, args.command)
+        print(f"chute {args.command}: error: {field}: {exc.message}", file=sys.stderr)
         return 2
     except ChuteError as exc:
         print(f"chute {args.command}: error: {exc}", file=sys.stderr)

@@ -6,14 +6,12 @@ import argparse
 
 from chute.cli.common import (
     add_scenario_options,
+    add_sequence_options,
+    api_kwargs,
     check_outputs,
-    cli_field,
-    cli_warnings,
     print_json,
-    resolve_args,
+    print_warnings,
 )
-from chute.cli.simulate_sequence import add_sequence_options, run_sequence, sequence_kwargs
-from chute.errors import InputError
 from chute.units import from_si
 
 
@@ -32,30 +30,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", metavar="FILE", help="write a PNG of a(t) [g], v(t), Sigma(t)")
     add_sequence_options(p)
     p.set_defaults(func=run_simulate)
-
-    q = sub.add_parser(
-        "v0",
-        help="speed at the start of slider descent from early pressurization (Eq. 8)",
-        description="v0 from the free-fall speed v_ff and the early-pressurization time t_ep under a "
-        "constant drag area Sigma0 (Eq. 8); prints v0 and the terminal speed v_T under Sigma0.",
-    )
-    q.add_argument("--v-ff", metavar="Q", required=True, help="free-fall speed, e.g. '176 ft/s'")
-    q.add_argument(
-        "--t-ep", metavar="Q", required=True, help="early-pressurization time, e.g. '1.18 s'"
-    )
-    q.add_argument("--sigma0", metavar="Q", required=True, help="drag area, e.g. '20 ft^2'")
-    q.add_argument("--weight", metavar="Q", required=True, help="total weight, e.g. '205 lbf'")
-    q.add_argument("--mass", metavar="Q", help="total mass (default weight / 9.80665 m/s^2)")
-    air = q.add_mutually_exclusive_group(required=True)
-    air.add_argument("--density", metavar="Q", help="air density, e.g. '0.00211 slug/ft^3'")
-    air.add_argument("--altitude", metavar="Q", help="altitude MSL for the ISA, e.g. '4000 ft'")
-    q.add_argument("--temperature-offset", metavar="Q", help="ISA temperature deviation")
-    q.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
-    q.set_defaults(func=run_v0)
-
-    c = sub.add_parser("canopies", help="list the canopy catalog (the paper's Table 1)")
-    c.add_argument("--json", action="store_true", help="print the catalog as JSON (SI units)")
-    c.set_defaults(func=run_canopies)
 
 
 def summary_lines(sim) -> list[str]:
@@ -109,16 +83,14 @@ def summary_lines(sim) -> list[str]:
 
 
 def run_simulate(args: argparse.Namespace) -> int:
-    """Run ``chute simulate``."""
-    from chute.core.solve import solve_ipm
-    from chute.simulation import diagnose
+    """Run ``chute simulate``: argparse -> :func:`chute.api.simulate` -> print/write."""
+    from chute import api
 
     check_outputs(args, csv="csv", plot="plot")
+    sim = api.simulate(**api_kwargs(args, api.simulate))
+    print_warnings(sim.inputs.warnings, "simulate")
     if args.model == "sequence":
-        return run_sequence(args)
-    sequence_kwargs(args)  # refuses the sequence-only options with --model ipm
-    inputs = resolve_args(args)
-    sim = diagnose(inputs, solve_ipm(inputs.params))
+        return print_sequence(args, sim)
     if args.csv:
         from chute.io.timeseries import write_timeseries_csv
 
@@ -126,7 +98,9 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.plot:
         from chute.plotting.timeseries import save_solution_figure
 
-        save_solution_figure(sim.solution, args.plot, title=f"IPM slider descent: {inputs.canopy}")
+        save_solution_figure(
+            sim.solution, args.plot, title=f"IPM slider descent: {sim.inputs.canopy}"
+        )
     if args.json:
         print_json(sim.to_dict())
     else:
@@ -134,68 +108,36 @@ def run_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def run_v0(args: argparse.Namespace) -> int:
-    """Run ``chute v0`` (Eq. 8)."""
-    from chute.core.ipm import terminal_speed
-    from chute.scenario import resolve_inputs
+def print_sequence(args: argparse.Namespace, sim) -> int:
+    """Write and print a ``--model sequence`` result (:class:`OpeningSimulation`)."""
+    if args.csv:
+        from chute.io.opening import write_opening_csv
 
-    try:
-        i = resolve_inputs(
-            weight=args.weight,
-            mass=args.mass,
-            density=args.density,
-            altitude=args.altitude,
-            temperature_offset=args.temperature_offset,
-            v_ff=args.v_ff,
-            t_ep=args.t_ep,
-            sigma0=args.sigma0,
-        )
-    except InputError as exc:
-        raise cli_field(exc) from None
-    i = cli_warnings(i, "v0")
-    p = i.params
-    v_t = terminal_speed(p.weight, p.density, p.sigma0)
+        write_opening_csv(sim.solution, args.csv)
+    if args.plot:
+        from chute.plotting.opening import save_opening_figure
+
+        save_opening_figure(sim.solution, args.plot, title=f"whole opening: {sim.inputs.canopy}")
+    d = sim.to_dict()
     if args.json:
-        print_json(
-            {
-                "v0_m_s": p.v0,
-                "v_t_m_s": v_t,
-                "v_ff_m_s": i.v_ff,
-                "t_ep_s": i.t_ep,
-                "sigma0_m2": p.sigma0,
-                "weight_n": p.weight,
-                "mass_kg": p.total_mass,
-                "density_kg_m3": p.density,
-                "warnings": list(i.warnings),
-            }
-        )
-    else:
-        print(
-            f"v0 {p.v0:.3f} m/s ({from_si(p.v0, 'speed', 'ft/s'):.1f} ft/s); v_T under Sigma0 {v_t:.3f} m/s "
-            f"({from_si(v_t, 'speed', 'ft/s'):.1f} ft/s)"
-        )
-    return 0
-
-
-def run_canopies(args: argparse.Namespace) -> int:
-    """Run ``chute canopies``."""
-    from chute.catalog import canopies
-
-    cat = canopies()
-    if args.json:
-        print_json([c.to_dict() for c in cat])
+        print_json(d)
         return 0
     print(
-        f"{'canopy':<14}{'cells':>6}{'S [ft^2]':>10}{'Sigma0 [ft^2]':>15}{'Sigma_f [ft^2]':>16}"
-        f"{'K':>8}  manufacturer; modifications"
+        f"a_max {d['a_max_g']:.3f} g at {d['t_max_s']:.3f} s ({d['a_max_location']}); IMU peak "
+        f"{d['imu_peak_g']:.3f} g; full inflation at {d['t_full_inflation_s']:.3f} s after line "
+        f"stretch ({d['canopy']}, sequence model)"
     )
-    for c in cat:
-        print(
-            f"{c.name:<14}{c.cells:>6}{from_si(c.area_m2, 'area', 'ft^2'):>10.0f}{from_si(c.sigma0_m2, 'area', 'ft^2'):>15.1f}"
-            f"{from_si(c.sigma_f_m2, 'area', 'ft^2'):>16.1f}{c.k:>8.4f}  {c.manufacturer}; {c.modifications}"
-        )
+    print("")
+    print(f"{'stage':<22}{'start [s]':>10}{'end [s]':>10}{'peak [g]':>10}{'IMU [g]':>10}")
+    for st in d["stages"]:
+        peak = "-" if st["peak_g"] != st["peak_g"] else f"{st['peak_g']:.3f}"
+        imu = "-" if st["imu_peak_g"] != st["imu_peak_g"] else f"{st['imu_peak_g']:.3f}"
+        print(f"{st['name']:<22}{st['t_start_s']:>10.3f}{st['t_end_s']:>10.3f}{peak:>10}{imu:>10}")
     print(
-        "Values from the paper's Table 1 and text; Sigma0 and K partly assumed: "
-        "'chute canopies --json' gives each value's provenance."
+        f"v0 {d['v0_m_s']:.2f} m/s at the start of slider descent (Eq. 8 would give "
+        f"{d['v0_eq8_m_s']:.2f} m/s); end of run: speed {d['v_end_m_s']:.2f} m/s, vertical "
+        f"{d['vertical_speed_end_m_s']:.2f} m/s"
     )
+    for w in d["warnings"]:
+        print(f"note: {w}")
     return 0

@@ -34,8 +34,21 @@ def write_opening_csv(solution, path: str | os.PathLike, field: str = "--csv") -
     path : path-like  Output CSV file.
     field : str  Option name for error messages.
     """
+    with atomic_path(path, field) as tmp:
+        np.savetxt(
+            tmp,
+            opening_columns(solution),
+            delimiter=",",
+            header=",".join(COLUMNS),
+            comments="",
+            fmt="%.10g",
+        )
+
+
+def opening_columns(solution) -> np.ndarray:
+    """The sampled series of an :class:`OpeningSolution` as one column per entry of COLUMNS."""
     s = solution
-    data = np.column_stack(
+    return np.column_stack(
         [
             s.t,
             s.stage,
@@ -52,5 +65,3 @@ def write_opening_csv(solution, path: str | os.PathLike, field: str = "--csv") -
             s.imu_g,
         ]
     )
-    with atomic_path(path, field) as tmp:
-        np.savetxt(tmp, data, delimiter=",", header=",".join(COLUMNS), comments="", fmt="%.10g")

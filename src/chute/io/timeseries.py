@@ -28,8 +28,13 @@ def write_timeseries_csv(solution, path: str | os.PathLike, field: str = "--csv"
 
 def timeseries_csv_text(solution) -> str:
     """The CSV text written by :func:`write_timeseries_csv` (header row, then one row per time)."""
-    s = solution
-    data = np.column_stack([s.t, s.v, s.a, s.a_g, s.sigma, s.dsigma])
+    data = timeseries_columns(solution)
     buf = io.StringIO()
     np.savetxt(buf, data, delimiter=",", header=",".join(COLUMNS), comments="", fmt="%.10g")
     return buf.getvalue()
+
+
+def timeseries_columns(solution) -> np.ndarray:
+    """t, v, a (m/s^2 and g), Sigma, dSigma/dt of an :class:`IPMSolution`, one column each."""
+    s = solution
+    return np.column_stack([s.t, s.v, s.a, s.a_g, s.sigma, s.dsigma])
