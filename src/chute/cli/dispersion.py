@@ -101,7 +101,7 @@ def register(sub) -> None:
 
 
 def _spec(args, n_default: int):
-    from chute.studies.dispersion.run import inputs as di
+    from chute.studies.dispersion import inputs as di
 
     cfg = di.load_config(args.config) if args.config else {}
     scenario = {k: str(v) for k, v in dict(cfg.get("scenario", {})).items()}
@@ -253,7 +253,7 @@ def run_design_cmd(args: argparse.Namespace) -> int:
     """Run ``chute design``."""
     from chute.errors import InputError
     from chute.studies.dispersion.inputs import value_parser
-    from chute.studies.dispersion.run import design as ds
+    from chute.studies.dispersion import design as ds
 
     spec, chunk, _, scenario = _spec(args, 100_000)
     fixed_by = {"altitude": "density", "sigma0": "slider_area", "slider_area": "sigma0"}

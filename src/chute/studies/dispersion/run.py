@@ -186,7 +186,7 @@ def run_dispersion(
     human_n : int, optional  Human-factors metrics over the first min(N, human_n) samples
         (default :data:`chute.studies.dispersion.human.HUMAN_N`; 0 skips; ~10 ms a sample).
     """
-    from chute.studies.dispersion.run import human as dispersion_human
+    from chute.studies.dispersion import human as dispersion_human
     from chute.studies.sweep import iter_chunks
 
     t0 = time.perf_counter()
