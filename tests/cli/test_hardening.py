@@ -161,8 +161,9 @@ def test_unusual_inputs_run_with_a_warning(capsys, argv, option):
     rc, out, err = run(capsys, "simulate", "--json", *argv)
     assert rc in (0, 1), err
     assert f"warning: {option}" in err or (option in err and "warning" in err)
-    if rc == 0:
-        assert any(option in w for w in json.loads(out)["warnings"])
+    if rc == 0:  # the JSON is chute.api's to_dict(): its warnings name the API field
+        field = option.lstrip("-").replace("-", "_")
+        assert any(w.startswith(field + " ") for w in json.loads(out)["warnings"])
 
 
 def test_gravity_relates_weight_and_mass(capsys):
