@@ -43,10 +43,10 @@ SCENARIO = {
 
 def main() -> None:
     from chute.core.batch import solve_batch
+    from chute.studies.dispersion import run as dp
     from chute.studies.dispersion.design import design, parse_target
     from chute.studies.dispersion.human import human_summary
     from chute.studies.dispersion.inputs import spec_from_scenario
-    from chute.studies.dispersion import run as dp
     from chute.studies.sweep import chunk_bounds
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])

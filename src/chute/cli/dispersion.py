@@ -252,8 +252,8 @@ def _unit_formatter(text: str, dim: str):
 def run_design_cmd(args: argparse.Namespace) -> int:
     """Run ``chute design``."""
     from chute.errors import InputError
-    from chute.studies.dispersion.inputs import value_parser
     from chute.studies.dispersion import design as ds
+    from chute.studies.dispersion.inputs import value_parser
 
     spec, chunk, _, scenario = _spec(args, 100_000)
     fixed_by = {"altitude": "density", "sigma0": "slider_area", "slider_area": "sigma0"}
