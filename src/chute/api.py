@@ -264,6 +264,90 @@ def canopies():
 # --------------------------------------------------------------------------------------------
 
 
+@command()
+def compare(
+    *,
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v0: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    dsigma0: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+    n_fill: Any = None,
+    j: Any = None,
+    c_x: Any = None,
+    canopy_type: str = "ram-air",
+    fill_fraction: Any = 1.0,
+    onset_filter: Any = "3 Hz",
+    limit_opening_time: Any = None,
+    limit_altitude_loss: Any = None,
+    riser: Any = None,
+    flysight: Any = None,
+    sensor: Any = None,
+    payload_mass: Any = None,
+):
+    """The IPM beside Pflanz, Knacke and the power-law inflation: ``chute compare``.
+
+    Parameters
+    ----------
+    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0,
+    sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
+        The scenario, as in :func:`simulate`; ``area`` is also the canopy area S_0 of the
+        classical nominal diameter D_0 = sqrt(4 S_0/pi) (default: the catalog canopy's area).
+    n_fill : number, optional
+        Canopy fill constant n [-], t_f = n D_0 / v_s (default: the Knacke table's).
+    j : number, optional
+        Drag-area growth exponent [-] (default: the table's; 2 for ram-air).
+    c_x : number, optional
+        Opening-force coefficient C_x [-] (default: the table's).
+    canopy_type : str
+        Knacke table entry; ``"ram-air"`` uses the flat circular entry (an assumption).
+    fill_fraction : number
+        The opening ends when the drag area reaches this fraction of Sigma_f [-], in (0, 1].
+    onset_filter : quantity
+        Low-pass cutoff of the filtered onset rate [e.g. "3 Hz"].
+    limit_opening_time, limit_altitude_loss : quantity, optional
+        Your limits [e.g. "3 s", "300 ft"]; the human-factors metrics say whether each is met.
+    riser : path, optional
+        A riser-load CSV (as ``chute fit``) put beside the models as the measured opening.
+    flysight : path, optional
+        A FlySight TRACK.CSV as the measured opening (not with ``riser``).
+    sensor : path, optional
+        A FlySight 2 SENSOR.CSV, with ``flysight``.
+    payload_mass : quantity, optional
+        The mass on the risers, with ``riser`` [e.g. "80 kg"].
+
+    Returns
+    -------
+    chute.studies.compare.Comparison
+        The four methods, the IPM's equivalent classical constants and the human-factors
+        metrics; ``to_dict()``, ``to_frame()`` (one row a method) and ``plot(ax=...)``.
+    """
+    values = locals()
+    from chute.studies.compare import comparison
+
+    return comparison(
+        scenario=_given(values, SCENARIO_KEYWORDS),
+        **{
+            name: values[name]
+            for name in inspect.signature(compare).parameters
+            if name not in SCENARIO_KEYWORDS
+        },
+    )
+
+
 # --------------------------------------------------------------------------------------------
 # dispersion, design
 # --------------------------------------------------------------------------------------------

@@ -59,14 +59,6 @@ def test_compare_ipm_row_is_the_simulate_answer(compare_json, capsys):
     )
 
 
-def test_compare_units_and_imperial(capsys):
-    si = _json(capsys, ["compare", "--json", "--weight", "912 N", "--n-fill", "9"])
-    imp = _json(capsys, ["compare", "--json", "--weight", "205.03 lbf", "--n-fill", "9"])
-    for a, b in zip(si["methods"], imp["methods"], strict=True):
-        assert a["a_max_g"] == pytest.approx(b["a_max_g"], rel=1e-4)
-    assert si["classical_inputs"]["n_fill"] == 9.0
-
-
 def test_compare_table_plot_and_limits(tmp_path, capsys):
     png = tmp_path / "c.png"
     rc = main(

@@ -5,11 +5,22 @@ from __future__ import annotations
 
 import argparse
 
-from chute.cli.common import add_scenario_options, print_json, resolve_args
+from chute.cli.common import (
+    add_scenario_options,
+    api_default,
+    api_kwargs,
+    print_json,
+    print_warnings,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the compare subcommand."""
+    from chute import api
+
+    def default(name: str):
+        return api_default(api.compare, name)
+
     p = sub.add_parser(
         "compare",
         help="IPM vs Pflanz, Knacke and power-law inflation; human-factors metrics",
@@ -27,21 +38,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.add_argument(
         "--canopy-type",
         metavar="NAME",
-        default="ram-air",
-        help="Knacke table entry (default 'ram-air' = the flat circular entry, an assumption)",
+        help=f"Knacke table entry (default {default('canopy_type')!r} = the flat circular entry, "
+        "an assumption)",
     )
     h = p.add_argument_group("human factors")
     h.add_argument(
         "--fill-fraction",
         metavar="F",
-        default="1",
-        help="opening ends when the drag area reaches F x Sigma_f (default 1)",
+        help=f"opening ends when the drag area reaches F x Sigma_f (default "
+        f"{default('fill_fraction'):g})",
     )
     h.add_argument(
         "--onset-filter",
         metavar="Q",
-        default="3 Hz",
-        help="onset-rate low-pass cutoff (default 3 Hz)",
+        help=f"onset-rate low-pass cutoff (default {default('onset_filter')})",
     )
     h.add_argument("--limit-opening-time", metavar="Q", help="your limit, e.g. '3 s'")
     h.add_argument("--limit-altitude-loss", metavar="Q", help="your limit, e.g. '300 ft'")
@@ -54,31 +64,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.add_argument("--plot", metavar="FILE", help="write a PNG of a(t) overlaid")
     p.set_defaults(func=run_compare)
-
-
-def _options(args):
-    from chute.errors import InputError, check_positive
-    from chute.units import parse_dimensionless, parse_quantity
-
-    def num(text, name):
-        return None if text is None else check_positive(name, parse_dimensionless(text, name))
-
-    ff = num(args.fill_fraction, "--fill-fraction")
-    if ff > 1.0:
-        raise InputError("--fill-fraction", f"must be in (0, 1], got {ff:g}")
-
-    def qty(text, name, dim):
-        return None if text is None else check_positive(name, parse_quantity(text, name, dim))
-
-    return dict(
-        n_fill=num(args.n_fill, "--n-fill"),
-        j=num(args.j, "--j"),
-        c_x=num(args.c_x, "--c-x"),
-        fill_fraction=ff,
-        onset_filter_hz=qty(args.onset_filter, "--onset-filter", "frequency"),
-        limit_opening_time=qty(args.limit_opening_time, "--limit-opening-time", "time"),
-        limit_altitude_loss=qty(args.limit_altitude_loss, "--limit-altitude-loss", "length"),
-    )
 
 
 def table_lines(c) -> list[str]:
@@ -128,8 +113,11 @@ def table_lines(c) -> list[str]:
 
 
 def run_compare(args: argparse.Namespace) -> int:
-    """Run ``chute compare``."""
-    c = comparison(args)
+    """Run ``chute compare``: argparse -> :func:`chute.api.compare` -> print/write."""
+    from chute import api
+
+    c = api.compare(**api_kwargs(args, api.compare))
+    print_warnings(c.inputs.warnings, "compare")
     if args.plot:
         from chute.plotting.compare import save_comparison_figure
 
@@ -139,31 +127,3 @@ def run_compare(args: argparse.Namespace) -> int:
     else:
         print("\n".join(table_lines(c)))
     return 0
-
-
-def comparison(args: argparse.Namespace):
-    """The :class:`chute.studies.compare.Comparison` of the parsed ``chute compare`` options."""
-    from chute.errors import InputError
-    from chute.studies.compare import compare
-    from chute.studies.measured import flysight_opening, riser_opening
-    from chute.units import parse_mass, parse_quantity
-
-    inputs = resolve_args(args)
-    opts = _options(args)
-    area = parse_quantity(args.area, "--area", "area") if args.area else None
-    human_opts = {
-        k: opts[k] for k in ("onset_filter_hz", "limit_opening_time", "limit_altitude_loss")
-    }
-    measured = None
-    if args.riser:
-        pm = parse_mass(args.payload_mass, "--payload-mass") if args.payload_mass else None
-        measured = riser_opening(args.riser, inputs, payload_mass=pm, **human_opts)
-    elif args.flysight:
-        measured = flysight_opening(args.flysight, inputs, sensor=args.sensor, **human_opts)
-    try:
-        c = compare(inputs, area=area, canopy_type=args.canopy_type, measured=measured, **opts)
-    except InputError as exc:
-        if exc.field == "canopy_type":
-            raise InputError("--canopy-type", exc.message) from None
-        raise
-    return c

@@ -1,5 +1,6 @@
 """The IPM side by side with the classical opening-load methods, and what the opening does to
-the jumper (issue 11). Library entry point of ``chute compare``: :func:`compare`.
+the jumper (issue 11). Library entry points of ``chute compare``: :func:`compare` (SI inputs)
+and :func:`comparison` (quantities with units; the work of :func:`chute.api.compare`).
 
 For one scenario (the inputs of ``chute simulate``):
 
@@ -24,12 +25,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from chute.core.constants import G0
 from chute.core.solve import IPMSolution, solve_ipm
-from chute.errors import InputError
+from chute.errors import InputError, check_positive
 from chute.methods.human import ONSET_FILTER_HZ, HumanMetrics, model_opening_human
 from chute.methods.knacke import (
     RAM_AIR_ENTRY,
@@ -44,6 +46,7 @@ from chute.methods.pflanz import mass_ratio, opening_load_factor, pflanz_force, 
 from chute.methods.power_law import PowerLawSolution, solve_power_law
 from chute.scenario import ResolvedInputs
 from chute.studies.measured import MeasuredOpening
+from chute.units import parse_dimensionless, parse_mass, parse_quantity
 
 METHOD_NAMES = ("ipm", "pflanz", "knacke", "power_law")
 
@@ -166,6 +169,26 @@ class Comparison:
             "measured": None if self.measured is None else self.measured.to_dict(),
         }
 
+    def to_frame(self):
+        """One row a method (ipm, pflanz, knacke, power_law, then ``measured`` when a record was
+        given), indexed by name: a_max_g [g], t_max_s [s], opening_time_s [s], force_n [N]."""
+        import pandas as pd
+
+        rows = [(m.name, m.a_max_g, m.t_max_s, m.opening_time_s, m.force_n) for m in self.methods]
+        if self.measured is not None:
+            mm = self.measured
+            rows.append(("measured", mm.a_max_g, mm.t_max_s, mm.opening_time_s, mm.force_n))
+        columns = ["method", "a_max_g", "t_max_s", "opening_time_s", "force_n"]
+        return pd.DataFrame(rows, columns=columns).set_index("method")
+
+    def plot(self, ax=None):
+        """a(t) [g] of the IPM and the power law, the Pflanz and Knacke peaks and the measured
+        opening on ``ax`` (new axes if None); returns the axes
+        (:func:`chute.plotting.compare.plot_comparison`)."""
+        from chute.plotting.compare import plot_comparison
+
+        return plot_comparison(self, ax=ax)
+
 
 def history_human(inputs: ResolvedInputs, t, v, a, sigma, **kwargs) -> HumanMetrics:
     """Human metrics of a modelled slider-descent history of this scenario (see
@@ -193,6 +216,207 @@ def equivalent_j(inputs: ResolvedInputs, t_f: float, t_max: float) -> float:
     return float(brentq(gap, lo, hi, xtol=1e-10, rtol=1e-12))
 
 
+@dataclass(frozen=True)
+class _Classical:
+    """The classical methods' inputs for one scenario (see :func:`_classical`)."""
+
+    entry: CanopyEntry
+    ram_air: bool
+    area: float
+    d0: float
+    n_fill: float
+    c_x: float
+    j: float
+    t_f: float
+    v_s: float
+    q_s: float
+    cds: float
+    mass_ratio: float
+    x1: float
+    t_peak: float
+    n_given: bool
+    c_x_given: bool
+
+    def to_dict(self) -> dict:
+        """The ``classical_inputs`` object of ``chute compare --json``."""
+        entry = self.entry
+        return {
+            "canopy_type": entry.name if not self.ram_air else f"ram-air (as {RAM_AIR_ENTRY})",
+            "area_m2": self.area,
+            "d0_m": self.d0,
+            "n_fill": self.n_fill,
+            "c_x": self.c_x,
+            "j": self.j,
+            "t_f_s": self.t_f,
+            "v_s_m_s": self.v_s,
+            "q_s_pa": self.q_s,
+            "cds_full_m2": self.cds,
+            "mass_ratio": self.mass_ratio,
+            "x1": self.x1,
+            "table_source": entry.source,
+        }
+
+    def shared_assumptions(self) -> tuple[str, ...]:
+        """What every classical method assumes here (the last lines of their assumptions)."""
+        n_note = "n from --n-fill" if self.n_given else f"n = {self.n_fill:g} from the table"
+        return (
+            f"starts at the start of slider descent: v_s = v0 = {self.v_s:.4g} m/s, "
+            f"q_s = {self.q_s:.5g} Pa",
+            f"(CdS)_0 = Sigma_f = {self.cds:.4g} m^2 (the IPM's drag area at the end of slider "
+            "descent, which already holds the C_D(t_f) overshoot)",
+            f"t_f = n D_0 / v_s = {self.n_fill:g} x {self.d0:.4g} m / {self.v_s:.4g} m/s = "
+            f"{self.t_f:.4g} s (D_0 = sqrt(4 S_0/pi), S_0 = {self.area:.4g} m^2)",
+            n_note,
+        )
+
+    def table_note(self) -> str:
+        """Which Knacke table entry the methods use."""
+        entry = self.entry
+        return (
+            f"Knacke table entry '{entry.name}'"
+            + (" used for a ram-air canopy (assumption)" if self.ram_air else "")
+            + f": C_x {entry.c_x:g}, n {entry.n_fill}; {entry.source}"
+        )
+
+
+def _classical(
+    inputs: ResolvedInputs,
+    area: float | None,
+    canopy_type: str,
+    n_fill: float | None,
+    j: float | None,
+    c_x: float | None,
+) -> _Classical:
+    """The Knacke table entry, D_0, n, j, C_x, t_f, A, X1 and tau* t_f of the scenario."""
+    from chute.catalog import get_canopy
+
+    p = inputs.params
+    entry: CanopyEntry = canopy_entry(canopy_type)
+    ram_air = canopy_type.strip().lower() in ("ram-air", "ram air", "ramair")
+    s_area = get_canopy(inputs.canopy).area_m2 if area is None else float(area)
+    d0 = nominal_diameter(s_area)
+    n_used = entry.n_fill if n_fill is None else float(n_fill)
+    if n_used is None:
+        raise InputError("n_fill", f"the table has no fill constant for {entry.name}: give one")
+    j_used = (RAM_AIR_J if ram_air else entry.j) if j is None else float(j)
+    cx_used = entry.c_x if c_x is None else float(c_x)
+    v_s, q_s, cds = p.v0, 0.5 * p.density * p.v0**2, p.sigma_f
+    t_f = fill_time(n_used, d0, v_s)
+    if not (math.isfinite(t_f) and t_f > 0.0):
+        raise InputError(
+            "n_fill",
+            f"gives a fill time t_f = n D_0 / v_s = {t_f:g} s (n = {n_used:g}), not a finite "
+            "positive time",
+        )
+    a_ratio = mass_ratio(p.total_mass, p.density, cds, v_s, t_f)
+    x1 = opening_load_factor(a_ratio, j_used)
+    t_pk = tau_peak(a_ratio, j_used) * t_f
+    return _Classical(
+        entry,
+        ram_air,
+        s_area,
+        d0,
+        n_used,
+        cx_used,
+        j_used,
+        t_f,
+        v_s,
+        q_s,
+        cds,
+        a_ratio,
+        x1,
+        t_pk,
+        n_fill is not None,
+        c_x is not None,
+    )
+
+
+def _ipm_method(inputs: ResolvedInputs, sol: IPMSolution, human: HumanMetrics) -> MethodResult:
+    """The IPM row: the slider-descent solve itself."""
+    p = inputs.params
+    return MethodResult(
+        "ipm",
+        sol.a_max_g,
+        sol.t_max,
+        sol.t_f,
+        p.total_mass * (sol.a_max + p.g),
+        (
+            "Potvin's IPM slider-descent stage (Eqs. 1 and 6), vertical descent, no added mass",
+            f"K = {p.k:.5g}, Sigma0 = {p.sigma0:.4g} m^2 -> Sigma_f = {p.sigma_f:.4g} m^2",
+        ),
+        human,
+        sol.t,
+        sol.a_g,
+    )
+
+
+def _pflanz_method(inputs: ResolvedInputs, cl: _Classical) -> MethodResult:
+    """Pflanz's X1 row (a peak, no history)."""
+    p = inputs.params
+    force = pflanz_force(cl.x1, p.density, cl.v_s, cl.cds)
+    common = cl.shared_assumptions()
+    return MethodResult(
+        "pflanz",
+        (force / p.total_mass - p.g) / G0,
+        cl.t_peak,
+        cl.t_f,
+        force,
+        (
+            f"Pflanz: no gravity during the fill, drag area from zero as (t/t_f)^j, j = {cl.j:g}",
+            f"A = 2m/(rho (CdS)_0 v_s t_f) = {cl.mass_ratio:.4g}, X1 = {cl.x1:.4g}; C_x = 1",
+            "a_max = F/m - g; t_max = Pflanz's tau* t_f",
+            "X1 from the closed form of these assumptions; Knacke's Fig. 5-51 chart reads lower "
+            "(up to ~40 % for j = 2; see docs/methods.md)",
+            *common,
+        ),
+    )
+
+
+def _knacke_method(inputs: ResolvedInputs, cl: _Classical) -> MethodResult:
+    """Knacke's C_x X1 row (a peak, no history)."""
+    p = inputs.params
+    force = knacke_force(cl.c_x, cl.x1, p.density, cl.v_s, cl.cds)
+    return MethodResult(
+        "knacke",
+        (force / p.total_mass - p.g) / G0,
+        cl.t_peak,
+        cl.t_f,
+        force,
+        (
+            f"Knacke: F = C_x X1 q_s (CdS)_0, C_x = {cl.c_x:g}"
+            + (" (from --c-x)" if cl.c_x_given else ""),
+            cl.table_note(),
+            f"X1 = {cl.x1:.4g} from Pflanz (A = {cl.mass_ratio:.4g}, j = {cl.j:g}); t_max as Pflanz",
+            *cl.shared_assumptions(),
+        ),
+    )
+
+
+def _power_law_method(
+    inputs: ResolvedInputs, cl: _Classical, human_options: dict
+) -> tuple[MethodResult, PowerLawSolution]:
+    """The power-law drag-area growth solved with gravity: its row and its solve."""
+    p = inputs.params
+    pl = solve_power_law(p.weight, p.density, cl.v_s, p.sigma0, p.sigma_f, cl.t_f, cl.j, p.mass)
+    human = history_human(inputs, pl.t, pl.v, pl.a, pl.sigma, **human_options)
+    row = MethodResult(
+        "power_law",
+        pl.a_max_g,
+        pl.t_max,
+        pl.t_f,
+        p.total_mass * (pl.a_max + p.g),
+        (
+            f"Sigma(t) = Sigma0 + (Sigma_f - Sigma0)(t/t_f)^j, j = {cl.j:g}, solved with gravity",
+            f"Sigma0 = {p.sigma0:.4g} m^2 (the IPM's), vertical descent, no added mass",
+            *cl.shared_assumptions(),
+        ),
+        human,
+        pl.t,
+        pl.a_g,
+    )
+    return row, pl
+
+
 def compare(
     inputs: ResolvedInputs,
     *,
@@ -207,11 +431,11 @@ def compare(
     limit_altitude_loss: float | None = None,
     measured: MeasuredOpening | None = None,
 ) -> Comparison:
-    """Solve the scenario with every method, find the IPM's equivalent constants.
+    """Solve the scenario with every method, find the IPM's equivalent constants (SI inputs).
 
     Parameters
     ----------
-    inputs : ResolvedInputs  The scenario (:func:`chute.simulation.resolve_inputs`).
+    inputs : ResolvedInputs  The scenario (:func:`chute.scenario.resolve_inputs`).
     area : float, optional  Canopy area S_0 for D_0 [m^2] (default: the catalog canopy's area).
     canopy_type : str  Knacke table entry ("ram-air" uses the flat circular entry, an assumption).
     n_fill : float, optional  Fill constant n [-] (default: the table's).
@@ -221,145 +445,34 @@ def compare(
     onset_filter_hz : float  Cutoff of the filtered onset rate [Hz].
     limit_opening_time, limit_altitude_loss : float, optional  User limits [s], [m].
     measured : MeasuredOpening, optional  A measured opening to put beside the models.
+
+    Returns
+    -------
+    Comparison  The four methods, the equivalent constants and the human-factors metrics.
     """
-    from chute.catalog import get_canopy
-
-    p = inputs.params
-    m, g = p.total_mass, p.g
-    entry: CanopyEntry = canopy_entry(canopy_type)
-    ram_air = canopy_type.strip().lower() in ("ram-air", "ram air", "ramair")
-    s_area = get_canopy(inputs.canopy).area_m2 if area is None else float(area)
-    d0 = nominal_diameter(s_area)
-    n_used = entry.n_fill if n_fill is None else float(n_fill)
-    if n_used is None:
-        raise InputError("--n-fill", f"the table has no fill constant for {entry.name}: give one")
-    j_used = (RAM_AIR_J if ram_air else entry.j) if j is None else float(j)
-    cx_used = entry.c_x if c_x is None else float(c_x)
-    v_s, q_s, cds = p.v0, 0.5 * p.density * p.v0**2, p.sigma_f
-    t_f = fill_time(n_used, d0, v_s)
-    a_ratio = mass_ratio(m, p.density, cds, v_s, t_f)
-    x1 = opening_load_factor(a_ratio, j_used)
-    t_pk = tau_peak(a_ratio, j_used) * t_f
-
-    common = (
-        f"starts at the start of slider descent: v_s = v0 = {v_s:.4g} m/s, q_s = {q_s:.5g} Pa",
-        f"(CdS)_0 = Sigma_f = {cds:.4g} m^2 (the IPM's drag area at the end of slider descent, "
-        "which already holds the C_D(t_f) overshoot)",
-        f"t_f = n D_0 / v_s = {n_used:g} x {d0:.4g} m / {v_s:.4g} m/s = {t_f:.4g} s "
-        f"(D_0 = sqrt(4 S_0/pi), S_0 = {s_area:.4g} m^2)",
-    )
-    table = (
-        f"Knacke table entry '{entry.name}'"
-        + (" used for a ram-air canopy (assumption)" if ram_air else "")
-        + f": C_x {entry.c_x:g}, n {entry.n_fill}; {entry.source}"
-    )
-    n_note = "n from --n-fill" if n_fill is not None else f"n = {n_used:g} from the table"
-
-    sol = solve_ipm(p)
-    ipm_h = history_human(
-        inputs,
-        sol.t,
-        sol.v,
-        sol.a,
-        sol.sigma,
+    cl = _classical(inputs, area, canopy_type, n_fill, j, c_x)
+    human_options = dict(
         fill_fraction=fill_fraction,
         onset_filter_hz=onset_filter_hz,
         limit_opening_time=limit_opening_time,
         limit_altitude_loss=limit_altitude_loss,
     )
-    ipm = MethodResult(
-        "ipm",
-        sol.a_max_g,
-        sol.t_max,
-        sol.t_f,
-        m * (sol.a_max + g),
-        (
-            "Potvin's IPM slider-descent stage (Eqs. 1 and 6), vertical descent, no added mass",
-            f"K = {p.k:.5g}, Sigma0 = {p.sigma0:.4g} m^2 -> Sigma_f = {p.sigma_f:.4g} m^2",
-        ),
-        ipm_h,
-        sol.t,
-        sol.a_g,
-    )
-    f_pf = pflanz_force(x1, p.density, v_s, cds)
-    pflanz = MethodResult(
-        "pflanz",
-        (f_pf / m - g) / G0,
-        t_pk,
-        t_f,
-        f_pf,
-        (
-            f"Pflanz: no gravity during the fill, drag area from zero as (t/t_f)^j, j = {j_used:g}",
-            f"A = 2m/(rho (CdS)_0 v_s t_f) = {a_ratio:.4g}, X1 = {x1:.4g}; C_x = 1",
-            "a_max = F/m - g; t_max = Pflanz's tau* t_f",
-            "X1 from the closed form of these assumptions; Knacke's Fig. 5-51 chart reads lower "
-            "(up to ~40 % for j = 2; see docs/methods.md)",
-            *common,
-            n_note,
-        ),
-    )
-    f_kn = knacke_force(cx_used, x1, p.density, v_s, cds)
-    knacke = MethodResult(
-        "knacke",
-        (f_kn / m - g) / G0,
-        t_pk,
-        t_f,
-        f_kn,
-        (
-            f"Knacke: F = C_x X1 q_s (CdS)_0, C_x = {cx_used:g}"
-            + (" (from --c-x)" if c_x is not None else ""),
-            table,
-            f"X1 = {x1:.4g} from Pflanz (A = {a_ratio:.4g}, j = {j_used:g}); t_max as Pflanz",
-            *common,
-            n_note,
-        ),
-    )
-    pl = solve_power_law(p.weight, p.density, v_s, p.sigma0, p.sigma_f, t_f, j_used, p.mass)
-    pl_h = history_human(
-        inputs,
-        pl.t,
-        pl.v,
-        pl.a,
-        pl.sigma,
-        fill_fraction=fill_fraction,
-        onset_filter_hz=onset_filter_hz,
-        limit_opening_time=limit_opening_time,
-        limit_altitude_loss=limit_altitude_loss,
-    )
-    power = MethodResult(
-        "power_law",
-        pl.a_max_g,
-        pl.t_max,
-        pl.t_f,
-        m * (pl.a_max + g),
-        (
-            f"Sigma(t) = Sigma0 + (Sigma_f - Sigma0)(t/t_f)^j, j = {j_used:g}, solved with gravity",
-            f"Sigma0 = {p.sigma0:.4g} m^2 (the IPM's), vertical descent, no added mass",
-            *common,
-            n_note,
-        ),
-        pl_h,
-        pl.t,
-        pl.a_g,
-    )
-    equivalent = _equivalent(inputs, sol, d0)
-    classical = {
-        "canopy_type": entry.name if not ram_air else f"ram-air (as {RAM_AIR_ENTRY})",
-        "area_m2": s_area,
-        "d0_m": d0,
-        "n_fill": n_used,
-        "c_x": cx_used,
-        "j": j_used,
-        "t_f_s": t_f,
-        "v_s_m_s": v_s,
-        "q_s_pa": q_s,
-        "cds_full_m2": cds,
-        "mass_ratio": a_ratio,
-        "x1": x1,
-        "table_source": entry.source,
-    }
+    sol = solve_ipm(inputs.params)
+    ipm_h = history_human(inputs, sol.t, sol.v, sol.a, sol.sigma, **human_options)
+    ipm = _ipm_method(inputs, sol, ipm_h)
+    pflanz = _pflanz_method(inputs, cl)
+    knacke = _knacke_method(inputs, cl)
+    power, pl = _power_law_method(inputs, cl, human_options)
+    equivalent = _equivalent(inputs, sol, cl.d0)
     return Comparison(
-        inputs, sol, (ipm, pflanz, knacke, power), equivalent, ipm_h, classical, pl, measured
+        inputs,
+        sol,
+        (ipm, pflanz, knacke, power),
+        equivalent,
+        ipm_h,
+        cl.to_dict(),
+        pl,
+        measured,
     )
 
 
@@ -383,3 +496,89 @@ def _equivalent(inputs: ResolvedInputs, sol: IPMSolution, d0: float) -> Equivale
     cx_eq = f_ipm / (x1 * 0.5 * p.density * p.v0**2 * p.sigma_f)
     pl = solve_power_law(p.weight, p.density, p.v0, p.sigma0, p.sigma_f, sol.t_f, j_eq, p.mass)
     return EquivalentConstants(n_eq, cx_eq, j_eq, a_eq, x1, pl.a_max_g, tuple(notes))
+
+
+def comparison(
+    *,
+    scenario: dict[str, Any],
+    n_fill: Any,
+    j: Any,
+    c_x: Any,
+    canopy_type: Any,
+    fill_fraction: Any,
+    onset_filter: Any,
+    limit_opening_time: Any,
+    limit_altitude_loss: Any,
+    riser: Any,
+    flysight: Any,
+    sensor: Any,
+    payload_mass: Any,
+) -> Comparison:
+    """:func:`compare` of a scenario and options given as quantities (the work of
+    :func:`chute.api.compare`, where the defaults and the meaning of each keyword live).
+
+    Every keyword is required here (``None``: not given). ``scenario`` holds the keywords of
+    :func:`chute.scenario.resolve_inputs`; its ``area`` is also the S_0 of the classical D_0.
+    Errors name the keyword (``InputError("n_fill", ...)``).
+    """
+    from chute.scenario import resolve_inputs
+
+    inputs = resolve_inputs(**scenario)
+    opts = _options(
+        n_fill, j, c_x, fill_fraction, onset_filter, limit_opening_time, limit_altitude_loss
+    )
+    area = scenario.get("area")
+    s_area = parse_quantity(area, "area", "area") if area is not None else None
+    if not isinstance(canopy_type, str):
+        raise InputError(
+            "canopy_type", f"expected a name such as 'ram-air', got {canopy_type!r:.60}"
+        )
+    measured = _measured(inputs, riser, flysight, sensor, payload_mass, opts)
+    return compare(inputs, area=s_area, canopy_type=canopy_type, measured=measured, **opts)
+
+
+def _options(
+    n_fill, j, c_x, fill_fraction, onset_filter, limit_opening_time, limit_altitude_loss
+) -> dict[str, float | None]:
+    """The classical and human-factors options in SI, checked (keywords of :func:`compare`)."""
+
+    def num(value, name):
+        return None if value is None else check_positive(name, parse_dimensionless(value, name))
+
+    def qty(value, name, dim):
+        return None if value is None else check_positive(name, parse_quantity(value, name, dim))
+
+    ff = num(fill_fraction, "fill_fraction")
+    if ff is None:
+        raise InputError("fill_fraction", "must be a number in (0, 1], got None")
+    if ff > 1.0:
+        raise InputError("fill_fraction", f"must be in (0, 1], got {ff:g}")
+    onset = qty(onset_filter, "onset_filter", "frequency")
+    if onset is None:
+        raise InputError("onset_filter", "must be a frequency, e.g. '3 Hz', got None")
+    return dict(
+        n_fill=num(n_fill, "n_fill"),
+        j=num(j, "j"),
+        c_x=num(c_x, "c_x"),
+        fill_fraction=ff,
+        onset_filter_hz=onset,
+        limit_opening_time=qty(limit_opening_time, "limit_opening_time", "time"),
+        limit_altitude_loss=qty(limit_altitude_loss, "limit_altitude_loss", "length"),
+    )
+
+
+def _measured(inputs, riser, flysight, sensor, payload_mass, opts) -> MeasuredOpening | None:
+    """The measured opening of a riser-load record or a FlySight log, if one was given."""
+    from chute.studies.measured import flysight_opening, riser_opening
+
+    human_opts = {
+        k: opts[k] for k in ("onset_filter_hz", "limit_opening_time", "limit_altitude_loss")
+    }
+    if riser is not None and flysight is not None:
+        raise InputError("flysight", "give a riser record or a FlySight log, not both")
+    if riser is not None:
+        pm = parse_mass(payload_mass, "payload_mass") if payload_mass is not None else None
+        return riser_opening(riser, inputs, payload_mass=pm, **human_opts)
+    if flysight is not None:
+        return flysight_opening(flysight, inputs, sensor=sensor, **human_opts)
+    return None

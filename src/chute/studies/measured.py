@@ -1,5 +1,5 @@
 """Measured openings (riser-load records, FlySight logs) on the models' time axis, with their
-human-factors metrics, for ``chute compare --riser`` / ``--flysight``."""
+human-factors metrics, for ``chute compare`` (``riser=`` / ``flysight=`` of :func:`chute.api.compare`)."""
 
 from __future__ import annotations
 
@@ -76,11 +76,11 @@ def riser_opening(
 
     p = inputs.params
     if inputs.v_ff is None:
-        raise InputError("--v-ff", "--riser needs the free-fall speed v_ff (altitude loss)")
+        raise InputError("v_ff", "a riser record needs the free-fall speed v_ff (altitude loss)")
     cfg = Configuration(p.weight, p.density, inputs.v_ff, p.sigma0, p.sigma_f, p.mass, payload_mass)
-    rec = read_riser_csv(path, field=f"--riser {path}")
+    rec = read_riser_csv(path, field="riser")
     st = detect_stages(
-        rec.t, rec.force, rec.switch, payload_mass=cfg.m_p, g=cfg.g, field_name=f"--riser {path}"
+        rec.t, rec.force, rec.switch, payload_mass=cfg.m_p, g=cfg.g, field_name="riser"
     )
     a = force_to_deceleration(rec.force, cfg.m_p, cfg.g)
     sel = (rec.t >= st.t_onset) & (rec.t <= st.t_end)
@@ -149,8 +149,8 @@ def flysight_opening(
     from chute.io.flysight import read_sensor, read_track
 
     p = inputs.params
-    track = read_track(path, "--flysight")
-    imu = read_sensor(sensor, 0.0, "--sensor") if sensor else None
+    track = read_track(path, "flysight")
+    imu = read_sensor(sensor, 0.0, "sensor") if sensor else None
     fixed = FixedInputs(p.weight, p.density, p.sigma0, p.sigma_f, p.mass)
     j = analyse_jump(track, fixed, imu)
     op, fit = j.opening, j.fit
