@@ -4,7 +4,7 @@ Routes
 ------
 ``GET /api/compare?weight=205%20lbf&...[&n_fill=..&j=..&c_x=..&canopy_type=..]`` the scenario
     (``chute simulate``'s fields) and the classical and human-factors options of ``chute
-    compare`` -> ``chute compare --json`` (the same bytes).
+    compare`` (:func:`chute.api.compare`'s keywords) -> ``chute compare --json`` (the same bytes).
 ``GET /api/compare/view?...`` -> ``{"result": <that object>, "series": {method: {"t_s", "a_g"}}}``
     for the overlay of a(t) (Pflanz and Knacke give a peak only, no history).
 """
@@ -15,8 +15,7 @@ from starlette.requests import Request
 from starlette.responses import Response
 from starlette.routing import Route
 
-from chute.errors import InputError
-from chute.web.http import SCENARIO_FIELDS, check_known, cli_args, json_response, query_field
+from chute.web.http import SCENARIO_FIELDS, check_known, json_response
 
 #: query fields besides the scenario: ``chute compare``'s classical and human-factors options
 COMPARE_FIELDS: tuple[str, ...] = (
@@ -32,15 +31,11 @@ COMPARE_FIELDS: tuple[str, ...] = (
 
 
 def comparison(params):
-    """``chute compare`` of a query (no measured opening: that is the jump tab's)."""
-    from chute.cli.compare import comparison as cli_comparison
+    """:func:`chute.api.compare` of a query (no measured opening: that is the jump tab's)."""
+    from chute import api
 
     check_known(params, SCENARIO_FIELDS + COMPARE_FIELDS)
-    options = {k: v for k, v in params.items() if v.strip() != ""}
-    try:
-        return cli_comparison(cli_args("compare", options))
-    except InputError as exc:
-        raise InputError(query_field(exc.field), exc.message) from None
+    return api.compare(**{k: v for k, v in params.items() if v.strip() != ""})
 
 
 def api_compare(request: Request) -> Response:

@@ -40,11 +40,11 @@ UNIT_SYSTEMS: dict[str, dict[str, str]] = {
 
 
 def simulation(params) -> object:
-    """Solve the scenario of a query (``chute simulate``'s one entry point)."""
-    from chute.simulation import simulate
+    """Solve the scenario of a query with :func:`chute.api.simulate` (``chute simulate``)."""
+    from chute import api
 
     check_known(params, SCENARIO_FIELDS + ("download",))
-    return simulate(**scenario_kwargs(params))
+    return api.simulate(**scenario_kwargs(params))
 
 
 def series(sim) -> dict[str, list[float]]:
@@ -80,10 +80,10 @@ def api_explore(request: Request) -> Response:
 
 
 def api_canopies(request: Request) -> Response:
-    from chute.catalog import canopies
+    from chute import api
 
     check_known(request.query_params, ())
-    return json_response([c.to_dict() for c in canopies()])
+    return json_response(api.canopies().to_dict())
 
 
 def api_units(request: Request) -> Response:

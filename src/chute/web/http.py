@@ -11,12 +11,13 @@ from typing import Any
 
 from starlette.responses import Response
 
-from chute.cli.common import SCENARIO_OPTIONS
+from chute.api import SCENARIO_KEYWORDS
 from chute.errors import InputError
 from chute.io.jsonout import dumps
 
-#: query names of the scenario (``chute simulate`` options, underscores for dashes)
-SCENARIO_FIELDS: tuple[str, ...] = tuple(SCENARIO_OPTIONS)
+#: query names of the scenario: the scenario keywords of :mod:`chute.api` (``chute simulate``'s
+#: options with underscores for dashes)
+SCENARIO_FIELDS: tuple[str, ...] = SCENARIO_KEYWORDS
 
 
 def json_response(obj: Any, status_code: int = 200, download: str | None = None) -> Response:
@@ -39,7 +40,7 @@ def check_known(params: Mapping[str, str], allowed: Iterable[str]) -> None:
 
 
 def scenario_kwargs(params: Mapping[str, str]) -> dict[str, str]:
-    """The scenario fields given (non-empty), as keywords of :func:`chute.simulation.resolve_inputs`."""
+    """The scenario fields given (non-empty), as keywords of :func:`chute.api.simulate`."""
     return {k: params[k] for k in SCENARIO_FIELDS if k in params and params[k].strip() != ""}
 
 
@@ -49,7 +50,11 @@ def query_field(field: str | None) -> str | None:
 
 
 def cli_args(command: str, options: Mapping[str, str], positional: tuple[str, ...] = ()):
-    """Parse query options with ``chute COMMAND``'s own parser (same defaults and checks)."""
+    """Parse query options with ``chute COMMAND``'s own parser (same defaults and checks).
+
+    Transitional (issue 19): still used by the dispersion tab until it calls :mod:`chute.api`;
+    delete it, and :func:`query_field`, with the last use.
+    """
     from chute.cli.main import build_parser
 
     argv = [command, *positional] + [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
