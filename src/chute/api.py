@@ -274,9 +274,348 @@ def canopies():
 # --------------------------------------------------------------------------------------------
 
 
+@command()
+def sweep(
+    *,
+    output: Any,
+    n: int | None = None,
+    grid: Any = None,
+    seed: int | None = None,
+    weight: Any = None,
+    density: Any = None,
+    v0: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    k: Any = None,
+    altitude: Any = None,
+    log: Any = None,
+    linear: Any = None,
+    config: str | None = None,
+    chunk_size: int | None = None,
+    resume: bool = False,
+    scheduler: Any = None,
+    scheduler_timeout: Any = "30 s",
+    progress: bool | None = None,
+    _notify: Callable[[str, str], None] | None = None,
+):
+    """Solve N designs (random, seeded, or on a grid) into a CSV or Parquet file: ``chute sweep``.
+
+    Parameters
+    ----------
+    output : str or path  The .csv or .parquet file, written atomically when complete.
+    n : int, optional  Number of random designs (or ``grid``, or either in ``config``).
+    grid : str or dict, optional  Grid counts per variable, ``"weight=5,v0=4,k=10"``.
+    seed : int, optional  Seed of the random designs (default 0, or the config's).
+    weight, density, v0, sigma0, sigma_f, k : str or list, optional
+        Ranges ``"MIN,MAX"`` of quantities with units [e.g. "110 lbf,315 lbf", "20 m/s,60 m/s";
+        K dimensionless "0.01,0.5"], or one value to fix a variable; default
+        :data:`chute.studies.sweep.DEFAULT_RANGES` (typical manned sport canopies).
+    altitude : str, optional  Density range from ISA altitudes MSL [e.g. "0 ft,15000 ft"].
+    log, linear : str or list, optional  Variables sampled in log / linearly ("k,sigma0").
+    config : str, optional  TOML file of ranges, n, seed, grid, chunk_size (inputs win).
+    chunk_size : int, optional  Designs per chunk (default 2^20).
+    resume : bool  Continue an interrupted run of the same sweep (complete chunks kept beside
+        the file); the finished file equals an uninterrupted run's.
+    scheduler : str or distributed.Client, optional  Dask scheduler, e.g. "tcp://h:8786".
+    scheduler_timeout : quantity  Time to connect to the scheduler [e.g. "30 s"].
+    progress : bool, optional  Progress bar on stderr (None: only on a terminal).
+
+    Returns
+    -------
+    chute.studies.sweep.SweepResult  ``to_dict()`` is the JSON summary ``chute sweep`` prints;
+    ``to_frame()`` reads the file back.
+    """
+    from chute.io.atomic import check_output
+    from chute.studies.sweep import sweep_file
+    from chute.studies.sweep_config import build_spec
+    from chute.units import parse_quantity
+
+    check_output(output, "output", (".csv", ".parquet", ".pq"))
+    spec, chunk, warnings = build_spec(
+        n=n,
+        grid=grid,
+        seed=seed,
+        ranges={
+            "weight": weight,
+            "density": density,
+            "v0": v0,
+            "sigma0": sigma0,
+            "sigma_f": sigma_f,
+            "k": k,
+        },
+        altitude=altitude,
+        log=log,
+        linear=linear,
+        config=config,
+        chunk_size=chunk_size,
+    )
+    timeout = parse_quantity(scheduler_timeout, "scheduler_timeout", "time")
+    if not 0.0 < timeout <= 3600.0:
+        raise InputError("scheduler_timeout", f"must be in 0-3600 s, got {timeout:g} s")
+    return sweep_file(
+        spec,
+        output,
+        chunk_size=chunk,
+        warnings=warnings,
+        resume=resume,
+        scheduler=scheduler,
+        timeout=timeout,
+        progress=progress,
+        notify=_notify,
+    )
+
+
+@command()
+def scaling(
+    *,
+    input: str | None = None,
+    n: int = 2000,
+    seed: int = 1,
+    all_peaks: bool = False,
+):
+    """Fit the scaling laws (Eqs. 11-13) over a sweep and compare with the paper: ``chute scaling``.
+
+    Parameters
+    ----------
+    input : str, optional  A sweep file (.csv or .parquet from ``chute sweep``); default an own
+        random sweep of ``n`` designs (default ranges) solved in memory.
+    n : int  Designs of the own sweep.
+    seed : int  Seed of the own sweep.
+    all_peaks : bool  Also use designs whose peak is at the start or end of slider descent.
+
+    Returns
+    -------
+    chute.studies.scaling.fit.ScalingResult  ``to_dict()``, ``to_frame()`` (the designs
+    fitted) and ``plot(ax=...)`` (Fig. 9).
+    """
+    from chute.studies.scaling.fit import scaling_study
+
+    return scaling_study(input=input, n=n, seed=seed, all_peaks=all_peaks)
+
+
+@command()
+def universal(*, r_p: Any, z0: Any, sigma_ratio: Any, check: bool = False):
+    """Look up the universal map of the dimensionless IPM: ``chute universal``.
+
+    Parameters
+    ----------
+    r_p : float, str or list  R_p [-]: one value or a comma list (``"1e3,1e4"``).
+    z0 : float, str or list  Z0 = (v0/v_T)^2 [-].
+    sigma_ratio : float, str or list  Sigma_f/Sigma0 [-].
+    check : bool  Also solve each point directly and report both.
+
+    Returns
+    -------
+    chute.core.universal.UniversalTable  ``to_dict()`` (one object a point), ``to_frame()``.
+    """
+    from chute.core.universal import universal_table
+
+    return universal_table(r_p, z0, sigma_ratio, check=check)
+
+
+@command("design-map")
+def design_map(
+    *,
+    x: Any = None,
+    x_range: Any = None,
+    y: Any = None,
+    y_range: Any = None,
+    n: Any = 100,
+    z: str = "a_max",
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v0: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    dsigma0: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+):
+    """a_max/g (or t_f) over a grid of two inputs around a design (the web page's design map).
+
+    Parameters
+    ----------
+    x, y : str  Inputs along the axes: weight, density, v0, sigma0, sigma_f, k, altitude,
+        v_ff, t_ep (different).
+    x_range, y_range : str  ``"MIN,MAX"`` with units [e.g. "500 N,1400 N"].
+    n : int  Points along each axis (2-400).
+    z : str  ``"a_max"`` (a_max/g) or ``"t_f"`` (end of slider descent [s]).
+    canopy, weight, ... gravity
+        The design (:func:`chute.scenario.resolve_inputs`), as for :func:`simulate`.
+
+    Returns
+    -------
+    chute.studies.design_map.DesignMap  ``to_dict()`` (the JSON of ``/api/map``),
+    ``to_frame()``, ``plot(ax=...)``.
+    """
+    from chute.studies.design_map import design_map as run
+
+    scenario = _given(locals(), SCENARIO_KEYWORDS)
+    return run(x=x, x_range=x_range, y=y, y_range=y_range, n=n, z=z, **scenario)
+
+
+@command("scaling-view")
+def scaling_view(
+    *,
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v0: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    dsigma0: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+):
+    """a_max/g vs R_p around a design: Eq. 11 and the exact curve with K varied (the web
+    page's scaling view, the paper's Fig. 9 with the design on it).
+
+    Parameters
+    ----------
+    canopy, weight, ... gravity
+        The design (:func:`chute.scenario.resolve_inputs`), as for :func:`simulate`.
+
+    Returns
+    -------
+    chute.studies.design_map.ScalingView  ``to_dict()`` (the JSON of ``/api/scaling``),
+    ``to_frame()``.
+    """
+    from chute.studies.design_map import scaling_view as run
+
+    return run(**_given(locals(), SCENARIO_KEYWORDS))
+
+
 # --------------------------------------------------------------------------------------------
 # size_scaling, k_scaling
 # --------------------------------------------------------------------------------------------
+
+
+@command("size-scaling")
+def size_scaling(
+    *,
+    sigma: Any = "0.89",
+    opening: str = "both",
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    dsigma0: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+):
+    """Size scaling of a_max and t_max (Eqs. 14-20, Fig. 10): ``chute size-scaling``.
+
+    Chute 2 = chute 1 with all lengths x sigma (Sigma0, Sigma_f ~ sigma^2, t_ep ~ sigma,
+    K ~ sigma^3; v0 from Eq. 8, or v0 = v_ff for instant openings), by the paper's power laws
+    (Eqs. 15-18) and by full IPM simulation.
+
+    Parameters
+    ----------
+    sigma : str, float or list  Scale factor(s) [-]: one value or a comma list (default 0.89,
+        Sabre 120/150).
+    opening : str  ``"nominal"``, ``"instant"`` or ``"both"``.
+    canopy, weight, ... gravity
+        Chute 1 (:func:`chute.scenario.resolve_inputs`; v0 comes from Eq. 8), default the
+        catalog's Sabre 150 reference deployment.
+
+    Returns
+    -------
+    chute.studies.scaling.size.SizeScalingResult  ``to_dict()`` (one object a point),
+    ``to_frame()``, ``plot(ax=...)`` (Fig. 10).
+    """
+    from chute.studies.scaling.size import size_scaling_study
+
+    scenario = _given(locals(), SCENARIO_KEYWORDS)
+    return size_scaling_study(sigma=sigma, opening=opening, **scenario)
+
+
+@command("k-scaling")
+def k_scaling(
+    *,
+    a_max_g: Any = None,
+    t_max: Any = None,
+    k2: Any = None,
+    density2: Any = None,
+    altitude2: Any = None,
+    no_simulation: bool = False,
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v0: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    dsigma0: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+):
+    """Predict a_max and t_max at another rho K (Eqs. 21-22): ``chute k-scaling``.
+
+    Parameters
+    ----------
+    a_max_g : float, optional  Measured peak deceleration of design 1 [g] (with ``t_max``;
+        default: design 1 simulated from the scenario).
+    t_max : quantity, optional  Measured time of that peak [e.g. "0.46 s"].
+    k2 : float, optional  K of design 2 [-] (default: design 1's).
+    density2 : quantity, optional  Air density of design 2 (default: design 1's).
+    altitude2 : quantity, optional  Altitude of design 2 for the ISA, instead of ``density2``.
+    no_simulation : bool  The power law only.
+    canopy, weight, ... gravity
+        Design 1 (:func:`chute.scenario.resolve_inputs`), as for :func:`simulate`.
+
+    Returns
+    -------
+    chute.studies.scaling.k.KScalingStudy  ``to_dict()``, ``to_frame()`` (one row a method).
+    """
+    from chute.studies.scaling.k import k_scaling_study
+
+    scenario = _given(locals(), SCENARIO_KEYWORDS)
+    return k_scaling_study(
+        a_max_g=a_max_g,
+        t_max=t_max,
+        k2=k2,
+        density2=density2,
+        altitude2=altitude2,
+        no_simulation=no_simulation,
+        **scenario,
+    )
 
 
 # --------------------------------------------------------------------------------------------

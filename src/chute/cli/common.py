@@ -37,12 +37,20 @@ SCENARIO_OPTIONS: dict[str, str] = {
 OPTION_NAMES: dict[str | tuple[str, str], str] = {}
 
 
+#: API fields that hold a table (a TOML file): ``config.ranges.v0`` -> ``--config ranges.v0``
+TABLE_FIELDS: tuple[str, ...] = ("config",)
+
+
 def option_name(field: str, command: str | None = None) -> str:
     """The CLI spelling of an API field name: ``v_ff`` -> ``--v-ff`` (see :data:`OPTION_NAMES`).
 
-    A field that is already an option (``--x``), a positional's metavar (``FILE``) or a path is
-    returned unchanged.
+    A key inside a table input (:data:`TABLE_FIELDS`) keeps its dotted path after the option:
+    ``config.ranges.v0`` -> ``--config ranges.v0``. A field that is already an option
+    (``--x``), a positional's metavar (``FILE``) or a path is returned unchanged.
     """
+    head, dot, key = field.partition(".") if field else ("", "", "")
+    if dot and head in TABLE_FIELDS and key:
+        return f"{option_name(head, command)} {key}"
     if (command, field) in OPTION_NAMES:
         return OPTION_NAMES[(command, field)]
     if field in OPTION_NAMES:
@@ -55,6 +63,19 @@ def option_name(field: str, command: str | None = None) -> str:
     ):
         return field
     return "--" + field.replace("_", "-")
+
+
+def respelled(exc: InputError, names, command: str | None = None) -> InputError:
+    """``exc`` with the API fields among ``names`` that its message names re-spelled as
+    options (``give both a_max_g and t_max`` -> ``give both --a-max-g and --t-max``)."""
+    import re
+
+    message = exc.message
+    for name in names:
+        message = re.sub(
+            rf"(?<![\w-]){re.escape(name)}(?![\w-])", option_name(name, command), message
+        )
+    return InputError(exc.field, message)
 
 
 def api_kwargs(args: argparse.Namespace, func, skip: tuple[str, ...] = ()) -> dict[str, Any]:
@@ -78,12 +99,13 @@ def api_default(func, name: str) -> Any:
     return defaults(func)[name]
 
 
-def print_warnings(warnings, command: str | None = None) -> None:
-    """Print a result's warnings on stderr, each field re-spelled as its option."""
+def print_warnings(warnings, command: str | None = None, fields=()) -> None:
+    """Print a result's warnings on stderr, each field re-spelled as its option (the scenario's
+    and those in ``fields``, e.g. the keywords of the command's ``chute.api`` function)."""
     prog = f"chute {command}" if command else "chute"
     for text in warnings:
         name, _, rest = text.partition(" ")
-        if name.replace("_", "").isalnum() and name in SCENARIO_OPTIONS:
+        if name.replace("_", "").isalnum() and (name in SCENARIO_OPTIONS or name in fields):
             text = f"{option_name(name, command)} {rest}"
         print(f"{prog}: warning: {text}", file=sys.stderr)
 

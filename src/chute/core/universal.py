@@ -302,3 +302,88 @@ def universal_lookup(r_p, z0, sigma_ratio, outside: str = "raise") -> UniversalR
         LOCATIONS[loc].reshape(shape),
         inside.reshape(shape),
     )
+
+
+def _values(value, field: str) -> np.ndarray:
+    """One number, a comma list ``"1e3,1e4"`` or a sequence of numbers -> a 1-d array."""
+    reject_quantity(field, value)
+    items = value.split(",") if isinstance(value, str) else np.atleast_1d(value).tolist()
+    try:
+        return np.array([float(v) for v in items], dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field, f"expected a number or a comma list, got {value!r}") from None
+
+
+@dataclass(frozen=True)
+class UniversalTable:
+    """Universal-map lookups at a list of points (``chute universal``).
+
+    Attributes
+    ----------
+    rows : tuple of dict  One a point: ``r_p``, ``z0``, ``sigma_ratio``, ``a_max_g``,
+        ``tau_max``, ``tau_f`` [-], ``a_max_location``, and with ``check`` a ``direct`` dict
+        of the same values solved directly (rtol 1e-13).
+    """
+
+    rows: tuple[dict, ...]
+
+    def to_dict(self) -> list[dict]:
+        """The JSON list of ``chute universal --json``."""
+        return [dict(r) for r in self.rows]
+
+    def to_frame(self):
+        """One row a point (pandas); the direct solve's values as ``direct_*`` columns."""
+        import pandas as pd
+
+        flat = []
+        for r in self.rows:
+            row = {k: v for k, v in r.items() if k != "direct"}
+            row.update({f"direct_{k}": v for k, v in r.get("direct", {}).items()})
+            flat.append(row)
+        return pd.DataFrame(flat)
+
+
+def universal_table(r_p, z0, sigma_ratio, check: bool = False) -> UniversalTable:
+    """Look up the universal map at points given as numbers or comma lists.
+
+    Parameters
+    ----------
+    r_p, z0, sigma_ratio : float, str or sequence  R_p [-], Z0 [-] and Sigma_f/Sigma0 [-]:
+        one value, or lists of the same length (``"1e3,1e4"``).
+    check : bool  Also solve each point directly (:func:`solve_dimensionless`, rtol 1e-13).
+    """
+    rp = _values(r_p, "r_p")
+    zz = _values(z0, "z0")
+    sr = _values(sigma_ratio, "sigma_ratio")
+    try:
+        rp, zz, sr = np.broadcast_arrays(rp, zz, sr)
+    except ValueError:
+        raise InputError(
+            "r_p",
+            f"r_p, z0 and sigma_ratio need one value or lists of the same length, got "
+            f"{rp.size}, {zz.size} and {sr.size}",
+        ) from None
+    res = universal_lookup(rp, zz, sr)
+    rows = []
+    for i in range(rp.size):
+        row = {
+            "r_p": float(rp[i]),
+            "z0": float(zz[i]),
+            "sigma_ratio": float(sr[i]),
+            "a_max_g": float(res.a_max_g[i]),
+            "tau_max": float(res.tau_max[i]),
+            "tau_f": float(res.tau_f[i]),
+            "a_max_location": str(res.a_max_location[i]),
+        }
+        if check:
+            from chute.core.dimensionless import solve_dimensionless
+
+            s = solve_dimensionless(rp[i], zz[i], sr[i], rtol=1e-13, n_samples=2)
+            row["direct"] = {
+                "a_max_g": s.a_max,
+                "tau_max": s.tau_max,
+                "tau_f": s.tau_f,
+                "a_max_location": s.a_max_location,
+            }
+        rows.append(row)
+    return UniversalTable(tuple(rows))

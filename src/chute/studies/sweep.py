@@ -130,13 +130,13 @@ class SweepSpec:
 
 def _check_range(name: str, r: Range) -> Range:
     if not (math.isfinite(r.low) and math.isfinite(r.high)) or r.low > r.high:
-        raise InputError(f"--{name.replace('_', '-')}", "needs finite bounds with min <= max")
+        raise InputError(name, "needs finite bounds with min <= max")
     positive = name != "k"
     if (positive and r.low <= 0.0) or r.low < 0.0:
         bound = "> 0" if positive else ">= 0"
-        raise InputError(f"--{name.replace('_', '-')}", f"bounds must be {bound}")
+        raise InputError(name, f"bounds must be {bound}")
     if r.log and r.low <= 0.0:
-        raise InputError(f"--{name.replace('_', '-')}", "a log range needs min > 0")
+        raise InputError(name, "a log range needs min > 0")
     return r
 
 
@@ -166,22 +166,22 @@ def make_spec(
         merged[name] = r
     checked = tuple((name, _check_range(name, merged[name])) for name in VARIABLES)
     if seed < 0:
-        raise InputError("--seed", f"must be >= 0, got {seed}")
+        raise InputError("seed", f"must be >= 0, got {seed}")
     if grid is not None:
         for name, count in grid.items():
             if name not in VARIABLES:
-                raise InputError("--grid", f"unknown variable {name!r}; expected {list(VARIABLES)}")
+                raise InputError("grid", f"unknown variable {name!r}; expected {list(VARIABLES)}")
             if int(count) < 1:
-                raise InputError("--grid", f"{name}: needs at least 1 point, got {count}")
+                raise InputError("grid", f"{name}: needs at least 1 point, got {count}")
         counts = tuple(int(grid.get(name, 1)) for name in VARIABLES)
         total = math.prod(counts)  # Python integers: no overflow
         if total > MAX_DESIGNS:
             raise InputError(
-                "--grid", f"{total:.4g} designs; at most {MAX_DESIGNS:.0e} designs per sweep"
+                "grid", f"{total:.4g} designs; at most {MAX_DESIGNS:.0e} designs per sweep"
             )
         return SweepSpec(checked, total, seed, counts)
     if n is None or n < 1 or n > MAX_DESIGNS:
-        raise InputError("--n", f"needs a number of designs from 1 to {MAX_DESIGNS:.0e}, got {n}")
+        raise InputError("n", f"needs a number of designs from 1 to {MAX_DESIGNS:.0e}, got {n}")
     return SweepSpec(checked, int(n), seed, None)
 
 
@@ -231,7 +231,7 @@ def sweep_key(spec: SweepSpec, chunk_size: int, fmt: str) -> str:
 def chunk_bounds(n: int, chunk_size: int) -> Iterator[tuple[int, int]]:
     """Consecutive (start, stop) pairs covering 0..n-1."""
     if chunk_size < 1:
-        raise InputError("--chunk-size", f"must be >= 1, got {chunk_size}")
+        raise InputError("chunk_size", f"must be >= 1, got {chunk_size}")
     for start in range(0, n, chunk_size):
         yield start, min(start + chunk_size, n)
 
@@ -293,7 +293,7 @@ def _iter_dask(spec, bounds, scheduler, in_flight, timeout, task=solve_chunk) ->
         from distributed import Client
     except ImportError:  # pragma: no cover - distributed is a dependency
         raise InputError(
-            "--scheduler", "needs the 'distributed' package (pip install distributed)"
+            "scheduler", "needs the 'distributed' package (pip install distributed)"
         ) from None
     own = not isinstance(scheduler, Client)
     if own:
@@ -301,7 +301,7 @@ def _iter_dask(spec, bounds, scheduler, in_flight, timeout, task=solve_chunk) ->
             client = Client(scheduler, timeout=timeout)
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(
-                "--scheduler", f"cannot connect to Dask scheduler {scheduler!r}: {exc}"
+                "scheduler", f"cannot connect to Dask scheduler {scheduler!r}: {exc}"
             ) from None
     else:
         client = scheduler
@@ -348,3 +348,149 @@ def run_sweep(
         if progress is not None:
             progress(int(cols["status"].size))
     return counts
+
+
+def status_text(counts: dict[str, int]) -> str:
+    """The designs that were not solved, in words (status codes of chute.core.batch)."""
+    parts = [
+        f"{counts['invalid']} invalid input (status 2: e.g. Sigma_f <= Sigma0)",
+        f"{counts['not_reached']} Sigma_f not reached within the end-time bound (status 1)",
+        f"{counts['failed']} hit the step limit or had no finite end time (status 3)",
+    ]
+    nums = (counts["invalid"], counts["not_reached"], counts["failed"])
+    text = ", ".join(p for p, k in zip(parts, nums, strict=True) if k)
+    return f"{counts['designs'] - counts['ok']} of {counts['designs']} designs not solved: {text}"
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """A finished sweep file and its summary (``chute sweep`` prints :meth:`to_dict`).
+
+    Attributes
+    ----------
+    output : str  The file written (.csv or .parquet).
+    summary : dict  The JSON summary: format, mode, seed, grid, chunk size, ranges [SI],
+        counts by status, warnings, seconds [s] and designs per second [1/s].
+    """
+
+    output: str
+    summary: dict[str, Any]
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """The warnings of the sweep (unusual ranges, designs not solved)."""
+        return tuple(self.summary["warnings"])
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON summary that ``chute sweep`` prints."""
+        return dict(self.summary)
+
+    def to_frame(self):
+        """The rows of the file (read back from disk: pandas, :data:`COLUMNS`)."""
+        from chute.io.sweep_output import read_sweep
+
+        return read_sweep(self.output)
+
+
+def sweep_file(
+    spec: SweepSpec,
+    output: str,
+    *,
+    chunk_size: int = DEFAULT_CHUNK,
+    warnings: list[str] | None = None,
+    resume: bool = False,
+    scheduler: Any = None,
+    timeout: float = 30.0,
+    progress: bool | None = None,
+    notify: Callable[[str, str], None] | None = None,
+) -> SweepResult:
+    """Solve a sweep into ``output`` (streamed to a temporary file renamed when complete).
+
+    Parameters
+    ----------
+    spec : SweepSpec  The designs.
+    output : str  The .csv or .parquet file.
+    chunk_size : int  Designs per chunk (per Dask task).
+    warnings : list of str, optional  Warnings so far (of the inputs); extended and reported.
+    resume : bool  Keep complete chunks of an interrupted run beside the file and continue.
+    scheduler : str or distributed.Client, optional  Dask scheduler (None: local threads).
+    timeout : float  Time to connect to the scheduler [s].
+    progress : bool, optional  A progress bar on stderr (None: only on a terminal).
+    notify : callable, optional  ``notify(kind, text)`` is called as things happen: kind
+        ``"warning"`` with a warning's text, ``"removed"`` with the name of the folder of an
+        interrupted resume run that was removed (the CLI prints them on stderr).
+    """
+    import sys
+    import time
+
+    from chute.errors import ModelError
+    from chute.io.sweep_output import (
+        output_format,
+        remove_resume_parts,
+        resumable_sweep_writer,
+        sweep_writer,
+    )
+
+    fmt = output_format(output, "output")
+    warnings = list(warnings or ())
+    say = notify or (lambda kind, text: None)
+    for text in warnings:
+        say("warning", text)
+    show = sys.stderr.isatty() if progress is None else progress
+    bar = None
+    t0 = time.perf_counter()
+    if resume:
+        opened = resumable_sweep_writer(output, COLUMNS, sweep_key(spec, chunk_size, fmt), "output")
+    else:
+        for folder in remove_resume_parts(output):
+            say("removed", folder.name)
+        opened = sweep_writer(output, COLUMNS, "output")
+    try:
+        with opened as writer:
+            start = getattr(writer, "done", 0)
+            if show:
+                from tqdm import tqdm
+
+                bar = tqdm(total=spec.n, unit="design", unit_scale=True, file=sys.stderr)
+                bar.update(min(spec.n, start * chunk_size))
+            counts = run_sweep(
+                spec,
+                writer,
+                chunk_size=chunk_size,
+                scheduler=scheduler,
+                progress=bar.update if bar is not None else None,
+                timeout=timeout,
+                start_chunk=start,
+            )
+            if start:
+                st = np.bincount(writer.previous_status(), minlength=4)
+                counts["designs"] += int(st.sum())
+                for j, name in enumerate(("ok", "not_reached", "invalid", "failed")):
+                    counts[name] += int(st[j])
+            if counts["ok"] == 0:  # raised inside the writer: no file is left at the target
+                raise ModelError(
+                    f"no design of the sweep was solved ({status_text(counts)}); no file written"
+                )
+    finally:
+        if bar is not None:
+            bar.close()
+    if counts["ok"] < counts["designs"]:
+        warnings.append(status_text(counts))
+        say("warning", warnings[-1])
+    seconds = time.perf_counter() - t0
+    summary = {
+        "output": str(output),
+        "format": fmt,
+        "mode": "grid" if spec.grid is not None else "random",
+        "seed": spec.seed,
+        "grid": dict(zip(VARIABLES, spec.grid, strict=True)) if spec.grid else None,
+        "chunk_size": chunk_size,
+        "scheduler": scheduler,
+        "ranges": {name: [r.low, r.high, "log" if r.log else "linear"] for name, r in spec.ranges},
+        "resumed_chunks": start,
+        **counts,
+        "warnings": warnings,
+        "seconds": seconds,
+        "designs_per_s": counts["designs"] / seconds if seconds > 0 else None,
+    }
+    return SweepResult(str(output), summary)

@@ -298,3 +298,126 @@ def select_lanes(ok, r_p, a_max_g, t_max_s, t_f_s, v0_m_s, all_peaks: bool = Fal
     tau = np.full(t_max.shape, np.nan)
     tau[good] = t_max[good] * G0 / v0[good]
     return use, tau, excluded
+
+
+#: Largest own sweep of the scaling study (held in memory).
+MAX_OWN_SWEEP = 2 * 10**6
+#: Columns a sweep file needs for the scaling fits.
+SWEEP_COLUMNS = ("v0_m_s", "r_p", "a_max_g", "t_max_s", "t_f_s")
+
+
+def own_sweep(n: int, seed: int) -> tuple[dict, str]:
+    """The random designs of ``chute sweep --n N --seed S`` (default ranges), batch-solved in
+    memory; returns the columns (with ``ok``) and a note on where they come from."""
+    from chute.studies.sweep import make_spec, solve_chunk
+
+    if n < 3 or n > MAX_OWN_SWEEP:
+        raise InputError(
+            "n", f"needs 3 to {MAX_OWN_SWEEP:g} designs, got {n} (for more: chute sweep, input)"
+        )
+    d = dict(solve_chunk(make_spec(n=n, seed=seed), 0, n))
+    d["ok"] = np.asarray(d["status"]) == 0
+    return d, "chute.studies.sweep default ranges, chute.core.batch.solve_batch"
+
+
+def read_sweep_columns(path: str, field: str = "input") -> dict:
+    """The numeric columns of a sweep file (.csv or .parquet from ``chute sweep``) with ``ok``
+    marking the rows usable for a fit; InputError ``field`` for a file that is not one."""
+    try:
+        import pandas as pd
+
+        df = pd.read_parquet(path) if path.lower().endswith(".parquet") else pd.read_csv(path)
+    except FileNotFoundError:
+        raise InputError(field, f"no such file {path!r}") from None
+    except Exception as exc:  # pandas raises many kinds for unreadable files
+        raise InputError(field, f"cannot read {path!r} as CSV or Parquet: {exc}") from None
+    need = list(SWEEP_COLUMNS)
+    missing = [c for c in need if c not in df.columns]
+    if missing:
+        raise InputError(
+            field, f"missing columns {', '.join(missing)} (expected a chute sweep file)"
+        )
+    bad = [c for c in need if df[c].dtype.kind not in "fiu"]
+    if bad:
+        raise InputError(field, f"columns {', '.join(bad)} of {path!r} are not numeric")
+    d = {c: df[c].to_numpy(dtype=float) for c in df.columns if df[c].dtype.kind in "fiu"}
+    status = df["status"].to_numpy() if "status" in df.columns else None
+    ok = np.all(np.isfinite(np.column_stack([d[c] for c in need])), axis=1)
+    ok &= (d["v0_m_s"] > 0.0) & (d["r_p"] > 0.0)  # rows a chute sweep cannot have written
+    if status is not None:
+        ok &= (status == 0) | (status == "ok") if status.dtype.kind in "iuO" else status == 0
+    d["ok"] = ok
+    return d
+
+
+@dataclass(frozen=True, eq=False)
+class ScalingResult:
+    """The scaling study: Eqs. 11-13 fitted over a sweep, beside the paper's fits.
+
+    Attributes
+    ----------
+    fits : ScalingFits  The fitted laws.
+    published : dict  The paper's laws (:func:`published_laws`).
+    excluded : dict  Designs left out, by reason.
+    source : dict  The sweep: ``{"input": path}`` or ``{"n_designs", "seed", "solver"}``.
+    r_p, a_max_g, tau_max : ndarray  The designs fitted: R_p [-], a_max/g [-], t_max g/v0 [-].
+    """
+
+    fits: ScalingFits
+    published: dict
+    excluded: dict
+    source: dict
+    r_p: np.ndarray = field(repr=False)
+    a_max_g: np.ndarray = field(repr=False)
+    tau_max: np.ndarray = field(repr=False)
+
+    def to_dict(self) -> dict:
+        """The JSON of ``chute scaling --json``."""
+        out = self.fits.to_dict()
+        for key in ("a_max", "t_max", "ipm"):
+            out[key]["published"] = self.published[key]
+        out["excluded"] = self.excluded
+        out["source"] = self.source
+        return out
+
+    def to_frame(self):
+        """One row a design fitted: ``r_p``, ``a_max_g``, ``tau_max`` (pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame({"r_p": self.r_p, "a_max_g": self.a_max_g, "tau_max": self.tau_max})
+
+    def plot(self, ax=None):
+        """Fig. 9 (log-log cloud and fits) on a pair of Axes (new ones if None); returns them."""
+        from chute.plotting.scaling import plot_fig9
+
+        return plot_fig9(self.r_p, self.a_max_g, self.tau_max, self.fits, axes=ax)
+
+
+def scaling_study(
+    input: str | None = None, n: int = 2000, seed: int = 1, all_peaks: bool = False
+) -> ScalingResult:
+    """Fit Eqs. 11-13 over a sweep file (``input``) or an own random sweep of ``n`` designs.
+
+    Parameters
+    ----------
+    input : str, optional  A sweep file (.csv or .parquet from ``chute sweep``).
+    n, seed : int  Size and seed of the own sweep (without ``input``).
+    all_peaks : bool  Also use designs whose peak is at the start or end of slider descent.
+    """
+    if input:
+        d, source = read_sweep_columns(input), {"input": input}
+    else:
+        d, solver = own_sweep(n, seed)
+        source = {"n_designs": n, "seed": seed, "solver": solver}
+    use, tau, excluded = select_lanes(
+        d["ok"], d["r_p"], d["a_max_g"], d["t_max_s"], d["t_f_s"], d["v0_m_s"], all_peaks
+    )
+    if use.sum() < 3:
+        raise InputError(
+            "input" if input else "n",
+            f"only {int(use.sum())} usable designs; a fit needs at least 3",
+        )
+    fits = fit_scaling_laws(d["r_p"][use], d["a_max_g"][use], tau[use])
+    return ScalingResult(
+        fits, published_laws(), excluded, source, d["r_p"][use], d["a_max_g"][use], tau[use]
+    )

@@ -95,3 +95,111 @@ def k_scaling_simulation(
     t1 = s1.t_max if t_max_1 is None else check_positive("t_max", t_max_1)
     rkr = (rho_2 * kk_2) / (params_1.density * params_1.k)
     return KScalingResult("simulation", rkr, a1, t1, a1 * ar, t1 * tr, ar, tr)
+
+
+@dataclass(frozen=True)
+class KScalingStudy:
+    """Design 2's a_max and t_max from design 1's at another rho K (``chute k-scaling``).
+
+    Attributes
+    ----------
+    design_1 : str  ``"measured"`` or ``"simulated design 1"``.
+    k1, k2 : float  K of designs 1 and 2 [-].
+    density1, density2 : float  Air densities [kg/m^3].
+    results : tuple of KScalingResult  Power law, then (unless left out) simulation.
+    warnings : tuple of str  Inputs outside their usual range.
+    """
+
+    design_1: str
+    k1: float
+    k2: float
+    density1: float
+    density2: float
+    results: tuple[KScalingResult, ...]
+    warnings: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict:
+        """The JSON of ``chute k-scaling --json``."""
+        return {
+            "design_1": self.design_1,
+            "k1": self.k1,
+            "k2": self.k2,
+            "density1": self.density1,
+            "density2": self.density2,
+            "results": [r.to_dict() for r in self.results],
+            "warnings": list(self.warnings),
+        }
+
+    def to_frame(self):
+        """One row a method (pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame([r.to_dict() for r in self.results])
+
+
+def k_scaling_study(
+    a_max_g=None,
+    t_max=None,
+    k2=None,
+    density2=None,
+    altitude2=None,
+    no_simulation: bool = False,
+    **scenario,
+) -> KScalingStudy:
+    """Predict design 2 (another K and/or density, same W and v0) from design 1.
+
+    Parameters
+    ----------
+    a_max_g : float, optional  Measured peak deceleration of design 1 [g] (with ``t_max``).
+    t_max : quantity, optional  Measured time of that peak [e.g. "0.46 s"].
+    k2 : float, optional  K of design 2 [-] (default: design 1's).
+    density2, altitude2 : quantity, optional  Air density of design 2, or its ISA altitude.
+    no_simulation : bool  The power law (Eqs. 21-22) only.
+    **scenario  Design 1: keywords of :func:`chute.scenario.resolve_inputs`; without a
+        measured a_max and t_max, design 1 is simulated.
+    """
+    from chute import envelope
+    from chute.errors import InputError, ModelError
+    from chute.scenario import resolve_inputs
+    from chute.units import parse_dimensionless, parse_quantity
+
+    inputs = resolve_inputs(**scenario)
+    p1 = inputs.params
+    kk2 = p1.k if k2 is None else parse_dimensionless(k2, "k2")
+    rho2 = p1.density
+    if density2 is not None and altitude2 is not None:
+        raise InputError("altitude2", "give either density2 or altitude2, not both")
+    if density2 is not None:
+        rho2 = parse_quantity(density2, "density2", "density")
+    elif altitude2 is not None:
+        from chute.core.atmosphere import isa_density
+
+        try:
+            rho2 = isa_density(parse_quantity(altitude2, "altitude2", "length"))
+        except ValueError as exc:
+            raise InputError("altitude2", str(exc)) from None
+    field2 = "density2" if altitude2 is None else "altitude2"
+    warnings = list(inputs.warnings)
+    warnings += envelope.check_all({"k": (kk2, "k2"), "density": (rho2, field2)})
+    if (a_max_g is None) != (t_max is None):
+        raise InputError("a_max_g", "give both a_max_g and t_max (measured), or neither")
+    if a_max_g is not None:
+        a1 = parse_dimensionless(a_max_g, "a_max_g")
+        t1 = parse_quantity(t_max, "t_max", "time")
+        source = "measured"
+        if not a1 > 0.0:
+            raise InputError("a_max_g", f"a peak deceleration must be > 0 g, got {a1:g}")
+        if not 0.0 < t1 <= 100.0:
+            raise InputError("t_max", f"must be > 0 s and <= 100 s, got {t1:g} s")
+    else:
+        s1 = solve_ipm(p1, n_samples=2)
+        a1, t1, source = s1.a_max / G0, s1.t_max, "simulated design 1"
+        if s1.accelerating_throughout:
+            raise ModelError(
+                "design 1 has no opening shock (the payload accelerates throughout slider "
+                "descent): nothing to scale"
+            )
+    results = [k_scaling_power_law(a1, t1, p1.density, p1.k, rho2, kk2)]
+    if not no_simulation:
+        results.append(k_scaling_simulation(p1, rho2, kk2, a1, t1))
+    return KScalingStudy(source, p1.k, kk2, p1.density, rho2, tuple(results), tuple(warnings))

@@ -237,3 +237,101 @@ def large_sigma_limit(sigmas, reference: ReferenceDeployment | None = None) -> d
         "a_max_ratio": scaling.a_max_large_sigma(1.0, v0_1, v_t, s),
         "t_max_ratio": scaling.t_max_large_sigma(1.0, v0_1, v_t, s),
     }
+
+
+def parse_sigmas(value, field: str = "sigma") -> list[float]:
+    """Scale factors from ``"0.8,0.89,1.2"``, a number or a list; each finite and > 0."""
+    items = value.split(",") if isinstance(value, str) else np.atleast_1d(value).tolist()
+    out = []
+    for part in items:
+        try:
+            v = float(part)
+        except (TypeError, ValueError):
+            raise InputError(
+                field, f"expected a number or a comma list like 0.8,0.89,1.2; got {value!r}"
+            ) from None
+        if not (v > 0 and v < float("inf")):
+            raise InputError(field, f"scale factors must be finite and > 0, got {part!r}")
+        out.append(v)
+    return out
+
+
+@dataclass(frozen=True)
+class SizeScalingResult:
+    """The size-scaling study (``chute size-scaling``): chute 2 = chute 1 with lengths x sigma.
+
+    Attributes
+    ----------
+    points : tuple of SizeScalingPoint  By sigma, then opening, then method.
+    reference : ReferenceDeployment  Chute 1 [SI].
+    openings : tuple of str  The openings computed (``"nominal"``, ``"instant"``).
+    warnings : tuple of str  Unusual inputs, unusual scaled chutes, openings without a shock.
+    """
+
+    points: tuple[SizeScalingPoint, ...]
+    reference: ReferenceDeployment
+    openings: tuple[str, ...]
+    warnings: tuple[str, ...] = ()
+
+    def to_dict(self) -> list[dict]:
+        """The JSON list of ``chute size-scaling --json`` (one object a point)."""
+        return [p.to_dict() for p in self.points]
+
+    def to_frame(self):
+        """One row a point (pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.to_dict())
+
+    def plot(self, ax=None):
+        """Fig. 10 (a_max ratio vs sigma, 41 sizes 0.2-3 and the large-sigma limit) on ``ax``
+        (new axes if None); returns the axes."""
+        from chute.plotting.scaling import plot_fig10
+
+        dense = size_scaling(np.geomspace(0.2, 3.0, 41), self.reference, self.openings)
+        limit = large_sigma_limit(np.geomspace(1.5, 3.0, 20), self.reference)
+        return plot_fig10(dense, limit, ax=ax)
+
+
+def size_scaling_study(sigma="0.89", opening: str = "both", **scenario) -> SizeScalingResult:
+    """Size scaling around a scenario (chute 1), by power law and by simulation.
+
+    Parameters
+    ----------
+    sigma : str, float or list  Scale factor(s) [-]: one value or a comma list.
+    opening : str  ``"nominal"``, ``"instant"`` or ``"both"``.
+    **scenario  Keywords of :func:`chute.scenario.resolve_inputs` (no v0: it comes from Eq. 8).
+    """
+    from chute import envelope
+    from chute.scenario import resolve_inputs
+
+    if opening not in (*OPENINGS, "both"):
+        raise InputError("opening", f"must be one of nominal, instant, both, got {opening!r}")
+    sigmas = parse_sigmas(sigma)
+    resolved = resolve_inputs(**scenario)
+    ref = from_resolved(resolved)
+    warnings = list(resolved.warnings)
+    for sg in sigmas:  # the scaled chute 2 must stay a possible parachute
+        try:
+            unusual = envelope.check_all(
+                {
+                    "sigma0": (ref.sigma0 * sg * sg, "sigma"),
+                    "sigma_f": (ref.sigma_f * sg * sg, "sigma"),
+                    "k": (ref.k * sg * sg * sg, "sigma"),
+                    "t_ep": (ref.t_ep * sg, "sigma"),
+                }
+            )
+        except InputError as exc:
+            raise InputError(
+                "sigma", f"scale factor {sg:g} gives a chute 2 with {exc.message}"
+            ) from None
+        warnings += [f"sigma {sg:g}: {text}" for text in unusual]
+    openings = OPENINGS if opening == "both" else (opening,)
+    points = size_scaling(sigmas, ref, openings)
+    for pt in points:
+        if pt.method == "simulation" and not pt.a_max_g > 0.0:
+            warnings.append(
+                f"sigma {pt.sigma:g} ({pt.opening}): no opening shock, the payload accelerates "
+                "throughout slider descent (a_max <= 0)"
+            )
+    return SizeScalingResult(tuple(points), ref, tuple(openings), tuple(warnings))

@@ -1,0 +1,53 @@
+"""``chute universal``: argparse -> :func:`chute.api.universal` -> print."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from chute.cli.common import api_kwargs, print_json
+
+
+def register(subparsers) -> None:
+    """Add the universal subcommand."""
+    p = subparsers.add_parser(
+        "universal",
+        help="universal map lookup: A_max, tau_max, tau_f from (R_p, Z0, Sigma_f/Sigma0)",
+        description="Interpolate the packaged universal map of the dimensionless IPM "
+        "(new relative to the paper): a_max/g, t_max g/v0 and t_f g/v0 as functions of R_p, "
+        "Z0 = (v0/v_T)^2 and Sigma_f/Sigma0.",
+    )
+    p.add_argument("--r-p", required=True, help="R_p (one value or a comma list)")
+    p.add_argument("--z0", required=True, help="Z0 (one value or a comma list)")
+    p.add_argument("--sigma-ratio", required=True, help="Sigma_f/Sigma0 (value or comma list)")
+    p.add_argument(
+        "--check",
+        action="store_true",
+        default=None,
+        help="also solve directly and report the error",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON to stdout")
+    p.set_defaults(func=run_universal)
+
+
+def run_universal(args: argparse.Namespace) -> int:
+    """Run ``chute universal``."""
+    from chute import api
+
+    rows = api.universal(**api_kwargs(args, api.universal)).to_dict()
+    if args.json:
+        print_json(rows)
+        return 0
+    for row in rows:
+        sys.stdout.write(
+            f"R_p {row['r_p']:.5g}  Z0 {row['z0']:.5g}  Sigma_f/Sigma0 {row['sigma_ratio']:.5g}: "
+            f"a_max/g {row['a_max_g']:.8g}  t_max g/v0 {row['tau_max']:.8g}  t_f g/v0 "
+            f"{row['tau_f']:.8g}  ({row['a_max_location']})\n"
+        )
+        if "direct" in row:
+            dd = row["direct"]
+            sys.stdout.write(
+                f"  direct solve: {dd['a_max_g']:.8g}  {dd['tau_max']:.8g}  "
+                f"{dd['tau_f']:.8g}  ({dd['a_max_location']})\n"
+            )
+    return 0
