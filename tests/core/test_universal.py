@@ -125,4 +125,4 @@ def test_cli_universal(capsys):
     for r in rows:
         assert r["a_max_g"] == pytest.approx(r["direct"]["a_max_g"], rel=TOL)
     code = main(["universal", "--r-p", "5", "--z0", "1", "--sigma-ratio", "10"])
-    assert code == 2 and "r_p" in capsys.readouterr().err
+    assert code == 2 and "--r-p" in capsys.readouterr().err

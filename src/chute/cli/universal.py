@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from chute.cli.common import api_kwargs, print_json
+from chute.cli.common import api_kwargs, print_json, respelled
 
 
 def register(subparsers) -> None:
@@ -33,8 +33,12 @@ def register(subparsers) -> None:
 def run_universal(args: argparse.Namespace) -> int:
     """Run ``chute universal``."""
     from chute import api
+    from chute.errors import InputError
 
-    rows = api.universal(**api_kwargs(args, api.universal)).to_dict()
+    try:
+        rows = api.universal(**api_kwargs(args, api.universal)).to_dict()
+    except InputError as exc:  # a message naming the other inputs names their options
+        raise respelled(exc, ("r_p", "z0", "sigma_ratio"), "universal") from None
     if args.json:
         print_json(rows)
         return 0
