@@ -15,6 +15,8 @@ import argparse
 import importlib
 import sys
 
+from chute import __version__
+
 #: subcommand -> module that registers it
 COMMANDS: dict[str, str] = {
     "simulate": "chute.cli.simulate",
@@ -48,6 +50,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         prog="chute",
         description="Parachute opening dynamics: Potvin's Ideal Parachute Model (IPM).",
     )
+    parser.add_argument("--version", action="version", version=f"chute {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     modules = [COMMANDS[only]] if only in COMMANDS else list(dict.fromkeys(COMMANDS.values()))
     for name in modules:
