@@ -255,6 +255,7 @@ def fuzz_count():
 # -- option strings, per subcommand ------------------------------------------------------------
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=300)
 @given(opts=scenario(), as_json=st.booleans(), csv=st.booleans())
 def test_fuzz_simulate(work, opts, as_json, csv):
@@ -275,6 +276,7 @@ _IN_RANGE = {  # option -> (unit, log10 of the possible range of chute.envelope,
 }
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=80)
 @given(
     values=st.tuples(*(st.floats(lo, hi) for _, lo, hi in _IN_RANGE.values())),
@@ -288,6 +290,7 @@ def test_fuzz_simulate_dimensional_values_reach_the_solver(values):
     check_run(argv, (), True)
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=200)
 @given(
     opts=options(
@@ -387,6 +390,7 @@ _SYNTH = [
 ]
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=150)
 @given(
     opts=options(_SYNTH, VALUE, 3),

@@ -48,6 +48,7 @@ def _check_against_reference(res, i, ref):
     assert res.z0.flat[i] == pytest.approx(ref.z0, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_random_designs_match_single_solve():
     # random designs over the default sweep ranges, seeded; reference: solve_ipm(rtol=1e-13)
     n = 80

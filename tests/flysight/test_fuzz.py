@@ -67,6 +67,7 @@ def test_fuzz_sensor_reader(work, data):
     assert imu.n_time_rows >= 2 and np.isfinite(imu.clock_drift_ppm)
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=25)
 @given(data=st.data(), mutate=st.sampled_from(["track", "sensor"]))
 def test_fuzz_flysight_cli_on_mutated_files(work, data, mutate):
@@ -83,6 +84,7 @@ OPTIONS = ["--weight", "--mass", "--sigma0", "--sigma-f", "--area", "--cd0", "--
            "--canopy"]  # fmt: skip
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=60)
 @given(
     opts=st.lists(

@@ -147,6 +147,7 @@ def test_single_jump_json_keys_and_labels(tmp_path, capsys):
     assert d["canopy"] == "Sabre 150" and "weight" in d["defaults_used"]
 
 
+@pytest.mark.slow
 def test_population_mode_with_reference(tmp_path, capsys):
     write_synthetic_flysight(tmp_path / "jumps", 40, n=3)
     (tmp_path / "jumps" / "broken").mkdir()

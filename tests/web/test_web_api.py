@@ -170,6 +170,7 @@ def _map(client, **q):
     return client.get("/api/map", params=q)
 
 
+@pytest.mark.slow
 def test_map_against_single_solves(client):
     base = {
         "weight": "200 lbf",
@@ -193,6 +194,7 @@ def test_map_against_single_solves(client):
     assert m["x_name"] == "weight" and m["y_name"] == "k"
 
 
+@pytest.mark.slow
 def test_map_design_point_is_the_explorer_value(client):
     scen = SCENARIOS[1]
     m = _map(
