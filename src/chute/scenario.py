@@ -89,6 +89,8 @@ def resolve_inputs(
     gravity : quantity, optional  Local gravity [e.g. "9.81 m/s^2"] relating weight and mass
         (default standard gravity G0).
 
+    Notes
+    -----
     Every value is checked against :mod:`chute.envelope`: impossible values raise InputError
     naming the field; unusual ones are listed in ``warnings``.
     """

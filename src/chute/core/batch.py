@@ -166,6 +166,8 @@ def solve_batch(
         as one more Taylor series of the same solve (about 10 % more time); default False
         (``distance_m`` is then None).
 
+    Notes
+    -----
     All arrays broadcast together (NumPy rules). Invalid designs are flagged in ``status``,
     never raised, so that one bad design does not stop a sweep.
 
