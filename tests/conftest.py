@@ -34,6 +34,11 @@ def reference_deployment() -> dict:
 def _small_human_subsample(monkeypatch):
     """Dispersion runs in tests compute the human metrics on 8 samples unless a test asks for
     more (the default 500 costs ~5 s a run); tests/studies/test_dispersion_human.py checks the block."""
+    import inspect
+
     import chute.studies.dispersion.human as dh
+    from chute import api
 
     monkeypatch.setattr(dh, "HUMAN_N", 8)
+    # chute.api.dispersion's default (the CLI's and the web's): the same 8
+    monkeypatch.setitem(inspect.unwrap(api.dispersion).__kwdefaults__, "human_n", 8)

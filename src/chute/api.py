@@ -269,6 +269,189 @@ def canopies():
 # --------------------------------------------------------------------------------------------
 
 
+def _with_config(func: F) -> F:
+    """Let a TOML file (the keyword ``config``) give the keywords a call leaves out (see
+    :func:`chute.studies.dispersion.inputs.load_config`); the keywords given win."""
+
+    @functools.wraps(func)
+    def merged(**kwargs: Any) -> Any:
+        path = kwargs.get("config")
+        if path is not None:
+            from chute.studies.dispersion.inputs import config_keywords
+
+            names = inspect.signature(func).parameters
+            from_file = config_keywords(path, SCENARIO_KEYWORDS)
+            kwargs = {
+                **{k: v for k, v in from_file.items() if k in names},
+                **{k: v for k, v in kwargs.items() if v is not None},
+            }
+        return func(**kwargs)
+
+    return merged  # type: ignore[return-value]
+
+
+@command()
+@_with_config
+def dispersion(
+    *,
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v0: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    dsigma0: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+    n: int = 10_000,
+    seed: int = 0,
+    limit: Any = (),
+    rank_correlation: Any = None,
+    config: str | None = None,
+    chunk_size: int = 1 << 20,
+    sensitivity_n: int = 1 << 14,
+    human_n: int = 500,
+    altitude_loss: bool = True,
+    scheduler: Any = None,
+    scheduler_timeout: Any = "30 s",
+    progress: Any = None,
+):
+    """Monte Carlo of a scenario whose inputs may hold distributions: ``chute dispersion``.
+
+    Parameters
+    ----------
+    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0,
+    sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
+        The scenario, as for :func:`simulate`; any of the dispersable inputs
+        (:data:`chute.studies.dispersion.spec.INPUTS`) may instead hold a distribution string:
+        ``"normal(205 lbf, 15 lbf)"``, ``"uniform(lo, hi)"``, ``"lognormal(median, log_sd)"``,
+        ``"triangular(lo, mode, hi)"``, ``"empirical(FILE, COLUMN[, UNIT])"``,
+        ``"flysight(JUMPS.json)"``; truncate with ``lo=Q, hi=Q``.
+    n : int  Samples [-].
+    seed : int  Seed; the same seed gives the same samples whatever the chunking [-].
+    limit : sequence of quantity  Exceedance limits on a_max [e.g. ["5 g", "6 g"]; "g" is g0].
+    rank_correlation : sequence of str or dict, optional  Spearman rank correlations of two
+        dispersed inputs, ``["weight,v_ff=0.5"]`` or ``{"weight,v_ff": 0.5}``.
+    config : str, optional  A TOML file giving the scenario, n, seed, limits, chunk_size,
+        sensitivity_n, human_n and rank_correlation; keywords given here win over it.
+    chunk_size : int  Samples per chunk (per Dask task) [-].
+    sensitivity_n : int  Base sample of the Sobol' indices, N (d + 2) more solves; 0 skips [-].
+    human_n : int  Human-factors metrics over the first min(n, human_n) samples (~10 ms each;
+        0 skips) [-].
+    altitude_loss : bool  Compute the altitude loss (about 10 % of the solve's time).
+    scheduler : str, optional  Dask scheduler address [e.g. "tcp://host:8786"].
+    scheduler_timeout : quantity  Time to connect to the scheduler [e.g. "30 s"].
+    progress : bool or callable, optional  A progress bar on stderr (None: only when stderr is a
+        terminal), or a function called with the samples of each finished chunk.
+
+    Returns
+    -------
+    chute.studies.dispersion.run.DispersionResult  ``to_dict()`` (the JSON of ``chute
+    dispersion --json``), ``to_frame(table)`` (percentiles, exceedance, sensitivity) and
+    ``plot(ax=...)`` (histogram, exceedance, sensitivity).
+    """
+    from chute.studies.dispersion.run import dispersion_study
+
+    values = locals()
+    return dispersion_study(
+        _given(values, SCENARIO_KEYWORDS),
+        n=n,
+        seed=seed,
+        limit=limit,
+        rank_correlation=rank_correlation,
+        altitude_loss=altitude_loss,
+        chunk_size=chunk_size,
+        sensitivity_n=sensitivity_n,
+        human_n=human_n,
+        scheduler=scheduler,
+        scheduler_timeout=scheduler_timeout,
+        progress=progress,
+    )
+
+
+@command()
+@_with_config
+def design(
+    *,
+    vary: str,
+    range: Any,  # noqa: A002 - the option's name (``--range``)
+    target: str,
+    slider_mass_ref: Any = None,
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v0: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    dsigma0: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+    n: int = 100_000,
+    seed: int = 0,
+    rank_correlation: Any = None,
+    config: str | None = None,
+    chunk_size: int = 1 << 20,
+):
+    """The value of one design variable at which a target on a_max is just met: ``chute design``.
+
+    Parameters
+    ----------
+    vary : str  The design variable: ``sigma0``, ``slider_area``, ``slider_mass``, ``v_ff``,
+        ``weight`` or ``altitude`` (:data:`chute.studies.dispersion.design.VARIABLES`).
+    range : str or pair of quantity  Its range, ``"LO,HI"`` or ``("150 ft/s", "220 ft/s")``; the
+        answer is written in the unit of HI.
+    target : str  ``"a_max <= 4 g"`` (single scenario) or ``"p99(a_max) <= 4 g"`` (under
+        distributions).
+    slider_mass_ref : quantity, optional  Slider mass at which the scenario's K holds, with
+        ``vary="slider_mass"`` (K proportional to 1/m_slider, Eq. 7) [e.g. "1 lb"].
+    canopy, weight, ..., gravity
+        The scenario, as for :func:`dispersion` (inputs may hold distributions).
+    n : int  Samples per evaluation under distributions (1 without) [-].
+    seed : int  Seed (common random numbers across evaluations) [-].
+    rank_correlation : sequence of str or dict, optional  As for :func:`dispersion`.
+    config : str, optional  A TOML file as for :func:`dispersion` (scenario, n, seed,
+        chunk_size, rank_correlation); keywords given here win over it.
+    chunk_size : int  Samples per chunk of each evaluation [-].
+
+    Returns
+    -------
+    chute.studies.dispersion.design.DesignResult  ``to_dict()`` (the JSON of ``chute design
+    --json``), ``to_frame()`` (the coarse scan).
+    """
+    from chute.studies.dispersion.design import design_study
+
+    values = locals()
+    return design_study(
+        _given(values, SCENARIO_KEYWORDS),
+        vary=vary,
+        range=range,
+        target=target,
+        slider_mass_ref=slider_mass_ref,
+        n=n,
+        seed=seed,
+        rank_correlation=rank_correlation,
+        chunk_size=chunk_size,
+    )
+
+
 # --------------------------------------------------------------------------------------------
 # sweep, scaling, universal, design_map
 # --------------------------------------------------------------------------------------------

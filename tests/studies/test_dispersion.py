@@ -8,8 +8,8 @@ import pytest
 
 from chute.cli.main import main
 from chute.simulation import simulate
-from chute.studies.dispersion.inputs import spec_from_scenario
 from chute.studies.dispersion import run as dp
+from chute.studies.dispersion.inputs import spec_from_scenario
 
 DIST = [
     "--weight",

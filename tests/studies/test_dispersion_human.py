@@ -14,9 +14,9 @@ import pytest
 
 from chute.cli.main import main
 from chute.simulation import simulate
+from chute.studies.dispersion import run as dp
 from chute.studies.dispersion.human import HUMAN_KEYS, human_values
 from chute.studies.dispersion.inputs import spec_from_scenario
-from chute.studies.dispersion import run as dp
 
 SCENARIO = {
     "weight": "normal(205 lbf, 15 lbf)",

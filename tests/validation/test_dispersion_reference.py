@@ -20,8 +20,8 @@ from scipy.integrate import solve_ivp
 
 from chute import IPMParameters, solve_ipm
 from chute.core.constants import G0
-from chute.studies.dispersion.inputs import spec_from_scenario
 from chute.studies.dispersion import run as dp
+from chute.studies.dispersion.inputs import spec_from_scenario
 from chute.studies.dispersion.stats import sobol_indices, wilson_interval
 
 SCENARIO = {

@@ -21,9 +21,9 @@ from scipy import stats
 from scipy.special import ndtri as scipy_ndtri
 
 from chute.core.batch import solve_batch
+from chute.studies.dispersion import run as dp
 from chute.studies.dispersion.inputs import spec_from_scenario
 from chute.studies.dispersion.kernel import MANTISSA_BITS, bin_edges, bin_index, disperse
-from chute.studies.dispersion import run as dp
 from chute.studies.dispersion.samples import kernel_args, scenario_arrays, uniforms
 from chute.studies.dispersion.sampling_kernel import ndtri, ndtri_many, ppf_many
 from chute.studies.dispersion.stats import EXPONENTS, OUTPUTS

@@ -30,7 +30,7 @@ COMMANDS: dict[str, str] = {
     "flysight": "chute.cli.flysight",
     "compare": "chute.cli.compare",
     "dispersion": "chute.cli.dispersion",
-    "design": "chute.cli.dispersion",
+    "design": "chute.cli.design",
     "serve": "chute.cli.serve",
 }
 

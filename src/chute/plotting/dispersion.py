@@ -67,13 +67,14 @@ def plot_sensitivity(sensitivity: dict, ax=None):
     return ax
 
 
-def save_dispersion_figure(result, path) -> None:
-    """Write the three panels of a :class:`~chute.studies.dispersion.run.DispersionResult` to a PNG
-    (atomic write)."""
-    from chute.io.atomic import atomic_path
+def plot_dispersion(result, ax=None):
+    """The three panels of a :class:`~chute.studies.dispersion.run.DispersionResult`: a_max
+    histogram, exceedance with the limits, Sobol' indices.
 
-    plt = _plt()
-    fig, axs = plt.subplots(1, 3, figsize=(15, 4.5), constrained_layout=True)
+    ``ax`` : sequence of three matplotlib Axes, optional  Where to draw (default a new 15 x 4.5
+    in figure). Returns the three axes.
+    """
+    axs = _axes(ax, ncols=3, figsize=(15, 4.5))
     hist = (result.values or {}).get("a_max_hist")
     if hist is not None:
         plot_a_max_histogram(*hist, ax=axs[0])
@@ -82,9 +83,20 @@ def save_dispersion_figure(result, path) -> None:
         plot_sensitivity(result.sensitivity, ax=axs[2])
     else:  # say why the panel is empty
         axs[2].set_axis_off()
-        note = "Sobol' indices not computed\n(--sensitivity-n 0, or no dispersed input)"
+        note = "Sobol' indices not computed\n(sensitivity_n 0, or no dispersed input)"
         axs[2].text(0.5, 0.5, note, ha="center", va="center", transform=axs[2].transAxes)
-    fig.suptitle(f"dispersion: {result.counts['ok']} samples, seed {result.spec.seed}")
-    with atomic_path(path, "--plot") as tmp:
+    axs[0].figure.suptitle(f"dispersion: {result.counts['ok']} samples, seed {result.spec.seed}")
+    return axs
+
+
+def save_dispersion_figure(result, path, field: str = "plot") -> None:
+    """Write :func:`plot_dispersion`'s figure to a PNG (atomic write; ``field`` names the path in
+    an error)."""
+    from chute.io.atomic import atomic_path
+
+    plt = _plt()
+    axs = plot_dispersion(result)
+    fig = axs[0].figure
+    with atomic_path(path, field) as tmp:
         fig.savefig(tmp, format="png", dpi=110)
     plt.close(fig)

@@ -21,10 +21,13 @@ from starlette.requests import Request
 from starlette.responses import Response
 from starlette.routing import Route
 
+from chute import api
 from chute.errors import InputError
 from chute.io.jsonout import dumps
-from chute.web.http import SCENARIO_FIELDS, check_known, cli_args, json_response, query_field
+from chute.web.http import check_known, json_response
 
+#: query fields of the scenario (the keywords of chute.api.dispersion's scenario)
+SCENARIO_FIELDS: tuple[str, ...] = api.SCENARIO_KEYWORDS
 #: query fields besides the scenario
 DISPERSION_FIELDS: tuple[str, ...] = (
     "n",
@@ -38,34 +41,31 @@ DISPERSION_FIELDS: tuple[str, ...] = (
 MAX_SAMPLES = 200_000
 
 
-def dispersion(request: Request, keep_values: bool = False):
-    """``chute dispersion`` of a query."""
-    from chute.cli.dispersion import dispersion_result
+def _integer(name: str, text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise InputError(name, f"must be an integer, got {text!r}") from None
 
+
+def dispersion(request: Request):
+    """:func:`chute.api.dispersion` of a query (no progress bar, no Dask)."""
     q = request.query_params
     check_known(q, SCENARIO_FIELDS + DISPERSION_FIELDS)
-    options = {}
-    for k in q:
-        if k in ("limit", "rank_correlation", "no_altitude_loss") or not q[k].strip():
-            continue
-        options[k] = q[k]
+    kwargs: dict = {k: q[k] for k in SCENARIO_FIELDS if k in q and q[k].strip()}
+    for name in ("n", "seed", "sensitivity_n"):
+        if q.get(name, "").strip():
+            kwargs[name] = _integer(name, q[name])
     for name in ("n", "sensitivity_n"):
-        if name in options:
-            try:
-                value = int(options[name])
-            except ValueError:
-                raise InputError(name, f"must be an integer, got {options[name]!r}") from None
-            if not 0 <= value <= MAX_SAMPLES:
-                raise InputError(name, f"must be 0-{MAX_SAMPLES} here (the CLI takes more)")
-    extra = [f"--limit={v}" for v in q.getlist("limit") if v.strip()]
-    extra += [f"--rank-correlation={v}" for v in q.getlist("rank_correlation") if v.strip()]
+        if name in kwargs and not 0 <= kwargs[name] <= MAX_SAMPLES:
+            raise InputError(name, f"must be 0-{MAX_SAMPLES} here (the CLI takes more)")
+    kwargs["limit"] = [v for v in q.getlist("limit") if v.strip()]
+    rc = [v for v in q.getlist("rank_correlation") if v.strip()]
+    if rc:
+        kwargs["rank_correlation"] = rc
     if q.get("no_altitude_loss", "").lower() in ("1", "true", "yes"):
-        extra.append("--no-altitude-loss")
-    args = cli_args("dispersion", options, tuple(extra))
-    try:
-        return dispersion_result(args, keep_values=keep_values)
-    except InputError as exc:
-        raise InputError(query_field(exc.field), exc.message) from None
+        kwargs["altitude_loss"] = False
+    return api.dispersion(**kwargs, progress=False)
 
 
 def api_dispersion(request: Request) -> Response:
@@ -73,12 +73,10 @@ def api_dispersion(request: Request) -> Response:
 
 
 def api_dispersion_view(request: Request) -> Response:
-    from chute.plotting.dispersion import save_dispersion_figure
-
-    res = dispersion(request, keep_values=True)
+    res = dispersion(request)
     with tempfile.TemporaryDirectory(prefix="chute-serve-") as tmp:
         image = Path(tmp) / "dispersion.png"
-        save_dispersion_figure(res, image)
+        res.save_figure(image)
         uri = "data:image/png;base64," + base64.b64encode(image.read_bytes()).decode("ascii")
     out = res.to_dict()
     return json_response({"result": out, "result_json": dumps(out), "plot_png": uri})

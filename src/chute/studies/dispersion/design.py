@@ -74,13 +74,11 @@ def parse_target(text: str) -> Target:
 
     m = _TARGET.match(str(text))
     if m is None:
-        raise InputError(
-            "--target", f"expected 'a_max <= 4 g' or 'p99(a_max) <= 4 g', got {text!r}"
-        )
+        raise InputError("target", f"expected 'a_max <= 4 g' or 'p99(a_max) <= 4 g', got {text!r}")
     q = float(m.group(2)) if m.group(2) else None
     if q is not None and not 0.0 < q < 100.0:
-        raise InputError("--target", f"percentile must be in (0, 100), got {q:g}")
-    return Target(q, m.group(3), parse_acceleration_g(m.group(4), "--target"), str(text))
+        raise InputError("target", f"percentile must be in (0, 100), got {q:g}")
+    return Target(q, m.group(3), parse_acceleration_g(m.group(4), "target"), str(text))
 
 
 @dataclass(frozen=True)
@@ -138,6 +136,13 @@ class DesignResult:
             **self.extra,
         }
 
+    def to_frame(self):
+        """The coarse scan (pandas): one row a scanned value, columns ``<variable>_si`` [SI]
+        and the target metric (``a_max_g`` or e.g. ``p99_a_max_g``) [g]."""
+        import pandas as pd
+
+        return pd.DataFrame(list(self.scan), columns=[f"{self.variable}_si", self.target.key])
+
 
 def _applier(spec, variable: str, slider_mass_ref: float | None, sigma0_factor: float):
     """x [SI] -> the spec with the variable set to x."""
@@ -154,15 +159,17 @@ def _applier(spec, variable: str, slider_mass_ref: float | None, sigma0_factor: 
         "altitude": {"altitude", "density"},
     }[variable] & names
     if clash:
-        raise InputError("--vary", f"{variable} cannot vary while {sorted(clash)} is dispersed")
+        raise InputError("vary", f"{variable} cannot vary while {sorted(clash)} is dispersed")
     if variable == "v_ff" and nom.v_ff is None:
-        raise InputError("--vary", "v_ff needs the v_ff, t_ep form (Eq. 8), not a given v0")
+        raise InputError("vary", "v_ff needs the v_ff, t_ep form (Eq. 8), not a given v0")
     if variable == "weight" and nom.mass is not None:
-        raise InputError("--vary", "weight varies with mass = weight / G0: do not give --mass")
+        raise InputError(
+            "mass", "cannot be given when weight varies (the mass follows as weight / G0)"
+        )
     if variable == "slider_mass" and slider_mass_ref is None:
         raise InputError(
-            "--slider-mass-ref",
-            "needed with --vary slider_mass: the slider mass at which the scenario's K holds "
+            "slider_mass_ref",
+            "needed when slider_mass varies: the slider mass at which the scenario's K holds "
             "(K is proportional to 1/m_slider, Eq. 7)",
         )
 
@@ -220,15 +227,15 @@ def design(
 
     if variable not in VARIABLES:
         raise InputError(
-            "--vary", f"unknown variable {variable!r}; expected one of {list(VARIABLES)}"
+            "vary", f"unknown variable {variable!r}; expected one of {list(VARIABLES)}"
         )
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-        raise InputError("--range", f"needs finite LO < HI, got {lo:g}, {hi:g}")
+        raise InputError("range", f"needs finite LO < HI, got {lo:g}, {hi:g}")
     if variable != "altitude" and lo <= 0.0:
-        raise InputError("--range", f"{variable} needs LO > 0")
+        raise InputError("range", f"{variable} needs LO > 0")
     if target.percentile is None and spec.dists:
         raise InputError(
-            "--target", "under a dispersion, target a percentile, e.g. 'p99(a_max) <= 4 g'"
+            "target", "under a dispersion, target a percentile, e.g. 'p99(a_max) <= 4 g'"
         )
     q = 100.0 if target.percentile is None else target.percentile
     if target.percentile is None:
@@ -243,21 +250,21 @@ def design(
         kw = {} if chunk_size is None else {"chunk_size": chunk_size}
         r = run_dispersion(apply(float(x)), sensitivity_n=0, human_n=0, **kw)
         if r.counts["ok"] < r.counts["samples"] and target.percentile is None:
-            raise InputError("--range", f"the model has no solution at {variable} = {x:.6g} (SI)")
+            raise InputError("range", f"the model has no solution at {variable} = {x:.6g} (SI)")
         return r.percentiles["a_max_g"][f"{q:g}"]
 
     xs = np.linspace(lo, hi, SCAN_POINTS)
     ms = np.array([metric(x) for x in xs])
     if not np.all(np.isfinite(ms)):
         bad = xs[~np.isfinite(ms)][0]
-        raise InputError("--range", f"no a_max at {variable} = {bad:.6g} (SI): narrow the range")
+        raise InputError("range", f"no a_max at {variable} = {bad:.6g} (SI): narrow the range")
     d = np.diff(ms)
     tol = 1e-12 * max(1.0, float(np.max(np.abs(ms))))
     if not (np.all(d > tol) or np.all(d < -tol)):
         raise InputError(
-            "--target",
+            "target",
             f"ambiguous: {target.key} is not monotonic in {variable} over the range "
-            f"(scan {', '.join(f'{m:.4g}' for m in ms)} g); narrow --range",
+            f"(scan {', '.join(f'{m:.4g}' for m in ms)} g); narrow the range",
         )
     met = np.array([target.met(m) for m in ms])
     increasing = bool(d[0] > 0)
@@ -266,7 +273,7 @@ def design(
     scan = tuple((float(x), float(m)) for x, m in zip(xs, ms, strict=True))
     if not met.any():
         raise InputError(
-            "--target",
+            "target",
             f"no {variable} in the range meets {target.text!r} ({target.key} from {ms.min():.4g} "
             f"to {ms.max():.4g} g)",
         )
@@ -323,3 +330,133 @@ def _extra(variable, x, spec, slider_mass_ref, sigma0_factor) -> dict:
             "slider_mass_ref_kg": slider_mass_ref,
         }
     return {}
+
+
+#: a varied variable -> the scenario input that would fix it too (refused together)
+_FIXED_BY = {"altitude": "density", "sigma0": "slider_area", "slider_area": "sigma0"}
+#: dimension of a range -> the scenario input whose parser reads its bounds
+_RANGE_PARSER = {
+    "force": "weight",
+    "mass": "mass",
+    "area": "sigma0",
+    "speed": "v_ff",
+    "length": "altitude",
+}
+
+
+def range_bounds(value: Any) -> tuple[Any, Any]:
+    """``"LO,HI"`` or a pair of quantities -> (lo, hi), unparsed."""
+    if isinstance(value, str):
+        parts = [s.strip() for s in value.split(",")]
+    else:
+        try:
+            parts = list(value)
+        except TypeError:
+            parts = [value]
+    if len(parts) != 2:
+        raise InputError("range", f"expected 'LO,HI' with units, got {value!r}")
+    return parts[0], parts[1]
+
+
+def unit_formatter(bound: Any, dim: str):
+    """SI value -> string in the unit the user wrote ``bound`` in (``"220 ft/s"``, a Quantity)."""
+    from chute.core.constants import G0
+    from chute.units import DIMENSIONS, ureg
+
+    reg = ureg()
+    if isinstance(bound, str):
+        q = reg.Quantity(bound.strip())
+        text = bound.strip()
+        unit_text = text[len(text.split()[0]) :].strip() or str(q.units)
+    else:
+        q = reg.Quantity(bound.magnitude, str(bound.units))
+        unit_text = format(q.units, "~")
+    si = DIMENSIONS[dim][0]
+
+    def fmt(v: float) -> str:
+        x = (
+            reg.Quantity(v / G0, "kg")
+            if dim == "force" and q.check("[mass]")
+            else reg.Quantity(v, si)
+        )
+        return f"{x.to(q.units).magnitude:.6g} {unit_text}"
+
+    return fmt
+
+
+def design_study(
+    scenario: dict[str, Any],
+    *,
+    vary: str,
+    range: Any,  # noqa: A002 - the keyword of chute.api.design (``--range``)
+    target: str,
+    slider_mass_ref: Any = None,
+    n: int,
+    seed: int = 0,
+    rank_correlation=None,
+    chunk_size: int | None = None,
+) -> DesignResult:
+    """:func:`design` from quantities with units and distribution strings (the inputs of
+    ``chute.api.design``; errors name those keywords).
+
+    Parameters
+    ----------
+    scenario : dict  Keywords of :func:`chute.scenario.resolve_inputs`; any dispersable input
+        may hold a distribution string.
+    vary : str  One of :data:`VARIABLES`.
+    range : str or pair of quantity  ``"LO,HI"`` with units [e.g. "150 ft/s,220 ft/s"].
+    target : str  ``"a_max <= 4 g"`` or, under a dispersion, ``"p99(a_max) <= 4 g"``.
+    slider_mass_ref : quantity, optional  Slider mass at which the scenario's K holds (with
+        ``vary="slider_mass"``) [e.g. "1 lb"].
+    n, seed : int  Samples per evaluation (1 without distributions) and seed.
+    rank_correlation : sequence of 'A,B=RHO' or dict, optional  Spearman rank correlations.
+    chunk_size : int, optional  Samples per chunk of each evaluation.
+    """
+    from chute.studies.dispersion.inputs import spec_from_scenario, value_parser
+    from chute.studies.dispersion.run import _count
+
+    if isinstance(rank_correlation, str):
+        rank_correlation = [rank_correlation]
+    spec = spec_from_scenario(
+        scenario,
+        n=_count(n, "n"),
+        seed=_count(seed, "seed"),
+        rank_correlation=rank_correlation,
+    )
+    if vary not in VARIABLES:
+        raise InputError("vary", f"unknown variable {vary!r}; expected one of {list(VARIABLES)}")
+    other = _FIXED_BY.get(vary)
+    if other and scenario.get(other) is not None:
+        raise InputError(other, f"cannot be given when {vary} varies")
+    dim = VARIABLES[vary]
+    bounds = range_bounds(range)
+    parse = value_parser(_RANGE_PARSER[dim])
+    lo, hi = (parse(b, "range") for b in bounds)
+    goal = parse_target(target)
+    ref = None
+    if slider_mass_ref is not None:
+        ref = value_parser("mass")(slider_mass_ref, "slider_mass_ref")
+    if scenario.get("sigma0_factor") is not None:
+        from chute.units import parse_dimensionless
+
+        factor = parse_dimensionless(scenario["sigma0_factor"], "sigma0_factor")
+    else:
+        from chute.catalog import defaults
+
+        factor = defaults()["sigma0_over_slider_area"]
+    chunk = None
+    if chunk_size is not None:
+        chunk = _count(chunk_size, "chunk_size")
+        if chunk < 1:
+            raise InputError("chunk_size", f"must be >= 1, got {chunk}")
+    return design(
+        spec,
+        vary,
+        lo,
+        hi,
+        goal,
+        slider_mass_ref=ref,
+        sigma0_factor=factor,
+        unit=unit_formatter(bounds[1], dim),
+        chunk_size=chunk,
+    )

@@ -152,7 +152,7 @@ def parse_distribution(text: str, field: str, parse_value) -> Distribution:
     Parameters
     ----------
     text : str  E.g. ``"normal(205 lbf, 15 lbf)"``.
-    field : str  The option it came from (``--weight``), named in every error.
+    field : str  The input it came from (``weight``), named in every error.
     parse_value : callable  ``(value, field) -> float [SI]``: the option's own quantity parser
         (refuses a missing unit or a wrong dimension).
 
@@ -184,13 +184,13 @@ def parse_distribution(text: str, field: str, parse_value) -> Distribution:
             f"{kind}() takes {' or '.join(map(str, counts))} arguments, got {len(positional)} "
             f"in {text!r}",
         )
-    lo = parse_value(bounds["lo"], f"{field} lo") if "lo" in bounds else -math.inf
-    hi = parse_value(bounds["hi"], f"{field} hi") if "hi" in bounds else math.inf
+    lo = _part(parse_value, bounds["lo"], field, "lo") if "lo" in bounds else -math.inf
+    hi = _part(parse_value, bounds["hi"], field, "hi") if "hi" in bounds else math.inf
     if lo >= hi:
         raise InputError(field, f"truncation needs lo < hi, got {text!r}")
     sample = None
     if kind == "normal":
-        params = (parse_value(positional[0], field), parse_value(positional[1], f"{field} sd"))
+        params = (parse_value(positional[0], field), _part(parse_value, positional[1], field, "sd"))
         if not params[1] > 0.0:
             raise InputError(field, f"normal() needs sd > 0, got {positional[1]!r}")
     elif kind == "uniform":
@@ -229,6 +229,14 @@ def parse_distribution(text: str, field: str, parse_value) -> Distribution:
                 raise InputError(field, f"truncation lo..hi holds no probability in {text!r}")
         return d
     return Distribution("empirical", (), lo, hi, sample, text)
+
+
+def _part(parse_value, text: str, field: str, part: str) -> float:
+    """``parse_value(text, field)``, an error saying which argument (``lo``, ``hi``, ``sd``)."""
+    try:
+        return parse_value(text, field)
+    except InputError as exc:
+        raise InputError(field, f"{part}: {exc.message}") from None
 
 
 def _dimensionless(text: str, field: str) -> float:

@@ -6,7 +6,7 @@ which (see :data:`chute.studies.dispersion.run.INPUTS`) may instead hold a distr
 resolved once by resolve_inputs (same defaults, same checks, same messages as ``chute
 simulate``); the samples then follow the same rules in SI (:func:`scenario_arrays`).
 
-Accelerations (``--limit``, ``--target``) are written in g (standard gravity, ``"5 g"``: in
+Accelerations (``limit``, ``target``) are written in g (standard gravity, ``"5 g"``: in
 this context ``g`` is g0 = 9.80665 m/s^2, not the gram) or in any acceleration unit
 (``"49 m/s^2"``, ``"160 ft/s^2"``).
 """
@@ -32,11 +32,6 @@ _SI_TEXT = {
     "time": "s",
     "area": "m^2",
 }
-
-
-def option(name: str) -> str:
-    """CLI spelling of a scenario keyword (``v_ff`` -> ``--v-ff``)."""
-    return "--" + name.replace("_", "-")
 
 
 def value_parser(name: str):
@@ -94,8 +89,8 @@ def split_scenario(scenario: dict[str, Any]):
             continue
         if looks_like_distribution(value):
             if name not in INPUTS:
-                raise InputError(option(name), "cannot hold a distribution")
-            d = parse_distribution(value, option(name), value_parser(name))
+                raise InputError(name, "cannot hold a distribution")
+            d = parse_distribution(value, name, value_parser(name))
             dists[name] = d
             fixed[name] = si_text(name, d.median())
         else:
@@ -105,23 +100,19 @@ def split_scenario(scenario: dict[str, Any]):
 
 def resolve_nominal(fixed: dict[str, Any]) -> Nominal:
     """The nominal scenario [SI] through :func:`chute.simulation.resolve_inputs`."""
-    from chute.cli.common import cli_field
     from chute.scenario import resolve_inputs
     from chute.units import parse_quantity
 
-    try:
-        r = resolve_inputs(**fixed)
-    except InputError as exc:
-        raise cli_field(exc) from None
+    r = resolve_inputs(**fixed)
     p = r.params
     if p.dsigma0 != 0.0:
         raise InputError(
-            "--dsigma0", "dispersion and design solve with dSigma/dt(0) = 0 (the batch solver)"
+            "dsigma0", "dispersion and design solve with dSigma/dt(0) = 0 (the batch solver)"
         )
     d_t = 0.0
     if fixed.get("temperature_offset") is not None:
         d_t = parse_quantity(
-            fixed["temperature_offset"], "--temperature-offset", "temperature_difference"
+            fixed["temperature_offset"], "temperature_offset", "temperature_difference"
         )
     return Nominal(
         weight=p.weight,
@@ -152,7 +143,7 @@ def parse_rank_correlation(items) -> dict[tuple[str, str], float]:
             out[(a, b)] = float(rho)
         except ValueError:
             raise InputError(
-                "--rank-correlation", f"expected 'NAME,NAME=RHO', got {pair!r}"
+                "rank_correlation", f"expected 'NAME,NAME=RHO', got {pair!r}"
             ) from None
     return out
 
@@ -187,10 +178,23 @@ def spec_from_scenario(
         dists,
         n=n,
         seed=seed,
-        limits_g=tuple(parse_acceleration_g(x, "--limit") for x in limits),
+        limits_g=tuple(parse_acceleration_g(x, "limit") for x in limits),
         rank_correlation=parse_rank_correlation(rank_correlation) if rank_correlation else None,
         **kw,
     )
+
+
+#: keys of a dispersion TOML file -> keyword of chute.api.dispersion / chute.api.design
+CONFIG_KEYS: dict[str, str] = {
+    "scenario": "scenario",
+    "n": "n",
+    "seed": "seed",
+    "limits": "limit",
+    "chunk_size": "chunk_size",
+    "sensitivity_n": "sensitivity_n",
+    "human_n": "human_n",
+    "rank_correlation": "rank_correlation",
+}
 
 
 def load_config(path: str) -> dict[str, Any]:
@@ -199,20 +203,40 @@ def load_config(path: str) -> dict[str, Any]:
     ``[rank_correlation]`` "a,b" = rho."""
     from chute.studies.sweep_config import read_toml
 
-    allowed = {
-        "scenario",
-        "n",
-        "seed",
-        "limits",
-        "chunk_size",
-        "sensitivity_n",
-        "human_n",
-        "rank_correlation",
-    }
     data = read_toml(path)
-    unknown = sorted(set(data) - allowed)
+    unknown = sorted(set(data) - set(CONFIG_KEYS))
     if unknown:
         raise InputError(
-            f"--config {unknown[0]}", f"unknown key; expected one of {sorted(allowed)}"
+            "config", f"unknown key {unknown[0]!r}; expected one of {sorted(CONFIG_KEYS)}"
         )
     return data
+
+
+def config_keywords(path: str, scenario_names) -> dict[str, Any]:
+    """The keywords of ``chute.api.dispersion``/``design`` a TOML file gives (see
+    :func:`load_config`): the ``[scenario]`` entries as scenario keywords (strings), ``limits``
+    as ``limit``, the counts as integers. Keywords given to the call take precedence."""
+    cfg = load_config(path)
+    out: dict[str, Any] = {}
+    for key, value in cfg.items():
+        name = CONFIG_KEYS[key]
+        if name == "scenario":
+            if not isinstance(value, dict):
+                raise InputError("config", "scenario must be a table [scenario]")
+            for k, v in value.items():
+                if k not in scenario_names:
+                    raise InputError(
+                        "config", f"unknown scenario input {k!r}; expected one of {scenario_names}"
+                    )
+                out[k] = str(v)
+        elif name in ("n", "seed", "chunk_size", "sensitivity_n", "human_n"):
+            if isinstance(value, float) and value.is_integer():
+                value = int(value)
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise InputError("config", f"{key} must be an integer, got {value!r:.40}")
+            out[name] = value
+        elif name == "limit":
+            out[name] = [value] if isinstance(value, str) else list(value)
+        else:
+            out[name] = value
+    return out

@@ -156,6 +156,44 @@ class DispersionResult:
             "seconds": self.seconds,
         }
 
+    def to_frame(self, table: str = "percentiles"):
+        """A table of the result (pandas).
+
+        Parameters
+        ----------
+        table : str
+            ``"percentiles"`` (default): one row an output (``a_max_g``, ``t_max_s``, ...), one
+            column a percentile (``"50"``, ``"90"``, ...) [units in the row names];
+            ``"exceedance"``: one row a limit (``limit_g``, ``p``, ``ci_low``, ``ci_high``,
+            ``count``, ``n``); ``"sensitivity"``: one row a dispersed input (Sobol' indices).
+        """
+        import pandas as pd
+
+        if table == "percentiles":
+            return pd.DataFrame.from_dict(self.percentiles, orient="index")
+        if table == "exceedance":
+            cols = ["limit_g", "p", "ci_low", "ci_high", "count", "n"]
+            return pd.DataFrame(self.exceedance, columns=cols)
+        if table == "sensitivity":
+            cols = ["first_order", "total", "first_order_se", "total_se"]
+            return pd.DataFrame.from_dict(self.sensitivity, orient="index", columns=cols)
+        raise InputError(
+            "table", f"expected 'percentiles', 'exceedance' or 'sensitivity', got {table!r}"
+        )
+
+    def plot(self, ax=None):
+        """The dispersion figure (``chute dispersion --plot``): a_max histogram, exceedance with
+        the limits, Sobol' indices, on three axes ``ax`` (default a new figure); returns them."""
+        from chute.plotting.dispersion import plot_dispersion
+
+        return plot_dispersion(self, ax=ax)
+
+    def save_figure(self, path) -> None:
+        """Write :meth:`plot`'s figure to a PNG at ``path`` (atomic write)."""
+        from chute.plotting.dispersion import save_dispersion_figure
+
+        save_dispersion_figure(self, path)
+
 
 def _key(q: float) -> str:
     return f"{q:g}"
@@ -234,7 +272,7 @@ def run_dispersion(
     sens = sensitivity(spec, sensitivity_n) if sensitivity_n and spec.dists else {}
     human_n = dispersion_human.HUMAN_N if human_n is None else int(human_n)
     if human_n < 0:
-        raise InputError("--human-n", f"must be >= 0, got {human_n}")
+        raise InputError("human_n", f"must be >= 0, got {human_n}")
     human = dispersion_human.human_summary(spec, human_n)
     values = None
     if keep_values:
@@ -307,3 +345,101 @@ def sensitivity(spec: DispersionSpec, n: int, parallel: bool = True) -> dict[str
         name: {k: float(s[k][j]) for k in ("first_order", "total", "first_order_se", "total_se")}
         for j, name in enumerate(spec.names)
     }
+
+
+def dispersion_study(
+    scenario: dict[str, Any],
+    *,
+    n: int,
+    seed: int,
+    limit=(),
+    rank_correlation=None,
+    altitude_loss: bool = True,
+    chunk_size: int = DEFAULT_CHUNK,
+    sensitivity_n: int = DEFAULT_SENSITIVITY_N,
+    human_n: int | None = None,
+    scheduler: Any = None,
+    scheduler_timeout: Any = "30 s",
+    progress: bool | Callable[[int], None] | None = None,
+) -> DispersionResult:
+    """A dispersion study from quantities with units and distribution strings (the inputs of
+    ``chute.api.dispersion``; errors name those keywords).
+
+    Parameters
+    ----------
+    scenario : dict  Keywords of :func:`chute.scenario.resolve_inputs` (quantities with units);
+        any of :data:`INPUTS` may hold a distribution string.
+    n, seed : int  Samples (>= 1) and seed (>= 0).
+    limit : sequence of quantity  Exceedance limits on a_max [e.g. "5 g"].
+    rank_correlation : sequence of 'A,B=RHO' or dict, optional  Spearman rank correlations.
+    altitude_loss : bool  Compute the altitude loss (about 10 % of the solve's time).
+    chunk_size : int  Samples per chunk (>= 1; 0 takes :data:`DEFAULT_CHUNK`).
+    sensitivity_n : int  Base sample of the Sobol' indices (>= 0; 0 skips).
+    human_n : int, optional  Human-factors metrics over the first min(n, human_n) samples.
+    scheduler : str, optional  Dask scheduler address.
+    scheduler_timeout : quantity  Time to connect to the scheduler [e.g. "30 s"].
+    progress : bool or callable, optional  A progress bar on stderr (None: when it is a
+        terminal), or a function called with the samples of each finished chunk.
+    """
+    import sys
+
+    from chute.studies.dispersion.inputs import spec_from_scenario
+    from chute.units import parse_quantity
+
+    limits = [limit] if isinstance(limit, str) else list(limit or ())
+    if isinstance(rank_correlation, str):
+        rank_correlation = [rank_correlation]
+    spec = spec_from_scenario(
+        scenario,
+        n=_count(n, "n"),
+        seed=_count(seed, "seed"),
+        limits=limits,
+        rank_correlation=rank_correlation,
+        altitude_loss=bool(altitude_loss),
+    )
+    chunk = _count(chunk_size, "chunk_size") or DEFAULT_CHUNK  # 0: the default, as ever
+    if chunk < 1:
+        raise InputError("chunk_size", f"must be >= 1, got {chunk}")
+    sens = _count(sensitivity_n, "sensitivity_n")
+    if sens < 0:
+        raise InputError("sensitivity_n", f"must be >= 0, got {sens}")
+    human = None if human_n is None else _count(human_n, "human_n")
+    if human is not None and human < 0:
+        raise InputError("human_n", f"must be >= 0, got {human}")
+    timeout = parse_quantity(scheduler_timeout, "scheduler_timeout", "time")
+    if progress is None:
+        progress = sys.stderr.isatty()
+    bar = None
+    if progress is True:
+        from tqdm import tqdm
+
+        bar = tqdm(total=spec.n, unit="sample", unit_scale=True, file=sys.stderr)
+        progress = bar.update
+    try:
+        return run_dispersion(
+            spec,
+            chunk_size=chunk,
+            scheduler=scheduler,
+            progress=progress or None,
+            sensitivity_n=sens,
+            timeout=timeout,
+            keep_values=True,
+            human_n=human,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _count(value: Any, field: str) -> int:
+    """An integer input (an int, or a string of one, as a query sends it)."""
+    if isinstance(value, bool):
+        raise InputError(field, f"must be an integer, got {value!r}")
+    if isinstance(value, int):
+        return value
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    try:
+        return int(str(value).strip())
+    except ValueError:
+        raise InputError(field, f"must be an integer, got {value!r}") from None

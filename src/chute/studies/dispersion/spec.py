@@ -124,15 +124,15 @@ def make_spec(
         if name not in INPUTS:
             raise InputError(name, f"cannot be dispersed; dispersable inputs: {list(INPUTS)}")
     if n is None or int(n) < 1:
-        raise InputError("--n", f"needs a number of samples >= 1, got {n}")
+        raise InputError("n", f"needs a number of samples >= 1, got {n}")
     if seed < 0:
-        raise InputError("--seed", f"must be >= 0, got {seed}")
+        raise InputError("seed", f"must be >= 0, got {seed}")
     if "v0" in dists and nominal.v_ff is not None:
         raise InputError(
-            "--v0", "a dispersed v0 replaces v_ff and t_ep (Eq. 8): give one or the other"
+            "v0", "a dispersed v0 replaces v_ff and t_ep (Eq. 8): give one or the other"
         )
     if nominal.v_ff is None and ({"v_ff", "t_ep"} & set(dists)):
-        raise InputError("--v-ff", "v_ff and t_ep cannot be dispersed when v0 is given")
+        raise InputError("v_ff", "v_ff and t_ep cannot be dispersed when v0 is given")
     ordered = tuple((name, dists[name]) for name in INPUTS if name in dists)
     names = [nm for nm, _ in ordered]
     chol, rc = None, ()
@@ -142,11 +142,11 @@ def make_spec(
             for x in (a, b):
                 if x not in names:
                     raise InputError(
-                        "--rank-correlation", f"{x!r} is not a dispersed input ({names})"
+                        "rank_correlation", f"{x!r} is not a dispersed input ({names})"
                     )
             if a == b or not -1.0 < rho < 1.0:
                 raise InputError(
-                    "--rank-correlation", f"needs two inputs and -1 < rho < 1, got {a},{b}={rho}"
+                    "rank_correlation", f"needs two inputs and -1 < rho < 1, got {a},{b}={rho}"
                 )
             i, j = names.index(a), names.index(b)
             c[i, j] = c[j, i] = 2.0 * math.sin(math.pi * rho / 6.0)
@@ -154,7 +154,7 @@ def make_spec(
             chol = np.linalg.cholesky(c)
         except np.linalg.LinAlgError:
             raise InputError(
-                "--rank-correlation", "the rank-correlation matrix is not positive definite"
+                "rank_correlation", "the rank-correlation matrix is not positive definite"
             ) from None
         rc = tuple((a, b, float(r)) for (a, b), r in rank_correlation.items())
     reps = tuple(d.median() for _, d in ordered)
