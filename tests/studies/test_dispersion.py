@@ -1,4 +1,5 @@
-"""chute dispersion / chute design: CLI, reproducibility, Dask, refusals, inverse design."""
+"""chute dispersion / chute design: reproducibility, Dask, refusals, inverse design (through
+chute.api), and the CLI's JSON, text, plot, progress bar and one-line refusals."""
 
 import dataclasses
 import json
@@ -6,6 +7,7 @@ import json
 import numpy as np
 import pytest
 
+from chute import api
 from chute.cli.main import main
 from chute.simulation import simulate
 from chute.studies.dispersion import run as dp
@@ -195,14 +197,14 @@ def test_empirical_csv_parquet_and_flysight_samples(tmp_path, capsys):
     assert code == 2 and "needs a unit" in err
 
 
-def test_config_file(tmp_path, capsys):
+def test_config_file(tmp_path):
     cfg = tmp_path / "d.toml"
     cfg.write_text(
         'n = 2000\nseed = 5\nlimits = ["5 g"]\nsensitivity_n = 0\n'
         '[scenario]\nweight = "normal(205 lbf, 15 lbf)"\nk = "lognormal(0.0786, 0.3)"\n'
         '[rank_correlation]\n"weight,k" = 0.3\n'
     )
-    d = _json(capsys, "dispersion", "--config", str(cfg))
+    d = api.dispersion(config=str(cfg)).to_dict()
     assert d["n"] == 2000 and d["seed"] == 5 and d["rank_correlation"] == [["weight", "k", 0.3]]
     assert d["exceedance"][0]["limit_g"] == 5.0
 
@@ -220,9 +222,9 @@ def test_config_file(tmp_path, capsys):
         ("altitude", "0 ft,15000 ft", lambda v: {"altitude": f"{v!r} m"}),
     ],
 )
-def test_design_value_put_back_into_simulate_meets_the_target(capsys, vary, rng, back):
+def test_design_value_put_back_into_simulate_meets_the_target(vary, rng, back):
     target = "a_max <= 4.5 g" if vary == "altitude" else "a_max <= 4 g"
-    d = _json(capsys, "design", "--vary", vary, "--range", rng, "--target", target)
+    d = api.design(vary=vary, range=rng, target=target).to_dict()
     assert d["variable"] == vary and len(d["bracket_si"]) == 2
     lo, hi = d["bracket_si"]
     assert lo <= d["value_si"] <= hi
@@ -232,42 +234,25 @@ def test_design_value_put_back_into_simulate_meets_the_target(capsys, vary, rng,
     assert abs(d["residual"]) < 1e-6 and d["a_max_g"] == pytest.approx(a, abs=1e-8)
 
 
-def test_design_slider_mass_through_k(capsys):
-    d = _json(
-        capsys,
-        "design",
-        "--vary",
-        "slider_mass",
-        "--range",
-        "0.3 lb,5 lb",
-        "--slider-mass-ref",
-        "1 lb",
-        "--target",
-        "a_max <= 4 g",
-    )
+def test_design_slider_mass_through_k():
+    d = api.design(
+        vary="slider_mass", range="0.3 lb,5 lb", slider_mass_ref="1 lb", target="a_max <= 4 g"
+    ).to_dict()
     k = 0.0786 * 0.45359237 / d["value_si"]
     assert d["k"] == pytest.approx(k)
     assert simulate(k=k).solution.a_max_g == pytest.approx(4.0, abs=1e-6)
     assert d["value"].endswith(" lb")
 
 
-def test_design_percentile_under_a_dispersion(capsys):
-    d = _json(
-        capsys,
-        "design",
-        "--weight",
-        DIST[1],
-        "--k",
-        DIST[5],
-        "--vary",
-        "v_ff",
-        "--range",
-        "120 ft/s,220 ft/s",
-        "--target",
-        "p99(a_max) <= 5 g",
-        "--n",
-        "4000",
-    )
+def test_design_percentile_under_a_dispersion():
+    d = api.design(
+        weight=DIST[1],
+        k=DIST[5],
+        vary="v_ff",
+        range="120 ft/s,220 ft/s",
+        target="p99(a_max) <= 5 g",
+        n=4000,
+    ).to_dict()
     assert d["p99_a_max_g"] == pytest.approx(5.0, abs=1e-6) and d["evaluations"] <= 40
     # independent check: p99 of a plain solve_ipm loop would be slow; the same samples through
     # the batch solver at the answer, and the answer +- 1 %, straddle the target
@@ -347,33 +332,15 @@ def test_vectorized_eq8_is_the_core_closed_form():
         np.testing.assert_allclose(got, ref, rtol=1e-14)
 
 
-def test_given_v0_has_no_opening_time_nor_line_stretch_share(capsys):
-    d = _json(
-        capsys,
-        "dispersion",
-        "--v0",
-        "uniform(35 m/s, 42 m/s)",
-        "--n",
-        "500",
-        "--sensitivity-n",
-        "64",
-    )
-    assert all(v is None for v in d["percentiles"]["opening_time_s"].values())
+def test_given_v0_has_no_opening_time_nor_line_stretch_share():
+    d = api.dispersion(v0="uniform(35 m/s, 42 m/s)", n=500, sensitivity_n=64).to_dict()
+    assert all(np.isnan(v) for v in d["percentiles"]["opening_time_s"].values())  # JSON null
     assert d["peak_at_line_stretch_fraction"] is None
     assert d["percentiles"]["altitude_loss_m"]["50"] > 0.0  # slider descent only
 
 
-def test_whole_range_meeting_the_target_returns_the_far_end(capsys):
-    d = _json(
-        capsys,
-        "design",
-        "--vary",
-        "v_ff",
-        "--range",
-        "120 ft/s,140 ft/s",
-        "--target",
-        "a_max <= 4.5 g",
-    )
+def test_whole_range_meeting_the_target_returns_the_far_end():
+    d = api.design(vary="v_ff", range="120 ft/s,140 ft/s", target="a_max <= 4.5 g").to_dict()
     assert d["limited_by_range"] is True and d["bracket_si"] is None
     assert d["value_si"] == pytest.approx(140 * 0.3048) and d["residual"] < 0
 
@@ -391,20 +358,9 @@ def test_binned_mode_plot_histogram_from_the_fine_bins(monkeypatch, tmp_path):
     assert (tmp_path / "b.png").stat().st_size > 1000
 
 
-def test_invalid_samples_are_counted_and_left_out(capsys):
+def test_invalid_samples_are_counted_and_left_out():
     # a normal K reaches K < 0 (invalid input for the solver) in ~5 % of samples
-    d = _json(
-        capsys,
-        "dispersion",
-        "--k",
-        "normal(0.08, 0.049)",
-        "--n",
-        "4000",
-        "--limit",
-        "5 g",
-        "--sensitivity-n",
-        "0",
-    )
+    d = api.dispersion(k="normal(0.08, 0.049)", n=4000, limit=["5 g"], sensitivity_n=0).to_dict()
     c = d["counts"]
     assert c["invalid"] > 50 and c["ok"] + c["invalid"] + c["not_reached"] + c["failed"] == 4000
     assert d["exceedance"][0]["n"] == c["ok"]
