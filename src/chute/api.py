@@ -283,7 +283,341 @@ def canopies():
 # fit, synth
 # --------------------------------------------------------------------------------------------
 
+#: scenario keywords of ``synth`` and ``fit`` (the scenario but v0 and dsigma0; ``fit`` refuses t_ep)
+RISER_SCENARIO_KEYWORDS: tuple[str, ...] = tuple(
+    n for n in SCENARIO_KEYWORDS if n not in ("v0", "dsigma0")
+)
+
+
+@command()
+def synth(
+    *,
+    out: Any = None,
+    flysight: Any = None,
+    n: int = 1,
+    same_canopy: bool = False,
+    kind: str | None = None,
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v_ff: Any = None,
+    t_ep: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+    rate: Any = "1000 Hz",
+    noise: Any = "20 N",
+    f_n: Any = "6 Hz",
+    zeta: Any = "0.15",
+    fluctuation: Any = "0.02",
+    snatch: Any = None,
+    payload_mass: Any = None,
+    seed: int = 0,
+    units: str = "lbf",
+    hand_switch: bool = False,
+    switch_delay: Any = "0.15 s",
+):
+    """Write a synthetic jump with its truth: ``chute synth``.
+
+    Parameters
+    ----------
+    out : path
+        The riser-load CSV to write (its truth goes beside it as ``NAME.truth.json``): snatch
+        pulse, early pressurization at Sigma0, the IPM slider descent, a line/riser
+        spring-damper with a stochastic drag fluctuation, and Gaussian sensor noise
+        (:mod:`chute.riser.synth`).
+    flysight : path
+        Instead of ``out``: a folder for synthetic FlySight 2 jumps (TRACK.CSV, SENSOR.CSV and
+        truth.json; in ``flysight/jump_NNN`` with ``n > 1``), seeded, with real-log artefacts
+        (:mod:`chute.flysight.synth`).
+    n : int  With ``flysight``: the number of jumps [1, 10000].
+    same_canopy : bool  With ``flysight``: one jumper and canopy (W, Sigma0, Sigma_f, K) for all.
+    kind : str, optional  With ``flysight``: ``"free_fall"`` or ``"hop_and_pop"`` (default:
+        60/40 at random).
+    canopy, weight, mass, density, altitude, temperature_offset, v_ff, t_ep, k, sigma0, sigma_f,
+    area, cd_final, slider_area, sigma0_factor, gravity
+        The scenario of the riser-load jump (:func:`chute.scenario.resolve_inputs`; default the
+        paper's Sabre 150 reference deployment); v0 by Eq. 8 from ``v_ff`` and ``t_ep``.
+    rate : quantity  Sample rate [e.g. "1000 Hz"].
+    noise : quantity  Sensor noise standard deviation [force, e.g. "20 N"].
+    f_n : quantity  Line natural frequency [e.g. "6 Hz"].
+    zeta : number  Line damping ratio [-].
+    fluctuation : number  Relative rms of the drag fluctuation [-].
+    snatch : quantity, optional  Snatch pulse height [force] (default: the weight).
+    payload_mass : quantity, optional  Mass on the risers (default the total mass).
+    seed : int  Random seed (with ``flysight``: of the first jump, the next ones seed + 1, ...).
+    units : str  Force unit of the CSV: ``"lbf"`` or ``"N"``.
+    hand_switch : bool  Record a hand-switch channel.
+    switch_delay : quantity  The jumper's hand-switch reaction delay [time].
+
+    Returns
+    -------
+    chute.riser.synth.SynthResult (``out``: ``to_dict()``, ``to_frame()`` the record) or
+    chute.flysight.synth.write.FlysightSynthResult (``flysight``: one row a jump).
+    """
+    if flysight is not None:
+        from chute.flysight.synth.write import synth_flysight
+
+        if out is not None:
+            raise InputError("flysight", "writes a folder: give flysight without out")
+        return synth_flysight(flysight, seed=seed, n=n, kind=kind, same_canopy=same_canopy)
+    if out is None:
+        raise InputError("out", "give the output CSV (or flysight, a folder)")
+    from chute.riser.synth import synth_record
+
+    return synth_record(
+        out,
+        scenario=_given(locals(), RISER_SCENARIO_KEYWORDS),
+        rate=rate,
+        noise=noise,
+        f_n=f_n,
+        zeta=zeta,
+        fluctuation=fluctuation,
+        snatch=snatch,
+        payload_mass=payload_mass,
+        seed=seed,
+        units=units,
+        hand_switch=hand_switch,
+        switch_delay=switch_delay,
+    )
+
+
+#: keywords of the whole-opening model that ``fit`` takes with ``model="sequence"``
+FIT_SEQUENCE_KEYWORDS: tuple[str, ...] = tuple(
+    n for n in SEQUENCE_KEYWORDS if n != "line_frequency"
+)
+
+
+@command()
+def fit(
+    *,
+    reference: Any,
+    predict: Any = (),
+    model: str = "ipm",
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    v_ff: Any = None,
+    k: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    area: Any = None,
+    cd_final: Any = None,
+    slider_area: Any = None,
+    sigma0_factor: Any = None,
+    gravity: Any = None,
+    payload_mass: Any = None,
+    fit_sigma0: bool = False,
+    fit_t_ep: bool = True,
+    stage_source: str = "auto",
+    line_frequency: Any = "auto",
+    fit_line_frequency: bool = False,
+    fit_fill_time: bool = False,
+    canopy_mass: Any = None,
+    line_ea: Any = None,
+    line_damping: Any = None,
+    path_angle: Any = None,
+    glide_ratio: Any = None,
+    snatch_speed: Any = None,
+    line_length: Any = None,
+    apparent_mass_coeff: Any = None,
+    payload_drag_area: Any = None,
+    glide_sink: Any = None,
+    glide_tau: Any = None,
+    glide_duration: Any = None,
+    fill_time: Any = None,
+    rigid_lines: bool | None = None,
+):
+    """Fit K on a reference riser-load jump, predict other jumps by their v0: ``chute fit``.
+
+    Detects the snatch and slider-descent peaks, takes v0 from Eq. 8 with the measured t_ep and
+    the given v_ff, fits K (and t_ep, optionally Sigma0) to the slider-descent part of the
+    reference record, then predicts each ``predict`` jump with the same K, Sigma0, Sigma_f, W, rho
+    and its own v0 (:mod:`chute.riser.fit`). t_ep is measured, not an input.
+
+    Parameters
+    ----------
+    reference : path  The reference jump (riser-load CSV, :func:`chute.io.riser.read_riser_csv`).
+    predict : sequence of path  Other jumps of the same configuration (``model="ipm"`` only).
+    model : str
+        ``"ipm"`` (default): the two-stage IPM on the slider descent. ``"sequence"``: the
+        whole-opening model over the whole record (:mod:`chute.riser.fit_sequence`).
+    canopy, weight, mass, density, altitude, temperature_offset, v_ff, sigma0, sigma_f, area,
+    cd_final, slider_area, sigma0_factor, gravity
+        The configuration (:func:`chute.scenario.resolve_inputs`), quantities with units;
+        ``v_ff`` is needed for Eq. 8 (default the reference deployment's).
+    k : number, optional  Start value of K [-] (default 0.08, the start of
+        :func:`chute.riser.fit.fit_reference`, with ``"ipm"``; the canopy's K with ``"sequence"``).
+    payload_mass : quantity, optional  Mass on the risers m_p in a = F/m_p - g (default the
+        total mass; ``"ipm"`` only).
+    fit_sigma0 : bool  Fit Sigma0 as well.
+    fit_t_ep : bool  Fit t_ep (default); False keeps the detected t_ep on the reference.
+    stage_source : str  Start of slider descent from the hand switch when present
+        (``"auto"``), the peak rule (``"peak"``) or the switch (``"switch"``).
+    line_frequency : str or quantity  Line natural frequency in the fit: ``"auto"`` (the
+        record's spectral peak), ``"none"`` (no line dynamics; rigid lines with ``"sequence"``)
+        or e.g. ``"6 Hz"`` [Hz].
+    fit_line_frequency, fit_fill_time : bool  ``"sequence"`` only: fit the line frequency (start
+        value ``line_frequency``) and the drag area's growth time to Sigma0 (start ``fill_time``).
+    canopy_mass, line_ea, line_damping, path_angle, glide_ratio, snatch_speed, line_length,
+    apparent_mass_coeff, payload_drag_area, glide_sink, glide_tau, glide_duration, fill_time,
+    rigid_lines
+        ``"sequence"`` only: the whole-opening model's inputs (as :func:`simulate`).
+
+    Returns
+    -------
+    chute.riser.fit_results.RiserFit (``"ipm"``) or chute.riser.fit_results.SequenceFitResult
+    (``"sequence"``): ``to_dict()`` (``{"reference", "predictions", ...}``), ``to_frame()`` (one
+    row a jump) and ``plot(ax=...)``.
+    """
+    values = locals()
+    if model not in ("ipm", "sequence"):
+        raise InputError("model", f"must be 'ipm' or 'sequence', got {model!r}")
+    if stage_source not in ("auto", "peak", "switch"):
+        raise InputError("stage_source", f"must be auto, peak or switch, got {stage_source!r}")
+    if isinstance(predict, str) or not hasattr(predict, "__iter__"):
+        predict = [predict]
+    predict = list(predict)
+    scenario = _given(values, RISER_SCENARIO_KEYWORDS)
+    sequence = _given(values, FIT_SEQUENCE_KEYWORDS)
+    if rigid_lines is False:
+        sequence.pop("rigid_lines", None)
+    from chute.riser.fit import fit_jumps, fit_whole_opening
+
+    common = dict(fit_t_ep=fit_t_ep, fit_sigma0=fit_sigma0, stage_source=stage_source)
+    if model == "sequence":
+        for name, given in (("predict", predict), ("payload_mass", payload_mass)):
+            if given:
+                hint = " (the mass on the risers is the total minus canopy_mass)"
+                raise InputError(
+                    name,
+                    "is not an input of fit with model 'sequence'"
+                    + (hint if name == "payload_mass" else ""),
+                )
+        return fit_whole_opening(
+            reference,
+            scenario=scenario,
+            sequence=sequence,
+            fit_line_frequency=fit_line_frequency,
+            fit_fill_time=fit_fill_time,
+            line_frequency=line_frequency,
+            **common,
+        )
+    if sequence:
+        raise InputError(next(iter(sequence)), "applies to model 'sequence' only")
+    for name in ("fit_line_frequency", "fit_fill_time"):
+        if values[name]:
+            raise InputError(name, "applies to model 'sequence' only")
+    scenario.pop("k", None)
+    return fit_jumps(
+        reference,
+        predict,
+        scenario=scenario,
+        payload_mass=payload_mass,
+        k=k,
+        line_frequency=line_frequency,
+        **common,
+    )
+
 
 # --------------------------------------------------------------------------------------------
 # flysight
 # --------------------------------------------------------------------------------------------
+
+
+@command()
+def flysight(
+    *,
+    track: Any,
+    sensor: Any = None,
+    reference: Any = None,
+    speed: str = "total",
+    half_width: Any = "0.25 s",
+    leap_seconds: Any = "0 s",
+    canopy: Any = None,
+    weight: Any = None,
+    mass: Any = None,
+    density: Any = None,
+    altitude: Any = None,
+    temperature_offset: Any = None,
+    sigma0: Any = None,
+    sigma_f: Any = None,
+    area: Any = None,
+    cd0: Any = None,
+    cd_final: Any = None,
+    k: Any = None,
+    model: str = "ipm",
+    canopy_mass: Any = None,
+    line_frequency: Any = None,
+    line_damping: Any = None,
+    glide_ratio: Any = None,
+    workers: int | None = None,
+    progress: bool = False,
+):
+    """Find the opening in FlySight logs and fit t_ep, v0 and K: ``chute flysight``.
+
+    Parameters
+    ----------
+    track : path
+        A FlySight 1 or 2 track CSV (one jump), or a folder of them (every jump analysed in
+        parallel, with a summary; a FlySight 2 ``TRACK.CSV`` uses the ``SENSOR.CSV`` beside it).
+    sensor : path, optional  One jump: the FlySight 2 SENSOR.CSV (IMU peak).
+    reference : path, optional  Folder mode: the jump whose fitted K predicts the others (each
+        with its own v_ff and t_ep, the same Sigma0, Sigma_f, W; K scaled with rho).
+    speed : str  Speed fitted: ``"total"`` (3-D ground speed), ``"vertical"`` or ``"air"``
+        (3-D minus the free-fall wind).
+    half_width : quantity  Half-width of the differentiating window [0.05 s, 2 s].
+    leap_seconds : quantity  GPS-UTC offset removed from the SENSOR $TIME clock [0 s, 60 s].
+    canopy, weight, mass, density, altitude, temperature_offset, sigma0, sigma_f
+        Jumper and canopy, quantities with units (default the paper's Sabre 150 reference
+        deployment; density from the ISA at the deployment altitude).
+    area : quantity, optional  Canopy area S: Sigma0 = cd0 S, Sigma_f = cd_final S.
+    cd0, cd_final : number, optional  With ``area`` (defaults 20/150 and the catalog's 2.5).
+    k : number, optional  Hold K at this value [-] (fit t_ep only).
+    model : str  ``"ipm"`` (two-stage IPM) or ``"sequence"`` (snatch, elastic lines, glide).
+    canopy_mass, line_frequency, line_damping, glide_ratio
+        ``model="sequence"`` only (defaults 3 kg, 6 Hz, 0.15, 2.5).
+    workers : int, optional  Folder mode: processes [1, 256] (default all cores).
+    progress : bool  Folder mode: a progress bar on stderr.
+
+    Returns
+    -------
+    chute.flysight.report.FlysightReport (one jump) or
+    chute.flysight.population.PopulationReport (a folder): ``to_dict()``, ``to_frame()`` (one row
+    a jump) and ``plot(ax=...)``.
+    """
+    from pathlib import Path
+
+    from chute.flysight.report import OPTION_KEYS
+
+    values = locals()
+    options = {key: values[key] for key in OPTION_KEYS if values.get(key) is not None}
+    path = Path(track)
+    if not path.exists():
+        raise InputError("track", f"{str(path)!r} does not exist")
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= 256
+    ):
+        raise InputError("workers", f"must be between 1 and 256, got {workers}")
+    if path.is_file():
+        from chute.flysight.report import analyse_flysight
+
+        if reference is not None:
+            raise InputError("reference", "needs a folder of jumps as track")
+        return analyse_flysight(path, sensor, **options)
+    if sensor is not None:
+        raise InputError("sensor", "in folder mode the SENSOR.CSV beside each TRACK.CSV is used")
+    from chute.flysight.population import analyse_flysight_folder
+
+    return analyse_flysight_folder(path, reference, workers=workers, progress=progress, **options)

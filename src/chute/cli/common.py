@@ -34,7 +34,11 @@ SCENARIO_OPTIONS: dict[str, str] = {
 #: API field -> its CLI spelling, where that is not ``--`` + the field with dashes (positional
 #: arguments, renamed options). ``(command, field)`` keys apply to one command only. This is the
 #: one place where the library's field names (``v_ff``) become the command line's (``--v-ff``).
-OPTION_NAMES: dict[str | tuple[str, str], str] = {}
+OPTION_NAMES: dict[str | tuple[str, str], str] = {
+    ("fit", "reference"): "REF.csv",
+    ("synth", "out"): "OUT.csv",
+    ("flysight", "track"): "TRACK",
+}
 
 
 def option_name(field: str, command: str | None = None) -> str:

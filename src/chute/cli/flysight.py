@@ -18,18 +18,24 @@ import argparse
 import sys
 from pathlib import Path
 
+from chute.cli.common import api_default, api_kwargs, check_outputs, print_json
 from chute.errors import InputError
-from chute.flysight.report import DEFAULT_CD0, OPTION_KEYS
 
 
 def register(subparsers) -> None:
     """Add the ``flysight`` command."""
+    from chute import api
+    from chute.flysight.report import DEFAULT_CD0
+
+    def default(name: str):
+        return api_default(api.flysight, name)
+
     p = subparsers.add_parser(
         "flysight",
         help="find the opening in FlySight logs and fit t_ep, v0 and K",
         description=__doc__.split("\n\n")[0],
     )
-    p.add_argument("path", metavar="TRACK", help="FlySight 1/2 track CSV, or a folder of them")
+    p.add_argument("track", metavar="TRACK", help="FlySight 1/2 track CSV, or a folder of them")
     p.add_argument("--sensor", metavar="FILE", help="FlySight 2 SENSOR.CSV (IMU peak)")
     p.add_argument(
         "--reference", metavar="FILE", help="folder mode: jump whose K predicts the rest"
@@ -37,20 +43,19 @@ def register(subparsers) -> None:
     p.add_argument(
         "--speed",
         choices=("total", "vertical", "air"),
-        default="total",
-        help="speed fitted: 3-D ground speed (default), velD, or 3-D minus free-fall wind",
+        help="speed fitted: 3-D ground speed (total, the default), velD (vertical), or 3-D "
+        "minus free-fall wind (air)",
     )
     p.add_argument(
         "--half-width",
         metavar="Q",
-        default="0.25 s",
-        help="half-width of the differentiating window (default '0.25 s')",
+        help=f"half-width of the differentiating window (default '{default('half_width')}')",
     )
     p.add_argument(
         "--leap-seconds",
         metavar="Q",
-        default="0 s",
-        help="GPS-UTC offset removed from the SENSOR $TIME clock (default '0 s')",
+        help="GPS-UTC offset removed from the SENSOR $TIME clock (default "
+        f"'{default('leap_seconds')}')",
     )
     g = p.add_argument_group(
         "jumper and canopy (quantities with units; defaults: the paper's "
@@ -76,8 +81,7 @@ def register(subparsers) -> None:
     m.add_argument(
         "--model",
         choices=("ipm", "sequence"),
-        default=None,
-        help="two-stage IPM (default) or the whole-opening model (snatch, elastic lines, glide)",
+        help="two-stage IPM (ipm, the default) or the whole-opening model (snatch, elastic lines, glide)",
     )
     m.add_argument("--canopy-mass", metavar="Q", help="--model sequence: canopy mass (3 kg)")
     m.add_argument("--line-frequency", metavar="Q", help="--model sequence: line mode (6 Hz)")
@@ -91,10 +95,6 @@ def register(subparsers) -> None:
     p.set_defaults(func=run_flysight)
 
 
-def _options(args) -> dict:
-    return {k: getattr(args, k) for k in OPTION_KEYS if getattr(args, k, None) is not None}
-
-
 def _say_defaults(d: dict) -> None:
     used = d.get("defaults_used") or []
     if used:
@@ -103,35 +103,20 @@ def _say_defaults(d: dict) -> None:
 
 
 def run_flysight(args: argparse.Namespace) -> int:
-    """Run ``chute flysight``; returns the exit status."""
-    from chute.cli.common import check_outputs, print_json
-    from chute.flysight.population import analyse_flysight_folder
-    from chute.flysight.report import analyse_flysight
+    """Run ``chute flysight``: argparse -> :func:`chute.api.flysight` -> print and plot."""
+    from chute import api
 
-    path = Path(args.path)
-    if not path.exists():
-        raise InputError("track", f"{str(path)!r} does not exist")
     check_outputs(args, plot="plot")
-    if args.workers is not None and not 1 <= args.workers <= 256:
-        raise InputError("--workers", f"must be between 1 and 256, got {args.workers}")
-    if path.is_file():
-        if args.reference is not None:
-            raise InputError("--reference", "needs a folder of jumps as TRACK")
-        rep = analyse_flysight(path, args.sensor, **_options(args))
-        out, reports = rep.to_dict(), [rep]
-        _say_defaults(out)
-    else:
-        if args.sensor is not None:
-            raise InputError(
-                "--sensor", "in folder mode the SENSOR.CSV beside each TRACK.CSV is used"
-            )
-        pop = analyse_flysight_folder(
-            path, args.reference, workers=args.workers, progress=True, **_options(args)
-        )
-        out, reports = pop.to_dict(), pop.reports
+    result = api.flysight(**api_kwargs(args, api.flysight), progress=True)
+    out = result.to_dict()
+    if "jumps" in out:
+        reports = result.reports
         first = next((j for j in out["jumps"] if "error" not in j), None)
         if first is not None:
             _say_defaults(first)
+    else:
+        reports = [result]
+        _say_defaults(out)
     if args.plot:
         _plot([r.jump for r in reports], args.plot)
     if args.json:
@@ -146,7 +131,7 @@ def _plot(jumps, target: str) -> None:
     from chute.plotting.flysight import plot_jumps
 
     if not jumps:
-        raise InputError("--plot", "no jump was analysed: nothing to plot")
+        raise InputError("plot", "no jump was analysed: nothing to plot")
     fig = plot_jumps(jumps)
     with atomic_path(target, "--plot") as tmp:
         fig.savefig(tmp, format=Path(target).suffix.lower().lstrip("."), dpi=120)

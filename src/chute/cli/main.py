@@ -25,7 +25,7 @@ COMMANDS: dict[str, str] = {
     "universal": "chute.cli.scaling",
     "size-scaling": "chute.cli.size_scaling",
     "k-scaling": "chute.cli.size_scaling",
-    "synth": "chute.cli.fit",
+    "synth": "chute.cli.synth",
     "fit": "chute.cli.fit",
     "flysight": "chute.cli.flysight",
     "compare": "chute.cli.compare",

@@ -219,6 +219,27 @@ class PopulationReport:
             out["skill"] = skill(self.reference, self.predictions, self.jumps)
         return out
 
+    def to_frame(self):
+        """One row a file (``error`` set for a file that could not be analysed), the scalar
+        keys of each jump's JSON."""
+        import pandas as pd
+
+        from chute.flysight.report import scalar_items
+
+        return pd.DataFrame([scalar_items(j) for j in self.jumps])
+
+    def plot(self, ax=None):
+        """Speed and specific force of every analysed jump, one row each
+        (:func:`chute.plotting.flysight.plot_jumps`); returns the Figure, or with ``ax`` (rows of
+        two Axes) the Axes."""
+        from chute.plotting.flysight import plot_jump, plot_jumps
+
+        if not self.reports:
+            raise InputError("track", "no jump was analysed: nothing to plot")
+        if ax is None:
+            return plot_jumps([r.jump for r in self.reports])
+        return [plot_jump(r.jump, row) for r, row in zip(self.reports, ax, strict=False)]
+
 
 def analyse_flysight_folder(
     folder: str | os.PathLike,
@@ -254,7 +275,7 @@ def analyse_flysight_folder(
         return PopulationReport(jumps, reports)
     ref_path = Path(reference)
     if not ref_path.is_file():
-        raise InputError("--reference", f"{str(ref_path)!r} is not a file")
+        raise InputError("reference", f"{str(ref_path)!r} is not a file")
     ref = next(
         (rep for rep in reports if Path(rep.jump.track.path).resolve() == ref_path.resolve()),
         None,
@@ -267,11 +288,11 @@ def analyse_flysight_folder(
         try:
             ref = analyse_flysight(ref_path, sensor, **options)
         except ChuteError as exc:
-            raise InputError("--reference", str(exc)) from None
+            raise InputError("reference", str(exc)) from None
     k_ref, rho_ref = ref.jump.fit.k, ref.jump.fit.canopy.density
     if "k" in ref.jump.fit.at_bound:
         raise InputError(
-            "--reference",
+            "reference",
             f"K of the reference is not determined (K = {k_ref:.3g} at a bound of its search "
             "range): choose another reference jump",
         )

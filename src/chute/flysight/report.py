@@ -34,10 +34,6 @@ OPTION_KEYS = (
 SEQUENCE_KEYS = ("canopy_mass", "line_frequency", "line_damping", "glide_ratio")
 
 
-def _option(name: str) -> str:
-    return "--" + name.replace("_", "-")
-
-
 def resolve_fixed(options: dict, altitude_m: float, density: float | None = None):
     """Weight, density, Sigma0, Sigma_f from the options; returns (FixedInputs, sources, label).
 
@@ -46,25 +42,24 @@ def resolve_fixed(options: dict, altitude_m: float, density: float | None = None
     ``sources`` lists only the inputs the model uses.
     """
     from chute.catalog import defaults
-    from chute.cli.common import cli_field
     from chute.flysight.fit import FixedInputs
     from chute.scenario import resolve_inputs
     from chute.units import parse_dimensionless, parse_quantity
 
     o = {k: v for k, v in options.items() if v is not None}
     if "area" in o and ("sigma0" in o or "sigma_f" in o):
-        raise InputError("--area", "give --area (with --cd0/--cd-final) or --sigma0/--sigma-f")
+        raise InputError("area", "give area (with cd0, cd_final) or sigma0, sigma_f, not both")
     if "area" not in o and ("cd0" in o or "cd_final" in o):
-        raise InputError("--cd0" if "cd0" in o else "--cd-final", "needs --area")
+        raise InputError("cd0" if "cd0" in o else "cd_final", "needs area")
     kw = {k: o[k] for k in ("canopy", "weight", "mass", "density", "altitude") if k in o}
     if "temperature_offset" in o:
         kw["temperature_offset"] = o["temperature_offset"]
     src_extra = {}
     if "area" in o:
-        area = parse_quantity(o["area"], "--area", "area")
-        cd0 = parse_dimensionless(o["cd0"], "--cd0") if "cd0" in o else DEFAULT_CD0
+        area = parse_quantity(o["area"], "area", "area")
+        cd0 = parse_dimensionless(o["cd0"], "cd0") if "cd0" in o else DEFAULT_CD0
         cdf = (
-            parse_dimensionless(o["cd_final"], "--cd-final")
+            parse_dimensionless(o["cd_final"], "cd_final")
             if "cd_final" in o
             else defaults()["cd_final"]
         )
@@ -77,10 +72,7 @@ def resolve_fixed(options: dict, altitude_m: float, density: float | None = None
         kw["density"] = f"{density!r} kg/m^3"
     elif "density" not in kw and "altitude" not in kw:
         kw["altitude"] = f"{altitude_m!r} m"
-    try:
-        res = resolve_inputs(**kw)
-    except InputError as exc:
-        raise cli_field(exc) from None
+    res = resolve_inputs(**kw)
     sources = {k: v for k, v in res.sources.items() if k in FIXED_KEYS}
     sources.update(src_extra)
     if density is not None:
@@ -208,6 +200,26 @@ class FlysightReport:
             "notes": list(j.notes),
         }
 
+    def to_frame(self):
+        """One row: the scalar keys of :meth:`to_dict`."""
+        import pandas as pd
+
+        return pd.DataFrame([scalar_items(self.to_dict())])
+
+    def plot(self, ax=None):
+        """Speed and specific force, model vs data (:func:`chute.plotting.flysight.plot_jump`).
+
+        ``ax``: a pair of Axes (speed, specific force), or None for a new figure; returns them.
+        """
+        from chute.plotting.flysight import plot_jump
+
+        return plot_jump(self.jump, ax)
+
+
+def scalar_items(d: dict) -> dict:
+    """The scalar entries of a JSON object (the columns of a per-jump row)."""
+    return {k: v for k, v in d.items() if not isinstance(v, dict | list | tuple)}
+
 
 #: Relative agreement under which a model peak "reproduces" a measured one [-].
 REPRODUCES_WITHIN = 0.2
@@ -277,16 +289,16 @@ def jump_human(j, **limits: Any):
 def _parse_common(options: dict):
     from chute.units import parse_dimensionless, parse_quantity
 
-    hw = parse_quantity(options.get("half_width") or "0.25 s", "--half-width", "time")
+    hw = parse_quantity(options.get("half_width") or "0.25 s", "half_width", "time")
     if not 0.05 <= hw <= 2.0:
-        raise InputError("--half-width", f"must be between 0.05 s and 2 s, got {hw:g} s")
-    leap = parse_quantity(options.get("leap_seconds") or "0 s", "--leap-seconds", "time")
+        raise InputError("half_width", f"must be between 0.05 s and 2 s, got {hw:g} s")
+    leap = parse_quantity(options.get("leap_seconds") or "0 s", "leap_seconds", "time")
     if not 0.0 <= leap <= 60.0:
-        raise InputError("--leap-seconds", f"must be between 0 s and 60 s, got {leap:g} s")
+        raise InputError("leap_seconds", f"must be between 0 s and 60 s, got {leap:g} s")
     k = options.get("k")
-    k = parse_dimensionless(k, "--k") if k is not None else None
+    k = parse_dimensionless(k, "k") if k is not None else None
     if k is not None and not K_RANGE[0] <= k <= K_RANGE[1]:
-        raise InputError("--k", f"must be between {K_RANGE[0]:g} and {K_RANGE[1]:g}, got {k:g}")
+        raise InputError("k", f"must be between {K_RANGE[0]:g} and {K_RANGE[1]:g}, got {k:g}")
     speed = options.get("speed") or "total"
     return hw, leap, k, speed
 
@@ -296,7 +308,6 @@ K_RANGE = (1e-4, 10.0)
 
 def _sequence_base(fixed, options: dict):
     """OpeningParameters of the whole-opening model for these fixed inputs (SI) and options."""
-    from chute.cli.common import cli_field
     from chute.opening_scenario import resolve_opening
 
     kw = {
@@ -310,10 +321,7 @@ def _sequence_base(fixed, options: dict):
     }
     if fixed.mass is not None:
         kw["mass"] = f"{fixed.mass!r} kg"
-    try:
-        return resolve_opening(**kw)[1]
-    except InputError as exc:
-        raise cli_field(exc) from None
+    return resolve_opening(**kw)[1]
 
 
 def analyse_flysight(
@@ -353,18 +361,18 @@ def analyse_flysight(
         raise InputError(unknown[0], f"unknown option; accepted: {', '.join(OPTION_KEYS)}")
     hw, leap, k, speed = _parse_common(options)
     if speed not in SPEEDS:
-        raise InputError("--speed", f"must be one of {', '.join(SPEEDS)}, got {speed!r}")
+        raise InputError("speed", f"must be one of {', '.join(SPEEDS)}, got {speed!r}")
     tr = read_track(track, "track")
-    imu = read_sensor(sensor, leap, "--sensor") if sensor is not None else None
+    imu = read_sensor(sensor, leap, "sensor") if sensor is not None else None
     op = detect_opening(tr, speed, imu=imu, half_width=hw)
     fixed, sources, label = resolve_fixed(options, op.altitude_m, density)
     kk = k_fixed if k_fixed is not None else k
     model = options.get("model") or "ipm"
     if model not in ("ipm", "sequence"):
-        raise InputError("--model", f"must be 'ipm' or 'sequence', got {model!r}")
+        raise InputError("model", f"must be 'ipm' or 'sequence', got {model!r}")
     seq_given = [key for key in SEQUENCE_KEYS if options.get(key) is not None]
     if model == "ipm" and seq_given:
-        raise InputError(_option(seq_given[0]), "applies to --model sequence only")
+        raise InputError(seq_given[0], "applies to model 'sequence' only")
     sequence = _sequence_base(fixed, options) if model == "sequence" else None
     j = analyse_jump(
         tr, fixed, imu, speed=speed, k=kk, half_width=hw, opening=op, fit_imu=fit_imu,

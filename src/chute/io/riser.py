@@ -285,7 +285,7 @@ def write_riser_csv(
     from chute.io.atomic import atomic_open
 
     if units not in ("N", "lbf"):
-        raise InputError("--units", f"must be 'N' or 'lbf', got {units!r}")
+        raise InputError("units", f"must be 'N' or 'lbf', got {units!r}")
     names = list(channels)
     force = [from_si(np.asarray(channels[n], float), "force", units) for n in names]
     cols = [np.asarray(t, float)] + force

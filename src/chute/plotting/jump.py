@@ -60,20 +60,17 @@ def plot_jump(comparison, ax=None, title: str | None = None, show_raw: bool = Tr
     return ax
 
 
-def save_jump_plots(comparisons, path: str | os.PathLike, field: str = "--plot") -> None:
-    """One panel per jump (reference first), written atomically as PNG (or any matplotlib format).
+def jump_figure(comparisons):
+    """One panel per jump (reference first); returns the Figure.
 
     Parameters
     ----------
     comparisons : list of JumpComparison
-    path : path-like  Output image; the format follows the suffix (default PNG).
     """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from chute.io.atomic import atomic_path
 
     n = len(comparisons)
     cols = 1 if n == 1 else 2
@@ -87,6 +84,23 @@ def save_jump_plots(comparisons, path: str | os.PathLike, field: str = "--plot")
     for j in range(n, rows * cols):
         axes[j // cols][j % cols].set_visible(False)
     fig.tight_layout()
+    return fig
+
+
+def save_jump_plots(comparisons, path: str | os.PathLike, field: str = "plot") -> None:
+    """:func:`jump_figure`, written atomically as PNG (or any matplotlib format).
+
+    Parameters
+    ----------
+    comparisons : list of JumpComparison
+    path : path-like  Output image; the format follows the suffix (default PNG).
+    field : str  Name of the output in error messages.
+    """
+    import matplotlib.pyplot as plt
+
+    from chute.io.atomic import atomic_path
+
+    fig = jump_figure(comparisons)
     fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
     with atomic_path(path, field) as tmp:
         fig.savefig(tmp, format=fmt, dpi=110)

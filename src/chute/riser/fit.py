@@ -29,6 +29,7 @@ they are re-exported here.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +42,7 @@ from chute.riser.fit_model import (
     Configuration,
     two_stage_deceleration,
 )
-from chute.riser.fit_results import JumpComparison, ReferenceFit
+from chute.riser.fit_results import JumpComparison, ReferenceFit, RiserFit, SequenceFitResult
 from chute.riser.match import estimate_line_frequency, line_filter, match_metrics
 from chute.riser.stages import Stages, detect_stages, force_to_deceleration
 from chute.signal import integrated_autocorrelation_time
@@ -138,7 +139,7 @@ def fit_reference(
     from scipy.optimize import least_squares
 
     if not (k0 > 0 and math.isfinite(k0)):
-        raise InputError("--k", f"start value of K must be > 0, got {k0!r}")
+        raise InputError("k", f"start value of K must be > 0, got {k0!r}")
     st = _stages(record, cfg, source)
     t = record.t
     sel = _window(t, st) | (
@@ -236,14 +237,14 @@ def _line_frequency(record, st: Stages, line_frequency) -> float:
     if isinstance(line_frequency, str):
         if line_frequency != "auto":
             raise InputError(
-                "--line-frequency", f"must be auto, none or a frequency, got {line_frequency!r}"
+                "line_frequency", f"must be auto, none or a frequency, got {line_frequency!r}"
             )
         f = estimate_line_frequency(record.t, record.force, st.trend, st.t_snatch, st.t_end)
         fs = 1.0 / float(np.median(np.diff(record.t)))
         return f if math.isfinite(f) else (LINE_FREQUENCY_DEFAULT_HZ if fs >= 30.0 else math.nan)
     f = float(line_frequency)
     if not (f > 0 and math.isfinite(f)):
-        raise InputError("--line-frequency", f"must be > 0, got {f!r}")
+        raise InputError("line_frequency", f"must be > 0, got {f!r}")
     return f
 
 
@@ -260,3 +261,148 @@ def predict_jump(
     if t_ep < 0.0:
         t_ep = 0.0
     return compare(record, cfg, ref.k, ref.sigma0_m2, t_ep, st)
+
+
+def _record(path, field: str):
+    """Read one riser-load CSV; its errors name ``field`` (``reference``/``predict``)."""
+    from chute.io.riser import read_riser_csv
+
+    return read_riser_csv(path, field=field)
+
+
+def _on_file(field: str, path, run):
+    """Run ``run()``; an error of the record (not of an input) names ``field`` and the file."""
+    try:
+        return run()
+    except InputError as exc:
+        if exc.field == field or exc.field == "file" or exc.field.startswith("file "):
+            raise InputError(field, f"{str(path)!r}: {exc.message}") from None
+        raise
+
+
+def parse_line_frequency(value: Any, field: str = "line_frequency") -> float | str | None:
+    """``"auto"``, ``"none"`` (None) or a frequency (a quantity) -> "auto", None or [Hz]."""
+    from chute.units import parse_quantity
+
+    if isinstance(value, str) and value.strip().lower() in ("auto", "none"):
+        return None if value.strip().lower() == "none" else "auto"
+    if value is None:
+        return None
+    return parse_quantity(value, field, "frequency")
+
+
+def fit_jumps(
+    reference,
+    predict=(),
+    *,
+    scenario: dict[str, Any],
+    payload_mass: Any = None,
+    k: Any = None,
+    fit_t_ep: bool = True,
+    fit_sigma0: bool = False,
+    stage_source: str = "auto",
+    line_frequency: Any = "auto",
+) -> RiserFit:
+    """IPM model: fit K on the reference jump's record, predict the others (``chute fit``).
+
+    Parameters
+    ----------
+    reference : path  The reference jump (riser-load CSV).
+    predict : sequence of path  Other jumps of the configuration.
+    scenario : dict  Keywords of :func:`chute.scenario.resolve_inputs` (quantities with units;
+        ``v_ff`` needed, ``t_ep`` refused: it is measured).
+    payload_mass : quantity, optional  Mass on the risers m_p (default the total mass).
+    k : number, optional  Start value of K (default that of :func:`fit_reference`).
+    fit_t_ep, fit_sigma0 : bool  Fit t_ep (default) and Sigma0 besides K.
+    stage_source : str  ``"auto"``, ``"peak"`` or ``"switch"``.
+    line_frequency : "auto", "none" or quantity  Line natural frequency in the fit.
+    """
+    from chute.riser.fit_model import Configuration
+    from chute.scenario import resolve_inputs
+    from chute.units import parse_dimensionless, parse_mass
+
+    if scenario.get("t_ep") is not None:
+        raise InputError("t_ep", "is not an input of fit: t_ep is measured on the record")
+    if k is not None:
+        scenario = dict(scenario, k=k)
+    inp = resolve_inputs(**scenario)
+    if inp.v_ff is None:
+        raise InputError("v_ff", "fit needs the free-fall speed v_ff for Eq. 8")
+    p = inp.params
+    cfg = Configuration(
+        weight=p.weight,
+        density=p.density,
+        v_ff=inp.v_ff,
+        sigma0=p.sigma0,
+        sigma_f=p.sigma_f,
+        mass=p.mass,
+        payload_mass=parse_mass(payload_mass, "payload_mass") if payload_mass else None,
+    )
+    line = parse_line_frequency(line_frequency)
+    start = {"k0": parse_dimensionless(k, "k")} if k is not None else {}
+    ref = _on_file(
+        "reference",
+        reference,
+        lambda: fit_reference(
+            _record(reference, "reference"),
+            cfg,
+            fit_t_ep=fit_t_ep,
+            fit_sigma0=fit_sigma0,
+            source=stage_source,
+            line_frequency=line,
+            **start,
+        ),
+    )
+    preds = [
+        _on_file(
+            "predict",
+            path,
+            lambda path=path: predict_jump(_record(path, "predict"), cfg, ref, source=stage_source),
+        )
+        for path in predict
+    ]
+    return RiserFit(ref, tuple(preds), tuple(inp.warnings))
+
+
+def fit_whole_opening(
+    reference,
+    *,
+    scenario: dict[str, Any],
+    sequence: dict[str, Any],
+    fit_t_ep: bool = True,
+    fit_sigma0: bool = False,
+    fit_line_frequency: bool = False,
+    fit_fill_time: bool = False,
+    stage_source: str = "auto",
+    line_frequency: Any = "auto",
+) -> SequenceFitResult:
+    """The whole-opening model fitted to a riser-load record (``chute fit --model sequence``).
+
+    ``scenario`` and ``sequence``: keywords of :func:`chute.opening_scenario.resolve_opening`
+    (``line_frequency`` apart: ``"auto"``, ``"none"`` for rigid lines, or a frequency, the start
+    value when ``fit_line_frequency``). The other inputs as :func:`fit_jumps` and
+    :func:`chute.riser.fit_sequence.fit_sequence`.
+    """
+    from chute.opening_scenario import resolve_opening
+    from chute.riser.fit_sequence import fit_sequence
+
+    kw = {**scenario, **sequence}
+    line = parse_line_frequency(line_frequency)
+    if line is None:
+        kw["rigid_lines"] = True
+    _, base, _, _ = resolve_opening(**kw)
+    fit = _on_file(
+        "reference",
+        reference,
+        lambda: fit_sequence(
+            _record(reference, "reference"),
+            base,
+            fit_t_ep=fit_t_ep,
+            fit_sigma0=fit_sigma0,
+            fit_line_frequency=fit_line_frequency,
+            fit_fill_time=fit_fill_time,
+            line_frequency=line,
+            source=stage_source,
+        ),
+    )
+    return SequenceFitResult(fit)

@@ -152,3 +152,92 @@ class ReferenceFit:
             }
         )
         return d
+
+
+def _scalars(d: dict) -> dict:
+    """The scalar entries of a JSON object (the columns of a per-jump row)."""
+    return {k: v for k, v in d.items() if not isinstance(v, dict | list | tuple)}
+
+
+@dataclass(frozen=True)
+class RiserFit:
+    """``chute fit`` with the IPM model: K fitted on the reference, the other jumps predicted.
+
+    Attributes
+    ----------
+    reference : ReferenceFit  The fit on the reference jump.
+    predictions : tuple of JumpComparison  The other jumps, predicted with its K and Sigma0.
+    warnings : tuple of str  The scenario's envelope warnings.
+    """
+
+    reference: ReferenceFit
+    predictions: tuple[JumpComparison, ...] = ()
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def comparisons(self) -> list[JumpComparison]:
+        """Every jump, the reference first."""
+        return [self.reference.comparison, *self.predictions]
+
+    @property
+    def notes(self) -> list[str]:
+        """The records' interpolated samples, in words (one note a record that had any)."""
+        return [c.interpolated_text for c in self.comparisons if c.interpolated_text]
+
+    def to_dict(self) -> dict:
+        """The ``chute fit --json`` object: ``{"reference", "predictions", "warnings"}``."""
+        return {
+            "reference": self.reference.to_dict(),
+            "predictions": [c.to_dict() for c in self.predictions],
+            "warnings": list(self.warnings) + self.notes,
+        }
+
+    def to_frame(self):
+        """One row a jump (the reference first, ``role`` column), the scalar JSON keys."""
+        import pandas as pd
+
+        rows = [dict(role="reference", **_scalars(self.reference.to_dict()))]
+        rows += [dict(role="prediction", **_scalars(c.to_dict())) for c in self.predictions]
+        return pd.DataFrame(rows)
+
+    def plot(self, ax=None):
+        """Model vs measured deceleration (:func:`chute.plotting.jump.plot_jump`).
+
+        ``ax``: one Axes (the reference jump), or a sequence of Axes (one a jump, reference
+        first); None: a new Figure with one panel a jump, which is returned.
+        """
+        from chute.plotting.jump import jump_figure, plot_jump
+
+        if ax is None:
+            return jump_figure(self.comparisons)
+        if hasattr(ax, "plot"):
+            return plot_jump(self.reference.comparison, ax)
+        return [plot_jump(c, a) for c, a in zip(self.comparisons, ax, strict=False)]
+
+
+@dataclass(frozen=True)
+class SequenceFitResult:
+    """``chute fit --model sequence``: the whole-opening model fitted to the reference record.
+
+    Attributes
+    ----------
+    fit : chute.riser.fit_sequence.SequenceFit  The fit.
+    """
+
+    fit: object
+
+    def to_dict(self) -> dict:
+        """The ``chute fit --model sequence --json`` object (no predictions)."""
+        return {"reference": self.fit.to_dict(), "predictions": []}
+
+    def to_frame(self):
+        """One row: the fit's scalar JSON keys."""
+        import pandas as pd
+
+        return pd.DataFrame([_scalars(self.fit.to_dict())])
+
+    def plot(self, ax=None):
+        """Measured and fitted riser force (:func:`chute.plotting.opening.plot_sequence_fit`)."""
+        from chute.plotting.opening import plot_sequence_fit
+
+        return plot_sequence_fit(self.fit, ax)

@@ -207,10 +207,10 @@ def fit_sequence(
     from scipy.optimize import least_squares
 
     if fit_line_frequency and line_frequency is None:
-        raise InputError("--line-frequency", "a frequency is needed to fit it (not rigid lines)")
+        raise InputError("line_frequency", "a frequency is needed to fit it (not rigid lines)")
     if line_frequency is not None and not isinstance(line_frequency, str):
         if not (line_frequency > 0 and math.isfinite(line_frequency)):
-            raise InputError("--line-frequency", f"must be > 0, got {line_frequency!r}")
+            raise InputError("line_frequency", f"must be > 0, got {line_frequency!r}")
     m_p = base.m_p
     st: Stages = detect_stages(
         record.t, record.force, record.switch, source=source, payload_mass=m_p, g=base.g,
@@ -221,7 +221,7 @@ def fit_sequence(
     if isinstance(line_frequency, str):
         if line_frequency != "auto":
             raise InputError(
-                "--line-frequency", f"must be auto, none or a frequency, got {line_frequency!r}"
+                "line_frequency", f"must be auto, none or a frequency, got {line_frequency!r}"
             )
         from chute.riser.match import estimate_line_frequency
 

@@ -163,7 +163,7 @@ def detect_stages(
     from scipy.signal import find_peaks
 
     if source not in ("auto", "peak", "switch"):
-        raise InputError("--stage-source", f"must be auto, peak or switch, got {source!r}")
+        raise InputError("stage_source", f"must be auto, peak or switch, got {source!r}")
     t = np.asarray(t, dtype=float)
     force = np.asarray(force, dtype=float)
     fs = 1.0 / float(np.median(np.diff(t)))
@@ -206,7 +206,7 @@ def detect_stages(
         on = np.flatnonzero(np.asarray(switch, bool)[i_sn:])
         t_switch = float(t[i_sn + on[0]]) if on.size else None
     if source == "switch" and t_switch is None:
-        raise InputError("--stage-source", "switch asked for but the record has no switch-on")
+        raise InputError("stage_source", "switch asked for but the record has no switch-on")
     use_switch = t_switch is not None and source in ("auto", "switch")
     t_start = t_switch if use_switch else t_start_peak
     # end of inflation

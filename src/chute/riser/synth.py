@@ -357,3 +357,109 @@ def write_synthetic(
         json.dump(truth, fh, indent=2)
         fh.write("\n")
     return csv_path, tp
+
+
+#: SynthConfig attribute -> the keyword of :func:`synth_record` (and ``chute.api.synth``)
+_KEYWORDS = {"drag_fluctuation": "fluctuation", "snatch_amplitude": "snatch"}
+
+
+@dataclass(frozen=True)
+class SynthResult:
+    """``chute synth OUT.csv``: the synthetic record written, and its truth.
+
+    Attributes
+    ----------
+    jump : SyntheticJump  The record and its truth.
+    file, truth_file : Path  The CSV and the truth JSON written.
+    warnings : tuple of str  The scenario's envelope warnings.
+    """
+
+    jump: SyntheticJump = field(repr=False)
+    file: Path
+    truth_file: Path
+    warnings: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict:
+        """The ``chute synth --json`` object: the truth, the files written and the warnings."""
+        return dict(
+            self.jump.truth,
+            file=str(self.file),
+            truth_file=str(self.truth_file),
+            warnings=list(self.warnings),
+        )
+
+    def to_frame(self):
+        """The record: time [s], total riser force [N], the model force [N] (and the switch)."""
+        import pandas as pd
+
+        cols = {
+            "t_s": self.jump.t,
+            "force_n": self.jump.force,
+            "model_force_n": self.jump.model_force,
+        }
+        if self.jump.switch is not None:
+            cols["switch"] = self.jump.switch
+        return pd.DataFrame(cols)
+
+
+def synth_record(
+    out: str | os.PathLike,
+    *,
+    scenario: dict,
+    rate: object = "1000 Hz",
+    noise: object = "20 N",
+    f_n: object = "6 Hz",
+    zeta: object = "0.15",
+    fluctuation: object = "0.02",
+    snatch: object = None,
+    payload_mass: object = None,
+    seed: int = 0,
+    units: str = "lbf",
+    hand_switch: bool = False,
+    switch_delay: object = "0.15 s",
+) -> SynthResult:
+    """Generate one synthetic riser-load jump and write ``out`` and its truth JSON.
+
+    ``scenario``: keywords of :func:`chute.scenario.resolve_inputs` (quantities with units;
+    ``v_ff`` and ``t_ep`` give v0 by Eq. 8). The other inputs are quantities with units (``rate``
+    [Hz], ``noise`` and ``snatch`` forces, ``f_n`` [Hz], ``switch_delay`` [s], ``payload_mass``)
+    or numbers (``zeta``, ``fluctuation``), as :class:`SynthConfig` documents. Errors name these
+    keywords (``fluctuation``, not ``drag_fluctuation``).
+    """
+    from chute.io.atomic import check_output
+    from chute.scenario import resolve_inputs
+    from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
+
+    check_output(out, "out", (".csv",))
+    if units not in ("lbf", "N"):
+        raise InputError("units", f"must be 'N' or 'lbf', got {units!r}")
+    inp = resolve_inputs(**scenario)
+    p = inp.params
+    if inp.v_ff is None or inp.t_ep is None:
+        raise InputError("v_ff", "synth needs v_ff and t_ep (it computes v0 by Eq. 8)")
+    try:
+        cfg = SynthConfig(
+            weight=p.weight,
+            density=p.density,
+            v_ff=inp.v_ff,
+            sigma0=p.sigma0,
+            sigma_f=p.sigma_f,
+            mass=p.mass,
+            payload_mass=parse_mass(payload_mass, "payload_mass") if payload_mass else None,
+            t_ep=inp.t_ep,
+            k=p.k,
+            rate=parse_quantity(rate, "rate", "frequency"),
+            noise=parse_weight(noise, "noise"),
+            f_n=parse_quantity(f_n, "f_n", "frequency"),
+            zeta=parse_dimensionless(zeta, "zeta"),
+            drag_fluctuation=parse_dimensionless(fluctuation, "fluctuation"),
+            snatch_amplitude=parse_weight(snatch, "snatch") if snatch else None,
+            hand_switch=hand_switch,
+            switch_delay=parse_quantity(switch_delay, "switch_delay", "time"),
+            seed=seed,
+        )
+    except InputError as exc:
+        raise InputError(_KEYWORDS.get(exc.field, exc.field), exc.message) from None
+    jump = synthesize(cfg)
+    csv_path, truth = write_synthetic(jump, out, units=units, field="out")
+    return SynthResult(jump, csv_path, truth, tuple(inp.warnings))

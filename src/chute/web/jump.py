@@ -2,14 +2,14 @@
 
 Routes
 ------
-``POST /api/flysight`` (multipart: ``track``, optional ``sensor``, and the ``chute flysight``
-    options with underscores, e.g. ``weight=190 lbf``) -> ``chute flysight --json``'s object, with
+``POST /api/flysight`` (multipart: ``track``, optional ``sensor``, and the keywords of
+    :func:`chute.api.flysight`, e.g. ``weight=190 lbf``) -> ``chute flysight --json``'s object, with
     ``file`` the uploaded file's name (the CLI prints the path it was given).
 ``POST /api/flysight/view`` the same form -> ``{"result": <that object>, "result_json": <its
     text as the CLI prints it>, "plot_png": <data URI>}``, the CLI's ``--plot`` figure of model
     over data.
-``POST /api/fit`` (multipart: ``reference``, any number of ``predict``, and the ``chute fit``
-    options with underscores) -> ``chute fit --json``'s object; ``POST /api/fit/view`` the same
+``POST /api/fit`` (multipart: ``reference``, any number of ``predict``, and keywords of
+    :func:`chute.api.fit`) -> ``chute fit --json``'s object; ``POST /api/fit/view`` the same
     with ``result_json`` and the ``--plot`` figure.
 
 Uploads are limited to :data:`MAX_UPLOAD_BYTES`, read into memory, parsed there (stdlib email
@@ -41,10 +41,10 @@ MAX_UPLOAD_BYTES = 20 * 1024 * 1024
 
 
 def analyse_upload(track_path: Path, sensor_path: Path | None, options: dict[str, str]):
-    """One uploaded jump through ``chute flysight``'s entry point: ``(json object, [jump])``."""
-    from chute.flysight.report import analyse_flysight
+    """One uploaded jump through :func:`chute.api.flysight`: ``(json object, [jump])``."""
+    from chute import api
 
-    rep = analyse_flysight(track_path, sensor_path, **options)
+    rep = api.flysight(track=track_path, sensor=sensor_path, **options)
     return rep.to_dict(), [rep.jump]
 
 
@@ -159,14 +159,15 @@ FIT_FIELDS: tuple[str, ...] = (
 
 
 def fit_from_form(files, fields, with_plot: bool = False) -> dict:
-    """``chute fit`` on uploaded riser-load CSVs: ``reference`` and any number of ``predict``."""
-    from chute.cli import fit as cli
-    from chute.cli.main import build_parser
+    """:func:`chute.api.fit` on uploaded riser-load CSVs: ``reference`` and any ``predict``."""
+    from chute import api
 
     check_known({**files, **fields}, ("reference", "predict") + FIT_FIELDS)
     if len(files.get("reference", ())) != 1:
         raise InputError("reference", "upload one riser-load CSV as 'reference'")
     options = {k: v for k, v in fields.items() if v != ""}
+    if options.get("stage_source", "auto") not in ("auto", "peak", "switch"):
+        raise InputError("stage_source", "expected one of 'auto', 'peak', 'switch'")
     with tempfile.TemporaryDirectory(prefix="chute-serve-") as tmp:
         paths = []
         for i, (name, data) in enumerate(files["reference"] + files.get("predict", [])):
@@ -174,27 +175,20 @@ def fit_from_form(files, fields, with_plot: bool = False) -> dict:
             folder.mkdir()
             paths.append(folder / _safe_name(name))
             paths[-1].write_bytes(data)
-        argv = ["fit", str(paths[0])]
-        if len(paths) > 1:
-            argv += ["--predict", *map(str, paths[1:])]
-        argv += [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
         try:
-            args = build_parser("fit").parse_args(argv)
-        except SystemExit:  # argparse refused a choice
-            raise InputError("stage_source", "expected one of 'auto', 'peak', 'switch'") from None
-        try:
-            ref, preds, warnings = cli.fit_jumps(args)
-        except InputError as exc:
-            field = "reference" if exc.field.startswith("REF.csv") else exc.field
-            field = "predict" if field.startswith("--predict") else query_field(field)
-            raise InputError(field, exc.message.replace(tmp, "")) from None
-        out = cli.fit_json(ref, preds, warnings)
+            result = api.fit(reference=paths[0], predict=paths[1:], **options)
+        except InputError as exc:  # the field as the form names it, no private temp path
+            msg = exc.message
+            for path in paths:
+                msg = msg.replace(f"{str(path)!r}: ", "")
+            raise InputError(query_field(exc.field), msg.replace(tmp, "")) from None
+        out = result.to_dict()
         if not with_plot:
             return out
         from chute.plotting.jump import save_jump_plots
 
         image = Path(tmp) / "fit.png"
-        save_jump_plots([ref.comparison] + preds, image)
+        save_jump_plots(result.comparisons, image)
         uri = "data:image/png;base64," + base64.b64encode(image.read_bytes()).decode("ascii")
         return {"result": out, "result_json": dumps(out), "plot_png": uri}
 

@@ -10,12 +10,60 @@ from __future__ import annotations
 
 import json
 import os
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from chute.errors import InputError
 from chute.flysight.synth.config import random_config
 from chute.flysight.synth.generate import generate_jump
+
+#: most jumps one call writes
+MAX_JUMPS = 10000
+
+
+@dataclass(frozen=True)
+class FlysightSynthResult:
+    """``chute synth --flysight DIR``: the synthetic FlySight 2 jumps written.
+
+    Attributes
+    ----------
+    folder : str  The folder, as given.
+    jumps : tuple of dict  The truth of each jump (its folder, seed, kind, v_ff, peaks, ...).
+    """
+
+    folder: str
+    jumps: tuple[dict, ...]
+
+    def to_dict(self) -> dict:
+        """The ``chute synth --flysight DIR --json`` object: ``{"folder", "jumps"}``."""
+        return {"folder": self.folder, "jumps": list(self.jumps)}
+
+    def to_frame(self):
+        """One row a jump: its scalar truth values."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            [{k: v for k, v in t.items() if not isinstance(v, dict | list)} for t in self.jumps]
+        )
+
+
+def synth_flysight(
+    folder: str | os.PathLike,
+    *,
+    seed: int = 0,
+    n: int = 1,
+    kind: str | None = None,
+    same_canopy: bool = False,
+) -> FlysightSynthResult:
+    """:func:`write_synthetic_flysight` with its inputs checked (errors name the keywords)."""
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_JUMPS:
+        raise InputError("n", f"must be between 1 and {MAX_JUMPS}, got {n}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**32:
+        raise InputError("seed", f"must be between 0 and 2^32 - 1, got {seed}")
+    if kind not in (None, "free_fall", "hop_and_pop"):
+        raise InputError("kind", f"must be 'free_fall' or 'hop_and_pop', got {kind!r}")
+    truths = write_synthetic_flysight(folder, seed, n=n, kind=kind, same_canopy=same_canopy)
+    return FlysightSynthResult(os.fspath(folder), tuple(truths))
 
 
 def write_synthetic_flysight(
@@ -40,16 +88,16 @@ def write_synthetic_flysight(
     try:
         root.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError("--flysight", f"cannot create {str(root)!r}: {exc.strerror}") from None
+        raise InputError("flysight", f"cannot create {str(root)!r}: {exc.strerror}") from None
     out = []
     for i in range(n):
         sub = root if n == 1 else root / f"jump_{i:03d}"
         sub.mkdir(exist_ok=True)
         jump = generate_jump(random_config(seed + i, kind, seed if same_canopy else None))
-        write_fs2_track(sub / "TRACK.CSV", jump.gnss, "--flysight")
-        write_fs2_sensor(sub / "SENSOR.CSV", jump.imu, jump.time_rows, "--flysight")
+        write_fs2_track(sub / "TRACK.CSV", jump.gnss, "flysight")
+        write_fs2_sensor(sub / "SENSOR.CSV", jump.imu, jump.time_rows, "flysight")
         truth = {"folder": str(sub), "seed": seed + i, **asdict(jump.truth)}
-        with atomic_open(sub / "truth.json", "w", "--flysight") as fh:
+        with atomic_open(sub / "truth.json", "w", "flysight") as fh:
             json.dump(truth, fh, indent=2)
         out.append(truth)
     return out
