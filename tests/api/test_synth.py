@@ -1,0 +1,92 @@
+"""chute.api.synth: the library face of ``chute synth`` (riser-load and FlySight jumps)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from chute import api
+from chute.cli.main import main
+from chute.errors import InputError
+from chute.io.jsonout import dumps
+
+
+def as_json(result) -> dict:
+    """``result.to_dict()`` as ``--json`` prints it (NaN is null in JSON)."""
+    return json.loads(dumps(result.to_dict()))
+
+
+def _cli_json(capsys, *argv) -> dict:
+    capsys.readouterr()
+    assert main([*argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_riser_synth_is_the_cli_json(tmp_path, capsys):
+    kw = dict(rate="200 Hz", seed=3, t_ep="0.9 s", units="N", hand_switch=True)
+    want = _cli_json(
+        capsys, "synth", str(tmp_path / "cli.csv"), "--rate", "200 Hz", "--seed", "3",
+        "--t-ep", "0.9 s", "--units", "N", "--hand-switch",
+    )  # fmt: skip
+    r = api.synth(out=str(tmp_path / "api.csv"), **kw)
+    got = as_json(r)
+    assert got.pop("file").endswith("api.csv") and want.pop("file").endswith("cli.csv")
+    assert got.pop("truth_file").endswith("api.truth.json")
+    want.pop("truth_file")
+    assert got == want
+    assert (tmp_path / "api.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
+    frame = r.to_frame()
+    assert list(frame.columns) == ["t_s", "force_n", "model_force_n", "switch"]
+    assert len(frame) == len(r.jump.t)
+
+
+def test_flysight_synth_is_the_cli_json(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    want = _cli_json(capsys, "synth", "--flysight", "cli", "--seed", "4", "--kind", "hop_and_pop")
+    r = api.synth(flysight="api", seed=4, kind="hop_and_pop")
+    got = as_json(r)
+    assert got["folder"] == "api" and want["folder"] == "cli"
+    for j in got["jumps"] + want["jumps"]:
+        j.pop("folder")
+    assert got["jumps"] == want["jumps"]
+    assert (tmp_path / "api" / "TRACK.CSV").read_bytes() == (
+        tmp_path / "cli" / "TRACK.CSV"
+    ).read_bytes()
+    assert r.to_frame()["seed"].tolist() == [4]
+
+
+def test_defaults_live_in_the_signature():
+    d = api.defaults(api.synth)
+    assert d["rate"] == "1000 Hz" and d["noise"] == "20 N" and d["seed"] == 0
+    assert d["units"] == "lbf" and d["n"] == 1
+
+
+@pytest.mark.parametrize(
+    "kw, field",
+    [
+        (dict(out="x.csv", foo=1), "foo"),
+        (dict(out="x.csv", fluctuation="-1"), "fluctuation"),  # SynthConfig's drag_fluctuation
+        (dict(out="x.csv", rate="1000"), "rate"),
+        (dict(out="x.csv", seed=-1), "seed"),
+        (dict(out="x.csv", payload_mass="-1 kg"), "payload_mass"),
+        (dict(out="x.csv", units="kg"), "units"),
+        (dict(out="x.txt"), "out"),
+        (dict(), "out"),
+        (dict(flysight="d", n=0), "n"),
+        (dict(flysight="d", seed=-1), "seed"),
+        (dict(flysight="d", kind="wingsuit"), "kind"),
+        (dict(flysight="d", out="x.csv"), "flysight"),
+    ],
+)
+def test_bad_inputs_name_the_api_field(tmp_path, monkeypatch, kw, field):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(InputError) as exc:
+        api.synth(**kw)
+    assert exc.value.field == field
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_positional_inputs_are_refused():
+    with pytest.raises(InputError):
+        api.synth("x.csv")
