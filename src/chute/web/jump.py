@@ -166,8 +166,6 @@ def fit_from_form(files, fields, with_plot: bool = False) -> dict:
     if len(files.get("reference", ())) != 1:
         raise InputError("reference", "upload one riser-load CSV as 'reference'")
     options = {k: v for k, v in fields.items() if v != ""}
-    if options.get("stage_source", "auto") not in ("auto", "peak", "switch"):
-        raise InputError("stage_source", "expected one of 'auto', 'peak', 'switch'")
     with tempfile.TemporaryDirectory(prefix="chute-serve-") as tmp:
         paths = []
         for i, (name, data) in enumerate(files["reference"] + files.get("predict", [])):
