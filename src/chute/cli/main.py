@@ -27,7 +27,7 @@ COMMANDS: dict[str, str] = {
     "universal": "chute.cli.universal",
     "size-scaling": "chute.cli.size_scaling",
     "k-scaling": "chute.cli.k_scaling",
-    "synth": "chute.cli.fit",
+    "synth": "chute.cli.synth",
     "fit": "chute.cli.fit",
     "flysight": "chute.cli.flysight",
     "compare": "chute.cli.compare",
