@@ -21,45 +21,8 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
-import pytest
-
 SRC = Path(__file__).resolve().parents[1] / "src"
 PKG = SRC / "chute"
-
-# Rules that other work of issue 19 is bringing the tree to are marked xfail(strict=False), so
-# they turn green without an edit; test_no_new_offenders_of_the_rules_in_progress keeps their
-# offenders to today's modules meanwhile (delete an entry once it is fixed; stale ones do no harm).
-IN_PROGRESS = "issue 19: the library and web/ are being moved off chute.cli by other helpers"
-#: importer -> chute.cli modules it imports today though it shouldn't
-KNOWN_CLI_IMPORTERS = {
-    "chute.flysight.report": {"chute.cli.common"},
-    "chute.studies.dispersion.inputs": {"chute.cli.common"},
-    "chute.web.compare": {"chute.cli.compare"},
-    "chute.web.designmap": {"chute.cli.sweep"},
-    "chute.web.dispersion": {"chute.cli.dispersion"},
-    "chute.web.http": {"chute.cli.common", "chute.cli.main"},
-    "chute.web.jump": {"chute.cli.fit", "chute.cli.main"},
-}
-#: modules outside chute/cli/ that use parse_args/build_parser today
-KNOWN_ARGPARSE_USERS = {"chute.web.http", "chute.web.jump"}
-#: modules outside chute/cli/ that raise InputError("--option", ...) today
-KNOWN_OPTION_FIELDS = {
-    "chute.flysight.population",
-    "chute.flysight.report",
-    "chute.flysight.synth.write",
-    "chute.io.riser",
-    "chute.riser.fit",
-    "chute.riser.fit_sequence",
-    "chute.riser.stages",
-    "chute.studies.compare",
-    "chute.studies.dispersion.design",
-    "chute.studies.dispersion.inputs",
-    "chute.studies.dispersion.run",
-    "chute.studies.dispersion.spec",
-    "chute.studies.measured",
-    "chute.studies.sweep",
-    "chute.studies.sweep_config",
-}
 
 
 @dataclass(frozen=True)
@@ -245,13 +208,11 @@ def test_the_scan_sees_argparse_names_and_option_fields():
     assert [line for line, _ in _option_fields(tree)] == [4, 4]
 
 
-@pytest.mark.xfail(strict=False, reason=IN_PROGRESS)
 def test_the_library_imports_neither_cli_nor_web():
     bad = _imports_of("chute.cli", _library) + _imports_of("chute.web", _library)
     assert not bad, _fail("modules outside chute.cli/chute.web that import them", bad)
 
 
-@pytest.mark.xfail(strict=False, reason=IN_PROGRESS)
 def test_web_never_imports_cli():
     bad = _imports_of("chute.cli", lambda m: _within(m, "chute.web"))
     assert not bad, _fail("chute.web imports chute.cli", bad)
@@ -260,22 +221,6 @@ def test_web_never_imports_cli():
 def test_cli_imports_web_only_to_serve_it():
     bad = _imports_of("chute.web", lambda m: _within(m, "chute.cli") and m != "chute.cli.serve")
     assert not bad, _fail("chute.cli imports chute.web outside chute/cli/serve.py", bad)
-
-
-def test_no_new_offenders_of_the_rules_in_progress():
-    new = [
-        i
-        for i in _imports_of("chute.cli", lambda m: not _within(m, "chute.cli"))
-        + _imports_of("chute.web", _library)
-        if i.imported not in KNOWN_CLI_IMPORTERS.get(i.importer, set())
-    ]
-    assert not new, _fail("new imports of chute.cli/chute.web where they don't belong", new)
-    for scan, known, what in (
-        (_argparse_names, KNOWN_ARGPARSE_USERS, "parse_args/build_parser"),
-        (_option_fields, KNOWN_OPTION_FIELDS, 'InputError("--...")'),
-    ):
-        new = [h for m, hits in _outside_cli(scan).items() if m not in known for h in hits]
-        assert not new, _fail(f"new {what} outside chute/cli/", new)
 
 
 def test_core_imports_only_core_and_errors():
@@ -339,13 +284,11 @@ def test_no_import_cycles_at_module_level():
     )
 
 
-@pytest.mark.xfail(strict=False, reason=IN_PROGRESS)
 def test_no_argparse_outside_cli():
     bad = [h for hits in _outside_cli(_argparse_names).values() for h in hits]
     assert not bad, _fail("parse_args/build_parser outside chute/cli/", bad)
 
 
-@pytest.mark.xfail(strict=False, reason="issue 19: other helpers are re-spelling these fields")
 def test_library_input_errors_name_api_fields_not_options():
     """The library names the API keyword (``weight``), never the option (``--weight``); the CLI
     re-spells fields in one place (chute.cli.common.option_name)."""

@@ -25,7 +25,7 @@ COLUMNS = (
 )
 
 
-def write_opening_csv(solution, path: str | os.PathLike, field: str = "--csv") -> None:
+def write_opening_csv(solution, path: str | os.PathLike, field: str = "csv") -> None:
     """Write the sampled series of an :class:`OpeningSolution` atomically (u forward, w down).
 
     Parameters

@@ -23,7 +23,7 @@ from chute.io.atomic import _umask, atomic_path
 FORMATS = {".csv": "csv", ".parquet": "parquet", ".pq": "parquet"}
 
 
-def output_format(path: str | os.PathLike, field: str = "--output") -> str:
+def output_format(path: str | os.PathLike, field: str = "output") -> str:
     """``"csv"`` or ``"parquet"`` from the extension of ``path``."""
     ext = Path(path).suffix.lower()
     if ext not in FORMATS:
@@ -74,7 +74,7 @@ class _Writer:
 
 @contextlib.contextmanager
 def sweep_writer(
-    path: str | os.PathLike, columns: Sequence[str], field: str = "--output"
+    path: str | os.PathLike, columns: Sequence[str], field: str = "output"
 ) -> Iterator[_Writer]:
     """Open a chunked writer on ``path`` (.csv or .parquet); the file appears only on success.
 
@@ -285,7 +285,7 @@ def _rmtree(folder: Path) -> None:
 
 @contextlib.contextmanager
 def resumable_sweep_writer(
-    path: str | os.PathLike, columns: Sequence[str], key: str, field: str = "--output"
+    path: str | os.PathLike, columns: Sequence[str], key: str, field: str = "output"
 ) -> Iterator[ResumableWriter]:
     """A :class:`ResumableWriter` on ``path``; the target is assembled when the block succeeds.
 

@@ -12,7 +12,7 @@ from chute.io.atomic import atomic_open
 COLUMNS = ("t [s]", "v [m/s]", "a [m/s^2]", "a [g]", "sigma [m^2]", "dsigma [m^2/s]")
 
 
-def write_timeseries_csv(solution, path: str | os.PathLike, field: str = "--csv") -> None:
+def write_timeseries_csv(solution, path: str | os.PathLike, field: str = "csv") -> None:
     """Write t, v, a (m/s^2 and g), Sigma, dSigma/dt of an :class:`IPMSolution` atomically.
 
     Parameters

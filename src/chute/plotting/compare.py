@@ -48,7 +48,7 @@ def plot_comparison(comparison, ax=None):
     return ax
 
 
-def save_comparison_figure(comparison, path: str | os.PathLike, field: str = "--plot") -> None:
+def save_comparison_figure(comparison, path: str | os.PathLike, field: str = "plot") -> None:
     """Write :func:`plot_comparison` as a PNG, atomically."""
     import matplotlib
 

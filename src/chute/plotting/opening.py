@@ -102,7 +102,7 @@ def plot_opening_areas(solution, ax=None, **kw):
 
 
 def save_opening_figure(
-    solution, path: str | os.PathLike, title: str = "", field: str = "--plot"
+    solution, path: str | os.PathLike, title: str = "", field: str = "plot"
 ) -> None:
     """Loads, speeds and drag areas on one figure (stages marked), written atomically as PNG."""
     import matplotlib
@@ -141,7 +141,7 @@ def plot_sequence_fit(fit, ax=None):
     return _finish(ax, "riser force [N]", "record time [s]")
 
 
-def save_sequence_fit_figure(fit, path: str | os.PathLike, field: str = "--plot") -> None:
+def save_sequence_fit_figure(fit, path: str | os.PathLike, field: str = "plot") -> None:
     """The sequence fit on one figure, written atomically as PNG."""
     import matplotlib
 

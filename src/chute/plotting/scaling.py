@@ -190,7 +190,7 @@ def plot_universal_error(
     return ax
 
 
-def save(fig_or_ax, path, field: str = "--plot") -> None:
+def save(fig_or_ax, path, field: str = "plot") -> None:
     """Save the figure of an Axes (or array of Axes) atomically to ``path`` (PNG, PDF, SVG...)."""
     from pathlib import Path
 

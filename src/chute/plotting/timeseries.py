@@ -67,7 +67,7 @@ def plot_drag_area(solution, ax=None, unit: str = "m^2", **kw):
 
 
 def save_solution_figure(
-    solution, path: str | os.PathLike, title: str = "", field: str = "--plot"
+    solution, path: str | os.PathLike, title: str = "", field: str = "plot"
 ) -> None:
     """Three stacked panels, a(t) in g, v(t), Sigma(t), written atomically as PNG."""
     import matplotlib

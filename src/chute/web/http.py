@@ -42,25 +42,3 @@ def check_known(params: Mapping[str, str], allowed: Iterable[str]) -> None:
 def scenario_kwargs(params: Mapping[str, str]) -> dict[str, str]:
     """The scenario fields given (non-empty), as keywords of :func:`chute.api.simulate`."""
     return {k: params[k] for k in SCENARIO_FIELDS if k in params and params[k].strip() != ""}
-
-
-def query_field(field: str | None) -> str | None:
-    """The query spelling of a CLI option: ``--half-width`` -> ``half_width``."""
-    return field.lstrip("-").replace("-", "_") if field else field
-
-
-def cli_args(command: str, options: Mapping[str, str], positional: tuple[str, ...] = ()):
-    """Parse query options with ``chute COMMAND``'s own parser (same defaults and checks).
-
-    Transitional (issue 19): still used by the dispersion tab until it calls :mod:`chute.api`;
-    delete it, and :func:`query_field`, with the last use.
-    """
-    from chute.cli.main import build_parser
-
-    argv = [command, *positional] + [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
-    try:
-        return build_parser(command).parse_args(argv)
-    except SystemExit:  # argparse refused a combination or a choice (it printed why)
-        if "density" in options and "altitude" in options:
-            raise InputError("density", "give density or altitude, not both") from None
-        raise InputError(next(iter(options), command), "refused by the option parser") from None

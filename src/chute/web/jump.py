@@ -34,7 +34,7 @@ from starlette.routing import Route
 
 from chute.errors import InputError
 from chute.io.jsonout import dumps
-from chute.web.http import check_known, error_response, json_response, query_field
+from chute.web.http import check_known, error_response, json_response
 
 #: the largest request body accepted [bytes] (a FlySight 2 SENSOR.CSV of a jump is a few MB)
 MAX_UPLOAD_BYTES = 20 * 1024 * 1024
@@ -129,7 +129,7 @@ def flysight_from_form(files, fields, with_plot: bool = False) -> dict:
             msg = exc.message.replace(str(track), track_name)
             if sensor is not None:
                 msg = msg.replace(str(sensor), _safe_name(files["sensor"][0][0]))
-            raise InputError(query_field(exc.field), msg.replace(tmp, "")) from None
+            raise InputError(exc.field, msg.replace(tmp, "")) from None
         out["file"] = track_name
         if not with_plot:
             return out
@@ -179,7 +179,7 @@ def fit_from_form(files, fields, with_plot: bool = False) -> dict:
             msg = exc.message
             for path in paths:
                 msg = msg.replace(f"{str(path)!r}: ", "")
-            raise InputError(query_field(exc.field), msg.replace(tmp, "")) from None
+            raise InputError(exc.field, msg.replace(tmp, "")) from None
         out = result.to_dict()
         if not with_plot:
             return out
