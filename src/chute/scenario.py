@@ -94,27 +94,95 @@ def resolve_inputs(
     """
     ref = reference_scenario()
     sources: dict[str, str] = {}
+    warn: list[str] = []
+    cat, use_ref = _resolve_canopy(canopy, ref, sources)
+    w, m = _resolve_weight_and_mass(weight, mass, gravity, ref, sources, warn)
+    rho, alt = _resolve_air(density, altitude, temperature_offset, ref, sources, warn)
+    s0, sf, kk, ds0 = _resolve_canopy_shape(
+        cat,
+        use_ref,
+        ref,
+        sigma0=sigma0,
+        sigma_f=sigma_f,
+        k=k,
+        dsigma0=dsigma0,
+        area=area,
+        cd_final=cd_final,
+        slider_area=slider_area,
+        sigma0_factor=sigma0_factor,
+        sources=sources,
+        warn=warn,
+    )
+
+    for name, value in (("weight", w), ("density", rho), ("sigma0", s0)):
+        check_positive(name, value)
+    if kk == 0.0 and ds0 == 0.0:
+        raise InputError("k", "must be > 0: with K = 0 and dSigma/dt(0) = 0 the canopy never opens")
+
+    v0_si, vff_si, tep_si = _resolve_v0(v0, v_ff, t_ep, s0, w, rho, m, ref, sources, warn)
+    if sf <= s0:
+        field_f = "sigma_f" if sigma_f is not None else ("area" if area is not None else "sigma0")
+        raise InputError(
+            field_f, f"Sigma_f = {sf:.6g} m^2 must be greater than Sigma0 = {s0:.6g} m^2"
+        )
+    params = IPMParameters(w, rho, v0_si, kk, s0, sf, mass=m, dsigma0=ds0)
+    warn += envelope.check_dimensionless(params.r_p, params.z0, sf / s0)
+    return ResolvedInputs(params, vff_si, tep_si, cat.name, alt, sources, tuple(warn))
+
+
+def _pick(sources: dict[str, str], name: str, given, parse, fallback, fallback_source: str):
+    """The parsed ``given`` value, or ``fallback`` when it is None; record the source of either.
+
+    Parameters
+    ----------
+    sources : dict  Input name -> source, updated with ``name``.
+    name : str  Input name.
+    given : quantity or None  The caller's value.
+    parse : callable  ``given`` -> SI value.
+    fallback : float or None  Value [SI] when ``given`` is None.
+    fallback_source : str  Where ``fallback`` comes from.
+    """
+    if given is not None:
+        sources[name] = "option"
+        return parse(given)
+    sources[name] = fallback_source
+    return fallback
+
+
+def _resolve_canopy(canopy, ref, sources: dict[str, str]):
+    """Look the canopy up in the catalog (default: the reference scenario's).
+
+    Returns ``(catalog canopy, use_ref)``: ``use_ref`` is True when the reference scenario's
+    values (rather than the catalog entry's) fill the gaps.
+    """
     if canopy is not None and not isinstance(canopy, str):
         raise InputError("canopy", f"expected a catalog name (a string), got {canopy!r:.60}")
     cat = get_canopy(canopy if canopy is not None else ref.canopy)
     sources["canopy"] = "option" if canopy is not None else "reference scenario"
     use_ref = canopy is None or cat.name == ref.canopy
+    return cat, use_ref
 
-    def pick(name, given, parse, fallback, fallback_source):
-        if given is not None:
-            sources[name] = "option"
-            return parse(given)
-        sources[name] = fallback_source
-        return fallback
 
-    warn: list[str] = []
+def _resolve_weight_and_mass(weight, mass, gravity, ref, sources: dict[str, str], warn: list[str]):
+    """Parse gravity, weight and mass, and derive the missing ones from each other.
+
+    Returns
+    -------
+    w : float  Total weight [N] (given, mass x local gravity, or the reference scenario's).
+    m : float or None  Total mass [kg] (given, weight / gravity when gravity is given, else None).
+    """
     g_loc = G0
     if gravity is not None:
         g_loc = parse_quantity(gravity, "gravity", "acceleration")
         warn += envelope.check_all({"gravity": (g_loc, "gravity")})
         sources["gravity"] = "option"
-    w = pick(
-        "weight", weight, lambda q: parse_weight(q, "weight", g_loc), None, "reference scenario"
+    w = _pick(
+        sources,
+        "weight",
+        weight,
+        lambda q: parse_weight(q, "weight", g_loc),
+        None,
+        "reference scenario",
     )
     if w is not None:
         warn += envelope.check_all({"weight": (w, "weight")})
@@ -131,7 +199,17 @@ def resolve_inputs(
         warn += [gw] if gw else []
     if m is None and gravity is not None:
         m = w / g_loc
+    return w, m
 
+
+def _resolve_air(density, altitude, temperature_offset, ref, sources: dict[str, str], warn):
+    """The air density: given, from the ISA at an altitude, or the reference scenario's.
+
+    Returns
+    -------
+    rho : float  Air density [kg/m^3].
+    alt : float or None  Altitude MSL [m] when the density came from the ISA.
+    """
     if density is not None and altitude is not None:
         raise InputError("density", "give density or altitude, not both")
     alt = None
@@ -159,7 +237,35 @@ def resolve_inputs(
             raise InputError("temperature_offset", "needs altitude")
         rho = ref.density
         sources["density"] = "reference scenario"
+    return rho, alt
 
+
+def _resolve_canopy_shape(
+    cat,
+    use_ref,
+    ref,
+    *,
+    sigma0,
+    sigma_f,
+    k,
+    dsigma0,
+    area,
+    cd_final,
+    slider_area,
+    sigma0_factor,
+    sources: dict[str, str],
+    warn: list[str],
+):
+    """Sigma0, Sigma_f, K and dSigma/dt(0): given, derived from the slider or canopy area, or
+    filled from the catalog (the reference scenario's Sigma0 for its canopy).
+
+    Returns
+    -------
+    s0 : float  Drag area before slider descent [m^2].
+    sf : float  Drag area at the end of slider descent [m^2].
+    kk : float  Spreading-rate constant K [-].
+    ds0 : float  Initial drag-area rate [m^2/s] (0 unless given).
+    """
     catalog_src = f"catalog {cat.name}"
     s0_default = ref.sigma0 if use_ref else cat.sigma0_m2
     s0_source = "reference scenario" if use_ref else catalog_src
@@ -193,13 +299,23 @@ def resolve_inputs(
     if from_area is not None:
         sf_default, cd = from_area
         sf_source = f"C_D(t_f) {cd:g} x area (Final Drag Area)"
-    s0 = pick(
-        "sigma0", sigma0, lambda q: parse_quantity(q, "sigma0", "area"), s0_default, s0_source
+    s0 = _pick(
+        sources,
+        "sigma0",
+        sigma0,
+        lambda q: parse_quantity(q, "sigma0", "area"),
+        s0_default,
+        s0_source,
     )
-    sf = pick(
-        "sigma_f", sigma_f, lambda q: parse_quantity(q, "sigma_f", "area"), sf_default, sf_source
+    sf = _pick(
+        sources,
+        "sigma_f",
+        sigma_f,
+        lambda q: parse_quantity(q, "sigma_f", "area"),
+        sf_default,
+        sf_source,
     )
-    kk = pick("k", k, lambda q: parse_dimensionless(q, "k"), cat.k, catalog_src)
+    kk = _pick(sources, "k", k, lambda q: parse_dimensionless(q, "k"), cat.k, catalog_src)
     ds0 = 0.0
     if dsigma0 is not None:
         ds0 = parse_quantity(dsigma0, "dsigma0", "area_rate")
@@ -211,52 +327,60 @@ def resolve_inputs(
         "dsigma0": (ds0, "dsigma0"),
     }
     warn += envelope.check_all(given)
+    return s0, sf, kk, ds0
 
-    for name, value in (("weight", w), ("density", rho), ("sigma0", s0)):
-        check_positive(name, value)
-    if kk == 0.0 and ds0 == 0.0:
-        raise InputError("k", "must be > 0: with K = 0 and dSigma/dt(0) = 0 the canopy never opens")
 
+def _resolve_v0(v0, v_ff, t_ep, s0, w, rho, m, ref, sources: dict[str, str], warn: list[str]):
+    """The speed at the start of slider descent: given, or from v_ff and t_ep by Eq. 8.
+
+    Parameters
+    ----------
+    v0, v_ff, t_ep : quantity or None  The caller's speeds and time.
+    s0 : float  Sigma0 [m^2].
+    w : float  Total weight [N].
+    rho : float  Air density [kg/m^3].
+    m : float or None  Total mass [kg] (None: w / G0).
+
+    Returns
+    -------
+    v0_si : float  Speed at the start of slider descent [m/s].
+    vff_si, tep_si : float or None  Free-fall speed [m/s] and early-pressurization time [s]
+        (None when v0 was given).
+    """
     if v0 is not None:
         if v_ff is not None or t_ep is not None:
             raise InputError("v0", "give v0, or v_ff and t_ep (Eq. 8), not both")
         v0_si = parse_quantity(v0, "v0", "speed")
         warn += envelope.check_all({"v0": (v0_si, "v0")})
         sources["v0"] = "option"
-        vff_si = tep_si = None
-    else:
-        vff_si = pick(
-            "v_ff",
-            v_ff,
-            lambda q: parse_quantity(q, "v_ff", "speed"),
-            ref.v_ff,
-            "reference scenario",
+        return v0_si, None, None
+    vff_si = _pick(
+        sources,
+        "v_ff",
+        v_ff,
+        lambda q: parse_quantity(q, "v_ff", "speed"),
+        ref.v_ff,
+        "reference scenario",
+    )
+    tep_si = _pick(
+        sources,
+        "t_ep",
+        t_ep,
+        lambda q: parse_quantity(q, "t_ep", "time"),
+        ref.t_ep,
+        "reference scenario",
+    )
+    warn += envelope.check_all({"v_ff": (vff_si, "v_ff"), "t_ep": (tep_si, "t_ep")})
+    v0_si = v0_from_early_pressurization(vff_si, tep_si, s0, w, rho, m)
+    sources["v0"] = "Eq. (8) from v_ff and t_ep"
+    try:  # a derived v0 out of range is the inputs' doing: say so, do not refuse
+        _warn(warn, envelope.check("v0", v0_si, "Eq. 8's v0"))
+    except InputError:
+        warn.append(
+            f"Eq. 8's v0 = {v0_si:.6g} m/s from v_ff, t_ep, Sigma0 and W is beyond "
+            f"{envelope.ENVELOPE['v0'].high:g} m/s, where the IPM's incompressible air fails"
         )
-        tep_si = pick(
-            "t_ep",
-            t_ep,
-            lambda q: parse_quantity(q, "t_ep", "time"),
-            ref.t_ep,
-            "reference scenario",
-        )
-        warn += envelope.check_all({"v_ff": (vff_si, "v_ff"), "t_ep": (tep_si, "t_ep")})
-        v0_si = v0_from_early_pressurization(vff_si, tep_si, s0, w, rho, m)
-        sources["v0"] = "Eq. (8) from v_ff and t_ep"
-        try:  # a derived v0 out of range is the inputs' doing: say so, do not refuse
-            _warn(warn, envelope.check("v0", v0_si, "Eq. 8's v0"))
-        except InputError:
-            warn.append(
-                f"Eq. 8's v0 = {v0_si:.6g} m/s from v_ff, t_ep, Sigma0 and W is beyond "
-                f"{envelope.ENVELOPE['v0'].high:g} m/s, where the IPM's incompressible air fails"
-            )
-    if sf <= s0:
-        field_f = "sigma_f" if sigma_f is not None else ("area" if area is not None else "sigma0")
-        raise InputError(
-            field_f, f"Sigma_f = {sf:.6g} m^2 must be greater than Sigma0 = {s0:.6g} m^2"
-        )
-    params = IPMParameters(w, rho, v0_si, kk, s0, sf, mass=m, dsigma0=ds0)
-    warn += envelope.check_dimensionless(params.r_p, params.z0, sf / s0)
-    return ResolvedInputs(params, vff_si, tep_si, cat.name, alt, sources, tuple(warn))
+    return v0_si, vff_si, tep_si
 
 
 def _area_from(
