@@ -204,8 +204,6 @@ def fit_sequence(
     InputError  No opening found in the record; fitting the frequency of rigid lines.
     ModelError  The least-squares fit does not converge.
     """
-    from scipy.optimize import least_squares
-
     if fit_line_frequency and line_frequency is None:
         raise InputError("--line-frequency", "a frequency is needed to fit it (not rigid lines)")
     if line_frequency is not None and not isinstance(line_frequency, str):
@@ -228,31 +226,122 @@ def fit_sequence(
         f_est = estimate_line_frequency(t, f_data, st.trend, st.t_snatch, st.t_end)
         line_frequency = f_est if math.isfinite(f_est) else LINE_FREQUENCY_DEFAULT_HZ
 
-    def params_for(k, t_ep, s0, freq, t_fill):
-        kl = None
-        if freq is not None:
-            kl = stiffness_from_frequency(
-                freq, m_p, base.m_c, base.apparent_mass_coeff, base.density, base.sigma_f
-            )
-        return dataclasses.replace(
-            base, k=k, t_ep=t_ep, sigma0=s0, line_stiffness=kl, t_fill=t_fill
-        )
+    t_ls0, t_fill0 = _start_alignment(t, st, base, line_frequency, fit_fill_time)
+    t_ep0 = st.t_sd_start - t_ls0
+    sel = (t >= t_ls0 + LEAD_S) & (t <= st.t_end + TAIL_S)
+    tw, yw = t[sel], f_data[sel]
+    if tw.size < 10:
+        raise InputError(f"file {record.source}", "fewer than 10 samples in the opening")
+    names, x0, lo, hi = _free_parameters(
+        base,
+        t_ep0,
+        t_fill0,
+        line_frequency,
+        fit_t_ep=fit_t_ep,
+        fit_sigma0=fit_sigma0,
+        fit_line_frequency=fit_line_frequency,
+        fit_fill_time=fit_fill_time,
+    )
+    fixed = (t_ep0, line_frequency, t_fill0)
+    res, x_fit, scale = _least_squares(base, names, fixed, x0, lo, hi, t_ls0, tw, yw)
+    p, sol, t_ls, f_model = _model_force(base, names, fixed, x_fit, t_ls0, tw)
+    r = res.fun
+    n = r.size
+    sd, tau = _standard_errors(res, len(names), scale)
+    at_bound = _at_bound(names, x_fit, lo, hi, scale)
 
-    # start: the line-stretch time (and fill time, when fitted) that best overlays the early force
+    def err(name, factor=1.0):
+        if name not in names or name in at_bound:
+            return math.nan
+        return float(factor * sd[names.index(name)])
+
+    k, t_ep, s0, freq, t_fill = _unpack(base, names, fixed, x_fit)
+    if abs(x_fit[1]) > 0.99 * ALIGN_S:
+        raise ModelError(
+            f"the sequence fit could not align model and record: the time shift hit its bound "
+            f"({ALIGN_S * 1e3:.0f} ms) about the overlay of the early force"
+        )
+    peaks = _peaks(st.trend[sel], f_model, tw, t_ls, sol, m_p * base.g)
+    return SequenceFit(
+        file=record.source,
+        params=p,
+        solution=sol,
+        t_line_stretch=float(t_ls),
+        k=k,
+        k_stderr=err("log_k", k),
+        t_ep_s=float(t_ep),
+        t_ep_stderr_s=err("t_ep"),
+        sigma0_m2=float(s0),
+        sigma0_stderr_m2=err("log_sigma0", s0),
+        line_frequency_hz=math.nan if freq is None else float(freq),
+        line_frequency_stderr_hz=err("line_frequency"),
+        fill_time_s=float(t_fill),
+        fill_time_stderr_s=err("t_fill"),
+        at_bound=at_bound,
+        **peaks,
+        rms_residual_g=float(np.sqrt(np.mean(r * r))),
+        n_residuals=n,
+        n_eff=n / tau,
+        nfev=int(res.nfev),
+        t=tw,
+        force_data=yw,
+        force_model=f_model,
+    )
+
+
+def _params_for(base: OpeningParameters, k, t_ep, s0, freq, t_fill) -> OpeningParameters:
+    """The model inputs: ``base`` with K [-], t_ep [s], Sigma0 [m^2], t_fill [s] and the line
+    stiffness of frequency ``freq`` [Hz] (None: rigid lines)."""
+    kl = None
+    if freq is not None:
+        kl = stiffness_from_frequency(
+            freq, base.m_p, base.m_c, base.apparent_mass_coeff, base.density, base.sigma_f
+        )
+    return dataclasses.replace(base, k=k, t_ep=t_ep, sigma0=s0, line_stiffness=kl, t_fill=t_fill)
+
+
+def _start_alignment(
+    t: np.ndarray, st: Stages, base: OpeningParameters, line_frequency, fit_fill_time: bool
+) -> tuple[float, float]:
+    """The start of the fit: the line-stretch time (and fill time, when fitted) that best
+    overlays the model's early force on the record's (:func:`_align`).
+
+    Returns
+    -------
+    t_ls0 : float  Record time of line stretch [s].
+    t_fill0 : float  Drag-area fill time [s] (base's unless ``fit_fill_time``: the best of six
+        from 0 to min(FILL_TIME_MAX_S, 0.8 t_ep)).
+    """
     fills = (base.t_fill,)
     if fit_fill_time:
         top = min(FILL_TIME_MAX_S, 0.8 * base.t_ep, 0.8 * st.t_ep)
         fills = tuple(np.linspace(0.0, top, 6))
     starts = []
     for tf in fills:
-        sol0 = solve_opening(params_for(base.k, base.t_ep, base.sigma0, line_frequency, tf))
+        sol0 = solve_opening(_params_for(base, base.k, base.t_ep, base.sigma0, line_frequency, tf))
         starts.append((*_align(t, st, sol0), tf))
     _, t_ls0, t_fill0 = min(starts)
-    t_ep0 = st.t_sd_start - t_ls0
-    sel = (t >= t_ls0 + LEAD_S) & (t <= st.t_end + TAIL_S)
-    tw, yw = t[sel], f_data[sel]
-    if tw.size < 10:
-        raise InputError(f"file {record.source}", "fewer than 10 samples in the opening")
+    return t_ls0, t_fill0
+
+
+def _free_parameters(
+    base: OpeningParameters,
+    t_ep0: float,
+    t_fill0: float,
+    line_frequency,
+    *,
+    fit_t_ep: bool,
+    fit_sigma0: bool,
+    fit_line_frequency: bool,
+    fit_fill_time: bool,
+) -> tuple[list[str], list[float], list[float], list[float]]:
+    """The fitted parameters with their start values and bounds.
+
+    Returns ``(names, x0, lo, hi)``: always ``log_k`` and ``shift`` (the line-stretch time shift
+    [s], within +/- ALIGN_S), then whichever of ``t_ep`` [s] (start ``t_ep0``, +/- T_EP_RANGE_S),
+    ``log_sigma0`` (Sigma0 / 4 to min(4 Sigma0, 0.9 Sigma_f)), ``line_frequency`` [Hz]
+    (LINE_FREQUENCY_RANGE_HZ) and ``t_fill`` [s] (start ``t_fill0``) are fitted.
+    """
     names = ["log_k", "shift"]
     x0, lo, hi = [math.log(base.k), 0.0], [-math.inf, -ALIGN_S], [math.inf, ALIGN_S]
     if fit_t_ep:
@@ -278,6 +367,67 @@ def fit_sequence(
         x0.append(min(max(t_fill0, 0.05 * b), 0.99 * b))
         lo.append(0.0)
         hi.append(b)
+    return names, x0, lo, hi
+
+
+def _unpack(base: OpeningParameters, names: list[str], fixed: tuple, x: np.ndarray) -> tuple:
+    """``(k [-], t_ep [s], sigma0 [m^2], line frequency [Hz] or None, t_fill [s])`` from the
+    fitted vector ``x``; ``fixed`` = (t_ep, line frequency, t_fill) for those not fitted."""
+    t_ep0, line_frequency, t_fill0 = fixed
+    d = dict(zip(names, x, strict=True))
+    return (
+        math.exp(d["log_k"]),
+        d.get("t_ep", t_ep0),
+        math.exp(d["log_sigma0"]) if "log_sigma0" in d else base.sigma0,
+        d.get("line_frequency", line_frequency),
+        d.get("t_fill", t_fill0),
+    )
+
+
+def _model_force(
+    base: OpeningParameters,
+    names: list[str],
+    fixed: tuple,
+    x: np.ndarray,
+    t_ls0: float,
+    tw: np.ndarray,
+) -> tuple[OpeningParameters, OpeningSolution, float, np.ndarray]:
+    """Solve the model at the fitted vector ``x`` and sample its riser force at record times.
+
+    Returns ``(params, solution, t_ls, force)``: the record time of line stretch ``t_ls0 +
+    shift`` [s] and the riser force at ``tw`` [N] (0 outside the solved opening).
+    """
+    p = _params_for(base, *_unpack(base, names, fixed, x))
+    sol = solve_opening(p)
+    t_ls = t_ls0 + x[1]
+    tm = tw - t_ls
+    f = np.zeros(tw.size)
+    inside = (tm >= 0.0) & (tm <= sol.stages[-1].t_end)
+    f[inside] = sol.at(tm[inside])["riser_force"]
+    return p, sol, t_ls, f
+
+
+def _least_squares(
+    base: OpeningParameters,
+    names: list[str],
+    fixed: tuple,
+    x0: list[float],
+    lo: list[float],
+    hi: list[float],
+    t_ls0: float,
+    tw: np.ndarray,
+    yw: np.ndarray,
+):
+    """Fit the model force to the record's ``yw`` [N] at ``tw`` [s], residuals in [g].
+
+    Returns ``(res, x_fit, scale)``: scipy's result (in solver units), the fitted vector and
+    the scale of each parameter.
+
+    Raises
+    ------
+    ModelError  The fit does not converge.
+    """
+    from scipy.optimize import least_squares
 
     # least_squares works on z = 10 + (x - x0) / scale: O(10) values, so that its relative
     # difference step (1e-4) is 1e-3 scale whatever x0 (a relative step on x = 0 would vanish)
@@ -287,32 +437,12 @@ def fit_sequence(
     def to_x(z):
         return x0 + (np.asarray(z) - _OFFSET) * scale
 
-    def unpack(x):
-        d = dict(zip(names, x, strict=True))
-        return (
-            math.exp(d["log_k"]),
-            d.get("t_ep", t_ep0),
-            math.exp(d["log_sigma0"]) if "log_sigma0" in d else base.sigma0,
-            d.get("line_frequency", line_frequency),
-            d.get("t_fill", t_fill0),
-        )
-
-    def model(x):
-        p = params_for(*unpack(x))
-        sol = solve_opening(p)
-        t_ls = t_ls0 + x[1]
-        tm = tw - t_ls
-        f = np.zeros(tw.size)
-        inside = (tm >= 0.0) & (tm <= sol.stages[-1].t_end)
-        f[inside] = sol.at(tm[inside])["riser_force"]
-        return p, sol, t_ls, f
-
     def resid(z):
         try:
-            f = model(to_x(z))[3]
+            f = _model_force(base, names, fixed, to_x(z), t_ls0, tw)[3]
         except (ModelError, InputError):
             return np.full(yw.size, 1e3)
-        return (f - yw) / (m_p * G0)
+        return (f - yw) / (base.m_p * G0)
 
     z_lo = _OFFSET + (np.array(lo) - x0) / scale
     z_hi = _OFFSET + (np.array(hi) - x0) / scale
@@ -321,9 +451,17 @@ def fit_sequence(
     x_fit = to_x(res.x)
     if not res.success:
         raise ModelError(f"the sequence fit did not converge: {res.message}")
-    p, sol, t_ls, f_model = model(x_fit)
+    return res, x_fit, scale
+
+
+def _standard_errors(res, npar: int, scale: np.ndarray) -> tuple[np.ndarray, float]:
+    """Standard errors of the fitted parameters, in their own units (``scale`` x solver units),
+    inflated by the square root of the residuals' integrated autocorrelation time.
+
+    Returns ``(sd, tau)``: nan errors when the Jacobian is singular; tau in samples.
+    """
     r = res.fun
-    n, npar = r.size, len(names)
+    n = r.size
     s2 = float(r @ r) / max(n - npar, 1)
     tau = integrated_autocorrelation_time(r)
     try:
@@ -331,53 +469,34 @@ def fit_sequence(
         sd = np.sqrt(np.abs(np.diag(cov))) * math.sqrt(tau) * scale
     except np.linalg.LinAlgError:
         sd = np.full(npar, math.nan)
+    return sd, tau
 
-    # a parameter that ends on a bound has no standard error (the constraint is active)
+
+def _at_bound(names: list[str], x_fit, lo, hi, scale: np.ndarray) -> tuple[str, ...]:
+    """The fitted parameters that ended on a bound: they have no standard error (the constraint
+    is active)."""
     tol = 1e-3 * scale
-    at_bound = tuple(
+    return tuple(
         n for i, n in enumerate(names) if x_fit[i] - lo[i] < tol[i] or hi[i] - x_fit[i] < tol[i]
     )
 
-    def err(name, factor=1.0):
-        if name not in names or name in at_bound:
-            return math.nan
-        return float(factor * sd[names.index(name)])
 
-    k, t_ep, s0, freq, t_fill = unpack(x_fit)
-    if abs(x_fit[1]) > 0.99 * ALIGN_S:
-        raise ModelError(
-            f"the sequence fit could not align model and record: the time shift hit its bound "
-            f"({ALIGN_S * 1e3:.0f} ms) about the overlay of the early force"
-        )
-    trend = st.trend[sel]
+def _peaks(
+    trend: np.ndarray,
+    f_model: np.ndarray,
+    tw: np.ndarray,
+    t_ls: float,
+    sol: OpeningSolution,
+    weight: float,
+) -> dict:
+    """The largest measured (low-passed ``trend``) and model force on ``tw`` [s], as a
+    deceleration F / weight - 1 [g], with their times [s] and stages (SequenceFit fields)."""
     i_meas, i_mod = int(np.argmax(trend)), int(np.argmax(f_model))
-    return SequenceFit(
-        file=record.source,
-        params=p,
-        solution=sol,
-        t_line_stretch=float(t_ls),
-        k=k,
-        k_stderr=err("log_k", k),
-        t_ep_s=float(t_ep),
-        t_ep_stderr_s=err("t_ep"),
-        sigma0_m2=float(s0),
-        sigma0_stderr_m2=err("log_sigma0", s0),
-        line_frequency_hz=math.nan if freq is None else float(freq),
-        line_frequency_stderr_hz=err("line_frequency"),
-        fill_time_s=float(t_fill),
-        fill_time_stderr_s=err("t_fill"),
-        at_bound=at_bound,
-        peak_measured_g=float(trend[i_meas] / (m_p * base.g) - 1.0),
-        t_peak_measured_s=float(tw[i_meas]),
-        peak_measured_stage=_stage_name(sol, float(tw[i_meas] - t_ls)),
-        peak_model_g=float(f_model[i_mod] / (m_p * base.g) - 1.0),
-        t_peak_model_s=float(tw[i_mod]),
-        peak_model_stage=_stage_name(sol, float(tw[i_mod] - t_ls)),
-        rms_residual_g=float(np.sqrt(np.mean(r * r))),
-        n_residuals=n,
-        n_eff=n / tau,
-        nfev=int(res.nfev),
-        t=tw,
-        force_data=yw,
-        force_model=f_model,
-    )
+    return {
+        "peak_measured_g": float(trend[i_meas] / weight - 1.0),
+        "t_peak_measured_s": float(tw[i_meas]),
+        "peak_measured_stage": _stage_name(sol, float(tw[i_meas] - t_ls)),
+        "peak_model_g": float(f_model[i_mod] / weight - 1.0),
+        "t_peak_model_s": float(tw[i_mod]),
+        "peak_model_stage": _stage_name(sol, float(tw[i_mod] - t_ls)),
+    }
