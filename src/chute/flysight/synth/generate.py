@@ -121,10 +121,48 @@ def _isa_density(h: float) -> float:
 def generate_jump(cfg: FlysightJumpConfig) -> SyntheticFlysight:
     """Simulate one jump and sample it as a FlySight 2 would (see the module docstring)."""
     rng = np.random.default_rng(cfg.seed)
-    mass = cfg.weight / G0
     t_exit = LOG_START_POSIX + cfg.ride
     t_ls = t_exit + cfg.delay
-    p = np.array(
+    flight = _fly(cfg, t_exit, t_ls)
+    # the draws from rng come in this order: GNSS, then IMU, $TIME rows and gyro
+    gnss = _sample_gnss(cfg, rng, flight)
+    imu, time_rows, t_imu_utc, f_s = _sample_sensor(cfg, rng, flight)
+    truth = _truth(cfg, flight, t_exit, t_ls, t_imu_utc, f_s)
+    return SyntheticFlysight(gnss, imu, time_rows, truth)
+
+
+@dataclass(frozen=True)
+class _Flight:
+    """The simulated jump on the UTC POSIX clock, 1 ms steps.
+
+    Attributes
+    ----------
+    tt : ndarray  Time from the log start (aircraft ride, then the jump) [s].
+    ug, wg : ndarray  Ground velocity along x and z (down) at ``tt`` [m/s].
+    hh : ndarray  Altitude MSL at ``tt`` [m].
+    fx, fz : ndarray  Specific force along x and z at ``tt`` [m/s^2].
+    ts : ndarray  Time from exit on [s].
+    us, ws : ndarray  Air velocity along x and z at ``ts`` [m/s].
+    t_full : float  Time of full inflation [s].
+    """
+
+    tt: np.ndarray
+    ug: np.ndarray
+    wg: np.ndarray
+    hh: np.ndarray
+    fx: np.ndarray
+    fz: np.ndarray
+    ts: np.ndarray
+    us: np.ndarray
+    ws: np.ndarray
+    t_full: float
+
+
+def _kernel_parameters(cfg: FlysightJumpConfig, t_exit: float, t_ls: float) -> np.ndarray:
+    """The integrator's parameter vector (times relative to exit [s], SI); entry 9 (t_full)
+    is -1 until the integrator sets it."""
+    mass = cfg.weight / G0
+    return np.array(
         [
             mass,
             cfg.cda_jumper,
@@ -151,6 +189,16 @@ def generate_jump(cfg: FlysightJumpConfig) -> SyntheticFlysight:
             cfg.pc_jerk_g * G0,
         ]
     )
+
+
+def _fly(cfg: FlysightJumpConfig, t_exit: float, t_ls: float) -> _Flight:
+    """Integrate the jump from exit [s] and put the aircraft ride before it.
+
+    Raises
+    ------
+    RuntimeError  The canopy does not reach Sigma_f within 30 s.
+    """
+    p = _kernel_parameters(cfg, t_exit, t_ls)
     # Relative times inside the kernel keep float resolution at 1 ms steps.
     t_end = cfg.delay + cfg.t_ep + 30.0
     from chute.flysight.synth.kernel import integrator
@@ -172,7 +220,14 @@ def generate_jump(cfg: FlysightJumpConfig) -> SyntheticFlysight:
     fx = np.concatenate([np.zeros(t_ride.size), fxs])
     fz = np.concatenate([np.full(t_ride.size, -G0), fzs])
     tt = np.concatenate([t_ride, ts])
+    return _Flight(tt, ug, wg, hh, fx, fz, ts, us, ws, t_full)
 
+
+def _sample_gnss(cfg: FlysightJumpConfig, rng: np.random.Generator, flight: _Flight) -> dict:
+    """The TRACK.CSV arrays: the receiver-filtered ground velocity sampled at ``gnss_rate``
+    [Hz] with noise, start-up rows, positions [deg, m] and malformed row indices
+    (:attr:`SyntheticFlysight.gnss`)."""
+    tt, ug, wg, hh = flight.tt, flight.ug, flight.wg, flight.hh
     # GNSS: first-order receiver filter of the ground velocity, then sampling and noise.
     from scipy.signal import lfilter
 
@@ -219,7 +274,37 @@ def generate_jump(cfg: FlysightJumpConfig) -> SyntheticFlysight:
     lon = lon0 + east / (111_320.0 * math.cos(math.radians(lat0)))
     candidates = np.arange(m + 1, n - 1)
     malformed = np.sort(rng.choice(candidates, size=cfg.n_malformed, replace=False))
+    return dict(
+        t=tg,
+        lat=lat,
+        lon=lon,
+        h_msl=h_msl,
+        vel_n=vel_n,
+        vel_e=vel_e,
+        vel_d=vel_d,
+        h_acc=h_acc,
+        v_acc=v_acc,
+        s_acc=s_acc,
+        num_sv=num_sv,
+        malformed=malformed,
+    )
 
+
+def _sample_sensor(
+    cfg: FlysightJumpConfig, rng: np.random.Generator, flight: _Flight
+) -> tuple[dict, dict, np.ndarray, np.ndarray]:
+    """The SENSOR.CSV arrays: jittered ~13 Hz IMU samples of the specific force [g] in a
+    slowly turning sensor frame, on the drifting sensor clock, and the 1 Hz $TIME rows (one
+    an outlier).
+
+    Returns
+    -------
+    imu : dict  :attr:`SyntheticFlysight.imu`.
+    time_rows : dict  :attr:`SyntheticFlysight.time_rows`.
+    t_imu_utc : ndarray  UTC POSIX time of the IMU samples [s].
+    f_s : ndarray  Recorded specific force, 3 x n [g].
+    """
+    tt, fx, fz = flight.tt, flight.fx, flight.fz
     # IMU: specific force in a slowly turning sensor frame, jittered ~13 Hz samples.
     t_imu_utc = np.cumsum(np.full(int((tt[-1] - tt[0]) / IMU_PERIOD), IMU_PERIOD))
     t_imu_utc = tt[0] + t_imu_utc + rng.uniform(-0.003, 0.003, t_imu_utc.size)
@@ -245,45 +330,6 @@ def generate_jump(cfg: FlysightJumpConfig) -> SyntheticFlysight:
     t_sensor_time = (t_time_utc - cfg.clock_offset) / rate
     k_out = int(rng.integers(1, max(2, t_time_utc.size - 1)))
     tow[k_out] += cfg.time_outlier
-
-    # Truth.
-    i_ls = int(np.searchsorted(tt, t_ls))
-    after = (tt >= t_ls) & (tt <= t_full + 10.0)
-    sp_g = np.hypot(ug, wg)
-    i_floor = int(np.flatnonzero(after)[np.argmin(sp_g[after])])
-    fmag = np.sqrt(np.sum(f_s**2, axis=0))
-    win = (t_imu_utc >= t_ls - 0.5) & (t_imu_utc <= tt[i_floor])
-    spike = (t_imu_utc >= t_ls - 0.5) & (t_imu_utc < t_ls + 0.35)
-    main = (t_imu_utc >= t_ls + 0.35) & (t_imu_utc <= tt[i_floor])
-    truth = FlysightTruth(
-        kind=cfg.kind,
-        t_exit=float(t_exit),
-        t_line_stretch=float(t_ls),
-        t_full=float(t_full),
-        t_speed_floor=float(tt[i_floor]),
-        v_ff=float(sp_g[i_ls]),
-        v_ff_air=float(np.hypot(us, ws)[int(np.searchsorted(ts, t_ls))]),
-        density=_isa_density(float(hh[i_ls])),
-        altitude_m=float(hh[i_ls]),
-        imu_peak_g=float(np.max(fmag[win])),
-        imu_main_peak_g=float(np.max(fmag[main])),
-        spike_peak_g=float(np.max(fmag[spike])),
-        config=asdict(cfg),
-    )
-    gnss = dict(
-        t=tg,
-        lat=lat,
-        lon=lon,
-        h_msl=h_msl,
-        vel_n=vel_n,
-        vel_e=vel_e,
-        vel_d=vel_d,
-        h_acc=h_acc,
-        v_acc=v_acc,
-        s_acc=s_acc,
-        num_sv=num_sv,
-        malformed=malformed,
-    )
     gyro = rng.normal(0.0, 2.0, (3, j.size))
     imu = dict(
         t_sensor=t_sensor,
@@ -295,7 +341,43 @@ def generate_jump(cfg: FlysightJumpConfig) -> SyntheticFlysight:
         wz=gyro[2],
         temperature=np.full(j.size, 25.0),
     )
-    return SyntheticFlysight(gnss, imu, dict(t_sensor=t_sensor_time, tow=tow, week=week), truth)
+    return imu, dict(t_sensor=t_sensor_time, tow=tow, week=week), t_imu_utc, f_s
+
+
+def _truth(
+    cfg: FlysightJumpConfig,
+    flight: _Flight,
+    t_exit: float,
+    t_ls: float,
+    t_imu_utc: np.ndarray,
+    f_s: np.ndarray,
+) -> FlysightTruth:
+    """What the generator put in: exit and line-stretch times [s], the speeds, air and altitude
+    at line stretch, and the recorded IMU peaks [g] about the opening."""
+    tt, ug, wg, hh = flight.tt, flight.ug, flight.wg, flight.hh
+    i_ls = int(np.searchsorted(tt, t_ls))
+    after = (tt >= t_ls) & (tt <= flight.t_full + 10.0)
+    sp_g = np.hypot(ug, wg)
+    i_floor = int(np.flatnonzero(after)[np.argmin(sp_g[after])])
+    fmag = np.sqrt(np.sum(f_s**2, axis=0))
+    win = (t_imu_utc >= t_ls - 0.5) & (t_imu_utc <= tt[i_floor])
+    spike = (t_imu_utc >= t_ls - 0.5) & (t_imu_utc < t_ls + 0.35)
+    main = (t_imu_utc >= t_ls + 0.35) & (t_imu_utc <= tt[i_floor])
+    return FlysightTruth(
+        kind=cfg.kind,
+        t_exit=float(t_exit),
+        t_line_stretch=float(t_ls),
+        t_full=float(flight.t_full),
+        t_speed_floor=float(tt[i_floor]),
+        v_ff=float(sp_g[i_ls]),
+        v_ff_air=float(np.hypot(flight.us, flight.ws)[int(np.searchsorted(flight.ts, t_ls))]),
+        density=_isa_density(float(hh[i_ls])),
+        altitude_m=float(hh[i_ls]),
+        imu_peak_g=float(np.max(fmag[win])),
+        imu_main_peak_g=float(np.max(fmag[main])),
+        spike_peak_g=float(np.max(fmag[spike])),
+        config=asdict(cfg),
+    )
 
 
 def _rotate(v: np.ndarray, ang: np.ndarray) -> np.ndarray:
