@@ -112,8 +112,64 @@ def detect_opening(
             f"{n_bad} GNSS rows dropped by the accuracy filter (sAcc > {cfg.s_acc_max:g} m/s "
             f"or numSV < {cfg.num_sv_min})"
         )
-    vd_s = moving_median(t, vd, hw)
-    # 2. exit: velD above v_exit for 1 s
+    # 2. exit; 3. opening and its peak
+    t_exit = _find_exit(t, moving_median(t, vd, hw), cfg)
+    f_g = gnss_specific_force_g(track, hw)
+    i_pk = _find_opening_peak(t, vd, f_g, t_exit, cfg)
+    # 4. deployment
+    s = track.speed
+    t_dep, ratio = _find_deployment(t, s, f_g, t_exit, i_pk, cfg, notes)
+    wind = (0.0, 0.0)
+    if speed == "air":
+        ff = (t >= t_dep - 1.0) & (t < t_dep)
+        wind = (float(np.mean(track.vel_n[ff])), float(np.mean(track.vel_e[ff])))
+        notes.append(
+            f"wind taken as the free-fall horizontal velocity N {wind[0]:.2f}, E {wind[1]:.2f} m/s"
+        )
+    v = track_speed(track, speed, wind)
+    v_dep = _speed_at(t, v, t_dep)
+    # 5. kind
+    kind, ff_a, a_fit = _jump_kind(t, v, vd, t_dep, t_exit, cfg, notes)
+    if imu is not None:
+        t_imu = _imu_deployment(imu, kind, t, s, ratio, t_dep, t_exit, cfg)
+        if t_imu != t_dep:
+            t_dep = t_imu
+            v_dep = _speed_at(t, v, t_dep)
+    if kind == "hop_and_pop":
+        notes.append(
+            f"hop-and-pop (deployment {t_dep - t_exit:.1f} s after exit, no steady free fall): "
+            "v_ff is the speed at deployment, not a terminal speed"
+        )
+    # 6. end of the opening: the speed settles into canopy flight
+    t_end = _end_of_opening(t, v, i_pk, t_dep, v_dep, imu, hw)
+    inwin = (t >= t_dep) & (t <= t_end)
+    return Opening(
+        speed_kind=speed,
+        kind=kind,
+        t_exit=t_exit,
+        t_deploy=float(t_dep),
+        t_peak=float(t[i_pk]),
+        t_end=t_end,
+        v_ff=float(v_dep),
+        free_fall_a_rms_g=ff_a,
+        altitude_m=float(np.interp(t_dep, t, track.h_msl)),
+        a_max_g=float(np.max(a_fit[inwin])) if np.any(inwin) else float(a_fit[i_pk]),
+        half_width=hw,
+        n_filtered=n_bad,
+        wind_n=wind[0],
+        wind_e=wind[1],
+        notes=tuple(notes),
+    )
+
+
+def _find_exit(t: np.ndarray, vd_s: np.ndarray, cfg: DetectionSettings) -> float:
+    """Exit: the first time [s] the smoothed velD ``vd_s`` [m/s] rises above ``cfg.v_exit`` and
+    stays there for 1 s.
+
+    Raises
+    ------
+    ModelError  No such time.
+    """
     fast = vd_s > cfg.v_exit
     t_exit = None
     for i in np.flatnonzero(fast & ~np.concatenate([[False], fast[:-1]])):
@@ -126,8 +182,20 @@ def detect_opening(
             f"no exit found: velD never stays above {cfg.v_exit:g} m/s for 1 s "
             "(no jump in this log?)"
         )
-    # 3. opening: specific force above f_open, then canopy flight
-    f_g = gnss_specific_force_g(track, hw)
+    return t_exit
+
+
+def _find_opening_peak(
+    t: np.ndarray, vd: np.ndarray, f_g: np.ndarray, t_exit: float, cfg: DetectionSettings
+) -> int:
+    """Index of the opening's peak: the largest specific force ``f_g`` [g] within 6 s of the
+    first sample after exit above ``cfg.f_open`` that canopy flight follows (median velD
+    [m/s] below ``cfg.v_canopy_max`` 2-12 s later).
+
+    Raises
+    ------
+    ModelError  No such sample.
+    """
     i_open = None
     for i in np.flatnonzero((t > t_exit) & (f_g > cfg.f_open)):
         after = (t >= t[i] + 2.0) & (t <= t[i] + 12.0)
@@ -140,9 +208,34 @@ def detect_opening(
             f"canopy flight (median velD below {cfg.v_canopy_max:g} m/s)"
         )
     win = (t >= t[i_open]) & (t <= t[i_open] + 6.0)
-    i_pk = int(np.flatnonzero(win)[np.argmax(f_g[win])])
-    # 4. deployment: the end of the last quiet stretch of the specific force before the peak
-    s = track.speed
+    return int(np.flatnonzero(win)[np.argmax(f_g[win])])
+
+
+def _find_deployment(
+    t: np.ndarray,
+    s: np.ndarray,
+    f_g: np.ndarray,
+    t_exit: float,
+    i_pk: int,
+    cfg: DetectionSettings,
+    notes: list[str],
+) -> tuple[float, float]:
+    """Deployment: the end of the last quiet stretch of the specific force before the peak.
+
+    Parameters
+    ----------
+    t, s, f_g : ndarray  GNSS time [s], 3-D speed [m/s] and specific force [g].
+    t_exit : float  Exit [s].
+    i_pk : int  Index of the opening's peak.
+    cfg : DetectionSettings  Thresholds.
+    notes : list of str  Appended to when no quiet free fall is found.
+
+    Returns
+    -------
+    t_dep : float  Deployment time [s], interpolated to the threshold crossing.
+    ratio : float  The jumper's own drag |f| / |V|^2 [g s^2/m^2].
+    """
+    hw = cfg.half_width
     t_lo = max(t_exit + 0.5, t[i_pk] - 12.0)
     # the jumper's own drag, |f| = c |V|^2: c is the lowest (moving-median) ratio between exit
     # and the peak (at most 6 s before it: a speed skydiver's run is faster), i.e. before the
@@ -172,17 +265,28 @@ def detect_opening(
     j = min(i_d + 1, t.size - 1)
     d0, d1 = f_q[i_d] - f_thr[i_d], f_q[j] - f_thr[j]
     frac = d0 / (d0 - d1) if d1 != d0 and d0 < 0 < d1 else 0.0
-    t_dep = float(t[i_d] + frac * (t[j] - t[i_d]))
-    wind = (0.0, 0.0)
-    if speed == "air":
-        ff = (t >= t_dep - 1.0) & (t < t_dep)
-        wind = (float(np.mean(track.vel_n[ff])), float(np.mean(track.vel_e[ff])))
-        notes.append(
-            f"wind taken as the free-fall horizontal velocity N {wind[0]:.2f}, E {wind[1]:.2f} m/s"
-        )
-    v = track_speed(track, speed, wind)
-    v_dep = _speed_at(t, v, t_dep)
-    # 5. kind
+    return float(t[i_d] + frac * (t[j] - t[i_d])), ratio
+
+
+def _jump_kind(
+    t: np.ndarray,
+    v: np.ndarray,
+    vd: np.ndarray,
+    t_dep: float,
+    t_exit: float,
+    cfg: DetectionSettings,
+    notes: list[str],
+) -> tuple[str, float, np.ndarray]:
+    """Free fall or hop-and-pop, from the time fallen and how steady the 2 s before deployment
+    were.
+
+    Returns
+    -------
+    kind : str  ``"free_fall"`` or ``"hop_and_pop"``.
+    ff_a : float  Rms deceleration of the fitted speed ``v`` before deployment [g].
+    a_fit : ndarray  Deceleration of ``v`` [g] at ``t``.
+    """
+    hw = cfg.half_width
     pre = (t >= t_dep - 2.0) & (t < t_dep - 0.1)
     a_fit = -smoothed_derivative(t, v, hw) / G0
     ff_a = float(np.sqrt(np.mean(a_fit[pre] ** 2))) if np.count_nonzero(pre) >= 3 else math.inf
@@ -198,26 +302,47 @@ def detect_opening(
             f"no steady free fall before deployment (RMS slope {ff_a:.2f} g; a flare or a track?): "
             "v_ff is the speed at deployment"
         )
-    if kind == "free_fall" and imu is not None:
+    return kind, ff_a, a_fit
+
+
+def _imu_deployment(
+    imu: ImuRecord,
+    kind: str,
+    t: np.ndarray,
+    s: np.ndarray,
+    ratio: float,
+    t_dep: float,
+    t_exit: float,
+    cfg: DetectionSettings,
+) -> float:
+    """The deployment time [s] refined by the IMU's step (:func:`chute.flysight.imu.imu_onset`):
+    near the GNSS onset for a free fall, up to IMU_LOOKBACK s before it for a hop-and-pop."""
+    if kind == "free_fall":
         # free fall: the GNSS onset is good to ~0.1 s; the IMU step refines it nearby only
-        t_imu = imu_onset(imu, t, s, ratio, t_dep, t_dep - 0.3, cfg, t_to=t_dep + 0.4)
-        if t_imu != t_dep:
-            t_dep = t_imu
-            v_dep = _speed_at(t, v, t_dep)
-    if kind == "hop_and_pop" and imu is not None:
-        # no steady fall: the GNSS sees a weak early pressurization late; the IMU sees its step
-        t_imu = imu_onset(
-            imu, t, s, ratio, t_dep, max(t_exit + 0.3, t_dep - IMU_LOOKBACK), cfg, earliest=0.7
-        )
-        if t_imu != t_dep:
-            t_dep = t_imu
-            v_dep = _speed_at(t, v, t_dep)
-    if kind == "hop_and_pop":
-        notes.append(
-            f"hop-and-pop (deployment {t_dep - t_exit:.1f} s after exit, no steady free fall): "
-            "v_ff is the speed at deployment, not a terminal speed"
-        )
-    # 6. end of the opening: the speed settles into canopy flight
+        return imu_onset(imu, t, s, ratio, t_dep, t_dep - 0.3, cfg, t_to=t_dep + 0.4)
+    # no steady fall: the GNSS sees a weak early pressurization late; the IMU sees its step
+    return imu_onset(
+        imu, t, s, ratio, t_dep, max(t_exit + 0.3, t_dep - IMU_LOOKBACK), cfg, earliest=0.7
+    )
+
+
+def _end_of_opening(
+    t: np.ndarray,
+    v: np.ndarray,
+    i_pk: int,
+    t_dep: float,
+    v_dep: float,
+    imu: ImuRecord | None,
+    hw: float,
+) -> float:
+    """End of the opening [s]: the fitted speed ``v`` [m/s] settles within max(1 m/s, 10 % of
+    its drop) of its floor in the 10 s after the peak; no earlier than the IMU's decay and
+    0.5 s after the peak.
+
+    Raises
+    ------
+    ModelError  The log ends at the peak.
+    """
     s_sm = moving_median(t, v, hw)
     after = (t > t[i_pk]) & (t <= t[i_pk] + 10.0)
     if not np.any(after):
@@ -228,25 +353,7 @@ def detect_opening(
     t_end = float(t[settle[0]])
     if imu is not None:
         t_end = max(t_end, imu_decay(imu, t_dep, t[i_pk] + 10.0, hw))
-    t_end = max(t_end, float(t[i_pk]) + 0.5)
-    inwin = (t >= t_dep) & (t <= t_end)
-    return Opening(
-        speed_kind=speed,
-        kind=kind,
-        t_exit=t_exit,
-        t_deploy=float(t_dep),
-        t_peak=float(t[i_pk]),
-        t_end=t_end,
-        v_ff=float(v_dep),
-        free_fall_a_rms_g=ff_a,
-        altitude_m=float(np.interp(t_dep, t, track.h_msl)),
-        a_max_g=float(np.max(a_fit[inwin])) if np.any(inwin) else float(a_fit[i_pk]),
-        half_width=hw,
-        n_filtered=n_bad,
-        wind_n=wind[0],
-        wind_e=wind[1],
-        notes=tuple(notes),
-    )
+    return max(t_end, float(t[i_pk]) + 0.5)
 
 
 def _speed_at(t: np.ndarray, v: np.ndarray, t_dep: float) -> float:
