@@ -231,24 +231,12 @@ def fit_opening(
         ``force_g`` (default :func:`ipm_model` of ``canopy``; see also
         :func:`chute.flysight.sequence.sequence_model`).
     """
-    from scipy.optimize import least_squares
-
     run_model = model or ipm_model(canopy)
-    sel = (t >= opening.t_deploy - 1.0) & (t <= opening.t_end)
-    td, vd = np.asarray(t[sel], float), np.asarray(v[sel], float)
-    sa = np.full(td.size, 0.3) if s_acc is None else np.asarray(s_acc, float)[sel]
-    w_v = 1.0 / np.maximum(np.where(np.isfinite(sa), sa, 0.3), 0.1)
+    td, vd, w_v = _speed_window(t, v, opening, s_acc)
     n_par = 2 if k is not None else 3
     if td.size <= n_par + 1:
         raise ModelError(f"only {td.size} samples in the opening window: too few to fit")
-    ti = fi = np.empty(0)
-    f_pre = 1.0
-    if imu is not None:
-        isel = (imu.t >= opening.t_deploy - 0.5) & (imu.t <= opening.t_end)
-        ti, fi = imu.t[isel], imu.specific_force_g[isel]
-        pre = (imu.t >= opening.t_deploy - 1.5) & (imu.t <= opening.t_deploy - 0.3)
-        if np.count_nonzero(pre):
-            f_pre = float(np.median(imu.specific_force_g[pre]))
+    ti, fi, f_pre = _imu_window(imu, opening)
     t_ref, v_ff = opening.t_deploy, opening.v_ff
     w_f = [1.0 / 0.3]  # first pass; then the IMU channel's own scatter
 
@@ -275,21 +263,7 @@ def fit_opening(
         starts = [[1.0, 1.0 + f * t_ep0, *kx] for f in (1.0, 0.25, 1.8)]
         if best is not None:
             starts = [list(best.x)]
-        found = None
-        for start in starts:
-            start = np.clip(start, np.array(lo) + 1e-9, np.array(hi) - 1e-9)
-            try:
-                r = least_squares(
-                    resid, start, bounds=(lo, hi), diff_step=1e-4, loss="soft_l1", f_scale=2.0,
-                    x_scale=[0.1, 0.1, 0.5][:n_par],
-                )  # fmt: skip
-            except ModelError:
-                continue
-            if found is None or r.cost < found.cost:
-                found = r
-        if found is None:
-            raise ModelError("the fit failed: the model did not reach Sigma_f for any start")
-        best = found
+        best = _best_of_starts(resid, starts, lo, hi, n_par)
         if imu is not None and n_pass == 0 and ti.size:
             rf = parts(best.x)[1]
             w_f[0] = 1.0 / max(float(np.sqrt(np.mean(rf**2))), 0.05)
@@ -297,48 +271,15 @@ def fit_opening(
     rv, rf, hist = parts(best.x)
     notes: list[str] = []
     names = ["t_ls", "t_ep", "k"][:n_par]
-    span = np.array(hi) - np.array(lo)
-    at_bound = tuple(
-        n
-        for n, x, a, b, s in zip(names, best.x, lo, hi, span, strict=True)
-        if min(x - a, b - x) < 1e-3 * s
-    )
+    at_bound = _at_bound(names, best.x, lo, hi)
     for n in at_bound:
         notes.append(f"{n} ended at a bound of its search range: its value is not determined")
-    # weighted covariance, inflated by the residuals' autocorrelation time
-    r_all = np.concatenate([rv * w_v, rf * w_f[0]])
-    dof = max(r_all.size - n_par, 1)
-    s2 = float(np.sum(r_all**2) / dof)
-    tau = max(integrated_autocorrelation_time(rv * w_v), 1.0)
-    jtj = best.jac.T @ best.jac
-    cond = float(np.linalg.cond(jtj)) if np.all(np.isfinite(jtj)) else math.inf
-    try:
-        cov = s2 * tau * np.linalg.inv(jtj)
-    except np.linalg.LinAlgError:
-        cov = np.full((n_par, n_par), np.nan)
-    sig = np.sqrt(np.clip(np.diag(cov), 0, None))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        corr = cov / np.outer(sig, sig)
-    off = np.abs(corr[np.triu_indices(n_par, 1)])
-    ill = cond > 1e10 or (off.size and np.nanmax(off) > 0.995)
-    if ill:
-        notes.append(
-            f"ill-conditioned fit (condition number {cond:.2g}, largest correlation "
-            f"{np.nanmax(off):.3f}): the uncertainties are not reported"
-        )
-        sig[:] = np.nan
+    sig, corr = _uncertainties(best, np.concatenate([rv * w_v, rf * w_f[0]]), rv * w_v, notes)
     for i, n in enumerate(names):
         if n in at_bound:
             sig[i] = np.nan
     v0 = hist.v0
-    dv0 = (
-        v0_from_early_pressurization(
-            v_ff, t_ep + 1e-4, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
-        )
-        - v0_from_early_pressurization(
-            v_ff, t_ep, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
-        )
-    ) / 1e-4
+    dv0 = _dv0_dt_ep(v_ff, t_ep, canopy)
     return OpeningFit(
         t_ls=t_ls,
         t_ep=t_ep,
@@ -366,3 +307,122 @@ def fit_opening(
         model=getattr(hist, "name", "ipm"),
         canopy=canopy,
     )
+
+
+def _speed_window(
+    t: np.ndarray, v: np.ndarray, opening: Opening, s_acc: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The GNSS samples fitted: from 1 s before deployment to the end of the opening.
+
+    Returns ``(td [s], vd [m/s], w_v [s/m])``: times, speeds and weights 1 / sAcc (sAcc at
+    least 0.1 m/s; 0.3 m/s where unknown).
+    """
+    sel = (t >= opening.t_deploy - 1.0) & (t <= opening.t_end)
+    td, vd = np.asarray(t[sel], float), np.asarray(v[sel], float)
+    sa = np.full(td.size, 0.3) if s_acc is None else np.asarray(s_acc, float)[sel]
+    w_v = 1.0 / np.maximum(np.where(np.isfinite(sa), sa, 0.3), 0.1)
+    return td, vd, w_v
+
+
+def _imu_window(imu: ImuRecord | None, opening: Opening) -> tuple[np.ndarray, np.ndarray, float]:
+    """The IMU samples fitted: from 0.5 s before deployment to the end of the opening.
+
+    Returns ``(ti [s], fi [g], f_pre [g])``: times, specific force, and the median specific force
+    1.5-0.3 s before deployment (1 g without it, or without an IMU; then ti, fi are empty).
+    """
+    ti = fi = np.empty(0)
+    f_pre = 1.0
+    if imu is not None:
+        isel = (imu.t >= opening.t_deploy - 0.5) & (imu.t <= opening.t_end)
+        ti, fi = imu.t[isel], imu.specific_force_g[isel]
+        pre = (imu.t >= opening.t_deploy - 1.5) & (imu.t <= opening.t_deploy - 0.3)
+        if np.count_nonzero(pre):
+            f_pre = float(np.median(imu.specific_force_g[pre]))
+    return ti, fi, f_pre
+
+
+def _best_of_starts(resid, starts: list, lo: list[float], hi: list[float], n_par: int):
+    """The least-squares fit (soft L1 loss) of lowest cost over the start vectors.
+
+    Starts whose model fails (ModelError) are skipped.
+
+    Raises
+    ------
+    ModelError  The model failed from every start.
+    """
+    from scipy.optimize import least_squares
+
+    found = None
+    for start in starts:
+        start = np.clip(start, np.array(lo) + 1e-9, np.array(hi) - 1e-9)
+        try:
+            r = least_squares(
+                resid, start, bounds=(lo, hi), diff_step=1e-4, loss="soft_l1", f_scale=2.0,
+                x_scale=[0.1, 0.1, 0.5][:n_par],
+            )  # fmt: skip
+        except ModelError:
+            continue
+        if found is None or r.cost < found.cost:
+            found = r
+    if found is None:
+        raise ModelError("the fit failed: the model did not reach Sigma_f for any start")
+    return found
+
+
+def _at_bound(names: list[str], x_fit, lo: list[float], hi: list[float]) -> tuple[str, ...]:
+    """The parameters within 1e-3 of their search range of a bound (their value is not
+    determined)."""
+    span = np.array(hi) - np.array(lo)
+    return tuple(
+        n
+        for n, x, a, b, s in zip(names, x_fit, lo, hi, span, strict=True)
+        if min(x - a, b - x) < 1e-3 * s
+    )
+
+
+def _uncertainties(
+    best, r_all: np.ndarray, r_speed: np.ndarray, notes: list[str]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Standard errors and correlations of the fitted parameters.
+
+    The weighted covariance of the fit ``best``, inflated by the autocorrelation time of the
+    weighted speed residuals ``r_speed`` (at least 1 sample); ``r_all`` are all the weighted
+    residuals. An ill-conditioned fit gets nan errors and a note in ``notes``.
+
+    Returns ``(sig, corr)``: errors in the fit's variables ([s], [s], log K) and their
+    correlation matrix.
+    """
+    n_par = best.x.size
+    dof = max(r_all.size - n_par, 1)
+    s2 = float(np.sum(r_all**2) / dof)
+    tau = max(integrated_autocorrelation_time(r_speed), 1.0)
+    jtj = best.jac.T @ best.jac
+    cond = float(np.linalg.cond(jtj)) if np.all(np.isfinite(jtj)) else math.inf
+    try:
+        cov = s2 * tau * np.linalg.inv(jtj)
+    except np.linalg.LinAlgError:
+        cov = np.full((n_par, n_par), np.nan)
+    sig = np.sqrt(np.clip(np.diag(cov), 0, None))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(sig, sig)
+    off = np.abs(corr[np.triu_indices(n_par, 1)])
+    ill = cond > 1e10 or (off.size and np.nanmax(off) > 0.995)
+    if ill:
+        notes.append(
+            f"ill-conditioned fit (condition number {cond:.2g}, largest correlation "
+            f"{np.nanmax(off):.3f}): the uncertainties are not reported"
+        )
+        sig[:] = np.nan
+    return sig, corr
+
+
+def _dv0_dt_ep(v_ff: float, t_ep: float, canopy: FixedInputs) -> float:
+    """Sensitivity of Eq. 8's v0 [m/s] to t_ep [s], by a 1e-4 s forward difference [m/s^2]."""
+    return (
+        v0_from_early_pressurization(
+            v_ff, t_ep + 1e-4, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
+        )
+        - v0_from_early_pressurization(
+            v_ff, t_ep, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
+        )
+    ) / 1e-4
