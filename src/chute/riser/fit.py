@@ -145,25 +145,7 @@ def fit_reference(
         (t >= st.t_sd_start - lead_s) & (t >= st.t_snatch + 0.1 * st.t_ep) & (t <= st.t_end)
     )
     tw, yw = t[sel] - st.t_snatch, _data_g(record.force, cfg)[sel]
-    names = ["log_k"] + (["t_ep"] if fit_t_ep else []) + (["log_sigma0"] if fit_sigma0 else [])
-    x0 = (
-        [math.log(k0)]
-        + ([st.t_ep] if fit_t_ep else [])
-        + ([math.log(cfg.sigma0)] if fit_sigma0 else [])
-    )
-    lo = (
-        [-math.inf]
-        + ([max(0.0, st.t_ep - T_EP_RANGE_S)] if fit_t_ep else [])
-        + ([math.log(cfg.sigma0 / 4)] if fit_sigma0 else [])
-    )
-    hi = (
-        [math.inf]
-        + ([st.t_ep + T_EP_RANGE_S] if fit_t_ep else [])
-        + ([math.log(min(4 * cfg.sigma0, 0.9 * cfg.sigma_f))] if fit_sigma0 else [])
-    )
-    x0[1:] = [
-        min(max(x, a + 1e-9), b - 1e-9) for x, a, b in zip(x0[1:], lo[1:], hi[1:], strict=True)
-    ]
+    names, x0, lo, hi = _free_parameters(st, cfg, k0, fit_t_ep, fit_sigma0)
 
     def unpack(x):
         d = dict(zip(names, x, strict=True))
@@ -196,15 +178,8 @@ def fit_reference(
         raise ModelError(f"the K fit did not converge: {res.message}")
     k, t_ep, s0 = unpack(res.x)
     r = res.fun
-    n, p = r.size, len(names)
-    s2 = float(r @ r) / max(n - p, 1)
-    tau = integrated_autocorrelation_time(r)
-    try:
-        cov = np.linalg.inv(res.jac.T @ res.jac) * s2
-    except np.linalg.LinAlgError:
-        cov = np.full((p, p), np.nan)
-    sd_naive = np.sqrt(np.abs(np.diag(cov)))
-    sd = sd_naive * math.sqrt(tau)
+    n = r.size
+    sd, sd_naive, tau = _standard_errors(res, len(names))
     # the parameters are log K and log Sigma0: d(exp x) = exp(x) dx
     k_sd, k_sd_naive = k * sd[0], k * sd_naive[0]
     t_sd = float(sd[names.index("t_ep")]) if fit_t_ep else math.nan
@@ -228,6 +203,57 @@ def fit_reference(
         nfev=int(res.nfev),
         line_frequency_hz=float(f_line),
     )
+
+
+def _free_parameters(
+    st: Stages, cfg: Configuration, k0: float, fit_t_ep: bool, fit_sigma0: bool
+) -> tuple[list[str], list[float], list[float], list[float]]:
+    """The fitted parameters with their start values and bounds.
+
+    Returns ``(names, x0, lo, hi)``: ``log_k`` (start log ``k0``, unbounded), then ``t_ep`` [s]
+    (the detected one +/- T_EP_RANGE_S) and ``log_sigma0`` (Sigma0 / 4 to
+    min(4 Sigma0, 0.9 Sigma_f)) when fitted; the start values are moved inside the bounds.
+    """
+    names = ["log_k"] + (["t_ep"] if fit_t_ep else []) + (["log_sigma0"] if fit_sigma0 else [])
+    x0 = (
+        [math.log(k0)]
+        + ([st.t_ep] if fit_t_ep else [])
+        + ([math.log(cfg.sigma0)] if fit_sigma0 else [])
+    )
+    lo = (
+        [-math.inf]
+        + ([max(0.0, st.t_ep - T_EP_RANGE_S)] if fit_t_ep else [])
+        + ([math.log(cfg.sigma0 / 4)] if fit_sigma0 else [])
+    )
+    hi = (
+        [math.inf]
+        + ([st.t_ep + T_EP_RANGE_S] if fit_t_ep else [])
+        + ([math.log(min(4 * cfg.sigma0, 0.9 * cfg.sigma_f))] if fit_sigma0 else [])
+    )
+    x0[1:] = [
+        min(max(x, a + 1e-9), b - 1e-9) for x, a, b in zip(x0[1:], lo[1:], hi[1:], strict=True)
+    ]
+    return names, x0, lo, hi
+
+
+def _standard_errors(res, n_par: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """Standard errors of the fitted parameters (log K, t_ep [s], log Sigma0).
+
+    Returns ``(sd, sd_naive, tau)``: the errors inflated by the square root of the residuals'
+    integrated autocorrelation time ``tau`` [samples], and the errors of independent residuals
+    (nan when the Jacobian is singular).
+    """
+    r = res.fun
+    n = r.size
+    s2 = float(r @ r) / max(n - n_par, 1)
+    tau = integrated_autocorrelation_time(r)
+    try:
+        cov = np.linalg.inv(res.jac.T @ res.jac) * s2
+    except np.linalg.LinAlgError:
+        cov = np.full((n_par, n_par), np.nan)
+    sd_naive = np.sqrt(np.abs(np.diag(cov)))
+    sd = sd_naive * math.sqrt(tau)
+    return sd, sd_naive, tau
 
 
 def _line_frequency(record, st: Stages, line_frequency) -> float:
