@@ -273,43 +273,54 @@ def design(
     if met.all():
         x = float(hi if feasible_side == "below" else lo)
         m = float(ms[-1] if feasible_side == "below" else ms[0])
-        return DesignResult(
-            variable,
-            x,
-            fmt(x),
-            m,
-            target,
-            None,
-            m - target.value_g,
-            feasible_side,
-            True,
-            scan,
-            count,
-            spec.n,
-            spec.seed,
-            _extra(variable, x, spec, slider_mass_ref, sigma0_factor),
-        )
+        return _design_result(
+            spec, variable, x, m, target, None, feasible_side, True, scan, count, fmt,
+            slider_mass_ref, sigma0_factor,
+        )  # fmt: skip
     i = int(np.flatnonzero(met[:-1] != met[1:])[0])
     a, b = float(xs[i]), float(xs[i + 1])
     root = brentq(
         lambda x: metric(x) - target.value_g, a, b, xtol=1e-9 * (hi - lo), maxiter=MAX_BRENT
     )
     m = metric(root)
+    return _design_result(
+        spec, variable, root, m, target, (a, b), feasible_side, False, scan, count, fmt,
+        slider_mass_ref, sigma0_factor,
+    )  # fmt: skip
+
+
+def _design_result(
+    spec,
+    variable: str,
+    x: float,
+    m: float,
+    target: Target,
+    bracket: tuple[float, float] | None,
+    feasible_side: str,
+    limited_by_range: bool,
+    scan: tuple,
+    count: int,
+    fmt,
+    slider_mass_ref: float | None,
+    sigma0_factor: float,
+) -> DesignResult:
+    """The answer at the design value ``x`` [SI], whose metric is ``m`` [g]: its residual to the
+    target [g], ``x`` in the user's unit (``fmt``) and what it implies (:func:`_extra`)."""
     return DesignResult(
         variable,
-        float(root),
-        fmt(root),
+        float(x),
+        fmt(x),
         m,
         target,
-        (a, b),
+        bracket,
         m - target.value_g,
         feasible_side,
-        False,
+        limited_by_range,
         scan,
         count,
         spec.n,
         spec.seed,
-        _extra(variable, root, spec, slider_mass_ref, sigma0_factor),
+        _extra(variable, x, spec, slider_mass_ref, sigma0_factor),
     )
 
 
