@@ -1102,15 +1102,8 @@ def fit(
     from chute.riser.fit import fit_jumps, fit_whole_opening
 
     common = dict(fit_t_ep=fit_t_ep, fit_sigma0=fit_sigma0, stage_source=stage_source)
+    _check_fit_model(values, predict, sequence)
     if model == "sequence":
-        for name, given in (("predict", predict), ("payload_mass", payload_mass)):
-            if given:
-                hint = " (the mass on the risers is the total minus canopy_mass)"
-                raise InputError(
-                    name,
-                    "is not an input of fit with model 'sequence'"
-                    + (hint if name == "payload_mass" else ""),
-                )
         return fit_whole_opening(
             reference,
             scenario=scenario,
@@ -1120,11 +1113,6 @@ def fit(
             line_frequency=line_frequency,
             **common,
         )
-    if sequence:
-        raise InputError(next(iter(sequence)), "applies to model 'sequence' only")
-    for name in ("fit_line_frequency", "fit_fill_time"):
-        if values[name]:
-            raise InputError(name, "applies to model 'sequence' only")
     scenario.pop("k", None)
     return fit_jumps(
         reference,
@@ -1135,6 +1123,25 @@ def fit(
         line_frequency=line_frequency,
         **common,
     )
+
+
+def _check_fit_model(values: dict[str, Any], predict: list, sequence: dict[str, Any]) -> None:
+    """Refuse the inputs of :func:`fit` that do not apply to its ``model``."""
+    if values["model"] == "sequence":
+        for name, given in (("predict", predict), ("payload_mass", values["payload_mass"])):
+            if given:
+                hint = " (the mass on the risers is the total minus canopy_mass)"
+                raise InputError(
+                    name,
+                    "is not an input of fit with model 'sequence'"
+                    + (hint if name == "payload_mass" else ""),
+                )
+        return
+    if sequence:
+        raise InputError(next(iter(sequence)), "applies to model 'sequence' only")
+    for name in ("fit_line_frequency", "fit_fill_time"):
+        if values[name]:
+            raise InputError(name, "applies to model 'sequence' only")
 
 
 # --------------------------------------------------------------------------------------------
