@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from chute.core.constants import G0
 from chute.core.inputs import v0_from_early_pressurization
 from chute.core.two_stage import early_pressurization_speed, opening_history
 from chute.errors import ModelError
@@ -140,6 +141,63 @@ def ipm_model(c: FixedInputs):
         return IPMHistory(hist, c)
 
     return run
+
+
+class _CompiledIPM:
+    """The two-stage model's GNSS speed and IMU |f| at the fitted samples, for many parameter
+    sets in one call of the compiled kernel (:func:`chute.flysight.kernels.two_stage_many`):
+    the residual function and the finite-difference Jacobian of the default (IPM) fit.
+
+    The values are those of :func:`ipm_model` (the same equations) evaluated exactly at the sample
+    times instead of interpolated in a 241-sample history: they differ from it by that
+    interpolation's error (~1e-3 m/s), far below the data's noise.
+    """
+
+    def __init__(self, c: FixedInputs, v_ff: float, td: np.ndarray, ti: np.ndarray) -> None:
+        from chute.flysight.signals import kernels
+
+        self.kernels = kernels()
+        self.c, self.v_ff = c, float(v_ff)
+        self.mass = c.weight / G0 if c.mass is None else c.mass
+        tq = np.concatenate([td, ti])
+        self.order = np.argsort(tq, kind="stable")
+        self.tq = np.ascontiguousarray(tq[self.order])
+        self.n_v = td.size
+
+    def evaluate(self, t_ls, t_ep, k, f_pre: float):
+        """Speed [m/s] and |f| [g] at the GNSS and IMU samples, one row per parameter set."""
+        c = self.c
+        v, sg, _, status = self.kernels.two_stage_many(
+            self.tq, t_ls, t_ep, k, self.v_ff, c.weight, self.mass, c.density, c.sigma0,
+            c.sigma_f,
+        )  # fmt: skip
+        if np.any(status != 0):
+            raise ModelError("the model did not reach Sigma_f (two-stage kernel)")
+        f = 0.5 * c.density * sg * v**2 / c.weight
+        before = self.tq[None, :] < np.asarray(t_ls, float)[:, None]
+        f = np.where(before, f_pre, f)
+        out_v = np.empty_like(v)
+        out_f = np.empty_like(f)
+        out_v[:, self.order] = v
+        out_f[:, self.order] = f
+        return out_v[:, : self.n_v], out_f[:, self.n_v :]
+
+
+def _fd_steps(x: np.ndarray, lo: np.ndarray, hi: np.ndarray, rel_step: float) -> np.ndarray:
+    """Forward-difference steps as ``scipy.optimize.least_squares(diff_step=rel_step)`` takes
+    them (scipy's 2-point rule: ``rel_step sign(x) |x|``, reversed or shortened at a bound)."""
+    sign = np.where(x >= 0, 1.0, -1.0)
+    h = rel_step * sign * np.abs(x)
+    dx = (x + h) - x
+    h = np.where(dx == 0, np.finfo(float).eps ** 0.5 * sign * np.maximum(1.0, np.abs(x)), h)
+    lower, upper = x - lo, hi - x
+    xh = x + h
+    violated = (xh < lo) | (xh > hi)
+    fitting = np.abs(h) <= np.maximum(lower, upper)
+    h = np.where(violated & fitting, -h, h)
+    h = np.where(~fitting & (upper >= lower), upper, h)
+    h = np.where(~fitting & (upper < lower), -lower, h)
+    return h
 
 
 @dataclass(frozen=True)
@@ -255,16 +313,39 @@ def fit_opening(
     def unpack(x):
         return x[0] - 1.0 + t_ref, x[1] - 1.0, (k if k is not None else math.exp(x[2]))
 
-    def parts(x):
+    def parts(x, with_history=True):
         t_ls, t_ep, kk = unpack(x)
-        hist = run_model(v_ff, t_ep, kk)
+        hist = run_model(v_ff, t_ep, kk) if with_history or compiled is None else None
+        if compiled is not None:
+            vm, fm = compiled.evaluate([t_ls], [t_ep], [kk], f_pre)
+            return vm[0] - vd, fm[0] - fi, hist
         rv = hist.speed(td - t_ls) - vd
         rf = hist.force_g(ti - t_ls, f_pre) - fi if ti.size else np.empty(0)
         return rv, rf, hist
 
+    def resid_many(xs):
+        """Weighted residuals of several parameter vectors (rows), compiled model only."""
+        xs = np.atleast_2d(xs)
+        kk = np.full(xs.shape[0], k) if k is not None else np.exp(xs[:, 2])
+        vm, fm = compiled.evaluate(xs[:, 0] - 1.0 + t_ref, xs[:, 1] - 1.0, kk, f_pre)
+        return np.concatenate([(vm - vd) * w_v, (fm - fi) * w_f[0]], axis=1)
+
     def resid(x):
+        if compiled is not None:
+            return resid_many(np.asarray(x, float))[0]
         rv, rf, _ = parts(x)
         return np.concatenate([rv * w_v, rf * w_f[0]])
+
+    def jac(x):
+        # scipy's own 2-point finite differences (diff_step=1e-4), the columns in one call
+        x = np.asarray(x, float)
+        h = _fd_steps(x, np.asarray(lo), np.asarray(hi), 1e-4)
+        xs = np.vstack([x, x + np.diag(h)])
+        r = resid_many(xs)
+        dx = xs[1:].diagonal() - x
+        return ((r[1:] - r[0]) / dx[:, None]).T
+
+    compiled = _CompiledIPM(canopy, v_ff, td, ti) if model is None else None
 
     lo = [1.0 + T_LS_RANGE[0], 1.0] + ([] if k is not None else [math.log(K_BOUNDS[0])])
     hi = [1.0 + T_LS_RANGE[1], 1.0 + t_ep_max] + ([] if k is not None else [math.log(K_BOUNDS[1])])
@@ -280,8 +361,8 @@ def fit_opening(
             start = np.clip(start, np.array(lo) + 1e-9, np.array(hi) - 1e-9)
             try:
                 r = least_squares(
-                    resid, start, bounds=(lo, hi), diff_step=1e-4, loss="soft_l1", f_scale=2.0,
-                    x_scale=[0.1, 0.1, 0.5][:n_par],
+                    resid, start, jac=jac if compiled is not None else "2-point", bounds=(lo, hi),
+                    diff_step=1e-4, loss="soft_l1", f_scale=2.0, x_scale=[0.1, 0.1, 0.5][:n_par],
                 )  # fmt: skip
             except ModelError:
                 continue
@@ -291,7 +372,7 @@ def fit_opening(
             raise ModelError("the fit failed: the model did not reach Sigma_f for any start")
         best = found
         if imu is not None and n_pass == 0 and ti.size:
-            rf = parts(best.x)[1]
+            rf = parts(best.x, with_history=False)[1]
             w_f[0] = 1.0 / max(float(np.sqrt(np.mean(rf**2))), 0.05)
     t_ls, t_ep, kk = unpack(best.x)
     rv, rf, hist = parts(best.x)

@@ -32,19 +32,21 @@ def smoothed_derivative(t: np.ndarray, y: np.ndarray, half_width: float) -> np.n
     -------
     ndarray  dy/dt [unit/s].
     """
-    t = np.asarray(t, float)
-    y = np.asarray(y, float)
-    out = np.empty_like(y)
+    t = np.ascontiguousarray(t, dtype=float)
+    y = np.ascontiguousarray(y, dtype=float)
     lo = np.searchsorted(t, t - half_width - 1e-9, side="left")
     hi = np.searchsorted(t, t + half_width + 1e-9, side="right")
-    n = t.size
-    for i in range(n):
-        a, b = min(lo[i], max(i - 1, 0)), max(hi[i], min(i + 2, n))
-        tt, yy = t[a:b] - t[i], y[a:b]
-        tm = tt.mean()
-        den = np.sum((tt - tm) ** 2)
-        out[i] = np.sum((tt - tm) * (yy - yy.mean())) / den if den > 0 else np.nan
-    return out
+    return kernels().smoothed_derivative(t, y, lo, hi)
+
+
+def kernels():
+    """The compiled kernels (:mod:`chute.flysight.kernels`), with numba's disk cache set up."""
+    from chute.core.batch import ensure_cache_dir
+
+    ensure_cache_dir()
+    from chute.flysight import kernels as k
+
+    return k
 
 
 def track_speed(track: GnssTrack, kind: str = "total", wind: tuple[float, float] = (0.0, 0.0)):
@@ -135,6 +137,7 @@ def local_line(t: np.ndarray, y: np.ndarray, t0: float, t1: float):
 
 def moving_median(t: np.ndarray, y: np.ndarray, half_width: float) -> np.ndarray:
     """Median of ``y`` over +/- half_width about each sample (at least the sample itself)."""
+    t = np.asarray(t, dtype=float)
     lo = np.searchsorted(t, t - half_width, side="left")
     hi = np.searchsorted(t, t + half_width, side="right")
-    return np.array([np.median(y[a:b]) for a, b in zip(lo, hi, strict=True)])
+    return kernels().moving_median(np.ascontiguousarray(y, dtype=float), lo, hi)
