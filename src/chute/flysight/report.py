@@ -116,9 +116,20 @@ class FlysightReport:
     jump: Any = field(repr=False)
     sources: dict
     canopy: str
+    #: CPU and wall seconds of the stages so far: {"cpu": {stage: s}, "wall": {stage: s}}
+    stage_times: dict = field(default_factory=dict, repr=False, compare=False)
 
     def to_dict(self) -> dict:
         """The ``chute flysight --json`` object of one jump (SI units in the key names)."""
+        t0 = _stage_clock()
+        d = self._to_dict()
+        # per-stage times (issue 20): read, detect, fit (with the peaks), report (this method)
+        t1 = _stage_clock()
+        d["stage_times_s"] = {**self.stage_times.get("cpu", {}), "report": t1[0] - t0[0]}
+        d["stage_wall_times_s"] = {**self.stage_times.get("wall", {}), "report": t1[1] - t0[1]}
+        return d
+
+    def _to_dict(self) -> dict:
         from chute.io.flysight_parse import utc_iso
 
         j = self.jump
@@ -207,6 +218,13 @@ class FlysightReport:
             "human": jump_human(j).to_dict(),
             "notes": list(j.notes),
         }
+
+
+def _stage_clock() -> tuple[float, float]:
+    """(CPU, wall) seconds now: ``time.process_time``, ``time.perf_counter``."""
+    import time
+
+    return time.process_time(), time.perf_counter()
 
 
 #: Relative agreement under which a model peak "reproduces" a measured one [-].
@@ -354,9 +372,12 @@ def analyse_flysight(
     hw, leap, k, speed = _parse_common(options)
     if speed not in SPEEDS:
         raise InputError("--speed", f"must be one of {', '.join(SPEEDS)}, got {speed!r}")
+    clock = [_stage_clock()]
     tr = read_track(track, "track")
     imu = read_sensor(sensor, leap, "--sensor") if sensor is not None else None
+    clock.append(_stage_clock())
     op = detect_opening(tr, speed, imu=imu, half_width=hw)
+    clock.append(_stage_clock())
     fixed, sources, label = resolve_fixed(options, op.altitude_m, density)
     kk = k_fixed if k_fixed is not None else k
     model = options.get("model") or "ipm"
@@ -370,4 +391,10 @@ def analyse_flysight(
         tr, fixed, imu, speed=speed, k=kk, half_width=hw, opening=op, fit_imu=fit_imu,
         sequence=sequence,
     )  # fmt: skip
-    return FlysightReport(j, sources, label)
+    clock.append(_stage_clock())
+    names = ("read", "detect", "fit")
+    times = {
+        kind: {n: clock[i + 1][c] - clock[i][c] for i, n in enumerate(names)}
+        for c, kind in enumerate(("cpu", "wall"))
+    }
+    return FlysightReport(j, sources, label, times)
