@@ -65,7 +65,9 @@ def _run(jobs: list[tuple], workers: int | None, progress: bool, desc: str) -> l
             if bar is not None:
                 bar.update()
     else:
-        with ProcessPoolExecutor(max_workers=n) as ex:
+        from chute.workers import die_with_parent
+
+        with ProcessPoolExecutor(max_workers=n, initializer=die_with_parent) as ex:
             for r in ex.map(_one, jobs):
                 out.append(r)
                 if bar is not None:
