@@ -258,11 +258,11 @@ def main(argv=None) -> None:
             result["agreement"] = ag
             print(json.dumps({k: v for k, v in ag.items() if k != "rows"}, indent=1), flush=True)
         if "population" not in a.skip:
-            pop = synth / "population"
-            if not pop.exists():
+            pop = synth / f"population_{a.n_population}"
+            if not pop.exists():  # copies: the folder search does not follow symlinks
                 pop.mkdir()
                 for i in range(a.n_population):
-                    os.symlink(synth / f"jump_{i:03d}", pop / f"jump_{i:03d}")
+                    shutil.copytree(synth / f"jump_{i:03d}", pop / f"jump_{i:03d}")
             figs = {}
             for name, src in (("new", new_src), ("old", old_src)):
                 cmd = [sys.executable, "-m", "chute.cli.main", "flysight", str(pop), "--workers",

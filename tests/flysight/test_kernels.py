@@ -108,3 +108,25 @@ def test_two_stage_kernel_many_sets_and_bad_input():
     assert list(status) == [0, 0, 1]  # K = 0: Sigma_f never reached
     bad = signals.kernels().two_stage_many(tq, [0.0], 0.2, 0.01, 50.0, w, w / 9.80665, rho, s0, s0)
     assert bad[3][0] == 2
+
+
+def test_imu_gnss_lag_equals_the_per_lag_reference():
+    """imu_gnss_lag's correlations for all lags at once equal np.corrcoef lag by lag."""
+    from pathlib import Path
+
+    from chute.flysight.imu import imu_gnss_lag
+    from chute.flysight.report import analyse_flysight
+
+    d = Path(__file__).resolve().parents[1] / "data" / "flysight" / "ssscoring-fs2"
+    j = analyse_flysight(d / "TRACK.CSV", d / "SENSOR.CSV", weight="190 lbf").jump
+    track, _ = signals.quality_filter(j.track)
+    t, op = track.t, j.opening
+    sel = (t >= op.t_deploy - 3.0) & (t <= op.t_end + 3.0)
+    f_gnss = signals.gnss_specific_force_g(track, 0.25)[sel]
+    f_imu = signals.moving_mean(j.imu.t, j.imu.specific_force_g, 0.25)
+    lags = np.arange(-1.0, 1.0 + 1e-9, 0.01)
+    cc = [np.corrcoef(f_gnss, np.interp(t[sel] + lag, j.imu.t, f_imu))[0, 1] for lag in lags]
+    i = int(np.nanargmax(cc))
+    den = cc[i - 1] - 2 * cc[i] + cc[i + 1]
+    want = lags[i] + 0.5 * (cc[i - 1] - cc[i + 1]) / den * 0.01
+    assert imu_gnss_lag(j.track, j.imu, op, 0.25) == pytest.approx(want, abs=1e-12)

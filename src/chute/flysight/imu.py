@@ -63,9 +63,12 @@ def imu_gnss_lag(
     f_gnss = gnss_specific_force_g(track, half_width)[sel]
     f_imu = moving_mean(imu.t, imu.specific_force_g, half_width)
     lags = np.arange(-max_lag, max_lag + 1e-9, 0.01)
-    cc = np.array(
-        [np.corrcoef(f_gnss, np.interp(t[sel] + lag, imu.t, f_imu))[0, 1] for lag in lags]
-    )
+    # every lag at once: row j is the IMU |f| at the GNSS times + lags[j]; Pearson's r per row
+    g = f_gnss - f_gnss.mean()
+    m = np.interp((t[sel][None, :] + lags[:, None]).ravel(), imu.t, f_imu).reshape(lags.size, -1)
+    m = m - m.mean(axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cc = (m @ g) / np.sqrt(np.sum(m * m, axis=1) * np.dot(g, g))
     if not np.any(np.isfinite(cc)):
         return math.nan
     i = int(np.nanargmax(cc))
