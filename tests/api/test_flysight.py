@@ -15,15 +15,28 @@ from chute.io.jsonout import dumps
 FS2 = Path(__file__).parents[1] / "data" / "flysight" / "ssscoring-fs2"
 
 
+#: per-stage timings of the run itself: the only keys that differ between two runs
+TIMINGS = ("stage_times_s", "stage_wall_times_s")
+
+
+def _untimed(d):
+    """``d`` without the run's own timings (at any depth)."""
+    if isinstance(d, dict):
+        return {k: _untimed(v) for k, v in d.items() if k not in TIMINGS}
+    if isinstance(d, list):
+        return [_untimed(v) for v in d]
+    return d
+
+
 def as_json(result) -> dict:
-    """``result.to_dict()`` as ``--json`` prints it (NaN is null in JSON)."""
-    return json.loads(dumps(result.to_dict()))
+    """``result.to_dict()`` as ``--json`` prints it (NaN is null in JSON), timings left out."""
+    return _untimed(json.loads(dumps(result.to_dict())))
 
 
 def _cli_json(capsys, *argv) -> dict:
     capsys.readouterr()
     assert main([*argv, "--json"]) == 0
-    return json.loads(capsys.readouterr().out)
+    return _untimed(json.loads(capsys.readouterr().out))
 
 
 @pytest.fixture(scope="module")

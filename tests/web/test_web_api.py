@@ -339,6 +339,8 @@ def test_flysight_is_the_cli_json(client, capsys):
     # the CLI prints the path it was given; the API the uploaded file's name
     assert got.pop("file") == "TRACK.CSV"
     want.pop("file")
+    for timing in ("stage_times_s", "stage_wall_times_s"):  # the run's own clock
+        assert set(got.pop(timing)) == set(want.pop(timing)) == {"read", "detect", "fit", "report"}
     assert got == want
 
 
