@@ -60,17 +60,25 @@ _SPEED = (
 #: input name (API keyword) -> Limits
 ENVELOPE: dict[str, Limits] = {
     "weight": Limits(
-        "N", 0.0, 1e7, 20.0, 2e5, "from a ~2 kg test payload to ~20 t of cargo; 1000 t is none"
+        "N",
+        1.0,
+        1e7,
+        20.0,
+        2e5,
+        "from a ~2 kg test payload to ~20 t of cargo; under ~100 g or over 1000 t is none",
     ),
-    "mass": Limits("kg", 0.0, 1e6, 2.0, 2e4, "from a ~2 kg test payload to ~20 t of cargo"),
+    "mass": Limits(
+        "kg", 0.1, 1e6, 2.0, 2e4, "from a ~2 kg test payload to ~20 t of cargo; 100 g is none"
+    ),
     "gravity": Limits("m/s^2", 0.0, 100.0, 9.76, 9.84, "Earth's surface gravity is 9.78-9.83"),
     "density": Limits(
         "kg/m^3",
-        0.0,
+        1e-5,
         2.0,
         0.003,
         1.6,
-        "Earth's air: ~1.5 at a cold sea level, 0.004 at 39 km (the highest jumps)",
+        "Earth's air: ~1.5 at a cold sea level, 0.004 at 39 km (the highest jumps), 1.6e-5 at "
+        "81 km (the top of the ISA)",
     ),
     "altitude": Limits(
         "m", -610.0, 81020.0, -500.0, 40000.0, "ICAO atmosphere; the highest jumps ~41 km", True

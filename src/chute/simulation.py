@@ -158,4 +158,6 @@ def simulate(**kwargs: Any) -> Simulation:
     ModelError  When the canopy never reaches Sigma_f.
     """
     inputs = resolve_inputs(**kwargs)
-    return diagnose(inputs, solve_ipm(inputs.params))
+    from chute import budget
+
+    return diagnose(inputs, solve_ipm(inputs.params, deadline=budget.solve_deadline()))

@@ -129,6 +129,8 @@ def test_a_defect_is_still_one_line_not_a_traceback(capsys, monkeypatch):
         (["--mass", "1 g", "--weight", "205 lbf"], "--mass"),
         (["--k", "1e6"], "--k"),
         (["--density", "1000 kg/m^3"], "--density"),
+        (["--density", "1e-300 kg/m^3"], "--density"),
+        (["--weight", "1e-12 N"], "--weight"),
         (["--altitude", "90 km"], "--altitude"),
         (["--altitude", "1000 m", "--temperature-offset", "-250 K"], "--temperature-offset"),
         (["--t-ep", "1e6 s"], "--t-ep"),
@@ -147,7 +149,7 @@ def test_impossible_inputs_are_refused_naming_the_option(capsys, argv, option):
 @pytest.mark.parametrize(
     "argv, option",
     [
-        (["--density", "1e-9 kg/m^3"], "--density"),
+        (["--density", "1e-4 kg/m^3"], "--density"),
         (["--altitude", "80 km"], "--altitude"),
         (["--v-ff", "1 mm/s"], "--v-ff"),
         (["--weight", "5 N"], "--weight"),

@@ -14,7 +14,9 @@ polynomial. As in :func:`chute.core.solve.solve_ipm`, ``a_max`` is the largest o
 every interior local maximum and ``a(t_f)``; ``a_max_location`` says which.
 
 Status codes (:data:`STATUS_NAMES`): 0 ok; 1 Sigma_f never reached (K = 0); 2 invalid input
-(non-finite or non-positive values, ``sigma_f <= sigma0``, ``k < 0``); 3 numerical failure
+(non-finite or non-positive values, ``sigma_f <= sigma0``, ``k < 0``, booleans, values outside
+the possible range of :data:`chute.envelope.ENVELOPE`, e.g. a density of 1e-300 or 3 kg/m^3,
+v0 above Mach 1, K above 1e3); 3 numerical failure
 (step budget exhausted). Every output of a design whose status is not 0 is NaN (``r_p`` and
 ``z0`` stay defined for status 1 and 3), and a bad design never affects the others.
 
@@ -124,17 +126,41 @@ def _kernel():
 
 
 def _flat(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
-    """A C-contiguous float64 1-D array of the broadcast size, or of size 1 for a scalar."""
+    """A C-contiguous float64 1-D array of the broadcast size, or of size 1 for a scalar.
+
+    Values outside the envelope's possible range (:data:`chute.envelope.ENVELOPE`) and booleans
+    become NaN, which the kernel flags as invalid input (status 2), as it does a non-positive or
+    non-finite value.
+    """
     reject_quantity(name, value)
+    is_bool = isinstance(value, bool | np.bool_) or np.asarray(value).dtype == np.bool_
     try:
         a = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         raise InputError(name, f"expected numbers (an SI array), got {value!r:.60}") from None
+    if is_bool:
+        a = np.full(a.shape, np.nan)
+    a = _outside_envelope_nan(name, a)
     if a.size == 1:
         return np.ascontiguousarray(a.reshape(1))
     if a.shape != shape:
         a = np.broadcast_to(a, shape)
     return np.ascontiguousarray(a).reshape(-1)
+
+
+def _outside_envelope_nan(name: str, a: np.ndarray) -> np.ndarray:
+    """``a`` with NaN where a value is outside the envelope's possible range of ``name``."""
+    from chute.envelope import ENVELOPE
+
+    lim = ENVELOPE.get(name)
+    if lim is None:
+        return a
+    with np.errstate(invalid="ignore"):
+        low = a < lim.low if lim.low_ok else a <= lim.low
+        bad = low | (a > lim.high)
+    if not bad.any():
+        return a
+    return np.where(bad, np.nan, a)
 
 
 def solve_batch(

@@ -10,6 +10,7 @@ value at t = 0, at each interior local maximum and at t_f; ``a_max_location`` sa
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -194,6 +195,14 @@ class _StepLimit(Exception):
     """Raised from the right-hand side when a run exceeds its step budget."""
 
 
+class _TimeLimit(Exception):
+    """Raised from the end event when a run passes its wall-clock deadline."""
+
+
+#: the deadline is read every this many end-event calls (a step is ~0.1-0.5 ms)
+_CLOCK_EVERY = 16
+
+
 @dataclass(frozen=True)
 class _StageRun:
     """What both the dimensional and the dimensionless solves need from one integration."""
@@ -209,24 +218,38 @@ class _StageRun:
 
 
 def _run_stage(
-    fun, y0, args, t_bound, x_f, peak_fn, accel_fn, scale, rtol, max_steps: int | None = None
+    fun,
+    y0,
+    args,
+    t_bound,
+    x_f,
+    peak_fn,
+    accel_fn,
+    scale,
+    rtol,
+    max_steps: int | None = None,
+    deadline: float | None = None,
 ) -> _StageRun:
     """Integrate ``fun`` from y0 until ``y[1] = x_f`` or ``t_bound``; locate the peak of accel_fn.
 
     ``peak_fn(y)`` is a positive multiple of d(accel)/dt; its + to - zero crossings are the local
     maxima, root-found on the dense output. The peak is the largest of the start value, the
-    interior maxima and the end value.
+    interior maxima and the end value. ``deadline`` [s, ``time.monotonic()``]: a run still going
+    then fails with :class:`ModelError` (the step budget bounds the work, this the time).
     """
 
     max_steps = MAX_STEPS if max_steps is None else max_steps
     # solve_ivp evaluates every event once per accepted step (and a few times more to locate a
     # crossing): counting the end event's calls counts the steps at no cost to the RHS
     budget = [max_steps + 50]
+    start = time.monotonic()
 
     def ev_end(t, y, *a):
         budget[0] -= 1
         if budget[0] < 0:
             raise _StepLimit
+        if deadline is not None and budget[0] % _CLOCK_EVERY == 0 and time.monotonic() > deadline:
+            raise _TimeLimit
         return y[1] - x_f
 
     ev_end.terminal = True
@@ -242,6 +265,13 @@ def _run_stage(
         raise ModelError(
             f"step limit: no end of slider descent after {max_steps} steps (the run is too "
             "stiff or too long for these inputs; check that they are physical)"
+        ) from None
+    except _TimeLimit:
+        steps = max_steps + 50 - budget[0]
+        raise ModelError(
+            f"time limit: no end of slider descent after {time.monotonic() - start:.2g} s "
+            f"({steps} steps; a usual design takes ~0.01 s): these inputs are too far out "
+            "(too stiff or too long a run); check that they are physical"
         ) from None
     if sol.status == -1:
         raise ModelError(f"integration failed: {sol.message}")
@@ -294,6 +324,7 @@ def solve_ipm(
     rtol: float = DEFAULT_RTOL,
     t_end: float | None = None,
     n_samples: int = DEFAULT_N_SAMPLES,
+    deadline: float | None = None,
 ) -> IPMSolution:
     """Solve the IPM slider-descent stage from Sigma0 to Sigma_f.
 
@@ -306,11 +337,15 @@ def solve_ipm(
         otherwise, e.g. for K = 0); with it the run stops at Sigma_f or at t_end, whichever comes
         first, and ``status`` says which.
     n_samples : int  Number of uniform samples in the returned series.
+    deadline : float, optional
+        Wall-clock deadline [s, on ``time.monotonic()``'s clock]; a run still going then fails
+        with :class:`ModelError` (see :mod:`chute.budget`, which the library's callers use).
 
     Raises
     ------
     ModelError
-        When Sigma_f is not reached (no t_end given) or the integrator fails.
+        When Sigma_f is not reached (no t_end given), the integrator fails, or the deadline
+        passes.
     """
     p = params
     mass = p.total_mass
@@ -343,7 +378,9 @@ def solve_ipm(
 
     y0 = np.array([p.v0, p.sigma0, p.dsigma0])
     scale = np.array([p.v0, p.sigma_f, max(p.dsigma0, p.k * p.v0 * p.v0 * 1e-2, 1e-300)])
-    run = _run_stage(ipm.rhs, y0, args, t_bound, p.sigma_f, peak, decel, scale, rtol)
+    run = _run_stage(
+        ipm.rhs, y0, args, t_bound, p.sigma_f, peak, decel, scale, rtol, deadline=deadline
+    )
     t_f, y_f = run.t_f, run.y_f
     if run.reached:
         status, message = "sigma_f_reached", "slider descent complete: Sigma reached Sigma_f"

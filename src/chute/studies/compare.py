@@ -457,7 +457,9 @@ def compare(
         limit_opening_time=limit_opening_time,
         limit_altitude_loss=limit_altitude_loss,
     )
-    sol = solve_ipm(inputs.params)
+    from chute import budget
+
+    sol = solve_ipm(inputs.params, deadline=budget.solve_deadline())
     ipm_h = history_human(inputs, sol.t, sol.v, sol.a, sol.sigma, **human_options)
     ipm = _ipm_method(inputs, sol, ipm_h)
     pflanz = _pflanz_method(inputs, cl)

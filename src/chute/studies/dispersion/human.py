@@ -21,6 +21,8 @@ import math
 
 import numpy as np
 
+from chute import budget
+
 #: Default subsample size of the human metrics (the first min(N, HUMAN_N) samples).
 HUMAN_N = 500
 #: Percentiles of the human metrics reported [0-100].
@@ -59,7 +61,7 @@ def sample_metrics(x: dict, i: int):
         sigma_f=_at(x["sigma_f"], i),
         mass=_at(x["mass"], i),
     )
-    s = solve_ipm(p)
+    s = solve_ipm(p, deadline=budget.solve_deadline())
     v_ff, t_ep = _at(x["v_ff"], i), _at(x["t_ep"], i)
     if not (math.isfinite(v_ff) and math.isfinite(t_ep)):
         v_ff = t_ep = None  # v0 given: metrics from the start of slider descent

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+from chute import budget
 from chute.core import scaling
 from chute.core.constants import G0
 from chute.core.solve import IPMParameters, solve_ipm
@@ -88,8 +89,8 @@ def k_scaling_simulation(
     rho_2 = params_1.density if density_2 is None else check_positive("density2", density_2)
     kk_2 = params_1.k if k_2 is None else check_positive("k2", k_2)
     params_2 = replace(params_1, density=rho_2, k=kk_2)
-    s1 = solve_ipm(params_1, rtol=rtol, n_samples=2)
-    s2 = solve_ipm(params_2, rtol=rtol, n_samples=2)
+    s1 = solve_ipm(params_1, rtol=rtol, n_samples=2, deadline=budget.solve_deadline())
+    s2 = solve_ipm(params_2, rtol=rtol, n_samples=2, deadline=budget.solve_deadline())
     ar, tr = s2.a_max / s1.a_max, s2.t_max / s1.t_max
     a1 = s1.a_max / G0 if a_max_1_g is None else check_positive("a_max", a_max_1_g)
     t1 = s1.t_max if t_max_1 is None else check_positive("t_max", t_max_1)
@@ -192,7 +193,7 @@ def k_scaling_study(
         if not 0.0 < t1 <= 100.0:
             raise InputError("t_max", f"must be > 0 s and <= 100 s, got {t1:g} s")
     else:
-        s1 = solve_ipm(p1, n_samples=2)
+        s1 = solve_ipm(p1, n_samples=2, deadline=budget.solve_deadline())
         a1, t1, source = s1.a_max / G0, s1.t_max, "simulated design 1"
         if s1.accelerating_throughout:
             raise ModelError(

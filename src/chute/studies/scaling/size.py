@@ -20,6 +20,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from chute import budget
 from chute.core import scaling
 from chute.core.inputs import v0_from_early_pressurization
 from chute.core.ipm import terminal_speed
@@ -151,7 +152,9 @@ class SizeScalingPoint:
 
 
 def _solve(ref: ReferenceDeployment, opening: str, rtol: float) -> IPMSolution:
-    return solve_ipm(ref.parameters(opening), rtol=rtol, n_samples=2)
+    return solve_ipm(
+        ref.parameters(opening), rtol=rtol, n_samples=2, deadline=budget.solve_deadline()
+    )
 
 
 def size_scaling(
