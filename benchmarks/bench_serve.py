@@ -61,7 +61,7 @@ def main() -> None:
     from chute.web.designmap import design_grid
 
     load0 = os.getloadavg()[0]  # the machine is shared: a loaded one inflates every time
-    client = TestClient(create_app())
+    client = TestClient(create_app(), base_url="http://127.0.0.1")
     scen = {"altitude": "4000 ft", "v_ff": "176 ft/s", "t_ep": "1.18 s", "canopy": "Sabre 150"}
     weights = [f"{150 + 100 * i / args.n:.3f} lbf" for i in range(args.n)]
 

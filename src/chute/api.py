@@ -360,6 +360,8 @@ def _with_config(func: F) -> F:
     @functools.wraps(func)
     def merged(**kwargs: Any) -> Any:
         path = kwargs.get("config")
+        if path is not None and kwargs.get("_allow_files") is False:
+            raise InputError("config", "this server reads no files named in a request")
         if path is not None:
             from chute.studies.dispersion.inputs import config_keywords
 
@@ -408,6 +410,8 @@ def dispersion(
     scheduler: Any = None,
     scheduler_timeout: Any = "30 s",
     progress: Any = None,
+    _allow_files: bool = True,
+    _uploads: Any = None,
 ):
     """Monte Carlo of a scenario whose inputs may hold distributions: ``chute dispersion``.
 
@@ -436,6 +440,10 @@ def dispersion(
     scheduler_timeout : quantity  Time to connect to the scheduler [e.g. "30 s"].
     progress : bool or callable, optional  A progress bar on stderr (None: only when stderr is a
         terminal), or a function called with the samples of each finished chunk.
+    _allow_files : bool  Internal (``chute serve``): False refuses the forms that read a file
+        (``empirical(FILE, ...)``, ``flysight(FILE)``, ``config``) unless FILE is in
+        ``_uploads``.
+    _uploads : mapping of str to bytes, optional  Internal: the files of a request, by name.
 
     Returns
     -------
@@ -459,6 +467,8 @@ def dispersion(
         scheduler=scheduler,
         scheduler_timeout=scheduler_timeout,
         progress=progress,
+        allow_files=_allow_files,
+        uploads=_uploads,
     )
 
 

@@ -18,7 +18,7 @@ def test_to_dict_equals_the_web_answer():
 
     from chute.web.app import create_app
 
-    client = TestClient(create_app())
+    client = TestClient(create_app(), base_url="http://127.0.0.1")
     q = {**MAP, "n": "4", "altitude": "1000 m"}
     web = client.get("/api/map", params=q).json()
     assert json.loads(dumps(api.design_map(**q).to_dict())) == web

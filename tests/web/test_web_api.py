@@ -26,7 +26,7 @@ FS2 = Path(__file__).resolve().parents[1] / "data" / "flysight" / "ssscoring-fs2
 
 @pytest.fixture(scope="module")
 def client():
-    return TestClient(create_app())
+    return TestClient(create_app(), base_url="http://127.0.0.1")
 
 
 def cli(capsys, *argv):

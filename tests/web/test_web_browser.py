@@ -210,7 +210,11 @@ def test_bad_value_shows_the_message_beside_the_field(server, browser):
 
     from chute.web.app import create_app
 
-    api = TestClient(create_app()).get("/api/simulate", params={"weight": "heavy"}).json()
+    api = (
+        TestClient(create_app(), base_url="http://127.0.0.1")
+        .get("/api/simulate", params={"weight": "heavy"})
+        .json()
+    )
     assert msg == api["error"]["message"]
     browser.save_screenshot(str(ARTIFACTS / "explorer-error.png"))
     type_into(browser, "f-weight", "205")
@@ -262,7 +266,9 @@ def test_flysight_upload_shows_the_fit(server, browser):
         n: (f"{n.upper()}.CSV", (FS2 / f"{n.upper()}.CSV").read_bytes())
         for n in ("track", "sensor")
     }
-    api = TestClient(create_app()).post("/api/flysight", files=files, data={"weight": "190 lbf"})
+    api = TestClient(create_app(), base_url="http://127.0.0.1").post(
+        "/api/flysight", files=files, data={"weight": "190 lbf"}
+    )
     assert float(k_shown) == pytest.approx(api.json()["k"], rel=1e-12)
     table = browser.find_element(By.ID, "fs-table").text
     assert "t_ep" in table and "K" in table and "a_max measured" in table
@@ -298,7 +304,7 @@ def test_riser_load_upload_shows_the_fit(server, browser, tmp_path):
         what="the riser-load fit",
     )
     files = [("reference", ("ref.csv", ref.read_bytes())), ("predict", ("j1.csv", j1.read_bytes()))]
-    api = TestClient(create_app()).post("/api/fit", files=files).json()
+    api = TestClient(create_app(), base_url="http://127.0.0.1").post("/api/fit", files=files).json()
     assert float(k_shown) == pytest.approx(api["reference"]["k"], rel=1e-12)
     rows = browser.find_elements(By.CSS_SELECTOR, "#rl-table tr")
     assert len(rows) == 3  # header, reference, one prediction
@@ -320,7 +326,9 @@ def test_classical_methods_tab(server, browser):
 
     load(browser, server + "?tab=compare&weight=190%20lbf")
     browser.find_element("id", "f-n_fill").send_keys("6")
-    api = TestClient(create_app()).get("/api/compare", params={"weight": "190 lbf", "n_fill": "6"})
+    api = TestClient(create_app(), base_url="http://127.0.0.1").get(
+        "/api/compare", params={"weight": "190 lbf", "n_fill": "6"}
+    )
     pflanz = next(m for m in api.json()["methods"] if m["name"] == "pflanz")
     want = float(f"{pflanz['a_max_g']:.4g}")
     wait_for(
@@ -353,7 +361,11 @@ def test_dispersion_tab(server, browser):
         what="the dispersion",
     )
     q = {**PAGE_DEFAULTS, "weight": "normal(205 lbf, 15 lbf)", "n": "2000", "seed": "3"}
-    api = TestClient(create_app()).get("/api/dispersion", params=q).json()
+    api = (
+        TestClient(create_app(), base_url="http://127.0.0.1")
+        .get("/api/dispersion", params=q)
+        .json()
+    )
     assert float(p50) == pytest.approx(api["percentiles"]["a_max_g"]["50"], rel=1e-12)
     wait_for(
         lambda: browser.execute_script(

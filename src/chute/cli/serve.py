@@ -15,11 +15,28 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="start the local web explorer (http://127.0.0.1:8765/)",
         description="Serve chute's web explorer: the opening explorer, the design map with the "
         "scaling law, and the FlySight jump analysis, over the same library and JSON as the CLI. "
-        "Binds to 127.0.0.1 (this machine only) unless --host says otherwise.",
+        "Binds to 127.0.0.1 (this machine only) unless --host says otherwise; answers only "
+        "requests whose Host header names the bound host or a loopback name (see "
+        "docs/serve.md for the threat model).",
     )
     p.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
     p.add_argument("--port", type=int, default=8765, help="TCP port (default 8765; 0: any free)")
     p.add_argument("--open", action="store_true", help="open the page in the web browser")
+    p.add_argument(
+        "--allow-host",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="also answer requests whose Host header is NAME (repeatable; default: only the "
+        "bound host and 127.0.0.1, localhost, [::1])",
+    )
+    p.add_argument(
+        "--request-timeout",
+        default="30",
+        metavar="SECONDS",
+        help="deadline of a request: after it the request answers 504 and its work is "
+        "abandoned (default 30)",
+    )
     p.set_defaults(func=run_serve)
 
 
@@ -44,21 +61,48 @@ def bind(host: str, port: int) -> socket.socket:
 
 
 def run_serve(args: argparse.Namespace) -> int:
-    """Run ``chute serve`` until interrupted."""
+    """Run ``chute serve`` until SIGINT or SIGTERM (which stop it within ~2 s, the requests in
+    flight answered 503)."""
     import threading
     import webbrowser
 
     import uvicorn
 
     from chute.web.app import create_app
+    from chute.web.guard import Settings, seconds
 
+    timeout = seconds(args.request_timeout, "--request-timeout")
+    for name in args.allow_host:
+        if not name.strip() or any(c in name for c in "/ \t@"):
+            raise InputError("--allow-host", f"expected a host name, got {name!r}")
     sock = bind(args.host, args.port)
     host, port = sock.getsockname()[:2]
     shown = f"[{host}]" if ":" in host else host
     url = f"http://{shown}:{port}/"
+    settings = Settings(host=args.host, allow_hosts=tuple(args.allow_host), request_timeout=timeout)
+    app = create_app(settings, warm_up=True)
     print(f"chute serve: {url} (Ctrl-C stops)", flush=True)
     if args.open:
         threading.Timer(0.5, webbrowser.open, (url,)).start()
-    server = uvicorn.Server(uvicorn.Config(create_app(), log_level="warning"))
+    config = uvicorn.Config(app, log_level="warning", timeout_graceful_shutdown=1)
+    server = _server(config, app.state.pool)
     server.run(sockets=[sock])
+    import sys
+
+    print("chute serve: stopped", file=sys.stderr, flush=True)
     return 0
+
+
+def _server(config, pool):
+    """uvicorn's server whose SIGINT/SIGTERM first cancel the work in flight (each request
+    answers 503 at once) and do not re-raise the signal after the shutdown."""
+    import uvicorn
+
+    class Server(uvicorn.Server):
+        def handle_exit(self, sig, frame) -> None:
+            pool.stop()
+            if self.should_exit:
+                self.force_exit = True
+            self.should_exit = True
+
+    return Server(config)

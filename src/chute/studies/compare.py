@@ -559,14 +559,22 @@ def _options(
     if onset is None:
         raise InputError("onset_filter", "must be a frequency, e.g. '3 Hz', got None")
     return dict(
-        n_fill=num(n_fill, "n_fill"),
-        j=num(j, "j"),
-        c_x=num(c_x, "c_x"),
+        n_fill=_at_most(num(n_fill, "n_fill"), "n_fill", 1e3, "Knacke's n are ~4-15"),
+        j=_at_most(num(j, "j"), "j", 100.0, "j is 1-6 (ram-air 2)"),
+        c_x=_at_most(num(c_x, "c_x"), "c_x", 100.0, "Knacke's C_x are ~0.5-2"),
         fill_fraction=ff,
         onset_filter_hz=onset,
         limit_opening_time=qty(limit_opening_time, "limit_opening_time", "time"),
         limit_altitude_loss=qty(limit_altitude_loss, "limit_altitude_loss", "length"),
     )
+
+
+def _at_most(value: float | None, name: str, high: float, why: str) -> float | None:
+    """``value`` if it is at most ``high`` (a classical constant far outside its tables makes
+    the method's numbers overflow to null), else InputError naming ``name``."""
+    if value is not None and value > high:
+        raise InputError(name, f"must be <= {high:g}, got {value:g} ({why})")
+    return value
 
 
 def _measured(inputs, riser, flysight, sensor, payload_mass, opts) -> MeasuredOpening | None:

@@ -51,6 +51,15 @@ def _axis(name: Any, value: Any, which: str) -> tuple[str, float, float]:
     return name, lo, hi
 
 
+def _in_envelope(name: str, lo: float, hi: float, which: str) -> None:
+    """The map honours the envelope, as a single solve does: InputError naming the range."""
+    from chute import envelope
+
+    if name in envelope.ENVELOPE:
+        for bound in (lo, hi):
+            envelope.check(name, bound, f"{which}_range")
+
+
 def _grid_n(value: Any) -> int:
     try:
         n = int(value)
@@ -213,6 +222,8 @@ def design_map(
         raise InputError("y", f"must differ from x ({x_name!r})")
     if {x_name, y_name} & {"altitude"} and {x_name, y_name} & {"density"}:
         raise InputError("y", "altitude and density both set the air density: choose one")
+    _in_envelope(x_name, x_lo, x_hi, "x")
+    _in_envelope(y_name, y_lo, y_hi, "y")
     n = _grid_n(n)
     inputs = resolve_inputs(**scenario)
     d_t = 0.0
@@ -251,12 +262,14 @@ class ScalingView:
     r_p : ndarray  R_p [-] (1 to 1e6, log-spaced).
     a_max_g_eq11, a_max_g_exact : ndarray  Eq. 11 and the IPM solved with K varied [g].
     design : dict  The design's R_p, Z0, Sigma_f/Sigma0, a_max/g and Eq. 11's a_max/g.
+    warnings : tuple of str  The design's warnings (those of ``/api/simulate``: unusual inputs).
     """
 
     r_p: np.ndarray = field(repr=False)
     a_max_g_eq11: np.ndarray = field(repr=False)
     a_max_g_exact: np.ndarray = field(repr=False)
     design: dict
+    warnings: tuple[str, ...] = ()
 
     def to_dict(self) -> dict:
         """The JSON of the web page's ``/api/scaling``."""
@@ -273,6 +286,7 @@ class ScalingView:
                 "description": EQ11_A_MAX.description,
             },
             "design": dict(self.design),
+            "warnings": list(self.warnings),
         }
 
     def to_frame(self):
@@ -313,4 +327,4 @@ def scaling_view(n: int = 61, **scenario: Any) -> ScalingView:
         "a_max_g": s.a_max_g,
         "a_max_g_eq11": float(EQ11_A_MAX(s.r_p)),
     }
-    return ScalingView(r_p, EQ11_A_MAX(r_p), res.a_max_g, design)
+    return ScalingView(r_p, EQ11_A_MAX(r_p), res.a_max_g, design, tuple(sim.warnings))

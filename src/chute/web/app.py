@@ -3,11 +3,18 @@
 Each tab is one module of :data:`TABS` exposing ``ROUTES`` (Starlette routes); its page part is
 ``static/js/tabs/<name>.js``. A bad input answers 400 ``{"error": {"field", "message"}}`` with the
 CLI's message; a model that cannot reach its end state answers 422 the same way.
+
+Every route runs through :mod:`chute.web.guard` (Host check, query checks, a bounded work pool
+off the event loop, a deadline per request, cancellation at shutdown); the tabs' work is done
+once at start in the background (:mod:`chute.web.warmup`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib
+import logging
+import sys
 from pathlib import Path
 
 from starlette.applications import Starlette
@@ -17,7 +24,10 @@ from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
 
 from chute.errors import ChuteError, InputError
+from chute.web.guard import HostAndQueryGuard, Settings, WorkPool, guarded
 from chute.web.http import error_response, json_response
+
+log = logging.getLogger("chute.serve")
 
 STATIC = Path(__file__).with_name("static")
 
@@ -57,17 +67,53 @@ def limit_blas_threads() -> None:
     threadpool_limits(limits=1, user_api="blas")
 
 
-def create_app() -> Starlette:
+def _log_line(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
+def create_app(settings: Settings | None = None, warm_up: bool = False) -> Starlette:
     """Build the app: ``GET /`` the page, ``/static`` its files, ``/api/...`` the tabs' routes.
 
-    Limits this process to one BLAS thread (:func:`limit_blas_threads`).
+    Parameters
+    ----------
+    settings : chute.web.guard.Settings, optional  Limits (default: loopback, 30 s deadline).
+    warm_up : bool  Do each tab's work once at start in a background thread
+        (:mod:`chute.web.warmup`; ``chute serve`` does), logging when ready.
+
+    Limits this process to one BLAS thread (:func:`limit_blas_threads`). The pool is
+    ``app.state.pool`` (:class:`chute.web.guard.WorkPool`); ``pool.stop()`` cancels the work
+    in flight, answering 503 to each request.
     """
+    import asyncio
+
     limit_blas_threads()
+    settings = settings or Settings()
+    pool = WorkPool(settings)
     routes = [Route("/", _index), Route("/favicon.ico", _favicon)]
     for name in TABS:
-        routes += importlib.import_module(name).ROUTES
+        for r in importlib.import_module(name).ROUTES:
+            methods = sorted(set(r.methods or ()) - {"HEAD"}) or None
+            routes.append(Route(r.path, guarded(r.endpoint, pool), methods=methods))
     routes.append(Mount("/static", StaticFiles(directory=STATIC), name="static"))
-    return Starlette(
+
+    @contextlib.asynccontextmanager
+    async def lifespan(app):
+        pool.stopping = asyncio.Event()
+        pool.loop = asyncio.get_running_loop()
+        if warm_up:
+            from chute.web import warmup
+
+            warmup.start(_log_line, pool.cancelled)
+        try:
+            yield
+        finally:
+            pool.stop()
+
+    app = Starlette(
         routes=routes,
         exception_handlers={InputError: _input_error, ChuteError: _model_error},
+        lifespan=lifespan,
     )
+    app.state.pool = pool
+    app.add_middleware(HostAndQueryGuard, settings=settings)
+    return app

@@ -8,12 +8,18 @@ Routes
 ``GET /api/dispersion/view?...`` -> ``{"result": <that object>, "plot_png": <data URI>}``, the
     CLI's ``--plot`` figure (histogram, exceedance, sensitivity).
 
+``POST /api/dispersion`` (and ``/view``) take the same fields as a multipart form, with the
+files that ``empirical(NAME, COLUMN)`` and ``flysight(NAME)`` name as ``file`` parts (NAME is the
+uploaded file's name): a request never reads the server's files (a GET naming a file is refused
+with 400 naming the field).
+
 Sample counts are capped (:data:`MAX_SAMPLES`) so that one request cannot hold the server.
 """
 
 from __future__ import annotations
 
 import base64
+import re
 import tempfile
 from pathlib import Path
 
@@ -50,7 +56,12 @@ def _integer(name: str, text: str) -> int:
 
 def dispersion(request: Request):
     """:func:`chute.api.dispersion` of a query (no progress bar, no Dask)."""
-    q = request.query_params
+    return dispersion_of(request.query_params)
+
+
+def dispersion_of(q, uploads: dict[str, bytes] | None = None):
+    """:func:`chute.api.dispersion` of query or form fields ``q`` (``get``, ``getlist``); the
+    distribution forms that name a file read only ``uploads`` (never the server's disk)."""
     check_known(q, SCENARIO_FIELDS + DISPERSION_FIELDS)
     kwargs: dict = {k: q[k] for k in SCENARIO_FIELDS if k in q and q[k].strip()}
     for name in ("n", "seed", "sensitivity_n"):
@@ -65,7 +76,39 @@ def dispersion(request: Request):
         kwargs["rank_correlation"] = rc
     if q.get("no_altitude_loss", "").lower() in ("1", "true", "yes"):
         kwargs["altitude_loss"] = False
-    return api.dispersion(**kwargs, progress=False)
+    # chunks of 2^15 samples: the request deadline (chute.budget) is checked between them
+    return api.dispersion(
+        **kwargs, progress=False, chunk_size=1 << 15, _allow_files=False, _uploads=uploads or {}
+    )
+
+
+class _Form(dict):
+    """Form fields with the query's ``getlist``."""
+
+    def getlist(self, name: str) -> list[str]:
+        return [self[name]] if name in self else []
+
+
+async def _posted(request: Request):
+    """The multipart form of ``POST /api/dispersion``: fields as the query's, files by name."""
+    from chute.web.jump import read_form
+
+    files, fields = await read_form(request, "file")
+    uploads: dict[str, bytes] = {}
+    for name, items in files.items():
+        if name != "file":
+            raise InputError(name, "send the sample files as 'file' parts")
+        for filename, data in items:
+            uploads[re.split(r"[\\/]", filename)[-1]] = data
+    return dispersion_of(_Form(fields), uploads)
+
+
+async def api_dispersion_post(request: Request) -> Response:
+    return json_response((await _posted(request)).to_dict())
+
+
+async def api_dispersion_view_post(request: Request) -> Response:
+    return _view(await _posted(request))
 
 
 def api_dispersion(request: Request) -> Response:
@@ -73,7 +116,10 @@ def api_dispersion(request: Request) -> Response:
 
 
 def api_dispersion_view(request: Request) -> Response:
-    res = dispersion(request)
+    return _view(dispersion(request))
+
+
+def _view(res) -> Response:
     with tempfile.TemporaryDirectory(prefix="chute-serve-") as tmp:
         image = Path(tmp) / "dispersion.png"
         res.save_figure(image)
@@ -83,6 +129,8 @@ def api_dispersion_view(request: Request) -> Response:
 
 
 ROUTES = [
-    Route("/api/dispersion", api_dispersion),
-    Route("/api/dispersion/view", api_dispersion_view),
+    Route("/api/dispersion", api_dispersion, methods=["GET"]),
+    Route("/api/dispersion", api_dispersion_post, methods=["POST"]),
+    Route("/api/dispersion/view", api_dispersion_view, methods=["GET"]),
+    Route("/api/dispersion/view", api_dispersion_view_post, methods=["POST"]),
 ]

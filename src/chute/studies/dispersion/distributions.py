@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -146,7 +147,14 @@ def looks_like_distribution(value: Any) -> bool:
     return isinstance(value, str) and _CALL.match(value) is not None
 
 
-def parse_distribution(text: str, field: str, parse_value) -> Distribution:
+def parse_distribution(
+    text: str,
+    field: str,
+    parse_value,
+    *,
+    allow_files: bool = True,
+    uploads: Mapping[str, bytes] | None = None,
+) -> Distribution:
     """Parse a distribution string into SI (see the module docstring).
 
     Parameters
@@ -155,6 +163,11 @@ def parse_distribution(text: str, field: str, parse_value) -> Distribution:
     field : str  The input it came from (``weight``), named in every error.
     parse_value : callable  ``(value, field) -> float [SI]``: the option's own quantity parser
         (refuses a missing unit or a wrong dimension).
+    allow_files : bool  Whether ``empirical(FILE, ...)`` and ``flysight(FILE)`` may read FILE
+        from the filesystem (the CLI and the library: True; ``chute serve``: False, a request
+        must not reach the server's files).
+    uploads : mapping of str to bytes, optional  Files sent with the request, by name: with
+        ``allow_files=False``, FILE must be one of them (read from memory).
 
     Raises
     ------
@@ -212,9 +225,11 @@ def parse_distribution(text: str, field: str, parse_value) -> Distribution:
     else:
         params = ()
         if kind == "flysight":
-            raw = _flysight_k(positional[0], field)
+            source = _source(positional[0], field, allow_files, uploads)
+            raw = _flysight_k(positional[0], field, source)
         else:
-            raw = _column(positional, field, parse_value)
+            source = _source(positional[0], field, allow_files, uploads)
+            raw = _column(positional, field, parse_value, source)
         raw = raw[(raw >= lo) & (raw <= hi)]
         if raw.size < 2:
             raise InputError(
@@ -245,21 +260,39 @@ def _dimensionless(text: str, field: str) -> float:
     return parse_dimensionless(text, field)
 
 
-def _column(positional: list[str], field: str, parse_value) -> np.ndarray:
+def _source(name: str, field: str, allow_files: bool, uploads) -> bytes | None:
+    """None: read the file ``name`` from disk; bytes: the uploaded file of that name."""
+    if allow_files:
+        return None
+    key = name.strip("'\"")
+    if uploads and key in uploads:
+        return uploads[key]
+    raise InputError(
+        field,
+        "this server reads no files named in a request: send the file with the form (POST "
+        "multipart/form-data, the uploaded file's name in empirical(NAME, COLUMN) or "
+        "flysight(NAME)), or use the CLI",
+    )
+
+
+def _column(positional: list[str], field: str, parse_value, source=None) -> np.ndarray:
+    import io
+
     path, column = positional[0].strip("'\""), positional[1].strip("'\"")
     p = Path(path)
-    if not p.is_file():
+    if source is None and not p.is_file():
         raise InputError(field, f"empirical sample file {path!r} not found")
+    where = p if source is None else io.BytesIO(source)
     try:
         if p.suffix.lower() in (".parquet", ".pq"):
             import pyarrow.parquet as pq
 
-            table = pq.read_table(p)
+            table = pq.read_table(where)
             names = table.column_names
         else:
             import pandas as pd
 
-            frame = pd.read_csv(p)
+            frame = pd.read_csv(where)
             names = list(frame.columns)
     except Exception as exc:
         raise InputError(field, f"cannot read {path!r}: {exc}") from None
@@ -286,12 +319,12 @@ def _column(positional: list[str], field: str, parse_value) -> np.ndarray:
     return values * scale
 
 
-def _flysight_k(path: str, field: str) -> np.ndarray:
+def _flysight_k(path: str, field: str, source: bytes | None = None) -> np.ndarray:
     import json
 
     p = Path(path.strip("'\""))
     try:
-        data = json.loads(p.read_text())
+        data = json.loads(p.read_text() if source is None else source.decode("utf-8"))
     except FileNotFoundError:
         raise InputError(field, f"flysight JSON {str(p)!r} not found") from None
     except (OSError, ValueError) as exc:

@@ -78,6 +78,7 @@ def human_values(spec, n: int) -> tuple[dict[str, np.ndarray], int]:
     out = {k: np.full(n, np.nan) for k in HUMAN_KEYS}
     failed = 0
     for i in range(n):
+        budget.check()  # the caller's deadline (chute serve's request), if any
         try:
             d = sample_metrics(x, i).to_dict()
         except (InputError, ModelError):

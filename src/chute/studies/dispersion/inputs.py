@@ -78,11 +78,16 @@ def parse_acceleration_g(value: Any, field: str) -> float:
     g = float(q.to("m/s^2").magnitude) / G0
     if not math.isfinite(g):
         raise InputError(field, f"must be finite, got {value!r}")
+    if not g > 0.0:
+        raise InputError(field, f"a limit on a_max must be > 0 g, got {value!r}")
     return g
 
 
-def split_scenario(scenario: dict[str, Any]):
-    """(fixed keywords for resolve_inputs with medians substituted, {name: Distribution})."""
+def split_scenario(scenario: dict[str, Any], allow_files: bool = True, uploads=None):
+    """(fixed keywords for resolve_inputs with medians substituted, {name: Distribution}).
+
+    ``allow_files``, ``uploads``: as for
+    :func:`~chute.studies.dispersion.distributions.parse_distribution`."""
     fixed, dists = {}, {}
     for name, value in scenario.items():
         if value is None:
@@ -90,7 +95,9 @@ def split_scenario(scenario: dict[str, Any]):
         if looks_like_distribution(value):
             if name not in INPUTS:
                 raise InputError(name, "cannot hold a distribution")
-            d = parse_distribution(value, name, value_parser(name))
+            d = parse_distribution(
+                value, name, value_parser(name), allow_files=allow_files, uploads=uploads
+            )
             dists[name] = d
             fixed[name] = si_text(name, d.median())
         else:
@@ -157,6 +164,8 @@ def spec_from_scenario(
     rank_correlation=None,
     percentiles=None,
     altitude_loss: bool = True,
+    allow_files: bool = True,
+    uploads=None,
 ):
     """A :class:`~chute.studies.dispersion.run.DispersionSpec` from scenario strings.
 
@@ -168,8 +177,11 @@ def spec_from_scenario(
     rank_correlation : list of 'A,B=RHO' or dict, optional  Spearman rank correlations.
     percentiles : tuple of float, optional  Percentiles reported (default 50, 90, 99, 99.9).
     altitude_loss : bool  Compute the altitude lost during the opening (default True).
+    allow_files, uploads : as for
+        :func:`~chute.studies.dispersion.distributions.parse_distribution` (the server: no
+        files from disk, only the uploaded ones).
     """
-    fixed, dists = split_scenario(scenario)
+    fixed, dists = split_scenario(scenario, allow_files, uploads)
     nominal = resolve_nominal(fixed)
     kw = {} if percentiles is None else {"percentiles": tuple(percentiles)}
     kw["altitude_loss"] = altitude_loss

@@ -235,7 +235,10 @@ def run_dispersion(
         chunks = (chunk_task(spec, a, b) for a, b in chunk_bounds(spec.n, chunk_size))
     else:
         chunks = iter_chunks(spec, chunk_size, scheduler, timeout=timeout, task=chunk_task)
+    from chute import budget
+
     for cs in chunks:
+        budget.check()  # a deadline of the caller (chute serve's request): stop between chunks
         acc.add(cs)
         if progress is not None:
             progress(cs.n)
@@ -326,19 +329,26 @@ def sensitivity(spec: DispersionSpec, n: int, parallel: bool = True) -> dict[str
     rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(2,)))
 
     def model(u):
+        from chute import budget
         from chute.studies.dispersion.kernel import disperse
         from chute.studies.dispersion.samples import kernel_args
 
-        res = disperse(
-            u,
-            kernel_args(spec),
-            with_distance=False,
-            limits_g=(),
-            exponents=EXPONENTS,
-            keep_values=True,
-            parallel=parallel,
-        )
-        return np.where(res.status == 0, res.values[0], np.nan)
+        args = kernel_args(spec)
+        out = []
+        step = 1 << 16  # in pieces: the caller's deadline (chute.budget) is checked between them
+        for a in range(0, max(u.shape[1], 1), step):
+            budget.check()
+            res = disperse(
+                np.ascontiguousarray(u[:, a : a + step]),
+                args,
+                with_distance=False,
+                limits_g=(),
+                exponents=EXPONENTS,
+                keep_values=True,
+                parallel=parallel,
+            )
+            out.append(np.where(res.status == 0, res.values[0], np.nan))
+        return np.concatenate(out) if out else np.empty(0)
 
     s = sobol_indices(model, len(spec.dists), int(n), rng)
     return {
@@ -361,6 +371,8 @@ def dispersion_study(
     scheduler: Any = None,
     scheduler_timeout: Any = "30 s",
     progress: bool | Callable[[int], None] | None = None,
+    allow_files: bool = True,
+    uploads=None,
 ) -> DispersionResult:
     """A dispersion study from quantities with units and distribution strings (the inputs of
     ``chute.api.dispersion``; errors name those keywords).
@@ -380,6 +392,9 @@ def dispersion_study(
     scheduler_timeout : quantity  Time to connect to the scheduler [e.g. "30 s"].
     progress : bool or callable, optional  A progress bar on stderr (None: when it is a
         terminal), or a function called with the samples of each finished chunk.
+    allow_files : bool  Whether ``empirical(FILE, ...)`` / ``flysight(FILE)`` may read files.
+    uploads : mapping of str to bytes, optional  Uploaded files by name (with ``allow_files``
+        False, the only sources those forms may name).
     """
     import sys
 
@@ -396,6 +411,8 @@ def dispersion_study(
         limits=limits,
         rank_correlation=rank_correlation,
         altitude_loss=bool(altitude_loss),
+        allow_files=allow_files,
+        uploads=uploads,
     )
     chunk = _count(chunk_size, "chunk_size") or DEFAULT_CHUNK  # 0: the default, as ever
     if chunk < 1:

@@ -1,0 +1,438 @@
+"""What keeps ``chute serve`` safe to leave running: the Host check, request limits, a bounded
+work pool off the event loop, a deadline per request, and cancellation at shutdown.
+
+- :class:`HostAndQueryGuard` (ASGI middleware, every request): the ``Host`` header must name
+  the bound host or a loopback name (``127.0.0.1``, ``localhost``, ``[::1]``) or one given with
+  ``--allow-host``, else 400 (a DNS-rebinding page cannot read the answers); a query parameter
+  may not repeat (400 naming it, except those listed in :data:`REPEATABLE`), and no value may
+  hold a NUL, a byte-order mark or another control character; at most
+  :attr:`Settings.max_params` parameters and :attr:`Settings.max_query_bytes` bytes of query.
+- :func:`guarded` wraps every route's endpoint: the work runs in a :class:`WorkPool` (two
+  lanes of worker threads, ``light`` for single solves and ``heavy`` for maps, dispersion and
+  uploads), with a queue limit answering 503 JSON with ``Retry-After`` when full; a deadline
+  (:attr:`Settings.request_timeout`) after which the request answers 504 JSON and its work is
+  abandoned (:mod:`chute.budget` stops the solves and the dispersion chunks in the worker); at
+  shutdown every request in flight answers 503 JSON and its work is cancelled the same way.
+  A multipart upload is read on the event loop (bounded in bytes, at most
+  :attr:`Settings.max_uploads` at once) and parsed in the worker, with its part count and the
+  size of its text fields bounded.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import concurrent.futures
+import contextvars
+import logging
+import math
+import re
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from starlette.requests import Request
+from starlette.responses import Response
+
+from chute import budget
+from chute.errors import ChuteError, InputError
+from chute.web.http import json_response
+
+log = logging.getLogger("chute.serve")
+
+#: names every server answers to, whatever its --host (loopback)
+LOOPBACK_NAMES: tuple[str, ...] = ("127.0.0.1", "localhost", "[::1]")
+#: query parameters that may repeat, per route path
+REPEATABLE: dict[str, frozenset[str]] = {
+    "/api/dispersion": frozenset({"limit", "rank_correlation"}),
+    "/api/dispersion/view": frozenset({"limit", "rank_correlation"}),
+}
+#: routes whose work runs in the ``heavy`` lane (the rest: ``light``)
+HEAVY_PREFIXES: tuple[str, ...] = (
+    "/api/map",
+    "/api/scaling",
+    "/api/dispersion",
+    "/api/flysight",
+    "/api/fit",
+)
+_BAD_CHARS = re.compile(r"[\x00-\x08\x0b-\x1f\x7f\ufeff\ufffe]")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Limits of one ``chute serve``.
+
+    Attributes
+    ----------
+    host : str  The bound host (allowed in the Host header unless it is a wildcard address).
+    allow_hosts : tuple of str  More names allowed in the Host header (``--allow-host``).
+    request_timeout : float  Deadline of a request [s]; then 504 and the work is abandoned.
+    light_workers, heavy_workers : int  Worker threads of each lane.
+    queue : int  Requests that may wait per lane beyond its workers; more answer 503.
+    max_uploads : int  Uploads read at once; more answer 503.
+    max_upload_bytes : int  Largest request body [bytes].
+    max_parts : int  Largest number of parts of a multipart form.
+    max_field_bytes : int  Largest text field of a form or value of a query [bytes].
+    max_params : int  Largest number of query parameters.
+    max_query_bytes : int  Longest query string [bytes].
+    """
+
+    host: str = "127.0.0.1"
+    allow_hosts: tuple[str, ...] = ()
+    request_timeout: float = 30.0
+    light_workers: int = 2
+    heavy_workers: int = 2
+    queue: int = 16
+    max_uploads: int = 2
+    max_upload_bytes: int = 20 * 1024 * 1024
+    max_parts: int = 64
+    max_field_bytes: int = 16 * 1024
+    max_params: int = 64
+    max_query_bytes: int = 16 * 1024
+
+    def allowed_hosts(self) -> frozenset[str]:
+        """Lower-case names (``[..]`` around IPv6) accepted in the Host header."""
+        names = set(LOOPBACK_NAMES)
+        own = self.host.strip("[]").lower()
+        if own not in ("0.0.0.0", "::", ""):
+            names.add(f"[{own}]" if ":" in own else own)
+        for h in self.allow_hosts:
+            h = h.strip().lower()
+            names.add(f"[{h.strip('[]')}]" if ":" in h.strip("[]") else h)
+        return frozenset(names)
+
+
+class Busy(Exception):
+    """The lane's queue is full (503 with Retry-After)."""
+
+
+class ShuttingDown(Exception):
+    """The server is stopping (503)."""
+
+
+class DeadlinePassed(Exception):
+    """The request's deadline passed (504)."""
+
+
+@dataclass
+class _Lane:
+    executor: concurrent.futures.ThreadPoolExecutor
+    slots: int
+    pending: int = 0
+    lock: threading.Lock = field(default_factory=threading.Lock)
+
+    def take(self) -> bool:
+        with self.lock:
+            if self.pending >= self.slots:
+                return False
+            self.pending += 1
+            return True
+
+    def release(self, _=None) -> None:
+        with self.lock:
+            self.pending -= 1
+
+
+@dataclass
+class WorkPool:
+    """Two lanes of worker threads with bounded queues, and the server's stop switch."""
+
+    settings: Settings
+    lanes: dict[str, _Lane] = field(default_factory=dict)
+    cancelled: threading.Event = field(default_factory=threading.Event)
+    stopping: asyncio.Event | None = None
+    loop: asyncio.AbstractEventLoop | None = None
+    uploads: int = 0
+
+    def __post_init__(self) -> None:
+        s = self.settings
+        for name, workers in (("light", s.light_workers), ("heavy", s.heavy_workers)):
+            ex = concurrent.futures.ThreadPoolExecutor(workers, thread_name_prefix=f"chute-{name}")
+            self.lanes[name] = _Lane(ex, workers + s.queue)
+
+    async def run(self, lane: str, fn: Callable[[], Any], seconds_left: float) -> Any:
+        """``fn()`` in a worker of ``lane`` under the deadline ``seconds_left`` from now."""
+        if self.cancelled.is_set():
+            raise ShuttingDown
+        ln = self.lanes[lane]
+        if not ln.take():
+            raise Busy
+        ctx = contextvars.copy_context()
+
+        def work():
+            with budget.limit(seconds_left, cancelled=self.cancelled):
+                budget.check()  # waited too long in the queue: do not start
+                return fn()
+
+        try:
+            cf = ln.executor.submit(ctx.run, work)
+        except RuntimeError:  # executor shut down
+            ln.release()
+            raise ShuttingDown from None
+        cf.add_done_callback(ln.release)  # when the thread is done, not when the request is
+        return await asyncio.wrap_future(cf)
+
+    def stop(self) -> None:
+        """Cancel the work in flight and answer 503 to every request (thread- and signal-safe)."""
+        self.cancelled.set()
+        if self.loop is not None and self.stopping is not None and not self.loop.is_closed():
+            self.loop.call_soon_threadsafe(self.stopping.set)
+        for ln in self.lanes.values():
+            ln.executor.shutdown(wait=False, cancel_futures=True)
+
+
+def error_json(status: int, message: str, field: str | None = None, **headers: str) -> Response:
+    """``{"error": {"field", "message"}}`` with ``status``."""
+    r = json_response({"error": {"field": field, "message": message}}, status)
+    r.headers.update(headers)
+    return r
+
+
+class HostAndQueryGuard:
+    """ASGI middleware: the Host check and the query checks (see the module docstring)."""
+
+    def __init__(self, app, settings: Settings) -> None:
+        self.app = app
+        self.settings = settings
+        self.hosts = settings.allowed_hosts()
+
+    async def __call__(self, scope, receive, send) -> None:
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        refusal = self._refusal(scope)
+        if refusal is not None:
+            return await refusal(scope, receive, send)
+        return await self.app(scope, receive, send)
+
+    def _refusal(self, scope) -> Response | None:
+        host = None
+        for k, v in scope.get("headers", ()):
+            if k == b"host":
+                if host is not None:
+                    return error_json(400, "more than one Host header", "host")
+                host = v.decode("latin-1")
+        if host is None:
+            return error_json(400, "a Host header is required", "host")
+        name = host.strip().lower()
+        name = name.rsplit(":", 1)[0] if re.search(r":\d+$", name) else name
+        if name not in self.hosts:
+            return error_json(
+                400,
+                f"host {name[:80]!r} is not served here (a DNS-rebinding guard); this server "
+                f"answers to {sorted(self.hosts)}: start it with --allow-host NAME for another",
+                "host",
+            )
+        raw = scope.get("query_string", b"")
+        if len(raw) > self.settings.max_query_bytes:
+            return error_json(
+                400, f"query longer than {self.settings.max_query_bytes} bytes", "query"
+            )
+        try:
+            return self._check_query(scope["path"], raw)
+        except InputError as exc:
+            return error_json(400, exc.message, exc.field)
+
+    def _check_query(self, path: str, raw: bytes) -> None:
+        from urllib.parse import parse_qsl
+
+        if not raw:
+            return None
+        try:
+            text = raw.decode("ascii")
+            pairs = parse_qsl(text, keep_blank_values=True, errors="strict")
+        except (UnicodeDecodeError, ValueError):
+            raise InputError("query", "the query is not valid percent-encoded UTF-8") from None
+        if len(pairs) > self.settings.max_params:
+            raise InputError("query", f"more than {self.settings.max_params} parameters")
+        seen: set[str] = set()
+        repeatable = REPEATABLE.get(path, frozenset())
+        for name, value in pairs:
+            check_text(name, value, self.settings.max_field_bytes)
+            if _BAD_CHARS.search(name):
+                raise InputError("query", "a parameter name holds a control character")
+            if name in seen and name not in repeatable:
+                raise InputError(name, "given more than once; give it once")
+            seen.add(name)
+        return None
+
+
+def check_text(name: str, value: str, max_bytes: int) -> None:
+    """Refuse a form or query value holding a NUL, a byte-order mark or a control character,
+    or longer than ``max_bytes``."""
+    if len(value) > max_bytes:
+        raise InputError(name, f"value longer than {max_bytes} bytes")
+    m = _BAD_CHARS.search(value)
+    if m:
+        what = {"\x00": "a NUL byte", "\ufeff": "a byte-order mark"}.get(m.group(), "")
+        raise InputError(name, f"the value holds {what or f'the control character {m.group()!r}'}")
+
+
+def _lane(path: str) -> str:
+    return "heavy" if path.startswith(HEAVY_PREFIXES) else "light"
+
+
+def guarded(endpoint: Callable, pool: WorkPool) -> Callable:
+    """The endpoint run in the pool under the request's deadline (see the module docstring)."""
+    is_async = asyncio.iscoroutinefunction(endpoint)
+
+    async def wrapper(request: Request) -> Response:
+        s = pool.settings
+        start = time.monotonic()
+        lane = _lane(request.url.path)
+        body_task = None
+        try:
+            if is_async:  # an upload: read the body here (bounded), parse and analyse there
+                body_task = _read_upload(request, pool)
+                body = await asyncio.wait_for(body_task, s.request_timeout)
+                fn = _async_in_thread(endpoint, request, body, s)
+            else:
+
+                def fn():
+                    return endpoint(request)
+
+            left = s.request_timeout - (time.monotonic() - start)
+            work = asyncio.ensure_future(pool.run(lane, fn, left))
+            return await _until_done(work, left, pool)
+        except Busy:
+            return error_json(
+                503, "the server is busy: try again in a moment", None, **{"Retry-After": "2"}
+            )
+        except ShuttingDown:
+            return error_json(503, "the server is shutting down; the request was cancelled")
+        except (DeadlinePassed, TimeoutError, budget.Expired) as exc:
+            if pool.cancelled.is_set():
+                return error_json(503, "the server is shutting down; the request was cancelled")
+            why = "" if not isinstance(exc, budget.Expired) else f" ({exc})"
+            return error_json(
+                504,
+                f"the request took longer than {s.request_timeout:g} s (the server's "
+                f"--request-timeout) and was abandoned{why}",
+            )
+        except _TooLarge as exc:
+            return error_json(413, str(exc), exc.field)
+        except ChuteError:
+            raise  # the app's handlers: 400 for InputError, 422 for ModelError
+        except Exception as exc:  # a bug: one line in the log, JSON to the client, no traceback
+            log.error("internal error on %s: %s: %s", request.url.path, type(exc).__name__, exc)
+            return error_json(500, f"internal error ({type(exc).__name__}); see the server log")
+
+    wrapper.__name__ = getattr(endpoint, "__name__", "endpoint")
+    wrapper.__doc__ = endpoint.__doc__
+    return wrapper
+
+
+async def _until_done(work: asyncio.Future, left: float, pool: WorkPool):
+    """The work's result, or DeadlinePassed / ShuttingDown, whichever comes first."""
+    stopping = pool.stopping
+    waits = {work}
+    stop_wait = None
+    if stopping is not None:
+        stop_wait = asyncio.ensure_future(stopping.wait())
+        waits.add(stop_wait)
+    try:
+        done, _ = await asyncio.wait(waits, timeout=max(left, 0.0), return_when="FIRST_COMPLETED")
+    finally:
+        if stop_wait is not None:
+            stop_wait.cancel()
+    if work in done:
+        return work.result()
+    work.cancel()  # the worker stops at its next budget check (chute.budget)
+    work.add_done_callback(_swallow)
+    if stop_wait is not None and stop_wait in done:
+        raise ShuttingDown
+    raise DeadlinePassed
+
+
+def _swallow(fut: asyncio.Future) -> None:
+    if not fut.cancelled():
+        fut.exception()  # retrieve it: no "exception was never retrieved" in the log
+
+
+class _TooLarge(Exception):
+    def __init__(self, message: str, field: str | None = None) -> None:
+        super().__init__(message)
+        self.field = field
+
+
+async def _read_upload(request: Request, pool: WorkPool) -> bytes:
+    s = pool.settings
+    if pool.uploads >= s.max_uploads:
+        raise Busy
+    size = request.headers.get("content-length")
+    mb = s.max_upload_bytes / 2**20
+    if size is not None:
+        try:
+            declared = int(size)
+        except ValueError:
+            raise _TooLarge("bad Content-Length", "content-length") from None
+        if declared > s.max_upload_bytes:
+            raise _TooLarge(f"upload larger than {mb:g} MB")
+    pool.uploads += 1
+    try:
+        body = bytearray()
+        async for chunk in request.stream():
+            body += chunk
+            if len(body) > s.max_upload_bytes:
+                raise _TooLarge(f"upload larger than {mb:g} MB")
+        return bytes(body)
+    finally:
+        pool.uploads -= 1
+
+
+def check_multipart(content_type: str, body: bytes, s: Settings) -> None:
+    """Refuse a multipart form with too many parts, or a text field too long or holding a NUL
+    or a byte-order mark (the files themselves are the parsers' business)."""
+    m = re.search(r'boundary="?([^";]+)"?', content_type)
+    if not content_type.startswith("multipart/form-data") or m is None:
+        return None  # the endpoint says what it expects
+    delim = b"--" + m.group(1).encode("latin-1")
+    if body.count(delim) - 1 > s.max_parts:
+        raise InputError("form", f"more than {s.max_parts} parts in the form")
+    for part in body.split(delim)[1:]:
+        head, sep, value = part.partition(b"\r\n\r\n")
+        if not sep:
+            continue
+        head_text = head.decode("latin-1")
+        if "filename=" in head_text:
+            continue
+        nm = re.search(r'name="([^"]*)"', head_text)
+        name = nm.group(1) if nm else "form"
+        value = value[:-2] if value.endswith(b"\r\n") else value
+        if value.startswith(b"\xef\xbb\xbf"):
+            raise InputError(name, "the value holds a byte-order mark")
+        text = value.decode("utf-8", "replace")
+        check_text(name, text, s.max_field_bytes)
+    return None
+
+
+def _async_in_thread(endpoint, request: Request, body: bytes, s: Settings) -> Callable[[], Any]:
+    """An async endpoint run to completion on its own event loop in the worker thread, reading
+    the body already received."""
+    scope = request.scope
+
+    def fn():
+        check_multipart(request.headers.get("content-type", ""), body, s)
+        sent = False
+
+        async def receive():
+            nonlocal sent
+            if sent:
+                return {"type": "http.disconnect"}
+            sent = True
+            return {"type": "http.request", "body": body, "more_body": False}
+
+        return asyncio.run(endpoint(Request(scope, receive)))
+
+    return fn
+
+
+def seconds(text: str, field: str) -> float:
+    """A positive number of seconds from an option's text."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(field, f"expected seconds, got {text!r}") from None
+    if not (math.isfinite(value) and 0.0 < value <= 3600.0):
+        raise InputError(field, f"must be in (0, 3600] s, got {value:g}")
+    return value
