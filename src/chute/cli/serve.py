@@ -37,6 +37,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="deadline of a request: after it the request answers 504 and its work is "
         "abandoned (default 30)",
     )
+    p.add_argument(
+        "--queue",
+        type=int,
+        default=16,
+        metavar="N",
+        help="requests that may wait for a worker, per lane (default 16); more answer 503",
+    )
     p.set_defaults(func=run_serve)
 
 
@@ -79,7 +86,14 @@ def run_serve(args: argparse.Namespace) -> int:
     host, port = sock.getsockname()[:2]
     shown = f"[{host}]" if ":" in host else host
     url = f"http://{shown}:{port}/"
-    settings = Settings(host=args.host, allow_hosts=tuple(args.allow_host), request_timeout=timeout)
+    if not 0 <= args.queue <= 10_000:
+        raise InputError("--queue", f"must be 0-10000, got {args.queue}")
+    settings = Settings(
+        host=args.host,
+        allow_hosts=tuple(args.allow_host),
+        request_timeout=timeout,
+        queue=args.queue,
+    )
     app = create_app(settings, warm_up=True)
     print(f"chute serve: {url} (Ctrl-C stops)", flush=True)
     if args.open:
