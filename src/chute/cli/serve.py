@@ -40,9 +40,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--queue",
         type=int,
-        default=16,
+        default=4,
         metavar="N",
-        help="requests that may wait for a worker, per lane (default 16); more answer 503",
+        help="requests that may wait for a worker, per lane (default 4); more answer 503",
     )
     p.set_defaults(func=run_serve)
 

@@ -41,10 +41,13 @@ DISPERSION_FIELDS: tuple[str, ...] = (
     "limit",
     "rank_correlation",
     "sensitivity_n",
+    "human_n",
     "no_altitude_loss",
 )
 #: the largest ``n`` and ``sensitivity_n`` a request may ask for (the CLI has no cap)
 MAX_SAMPLES = 200_000
+#: the largest ``human_n`` (single solves, ~10 ms each) a request may ask for
+MAX_HUMAN = 500
 
 
 def _integer(name: str, text: str) -> int:
@@ -64,12 +67,14 @@ def dispersion_of(q, uploads: dict[str, bytes] | None = None):
     distribution forms that name a file read only ``uploads`` (never the server's disk)."""
     check_known(q, SCENARIO_FIELDS + DISPERSION_FIELDS)
     kwargs: dict = {k: q[k] for k in SCENARIO_FIELDS if k in q and q[k].strip()}
-    for name in ("n", "seed", "sensitivity_n"):
+    for name in ("n", "seed", "sensitivity_n", "human_n"):
         if q.get(name, "").strip():
             kwargs[name] = _integer(name, q[name])
     for name in ("n", "sensitivity_n"):
         if name in kwargs and not 0 <= kwargs[name] <= MAX_SAMPLES:
             raise InputError(name, f"must be 0-{MAX_SAMPLES} here (the CLI takes more)")
+    if "human_n" in kwargs and not 0 <= kwargs["human_n"] <= MAX_HUMAN:
+        raise InputError("human_n", f"must be 0-{MAX_HUMAN} here (the CLI takes more)")
     kwargs["limit"] = [v for v in q.getlist("limit") if v.strip()]
     rc = [v for v in q.getlist("rank_correlation") if v.strip()]
     if rc:

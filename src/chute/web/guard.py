@@ -8,8 +8,8 @@ work pool off the event loop, a deadline per request, and cancellation at shutdo
   hold a NUL, a byte-order mark or another control character; at most
   :attr:`Settings.max_params` parameters and :attr:`Settings.max_query_bytes` bytes of query.
 - :func:`guarded` wraps every route's endpoint: the work runs in a :class:`WorkPool` (two
-  lanes of worker threads, ``light`` for single solves and ``heavy`` for maps, dispersion and
-  uploads), with a queue limit answering 503 JSON with ``Retry-After`` when full; a deadline
+  lanes of worker threads, ``light`` for the explorer's single solves and ``heavy`` for the
+  rest: comparisons, maps, dispersion and uploads), with a queue limit answering 503 JSON with ``Retry-After`` when full; a deadline
   (:attr:`Settings.request_timeout`) after which the request answers 504 JSON and its work is
   abandoned (:mod:`chute.budget` stops the solves and the dispersion chunks in the worker); at
   shutdown every request in flight answers 503 JSON and its work is cancelled the same way.
@@ -48,13 +48,11 @@ REPEATABLE: dict[str, frozenset[str]] = {
     "/api/dispersion": frozenset({"limit", "rank_correlation"}),
     "/api/dispersion/view": frozenset({"limit", "rank_correlation"}),
 }
-#: routes whose work runs in the ``heavy`` lane (the rest: ``light``)
-HEAVY_PREFIXES: tuple[str, ...] = (
-    "/api/map",
-    "/api/scaling",
-    "/api/dispersion",
-    "/api/flysight",
-    "/api/fit",
+#: routes whose work runs in the ``light`` lane (one solve each, the explorer's every change);
+#: the rest (compare, map, scaling, dispersion, uploads) run in the ``heavy`` lane, so that a
+#: long study never queues an explorer update behind it
+LIGHT_PATHS: frozenset[str] = frozenset(
+    {"/api/simulate", "/api/simulate.csv", "/api/explore", "/api/canopies", "/api/units"}
 )
 _BAD_CHARS = re.compile(r"[\x00-\x08\x0b-\x1f\x7f\ufeff\ufffe]")
 
@@ -82,8 +80,8 @@ class Settings:
     allow_hosts: tuple[str, ...] = ()
     request_timeout: float = 30.0
     light_workers: int = 2
-    heavy_workers: int = 2
-    queue: int = 16
+    heavy_workers: int = 1
+    queue: int = 4
     max_uploads: int = 2
     max_upload_bytes: int = 20 * 1024 * 1024
     max_parts: int = 64
@@ -269,7 +267,7 @@ def check_text(name: str, value: str, max_bytes: int) -> None:
 
 
 def _lane(path: str) -> str:
-    return "heavy" if path.startswith(HEAVY_PREFIXES) else "light"
+    return "light" if path in LIGHT_PATHS else "heavy"
 
 
 def guarded(endpoint: Callable, pool: WorkPool) -> Callable:
