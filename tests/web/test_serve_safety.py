@@ -156,8 +156,8 @@ def test_busy_deadline_and_clean_shutdown():
     s = Served("--request-timeout", "1.5", "--queue", "0")
     try:
         with concurrent.futures.ThreadPoolExecutor(4) as ex:
-            # two heavy workers, no queue: a third heavy request is refused at once
-            futs = [ex.submit(get, s, "/api/dispersion", **BIG) for _ in range(2)]
+            # one heavy worker, no queue: a second heavy request is refused at once
+            futs = [ex.submit(get, s, "/api/dispersion", **BIG)]
             time.sleep(0.3)
             busy = get(s, "/api/dispersion", **BIG)
             assert error(busy, 503) and busy.headers["retry-after"] == "2"
