@@ -30,3 +30,19 @@ def test_package_version_is_the_one_in_pyproject():
 
     pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
     assert tomllib.loads(pyproject.read_text())["project"]["version"] == chute.__version__
+
+
+def test_a_repeated_option_is_refused_naming_it(capsys):
+    from chute.cli.main import main
+
+    assert main(["simulate", "--weight", "100 lbf", "--weight", "205 lbf"]) == 2
+    err = capsys.readouterr().err
+    assert "--weight: given more than once" in err
+
+
+def test_bare_chute_prints_usage_to_stderr_with_exit_2(capsys):
+    from chute.cli.main import main
+
+    assert main([]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and "usage: chute" in err

@@ -263,3 +263,17 @@ def sequence_kwargs(args: argparse.Namespace, skip: tuple[str, ...] = ()) -> dic
         name = option_name(next(iter(given)))
         raise InputError(name, "applies to --model sequence only")
     return given
+
+
+class StoreOnce(argparse._StoreAction):
+    """argparse's ``store`` that refuses a second occurrence of the option (``--weight A
+    --weight B`` is exit 2 naming ``--weight``, not the last one silently winning). Every
+    single-valued option of ``chute`` uses it (:class:`chute.cli.main.OneLineParser` registers
+    it as the default action); options meant to repeat use ``append``."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        seen = namespace.__dict__.setdefault("_chute_once", set())
+        if option_string is not None and self.dest in seen:
+            parser.error(f"{option_string}: given more than once; give it once")
+        seen.add(self.dest)
+        super().__call__(parser, namespace, values, option_string)

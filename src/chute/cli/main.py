@@ -38,7 +38,15 @@ COMMANDS: dict[str, str] = {
 
 
 class OneLineParser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are a single line and exit status 2."""
+    """ArgumentParser whose errors are a single line and exit status 2, and whose
+    single-valued options refuse a second occurrence (:class:`chute.cli.common.StoreOnce`)."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        from chute.cli.common import StoreOnce
+
+        self.register("action", None, StoreOnce)
+        self.register("action", "store", StoreOnce)
 
     def error(self, message: str) -> None:  # noqa: D401 - argparse API
         self.exit(2, f"{self.prog}: error: {message}\n")
@@ -100,8 +108,8 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2, already printed)
         return int(exc.code or 0)
-    if not getattr(args, "func", None):
-        parser.print_help()
+    if not getattr(args, "func", None):  # bare `chute`: a usage error, on stderr
+        parser.print_help(sys.stderr)
         return 2
     old = _on_sigterm()
     try:
