@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from chute.errors import InputError
+from chute.errors import InputError, check_positive
 
 #: Sigma0 / S of the paper's Sabre 150 reference set (20 ft^2 / 150 ft^2), used with ``area``.
 DEFAULT_CD0 = 20.0 / 150.0
@@ -63,8 +63,10 @@ def resolve_fixed(options: dict, altitude_m: float, density: float | None = None
             if "cd_final" in o
             else defaults()["cd_final"]
         )
+        check_positive("cd0", cd0)
+        check_positive("cd_final", cdf)
         kw["sigma0"], kw["sigma_f"] = f"{cd0 * area!r} m^2", f"{cdf * area!r} m^2"
-        src_extra = {"sigma0": f"--area x cd0 {cd0:.4g}", "sigma_f": f"--area x cd_final {cdf:g}"}
+        src_extra = {"sigma0": f"area x cd0 {cd0:.4g}", "sigma_f": f"area x cd_final {cdf:g}"}
     else:
         kw.update({k: o[k] for k in ("sigma0", "sigma_f") if k in o})
     if density is not None:
@@ -347,7 +349,7 @@ def analyse_flysight(
     sensor: str | os.PathLike | None = None,
     *,
     k_fixed: float | None = None,
-    density: float | None = None,
+    density_si: float | None = None,
     fit_imu: bool = True,
     **options: Any,
 ) -> FlysightReport:
@@ -358,7 +360,8 @@ def analyse_flysight(
     track : path  FlySight 1 or 2 track CSV.
     sensor : path, optional  FlySight 2 SENSOR.CSV (IMU).
     k_fixed : float, optional  Hold K at this SI value (prediction mode) [-].
-    density : float, optional  Air density to use [kg/m^3] (prediction mode).
+    density_si : float, optional  Air density to use [kg/m^3] (prediction mode), over the
+        ``density``/``altitude`` options.
     fit_imu : bool  Fit the IMU |f| with the GNSS speed (default True).
     **options : str  The ``chute flysight`` options with underscores, as strings with units
         (``weight``, ``canopy``, ``sigma0``, ``sigma_f``, ``area``, ``cd0``, ``cd_final``,
@@ -386,7 +389,7 @@ def analyse_flysight(
     clock.append(_stage_clock())
     op = detect_opening(tr, speed, imu=imu, half_width=hw)
     clock.append(_stage_clock())
-    fixed, sources, label = resolve_fixed(options, op.altitude_m, density)
+    fixed, sources, label = resolve_fixed(options, op.altitude_m, density_si)
     kk = k_fixed if k_fixed is not None else k
     model = options.get("model") or "ipm"
     if model not in ("ipm", "sequence"):

@@ -59,8 +59,8 @@ from chute.io.flysight_parse import (
     _fs2_header,
     _number,
     _parse_rows,
-    _read_lines,
     parse_utc,
+    read_lines,
 )
 from chute.io.flysight_records import GnssTrack, ImuRecord, SkippedRow
 
@@ -82,7 +82,7 @@ def read_track(path: str | Path, field_name: str = "track") -> GnssTrack:
     InputError  Unreadable file, unknown format, missing columns, no usable data rows.
     """
     p = str(path)
-    lines = _read_lines(path, field_name)
+    lines = read_lines(path, field_name)
     fmt = _detect_format(lines)
     if fmt is None:
         raise InputError(
@@ -160,7 +160,7 @@ def read_sensor(
         fewer than 2 usable $TIME rows (the IMU cannot be put on the GNSS clock), no IMU rows.
     """
     p = str(path)
-    lines = _read_lines(path, field_name)
+    lines = read_lines(path, field_name)
     if _detect_format(lines) != "FlySight 2":
         raise InputError(field_name, f"{p!r} is not a FlySight 2 SENSOR.CSV (no '$FLYS' header)")
     cols, _, start = _fs2_header(lines, field_name, p)

@@ -58,12 +58,46 @@ def utc_iso(t_posix: float) -> str:
     return dt.strftime("%Y-%m-%dT%H:%M:%S.") + f"{dt.microsecond // 1000:03d}Z"
 
 
-def _read_lines(path: str | Path, field_name: str) -> list[str]:
+#: largest FlySight log read [bytes] (env CHUTE_MAX_LOG_MB): a FlySight 2 SENSOR.CSV of a whole
+#: jump is ~5-30 MB, a TRACK.CSV ~1-5 MB; a larger file is not one jump's log
+MAX_LOG_BYTES = 128 * 2**20
+
+
+def max_log_bytes() -> int:
+    """The size cap of a FlySight log [bytes]: :data:`MAX_LOG_BYTES` or CHUTE_MAX_LOG_MB."""
+    import os
+
+    text = os.environ.get("CHUTE_MAX_LOG_MB")
+    try:
+        return int(float(text) * 2**20) if text else MAX_LOG_BYTES
+    except ValueError:
+        return MAX_LOG_BYTES
+
+
+def read_lines(path: str | Path, field_name: str) -> list[str]:
+    """The text lines of a FlySight log; refuses folders, devices and FIFOs, binary files and
+    files over :func:`max_log_bytes` (with the size and the cap in the message)."""
     p = Path(path)
     if p.is_dir():
         raise InputError(field_name, f"{str(p)!r} is a folder; expected a FlySight CSV file")
     try:
-        raw = p.read_bytes()
+        st = p.stat()
+    except OSError as exc:
+        raise InputError(field_name, f"cannot read {str(p)!r}: {exc.strerror}") from None
+    import stat
+
+    if not stat.S_ISREG(st.st_mode):
+        raise InputError(field_name, f"{str(p)!r} is not a regular file")
+    cap = max_log_bytes()
+    if st.st_size > cap:
+        raise InputError(
+            field_name,
+            f"{str(p)!r} is {st.st_size / 2**20:.3g} MB, more than the {cap / 2**20:.3g} MB a "
+            "FlySight log of one jump takes (cut it around the jump, or raise CHUTE_MAX_LOG_MB)",
+        )
+    try:
+        with open(p, "rb") as fh:
+            raw = fh.read(cap + 1)
     except OSError as exc:
         raise InputError(field_name, f"cannot read {str(p)!r}: {exc.strerror}") from None
     if b"\x00" in raw[:4096]:

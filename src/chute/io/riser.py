@@ -136,6 +136,22 @@ def _to_float(text: str, column: str, row: int, field_name: str) -> float:
         ) from None
 
 
+#: largest riser force accepted [N]: ~100 t, two orders above any manned opening shock
+MAX_FORCE_N = 1.0e6
+
+
+def _check_force_range(y: np.ndarray, column: tuple[str, str], field_name: str) -> None:
+    """Refuse force values beyond any opening (a wrong unit or a corrupt file)."""
+    big = np.abs(y) > MAX_FORCE_N
+    if big.any():
+        name, unit = column
+        raise InputError(
+            field_name,
+            f"column {name!r} [{unit}]: a force of {y[big][0]:.3g} N; riser forces are at most "
+            f"{MAX_FORCE_N:g} N: check the unit",
+        )
+
+
 def _fill_nans(
     t: np.ndarray, y: np.ndarray, column: str, max_run: int, field_name: str
 ) -> tuple[np.ndarray, list]:
@@ -232,7 +248,10 @@ def read_riser_csv(
     interpolated: list = []
     forces = []
     for c in force_cols:
-        y, filled = _fill_nans(t, data[:, c] * kinds[c][1], header[c][0], max_nan_run, label)
+        with np.errstate(over="ignore", invalid="ignore"):
+            y = data[:, c] * kinds[c][1]
+        _check_force_range(y, header[c], label)
+        y, filled = _fill_nans(t, y, header[c][0], max_nan_run, label)
         forces.append(y)
         interpolated.extend(filled)
     switch = None

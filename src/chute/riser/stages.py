@@ -90,6 +90,23 @@ def force_to_deceleration(force, payload_mass: float, g: float = G0):
     return np.asarray(force, dtype=float) / payload_mass - g
 
 
+#: longest early pressurization and opening accepted [s]: the paper's t_ep are ~1 s (up to the
+#: Stiletto's 20-30 % speed loss), FlySight-measured ones ~2 s; ten times that is a wrong unit
+MAX_T_EP_S = 20.0
+MAX_OPENING_S = 60.0
+
+
+def _check_durations(t_ep: float, t_open: float, field_name: str) -> None:
+    """Refuse stage durations no opening has (a time column in the wrong unit, not a jump)."""
+    if t_ep > MAX_T_EP_S or t_open > MAX_OPENING_S:
+        raise InputError(
+            field_name,
+            f"the detected early pressurization lasts {t_ep:.4g} s and the opening {t_open:.4g} s; "
+            f"openings take seconds (t_ep at most {MAX_T_EP_S:g} s, the opening at most "
+            f"{MAX_OPENING_S:g} s): check the time unit",
+        )
+
+
 @dataclass(frozen=True)
 class Stages:
     """Detected stages of one record (times in the file's time base) [s].
@@ -218,6 +235,7 @@ def detect_stages(
         decel = trend / payload_mass - g
     below = np.flatnonzero(decel[i_pk:] < end_fraction * decel[i_pk])
     t_end = float(t[i_pk + below[0]]) if below.size else float(t[-1])
+    _check_durations(t_start - t[i_sn], t_end - t[i_sn], field_name)
     return Stages(
         t_onset=float(t[i_on]),
         t_snatch=float(t[i_sn]),
