@@ -58,6 +58,10 @@ class FlysightJumpConfig:
     time_outlier : float  Error of the outlying $TIME row [s].
     ride : float  Log time in the aircraft before exit [s].
     seed : int  Seed of the noise generator.
+    ep_growth : float  Relative growth of the canopy's drag area over early pressurization [-]:
+        Sigma rises linearly from ``sigma0`` at line stretch to ``sigma0 (1 + ep_growth)`` at
+        the start of slider descent, which goes on from there at that rate (0: the IPM's
+        constant Sigma0, the default population's).
     """
 
     kind: str
@@ -98,10 +102,18 @@ class FlysightJumpConfig:
     time_outlier: float
     ride: float
     seed: int
+    ep_growth: float = 0.0
+
+
+#: Named populations of :func:`random_config`.
+POPULATIONS = ("default", "real")
 
 
 def random_config(
-    seed: int, kind: str | None = None, canopy_seed: int | None = None
+    seed: int,
+    kind: str | None = None,
+    canopy_seed: int | None = None,
+    population: str = "default",
 ) -> FlysightJumpConfig:
     """A jump drawn from ranges typical of sport openings (9-cell 120 ft^2, ~190 lbf).
 
@@ -113,7 +125,13 @@ def random_config(
     canopy_seed : int, optional  Draw the jumper and canopy (weight, S, Sigma0, Sigma_f, K) from
         this seed instead: jumps with the same ``canopy_seed`` are one jumper on one canopy
         (a population to predict from a reference jump), differing in everything else.
+    population : str  ``"default"`` (the ranges above, the IPM's constant Sigma0) or
+        ``"real"`` (:func:`real_config`: built to issue 21's statistics of 49 real free falls).
     """
+    if population == "real":
+        return real_config(seed, kind, canopy_seed)
+    if population != "default":
+        raise ValueError(f"unknown population {population!r}; choose one of {POPULATIONS}")
     rng = np.random.default_rng(seed)
     if kind is None:
         kind = "free_fall" if rng.random() < 0.6 else "hop_and_pop"
@@ -166,4 +184,90 @@ def random_config(
         time_outlier=rng.choice([-1.0, 1.0]) * rng.uniform(0.8, 1.2),
         ride=rng.uniform(15.0, 40.0),
         seed=int(rng.integers(0, 2**31)),
+    )
+
+
+FT2 = 0.09290304
+LBF = 4.4482216152605
+
+
+def real_config(
+    seed: int, kind: str | None = None, canopy_seed: int | None = None
+) -> FlysightJumpConfig:
+    """A jump of the "real-like" population: issue 21's 49 real FlySight 2 free falls.
+
+    The generator's physics is unchanged; what differs from :func:`random_config` is which
+    physical parameters scatter from jump to jump, and by how much, so that the jumps measured
+    by the detection and :func:`chute.flysight.stages.measure_stages` reproduce the issue's
+    distributions (median, p10-p90; tests/flysight/test_real_population.py):
+
+    - **early pressurization** lasts t_ep ~ 1.9 s (0.5-3.3 s) and its drag area *grows* as the
+      canopy pressurizes (``ep_growth`` 1-2.6: from 4-8 % of S at line stretch), which holds
+      |f| on a plateau near 1.7 g while the speed falls almost linearly (a constant Sigma0
+      would make |f| fall with v^2);
+    - **K** scatters widely (log-normal, median 0.03, x/÷ 2.2 at one sigma: slider, fabric,
+      pack job), and so do the weight (165-215 lbf) and the speed at the start of slider
+      descent (through t_ep and the growth), so that the main peak follows v_ff only weakly
+      (the issue's r = 0.21);
+    - **body position**: most jumpers fall at 47-54 m/s, a fifth slower (33-46 m/s: a flatter,
+      wider position, a bigger suit), the issue's left tail of v_ff;
+    - the slider descent ends at Sigma_f = 1.1-1.6 S (the canopy starts to fly), and the surge
+      to glide is slow (2-4 s), so that the speed takes ~6 s to fall by 90 %.
+
+    Parameters as :func:`random_config` (``canopy_seed``: jumper and canopy shared).
+    """
+    rng = np.random.default_rng([seed, 21])
+    if kind is None:
+        kind = "free_fall" if rng.random() < 0.6 else "hop_and_pop"
+    crng = rng if canopy_seed is None else np.random.default_rng([canopy_seed, 21, 7])
+    area = 150.0 * FT2 * crng.uniform(0.9, 1.1)  # S [m^2]
+    weight = crng.uniform(165.0, 215.0) * LBF
+    rho_ref = 1.06
+    slow = rng.random() < 0.2
+    v_term = rng.uniform(33.0, 46.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
+    k = float(np.exp(crng.normal(np.log(0.025), 0.8)))
+    sigma0 = area * rng.uniform(0.045, 0.07)
+    return FlysightJumpConfig(
+        kind=kind,
+        weight=weight,
+        sigma0=sigma0,
+        sigma_f=area * crng.uniform(0.8, 1.2),
+        k=k,
+        t_ep=float(np.clip(rng.normal(2.0, 0.45), 0.8, 3.2)),
+        cda_jumper=2.0 * weight / (rho_ref * v_term**2),
+        cda_pc=rng.uniform(0.02, 0.12),
+        pc_jerk_g=rng.uniform(0.3, 1.5),
+        t_pc=rng.uniform(0.4, 1.0),
+        delay=rng.uniform(25.0, 55.0) if kind == "free_fall" else rng.uniform(1.5, 5.0),
+        airspeed_exit=rng.uniform(35.0, 45.0),
+        wind=rng.uniform(-8.0, 8.0),
+        heading=rng.uniform(0.0, 2.0 * math.pi),
+        exit_altitude=rng.uniform(3500.0, 4200.0)
+        if kind == "free_fall"
+        else rng.uniform(1200.0, 1800.0),
+        snatch_g=rng.uniform(0.2, 1.6),
+        snatch_duration=rng.uniform(0.08, 0.25),
+        hdip=rng.uniform(1.0, 4.0),
+        dip_depth=rng.uniform(0.0, 0.6),
+        dip_at=rng.uniform(0.2, 0.6),
+        dip_width=rng.uniform(0.1, 0.3),
+        osc_rel=rng.uniform(0.1, 0.35),
+        osc_freq=rng.uniform(4.0, 8.0),
+        sigma_glide=rng.uniform(3.0, 4.5),
+        glide_ratio=rng.uniform(2.0, 3.0),
+        tau_glide=rng.uniform(1.5, 3.5),
+        gnss_rate=5.0 if rng.random() < 0.5 else 10.0,
+        gnss_tau=rng.uniform(0.05, 0.2),
+        s_acc=rng.uniform(0.2, 0.5),
+        n_startup=int(rng.integers(5, 40)),
+        n_malformed=int(rng.integers(0, 4)),
+        imu_noise=rng.uniform(0.01, 0.04),
+        imu_motion=rng.uniform(0.03, 0.15),
+        clock_offset=LOG_START_POSIX - rng.uniform(10.0, 30000.0),
+        clock_drift_ppm=rng.uniform(-30.0, 30.0),
+        time_outlier=rng.choice([-1.0, 1.0]) * rng.uniform(0.8, 1.2),
+        ride=rng.uniform(15.0, 40.0),
+        seed=int(rng.integers(0, 2**31)),
+        # a faster jumper's canopy fills faster (the inflow grows with the speed)
+        ep_growth=rng.uniform(0.8, 2.0) * (v_term / 49.5) ** 2,
     )

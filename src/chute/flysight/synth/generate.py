@@ -77,6 +77,11 @@ class FlysightTruth:
     imu_main_peak_g : float  The same after the snatch spike (from line stretch + 0.35 s) [g].
     spike_peak_g : float  Largest recorded |f| within 0.35 s of line stretch [g].
     config : dict  The :class:`FlysightJumpConfig`.
+    t_slider_descent : float  Start of slider descent, line stretch + t_ep [s].
+    v0 : float  3-D ground speed at the start of slider descent [m/s].
+    v0_air : float  Airspeed then [m/s] (the IPM's v0).
+    sigma_ep_mean : float  Mean canopy drag area over early pressurization, dip and growth
+        included, line oscillation not [m^2] (:func:`ep_drag_area`).
     """
 
     kind: str
@@ -92,6 +97,10 @@ class FlysightTruth:
     imu_main_peak_g: float
     spike_peak_g: float
     config: dict = field(repr=False)
+    t_slider_descent: float = math.nan
+    v0: float = math.nan
+    v0_air: float = math.nan
+    sigma_ep_mean: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -187,6 +196,7 @@ def _kernel_parameters(cfg: FlysightJumpConfig, t_exit: float, t_ls: float) -> n
             cfg.glide_ratio,
             cfg.tau_glide,
             cfg.pc_jerk_g * G0,
+            cfg.ep_growth,
         ]
     )
 
@@ -363,7 +373,13 @@ def _truth(
     win = (t_imu_utc >= t_ls - 0.5) & (t_imu_utc <= tt[i_floor])
     spike = (t_imu_utc >= t_ls - 0.5) & (t_imu_utc < t_ls + 0.35)
     main = (t_imu_utc >= t_ls + 0.35) & (t_imu_utc <= tt[i_floor])
+    t_sd = t_ls + cfg.t_ep
+    i_sd = int(np.searchsorted(tt, t_sd))
     return FlysightTruth(
+        t_slider_descent=float(t_sd),
+        v0=float(sp_g[i_sd]),
+        v0_air=float(np.hypot(flight.us, flight.ws)[int(np.searchsorted(flight.ts, t_sd))]),
+        sigma_ep_mean=float(np.mean(ep_drag_area(cfg, np.linspace(0.0, cfg.t_ep, 401)))),
         kind=cfg.kind,
         t_exit=float(t_exit),
         t_line_stretch=float(t_ls),
@@ -378,6 +394,17 @@ def _truth(
         spike_peak_g=float(np.max(fmag[spike])),
         config=asdict(cfg),
     )
+
+
+def ep_drag_area(cfg: FlysightJumpConfig, t_rel) -> np.ndarray:
+    """The canopy's drag area during early pressurization at ``t_rel`` s after line stretch
+    [m^2]: ``sigma0 (1 + ep_growth t/t_ep)`` less the mid-opening dip (the kernel's, without
+    the line oscillation); nan outside [0, t_ep]."""
+    t_rel = np.asarray(t_rel, float)
+    x = (t_rel - cfg.dip_at) / cfg.dip_width
+    grow = 1.0 + cfg.ep_growth * t_rel / cfg.t_ep
+    area = cfg.sigma0 * grow * (1.0 - cfg.dip_depth * np.exp(-0.5 * x * x))
+    return np.where((t_rel >= 0.0) & (t_rel <= cfg.t_ep), area, np.nan)
 
 
 def _rotate(v: np.ndarray, ang: np.ndarray) -> np.ndarray:

@@ -2,7 +2,8 @@
 vertical plane under the specific force of :mod:`chute.flysight.synth.generate` (see there).
 
 Parameters come in one float array ``p`` (built by ``generate_jump``); ``p[9]``, the time of full
-inflation, is written by the integrator when Sigma reaches Sigma_f.
+inflation, is written by the integrator when Sigma reaches Sigma_f; ``p[23]`` is the relative
+growth of the drag area over early pressurization (0: the IPM's constant Sigma0).
 """
 
 from __future__ import annotations
@@ -47,7 +48,8 @@ def _kernel():
         if t >= t_ls:
             if t < t_ls + t_ep:
                 x = (t - t_ls - dip_at) / dip_w
-                area_c = sigma0 * (1.0 - dip_depth * math.exp(-0.5 * x * x))
+                grow = 1.0 + p[23] * (t - t_ls) / t_ep
+                area_c = sigma0 * grow * (1.0 - dip_depth * math.exp(-0.5 * x * x))
             elif t_full < 0.0 or t < t_full:
                 area_c = sig
             else:
@@ -92,7 +94,9 @@ def _kernel():
         fzs = np.empty(n)
         sg = np.empty(n)
         u, w, h = u0, w0, h0
-        sig, dsig = p[6], 0.0
+        # slider descent starts from the early-pressurization drag area at its end, growing at
+        # its rate (p[23]: relative growth over t_ep; 0 = the IPM's constant Sigma0 at rest)
+        sig, dsig = p[6] * (1.0 + p[23]), p[6] * p[23] / max(p[5], 1e-9)
         t_sd = p[4] + p[5]
         out = np.empty(2)
         a1 = np.empty(2)
