@@ -903,6 +903,7 @@ def synth(
     n: int = 1,
     same_canopy: bool = False,
     kind: str | None = None,
+    population: str = "default",
     canopy: Any = None,
     weight: Any = None,
     mass: Any = None,
@@ -948,6 +949,9 @@ def synth(
     same_canopy : bool  With ``flysight``: one jumper and canopy (W, Sigma0, Sigma_f, K) for all.
     kind : str, optional  With ``flysight``: ``"free_fall"`` or ``"hop_and_pop"`` (default:
         60/40 at random).
+    population : str  With ``flysight``: ``"default"`` or ``"real"`` (jumps built to issue
+        21's statistics of 49 real free falls: plateau, Sigma0, v0, peaks, weak peak-v_ff
+        correlation; :func:`chute.flysight.synth.config.real_config`).
     canopy, weight, mass, density, altitude, temperature_offset, v_ff, t_ep, k, sigma0, sigma_f,
     area, cd_final, slider_area, sigma0_factor, gravity
         The scenario of the riser-load jump (:func:`chute.scenario.resolve_inputs`; default the
@@ -974,7 +978,9 @@ def synth(
 
         if out is not None:
             raise InputError("flysight", "writes a folder: give flysight without out")
-        return synth_flysight(flysight, seed=seed, n=n, kind=kind, same_canopy=same_canopy)
+        return synth_flysight(
+            flysight, seed=seed, n=n, kind=kind, same_canopy=same_canopy, population=population
+        )
     if out is None:
         raise InputError("out", "give the output CSV (or flysight, a folder)")
     from chute.riser.synth import synth_record

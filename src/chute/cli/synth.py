@@ -52,6 +52,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         choices=("free_fall", "hop_and_pop"),
         help="with --flysight: the kind of jump (default: 60/40 at random)",
     )
+    s.add_argument(
+        "--population",
+        choices=("default", "real"),
+        help="with --flysight: which population of jumps; 'real' is built to issue 21's "
+        f"statistics of real openings (default {default('population')})",
+    )
     add_scenario_options(s, include_v0=False)
     s.add_argument("--rate", metavar="Q", help=f"sample rate (default {default('rate')})")
     s.add_argument("--noise", metavar="Q", help=f"sensor noise sigma (default {default('noise')})")

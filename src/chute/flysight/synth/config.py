@@ -201,18 +201,19 @@ def real_config(
     by the detection and :func:`chute.flysight.stages.measure_stages` reproduce the issue's
     distributions (median, p10-p90; tests/flysight/test_real_population.py):
 
-    - **early pressurization** lasts t_ep ~ 1.9 s (0.5-3.3 s) and its drag area *grows* as the
-      canopy pressurizes (``ep_growth`` 1-2.6: from 4-8 % of S at line stretch), which holds
+    - **early pressurization** lasts t_ep ~ 1.9 s (0.5-3.2 s) and its drag area *grows* as the
+      canopy pressurizes (``ep_growth`` 0.8-2 x (v_term / 49.5)^2, from 4.5-7 % of S), which holds
       |f| on a plateau near 1.7 g while the speed falls almost linearly (a constant Sigma0
       would make |f| fall with v^2);
-    - **K** scatters widely (log-normal, median 0.03, x/÷ 2.2 at one sigma: slider, fabric,
+    - **K** scatters widely (log-normal, median 0.025, x/÷ 2.2 at one sigma: slider, fabric,
       pack job), and so do the weight (165-215 lbf) and the speed at the start of slider
       descent (through t_ep and the growth), so that the main peak follows v_ff only weakly
       (the issue's r = 0.21);
-    - **body position**: most jumpers fall at 47-54 m/s, a fifth slower (33-46 m/s: a flatter,
+    - **body position**: most jumpers fall at 46-54 m/s, a quarter slower (33-46 m/s: a flatter,
       wider position, a bigger suit), the issue's left tail of v_ff;
-    - the slider descent ends at Sigma_f = 1.1-1.6 S (the canopy starts to fly), and the surge
-      to glide is slow (2-4 s), so that the speed takes ~6 s to fall by 90 %.
+    - the slider descent ends at Sigma_f = 0.8-1.2 S and the surge to glide takes 1.5-3.5 s; the
+      line oscillation is larger (15-40 %), the main peak's raw height over its smoothed one.
+      Not reproduced: the real ~6 s to 90 % of the speed change (here ~3 s).
 
     Parameters as :func:`random_config` (``canopy_seed``: jumper and canopy shared).
     """
@@ -223,7 +224,7 @@ def real_config(
     area = 150.0 * FT2 * crng.uniform(0.9, 1.1)  # S [m^2]
     weight = crng.uniform(165.0, 215.0) * LBF
     rho_ref = 1.06
-    slow = rng.random() < 0.2
+    slow = rng.random() < 0.25
     v_term = rng.uniform(33.0, 46.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
     k = float(np.exp(crng.normal(np.log(0.025), 0.8)))
     sigma0 = area * rng.uniform(0.045, 0.07)
@@ -233,7 +234,7 @@ def real_config(
         sigma0=sigma0,
         sigma_f=area * crng.uniform(0.8, 1.2),
         k=k,
-        t_ep=float(np.clip(rng.normal(2.0, 0.45), 0.8, 3.2)),
+        t_ep=float(np.clip(rng.normal(1.9, 0.55), 0.5, 3.2)),
         cda_jumper=2.0 * weight / (rho_ref * v_term**2),
         cda_pc=rng.uniform(0.02, 0.12),
         pc_jerk_g=rng.uniform(0.3, 1.5),
@@ -251,7 +252,7 @@ def real_config(
         dip_depth=rng.uniform(0.0, 0.6),
         dip_at=rng.uniform(0.2, 0.6),
         dip_width=rng.uniform(0.1, 0.3),
-        osc_rel=rng.uniform(0.1, 0.35),
+        osc_rel=rng.uniform(0.15, 0.4),
         osc_freq=rng.uniform(4.0, 8.0),
         sigma_glide=rng.uniform(3.0, 4.5),
         glide_ratio=rng.uniform(2.0, 3.0),

@@ -114,12 +114,20 @@ class SyntheticFlysight:
     imu : dict  ``t_sensor``, ``ax``, ``ay``, ``az``, ``wx``, ``wy``, ``wz``, ``temperature``.
     time_rows : dict  ``t_sensor``, ``tow``, ``week`` of the $TIME rows.
     truth : FlysightTruth
+    flight : _Flight or None  The simulated flight at 1 ms (noise-free specific force, speeds).
     """
 
     gnss: dict = field(repr=False)
     imu: dict = field(repr=False)
     time_rows: dict = field(repr=False)
     truth: FlysightTruth
+    flight: _Flight | None = field(default=None, repr=False)
+
+    def true_specific_force_g(self, t) -> np.ndarray:
+        """The noise-free |f| the generator applied at UTC POSIX times ``t`` [g]."""
+        f = self.flight
+        i = np.clip(np.searchsorted(f.tt, np.asarray(t, float)), 0, f.tt.size - 1)
+        return np.hypot(f.fx[i], f.fz[i]) / G0
 
 
 def _isa_density(h: float) -> float:
@@ -137,7 +145,7 @@ def generate_jump(cfg: FlysightJumpConfig) -> SyntheticFlysight:
     gnss = _sample_gnss(cfg, rng, flight)
     imu, time_rows, t_imu_utc, f_s = _sample_sensor(cfg, rng, flight)
     truth = _truth(cfg, flight, t_exit, t_ls, t_imu_utc, f_s)
-    return SyntheticFlysight(gnss, imu, time_rows, truth)
+    return SyntheticFlysight(gnss, imu, time_rows, truth, flight)
 
 
 @dataclass(frozen=True)

@@ -54,15 +54,24 @@ def synth_flysight(
     n: int = 1,
     kind: str | None = None,
     same_canopy: bool = False,
+    population: str = "default",
 ) -> FlysightSynthResult:
     """:func:`write_synthetic_flysight` with its inputs checked (errors name the keywords)."""
+    from chute.flysight.synth.config import POPULATIONS
+
+    if population not in POPULATIONS:
+        raise InputError(
+            "population", f"must be one of {', '.join(POPULATIONS)}, got {population!r}"
+        )
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_JUMPS:
         raise InputError("n", f"must be between 1 and {MAX_JUMPS}, got {n}")
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**32:
         raise InputError("seed", f"must be between 0 and 2^32 - 1, got {seed}")
     if kind not in (None, "free_fall", "hop_and_pop"):
         raise InputError("kind", f"must be 'free_fall' or 'hop_and_pop', got {kind!r}")
-    truths = write_synthetic_flysight(folder, seed, n=n, kind=kind, same_canopy=same_canopy)
+    truths = write_synthetic_flysight(
+        folder, seed, n=n, kind=kind, same_canopy=same_canopy, population=population
+    )
     return FlysightSynthResult(os.fspath(folder), tuple(truths))
 
 
@@ -73,13 +82,15 @@ def write_synthetic_flysight(
     n: int = 1,
     kind: str | None = None,
     same_canopy: bool = False,
+    population: str = "default",
 ) -> list[dict]:
     """Write ``n`` seeded jumps as FlySight 2 files with their truth; returns the truths.
 
     One jump goes to ``folder/TRACK.CSV``, ``folder/SENSOR.CSV`` and ``folder/truth.json``;
     several to ``folder/jump_NNN/`` with seeds ``seed, seed + 1, ...`` (each file written
     atomically). With ``same_canopy`` all jumps share the jumper and canopy drawn from ``seed``
-    (weight, S, Sigma0, Sigma_f, K). The truth's times are UTC POSIX seconds.
+    (weight, S, Sigma0, Sigma_f, K). ``population``: :func:`random_config`'s (``"real"``: built
+    to issue 21's statistics of real openings). The truth's times are UTC POSIX seconds.
     """
     from chute.io.atomic import atomic_open
     from chute.io.flysight_write import write_fs2_sensor, write_fs2_track
@@ -93,7 +104,8 @@ def write_synthetic_flysight(
     for i in range(n):
         sub = root if n == 1 else root / f"jump_{i:03d}"
         sub.mkdir(exist_ok=True)
-        jump = generate_jump(random_config(seed + i, kind, seed if same_canopy else None))
+        cfg = random_config(seed + i, kind, seed if same_canopy else None, population)
+        jump = generate_jump(cfg)
         write_fs2_track(sub / "TRACK.CSV", jump.gnss, "flysight")
         write_fs2_sensor(sub / "SENSOR.CSV", jump.imu, jump.time_rows, "flysight")
         truth = {"folder": str(sub), "seed": seed + i, **asdict(jump.truth)}
