@@ -2,7 +2,7 @@
 
 :func:`resolve_inputs` parses every dimensional input (a string with a unit or a pint Quantity;
 bare numbers are refused), fills the gaps from the canopy catalog or the paper's reference
-deployment, checks each value against :mod:`chute.envelope` and returns :class:`ResolvedInputs`
+deployment, checks each value against :mod:`chute.core.envelope` and returns :class:`ResolvedInputs`
 with the source of every value. :mod:`chute.simulation` solves and diagnoses them (and re-exports both).
 """
 
@@ -11,9 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from chute import envelope
 from chute.catalog import defaults as catalog_defaults
 from chute.catalog import get_canopy, reference_scenario
+from chute.core import envelope
 from chute.core.atmosphere import isa_density
 from chute.core.constants import G0
 from chute.core.inputs import sigma0_from_slider, sigma_f_from_area, v0_from_early_pressurization
@@ -34,7 +34,7 @@ class ResolvedInputs:
     canopy : str  Catalog canopy whose values filled the gaps.
     altitude : float or None  Altitude MSL [m] when density came from the ISA.
     sources : dict  Input name -> where its value came from.
-    warnings : tuple of str  Inputs outside their usual range (:mod:`chute.envelope`).
+    warnings : tuple of str  Inputs outside their usual range (:mod:`chute.core.envelope`).
     """
 
     params: IPMParameters
@@ -91,7 +91,7 @@ def resolve_inputs(
 
     Notes
     -----
-    Every value is checked against :mod:`chute.envelope`: impossible values raise InputError
+    Every value is checked against :mod:`chute.core.envelope`: impossible values raise InputError
     naming the field; unusual ones are listed in ``warnings``.
     """
     ref = reference_scenario()

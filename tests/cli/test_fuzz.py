@@ -266,7 +266,7 @@ def test_fuzz_simulate(work, opts, as_json, csv):
         assert target.exists()
 
 
-_IN_RANGE = {  # option -> (unit, log10 of the possible range of chute.envelope, widened)
+_IN_RANGE = {  # option -> (unit, log10 of the possible range of chute.core.envelope, widened)
     "--weight": ("N", -1.0, 7.5),
     "--density": ("kg/m^3", -6.0, 0.5),
     "--v0": ("m/s", -1.0, 2.6),

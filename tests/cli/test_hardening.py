@@ -42,7 +42,7 @@ def error_line(err: str) -> str:
 
 
 @settings(max_examples=40, deadline=None)
-@given(  # the validated domain (chute.envelope.DIMENSIONLESS_USUAL)
+@given(  # the validated domain (chute.core.envelope.DIMENSIONLESS_USUAL)
     lrp=st.floats(1.0, 6.0),
     lz0=st.floats(-1.7, 1.3),
     lratio=st.floats(0.18, 2.4),

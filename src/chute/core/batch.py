@@ -15,7 +15,7 @@ every interior local maximum and ``a(t_f)``; ``a_max_location`` says which.
 
 Status codes (:data:`STATUS_NAMES`): 0 ok; 1 Sigma_f never reached (K = 0); 2 invalid input
 (non-finite or non-positive values, ``sigma_f <= sigma0``, ``k < 0``, booleans, values outside
-the possible range of :data:`chute.envelope.ENVELOPE`, e.g. a density of 1e-300 or 3 kg/m^3,
+the possible range of :data:`chute.core.envelope.ENVELOPE`, e.g. a density of 1e-300 or 3 kg/m^3,
 v0 above Mach 1, K above 1e3); 3 numerical failure
 (step budget exhausted). Every output of a design whose status is not 0 is NaN (``r_p`` and
 ``z0`` stay defined for status 1 and 3), and a bad design never affects the others.
@@ -128,7 +128,7 @@ def _kernel():
 def _flat(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
     """A C-contiguous float64 1-D array of the broadcast size, or of size 1 for a scalar.
 
-    Values outside the envelope's possible range (:data:`chute.envelope.ENVELOPE`) and booleans
+    Values outside the envelope's possible range (:data:`chute.core.envelope.ENVELOPE`) and booleans
     become NaN, which the kernel flags as invalid input (status 2), as it does a non-positive or
     non-finite value.
     """
@@ -150,7 +150,7 @@ def _flat(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
 
 def _outside_envelope_nan(name: str, a: np.ndarray) -> np.ndarray:
     """``a`` with NaN where a value is outside the envelope's possible range of ``name``."""
-    from chute.envelope import ENVELOPE
+    from chute.core.envelope import ENVELOPE
 
     lim = ENVELOPE.get(name)
     if lim is None:

@@ -53,7 +53,7 @@ def _axis(name: Any, value: Any, which: str) -> tuple[str, float, float]:
 
 def _in_envelope(name: str, lo: float, hi: float, which: str) -> None:
     """The map honours the envelope, as a single solve does: InputError naming the range."""
-    from chute import envelope
+    from chute.core import envelope
 
     if name in envelope.ENVELOPE:
         for bound in (lo, hi):

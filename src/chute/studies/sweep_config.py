@@ -126,7 +126,7 @@ def parse_bounds(
     value : str, quantity or list  ``"20 m/s,60 m/s"``, ``["20 m/s", "60 m/s"]`` or one value.
     field : str  The input named in errors (``v0``, ``config.ranges.v0``).
     dimension : str  Dimension for :mod:`chute.units` (``"force"``, ``"dimensionless"``, ...).
-    name : str, optional  A key of :data:`chute.envelope.ENVELOPE`: both bounds are checked
+    name : str, optional  A key of :data:`chute.core.envelope.ENVELOPE`: both bounds are checked
         against the envelope; impossible bounds raise InputError, unusual ones append to
         ``warnings``.
     """
@@ -148,7 +148,7 @@ def parse_bounds(
     if low > high:
         raise InputError(field, f"min must not exceed max, got {value!r}")
     if name is not None:
-        from chute import envelope
+        from chute.core import envelope
 
         for b in dict.fromkeys((low, high)):
             text = envelope.check(name, b, field)

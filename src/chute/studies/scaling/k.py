@@ -159,7 +159,7 @@ def k_scaling_study(
     **scenario  Design 1: keywords of :func:`chute.scenario.resolve_inputs`; without a
         measured a_max and t_max, design 1 is simulated.
     """
-    from chute import envelope
+    from chute.core import envelope
     from chute.errors import InputError, ModelError
     from chute.scenario import resolve_inputs
     from chute.units import parse_dimensionless, parse_quantity

@@ -305,7 +305,7 @@ def size_scaling_study(sigma="0.89", opening: str = "both", **scenario) -> SizeS
     opening : str  ``"nominal"``, ``"instant"`` or ``"both"``.
     **scenario  Keywords of :func:`chute.scenario.resolve_inputs` (no v0: it comes from Eq. 8).
     """
-    from chute import envelope
+    from chute.core import envelope
     from chute.scenario import resolve_inputs
 
     if opening not in (*OPENINGS, "both"):
