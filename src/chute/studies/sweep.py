@@ -27,6 +27,7 @@ Default ranges (:data:`DEFAULT_RANGES`), typical of manned sport canopies:
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import math
 from collections import deque
@@ -288,7 +289,16 @@ def _iter_local(spec, bounds, task=solve_chunk) -> Iterator[Any]:
                 fut.cancel()
 
 
-def _iter_dask(spec, bounds, scheduler, in_flight, timeout, task=solve_chunk) -> Iterator[Any]:
+@contextlib.contextmanager
+def dask_client(scheduler: Any, timeout: float = 30.0) -> Iterator[Any]:
+    """A ``distributed.Client`` on ``scheduler`` (an address, closed at the end) or the client
+    given (left open); an unreachable scheduler is an InputError naming ``scheduler``.
+
+    Parameters
+    ----------
+    scheduler : str or distributed.Client  Dask scheduler address [e.g. "tcp://host:8786"].
+    timeout : float  Time to connect [s].
+    """
     try:
         from distributed import Client
     except ImportError:  # pragma: no cover - distributed is a dependency
@@ -306,6 +316,14 @@ def _iter_dask(spec, bounds, scheduler, in_flight, timeout, task=solve_chunk) ->
     else:
         client = scheduler
     try:
+        yield client
+    finally:
+        if own:
+            client.close()
+
+
+def _iter_dask(spec, bounds, scheduler, in_flight, timeout, task=solve_chunk) -> Iterator[Any]:
+    with dask_client(scheduler, timeout) as client:
         if in_flight is None:
             threads = sum(client.nthreads().values()) or 1
             in_flight = max(2, 2 * threads)
@@ -316,9 +334,6 @@ def _iter_dask(spec, bounds, scheduler, in_flight, timeout, task=solve_chunk) ->
                 yield pending.popleft().result()
         while pending:
             yield pending.popleft().result()
-    finally:
-        if own:
-            client.close()
 
 
 def run_sweep(
