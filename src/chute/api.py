@@ -1186,7 +1186,11 @@ def flysight(
     line_damping: Any = None,
     glide_ratio: Any = None,
     workers: int | None = None,
-    progress: bool = False,
+    scheduler: Any = None,
+    scheduler_timeout: Any = "30 s",
+    progress: bool | None = None,
+    output: Any = None,
+    resume: bool = False,
 ):
     """Find the opening in FlySight logs and fit t_ep, v0 and K: ``chute flysight``.
 
@@ -1212,7 +1216,18 @@ def flysight(
     canopy_mass, line_frequency, line_damping, glide_ratio
         ``model="sequence"`` only (defaults 3 kg, 6 Hz, 0.15, 2.5).
     workers : int, optional  Folder mode: processes [1, 256] (default all cores).
-    progress : bool  Folder mode: a progress bar on stderr.
+    scheduler : str, optional  Folder mode: run the jumps as Dask tasks on this cluster instead
+        of a local process pool [e.g. "tcp://host:8786"]; its workers read the files at the
+        same paths (a shared file system).
+    scheduler_timeout : quantity  Time to connect to the scheduler [e.g. "30 s"].
+    progress : bool, optional  Folder mode: a progress bar on stderr (None: only when stderr is
+        a terminal).
+    output : path, optional  Folder mode: a per-jump table, ``.csv`` or ``.parquet``: one row a
+        jump (``file``, ``error``, every scalar of its JSON, and the resume columns of
+        :mod:`chute.io.flysight_output`), each row journaled as it is done and the table
+        renamed into place at the end.
+    resume : bool  With ``output``: skip the jumps the table (or the journal of an interrupted
+        run) already holds, keyed by path, size and mtime, when the options are the same.
 
     Returns
     -------
@@ -1236,11 +1251,26 @@ def flysight(
     if path.is_file():
         from chute.flysight.report import analyse_flysight
 
-        if reference is not None:
-            raise InputError("reference", "needs a folder of jumps as track")
+        for name in ("reference", "scheduler", "output"):
+            if values[name] is not None:
+                raise InputError(name, "needs a folder of jumps as track")
+        if resume:
+            raise InputError("resume", "needs a folder of jumps as track")
         return analyse_flysight(path, sensor, **options)
     if sensor is not None:
         raise InputError("sensor", "in folder mode the SENSOR.CSV beside each TRACK.CSV is used")
     from chute.flysight.population import analyse_flysight_folder
+    from chute.units import parse_quantity
 
-    return analyse_flysight_folder(path, reference, workers=workers, progress=progress, **options)
+    timeout = parse_quantity(scheduler_timeout, "scheduler_timeout", "time")
+    return analyse_flysight_folder(
+        path,
+        reference,
+        workers=workers,
+        progress=progress,
+        scheduler=scheduler,
+        timeout=timeout,
+        output=output,
+        resume=bool(resume),
+        **options,
+    )

@@ -87,8 +87,35 @@ def register(subparsers) -> None:
     m.add_argument("--line-frequency", metavar="Q", help="--model sequence: line mode (6 Hz)")
     m.add_argument("--line-damping", metavar="X", help="--model sequence: damping ratio (0.15)")
     m.add_argument("--glide-ratio", metavar="X", help="--model sequence: glide ratio (2.5)")
-    p.add_argument(
-        "--workers", type=int, metavar="N", help="folder mode: processes (default: all cores)"
+    f = p.add_argument_group("folder mode")
+    f.add_argument("--workers", type=int, metavar="N", help="processes (default: all cores)")
+    f.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run the jumps as Dask tasks on this cluster, e.g. tcp://h:8786 (its workers "
+        "read the files at the same paths)",
+    )
+    f.add_argument(
+        "--scheduler-timeout",
+        metavar="Q",
+        help=f"time to connect (default {default('scheduler_timeout')!r})",
+    )
+    f.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="progress bar on stderr (default: only on a terminal)",
+    )
+    f.add_argument(
+        "--output",
+        metavar="FILE",
+        help="per-jump table, .csv or .parquet (one row a jump; renamed into place at the end)",
+    )
+    f.add_argument(
+        "--resume",
+        action="store_true",
+        default=None,
+        help="with --output: skip the jumps it (or an interrupted run's journal) holds",
     )
     p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
     p.add_argument("--plot", metavar="FILE", help="write a plot of model and data (png, pdf, svg)")
@@ -107,7 +134,7 @@ def run_flysight(args: argparse.Namespace) -> int:
     from chute import api
 
     check_outputs(args, plot="plot")
-    result = api.flysight(**api_kwargs(args, api.flysight), progress=True)
+    result = api.flysight(**api_kwargs(args, api.flysight))
     out = result.to_dict()
     if "jumps" in out:
         reports = result.reports
@@ -187,6 +214,8 @@ def _print_text(out: dict) -> None:
         a = s["imu_peak_g"]
         if a.get("n"):
             print(f"  IMU peak median {a['median']:.2f} g ({a['min']:.2f}-{a['max']:.2f} g)")
+        for n in s.get("notes", []):
+            print(f"  note: {n}")
     if "skill" in out:
         sk = out["skill"]
         for name in ("model", "baseline_mean_of_others", "baseline_v_ff_squared"):

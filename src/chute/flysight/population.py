@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import math
 import os
-from concurrent.futures import ProcessPoolExecutor
+import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -51,30 +52,70 @@ def _one(job: tuple) -> tuple:
         return ("error", str(track), str(exc))
 
 
-def _run(jobs: list[tuple], workers: int | None, progress: bool, desc: str) -> list[tuple]:
-    n = min(workers or os.cpu_count() or 1, len(jobs))
+def _run(
+    jobs: list[tuple],
+    workers: int | None,
+    progress: bool,
+    desc: str,
+    scheduler: Any = None,
+    timeout: float = 30.0,
+    on_result: Callable[[int, tuple], None] | None = None,
+) -> list[tuple]:
+    """Run ``_one`` on every job (here, in a process pool, or as Dask tasks on ``scheduler``);
+    returns the results in job order, each also passed to ``on_result(index, result)`` as soon
+    as it is done."""
+    out: list = [None] * len(jobs)
+    if not jobs:
+        return out
     bar = None
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=len(jobs), desc=desc, unit="jump", file=None, leave=False)
-    out = []
-    if n <= 1:
-        for job in jobs:
-            out.append(_one(job))
-            if bar is not None:
-                bar.update()
-    else:
+        bar = tqdm(total=len(jobs), desc=desc, unit="jump", file=sys.stderr, leave=False)
+
+    def done(i: int, r: tuple) -> None:
+        out[i] = r
+        if on_result is not None:
+            on_result(i, r)
+        if bar is not None:
+            bar.update()
+
+    try:
+        if scheduler is not None:
+            _run_dask(jobs, scheduler, timeout, done)
+            return out
+        n = min(workers or os.cpu_count() or 1, len(jobs))
+        if n <= 1:
+            for i, job in enumerate(jobs):
+                done(i, _one(job))
+            return out
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
         from chute.workers import die_with_parent
 
         with ProcessPoolExecutor(max_workers=n, initializer=die_with_parent) as ex:
-            for r in ex.map(_one, jobs):
-                out.append(r)
-                if bar is not None:
-                    bar.update()
-    if bar is not None:
-        bar.close()
-    return out
+            futures = {ex.submit(_one, job): i for i, job in enumerate(jobs)}
+            for fut in as_completed(futures):
+                done(futures.pop(fut), fut.result())
+        return out
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _run_dask(jobs: list[tuple], scheduler: Any, timeout: float, done: Callable) -> None:
+    """The jobs as Dask tasks (one a jump; the workers read the files by their paths)."""
+    from distributed import as_completed
+
+    from chute.studies.sweep import dask_client
+
+    with dask_client(scheduler, timeout) as client:
+        futures = client.map(_one, jobs, pure=False)
+        index = {f.key: i for i, f in enumerate(futures)}
+        pending = as_completed(futures)
+        del futures  # a result is released on the cluster once taken (as_completed lets go)
+        for fut in pending:
+            done(index[fut.key], fut.result())
 
 
 def _stats(x: list[float]) -> dict:
@@ -205,16 +246,31 @@ class PopulationReport:
     reports : list of FlysightReport  The analysed jumps (for plots).
     reference : dict or None  The reference jump's JSON.
     predictions : list of dict  Per-jump predictions with the reference's K.
+    duplicates : list of list of str  Files of the same content, each group's reported file
+        first (the others are not in ``jumps``).
     """
 
     jumps: list
     reports: list = field(repr=False)
     reference: dict | None = None
     predictions: list = field(default_factory=list)
+    duplicates: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """The ``chute flysight DIR --json`` object."""
-        out: dict[str, Any] = {"jumps": self.jumps, "summary": summary(self.jumps)}
+        s = summary(self.jumps)
+        s["n_duplicates"] = sum(len(g) - 1 for g in self.duplicates)
+        s["duplicates"] = self.duplicates
+        s["notes"] = (
+            [
+                f"{s['n_duplicates']} file(s) have the same content as another (duplicates): "
+                "each analysed and reported once, under the first file of its group in "
+                "'duplicates'"
+            ]
+            if self.duplicates
+            else []
+        )
+        out: dict[str, Any] = {"jumps": self.jumps, "summary": s}
         if self.reference is not None:
             out["reference"] = self.reference
             out["predictions"] = self.predictions
@@ -243,69 +299,207 @@ class PopulationReport:
         return [plot_jump(r.jump, row) for r, row in zip(self.reports, ax, strict=False)]
 
 
+def _stat_key(path: Path) -> str:
+    st = path.stat()
+    return f"{os.path.abspath(path)}|{st.st_size}|{st.st_mtime_ns}"
+
+
+def resume_key(track: Path, sensor: Path | None) -> str:
+    """What identifies a jump already done: path, size and mtime of the track (and of the
+    SENSOR.CSV beside it)."""
+    key = _stat_key(track)
+    return key if sensor is None else f"{key}|{_stat_key(sensor)}"
+
+
+def content_hash(track: Path, sensor: Path | None) -> str:
+    """SHA-256 of the jump's files' contents (track, then SENSOR.CSV): equal for duplicates."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for p in (track, sensor):
+        if p is None:
+            continue
+        h.update(b"\0chute-file\0")
+        with open(p, "rb") as fh:
+            for block in iter(lambda fh=fh: fh.read(1 << 20), b""):
+                h.update(block)
+    return h.hexdigest()
+
+
+def options_key(options: dict) -> str:
+    """A short hash of the options (and chute's version) that fix a jump's result: rows of an
+    ``--output`` written with other options are not resumed."""
+    import hashlib
+    import json
+
+    from chute import __version__
+
+    text = json.dumps([__version__, sorted((k, str(v)) for k, v in options.items())])
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _duplicate_note(others: list[str]) -> str:
+    return (
+        f"same content as {', '.join(others)} (duplicate file{'s' if len(others) > 1 else ''}: "
+        "analysed and reported once)"
+    )
+
+
 def analyse_flysight_folder(
     folder: str | os.PathLike,
     reference: str | os.PathLike | None = None,
     *,
     workers: int | None = None,
-    progress: bool = True,
+    progress: bool | None = None,
+    scheduler: Any = None,
+    timeout: float = 30.0,
+    output: str | os.PathLike | None = None,
+    resume: bool = False,
     **options: Any,
 ) -> PopulationReport:
     """Analyse every jump below ``folder`` in parallel; with ``reference``, predict the others.
+
+    Files of the same content (duplicates) are analysed once and reported once, under the first
+    of them, with a note; ``summary["duplicates"]`` lists them.
 
     Parameters
     ----------
     folder : path  Folder of FlySight logs (nested TRACK.CSV + SENSOR.CSV folders, or FS1 CSVs).
     reference : path, optional  The jump whose K predicts the others.
-    workers : int, optional  Processes (default: all cores).
-    progress : bool  Show a progress bar on stderr.
+    workers : int, optional  Processes (default: all cores); unused with ``scheduler``.
+    progress : bool, optional  Show a progress bar on stderr (None: when it is a terminal).
+    scheduler : str or distributed.Client, optional  Run the jumps as Dask tasks on this
+        cluster (its workers must read the files at the same paths).
+    timeout : float  Time to connect to the scheduler [s].
+    output : path, optional  Per-jump table (.csv or .parquet, :mod:`chute.io.flysight_output`).
+    resume : bool  With ``output``: skip the jumps it (or the journal of a killed run) holds.
     **options : str  As :func:`chute.flysight.report.analyse_flysight`.
     """
+    import contextlib
+    import json
+
+    from chute.flysight.report import scalar_items
+    from chute.io.flysight_output import check_target, jump_rows
+
     folder = Path(folder)
+    if resume and output is None:
+        raise InputError("resume", "needs an output table to resume from")
+    target = check_target(output) if output is not None else None
     pairs = tracks_in(folder)
     if not pairs:
         raise InputError("track", f"no FlySight CSV files in {str(folder)!r}")
-    results = _run([(t, s, {}, options) for t, s in pairs], workers, progress, "jumps")
-    jumps, reports = [], []
-    for r in results:
-        if r[0] == "ok":
-            jumps.append(r[1].to_dict())
-            reports.append(r[1])
-        else:
-            jumps.append({"file": r[1], "error": r[2]})
+    if progress is None:
+        progress = sys.stderr.isatty()
+    okey = options_key(options)
+    with contextlib.ExitStack() as stack:
+        table = stack.enter_context(jump_rows(target, okey, resume)) if target else None
+        done = table.done if table is not None else {}
+        keys = [resume_key(t, s) for t, s in pairs]
+        groups: dict[str, list[int]] = {}  # content hash -> indices of its files
+        for i, ((t, s), key) in enumerate(zip(pairs, keys, strict=True)):
+            h = done[key]["content_sha256"] if key in done else content_hash(t, s)
+            groups.setdefault(h, []).append(i)
+        dicts: dict[int, dict] = {}  # representative index -> jump JSON
+        group_of: dict[int, tuple[str, list[int]]] = {}
+        jobs, job_index = [], []
+        for h, members in groups.items():
+            old = next((j for j in members if keys[j] in done), None)
+            rep = members[0] if old is None else old
+            group_of[rep] = (h, members)
+            if old is not None:
+                d = json.loads(done[keys[old]]["json"])
+                d["file"] = str(pairs[rep][0])
+                dicts[rep] = d
+            else:
+                jobs.append((*pairs[rep], {}, options))
+                job_index.append(rep)
+
+        def row(rep: int) -> dict:
+            h, members = group_of[rep]
+            d, (t, s) = dicts[rep], pairs[rep]
+            st = t.stat()
+            out = {"file": d["file"], "error": d.get("error"), **scalar_items(d)}
+            out.update(
+                file_size_bytes=st.st_size,
+                file_mtime_ns=st.st_mtime_ns,
+                sensor_file=None if s is None else str(s),
+                content_sha256=h,
+                duplicates=json.dumps([str(pairs[j][0]) for j in members if j != rep]),
+                resume_keys=json.dumps([keys[j] for j in members]),
+                options_key=okey,
+                json=json.dumps(d, allow_nan=True),
+            )
+            return out
+
+        reports_at: dict[int, Any] = {}
+
+        def on_result(i: int, r: tuple) -> None:
+            rep = job_index[i]
+            if r[0] == "ok":
+                dicts[rep] = r[1].to_dict()
+                reports_at[rep] = r[1]
+            else:
+                dicts[rep] = {"file": r[1], "error": r[2]}
+            if table is not None:
+                table.add(row(rep))
+
+        _run(jobs, workers, progress, "jumps", scheduler, timeout, on_result)
+        order = sorted(dicts)
+        if table is not None:
+            table.finish([row(rep) for rep in order])
+    duplicates = []
+    jumps = []
+    for rep in order:
+        d = dicts[rep]
+        members = group_of[rep][1]
+        if len(members) > 1:
+            others = [str(pairs[j][0]) for j in members if j != rep]
+            duplicates.append([d["file"], *others])
+            d = {**d, "notes": [*d.get("notes", []), _duplicate_note(others)]}
+        jumps.append(d)
+    reports = [reports_at[rep] for rep in order if rep in reports_at]
     if reference is None:
-        return PopulationReport(jumps, reports)
+        return PopulationReport(jumps, reports, duplicates=duplicates)
     ref_path = Path(reference)
     if not ref_path.is_file():
         raise InputError("reference", f"{str(ref_path)!r} is not a file")
-    ref = next(
-        (rep for rep in reports if Path(rep.jump.track.path).resolve() == ref_path.resolve()),
+    ref_rep = next(
+        (
+            rep
+            for rep in order
+            if any(pairs[j][0].resolve() == ref_path.resolve() for j in group_of[rep][1])
+        ),
         None,
     )
-    if ref is None:
+    ref = None
+    if ref_rep is not None and "error" not in dicts[ref_rep]:
+        ref = dicts[ref_rep]
+    else:
         from chute.flysight.report import analyse_flysight
 
         s = ref_path.with_name("SENSOR.CSV")
         sensor = s if ref_path.name.upper() == "TRACK.CSV" and s.exists() else None
         try:
-            ref = analyse_flysight(ref_path, sensor, **options)
+            ref = analyse_flysight(ref_path, sensor, **options).to_dict()
         except ChuteError as exc:
             raise InputError("reference", str(exc)) from None
-    k_ref, rho_ref = ref.jump.fit.k, ref.jump.fit.canopy.density
-    if "k" in ref.jump.fit.at_bound:
+    k_ref, rho_ref = ref["k"], ref["inputs"]["density_kg_m3"]
+    if "k" in ref["at_bound"]:
         raise InputError(
             "reference",
             f"K of the reference is not determined (K = {k_ref:.3g} at a bound of its search "
             "range): choose another reference jump",
         )
     jobs = []
-    for (t, s), rep in zip(pairs, results, strict=True):
-        if Path(t).resolve() == ref_path.resolve() or rep[0] != "ok":
+    for rep in order:
+        d = dicts[rep]
+        if rep == ref_rep or "error" in d:
             continue
-        rho = rep[1].jump.fit.canopy.density
+        rho = d["inputs"]["density_kg_m3"]
+        t, s = pairs[rep]
         jobs.append((t, s, {"k_fixed": k_ref * rho / rho_ref, "fit_imu": False}, options))
     preds = []
-    for r in _run(jobs, workers, progress, "predictions"):
+    for r in _run(jobs, workers, progress, "predictions", scheduler, timeout):
         if r[0] != "ok":
             preds.append({"file": r[1], "error": r[2]})
             continue
@@ -328,4 +522,4 @@ def analyse_flysight_folder(
                 "notes": d["notes"],
             }
         )
-    return PopulationReport(jumps, reports, ref.to_dict(), preds)
+    return PopulationReport(jumps, reports, ref, preds, duplicates=duplicates)
