@@ -93,7 +93,13 @@ class JumpRows:
         self.journal = self.parts / "rows.jsonl"
         if resume:
             if target.is_file():
-                self._take(read_rows(target))
+                try:
+                    earlier = read_rows(target)
+                except Exception as exc:  # noqa: BLE001 - any unreadable table is an input error
+                    raise InputError(
+                        field, f"cannot read {str(target)!r} to resume from it: {exc}"
+                    ) from None
+                self._take(earlier)
             self._take(self._read_journal())
         else:
             _rmtree(self.parts)
