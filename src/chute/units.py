@@ -34,10 +34,33 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
 }
 
 
+def _import_pint():
+    """Import pint without its dask interoperability when dask is not loaded yet.
+
+    pint.compat decides at import whether dask is installed (``find_spec("dask")``) and, if so,
+    imports ``dask.base`` (0.2-0.3 s, a fifth of ``chute simulate``'s start-up). chute never
+    wraps dask arrays in Quantities, so while pint imports, ``sys.modules["dask"] = None`` makes
+    ``find_spec`` report it absent (the documented meaning of a None entry); the entry is removed
+    right after, so dask itself stays importable for the sweeps and dispersions that use it.
+    """
+    import sys
+
+    if "pint" in sys.modules or "dask" in sys.modules:
+        import pint
+
+        return pint
+    sys.modules["dask"] = None  # type: ignore[assignment]
+    try:
+        import pint
+    finally:
+        del sys.modules["dask"]
+    return pint
+
+
 @lru_cache(maxsize=1)
 def ureg():
     """The shared pint UnitRegistry (created on first use; pint is imported lazily)."""
-    import pint
+    pint = _import_pint()
 
     try:  # pint's own definitions cache (user cache folder) cuts registry start-up ~10x
         return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
