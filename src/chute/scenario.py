@@ -3,7 +3,29 @@
 :func:`resolve_inputs` parses every dimensional input (a string with a unit or a pint Quantity;
 bare numbers are refused), fills the gaps from the canopy catalog or the paper's reference
 deployment, checks each value against :mod:`chute.core.envelope` and returns :class:`ResolvedInputs`
-with the source of every value. :mod:`chute.simulation` solves and diagnoses them (and re-exports both).
+with the source of every value. :mod:`chute.simulation` solves and diagnoses them.
+
+**The scenario records.** :class:`ResolvedInputs` is the one record of a scenario as a user gave
+it (SI values, their sources, the envelope's warnings). The other records that carry a scenario's
+numbers each hold something it cannot, and are built from it:
+
+- :class:`chute.core.solve.IPMParameters`: the slider-descent stage alone (v0, no v_ff/t_ep), the
+  pure core's input, which knows no catalog and no sources;
+- :class:`chute.core.opening.model.OpeningParameters`: the whole-opening model (two bodies, line
+  stiffness, lift), whose inputs the IPM does not have;
+- :class:`chute.catalog.ReferenceScenario`: the paper's stated reference deployment as read from
+  the catalog, with the v0 the paper states (which Eq. 8 does not give) and each value's
+  provenance: the source the defaults of ResolvedInputs come from;
+- :class:`chute.studies.dispersion.spec.Nominal`: the fixed values of a Monte Carlo, flattened
+  to plain floats for the numba kernel, with the rules (weight given or derived, K scale) that
+  decide how sampled inputs combine;
+- :class:`chute.studies.scaling.size.ReferenceDeployment`: a deployment described from free fall
+  (v_ff, t_ep, K, Sigma0, Sigma_f) with no v0 yet: the size laws scale these and Eq. 8 makes v0;
+- :class:`chute.riser.fit_model.Configuration` and :class:`chute.flysight.fit.FixedInputs`: what
+  the fits hold fixed across jumps (no v0, no t_ep: they are measured or fitted per jump), the
+  former with the riser masses;
+- :class:`chute.riser.synth.SynthConfig`: a synthetic riser record's truth plus its sensor and
+  line-dynamics parameters.
 """
 
 from __future__ import annotations
