@@ -8,6 +8,7 @@ with the source of every value. :mod:`chute.simulation` solves and diagnoses the
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -31,10 +32,17 @@ class ResolvedInputs:
     params : IPMParameters  The slider-descent inputs.
     v_ff : float or None  Free-fall speed at deployment [m/s] (None if v0 was given directly).
     t_ep : float or None  Early-pressurization time [s] (None if v0 was given directly).
-    canopy : str  Catalog canopy whose values filled the gaps.
+    canopy : str  What was simulated: a catalog name (``"Sabre 150"``), or for a canopy given
+        by its size ``"custom 170 ft^2 scaled from Sabre 150"`` (never a catalog canopy whose
+        values were not used).
     altitude : float or None  Altitude MSL [m] when density came from the ISA.
     sources : dict  Input name -> where its value came from.
     warnings : tuple of str  Inputs outside their usual range (:mod:`chute.envelope`).
+    area : float or None  The canopy's planform area S [m^2]: given, the catalog canopy's, or
+        Sigma_f / C_D(t_f) for a custom canopy given by its drag areas.
+    reference : str  The catalog canopy the values were taken or scaled from.
+    sigma : float or None  Linear scale factor sqrt(S / S_reference) [-] when the canopy was
+        sized by ``area`` (None: catalog values used as they are).
     """
 
     params: IPMParameters
@@ -44,6 +52,49 @@ class ResolvedInputs:
     altitude: float | None
     sources: dict = field(default_factory=dict, compare=False)
     warnings: tuple[str, ...] = field(default=(), compare=False)
+    area: float | None = None
+    reference: str = ""
+    sigma: float | None = None
+
+
+@dataclass(frozen=True)
+class SizeScaling:
+    """A canopy given by its size, scaled from a catalog canopy (paper, section Size Scaling).
+
+    Every construction length is multiplied by ``sigma = sqrt(S / S_ref)``: chord, span, line
+    length and slider side (so slider area ~ sigma^2). Then Sigma0 ~ sigma^2, Sigma_f = C_D(t_f) S
+    ~ sigma^2, t_ep ~ sigma (t_ep is proportional to the chord) and, by Eq. 7 with the slider
+    mass held, K ~ sigma^3 (Eq. 14). Held: C_D, F_K, the air, the payload and the slider mass.
+
+    Attributes
+    ----------
+    reference : str  Catalog canopy scaled from.
+    sigma : float  Linear scale factor [-].
+    area : float  Planform area S of the new canopy [m^2].
+    label : str  What was simulated, e.g. ``"custom 170 ft^2 scaled from Sabre 150"``.
+    basis : str  Where S comes from (``"area"`` or ``"Sigma_f / C_D(t_f)"``).
+    """
+
+    reference: str
+    sigma: float
+    area: float
+    label: str
+    basis: str = "area"
+
+    def source(self, rule: str) -> str:
+        """The ``sources`` entry of a value scaled by ``rule`` (e.g. ``"0.0786 x sigma^3"``)."""
+        return f"scaled from {self.reference} by sigma = {self.sigma:.5g}: {rule}"
+
+
+#: name of the canopy given by its size or drag areas (``canopy="custom"``)
+CUSTOM = "custom"
+
+
+def _area_label(s_m2: float, given: Any) -> str:
+    """``170 ft^2`` or ``15.79 m^2``: the area in the unit family it was given in."""
+    if re.search(r"ft|foot|feet|inch|\bin\b|yd|yard", str(given)):
+        return f"{s_m2 / 0.3048**2:.4g} ft^2"
+    return f"{s_m2:.4g} m^2"
 
 
 def resolve_inputs(
@@ -70,7 +121,9 @@ def resolve_inputs(
 
     Parameters
     ----------
-    canopy : str, optional  Catalog name (default: the reference scenario's Sabre 150).
+    canopy : str, optional  Catalog name (default: the reference scenario's Sabre 150), or
+        ``"custom"`` with ``area`` or the drag areas (``sigma_f``, optionally ``sigma0``, ``k``):
+        the gaps are then scaled from the Sabre 150 (:class:`SizeScaling`).
     weight : quantity, optional  Total weight (force, or mass times G0) [e.g. "205 lbf"].
     mass : quantity, optional  Total mass [e.g. "93 kg"]; default weight / G0.
     density : quantity, optional  Air density [e.g. "0.00211 slug/ft^3"]; or give ``altitude``.
@@ -82,7 +135,10 @@ def resolve_inputs(
     k : number, optional  Spreading-rate constant K [-].
     sigma0, sigma_f : quantity, optional  Drag areas before and after slider descent [e.g. "20 ft^2"].
     dsigma0 : quantity, optional  Initial drag-area rate [e.g. "0 m^2/s"] (default 0).
-    area : quantity, optional  Canopy surface area S_f; then Sigma_f = cd_final x area.
+    area : quantity, optional  The canopy's planform area S [e.g. "170 ft^2"]: the canopy (the
+        catalog ``canopy``, default the Sabre 150) is resized to it by the paper's size scaling
+        (:class:`SizeScaling`): sigma = sqrt(S / S_ref), Sigma0 x sigma^2, K x sigma^3 (Eq. 14),
+        t_ep x sigma, each where not given, and Sigma_f = cd_final x S.
     cd_final : number, optional  C_D(t_f) for ``area`` [-] (default 2.5, the paper's 2-3).
     slider_area : quantity, optional  Slider area; then Sigma0 = sigma0_factor x slider_area.
     sigma0_factor : number, optional  Sigma0 / slider area [-] (default 6.5, the paper's 5-8).
@@ -97,12 +153,13 @@ def resolve_inputs(
     ref = reference_scenario()
     sources: dict[str, str] = {}
     warn: list[str] = []
-    cat, use_ref = _resolve_canopy(canopy, ref, sources)
+    cat, use_ref, custom = _resolve_canopy(canopy, ref, sources)
     w, m = _resolve_weight_and_mass(weight, mass, gravity, ref, sources, warn)
     rho, alt = _resolve_air(density, altitude, temperature_offset, ref, sources, warn)
-    s0, sf, kk, ds0 = _resolve_canopy_shape(
+    s0, sf, kk, ds0, size = _resolve_canopy_shape(
         cat,
         use_ref,
+        custom,
         ref,
         sigma0=sigma0,
         sigma_f=sigma_f,
@@ -121,7 +178,7 @@ def resolve_inputs(
     if kk == 0.0 and ds0 == 0.0:
         raise InputError("k", "must be > 0: with K = 0 and dSigma/dt(0) = 0 the canopy never opens")
 
-    v0_si, vff_si, tep_si = _resolve_v0(v0, v_ff, t_ep, s0, w, rho, m, ref, sources, warn)
+    v0_si, vff_si, tep_si = _resolve_v0(v0, v_ff, t_ep, s0, w, rho, m, ref, sources, warn, size)
     if sf <= s0:
         field_f = "sigma_f" if sigma_f is not None else ("area" if area is not None else "sigma0")
         raise InputError(
@@ -129,7 +186,13 @@ def resolve_inputs(
         )
     params = IPMParameters(w, rho, v0_si, kk, s0, sf, mass=m, dsigma0=ds0)
     warn += envelope.check_dimensionless(params.r_p, params.z0, sf / s0)
-    return ResolvedInputs(params, vff_si, tep_si, cat.name, alt, sources, tuple(warn))
+    if size is not None:
+        label, s_area, sig = size.label, size.area, size.sigma
+    else:
+        label, s_area, sig = (CUSTOM if custom else cat.name), cat.area_m2, None
+    return ResolvedInputs(
+        params, vff_si, tep_si, label, alt, sources, tuple(warn), s_area, cat.name, sig
+    )
 
 
 def _pick(sources: dict[str, str], name: str, given, parse, fallback, fallback_source: str):
@@ -152,17 +215,20 @@ def _pick(sources: dict[str, str], name: str, given, parse, fallback, fallback_s
 
 
 def _resolve_canopy(canopy, ref, sources: dict[str, str]):
-    """Look the canopy up in the catalog (default: the reference scenario's).
+    """Look the canopy up in the catalog (default, and for ``"custom"``: the reference
+    scenario's).
 
-    Returns ``(catalog canopy, use_ref)``: ``use_ref`` is True when the reference scenario's
-    values (rather than the catalog entry's) fill the gaps.
+    Returns ``(catalog canopy, use_ref, custom)``: ``use_ref`` is True when the reference
+    scenario's values (rather than the catalog entry's) fill the gaps; ``custom`` when the
+    canopy is given by its size or drag areas.
     """
     if canopy is not None and not isinstance(canopy, str):
         raise InputError("canopy", f"expected a catalog name (a string), got {canopy!r:.60}")
-    cat = get_canopy(canopy if canopy is not None else ref.canopy)
+    custom = canopy is not None and canopy.strip().lower() == CUSTOM
+    cat = get_canopy(canopy if canopy is not None and not custom else ref.canopy)
     sources["canopy"] = "option" if canopy is not None else "reference scenario"
-    use_ref = canopy is None or cat.name == ref.canopy
-    return cat, use_ref
+    use_ref = canopy is None or custom or cat.name == ref.canopy
+    return cat, use_ref, custom
 
 
 def _resolve_weight_and_mass(weight, mass, gravity, ref, sources: dict[str, str], warn: list[str]):
@@ -245,6 +311,7 @@ def _resolve_air(density, altitude, temperature_offset, ref, sources: dict[str, 
 def _resolve_canopy_shape(
     cat,
     use_ref,
+    custom,
     ref,
     *,
     sigma0,
@@ -258,8 +325,9 @@ def _resolve_canopy_shape(
     sources: dict[str, str],
     warn: list[str],
 ):
-    """Sigma0, Sigma_f, K and dSigma/dt(0): given, derived from the slider or canopy area, or
-    filled from the catalog (the reference scenario's Sigma0 for its canopy).
+    """Sigma0, Sigma_f, K and dSigma/dt(0): given, derived from the slider area, scaled to the
+    canopy's ``area`` (:class:`SizeScaling`), or filled from the catalog (the reference
+    scenario's Sigma0 for its canopy).
 
     Returns
     -------
@@ -267,6 +335,7 @@ def _resolve_canopy_shape(
     sf : float  Drag area at the end of slider descent [m^2].
     kk : float  Spreading-rate constant K [-].
     ds0 : float  Initial drag-area rate [m^2/s] (0 unless given).
+    size : SizeScaling or None  The size scaling applied (None: catalog values as they are).
     """
     catalog_src = f"catalog {cat.name}"
     s0_default = ref.sigma0 if use_ref else cat.sigma0_m2
@@ -284,7 +353,7 @@ def _resolve_canopy_shape(
         warn,
     )
     if from_slider is not None:
-        s0_default, factor = from_slider
+        s0_default, factor = from_slider[0], from_slider[1]
         s0_source = f"slider area x {factor:g} (Input Parameters: Sigma0 is 5-8 slider areas)"
     sf_default, sf_source = cat.sigma_f_m2, catalog_src
     from_area = _area_from(
@@ -298,9 +367,23 @@ def _resolve_canopy_shape(
         sigma_f_from_area,
         warn,
     )
+    size = _size_scaling(cat, custom, area, sigma_f, from_area, coeff["cd_final"])
+    if size is not None:
+        if from_slider is None:
+            s0_default = s0_default * size.sigma**2
+            s0_source = size.source(
+                f"{s0_default / size.sigma**2 / 0.3048**2:.4g} ft^2 x sigma^2 "
+                "(Size Scaling: Sigma0 ~ sigma^2)"
+            )
     if from_area is not None:
-        sf_default, cd = from_area
+        sf_default, cd = from_area[0], from_area[1]
         sf_source = f"C_D(t_f) {cd:g} x area (Final Drag Area)"
+        if size is not None:
+            sf_source = size.source(f"Sigma_f = C_D(t_f) {cd:g} x area ~ sigma^2 (Final Drag Area)")
+    k_default, k_source = cat.k, catalog_src
+    if size is not None:
+        k_default = cat.k * size.sigma**3
+        k_source = size.source(f"{cat.k:g} x sigma^3 (Eq. 14; Eq. 7 with the slider mass held)")
     s0 = _pick(
         sources,
         "sigma0",
@@ -317,7 +400,7 @@ def _resolve_canopy_shape(
         sf_default,
         sf_source,
     )
-    kk = _pick(sources, "k", k, lambda q: parse_dimensionless(q, "k"), cat.k, catalog_src)
+    kk = _pick(sources, "k", k, lambda q: parse_dimensionless(q, "k"), k_default, k_source)
     ds0 = 0.0
     if dsigma0 is not None:
         ds0 = parse_quantity(dsigma0, "dsigma0", "area_rate")
@@ -329,10 +412,34 @@ def _resolve_canopy_shape(
         "dsigma0": (ds0, "dsigma0"),
     }
     warn += envelope.check_all(given)
-    return s0, sf, kk, ds0
+    return s0, sf, kk, ds0, size
 
 
-def _resolve_v0(v0, v_ff, t_ep, s0, w, rho, m, ref, sources: dict[str, str], warn: list[str]):
+def _size_scaling(cat, custom, area, sigma_f, from_area, cd_default) -> SizeScaling | None:
+    """The size scaling of a canopy given by its planform area (or, for ``canopy="custom"``
+    given by its drag areas, by S = Sigma_f / C_D(t_f)); None when the catalog values stand."""
+    if from_area is not None:
+        s_area, basis = from_area[2], "area"
+        label = _area_label(s_area, area)
+    elif custom and sigma_f is not None:
+        s_area = parse_quantity(sigma_f, "sigma_f", "area") / cd_default
+        basis = f"Sigma_f / C_D(t_f) {cd_default:g}"
+        label = f"{_area_label(s_area, sigma_f)} (Sigma_f / {cd_default:g})"
+    elif custom:
+        raise InputError(
+            "canopy",
+            "custom needs the canopy's size: give area (its planform area S), or its drag "
+            "areas (sigma_f, and sigma0 and k as known)",
+        )
+    else:
+        return None
+    sigma = (s_area / cat.area_m2) ** 0.5
+    return SizeScaling(cat.name, sigma, s_area, f"custom {label} scaled from {cat.name}", basis)
+
+
+def _resolve_v0(
+    v0, v_ff, t_ep, s0, w, rho, m, ref, sources: dict[str, str], warn: list[str], size=None
+):
     """The speed at the start of slider descent: given, or from v_ff and t_ep by Eq. 8.
 
     Parameters
@@ -342,6 +449,7 @@ def _resolve_v0(v0, v_ff, t_ep, s0, w, rho, m, ref, sources: dict[str, str], war
     w : float  Total weight [N].
     rho : float  Air density [kg/m^3].
     m : float or None  Total mass [kg] (None: w / G0).
+    size : SizeScaling or None  Scales the default t_ep by sigma (t_ep ~ chord).
 
     Returns
     -------
@@ -364,13 +472,17 @@ def _resolve_v0(v0, v_ff, t_ep, s0, w, rho, m, ref, sources: dict[str, str], war
         ref.v_ff,
         "reference scenario",
     )
+    tep_default, tep_source = ref.t_ep, "reference scenario"
+    if size is not None:
+        tep_default = ref.t_ep * size.sigma
+        tep_source = size.source(f"{ref.t_ep:g} s x sigma (Size Scaling: t_ep ~ chord)")
     tep_si = _pick(
         sources,
         "t_ep",
         t_ep,
         lambda q: parse_quantity(q, "t_ep", "time"),
-        ref.t_ep,
-        "reference scenario",
+        tep_default,
+        tep_source,
     )
     warn += envelope.check_all({"v_ff": (vff_si, "v_ff"), "t_ep": (tep_si, "t_ep")})
     v0_si = v0_from_early_pressurization(vff_si, tep_si, s0, w, rho, m)
@@ -390,7 +502,7 @@ def _area_from(
 ):
     """A drag area derived from another area and a coefficient, e.g. Sigma_f = C_D(t_f) x area.
 
-    Returns ``(value [m^2], coefficient)``, or None when ``base`` is not given. Refuses the
+    Returns ``(value [m^2], coefficient, base [m^2])``, or None when ``base`` is not given. Refuses the
     derived value beside the direct one, and a coefficient without its base area.
     """
     if base is None:
@@ -405,7 +517,7 @@ def _area_from(
         _warn(warn, envelope.check(coeff_field, c))
     base_si = parse_quantity(base, base_field, "area")
     _warn(warn, envelope.check(base_field, base_si))
-    return combine(base_si, c), c
+    return combine(base_si, c), c, base_si
 
 
 def _warn(warn: list[str], message: str | None) -> None:

@@ -120,7 +120,11 @@ def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = Tru
         "scenario (quantities with units, e.g. '205 lbf', '38 m/s', '20 ft^2'; defaults: the "
         "paper's Sabre 150 reference deployment)"
     )
-    g.add_argument("--canopy", metavar="NAME", help="catalog canopy (see 'chute canopies')")
+    g.add_argument(
+        "--canopy",
+        metavar="NAME",
+        help="catalog canopy (see 'chute canopies'), or 'custom' with --area or the drag areas",
+    )
     g.add_argument(
         "--weight", metavar="Q", help="total suspended weight, e.g. '205 lbf' or '93 kg'"
     )
@@ -142,7 +146,13 @@ def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = Tru
     g.add_argument("--sigma0", metavar="Q", help="drag area before slider descent")
     g.add_argument("--sigma-f", metavar="Q", help="drag area at the end of slider descent")
     g.add_argument("--dsigma0", metavar="Q", help="initial drag-area rate (default '0 m^2/s')")
-    g.add_argument("--area", metavar="Q", help="canopy area S_f: Sigma_f = C_D(t_f) x area")
+    g.add_argument(
+        "--area",
+        metavar="Q",
+        help="the canopy's planform area S, e.g. '170 ft^2': resizes the canopy (default the "
+        "Sabre 150) by sigma = sqrt(S/S_ref): Sigma0 x sigma^2, K x sigma^3, t_ep x sigma where "
+        "not given, Sigma_f = C_D(t_f) x S",
+    )
     g.add_argument("--cd-final", metavar="CD", help="C_D(t_f) with --area (default 2.5)")
     g.add_argument("--slider-area", metavar="Q", help="slider area: Sigma0 = factor x slider area")
     g.add_argument("--sigma0-factor", metavar="F", help="Sigma0 / slider area (default 6.5)")

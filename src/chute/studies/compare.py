@@ -288,12 +288,15 @@ def _classical(
     c_x: float | None,
 ) -> _Classical:
     """The Knacke table entry, D_0, n, j, C_x, t_f, A, X1 and tau* t_f of the scenario."""
-    from chute.catalog import get_canopy
-
     p = inputs.params
     entry: CanopyEntry = canopy_entry(canopy_type)
     ram_air = canopy_type.strip().lower() in ("ram-air", "ram air", "ramair")
-    s_area = get_canopy(inputs.canopy).area_m2 if area is None else float(area)
+    # the canopy's planform area S: given (area), scaled, or the catalog canopy's
+    s_area = float(area) if area is not None else inputs.area
+    if s_area is None:
+        from chute.catalog import get_canopy
+
+        s_area = get_canopy(inputs.reference or inputs.canopy).area_m2
     d0 = nominal_diameter(s_area)
     n_used = entry.n_fill if n_fill is None else float(n_fill)
     if n_used is None:
