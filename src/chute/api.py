@@ -493,13 +493,15 @@ def design(
     rank_correlation: Any = None,
     config: str | None = None,
     chunk_size: int = 1 << 20,
+    progress: bool | None = None,
 ):
     """The value of one design variable at which a target on a_max is just met: ``chute design``.
 
     Parameters
     ----------
     vary : str  The design variable: ``sigma0``, ``slider_area``, ``slider_mass``, ``v_ff``,
-        ``weight`` or ``altitude`` (:data:`chute.studies.dispersion.design.VARIABLES`).
+        ``weight``, ``altitude``, ``k``, ``t_ep`` or ``area`` (the canopy's planform area: the
+        canopy resized by the size laws) (:data:`chute.studies.dispersion.design.VARIABLES`).
     range : str or pair of quantity  Its range, ``"LO,HI"`` or ``("150 ft/s", "220 ft/s")``; the
         answer is written in the unit of HI.
     target : str  ``"a_max <= 4 g"`` (single scenario) or ``"p99(a_max) <= 4 g"`` (under
@@ -514,6 +516,8 @@ def design(
     config : str, optional  A TOML file as for :func:`dispersion` (scenario, n, seed,
         chunk_size, rank_correlation); keywords given here win over it.
     chunk_size : int  Samples per chunk of each evaluation [-].
+    progress : bool, optional  A progress bar of the evaluations on stderr (None: only when
+        stderr is a terminal and inputs are dispersed).
 
     Returns
     -------
@@ -533,6 +537,7 @@ def design(
         seed=seed,
         rank_correlation=rank_correlation,
         chunk_size=chunk_size,
+        progress=progress,
     )
 
 

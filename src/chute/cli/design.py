@@ -32,6 +32,13 @@ def register(sub) -> None:
         metavar="Q",
         help="slider mass at which the scenario's K holds (with --vary slider_mass)",
     )
+    d.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="progress bar of the evaluations on stderr (default: only on a terminal, with "
+        "distributions)",
+    )
     d.set_defaults(func=run)
 
 
@@ -46,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"{res.variable} {side} {res.value} meets {res.target.text!r}: {res.target.key} "
             f"{res.metric_g:.4f} g (residual {res.residual:.2g} g, {res.evaluations} "
-            f"evaluations){note}"
+            f"evaluations of {res.n} sample{'s' if res.n != 1 else ''} each, seed "
+            f"{res.seed}){note}"
         )
     return 0

@@ -19,8 +19,11 @@ Variables (:data:`VARIABLES`): ``sigma0`` (Sigma0 directly), ``slider_area`` (Si
 sigma0_factor x slider area, the rule of chute.simulation.resolve_inputs, factor 6.5 by default),
 ``slider_mass`` (K = K_ref m_ref / m_slider, Eq. 7's K proportional to 1/m_slider, relative to
 a reference slider mass m_ref at which the scenario's K holds: the user states it), ``v_ff``
-(v0 by Eq. 8), ``weight`` (mass = weight / G0) and ``altitude`` (ISA density, with the
-scenario's temperature offset).
+(v0 by Eq. 8), ``weight`` (mass = weight / G0), ``altitude`` (ISA density, with the
+scenario's temperature offset), ``k`` (K directly), ``t_ep`` (v0 by Eq. 8) and ``area`` (the
+canopy's planform area S: the canopy resized by the paper's size laws, as
+:func:`chute.scenario.resolve_inputs` does for ``area``: Sigma_f and Sigma0 x r, K x r^1.5 and
+t_ep x r^0.5 with r = S / S_scenario, each where the scenario does not give it directly).
 """
 
 from __future__ import annotations
@@ -43,6 +46,9 @@ VARIABLES = {
     "v_ff": "speed",
     "weight": "force",
     "altitude": "length",
+    "k": "dimensionless",
+    "t_ep": "time",
+    "area": "area",
 }
 SCAN_POINTS = 9
 MAX_BRENT = 30
@@ -157,11 +163,14 @@ def _applier(spec, variable: str, slider_mass_ref: float | None, sigma0_factor: 
         "v_ff": {"v_ff", "v0"},
         "weight": {"weight", "mass"},
         "altitude": {"altitude", "density"},
+        "k": {"k"},
+        "t_ep": {"t_ep", "v0"},
+        "area": {"area", "sigma_f", "cd_final"},
     }[variable] & names
     if clash:
         raise InputError("vary", f"{variable} cannot vary while {sorted(clash)} is dispersed")
-    if variable == "v_ff" and nom.v_ff is None:
-        raise InputError("vary", "v_ff needs the v_ff, t_ep form (Eq. 8), not a given v0")
+    if variable in ("v_ff", "t_ep") and nom.v_ff is None:
+        raise InputError("vary", f"{variable} needs the v_ff, t_ep form (Eq. 8), not a given v0")
     if variable == "weight" and nom.mass is not None:
         raise InputError(
             "mass", "cannot be given when weight varies (the mass follows as weight / G0)"
@@ -184,12 +193,29 @@ def _applier(spec, variable: str, slider_mass_ref: float | None, sigma0_factor: 
             new = dataclasses.replace(nom, v_ff=x)
         elif variable == "weight":
             new = dataclasses.replace(nom, weight=x, weight_given=True)
+        elif variable == "k":
+            new = dataclasses.replace(nom, k=x)
+        elif variable == "t_ep":
+            new = dataclasses.replace(nom, t_ep=x)
+        elif variable == "area":
+            new = resized(nom, x)
         else:
             rho = float(isa_density_many(np.array([x]), nom.temperature_offset)[0])
             new = dataclasses.replace(nom, density=rho, altitude=x)
         return dataclasses.replace(spec, nominal=new)
 
     return apply
+
+
+def resized(nom, area: float):
+    """The nominal scenario ``nom`` with its canopy resized to the planform area ``area`` [m^2]
+    by the paper's size laws (ratio r = area / nom.area; only the values in ``nom.sized``)."""
+    r = area / nom.area
+    new = {"area": area}
+    for name, power in (("sigma0", 1.0), ("sigma_f", 1.0), ("k", 1.5), ("t_ep", 0.5)):
+        if name in nom.sized and getattr(nom, name) is not None:
+            new[name] = getattr(nom, name) * r**power
+    return dataclasses.replace(nom, **new)
 
 
 def design(
@@ -203,6 +229,7 @@ def design(
     sigma0_factor: float = 6.5,
     unit: Any = None,
     chunk_size: int | None = None,
+    progress: Any = None,
 ) -> DesignResult:
     """Find the value of ``variable`` in [lo, hi] (SI) at which ``target`` is just met.
 
@@ -216,6 +243,7 @@ def design(
     sigma0_factor : float  Sigma0 / slider area for ``slider_area`` [-].
     unit : callable, optional  SI value -> string in the user's unit (default: SI).
     chunk_size : int, optional  Samples per chunk of each dispersion run.
+    progress : callable, optional  Called with 1 after each evaluation (a dispersion run).
 
     Raises
     ------
@@ -231,6 +259,8 @@ def design(
         )
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise InputError("range", f"needs finite LO < HI, got {lo:g}, {hi:g}")
+    if variable == "area" and spec.nominal.area is None:
+        raise InputError("vary", "area needs a canopy with a known planform area")
     if variable != "altitude" and lo <= 0.0:
         raise InputError("range", f"{variable} needs LO > 0")
     if target.percentile is None and spec.dists:
@@ -249,6 +279,8 @@ def design(
         count += 1
         kw = {} if chunk_size is None else {"chunk_size": chunk_size}
         r = run_dispersion(apply(float(x)), sensitivity_n=0, human_n=0, **kw)
+        if progress is not None:
+            progress(1)
         if r.counts["ok"] < r.counts["samples"] and target.percentile is None:
             raise InputError("range", f"the model has no solution at {variable} = {x:.6g} (SI)")
         return r.percentiles["a_max_g"][f"{q:g}"]
@@ -332,6 +364,10 @@ def _design_result(
 
 
 def _extra(variable, x, spec, slider_mass_ref, sigma0_factor) -> dict:
+    if variable == "area":
+        new = resized(spec.nominal, x)
+        out = {"sigma0_m2": new.sigma0, "sigma_f_m2": new.sigma_f, "k": new.k}
+        return out | ({"t_ep_s": new.t_ep} if new.t_ep is not None else {})
     if variable == "slider_area":
         return {"sigma0_m2": sigma0_factor * x, "sigma0_factor": sigma0_factor}
     if variable == "slider_mass":
@@ -344,9 +380,16 @@ def _extra(variable, x, spec, slider_mass_ref, sigma0_factor) -> dict:
 
 
 #: a varied variable -> the scenario input that would fix it too (refused together)
-_FIXED_BY = {"altitude": "density", "sigma0": "slider_area", "slider_area": "sigma0"}
+_FIXED_BY = {
+    "altitude": "density",
+    "sigma0": "slider_area",
+    "slider_area": "sigma0",
+    "area": "sigma_f",
+}
 #: dimension of a range -> the scenario input whose parser reads its bounds
 _RANGE_PARSER = {
+    "dimensionless": "k",
+    "time": "t_ep",
     "force": "weight",
     "mass": "mass",
     "area": "sigma0",
@@ -374,11 +417,13 @@ def unit_formatter(bound: Any, dim: str):
     from chute.core.constants import G0
     from chute.units import DIMENSIONS, ureg
 
+    if dim == "dimensionless":
+        return lambda v: f"{v:.6g}"
     reg = ureg()
     if isinstance(bound, str):
         q = reg.Quantity(bound.strip())
         text = bound.strip()
-        unit_text = text[len(text.split()[0]) :].strip() or str(q.units)
+        unit_text = text[len(text.split()[0]) :].strip() or format(q.units, "~")
     else:
         q = reg.Quantity(bound.magnitude, str(bound.units))
         unit_text = format(q.units, "~")
@@ -406,6 +451,7 @@ def design_study(
     seed: int = 0,
     rank_correlation=None,
     chunk_size: int | None = None,
+    progress: Any = None,
 ) -> DesignResult:
     """:func:`design` from quantities with units and distribution strings (the inputs of
     ``chute.api.design``; errors name those keywords).
@@ -422,7 +468,11 @@ def design_study(
     n, seed : int  Samples per evaluation (1 without distributions) and seed.
     rank_correlation : sequence of 'A,B=RHO' or dict, optional  Spearman rank correlations.
     chunk_size : int, optional  Samples per chunk of each evaluation.
+    progress : bool, optional  A progress bar of the evaluations on stderr (None: only when
+        stderr is a terminal and the evaluations hold more than one sample each).
     """
+    import sys
+
     from chute.studies.dispersion.inputs import spec_from_scenario, value_parser
     from chute.studies.dispersion.run import _count
 
@@ -460,14 +510,37 @@ def design_study(
         chunk = _count(chunk_size, "chunk_size")
         if chunk < 1:
             raise InputError("chunk_size", f"must be >= 1, got {chunk}")
-    return design(
-        spec,
-        vary,
-        lo,
-        hi,
-        goal,
-        slider_mass_ref=ref,
-        sigma0_factor=factor,
-        unit=unit_formatter(bounds[1], dim),
-        chunk_size=chunk,
-    )
+    if progress is None:
+        progress = sys.stderr.isatty() and bool(spec.dists)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=SCAN_POINTS, unit="run", file=sys.stderr, desc="design")
+    try:
+        return design(
+            spec,
+            vary,
+            lo,
+            hi,
+            goal,
+            slider_mass_ref=ref,
+            sigma0_factor=factor,
+            unit=unit_formatter(bounds[1], dim),
+            chunk_size=chunk,
+            progress=None if bar is None else _bar_step(bar),
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _bar_step(bar):
+    """A progress callback that grows the bar's total past the scan (the brentq steps)."""
+
+    def step(k: int) -> None:
+        if bar.n + k > bar.total:
+            bar.total = bar.n + k
+        bar.update(k)
+
+    return step

@@ -127,7 +127,23 @@ def resolve_nominal(fixed: dict[str, Any]) -> Nominal:
         altitude=r.altitude,
         temperature_offset=d_t,
         weight_given=fixed.get("weight") is not None or fixed.get("mass") is None,
+        area=r.area,
+        sized=sized_values(r, fixed),
     )
+
+
+def sized_values(r, fixed: dict[str, Any]) -> tuple[str, ...]:
+    """The values of resolved inputs ``r`` that follow the canopy's size (see Nominal.sized):
+    those among sigma0, sigma_f, k, t_ep not given directly (nor Sigma0 by a slider area)."""
+    out = []
+    for name in ("sigma0", "sigma_f", "k", "t_ep"):
+        if name == "t_ep" and r.t_ep is None:
+            continue
+        if name == "sigma0" and fixed.get("slider_area") is not None:
+            continue
+        if r.sources.get(name) != "option":
+            out.append(name)
+    return tuple(out)
 
 
 def parse_rank_correlation(items) -> dict[tuple[str, str], float]:

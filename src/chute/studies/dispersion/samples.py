@@ -125,6 +125,8 @@ def kernel_args(spec) -> tuple:
     has_mass = "mass" in spec.names or nom.mass is not None
     flags = np.array([float(nom.weight_given), float(has_mass), float(nom.v_ff is not None)])
     flags = np.append(flags, float(nom.k_scale))
+    # which values follow a dispersed area (the paper's size laws; Nominal.sized)
+    flags = np.append(flags, [float(n in nom.sized) for n in ("sigma0", "k", "t_ep")])
     h, pres, lnp, temp = _isa_table()
     isa = np.array([h[0], ISA_STEP_M, CONST.R])
     return codes, dists, emp, emp_at, slots, nominal, reps, flags, isa, pres, lnp, temp, G0

@@ -129,14 +129,22 @@ def _derive_block(start, stop, u, codes, dists, emp, emp_at, slots, nominal, rep
     if sl[_S0F] >= 0:
         s0_r[:] = s0_r * (vals[sl[_S0F]] / reps[_S0F])
     sf_r[:] = vals[sl[_SF]] if sl[_SF] >= 0 else np.full(n, nominal[_SF])
-    if sl[_AREA] >= 0:
-        sf_r[:] = sf_r * (vals[sl[_AREA]] / reps[_AREA])
+    size_r = np.ones(1)
+    if sl[_AREA] >= 0:  # a canopy resized (Size Scaling): Sigma_f and Sigma0 ~ S
+        size_r = vals[sl[_AREA]] / reps[_AREA]
+        sf_r[:] = sf_r * size_r
+        if flags[4] != 0.0:
+            s0_r[:] = s0_r * size_r
     if sl[_CDF] >= 0:
         sf_r[:] = sf_r * (vals[sl[_CDF]] / reps[_CDF])
     k_r[:] = (vals[sl[_K]] if sl[_K] >= 0 else np.full(n, nominal[_K])) * k_scale
+    if sl[_AREA] >= 0 and flags[5] != 0.0:  # K ~ sigma^3 = (S / S_median)^1.5 (Eq. 14)
+        k_r[:] = k_r * (size_r * np.sqrt(size_r))
     if v_ff_mode != 0.0:
         vf_r[:] = vals[sl[_VFF]] if sl[_VFF] >= 0 else np.full(n, nominal[_VFF])
         te_r[:] = vals[sl[_TEP]] if sl[_TEP] >= 0 else np.full(n, nominal[_TEP])
+        if sl[_AREA] >= 0 and flags[6] != 0.0:  # t_ep ~ chord ~ sigma
+            te_r[:] = te_r * np.sqrt(size_r)
         _ep_block(w_r, m_r, rho_r, s0_r, vf_r, te_r, g0, v0_r, dep_r, epg_r)
     else:
         v0_r[:] = vals[sl[_V0]] if sl[_V0] >= 0 else np.full(n, nominal[_V0])
@@ -180,7 +188,9 @@ def derive_inputs(
     ``mass g0`` when only the mass was given; m from ``mass``, else W / g0; rho from
     ``density``, else the ISA (+ dT) at ``altitude`` (as :func:`isa_fill`); Sigma0 from
     ``sigma0`` times ``slider_area`` and ``sigma0_factor`` over their medians; Sigma_f from
-    ``sigma_f`` times ``area`` and ``cd_final`` over their medians; K times ``k_scale``; v0
+    ``sigma_f`` times ``area`` and ``cd_final`` over their medians; a dispersed ``area`` also
+    scales the Sigma0, K and t_ep that were not given (``flags[4:7]``: x r, x r^1.5, x r^0.5
+    with r the area over its median, the paper's size laws); K times ``k_scale``; v0
     from ``v0``, or by Eq. (8) from v_ff and t_ep, with the early pressurization's fall and
     its load at line stretch.
 
@@ -192,7 +202,8 @@ def derive_inputs(
     slots : int64 (15,)  Row of u of each of :data:`ROLES`, -1 when not dispersed.
     nominal : (15,)  Fixed value of each role [SI] (NaN when not given).
     reps : (15,)  Median of each dispersed role [SI] (the factors' reference).
-    flags : (4,)  weight_given, has_mass, v_ff_mode (1.0 / 0.0), k_scale.
+    flags : (7,)  weight_given, has_mass, v_ff_mode (1.0 / 0.0), k_scale, and whether Sigma0,
+        K and t_ep follow a dispersed area (1.0 / 0.0).
     isa : (3,)  First altitude [m], step [m] and gas constant [J/(kg K)] of the ISA table;
         pressure [Pa], ln_pressure, temperature [K]: the table.
     g0 : float  Standard gravity [m/s^2].

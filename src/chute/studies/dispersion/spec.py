@@ -45,6 +45,10 @@ class Nominal:
     t_ep [s] or None, k [-], sigma0 [m^2], sigma_f [m^2], altitude [m] or None,
     temperature_offset [K]; ``weight_given``: the weight was an option (else from mass x G0);
     ``k_scale``: factor on every K (fixed or sampled), e.g. a slider-mass change (Eq. 7).
+    ``area``: the canopy's planform area S [m^2] (given, or the catalog canopy's);
+    ``sized``: the values among sigma0, sigma_f, k, t_ep that follow the canopy's size (not given
+    directly): when the area changes by a factor r, each is scaled by the paper's size laws
+    (Sigma0, Sigma_f x r, K x r^1.5, t_ep x r^0.5; :class:`chute.scenario.SizeScaling`).
     """
 
     weight: float
@@ -60,6 +64,8 @@ class Nominal:
     temperature_offset: float = 0.0
     weight_given: bool = True
     k_scale: float = 1.0
+    area: float | None = None
+    sized: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
