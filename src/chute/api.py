@@ -251,12 +251,14 @@ def canopies():
 
     Returns
     -------
-    chute.catalog.Catalog  The canopies, each value with its provenance; ``to_dict()`` is the
+    chute.catalog.Catalog  The canopies, each value with its provenance, and beside each the
+    a_max of its reference deployment and what the size laws predict from the Sabre 150 (with
+    the reason for a difference: :func:`chute.catalog.size_law_check`); ``to_dict()`` is the
     list ``chute canopies --json`` prints, ``to_frame()`` one row a canopy.
     """
     from chute.catalog import catalog
 
-    return catalog()
+    return catalog(check=True)
 
 
 # --------------------------------------------------------------------------------------------

@@ -45,6 +45,8 @@ class Canopy:
     k : float  Spreading-rate constant K [-] (an assumed default; see provenance).
     provenance : dict  Field name -> where the value comes from.
     notes : tuple of str  What the paper says of this canopy.
+    t_ep_s : float or None  Early-pressurization time of its reference deployment [s] (None:
+        the reference scenario's 1.18 s).
     """
 
     name: str
@@ -58,6 +60,7 @@ class Canopy:
     k: float
     provenance: dict = field(default_factory=dict, compare=False)
     notes: tuple[str, ...] = ()
+    t_ep_s: float | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready record, SI units in the key names (``chute canopies --json``)."""
@@ -71,6 +74,7 @@ class Canopy:
             "sigma0_m2": self.sigma0_m2,
             "sigma_f_m2": self.sigma_f_m2,
             "k": self.k,
+            "t_ep_s": self.t_ep_s,
             "provenance": self.provenance,
             "notes": list(self.notes),
         }
@@ -129,6 +133,11 @@ def _canopy(entry: dict[str, Any], cd_final: float) -> Canopy:
         k=float(_value(entry["k"])),
         provenance=prov,
         notes=tuple(entry.get("notes", ())),
+        t_ep_s=(
+            parse_quantity(_value(entry["t_ep"]), f"catalog {name}: t_ep", "time")
+            if "t_ep" in entry
+            else None
+        ),
     )
 
 
@@ -145,34 +154,109 @@ def canopies(path: str | None = None) -> list[Canopy]:
 
 
 @dataclass(frozen=True)
+class SizeLawCheck:
+    """A catalog canopy against the size laws from the Sabre 150 (issue 18's catalog check).
+
+    Attributes
+    ----------
+    name : str  Catalog name.
+    a_max_reference_g : float  a_max of the canopy's reference deployment (the paper's: W 205
+        lbf, rho 0.00211 slug/ft^3, v_ff 176 ft/s; the canopy's own Sigma0, Sigma_f, K, t_ep) [g].
+    a_max_size_laws_g : float  a_max of the Sabre 150 resized to this canopy's area by the size
+        laws (Sigma0 x sigma^2, K x sigma^3, t_ep x sigma, Sigma_f = C_D(t_f) S), same deployment [g].
+    note : str  Why the two differ (the inputs that are not the size laws', with their source),
+        or that they agree.
+    """
+
+    name: str
+    a_max_reference_g: float
+    a_max_size_laws_g: float
+    note: str
+
+    def to_dict(self) -> dict:
+        """The keys added to the canopy's record in ``chute canopies --json``."""
+        return {
+            "a_max_reference_g": self.a_max_reference_g,
+            "a_max_size_laws_g": self.a_max_size_laws_g,
+            "size_laws_note": self.note,
+        }
+
+
+#: relative difference of an input or of a_max under which a catalog canopy "follows" the size
+#: laws (the catalog rounds its assumed values to 3 digits)
+SIZE_LAW_TOLERANCE = 0.01
+
+
+def size_law_check(canopy: Canopy) -> SizeLawCheck:
+    """Simulate ``canopy``'s reference deployment and the Sabre 150 resized to its area, and say
+    which of its inputs (Sigma0, K, t_ep, Sigma_f) differ from the size laws' and why."""
+    from chute.simulation import simulate
+
+    ref_name = reference_scenario().canopy
+    cat = simulate(canopy=canopy.name)
+    law = simulate(area=f"{canopy.area_m2!r} m^2")
+    a_cat, a_law = cat.solution.a_max_g, law.solution.a_max_g
+    if _key(canopy.name) == _key(ref_name):
+        return SizeLawCheck(canopy.name, a_cat, a_law, "the reference canopy of the size laws")
+    pc, pl = cat.inputs.params, law.inputs.params
+    ft2 = 0.3048**2
+    diffs = []
+    for label, field_name, vc, vl, unit, scale in (
+        ("Sigma0", "sigma0", pc.sigma0, pl.sigma0, "ft^2", ft2),
+        ("K", "k", pc.k, pl.k, "", 1.0),
+        ("t_ep", "t_ep", cat.inputs.t_ep, law.inputs.t_ep, "s", 1.0),
+        ("Sigma_f", "sigma_f", pc.sigma_f, pl.sigma_f, "ft^2", ft2),
+    ):
+        if abs(vc - vl) > SIZE_LAW_TOLERANCE * abs(vl):
+            src = canopy.provenance.get(field_name) or cat.inputs.sources.get(field_name, "")
+            diffs.append(
+                f"{label} {vc / scale:.4g}{' ' + unit if unit else ''} ({src}) where the size "
+                f"laws give {vl / scale:.4g}{' ' + unit if unit else ''}"
+            )
+    if diffs:
+        way = "softer" if a_cat < a_law else "harder"
+        note = f"opens {way} than the size laws predict: " + "; ".join(diffs)
+    elif abs(a_cat - a_law) <= SIZE_LAW_TOLERANCE * a_law:
+        note = f"follows the size laws from the {ref_name} (its values are them, rounded)"
+    else:
+        note = "differs through inputs rounded in the catalog"
+    return SizeLawCheck(canopy.name, a_cat, a_law, note)
+
+
+@dataclass(frozen=True)
 class Catalog:
     """The canopy catalog as one result (:func:`chute.api.canopies`).
 
     Attributes
     ----------
     canopies : tuple of Canopy  In file order.
+    checks : tuple of SizeLawCheck  Each canopy against the size laws (empty: not computed).
     """
 
     canopies: tuple[Canopy, ...]
+    checks: tuple[SizeLawCheck, ...] = ()
 
     def to_dict(self) -> list[dict]:
-        """The list ``chute canopies --json`` prints (SI units in the key names)."""
-        return [c.to_dict() for c in self.canopies]
+        """The list ``chute canopies --json`` prints (SI units in the key names), with each
+        canopy's size-law check when computed."""
+        checks = {c.name: c.to_dict() for c in self.checks}
+        return [c.to_dict() | checks.get(c.name, {}) for c in self.canopies]
 
     def to_frame(self):
         """One row a canopy (pandas DataFrame; provenance and notes left out)."""
         import pandas as pd
 
         rows = [
-            {k: v for k, v in c.to_dict().items() if k not in ("provenance", "notes")}
-            for c in self.canopies
+            {k: v for k, v in c.items() if k not in ("provenance", "notes")} for c in self.to_dict()
         ]
         return pd.DataFrame(rows)
 
 
-def catalog(path: str | None = None) -> Catalog:
-    """The whole catalog as a :class:`Catalog`."""
-    return Catalog(_canopies(path))
+def catalog(path: str | None = None, check: bool = False) -> Catalog:
+    """The whole catalog as a :class:`Catalog`; with ``check``, each canopy's
+    :func:`size_law_check` (built-in catalog only: the checks use it)."""
+    cans = _canopies(path)
+    return Catalog(cans, tuple(size_law_check(c) for c in cans) if check else ())
 
 
 def get_canopy(name: str, path: str | None = None) -> Canopy:

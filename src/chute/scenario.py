@@ -178,7 +178,9 @@ def resolve_inputs(
     if kk == 0.0 and ds0 == 0.0:
         raise InputError("k", "must be > 0: with K = 0 and dSigma/dt(0) = 0 the canopy never opens")
 
-    v0_si, vff_si, tep_si = _resolve_v0(v0, v_ff, t_ep, s0, w, rho, m, ref, sources, warn, size)
+    v0_si, vff_si, tep_si = _resolve_v0(
+        v0, v_ff, t_ep, s0, w, rho, m, ref, sources, warn, size, None if use_ref else cat
+    )
     if sf <= s0:
         field_f = "sigma_f" if sigma_f is not None else ("area" if area is not None else "sigma0")
         raise InputError(
@@ -438,7 +440,18 @@ def _size_scaling(cat, custom, area, sigma_f, from_area, cd_default) -> SizeScal
 
 
 def _resolve_v0(
-    v0, v_ff, t_ep, s0, w, rho, m, ref, sources: dict[str, str], warn: list[str], size=None
+    v0,
+    v_ff,
+    t_ep,
+    s0,
+    w,
+    rho,
+    m,
+    ref,
+    sources: dict[str, str],
+    warn: list[str],
+    size=None,
+    cat=None,
 ):
     """The speed at the start of slider descent: given, or from v_ff and t_ep by Eq. 8.
 
@@ -450,6 +463,8 @@ def _resolve_v0(
     rho : float  Air density [kg/m^3].
     m : float or None  Total mass [kg] (None: w / G0).
     size : SizeScaling or None  Scales the default t_ep by sigma (t_ep ~ chord).
+    cat : Canopy or None  A catalog canopy (not the reference's) whose t_ep, if it has one, is
+        the default.
 
     Returns
     -------
@@ -473,9 +488,11 @@ def _resolve_v0(
         "reference scenario",
     )
     tep_default, tep_source = ref.t_ep, "reference scenario"
+    if cat is not None and cat.t_ep_s is not None:
+        tep_default, tep_source = cat.t_ep_s, f"catalog {cat.name}"
     if size is not None:
-        tep_default = ref.t_ep * size.sigma
-        tep_source = size.source(f"{ref.t_ep:g} s x sigma (Size Scaling: t_ep ~ chord)")
+        tep_source = size.source(f"{tep_default:.4g} s x sigma (Size Scaling: t_ep ~ chord)")
+        tep_default = tep_default * size.sigma
     tep_si = _pick(
         sources,
         "t_ep",
