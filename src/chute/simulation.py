@@ -41,6 +41,8 @@ class Simulation:
         constant-Sigma0 assumption; None when v_ff is unknown.
     eq3_status : str  "holds" (Eq. 3 ratio < 0.1), "marginal" (0.1-1) or "violated" (> 1).
     warnings : tuple of str  Validity warnings in words.
+    eq3 : Eq3Sensitivity or None  When Eq. 3 does not hold: a_max with Sigma(t) kept in the
+        slider equation (:mod:`chute.core.eq3`), what the violated ratio means for a_max.
     """
 
     inputs: ResolvedInputs
@@ -48,6 +50,7 @@ class Simulation:
     early_pressurization_a_g: float | None
     eq3_status: str
     warnings: tuple[str, ...]
+    eq3: Any = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary, SI units in the key names.
@@ -73,6 +76,7 @@ class Simulation:
             "z0": s.z0,
             "eq3_ratio": s.eq3_ratio,
             "eq3_status": self.eq3_status,
+            "eq3_sensitivity": None if self.eq3 is None else self.eq3.to_dict(),
             "early_pressurization_a_g": self.early_pressurization_a_g,
             "status": s.status,
             "message": s.message,
@@ -124,11 +128,21 @@ def diagnose(inputs: ResolvedInputs, solution: IPMSolution) -> Simulation:
     warnings: list[str] = list(inputs.warnings)
     r3 = s.eq3_ratio
     eq3 = "holds" if r3 < EQ3_HOLDS_BELOW else ("marginal" if r3 <= 1.0 else "violated")
+    sens = None
     if eq3 != "holds":
-        warnings.append(
-            f"Eq. 3 ratio {r3:.3g} ({eq3}): the slow-opening, quick-deceleration approximation behind "
-            "Eq. 6 needs it << 1"
+        text = (
+            f"Eq. 3 ratio {r3:.3g} ({eq3}): the slow-opening, quick-deceleration approximation "
+            "behind Eq. 6 needs it << 1"
         )
+        if not s.accelerating_throughout:
+            from chute.core.eq3 import eq3_sensitivity
+
+            try:
+                sens = eq3_sensitivity(p)
+                text += "; " + sens.sentence(p.sigma0, p.sigma_f)
+            except (ValueError, ArithmeticError, IndexError):  # the variant failed: say less
+                sens = None
+        warnings.append(text)
     ep_g = None
     if inputs.v_ff is not None:
         ep_g = (0.5 * p.density * p.sigma0 * inputs.v_ff**2 - p.weight) / (p.total_mass * G0)
@@ -146,7 +160,7 @@ def diagnose(inputs: ResolvedInputs, solution: IPMSolution) -> Simulation:
         warnings.append("the peak is at the start of slider descent (t = 0): a(0) = (Z0 - 1) g")
     elif s.a_max_location == "end":
         warnings.append("the peak is at the end of slider descent (t = t_f): it depends on Sigma_f")
-    return Simulation(inputs, s, ep_g, eq3, tuple(warnings))
+    return Simulation(inputs, s, ep_g, eq3, tuple(warnings), sens)
 
 
 def simulate(**kwargs: Any) -> Simulation:

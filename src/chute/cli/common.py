@@ -41,6 +41,10 @@ OPTION_NAMES: dict[str | tuple[str, str], str] = {
 }
 
 
+#: ``--quiet`` of the running command (set by chute.cli.main): warnings and notes not printed
+QUIET = False
+
+
 #: API fields that hold a table (a TOML file): ``config.ranges.v0`` -> ``--config ranges.v0``
 TABLE_FIELDS: tuple[str, ...] = ("config",)
 
@@ -106,12 +110,44 @@ def api_default(func, name: str) -> Any:
 def print_warnings(warnings, command: str | None = None, fields=()) -> None:
     """Print a result's warnings on stderr, each field re-spelled as its option (the scenario's
     and those in ``fields``, e.g. the keywords of the command's ``chute.api`` function)."""
+    if QUIET:
+        return
     prog = f"chute {command}" if command else "chute"
     for text in warnings:
-        name, _, rest = text.partition(" ")
-        if name.replace("_", "").isalnum() and (name in SCENARIO_OPTIONS or name in fields):
-            text = f"{option_name(name, command)} {rest}"
-        print(f"{prog}: warning: {text}", file=sys.stderr)
+        print(f"{prog}: warning: {cli_text(text, command, fields)}", file=sys.stderr)
+
+
+#: API keywords a warning or note may name in its text, re-spelled as options on the CLI
+def _known_fields() -> set[str]:
+    return set(SCENARIO_OPTIONS) | {d for d, _, _ in _OPTIONS} | {"rigid_lines"}
+
+
+def cli_text(text: str, command: str | None = None, fields=()) -> str:
+    """A library warning or note with the API keywords it names spelled as options:
+    ``glide_duration`` -> ``--glide-duration``. A leading field name (``weight 5000 N is ...``)
+    and every keyword with an underscore are re-spelled; a plain word inside the text (``area``,
+    ``weight``) is not, since it may be the English word."""
+    import re
+
+    known = _known_fields() | set(fields)
+    name, sep, rest = text.partition(" ")
+    head = ""
+    if name.replace("_", "").isalnum() and name in known:
+        head, text = option_name(name, command) + sep, rest
+
+    def sub(m: re.Match) -> str:
+        word = m.group(0)
+        return option_name(word, command) if word in known else word
+
+    return head + re.sub(r"(?<![\w.-])[a-z][a-z0-9]*(?:_[a-z0-9]+)+(?![\w(^-])", sub, text)
+
+
+def print_notes(lines, command: str | None = None, fields=()) -> None:
+    """Print ``note: ...`` lines on stdout (the options re-spelled; nothing with --quiet)."""
+    if QUIET:
+        return
+    for text in lines:
+        print(f"note: {cli_text(text, command, fields)}")
 
 
 def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = True) -> None:
@@ -194,10 +230,10 @@ def cli_warnings(inputs, command: str | None = None):
 
     out = []
     for text in inputs.warnings:
-        name, _, rest = text.partition(" ")
-        out.append(f"{option_name(name)} {rest}" if name in SCENARIO_OPTIONS else text)
-        prog = f"chute {command}" if command else "chute"
-        print(f"{prog}: warning: {out[-1]}", file=sys.stderr)
+        out.append(cli_text(text, command))
+        if not QUIET:
+            prog = f"chute {command}" if command else "chute"
+            print(f"{prog}: warning: {out[-1]}", file=sys.stderr)
     return dataclasses.replace(inputs, warnings=tuple(out))
 
 

@@ -94,7 +94,10 @@ def table_lines(c) -> list[str]:
         f"(A {eq.mass_ratio:.4g}, X1 {eq.x1:.4g}; power law with them: a_max "
         f"{eq.power_law_a_max_g:.3f} g)",
     ]
-    lines += [f"note: {n}" for n in eq.notes]
+    from chute.cli import common
+
+    if not common.QUIET:
+        lines += [f"note: {common.cli_text(n, 'compare')}" for n in eq.notes]
     lines.append("human factors (IPM opening" + (", measured" if c.measured else "") + ")")
     hs = [("IPM", c.human)] + ([("measured", c.measured.human)] if c.measured else [])
     for name, h in hs:

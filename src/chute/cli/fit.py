@@ -101,8 +101,10 @@ def run_fit(args: argparse.Namespace) -> int:
     if args.model == "sequence":
         return _print_sequence(args, result)
     print_warnings(result.warnings, "fit")
-    for note in result.notes:
-        print(f"chute fit: warning: {note}", file=sys.stderr)
+    from chute.cli import common
+
+    for note in [] if common.QUIET else result.notes:
+        print(f"chute fit: warning: {common.cli_text(note, 'fit')}", file=sys.stderr)
     if args.plot:
         from chute.plotting.jump import save_jump_plots
 

@@ -61,6 +61,13 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
                 raise
             continue
         mod.register(sub)
+    for cmd in sub.choices.values():  # every command: --quiet (warnings and notes hidden)
+        if "--quiet" not in cmd._option_string_actions:
+            cmd.add_argument(
+                "--quiet",
+                action="store_true",
+                help="hide warnings and notes (--json output keeps them in its 'warnings')",
+            )
     return parser
 
 
@@ -103,6 +110,9 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    from chute.cli import common
+
+    common.QUIET = bool(getattr(args, "quiet", False))
     old = _on_sigterm()
     try:
         return int(args.func(args) or 0)
@@ -134,6 +144,7 @@ def main(argv: list[str] | None = None) -> int:
         )
         return 1
     finally:
+        common.QUIET = False
         _restore(old)
 
 

@@ -10,6 +10,7 @@ from chute.cli.common import (
     api_kwargs,
     check_outputs,
     print_json,
+    print_notes,
     print_warnings,
 )
 from chute.units import from_si
@@ -78,8 +79,14 @@ def summary_lines(sim) -> list[str]:
         lines.append(
             f"  early press. {sim.early_pressurization_a_g:.3f} g at line stretch (Sigma0, v_ff)"
         )
-    lines += [f"note: {w}" for w in sim.warnings]
+    lines += [f"note: {w}" for w in notes(sim)]
     return lines
+
+
+def notes(sim) -> list[str]:
+    """The warnings of a result that are not the inputs' (those are printed on stderr once)."""
+    given = set(sim.inputs.warnings)
+    return [w for w in sim.warnings if w not in given]
 
 
 def run_simulate(args: argparse.Namespace) -> int:
@@ -104,7 +111,10 @@ def run_simulate(args: argparse.Namespace) -> int:
     if args.json:
         print_json(sim.to_dict())
     else:
-        print("\n".join(summary_lines(sim)))
+        lines = summary_lines(sim)
+        body = [ln for ln in lines if not ln.startswith("note: ")]
+        print("\n".join(body))
+        print_notes(notes(sim), "simulate")
     return 0
 
 
@@ -138,6 +148,5 @@ def print_sequence(args: argparse.Namespace, sim) -> int:
         f"{d['v0_eq8_m_s']:.2f} m/s); end of run: speed {d['v_end_m_s']:.2f} m/s, vertical "
         f"{d['vertical_speed_end_m_s']:.2f} m/s"
     )
-    for w in d["warnings"]:
-        print(f"note: {w}")
+    print_notes([w for w in d["warnings"] if w not in set(sim.inputs.warnings)], "simulate")
     return 0

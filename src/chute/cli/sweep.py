@@ -85,8 +85,11 @@ def _print(kind: str, text: str) -> None:
     import inspect
 
     from chute import api
+    from chute.cli import common
     from chute.cli.common import option_name
 
+    if kind != "removed" and common.QUIET:
+        return
     if kind == "removed":
         text = f"removed {text} of an interrupted --resume run"
     else:
