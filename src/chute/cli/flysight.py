@@ -33,7 +33,10 @@ def register(subparsers) -> None:
     p = subparsers.add_parser(
         "flysight",
         help="find the opening in FlySight logs and fit t_ep, v0 and K",
-        description=__doc__.split("\n\n")[0],
+        description="Find the opening in FlySight logs and fit the IPM to it: one jump (TRACK a "
+        "track CSV, with its SENSOR.CSV for the IMU peak), or a folder of jumps whose reference "
+        "jump's fitted K predicts the others. --area is the canopy's planform area S (Sigma0 = "
+        "cd0 S, Sigma_f = cd_final S), as in every chute command.",
     )
     p.add_argument("track", metavar="TRACK", help="FlySight 1/2 track CSV, or a folder of them")
     p.add_argument("--sensor", metavar="FILE", help="FlySight 2 SENSOR.CSV (IMU peak)")
@@ -92,6 +95,12 @@ def register(subparsers) -> None:
     )
     p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
     p.add_argument("--plot", metavar="FILE", help="write a plot of model and data (png, pdf, svg)")
+    p.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="folder mode: progress bar on stderr (default: only on a terminal)",
+    )
     p.set_defaults(func=run_flysight)
 
 
@@ -107,7 +116,9 @@ def run_flysight(args: argparse.Namespace) -> int:
     from chute import api
 
     check_outputs(args, plot="plot")
-    result = api.flysight(**api_kwargs(args, api.flysight), progress=True)
+    show = sys.stderr.isatty() if args.progress is None else args.progress
+    kwargs = {k: v for k, v in api_kwargs(args, api.flysight).items() if k != "progress"}
+    result = api.flysight(**kwargs, progress=show)
     out = result.to_dict()
     if "jumps" in out:
         reports = result.reports

@@ -96,6 +96,40 @@ def _restore(old) -> None:
         signal.signal(signal.SIGTERM, old)
 
 
+#: option dests that name a file a command writes (announced "wrote FILE" on stderr)
+OUTPUT_DESTS = ("csv", "plot", "output")
+
+
+def _outputs(args) -> dict[str, float | None]:
+    """Output path -> its modification time before the run (None: absent)."""
+    import os
+
+    out: dict[str, float | None] = {}
+    for dest in OUTPUT_DESTS:
+        path = getattr(args, dest, None)
+        if isinstance(path, str) and path:
+            try:
+                out[path] = os.stat(path).st_mtime_ns
+            except OSError:
+                out[path] = None
+    return out
+
+
+def _written(args, before: dict[str, float | None]) -> list[str]:
+    """The output paths the run created or changed."""
+    import os
+
+    done = []
+    for path, mtime in before.items():
+        try:
+            now = os.stat(path).st_mtime_ns
+        except OSError:
+            continue
+        if mtime is None or now != mtime:
+            done.append(path)
+    return done
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the ``chute`` command line; returns the exit status."""
     from chute.errors import ChuteError, InputError
@@ -113,9 +147,14 @@ def main(argv: list[str] | None = None) -> int:
     from chute.cli import common
 
     common.QUIET = bool(getattr(args, "quiet", False))
+    before = _outputs(args)
     old = _on_sigterm()
     try:
-        return int(args.func(args) or 0)
+        rc = int(args.func(args) or 0)
+        if rc == 0 and not common.QUIET:
+            for path in _written(args, before):
+                print(f"chute {args.command}: wrote {path}", file=sys.stderr)
+        return rc
     except InputError as exc:
         from chute.cli.common import option_name
 

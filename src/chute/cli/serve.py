@@ -13,9 +13,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "serve",
         help="start the local web explorer (http://127.0.0.1:8765/)",
-        description="Serve chute's web explorer: the opening explorer, the design map with the "
-        "scaling law, and the FlySight jump analysis, over the same library and JSON as the CLI. "
-        "Binds to 127.0.0.1 (this machine only) unless --host says otherwise.",
+        description="Serve chute's web page, five tabs over the same library and JSON as the "
+        "CLI: Opening explorer (chute simulate), Design map & scaling law (the universal map, "
+        "chute scaling), Classical methods (chute compare), Dispersion (chute dispersion) and "
+        "Jump analysis (FlySight, riser loads: chute flysight, chute fit). Binds to 127.0.0.1 "
+        "(this machine only) unless --host says otherwise.",
     )
     p.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
     p.add_argument("--port", type=int, default=8765, help="TCP port (default 8765; 0: any free)")

@@ -68,6 +68,11 @@ BLOCK = 4096
 DEFAULT_CHUNK = 1 << 20
 #: Largest number of designs of one sweep (n, or the product of the grid counts).
 MAX_DESIGNS = 10**12
+#: Bytes a design takes in the output file, measured on random sweeps (200 000 designs: CSV
+#: 208 B, Parquet 103 B a row); the size warning uses them.
+BYTES_PER_ROW = {"csv": 210, "parquet": 105}
+#: Output size [bytes] above which the sweep warns before it writes.
+LARGE_OUTPUT = 10**9
 #: Largest chunk (designs held in memory at once, ~100 bytes each).
 MAX_CHUNK = 1 << 26
 
@@ -392,6 +397,11 @@ class SweepResult:
         return read_sweep(self.output)
 
 
+def output_size(n: int, fmt: str) -> float:
+    """Estimated size of a sweep's output file [bytes] (``fmt``: ``"csv"`` or ``"parquet"``)."""
+    return float(n) * BYTES_PER_ROW.get(fmt, BYTES_PER_ROW["csv"])
+
+
 def sweep_file(
     spec: SweepSpec,
     output: str,
@@ -433,6 +443,12 @@ def sweep_file(
 
     fmt = output_format(output, "output")
     warnings = list(warnings or ())
+    size = output_size(spec.n, fmt)
+    if size > LARGE_OUTPUT:
+        warnings.append(
+            f"output {output} will take about {size / 1e9:.3g} GB ({spec.n:.4g} designs x "
+            f"~{BYTES_PER_ROW.get(fmt, 210)} bytes a row in {fmt}): check the free disk space"
+        )
     say = notify or (lambda kind, text: None)
     for text in warnings:
         say("warning", text)

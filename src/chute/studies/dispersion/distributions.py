@@ -222,6 +222,9 @@ def parse_distribution(text: str, field: str, parse_value) -> Distribution:
             )
         sample = np.sort(raw)
     if kind != "empirical" and kind != "flysight":
+        # each argument passed the option's parser: refuse a mass beside a force (both read)
+        dimensional = positional[:1] if kind == "lognormal" else positional
+        _one_kind_of_unit([*dimensional, *bounds.values()], field, text)
         d = Distribution(kind, tuple(float(p) for p in params), lo, hi, None, text)
         if lo > -math.inf or hi < math.inf:
             f_lo, f_hi = d.truncation_cdf()
@@ -229,6 +232,30 @@ def parse_distribution(text: str, field: str, parse_value) -> Distribution:
                 raise InputError(field, f"truncation lo..hi holds no probability in {text!r}")
         return d
     return Distribution("empirical", (), lo, hi, sample, text)
+
+
+def _one_kind_of_unit(args, field: str, text: str) -> None:
+    """Refuse arguments in units of different kinds (``normal(100 kg, 8 lbf)``: a mass and a
+    force), which the option's parser would otherwise convert each on its own."""
+    from chute.units import DIMENSIONS, ureg
+
+    names = {ureg().get_dimensionality(v[1]): k for k, v in DIMENSIONS.items()}
+    kinds: dict[str, str] = {}
+    for a in args:
+        try:
+            q = ureg().Quantity(a.strip())
+        except Exception:  # the option's parser reports unreadable arguments
+            continue
+        if hasattr(q, "dimensionality") and not q.dimensionless:
+            dim = q.dimensionality
+            kinds.setdefault(names.get(dim, str(dim)), a.strip())
+    if len(kinds) > 1:
+        seen = ", ".join(f"{a!r} is a {d}" for d, a in kinds.items())
+        first = next(iter(kinds))
+        raise InputError(
+            field,
+            f"mixes kinds of units in {text!r}: {seen}; write every argument as a {first}",
+        )
 
 
 def _part(parse_value, text: str, field: str, part: str) -> float:
