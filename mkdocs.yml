@@ -42,6 +42,7 @@ plugins:
 nav:
   - Home: index.md
   - Guides:
+      - Canopies, sizes and the catalog: canopies.md
       - Riser loads: riser_loads.md
       - FlySight logs: flysight.md
       - The whole opening (sequence model): sequence.md
