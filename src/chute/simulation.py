@@ -94,6 +94,7 @@ class Simulation:
                 "v_ff_m_s": self.inputs.v_ff,
                 "t_ep_s": self.inputs.t_ep,
                 "altitude_m": self.inputs.altitude,
+                "area_m2": self.inputs.area,
             },
             "sources": dict(self.inputs.sources),
             "human": self.human().to_dict(),

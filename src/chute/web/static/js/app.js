@@ -21,6 +21,7 @@ export const FIELDS = [
   { name: "k", label: "spreading constant K", dim: null },
   { name: "sigma0", label: "Σ0 (drag area, start)", dim: "area" },
   { name: "sigma_f", label: "Σ_f (drag area, end)", dim: "area" },
+  { name: "area", label: "canopy area S (resizes it)", dim: "area" },
 ];
 // defaults of an empty page: the paper's Sabre 150 reference deployment, in imperial units
 const DEFAULTS = { canopy: "Sabre 150", weight: "205", altitude: "4000", v_ff: "176", t_ep: "1.18" };
@@ -47,6 +48,13 @@ export function toDisplay(si, dim) {
   return dim ? si / ctx.units.si_per_unit[ctx.system][dim] : si;
 }
 
+// an SI value in the chosen unit system, with its unit: "40.34 ft/s"
+export function shown(si, dim, digits = 4) {
+  if (si === null || si === undefined || !Number.isFinite(si)) return "–";
+  const v = toDisplay(si, dim);
+  return `${Number(v.toPrecision(digits))} ${unit(dim)}`.trim();
+}
+
 const NUMBER = /^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$/;
 
 function activeFields() {
@@ -57,7 +65,7 @@ function activeFields() {
 // The scenario as API query parameters (only the fields given; a bare number gets the unit shown).
 export function scenarioParams() {
   const p = new URLSearchParams();
-  if (ctx.canopy && ctx.canopy !== "custom") p.set("canopy", ctx.canopy);
+  if (ctx.canopy) p.set("canopy", ctx.canopy);
   for (const f of activeFields()) {
     const text = (ctx.values[f.name] || "").trim();
     if (!text) continue;
@@ -68,7 +76,6 @@ export function scenarioParams() {
 
 function writeUrl() {
   const p = scenarioParams();
-  if (ctx.canopy === "custom") p.set("canopy", "custom");
   if (ctx.system !== "imperial") p.set("units", ctx.system);
   if (ctx.tab !== "explorer") p.set("tab", ctx.tab);
   if (ctx.speed === "v0") p.set("speed_input", "v0");
@@ -156,7 +163,7 @@ function placeholders() {
   const i = ctx.last.inputs;
   const si = { weight: i.weight_n, density: i.density_kg_m3, altitude: i.altitude_m,
     v_ff: i.v_ff_m_s, t_ep: i.t_ep_s, v0: i.v0_m_s, k: i.k, sigma0: i.sigma0_m2,
-    sigma_f: i.sigma_f_m2 };
+    sigma_f: i.sigma_f_m2, area: i.area_m2 };
   for (const f of FIELDS) {
     const input = document.getElementById(`f-${f.name}`);
     const v = si[f.name];
@@ -184,7 +191,7 @@ function buildForm() {
   const form = document.getElementById("scenario");
   const canopy = document.getElementById("f-canopy");
   for (const c of ctx.canopies) canopy.add(new Option(`${c.name} (${c.manufacturer})`, c.name));
-  canopy.add(new Option("custom (Σ0, Σ_f, K below)", "custom"));
+  canopy.add(new Option("custom (area S, or Σ0, Σ_f, K below)", "custom"));
   canopy.value = ctx.canopy;
   canopy.addEventListener("change", () => {
     ctx.canopy = canopy.value;

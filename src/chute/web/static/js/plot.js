@@ -74,7 +74,13 @@ export function linePlot(svg, opts) {
   let [x0, x1] = opts.xrange || extent(xs, opts.logx);
   let [y0, y1] = extent(ys, opts.logy);
   if (opts.ymin0 && !opts.logy) y0 = Math.min(0, y0);
-  if (!opts.logy) { const pad = 0.05 * (y1 - y0); y1 += pad; if (!opts.ymin0) y0 -= pad; }
+  if (!opts.logy) {
+    // labelled points need headroom: a label never sits on the frame
+    const labelled = (opts.points || []).some((p) => p.label);
+    const pad = (labelled ? 0.14 : 0.05) * (y1 - y0);
+    y1 += pad;
+    if (!opts.ymin0) y0 -= pad;
+  }
   const tx = opts.logx ? Math.log10 : (v) => v;
   const ty = opts.logy ? Math.log10 : (v) => v;
   const X = (v) => m.l + ((tx(v) - tx(x0)) / (tx(x1) - tx(x0))) * (W - m.l - m.r);
@@ -109,6 +115,11 @@ export function linePlot(svg, opts) {
   const plotArea = el("g", { "clip-path": `url(#${clip})` });
   g.appendChild(plotArea);
   let legendY = m.t + 14;
+  const nLegend = opts.series.filter((s) => s.label).length;
+  if (nLegend) {  // a white box under the legend: curves never run through its text
+    g.appendChild(el("rect", { x: W - m.r - 154, y: m.t + 2, width: 152, height: 14 * nLegend + 2,
+      fill: "#fff", "fill-opacity": 0.85, class: "legend-box" }));
+  }
   for (const s of opts.series) {
     let d = "";
     let pen = false;
@@ -128,15 +139,46 @@ export function linePlot(svg, opts) {
       legendY += 14;
     }
   }
+  const legendBox = { x0: W - m.r - 154, y0: m.t, y1: legendY - 8 };
+  const placed = [];
   for (const p of opts.points || []) {
     plotArea.appendChild(el("circle", { cx: X(p.x), cy: Y(p.y), r: 5, fill: p.color || "#d62728",
       stroke: "#000" }));
     if (p.label) {
-      g.appendChild(el("text", { x: X(p.x) + 8, y: Y(p.y) - 8, fill: p.color || "#d62728",
-        "font-weight": "bold" }, p.label));
+      const at = labelPlace(X(p.x), Y(p.y), p.label, m, W, H, legendBox, placed);
+      const t = el("text", { x: at.x, y: at.y, fill: p.color || "#d62728", "font-weight": "bold",
+        "text-anchor": at.anchor, class: "point-label" }, p.label);
+      g.appendChild(t);
     }
   }
   return { X, Y };
+}
+
+// Where a point's label goes: right of and above the point, else left, else below; inside the
+// frame, off the legend and off the labels already placed (boxes estimated at 7 px a character).
+function labelPlace(px, py, text, m, W, H, legend, placed) {
+  const w = 7 * text.length;
+  const h = 12;
+  const tries = [[8, -8, "start"], [-8, -8, "end"], [8, 18, "start"], [-8, 18, "end"]];
+  const box = ([dx, dy, a]) => {
+    const x0 = a === "start" ? px + dx : px + dx - w;
+    return { x0, x1: x0 + w, y0: py + dy - h, y1: py + dy };
+  };
+  const overlaps = (b, o) => b.x0 < o.x1 && o.x0 < b.x1 && b.y0 < o.y1 && o.y0 < b.y1;
+  const inside = (b) => b.x0 >= m.l + 2 && b.x1 <= W - m.r - 2 && b.y0 >= m.t + 2
+    && b.y1 <= H - m.b - 2;
+  const leg = { x0: legend.x0, x1: W - m.r, y0: legend.y0, y1: legend.y1 };
+  for (const t of tries) {
+    const b = box(t);
+    if (inside(b) && !(legend.y1 > legend.y0 && overlaps(b, leg))
+      && !placed.some((o) => overlaps(b, o))) {
+      placed.push(b);
+      return { x: px + t[0], y: py + t[1], anchor: t[2] };
+    }
+  }
+  const b = box(tries[1]);
+  placed.push(b);
+  return { x: Math.max(m.l + 2 + w, px - 8), y: Math.max(m.t + h + 2, py - 8), anchor: "end" };
 }
 
 // viridis, 9 stops

@@ -1,7 +1,7 @@
 // Methods tab: the IPM beside Pflanz, Knacke and the power-law inflation (`chute compare`):
 // the a(t) overlay, the table, the IPM's equivalent classical constants, human-factors metrics.
 
-import { ctx, getJson, scenarioParams, setExtra, showErrors } from "../app.js";
+import { ctx, getJson, scenarioParams, setExtra, showErrors, toDisplay, unit } from "../app.js";
 import { fmt, linePlot } from "../plot.js";
 
 export const id = "compare";
@@ -34,6 +34,8 @@ export function mount(panel) {
   }
 }
 
+export function unitsChanged() { update(); }
+
 export async function update() {
   const p = scenarioParams();
   for (const [n] of OPTIONS) {
@@ -61,12 +63,12 @@ export async function update() {
     title: `${r.canopy}: IPM vs classical methods (Pflanz, Knacke: peak only)` });
   const t = document.getElementById("cmp-table");
   t.innerHTML = "<tr><th>method</th><th>a_max [g]</th><th>t_max [s]</th><th>t_open [s]</th>"
-    + "<th>force [N]</th></tr>";
+    + `<th>force [${unit("force")}]</th></tr>`;
   for (const m of r.methods) {
     const tr = t.insertRow();
     tr.id = `cmp-${m.name}`;
     for (const v of [m.name, fmt(m.a_max_g, 4), fmt(m.t_max_s, 4), fmt(m.opening_time_s, 4),
-      fmt(m.force_n, 4)]) tr.insertCell().textContent = v;
+      fmt(toDisplay(m.force_n, "force"), 4)]) tr.insertCell().textContent = v;
   }
   const eq = r.equivalent;
   document.getElementById("cmp-eq").textContent = `IPM-equivalent constants: n_fill `
@@ -75,5 +77,6 @@ export async function update() {
   document.getElementById("cmp-human").textContent = `human factors (IPM): peak `
     + `${fmt(h.peak_g, 3)} g, > 3 g ${fmt(h.time_above_3g_s, 3)} s, > 5 g `
     + `${fmt(h.time_above_5g_s, 3)} s, onset ${fmt(h.onset_rate_g_s, 3)} g/s, DRI ${fmt(h.dri, 3)}, `
-    + `opening ${fmt(h.opening_time_s, 3)} s, altitude loss ${fmt(h.altitude_loss_m, 3)} m`;
+    + `opening ${fmt(h.opening_time_s, 3)} s, altitude loss `
+    + `${fmt(toDisplay(h.altitude_loss_m, "length"), 3)} ${unit("length")}`;
 }

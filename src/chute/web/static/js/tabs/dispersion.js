@@ -1,7 +1,10 @@
 // Dispersion tab: a Monte Carlo of the scenario whose inputs hold distributions
 // (`chute dispersion`): percentiles, P(a_max > limit), Sobol' indices and the CLI's figure.
 
-import { ctx, formRequest, optionRows, scenarioParams, setExtra } from "../app.js";
+import { ctx, formRequest, optionRows, scenarioParams, setExtra, toDisplay, unit } from "../app.js";
+
+// a distribution string: NAME(...) (what chute.studies.dispersion parses)
+const DISTRIBUTION = /^\s*(normal|uniform|lognormal|triangular|empirical|flysight)\s*\(/i;
 import { fmt } from "../plot.js";
 
 export const id = "dispersion";
@@ -13,6 +16,7 @@ const FIELDS = [
   ["t_ep", "early press. time t_ep", "triangular(0.8 s, 1.18 s, 1.5 s)"],
   ["k", "spreading constant K", "lognormal(0.0786, 0.3)"],
   ["altitude", "altitude", "uniform(0 ft, 8000 ft)"],
+  ["area", "canopy area S", "normal(170 ft^2, 5 ft^2)"],
   ["n", "samples n", "10000 (at most 200000 here)"],
   ["seed", "seed", "0"],
   ["limit", "limit on a_max", "5 g"],
@@ -46,12 +50,33 @@ async function run() {
     if (v) p.set(n, v);
   }
   if (p.has("altitude") && p.has("density")) p.delete("density");
-  const body = await formRequest("dp", `/api/dispersion/view?${p}`, undefined, "sampling…");
+  const dispersed = [...p.entries()].filter(([, v]) => DISTRIBUTION.test(v)).map(([k]) => k);
+  const res0 = document.getElementById("dp-result");
+  if (!dispersed.length) {
+    res0.innerHTML = `<p id="dp-none" class="notice">No input is dispersed: every value is fixed, `
+      + "so every sample would be the same opening. Give a distribution in one of the fields "
+      + "above, e.g. normal(205 lbf, 15 lbf) for the weight.</p>";
+    delete res0.dataset.p50;
+    return;
+  }
+  const n = p.get("n") || "10000";
+  res0.innerHTML = `<p class="small" id="dp-progress">sampling ${n} openings of `
+    + `${dispersed.join(", ")}… <progress></progress></p>`;
+  const body = await formRequest("dp", `/api/dispersion/view?${p}`, undefined,
+    `sampling ${n} samples…`);
   if (!body) return;
   const r = body.result;
   const res = document.getElementById("dp-result");
-  const pct = Object.entries(r.percentiles).map(([k, v]) => `<tr><th>${k}</th>`
-    + Object.values(v).map((x) => `<td>${fmt(x, 4)}</td>`).join("") + "</tr>").join("");
+  // rows in the chosen unit system: altitude_loss_m -> "altitude loss [ft]"
+  const row = (k) => (k === "altitude_loss_m" ? ["altitude loss", "length"]
+    : [k.replace(/_(g|s)$/, " [$1]"), null]);
+  const pct = Object.entries(r.percentiles).map(([k, v]) => {
+    const [label, dim] = row(k);
+    const head = dim ? `${label} [${unit(dim)}]` : label;
+    return `<tr><th>${head}</th>`
+      + Object.values(v).map((x) => `<td>${fmt(dim ? toDisplay(x, dim) : x, 4)}</td>`).join("")
+      + "</tr>";
+  }).join("");
   const keys = Object.keys(Object.values(r.percentiles)[0] || {});
   res.innerHTML = `<p id="dp-counts"></p>
     <table class="fit" id="dp-table"><tr><th></th>${keys.map((k) => `<th>p${k}</th>`).join("")}

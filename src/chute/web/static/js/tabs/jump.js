@@ -2,7 +2,7 @@
 // detection, the fitted IPM over the data, the fitted values, notes and warnings, as
 // `chute flysight --json` / `chute fit --json` give them.
 
-import { formRequest, optionRows } from "../app.js";
+import { formRequest, optionRows, shown, unit } from "../app.js";
 import { fmt } from "../plot.js";
 
 export const id = "jump";
@@ -14,6 +14,7 @@ const OPTIONS = [
   ["canopy", "canopy", "catalog name, e.g. Sabre 150"],
   ["sigma0", "Σ0", "e.g. 20 ft^2"],
   ["sigma_f", "Σ_f", "e.g. 375 ft^2"],
+  ["area", "canopy area S", "e.g. 150 ft^2 (Σ0, Σ_f from it)"],
   ["k", "hold K at", "fit t_ep only"],
   ["altitude", "altitude", "default: the deployment hMSL"],
 ];
@@ -25,6 +26,7 @@ const RL_OPTIONS = [
   ["altitude", "altitude", "e.g. 4000 ft"],
   ["sigma0", "Σ0", "e.g. 20 ft^2"],
   ["sigma_f", "Σ_f", "e.g. 375 ft^2"],
+  ["area", "canopy area S", "e.g. 170 ft^2 (resizes the canopy)"],
 ];
 
 export function mount(panel) {
@@ -81,18 +83,32 @@ async function run() {
   show(body.result, body.plot_png, body.result_json);
 }
 
+// a value +- its standard error, both in the chosen unit system
+function pmq(si, sd, dim) {
+  const s = sd === null || sd === undefined ? "" : ` ± ${shown(sd, dim, 2)}`;
+  return `${shown(si, dim)}${s}`;
+}
+
+let lastFs = null;
+let lastRl = null;
+export function unitsChanged() {
+  if (lastFs) show(...lastFs);
+  if (lastRl) showFit(...lastRl);
+}
+
 function show(d, png, text) {
+  lastFs = [d, png, text];
   const pm = (v, s, digits = 3) => `${fmt(v, digits)}${s === null || s === undefined ? "" : ` ± ${fmt(s, 2)}`}`;
   const rows = [
     ["file", `${d.file} (${d.format})`],
     ["deployment", d.deployment_utc],
-    ["v_ff", `${fmt(d.v_ff_m_s, 4)} m/s (${d.speed_fitted} speed)`],
+    ["v_ff", `${shown(d.v_ff_m_s, "speed")} (${d.speed_fitted} speed)`],
     ["t_ep", `${pm(d.t_ep_s, d.t_ep_sigma_s)} s`],
-    ["v0 (Eq. 8)", `${pm(d.v0_m_s, d.v0_sigma_m_s, 4)} m/s`],
+    ["v0 (Eq. 8)", `${pmq(d.v0_m_s, d.v0_sigma_m_s, "speed")}`],
     ["K", d.k_fixed ? `${fmt(d.k, 4)} (held)` : pm(d.k, d.k_sigma, 4)],
     ["a_max model", `${fmt(d.a_max_g_model, 3)} g (smoothed like the data ${fmt(d.a_max_g_model_smoothed, 3)} g)`],
     ["a_max measured", `${fmt(d.a_max_g_measured, 3)} g (${d.a_max_g_measured_source})`],
-    ["fit", `${d.fitted_to ?? "GNSS speed"}: RMS ${fmt(d.fit_rms_m_s, 3)} m/s over `
+    ["fit", `${d.fitted_to ?? "GNSS speed"}: RMS ${shown(d.fit_rms_m_s, "speed", 3)} over `
       + `${d.fit_points} points`],
   ];
   if (d.kind) rows.splice(1, 0, ["kind", d.kind.replace("_", " ")]);
@@ -140,11 +156,15 @@ async function runFit() {
   const body = await formRequest("rl", "/api/fit/view", { method: "POST", body: data },
     "fitting…");
   if (!body) return;
-  const r = body.result;
+  showFit(body.result, body.plot_png, body.result_json);
+}
+
+function showFit(r, png, text) {
+  lastRl = [r, png, text];
   const jumps = [r.reference, ...r.predictions];
   const res = document.getElementById("rl-result");
   res.innerHTML = `<p id="rl-k"></p><table class="fit" id="rl-table"><tr><th>file</th><th>t_ep s</th>
-    <th>v0 m/s</th><th>a_max g meas / model</th><th>t_max s meas / model</th><th>nrmse</th>
+    <th>v0 ${unit("speed")}</th><th>a_max g meas / model</th><th>t_max s meas / model</th><th>nrmse</th>
     <th>good match</th></tr></table>
     <div class="downloads"><a id="rl-dl" href="#">download JSON</a>
       <span class="small">(= chute fit --json)</span></div><img id="rl-plot" alt="model over data">`;
@@ -155,16 +175,16 @@ async function runFit() {
   const table = document.getElementById("rl-table");
   for (const j of jumps) {
     const tr = table.insertRow();
-    for (const v of [j.file, fmt(j.t_ep_s, 3), fmt(j.v0_m_s, 4),
+    for (const v of [j.file, fmt(j.t_ep_s, 3), shown(j.v0_m_s, "speed").split(" ")[0],
       `${fmt(j.a_max_g_measured, 3)} / ${fmt(j.a_max_g_model, 3)}`,
       `${fmt(j.t_max_s_measured, 3)} / ${fmt(j.t_max_s_model, 3)}`, fmt(j.nrmse, 3),
       j.good_match ? "yes" : `no: ${j.match_notes.join("; ")}`]) {
       tr.insertCell().textContent = v;
     }
   }
-  document.getElementById("rl-plot").src = body.plot_png;
+  document.getElementById("rl-plot").src = png;
   const a = document.getElementById("rl-dl");
-  a.href = URL.createObjectURL(new Blob([body.result_json], { type: "application/json" }));
+  a.href = URL.createObjectURL(new Blob([text], { type: "application/json" }));
   a.download = "chute-fit.json";
 }
 
