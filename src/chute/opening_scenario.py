@@ -160,6 +160,7 @@ class OpeningSimulation:
             "z0": ipm.z0(s.v0, w, p.density, p.sigma0),
             "eq3_ratio": eq3,
             "eq3_status": status3,
+            "eq3_sensitivity": None,  # the IPM's Eq. 4 is not this model's slider equation
             "early_pressurization_a_g": s.stage_of("early_pressurization").peak_g,
             "status": "complete",
             "message": (
@@ -188,6 +189,7 @@ class OpeningSimulation:
                 "v_ff_m_s": p.v_ff,
                 "t_ep_s": p.t_ep,
                 "altitude_m": i.altitude,
+                "area_m2": i.area,
                 "payload_mass_kg": p.m_p,
                 "canopy_mass_kg": p.m_c,
                 "line_frequency_hz": self.line_frequency,
