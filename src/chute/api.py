@@ -251,12 +251,14 @@ def canopies():
 
     Returns
     -------
-    chute.catalog.Catalog  The canopies, each value with its provenance; ``to_dict()`` is the
+    chute.catalog.Catalog  The canopies, each value with its provenance, and beside each the
+    a_max of its reference deployment and what the size laws predict from the Sabre 150 (with
+    the reason for a difference: :func:`chute.catalog.size_law_check`); ``to_dict()`` is the
     list ``chute canopies --json`` prints, ``to_frame()`` one row a canopy.
     """
     from chute.catalog import catalog
 
-    return catalog()
+    return catalog(check=True)
 
 
 # --------------------------------------------------------------------------------------------
@@ -503,13 +505,15 @@ def design(
     rank_correlation: Any = None,
     config: str | None = None,
     chunk_size: int = 1 << 20,
+    progress: bool | None = None,
 ):
     """The value of one design variable at which a target on a_max is just met: ``chute design``.
 
     Parameters
     ----------
     vary : str  The design variable: ``sigma0``, ``slider_area``, ``slider_mass``, ``v_ff``,
-        ``weight`` or ``altitude`` (:data:`chute.studies.dispersion.design.VARIABLES`).
+        ``weight``, ``altitude``, ``k``, ``t_ep`` or ``area`` (the canopy's planform area: the
+        canopy resized by the size laws) (:data:`chute.studies.dispersion.design.VARIABLES`).
     range : str or pair of quantity  Its range, ``"LO,HI"`` or ``("150 ft/s", "220 ft/s")``; the
         answer is written in the unit of HI.
     target : str  ``"a_max <= 4 g"`` (single scenario) or ``"p99(a_max) <= 4 g"`` (under
@@ -524,6 +528,8 @@ def design(
     config : str, optional  A TOML file as for :func:`dispersion` (scenario, n, seed,
         chunk_size, rank_correlation); keywords given here win over it.
     chunk_size : int  Samples per chunk of each evaluation [-].
+    progress : bool, optional  A progress bar of the evaluations on stderr (None: only when
+        stderr is a terminal and inputs are dispersed).
 
     Returns
     -------
@@ -543,6 +549,7 @@ def design(
         seed=seed,
         rank_correlation=rank_correlation,
         chunk_size=chunk_size,
+        progress=progress,
     )
 
 
