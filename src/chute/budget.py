@@ -5,8 +5,8 @@ float parameter and raise :class:`chute.errors.ModelError` when a run passes it.
 gives the callers that deadline:
 
 - :data:`SOLVE_SECONDS`: the budget of one single solve (:func:`chute.core.solve.solve_ipm`),
-  2 s unless ``CHUTE_SOLVE_SECONDS`` says otherwise. A design inside the envelope's usual range
-  solves in ~5-50 ms even on a loaded machine; a run still going after 2 s is one whose inputs
+  1 s unless ``CHUTE_SOLVE_SECONDS`` says otherwise. A design inside the envelope's usual range
+  solves in ~5-50 ms even on a loaded machine; a run still going after 1 s is one whose inputs
   are far out (e.g. a 1 N payload under a 150 ft^2 canopy), refused with a clear message;
 - :func:`limit`: an overall deadline for a block of work (the server's request deadline); the
   solves inside it get the earlier of the two, and :func:`check` raises :class:`Expired` once it
@@ -37,7 +37,7 @@ def _seconds_from_env(name: str, default: float) -> float:
 
 
 #: wall-clock budget of one single solve [s]
-SOLVE_SECONDS: float = _seconds_from_env("CHUTE_SOLVE_SECONDS", 2.0)
+SOLVE_SECONDS: float = _seconds_from_env("CHUTE_SOLVE_SECONDS", 1.0)
 
 _DEADLINE: contextvars.ContextVar[float | None] = contextvars.ContextVar(
     "chute_deadline", default=None

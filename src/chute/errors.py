@@ -10,7 +10,13 @@ import math
 
 
 class ChuteError(Exception):
-    """Base class of all chute errors."""
+    """Base class of all chute errors.
+
+    ``warnings``: the warnings of the inputs that led to the error (e.g. an unusual weight
+    before a solve that could not finish), so that a shell can print them with it.
+    """
+
+    warnings: tuple[str, ...] = ()
 
 
 class InputError(ChuteError, ValueError):

@@ -22,6 +22,7 @@ from typing import Any
 
 from chute.core.constants import G0
 from chute.core.solve import IPMSolution, solve_ipm
+from chute.errors import ModelError
 from chute.scenario import ResolvedInputs, resolve_inputs
 
 #: Eq. 3 ratio below which the slow-opening, quick-deceleration approximation is taken to hold.
@@ -175,4 +176,9 @@ def simulate(**kwargs: Any) -> Simulation:
     inputs = resolve_inputs(**kwargs)
     from chute import budget
 
-    return diagnose(inputs, solve_ipm(inputs.params, deadline=budget.solve_deadline()))
+    try:
+        solution = solve_ipm(inputs.params, deadline=budget.solve_deadline())
+    except ModelError as exc:  # the unusual inputs behind a failed solve go with it
+        exc.warnings = tuple(inputs.warnings)
+        raise
+    return diagnose(inputs, solution)

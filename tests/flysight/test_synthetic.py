@@ -139,7 +139,7 @@ def test_single_jump_json_keys_and_labels(tmp_path, capsys):
     assert main([*argv, "--area", "150 ft^2"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["inputs"]["sigma_f_m2"] == pytest.approx(2.5 * 150 * 0.09290304)
-    assert d["sources"]["sigma0"].startswith("--area")
+    assert d["sources"]["sigma0"].startswith("area")  # the JSON names API fields
     # without SENSOR.CSV: no IMU peak (null), GNSS basis
     assert main(["flysight", str(track_path), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)

@@ -122,12 +122,6 @@ def register(subparsers) -> None:
     )
     p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
     p.add_argument("--plot", metavar="FILE", help="write a plot of model and data (png, pdf, svg)")
-    p.add_argument(
-        "--progress",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="folder mode: progress bar on stderr (default: only on a terminal)",
-    )
     p.set_defaults(func=run_flysight)
 
 

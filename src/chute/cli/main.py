@@ -170,6 +170,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"chute {args.command}: error: {field}: {exc.message}", file=sys.stderr)
         return 2
     except ChuteError as exc:
+        from chute.cli.common import print_warnings
+
+        print_warnings(exc.warnings, args.command)
         print(f"chute {args.command}: error: {exc}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # output piped into e.g. `head`: stop quietly

@@ -140,16 +140,20 @@ def _to_float(text: str, column: str, row: int, field_name: str) -> float:
 MAX_FORCE_N = 1.0e6
 
 
-def _check_force_range(y: np.ndarray, column: tuple[str, str], field_name: str) -> None:
-    """Refuse force values beyond any opening (a wrong unit or a corrupt file)."""
-    big = np.abs(y) > MAX_FORCE_N
+def _check_force_range(raw: np.ndarray, factor: float, column: tuple[str, str], field_name: str):
+    """Refuse finite force values beyond any opening (a wrong unit or a corrupt file); returns
+    the column in newtons. Missing values (empty, nan, inf) are left to :func:`_fill_nans`."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        y = raw * factor
+        big = np.isfinite(raw) & ~(np.abs(y) <= MAX_FORCE_N)
     if big.any():
         name, unit = column
         raise InputError(
             field_name,
-            f"column {name!r} [{unit}]: a force of {y[big][0]:.3g} N; riser forces are at most "
-            f"{MAX_FORCE_N:g} N: check the unit",
+            f"column {name!r} [{unit}]: a force of {raw[big][0]:.3g} {unit}; riser forces are at "
+            f"most {MAX_FORCE_N:g} N: check the unit",
         )
+    return y
 
 
 def _fill_nans(
@@ -248,9 +252,7 @@ def read_riser_csv(
     interpolated: list = []
     forces = []
     for c in force_cols:
-        with np.errstate(over="ignore", invalid="ignore"):
-            y = data[:, c] * kinds[c][1]
-        _check_force_range(y, header[c], label)
+        y = _check_force_range(data[:, c], kinds[c][1], header[c], label)
         y, filled = _fill_nans(t, y, header[c][0], max_nan_run, label)
         forces.append(y)
         interpolated.extend(filled)
