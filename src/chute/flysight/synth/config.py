@@ -62,6 +62,21 @@ class FlysightJumpConfig:
         Sigma rises linearly from ``sigma0`` at line stretch to ``sigma0 (1 + ep_growth)`` at
         the start of slider descent, which goes on from there at that rate (0: the IPM's
         constant Sigma0, the default population's).
+    tau_cd : float  Time constant of the canopy's drag coefficient falling from its value at
+        full inflation (the paper's C_D(t_f) = 2-3) to the flying canopy's, as it starts to
+        glide [s]; 0 (the default population's): the drag area relaxes from Sigma_f to
+        ``sigma_glide`` with ``tau_glide`` instead.
+    surge_frac : float  With ``tau_cd`` > 0: the flying canopy's drag and lift right after that
+        fall, relative to the steady glide's [-] (the canopy surges ahead, pitched down, the
+        jumper swinging under it); they settle to the glide's over ``tau_glide`` (a smooth
+        step, 3x^2 - 2x^3: brakes set, the swing damped), so the speed approaches the steady
+        glide over several seconds.
+    body_g, body_freq, body_phase : float  The jumper's body swinging up under the canopy from
+        the start of slider descent, as the sensor sees it: an extra specific force along the
+        canopy's pull of ``body_g sin(2 pi body_freq t' + body_phase) exp(-body_freq t')``
+        [g, Hz, rad] (t' from the start of slider descent), the tangential and centripetal
+        acceleration of a sensor ~0.5 m from the harness' pivot; the flight itself (the GNSS)
+        is unchanged. 0 (the default population's): none.
     """
 
     kind: str
@@ -103,6 +118,11 @@ class FlysightJumpConfig:
     ride: float
     seed: int
     ep_growth: float = 0.0
+    tau_cd: float = 0.0
+    surge_frac: float = 1.0
+    body_g: float = 0.0
+    body_freq: float = 1.0
+    body_phase: float = 0.0
 
 
 #: Named populations of :func:`random_config`.
@@ -226,15 +246,15 @@ def real_config(
     rho_ref = 1.06
     slow = rng.random() < 0.25
     v_term = rng.uniform(33.0, 46.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
-    k = float(np.exp(crng.normal(np.log(0.025), 0.8)))
+    k = float(np.exp(crng.normal(np.log(0.08), 1.0)))
     sigma0 = area * rng.uniform(0.045, 0.07)
     return FlysightJumpConfig(
         kind=kind,
         weight=weight,
         sigma0=sigma0,
-        sigma_f=area * crng.uniform(0.8, 1.2),
+        sigma_f=area * crng.uniform(0.4, 0.7),
         k=k,
-        t_ep=float(np.clip(rng.normal(1.9, 0.55), 0.5, 3.2)),
+        t_ep=float(np.clip(rng.normal(2.0, 0.4), 1.2, 3.2)),
         cda_jumper=2.0 * weight / (rho_ref * v_term**2),
         cda_pc=rng.uniform(0.02, 0.12),
         pc_jerk_g=rng.uniform(0.3, 1.5),
@@ -254,9 +274,9 @@ def real_config(
         dip_width=rng.uniform(0.1, 0.3),
         osc_rel=rng.uniform(0.15, 0.4),
         osc_freq=rng.uniform(4.0, 8.0),
-        sigma_glide=rng.uniform(3.0, 4.5),
+        sigma_glide=rng.uniform(5.0, 7.0),
         glide_ratio=rng.uniform(2.0, 3.0),
-        tau_glide=rng.uniform(1.5, 3.5),
+        tau_glide=rng.uniform(8.0, 14.0),
         gnss_rate=5.0 if rng.random() < 0.5 else 10.0,
         gnss_tau=rng.uniform(0.05, 0.2),
         s_acc=rng.uniform(0.2, 0.5),
@@ -271,4 +291,9 @@ def real_config(
         seed=int(rng.integers(0, 2**31)),
         # a faster jumper's canopy fills faster (the inflow grows with the speed)
         ep_growth=rng.uniform(0.8, 2.0) * (v_term / 49.5) ** 2,
+        tau_cd=rng.uniform(0.15, 0.35),
+        surge_frac=rng.uniform(0.15, 0.3),
+        body_g=rng.uniform(0.0, 1.2),
+        body_freq=rng.uniform(1.0, 2.0),
+        body_phase=rng.uniform(0.0, 2.0 * math.pi),
     )

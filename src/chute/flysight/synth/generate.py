@@ -205,6 +205,8 @@ def _kernel_parameters(cfg: FlysightJumpConfig, t_exit: float, t_ls: float) -> n
             cfg.tau_glide,
             cfg.pc_jerk_g * G0,
             cfg.ep_growth,
+            cfg.tau_cd,
+            cfg.surge_frac,
         ]
     )
 
@@ -329,6 +331,10 @@ def _sample_sensor(
     t_imu_utc = t_imu_utc[t_imu_utc < tt[-1]]
     j = np.minimum(np.searchsorted(tt, t_imu_utc), tt.size - 1)
     f_vec = np.stack([fx[j], np.zeros(j.size), fz[j]]) / G0  # [g], in the x-y-z frame
+    if cfg.body_g != 0.0:
+        f_vec = f_vec + _body_swing_g(cfg, flight, t_imu_utc) * f_vec / np.maximum(
+            np.hypot(f_vec[0], f_vec[2]), 1e-6
+        )
     ang = np.cumsum(rng.normal(0.0, 0.05, (3, j.size)), axis=1)
     from scipy.signal import lfilter as _lf
 
@@ -400,8 +406,33 @@ def _truth(
         imu_peak_g=float(np.max(fmag[win])),
         imu_main_peak_g=float(np.max(fmag[main])),
         spike_peak_g=float(np.max(fmag[spike])),
-        config=asdict(cfg),
+        config=_config_dict(cfg),
     )
+
+
+#: Configuration fields added after the default population's truth.json was frozen, with the
+#: value that switches each off: left out of the truth when off, so that the default
+#: population's files stay byte for byte what they were.
+_LATE_FIELDS = {"tau_cd": 0.0, "surge_frac": 1.0, "body_g": 0.0, "body_freq": 1.0,
+                "body_phase": 0.0}  # fmt: skip
+
+
+def _config_dict(cfg: FlysightJumpConfig) -> dict:
+    """The configuration as the truth records it (:data:`_LATE_FIELDS` only when used)."""
+    d = asdict(cfg)
+    if all(d.get(k, off) == off for k, off in _LATE_FIELDS.items()):
+        for k in _LATE_FIELDS:
+            d.pop(k, None)
+    return d
+
+
+def _body_swing_g(cfg: FlysightJumpConfig, flight: _Flight, t_utc: np.ndarray) -> np.ndarray:
+    """The body swing's extra specific force at the sensor, along the canopy's pull [g]
+    (:class:`FlysightJumpConfig` ``body_g``): from the start of slider descent on, 0 before."""
+    t_sd = flight.ts[0] + (cfg.delay + cfg.t_ep)  # exit + delay = line stretch
+    x = np.clip(np.asarray(t_utc, float) - t_sd, 0.0, None)
+    wave = np.sin(2.0 * math.pi * cfg.body_freq * x + cfg.body_phase) - math.sin(cfg.body_phase)
+    return cfg.body_g * wave * np.exp(-cfg.body_freq * x)
 
 
 def ep_drag_area(cfg: FlysightJumpConfig, t_rel) -> np.ndarray:

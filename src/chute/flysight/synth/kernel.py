@@ -3,7 +3,10 @@ vertical plane under the specific force of :mod:`chute.flysight.synth.generate` 
 
 Parameters come in one float array ``p`` (built by ``generate_jump``); ``p[9]``, the time of full
 inflation, is written by the integrator when Sigma reaches Sigma_f; ``p[23]`` is the relative
-growth of the drag area over early pressurization (0: the IPM's constant Sigma0).
+growth of the drag area over early pressurization (0: the IPM's constant Sigma0); ``p[24]``
+(``tau_cd``) and ``p[25]`` (``surge_frac``) the transition to glide after full inflation (``tau_cd``
+0: the drag area relaxes from Sigma_f to the glide's with ``tau_glide``, the default
+population's).
 """
 
 from __future__ import annotations
@@ -52,11 +55,22 @@ def _kernel():
                 area_c = sigma0 * grow * (1.0 - dip_depth * math.exp(-0.5 * x * x))
             elif t_full < 0.0 or t < t_full:
                 area_c = sig
-            else:
+            elif p[24] <= 0.0:
                 e = math.exp(-(t - t_full) / tau_gl)
                 area_c = sig_gl + (sig - sig_gl) * e
                 lift = gr * sig_gl * (1.0 - e)
-            if t_full < 0.0 or t < t_full + 4.0 * tau_gl:
+            else:
+                # the canopy begins to fly: C_D falls from its full-inflation value within
+                # tau_cd (p[24]) while lift builds; the flying canopy's force coefficient starts
+                # at surge_frac (p[25]) of the steady glide's (surge, jumper swinging under) and
+                # settles to it over tau_glide (a smooth step: brakes set, the swing damped)
+                e1 = math.exp(-(t - t_full) / p[24])
+                x = min((t - t_full) / tau_gl, 1.0)
+                fly = sig_gl * (p[25] + (1.0 - p[25]) * x * x * (3.0 - 2.0 * x))
+                area_c = fly + (sig - fly) * e1
+                lift = gr * fly * (1.0 - e1)
+            osc_end = t_full + 4.0 * tau_gl if p[24] <= 0.0 else t_full + 4.0 * p[24] + 1.0
+            if t_full < 0.0 or t < osc_end:
                 area_c *= 1.0 + osc_rel * math.sin(2.0 * math.pi * osc_f * (t - t_ls))
         area = cda_j + area_c
         jerk = 0.0
