@@ -216,24 +216,31 @@ def real_config(
 ) -> FlysightJumpConfig:
     """A jump of the "real-like" population: issue 21's 49 real FlySight 2 free falls.
 
-    The generator's physics is unchanged; what differs from :func:`random_config` is which
-    physical parameters scatter from jump to jump, and by how much, so that the jumps measured
-    by the detection and :func:`chute.flysight.stages.measure_stages` reproduce the issue's
-    distributions (median, p10-p90; tests/flysight/test_real_population.py):
+    What differs from :func:`random_config` is which physical parameters scatter from jump to
+    jump, and by how much, and three parts of the forward model that only this population
+    switches on, so that the jumps measured by the detection and
+    :func:`chute.flysight.stages.measure_stages` reproduce the issue's distributions (median,
+    p10-p90; tests/flysight/test_real_population.py):
 
-    - **early pressurization** lasts t_ep ~ 1.9 s (0.5-3.2 s) and its drag area *grows* as the
+    - **early pressurization** lasts t_ep ~ 2.0 s (1.2-3.2 s) and its drag area *grows* as the
       canopy pressurizes (``ep_growth`` 0.8-2 x (v_term / 49.5)^2, from 4.5-7 % of S), which holds
       |f| on a plateau near 1.7 g while the speed falls almost linearly (a constant Sigma0
       would make |f| fall with v^2);
-    - **K** scatters widely (log-normal, median 0.025, x/÷ 2.2 at one sigma: slider, fabric,
-      pack job), and so do the weight (165-215 lbf) and the speed at the start of slider
-      descent (through t_ep and the growth), so that the main peak follows v_ff only weakly
-      (the issue's r = 0.21);
+    - **K** is the catalog's Sabre 150 value (0.08) at the median and scatters log-normally
+      (x/÷ 2.7 at one sigma: slider, fabric, pack job); the slider descent ends (the canopy
+      starts to fly) at Sigma_f = 0.4-0.7 S: a short, sharp main rise (0.2-0.6 s);
+    - **surge to glide** (``tau_cd``, ``surge_frac``): C_D falls within 0.15-0.35 s of full
+      inflation, the canopy surges at 15-30 % of the glide's force and settles to a braked
+      glide (drag area 5-7 m^2) over 8-14 s: the speed drifts down for seconds after the peak;
+    - **body swing** at the sensor (``body_g`` 0-1.2 g, 1-2 Hz, random phase): the load the
+      IMU's |f| sees at the narrow peak is not the canopy's alone; with K's scatter it makes
+      the peak follow v_ff only weakly (the issue's r = 0.21);
     - **body position**: most jumpers fall at 46-54 m/s, a quarter slower (33-46 m/s: a flatter,
       wider position, a bigger suit), the issue's left tail of v_ff;
-    - the slider descent ends at Sigma_f = 0.8-1.2 S and the surge to glide takes 1.5-3.5 s; the
-      line oscillation is larger (15-40 %), the main peak's raw height over its smoothed one.
-      Not reproduced: the real ~6 s to 90 % of the speed change (here ~3 s).
+    - the line oscillation is larger (15-40 %), the main peak's raw height over its smoothed one.
+
+    Known misses (the test's xfails): the smoothed main peak a little low, t_90 scattering too
+    little (p10 ~5.9 s vs 3.6), fewer clear plateaus (55-62 % vs 71 %).
 
     Parameters as :func:`random_config` (``canopy_seed``: jumper and canopy shared).
     """
