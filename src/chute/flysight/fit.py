@@ -254,6 +254,8 @@ class OpeningFit:
     history: object = field(repr=False)
     canopy: FixedInputs = field(repr=False)
     model: str = "ipm"
+    #: The measured stages the fit was held to (keys of ``priors``: t_ls, t_ep, v0).
+    held_to: tuple[str, ...] = ()
 
     def specific_force_g(self, t: np.ndarray) -> np.ndarray:
         """Model |f| at UTC times ``t`` [g]."""
@@ -272,6 +274,9 @@ def fit_opening(
     k_start: float = 0.03,
     t_ep_max: float = T_EP_MAX,
     model=None,
+    priors: dict | None = None,
+    imu_exclude: tuple[float, float] | None = None,
+    speed_end: float | None = None,
 ) -> OpeningFit:
     """Fit t_ls, t_ep and K (t_ls and t_ep with ``k`` given) to the GNSS speed and the IMU |f|.
 
@@ -288,15 +293,67 @@ def fit_opening(
     model : callable, optional  ``model(v_ff, t_ep, k)`` returning a history with ``speed`` and
         ``force_g`` (default :func:`ipm_model` of ``canopy``; see also
         :func:`chute.flysight.sequence.sequence_model`).
+    priors : dict, optional  Measured stages the fit is held to within their uncertainties:
+        ``{"t_ls": (UTC POSIX [s], sigma [s]), "t_ep": ([s], [s]), "v0": ([m/s], [m/s]),
+        "t_peak": (UTC POSIX [s], sigma [s])}`` (any subset;
+        :func:`chute.flysight.stages.measure_stages`). Each adds the residual
+        ``(value - measured) / sigma`` (v0: Eq. 8's under ``canopy.sigma0``; t_peak: the model's
+        slider-descent peak, t_ls + t_ep + Eq. 12's t_max), and t_ls, t_ep start the search
+        there.
+    imu_exclude : (t0, t1), optional  IMU samples within [t0, t1] (UTC POSIX [s]) are not
+        fitted: the measured line-stretch spike (the snatch), which the two-stage model lacks.
+    speed_end : float, optional  Fit the GNSS speed only up to this time (UTC POSIX [s]): the
+        IPM ends where the canopy begins to glide; the glide's speed is not the model's.
     """
     run_model = model or ipm_model(canopy)
     td, vd, w_v = _speed_window(t, v, opening, s_acc)
+    if speed_end is not None:
+        keep = td <= speed_end
+        td, vd, w_v = td[keep], vd[keep], w_v[keep]
     n_par = 2 if k is not None else 3
     if td.size <= n_par + 1:
         raise ModelError(f"only {td.size} samples in the opening window: too few to fit")
     ti, fi, f_pre = _imu_window(imu, opening)
+    if imu_exclude is not None and ti.size:
+        keep = (ti < imu_exclude[0]) | (ti > imu_exclude[1])
+        ti, fi = ti[keep], fi[keep]
     t_ref, v_ff = opening.t_deploy, opening.v_ff
     w_f = [1.0 / 0.3]  # first pass; then the IMU channel's own scatter
+    priors = {n: p for n, p in (priors or {}).items() if p is not None and p[1] and p[1] > 0}
+
+    def prior_resid(xs):
+        """Residuals of the measured stages, one row per parameter vector."""
+        cols = []
+        for n, (mu, sg) in priors.items():
+            if n == "t_ls":
+                cols.append((xs[:, 0] - 1.0 + t_ref - mu) / sg)
+            elif n == "t_ep":
+                cols.append((xs[:, 1] - 1.0 - mu) / sg)
+            elif n == "v0":
+                v0s = [
+                    v0_from_early_pressurization(
+                        v_ff,
+                        max(x1 - 1.0, 0.0),
+                        canopy.sigma0,
+                        canopy.weight,
+                        canopy.density,
+                        canopy.mass,
+                    )  # fmt: skip
+                    for x1 in xs[:, 1]
+                ]
+                cols.append((np.asarray(v0s) - mu) / sg)
+            elif n == "t_peak":
+                # the model's slider-descent peak: t_ls + t_ep + t_max, t_max from Eq. 12
+                kk = np.full(xs.shape[0], k) if k is not None else np.exp(xs[:, 2])
+                t_pk = []
+                for x0, x1, k1 in zip(xs[:, 0], xs[:, 1], kk, strict=True):
+                    tep = max(x1 - 1.0, 0.0)
+                    v0 = v0_from_early_pressurization(
+                        v_ff, tep, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
+                    )
+                    t_pk.append(x0 - 1.0 + t_ref + tep + t_max_eq12(v0, k1, canopy))
+                cols.append((np.asarray(t_pk) - mu) / sg)
+        return np.stack(cols, axis=1) if cols else np.empty((xs.shape[0], 0))
 
     def unpack(x):
         return x[0] - 1.0 + t_ref, x[1] - 1.0, (k if k is not None else math.exp(x[2]))
@@ -316,13 +373,14 @@ def fit_opening(
         xs = np.atleast_2d(xs)
         kk = np.full(xs.shape[0], k) if k is not None else np.exp(xs[:, 2])
         vm, fm = compiled.evaluate(xs[:, 0] - 1.0 + t_ref, xs[:, 1] - 1.0, kk, f_pre)
-        return np.concatenate([(vm - vd) * w_v, (fm - fi) * w_f[0]], axis=1)
+        return np.concatenate([(vm - vd) * w_v, (fm - fi) * w_f[0], prior_resid(xs)], axis=1)
 
     def resid(x):
         if compiled is not None:
             return resid_many(np.asarray(x, float))[0]
         rv, rf, _ = parts(x)
-        return np.concatenate([rv * w_v, rf * w_f[0]])
+        pr = prior_resid(np.atleast_2d(np.asarray(x, float)))[0]
+        return np.concatenate([rv * w_v, rf * w_f[0], pr])
 
     def jac(x):
         # scipy's own 2-point finite differences (diff_step=1e-4), the columns in one call
@@ -342,6 +400,17 @@ def fit_opening(
     best = None
     for n_pass in range(2 if imu is not None else 1):
         starts = [[1.0, 1.0 + f * t_ep0, *kx] for f in (1.0, 0.25, 1.8)]
+        if "t_ep" in priors or "t_ls" in priors:
+            x_ls = priors["t_ls"][0] - t_ref + 1.0 if "t_ls" in priors else 1.0
+            x_ep = priors["t_ep"][0] + 1.0 if "t_ep" in priors else 1.0 + t_ep0
+            starts = (
+                [
+                    [x_ls, x_ep, *([] if k is not None else [math.log(q)])]
+                    for q in (k_start, 10 * k_start, 0.1 * k_start)
+                ]
+                if k is None
+                else [[x_ls, x_ep]]
+            )
         if best is not None:
             starts = [list(best.x)]
         best = _best_of_starts(
@@ -357,7 +426,8 @@ def fit_opening(
     at_bound = _at_bound(names, best.x, lo, hi)
     for n in at_bound:
         notes.append(f"{n} ended at a bound of its search range: its value is not determined")
-    sig, corr = _uncertainties(best, np.concatenate([rv * w_v, rf * w_f[0]]), rv * w_v, notes)
+    r_pr = prior_resid(np.atleast_2d(best.x))[0]
+    sig, corr = _uncertainties(best, np.concatenate([rv * w_v, rf * w_f[0], r_pr]), rv * w_v, notes)
     for i, n in enumerate(names):
         if n in at_bound:
             sig[i] = np.nan
@@ -389,7 +459,18 @@ def fit_opening(
         history=hist,
         model=getattr(hist, "name", "ipm"),
         canopy=canopy,
+        held_to=tuple(priors),
     )
+
+
+def t_max_eq12(v0: float, k: float, c: FixedInputs) -> float:
+    """Time of the slider-descent peak after its start, Eq. 12: ``t_max g / v0 = 1.532
+    R_p^-0.354`` with Eq. 10's ``R_p`` [s]."""
+    from chute.core.ipm import r_p
+
+    mass = c.weight / G0 if c.mass is None else c.mass
+    rp = r_p(c.density, k, v0, c.weight, c.weight / mass)
+    return 1.532 * rp**-0.354 * v0 / (c.weight / mass)
 
 
 def _speed_window(

@@ -137,6 +137,14 @@ class JumpAnalysis:
     notes: tuple[str, ...]
     given: FixedInputs | None = None
     payload_drag_area: float = 0.0
+    #: The measured stages (:func:`chute.flysight.stages.measure_stages`), None if not measured.
+    stages: object = None
+    #: Whether the fit was held to the measured stages (t_ls, t_ep, v0; Sigma0 measured).
+    stages_used: bool = False
+    #: The model and the data on the sensor's basis (:func:`sensor_peaks`).
+    sensor: dict | None = None
+    #: The jump's one opening g (:func:`opening_g`).
+    opening_g: dict | None = None
 
     @property
     def a_max_g_measured(self) -> float:
@@ -219,6 +227,17 @@ def analyse_jump(
     v = track_speed(good, op.speed_kind, (op.wind_n, op.wind_e))
     cda = payload_drag_area(good, imu, op, fixed, half_width)
     model_in = replace(fixed, sigma0=fixed.sigma0 + cda, sigma_f=fixed.sigma_f + cda)
+    st, priors, s0_meas, stage_notes = _stages(track, imu, op, fixed, half_width, model_in)
+    use_stages = bool(priors) and fit_imu and sequence is None
+    if use_stages and s0_meas is not None:
+        model_in = replace(model_in, sigma0=s0_meas)
+    if not use_stages:
+        priors = None
+    excl = s_end = None
+    if use_stages and "t_peak" in priors:
+        s_end = priors["t_peak"][0] + SPEED_AFTER_PEAK
+    if use_stages and st.basis == "imu":
+        excl = (st.t_line_stretch - 0.1, st.t_line_stretch + SPIKE_WINDOW)
     model = None
     if sequence is not None:
         from chute.flysight.sequence import path_angle, sequence_model
@@ -227,10 +246,29 @@ def analyse_jump(
         model = sequence_model(base)
     fit = fit_opening(
         good.t, v, op, model_in, s_acc=good.s_acc, imu=imu if fit_imu else None, k=k,
-        model=model,
+        model=model, priors=priors, imu_exclude=excl, speed_end=s_end,
     )  # fmt: skip
+    s0_profiled = None
+    if use_stages and s0_meas is None and imu is not None:
+        fit, s0_profiled = _profile_sigma0(
+            good, v, op, model_in, imu, k, priors, excl, fit, cda, s_end
+        )
     pk = peaks(good, v, imu, op, fit, half_width)
-    notes = list(op.notes) + list(fit.notes)
+    notes = list(op.notes) + list(fit.notes) + stage_notes
+    if use_stages:
+        held = ", ".join(priors)
+        s0 = (
+            f"; Sigma0 = the plateau's drag area ({s0_meas:.2f} m^2 with the jumper's)"
+            if s0_meas is not None
+            else f"; no plateau measured: Sigma0 profiled ({s0_profiled:.2f} m^2 with the "
+            "jumper's, least chi^2 over 5-40 ft^2 for the canopy)"
+            if s0_profiled is not None
+            else "; Sigma0 as given (no plateau measured)"
+        )
+        notes.append(
+            f"stages measured (stages.py): the fit is held to the measured {held} within their "
+            f"uncertainties{s0}; K is fitted"
+        )
     t_sd = fit.t_ls + fit.t_ep
     t_meas = pk.t_imu_main if math.isfinite(pk.t_imu_main) else pk.t_gnss_peak
     if t_meas < t_sd:
@@ -248,4 +286,190 @@ def analyse_jump(
         lag = imu_gnss_lag(track, imu, op, half_width)
         if not math.isfinite(lag):
             notes.append("IMU-GNSS lag not determined (no clear correlation peak within 1 s)")
-    return JumpAnalysis(track, imu, op, fit, pk, lag, tuple(notes), fixed, cda)
+    sens = sensor_peaks(imu, op, fit, st) if imu is not None else None
+    og = opening_g(good, imu, op, fit, pk, half_width)
+    if (
+        sens is not None
+        and sens["model_peak_in_slider_descent"] is False
+        and sens.get("data_main_peak_after_spike")
+    ):
+        notes.append(
+            "the model's largest load (sensor basis) is not in slider descent although the "
+            "data's main peak comes after the line-stretch spike"
+        )
+    return JumpAnalysis(
+        track, imu, op, fit, pk, lag, tuple(notes), fixed, cda, st, use_stages, sens, og
+    )
+
+
+#: Uncertainty of the data's main-peak time as the model's slider-descent peak time [s]:
+#: IMU (a sample period and the peak's width) and GNSS (receiver filter, +/- half-width slope).
+T_PEAK_SIGMA = {"imu": 0.12, "gnss": 0.3}
+#: With measured stages the GNSS speed is fitted up to this long after the main peak [s]: the
+#: IPM's slider descent ends where the glide begins, whose speed (13-20 m/s) is not the model's.
+SPEED_AFTER_PEAK = 0.5
+
+
+def _stages(track, imu, op, fixed, hw, model_in):
+    """Measured stages and the fit's priors from them: (stages or None, priors, Sigma0 or None,
+    notes). Priors: the main peak's time (always, when it comes after the line-stretch spike
+    window); with an IMU the spike's time (line stretch); with a plateau its t_ep and v0 (and
+    its drag area is Sigma0)."""
+    from chute.errors import ModelError
+    from chute.flysight.stages import measure_stages
+
+    try:
+        st = measure_stages(
+            track, imu, op, weight=fixed.weight, density=fixed.density, half_width=hw
+        )
+    except (ModelError, ValueError, IndexError) as exc:
+        return None, {}, None, [f"stages not measured: {exc}"]
+    priors: dict = {}
+    notes: list[str] = []
+    if st.main_peak_after_line_stretch >= SPIKE_WINDOW:
+        priors["t_peak"] = (st.t_main_peak, T_PEAK_SIGMA[st.basis])
+    if st.basis == "imu":
+        priors["t_ls"] = (st.t_line_stretch, max(st.t_line_stretch_sigma, 0.02))
+    sigma0 = None
+    if st.plateau_found:
+        if not (0.0 < st.t_ep <= 5.0) or not (0.0 < st.sigma0_total < model_in.sigma_f):
+            notes.append(
+                f"measured plateau not used (t_ep {st.t_ep:.2f} s, Sigma0 {st.sigma0_total:.2f} "
+                "m^2 outside the model's range)"
+            )
+        else:
+            priors["t_ep"] = (st.t_ep, max(st.t_ep_sigma, 0.03))
+            priors["v0"] = (st.v0, max(st.v0_sigma, 0.3))
+            sigma0 = st.sigma0_total
+    return st, priors, sigma0, notes
+
+
+#: Canopy Sigma0 values profiled when no plateau is measured [m^2] (5-40 ft^2).
+SIGMA0_PROFILE = np.geomspace(5.0, 40.0, 7) * 0.09290304
+
+
+def _profile_sigma0(good, v, op, model_in, imu, k, priors, excl, fit0, cda, s_end):
+    """Without a measured plateau: the fit at each canopy Sigma0 of SIGMA0_PROFILE, the one of
+    least chi^2 (GNSS over sAcc, IMU over the given-Sigma0 fit's RMS, and the priors) kept.
+    Returns (fit, Sigma0 with the jumper's [m^2])."""
+    from chute.errors import ModelError
+
+    s_f = max(fit0.rms_imu_g, 0.05) if math.isfinite(fit0.rms_imu_g) else 0.3
+    sel = (imu.t >= op.t_deploy - 0.5) & (imu.t <= op.t_end)
+    if excl is not None:
+        sel &= (imu.t < excl[0]) | (imu.t > excl[1])
+    ti, fi = imu.t[sel], imu.specific_force_g[sel]
+    sa = np.interp(fit0.t_data, good.t, np.where(np.isfinite(good.s_acc), good.s_acc, 0.3))
+    w_v = 1.0 / np.maximum(sa, 0.1)
+
+    def chi2(f):
+        r = np.sum(((f.v_model - f.v_data) * w_v) ** 2)
+        r += np.sum(((f.specific_force_g(ti) - fi) / s_f) ** 2)
+        t_pk = priors.get("t_peak")
+        if t_pk is not None:
+            sd = f.history.slider_descent
+            r += ((f.t_ls + f.t_ep + sd.t_max - t_pk[0]) / t_pk[1]) ** 2
+        return float(r)
+
+    best, best_c, best_s = fit0, chi2(fit0), model_in.sigma0
+    for s0 in SIGMA0_PROFILE + cda:
+        if s0 >= model_in.sigma_f:
+            continue
+        try:
+            f = fit_opening(
+                good.t, v, op, replace(model_in, sigma0=float(s0)), s_acc=good.s_acc, imu=imu,
+                k=k, priors=priors, imu_exclude=excl, speed_end=s_end,
+            )  # fmt: skip
+        except ModelError:
+            continue
+        c = chi2(f)
+        if c < best_c:
+            best, best_c, best_s = f, c, float(s0)
+    return best, best_s
+
+
+def _imu_period(t: np.ndarray) -> float:
+    return float(np.median(np.diff(t))) if t.size > 1 else 0.077
+
+
+def model_on_sensor_basis(fit: OpeningFit, t_imu: np.ndarray, period: float) -> np.ndarray:
+    """The model |f| [g] as the IMU records it: sampled at the IMU times ``t_imu`` [s] and
+    averaged over one sample period ``period`` [s] centred on each (5 sub-samples), the
+    anti-aliasing of a sensor whose output data rate is its sample rate (an assumption: the
+    FlySight 2's IMU filter is not documented in the log). No ±half-width mean: the peak keeps
+    its height."""
+    sub = np.linspace(-0.5, 0.5, 5) * period
+    tt = (np.asarray(t_imu, float)[:, None] + sub[None, :]).ravel()
+    return fit.specific_force_g(tt).reshape(-1, sub.size).mean(axis=1)
+
+
+def sensor_peaks(imu: ImuRecord, op: Opening, fit: OpeningFit, st) -> dict:
+    """Main peak of the data (raw IMU samples) and of the model on the sensor's basis
+    (:func:`model_on_sensor_basis`), after the line-stretch spike window; the model's
+    slider-descent peak time against the data's main peak time."""
+    sel = (imu.t >= op.t_deploy - 0.5) & (imu.t <= op.t_end)
+    ti, fi = imu.t[sel], imu.specific_force_g[sel]
+    fm = model_on_sensor_basis(fit, ti, _imu_period(imu.t))
+    main = ti >= fit.t_ls + SPIKE_WINDOW
+    out: dict = {"basis": "sensor: raw IMU samples vs the model at the IMU times averaged over "
+                 "one IMU period (no +/- half-width mean)"}  # fmt: skip
+    if not np.any(main):
+        return out | {"model_peak_in_slider_descent": None}
+    i_d = int(np.argmax(np.where(main, fi, -np.inf)))
+    i_m = int(np.argmax(np.where(main, fm, -np.inf)))
+    h = fit.history
+    sd = getattr(h, "slider_descent", None)
+    t_model_sd = fit.t_ls + fit.t_ep + sd.t_max if sd is not None else float(ti[i_m])
+    t_data = st.t_main_peak if st is not None else float(ti[i_d])
+    spike_end = (st.t_line_stretch if st is not None else fit.t_ls) + SPIKE_WINDOW
+    all_max = int(np.argmax(fm))
+    out.update(
+        imu_main_peak_g=float(fi[i_d]),
+        model_main_peak_g=float(fm[i_m]),
+        main_peak_error=float((fm[i_m] - fi[i_d]) / fi[i_d]),
+        model_peak_g=float(fm[all_max]),
+        model_peak_in_slider_descent=bool(ti[all_max] >= fit.t_ls + fit.t_ep - 1e-9)
+        and bool(ti[all_max] >= fit.t_ls + SPIKE_WINDOW),
+        model_slider_descent_peak_s=float(t_model_sd - fit.t_ls),
+        data_main_peak_s=float(t_data - fit.t_ls),
+        main_peak_time_error_s=float(t_model_sd - t_data),
+        data_main_peak_after_spike=bool(t_data >= spike_end),
+    )
+    return out
+
+
+def opening_g(good: GnssTrack, imu, op: Opening, fit: OpeningFit, pk: Peaks, hw: float) -> dict:
+    """The jump's one "opening g" (docs/flysight.md, "Opening g"), the model's on its basis.
+
+    With an IMU: the largest raw |f| sample after the line-stretch spike window (0.35 s after
+    line stretch) to the end of the opening, 1 g included: what a g-meter on the jumper shows
+    for the main (slider-descent) load. Without (FlySight 1): the largest GNSS |dV/dt - g|
+    (slope over +/- half-width) over the opening, the quantity its plot shows.
+    """
+    if imu is not None and math.isfinite(pk.imu_main_g):
+        sel = (imu.t >= fit.t_ls + SPIKE_WINDOW) & (imu.t <= op.t_end)
+        ti = imu.t[sel]
+        fm = model_on_sensor_basis(fit, ti, _imu_period(imu.t)) if ti.size else np.array([nan])
+        i = int(np.argmax(imu.specific_force_g[sel])) if ti.size else 0
+        return {
+            "g": float(pk.imu_main_g),
+            "utc_s": float(ti[i]) if ti.size else math.nan,
+            "model_g": float(np.max(fm)),
+            "basis": "imu_raw_main_peak",
+        }
+    t = good.t
+    win = (t >= op.t_deploy - 0.5) & (t <= op.t_end)
+    f = gnss_specific_force_g(good, hw)
+    i = int(np.argmax(np.where(win, f, -np.inf)))
+    tw = t[win]
+    vm = fit.history.speed(tw - fit.t_ls)
+    fmod = 1.0 - smoothed_derivative(tw, vm, hw) / G0
+    return {
+        "g": float(f[i]),
+        "utc_s": float(t[i]),
+        "model_g": float(np.max(fmod)) if tw.size else math.nan,
+        "basis": "gnss_specific_force",
+    }
+
+
+nan = math.nan

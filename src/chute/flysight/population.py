@@ -214,7 +214,10 @@ class PopulationReport:
 
     def to_dict(self) -> dict:
         """The ``chute flysight DIR --json`` object."""
+        from chute.flysight.prediction import prediction
+
         out: dict[str, Any] = {"jumps": self.jumps, "summary": summary(self.jumps)}
+        out["prediction"] = prediction(self.jumps)
         if self.reference is not None:
             out["reference"] = self.reference
             out["predictions"] = self.predictions

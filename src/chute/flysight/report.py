@@ -210,7 +210,55 @@ class FlysightReport:
                 "examples": [f"line {s.line}: {s.reason}" for s in skipped[:5]],
             },
             "human": jump_human(j).to_dict(),
-            "notes": list(j.notes),
+            **self._round2(j, main_err),
+            "notes": list(j.notes) + list(self._plaus(j).notes),
+        }
+
+    def _plaus(self, j):
+        from chute.flysight.plausibility import check
+
+        f, h = j.fit, j.fit.history
+        cda = j.payload_drag_area
+        return check(
+            k=f.k, r_p=h.slider_descent.r_p, sigma0=f.canopy.sigma0 - cda, t_ep=f.t_ep,
+            canopy_label=self.canopy, sigma_f=j.given.sigma_f, k_fixed=f.k_fixed,
+        )  # fmt: skip
+
+    def _round2(self, j, main_err: float) -> dict:
+        """Issue 21's keys: measured stages, the sensor basis, opening_g, plausibility."""
+        from chute.flysight.sequence import path_angle
+        from chute.flysight.signals import quality_filter
+        from chute.io.flysight_parse import utc_iso
+
+        st, sens, og = j.stages, j.sensor or {}, j.opening_g
+        pl = self._plaus(j)
+        try:
+            gam = math.degrees(path_angle(quality_filter(j.track)[0], j.opening.t_deploy))
+        except (ValueError, IndexError):
+            gam = None
+        return {
+            "path_angle_deg": gam,
+            "opening_g": og["g"],
+            "opening_g_basis": og["basis"],
+            "opening_g_utc": utc_iso(og["utc_s"]) if math.isfinite(og["utc_s"]) else None,
+            "model_opening_g": og["model_g"],
+            "main_peak_error_basis": "smoothed: IMU |f| and the model at the IMU times, both "
+            "averaged over +/- half-width"
+            if j.imu is not None
+            else "GNSS: -d|V|/dt vs the model speed differentiated alike",
+            "main_peak_error_sensor": sens.get("main_peak_error"),
+            "main_peak_time_error_s": sens.get("main_peak_time_error_s"),
+            "model_peak_in_slider_descent": sens.get("model_peak_in_slider_descent"),
+            "sensor_basis": sens or None,
+            "stages": None if st is None else st.to_dict(),
+            "stages_used": j.stages_used,
+            "fit_held_to": list(j.fit.held_to),
+            "sigma0_model_m2": j.fit.canopy.sigma0,
+            "sigma0_source": "measured (early-pressurization plateau)"
+            if j.stages_used
+            else "given (inputs) + the jumper's drag area",
+            "plausible": pl.plausible,
+            "plausibility": pl.to_dict(),
         }
 
     def to_frame(self):
