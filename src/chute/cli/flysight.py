@@ -155,6 +155,17 @@ def _row(d: dict) -> str:
         if d["imu_peak_g"] == d["imu_peak_g"]
         else f"GNSS peak {d['a_max_g_gnss']:.2f} g (model {d['a_max_g_model_smoothed']:.2f} g)"
     )
+    og = d.get("opening_g")
+    if og is not None:
+        what = "raw IMU main peak" if d["opening_g_basis"] == "imu_raw_main_peak" else "GNSS |f|"
+        imu = (
+            f"opening g {og:.2f} g ({what}; model {d['model_opening_g']:.2f} g); other peaks: "
+            + imu.replace("IMU peak", "raw IMU max incl. spike")
+            .replace("main", "smoothed main")
+            .replace("GNSS peak", "GNSS -d|V|/dt peak")
+        )
+        if d.get("plausible") is False:
+            imu += f"; NOT PLAUSIBLE ({', '.join(d['plausibility']['failed'])})"
     return (
         f"{d['file']} [{d['kind']}]\n  deployment {d['deployment_utc']}, opening "
         f"{d['opening_duration_s']:.2f} s, v_ff {d['v_ff_m_s']:.1f} m/s\n"

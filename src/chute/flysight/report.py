@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -399,6 +399,7 @@ def analyse_flysight(
     k_fixed: float | None = None,
     density_si: float | None = None,
     fit_imu: bool = True,
+    auto_sensor: bool = True,
     **options: Any,
 ) -> FlysightReport:
     """Analyse one FlySight jump: read, detect, fit the IPM, compare the peaks.
@@ -411,6 +412,8 @@ def analyse_flysight(
     density_si : float, optional  Air density to use [kg/m^3] (prediction mode), over the
         ``density``/``altitude`` options.
     fit_imu : bool  Fit the IMU |f| with the GNSS speed (default True).
+    auto_sensor : bool  Without ``sensor``, use the SENSOR.CSV beside a ``TRACK.CSV`` (a note
+        says so), as folder mode does.
     **options : str  The ``chute flysight`` options with underscores, as strings with units
         (``weight``, ``canopy``, ``sigma0``, ``sigma_f``, ``area``, ``cd0``, ``cd_final``,
         ``mass``, ``density``, ``altitude``, ``temperature_offset``, ``k``, ``speed``,
@@ -431,6 +434,14 @@ def analyse_flysight(
     hw, leap, k, speed = _parse_common(options)
     if speed not in SPEEDS:
         raise InputError("speed", f"must be one of {', '.join(SPEEDS)}, got {speed!r}")
+    auto_note = None
+    if sensor is None and auto_sensor:
+        from pathlib import Path
+
+        beside = Path(track).with_name("SENSOR.CSV")
+        if Path(track).name.upper() == "TRACK.CSV" and beside.is_file():
+            sensor = beside
+            auto_note = f"SENSOR.CSV beside the track used: {beside}"
     clock = [_stage_clock()]
     tr = read_track(track, "track")
     imu = read_sensor(sensor, leap, "sensor") if sensor is not None else None
@@ -451,6 +462,8 @@ def analyse_flysight(
         sequence=sequence,
     )  # fmt: skip
     clock.append(_stage_clock())
+    if auto_note is not None:
+        j = replace(j, notes=(auto_note, *j.notes))
     names = ("read", "detect", "fit")
     times = {
         kind: {n: clock[i + 1][c] - clock[i][c] for i, n in enumerate(names)}

@@ -335,7 +335,26 @@ def _flysight_k(path: str, field: str, source: bytes | None = None) -> np.ndarra
         if isinstance(data.get("reference"), dict):
             entries.append(data["reference"])
         entries += list(data.get("predictions", []))
-    ks = [e.get("k") for e in entries if isinstance(e, dict) and "error" not in e]
+    good = [e for e in entries if isinstance(e, dict) and "error" not in e]
+    bad = [e for e in good if e.get("plausible") is False]
+    good = [e for e in good if e.get("plausible") is not False]
+    if bad and not good:
+        raise InputError(
+            field,
+            f"every K in {str(p)!r} comes from a fit flagged plausible: false ({len(bad)} "
+            "jumps: K, R_p, Sigma0 or t_ep outside their physical ranges, see each jump's "
+            "'plausibility'): refusing to draw openings from them",
+        )
+    if bad:
+        import warnings
+
+        warnings.warn(
+            f"flysight({p}): {len(bad)} of {len(bad) + len(good)} fitted K come from fits "
+            "flagged plausible: false and are left out",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    ks = [e.get("k") for e in good]
     ks = [float(k) for k in ks if isinstance(k, int | float) and math.isfinite(k)]
     if not ks:
         raise InputError(field, f"no fitted K in {str(p)!r} (expected {{'jumps': [{{'k': ...}}]}})")
