@@ -271,6 +271,9 @@ class PopulationReport:
             else []
         )
         out: dict[str, Any] = {"jumps": self.jumps, "summary": s}
+        from chute.flysight.prediction import prediction
+
+        out["prediction"] = prediction(self.jumps)
         if self.reference is not None:
             out["reference"] = self.reference
             out["predictions"] = self.predictions

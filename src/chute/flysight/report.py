@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -210,7 +210,55 @@ class FlysightReport:
                 "examples": [f"line {s.line}: {s.reason}" for s in skipped[:5]],
             },
             "human": jump_human(j).to_dict(),
-            "notes": list(j.notes),
+            **self._round2(j, main_err),
+            "notes": list(j.notes) + list(self._plaus(j).notes),
+        }
+
+    def _plaus(self, j):
+        from chute.flysight.plausibility import check
+
+        f, h = j.fit, j.fit.history
+        cda = j.payload_drag_area
+        return check(
+            k=f.k, r_p=h.slider_descent.r_p, sigma0=f.canopy.sigma0 - cda, t_ep=f.t_ep,
+            canopy_label=self.canopy, sigma_f=j.given.sigma_f, k_fixed=f.k_fixed,
+        )  # fmt: skip
+
+    def _round2(self, j, main_err: float) -> dict:
+        """Issue 21's keys: measured stages, the sensor basis, opening_g, plausibility."""
+        from chute.flysight.sequence import path_angle
+        from chute.flysight.signals import quality_filter
+        from chute.io.flysight_parse import utc_iso
+
+        st, sens, og = j.stages, j.sensor or {}, j.opening_g
+        pl = self._plaus(j)
+        try:
+            gam = math.degrees(path_angle(quality_filter(j.track)[0], j.opening.t_deploy))
+        except (ValueError, IndexError):
+            gam = None
+        return {
+            "path_angle_deg": gam,
+            "opening_g": og["g"],
+            "opening_g_basis": og["basis"],
+            "opening_g_utc": utc_iso(og["utc_s"]) if math.isfinite(og["utc_s"]) else None,
+            "model_opening_g": og["model_g"],
+            "main_peak_error_basis": "smoothed: IMU |f| and the model at the IMU times, both "
+            "averaged over +/- half-width"
+            if j.imu is not None
+            else "GNSS: -d|V|/dt vs the model speed differentiated alike",
+            "main_peak_error_sensor": sens.get("main_peak_error"),
+            "main_peak_time_error_s": sens.get("main_peak_time_error_s"),
+            "model_peak_in_slider_descent": sens.get("model_peak_in_slider_descent"),
+            "sensor_basis": sens or None,
+            "stages": None if st is None else st.to_dict(),
+            "stages_used": j.stages_used,
+            "fit_held_to": list(j.fit.held_to),
+            "sigma0_model_m2": j.fit.canopy.sigma0,
+            "sigma0_source": "measured (early-pressurization plateau)"
+            if j.stages_used
+            else "given (inputs) + the jumper's drag area",
+            "plausible": pl.plausible,
+            "plausibility": pl.to_dict(),
         }
 
     def to_frame(self):
@@ -351,6 +399,7 @@ def analyse_flysight(
     k_fixed: float | None = None,
     density_si: float | None = None,
     fit_imu: bool = True,
+    auto_sensor: bool = True,
     **options: Any,
 ) -> FlysightReport:
     """Analyse one FlySight jump: read, detect, fit the IPM, compare the peaks.
@@ -363,6 +412,8 @@ def analyse_flysight(
     density_si : float, optional  Air density to use [kg/m^3] (prediction mode), over the
         ``density``/``altitude`` options.
     fit_imu : bool  Fit the IMU |f| with the GNSS speed (default True).
+    auto_sensor : bool  Without ``sensor``, use the SENSOR.CSV beside a ``TRACK.CSV`` (a note
+        says so), as folder mode does.
     **options : str  The ``chute flysight`` options with underscores, as strings with units
         (``weight``, ``canopy``, ``sigma0``, ``sigma_f``, ``area``, ``cd0``, ``cd_final``,
         ``mass``, ``density``, ``altitude``, ``temperature_offset``, ``k``, ``speed``,
@@ -383,6 +434,14 @@ def analyse_flysight(
     hw, leap, k, speed = _parse_common(options)
     if speed not in SPEEDS:
         raise InputError("speed", f"must be one of {', '.join(SPEEDS)}, got {speed!r}")
+    auto_note = None
+    if sensor is None and auto_sensor:
+        from pathlib import Path
+
+        beside = Path(track).with_name("SENSOR.CSV")
+        if Path(track).name.upper() == "TRACK.CSV" and beside.is_file():
+            sensor = beside
+            auto_note = f"SENSOR.CSV beside the track used: {beside}"
     clock = [_stage_clock()]
     tr = read_track(track, "track")
     imu = read_sensor(sensor, leap, "sensor") if sensor is not None else None
@@ -403,6 +462,8 @@ def analyse_flysight(
         sequence=sequence,
     )  # fmt: skip
     clock.append(_stage_clock())
+    if auto_note is not None:
+        j = replace(j, notes=(auto_note, *j.notes))
     names = ("read", "detect", "fit")
     times = {
         kind: {n: clock[i + 1][c] - clock[i][c] for i, n in enumerate(names)}
