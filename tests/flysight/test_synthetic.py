@@ -140,8 +140,12 @@ def test_single_jump_json_keys_and_labels(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["inputs"]["sigma_f_m2"] == pytest.approx(2.5 * 150 * 0.09290304)
     assert d["sources"]["sigma0"].startswith("area")  # the JSON names API fields
-    # without SENSOR.CSV: no IMU peak (null), GNSS basis
-    assert main(["flysight", str(track_path), "--json"]) == 0
+    # without SENSOR.CSV (a track alone in its folder: none beside it to pick up): no IMU peak
+    # (null), GNSS basis
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    (alone / "TRACK.CSV").write_bytes(track_path.read_bytes())
+    assert main(["flysight", str(alone / "TRACK.CSV"), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["imu_peak_g"] is None and d["fitted_to"] == "GNSS speed"
     assert d["canopy"] == "Sabre 150" and "weight" in d["defaults_used"]
