@@ -90,7 +90,9 @@ def test_classical_methods_force_in_the_chosen_units_and_labels_inside(server, a
     wait_for(lambda: at_1400.find_elements("css selector", "#cmp-knacke td"), what="table")
     header = at_1400.find_element("css selector", "#cmp-table tr").text
     assert "force [lbf]" in header
-    api = TestClient(create_app()).get("/api/compare", params=PAGE_DEFAULTS | {"weight": "205 lbf"})
+    api = TestClient(create_app(), base_url="http://127.0.0.1").get(
+        "/api/compare", params=PAGE_DEFAULTS | {"weight": "205 lbf"}
+    )
     knacke = next(m for m in api.json()["methods"] if m["name"] == "knacke")
     shown = float(at_1400.find_elements("css selector", "#cmp-knacke td")[4].text)
     assert shown == pytest.approx(knacke["force_n"] / LBF, rel=1e-3)
