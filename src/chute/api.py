@@ -1198,6 +1198,7 @@ def flysight(
     line_frequency: Any = None,
     line_damping: Any = None,
     glide_ratio: Any = None,
+    compare_models: str = "default",
     workers: int | None = None,
     scheduler: Any = None,
     scheduler_timeout: Any = "30 s",
@@ -1228,6 +1229,9 @@ def flysight(
     model : str  ``"ipm"`` (two-stage IPM) or ``"sequence"`` (snatch, elastic lines, glide).
     canopy_mass, line_frequency, line_damping, glide_ratio
         ``model="sequence"`` only (defaults 3 kg, 6 Hz, 0.15, 2.5).
+    compare_models : str  Models compared on each jump's residuals (``model_selection``):
+        ``"default"`` (the IPM and the power-law drag-area growth), ``"all"`` (and the
+        whole-opening sequence model: slow) or ``"none"``.
     workers : int, optional  Folder mode: processes [1, 256] (default all cores).
     scheduler : str, optional  Folder mode: run the jumps as Dask tasks on this cluster instead
         of a local process pool [e.g. "tcp://host:8786"]; its workers read the files at the

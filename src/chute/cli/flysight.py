@@ -90,6 +90,13 @@ def register(subparsers) -> None:
     m.add_argument("--line-frequency", metavar="Q", help="--model sequence: line mode (6 Hz)")
     m.add_argument("--line-damping", metavar="X", help="--model sequence: damping ratio (0.15)")
     m.add_argument("--glide-ratio", metavar="X", help="--model sequence: glide ratio (2.5)")
+    m.add_argument(
+        "--compare-models",
+        choices=("default", "all", "none"),
+        default=default("compare_models"),
+        help="models compared on each jump (model_selection): default = IPM and power law; "
+        "all = also the whole-opening sequence model (slow); none",
+    )
     f = p.add_argument_group("folder mode")
     f.add_argument("--workers", type=int, metavar="N", help="processes (default: all cores)")
     f.add_argument(

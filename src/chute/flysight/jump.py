@@ -145,6 +145,8 @@ class JumpAnalysis:
     sensor: dict | None = None
     #: The jump's one opening g (:func:`opening_g`).
     opening_g: dict | None = None
+    #: IPM vs power law (vs sequence) on the same residuals (:mod:`chute.flysight.selection`).
+    model_selection: dict | None = None
 
     @property
     def a_max_g_measured(self) -> float:
@@ -204,6 +206,9 @@ def analyse_jump(
     opening: Opening | None = None,
     fit_imu: bool = True,
     sequence=None,
+    compare_models: str = "default",
+    compare_sequence=None,
+    canopy_label: str = "custom",
 ) -> JumpAnalysis:
     """Detect the opening, fit the IPM (K free, or held at ``k``) and compare the peaks.
 
@@ -221,6 +226,11 @@ def analyse_jump(
     sequence : OpeningParameters, optional  Fit the whole-opening model on these parameters
         (weight, masses, density, Sigma0, Sigma_f, lines, glide) instead of the two-stage IPM;
         v_ff, t_ep, K, the path angle and the payload drag area are set from the jump.
+    compare_models : str  ``"default"`` (the IPM against the power law), ``"all"`` (and the
+        whole-opening sequence model, on ``compare_sequence``'s parameters; slow) or ``"none"``
+        (:mod:`chute.flysight.selection`; only for an IPM fit with K free).
+    compare_sequence : OpeningParameters, optional  The sequence model's parameters for ``"all"``.
+    canopy_label : str  Catalog canopy (the class of K's physical range).
     """
     op = opening or detect_opening(track, speed, imu=imu, half_width=half_width)
     good, _ = quality_filter(track)
@@ -297,9 +307,44 @@ def analyse_jump(
             "the model's largest load (sensor basis) is not in slider descent although the "
             "data's main peak comes after the line-stretch spike"
         )
+    ms = None
+    if compare_models != "none" and sequence is None and k is None and og is not None:
+        ms = _model_selection(
+            good, v, imu, op, fit, og, half_width, excl, s_end, priors, canopy_label, fixed,
+            cda, model_in, compare_models, compare_sequence,
+        )  # fmt: skip
     return JumpAnalysis(
-        track, imu, op, fit, pk, lag, tuple(notes), fixed, cda, st, use_stages, sens, og
+        track, imu, op, fit, pk, lag, tuple(notes), fixed, cda, st, use_stages, sens, og, ms
     )
+
+
+def _model_selection(good, v, imu, op, fit, og, hw, excl, s_end, priors, label, fixed, cda,
+                     model_in, which, seq_base):  # fmt: skip
+    """The ``model_selection`` object (:func:`chute.flysight.selection.compare`)."""
+    from chute.errors import ModelError
+    from chute.flysight.selection import compare
+
+    seq_fit = None
+    seq_err = None
+    if which == "all" and seq_base is not None:
+        from chute.flysight.sequence import path_angle, sequence_model
+
+        base = replace(seq_base, payload_drag_area=cda, path_angle=path_angle(good, op.t_deploy))
+        try:
+            seq_fit = fit_opening(
+                good.t, v, op, fit.canopy, s_acc=good.s_acc, imu=imu, model=sequence_model(base),
+                priors=priors, imu_exclude=excl, speed_end=s_end,
+            )  # fmt: skip
+        except ModelError as exc:
+            seq_err = str(exc)
+    ms = compare(
+        good=good, v=v, imu=imu, op=op, fit=fit, og=og, hw=hw, imu_exclude=excl,
+        speed_end=s_end, t_ls_prior=(priors or {}).get("t_ls"), canopy_label=label,
+        sigma_f_canopy=fixed.sigma_f, cda=cda, sequence_fit=seq_fit,
+    )  # fmt: skip
+    if seq_err is not None:
+        ms["models"]["sequence"] = {"error": seq_err}
+    return ms
 
 
 #: Uncertainty of the data's main-peak time as the model's slider-descent peak time [s]:

@@ -162,7 +162,15 @@ def summary(jumps: list[dict]) -> dict:
         "v_ff_m_s": {
             kind: _stats([j["v_ff_m_s"] for j in ok if j["kind"] == kind]) for kind in kinds
         },
+        "model_selection": _selection_summary(ok),
     }
+
+
+def _selection_summary(ok: list[dict]) -> dict:
+    """Model wins, median delta BIC and main peaks reproduced (:mod:`chute.flysight.selection`)."""
+    from chute.flysight.selection import summary as sel_summary
+
+    return sel_summary([j.get("model_selection") for j in ok])
 
 
 def _errors(pred: np.ndarray, meas: np.ndarray) -> dict:

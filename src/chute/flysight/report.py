@@ -28,7 +28,7 @@ FIXED_KEYS = ("canopy", "weight", "mass", "density", "sigma0", "sigma_f")
 OPTION_KEYS = (
     "canopy", "weight", "mass", "density", "altitude", "temperature_offset", "sigma0", "sigma_f",
     "area", "cd0", "cd_final", "k", "speed", "half_width", "leap_seconds", "model",
-    "canopy_mass", "line_frequency", "line_damping", "glide_ratio",
+    "canopy_mass", "line_frequency", "line_damping", "glide_ratio", "compare_models",
 )  # fmt: skip
 #: Options of the whole-opening model (``model="sequence"``), passed to its resolver.
 SEQUENCE_KEYS = ("canopy_mass", "line_frequency", "line_damping", "glide_ratio")
@@ -259,6 +259,7 @@ class FlysightReport:
             else "given (inputs) + the jumper's drag area",
             "plausible": pl.plausible,
             "plausibility": pl.to_dict(),
+            "model_selection": j.model_selection,
         }
 
     def to_frame(self):
@@ -454,12 +455,20 @@ def analyse_flysight(
     if model not in ("ipm", "sequence"):
         raise InputError("model", f"must be 'ipm' or 'sequence', got {model!r}")
     seq_given = [key for key in SEQUENCE_KEYS if options.get(key) is not None]
-    if model == "ipm" and seq_given:
+    if model == "ipm" and seq_given and options.get("compare_models") != "all":
         raise InputError(seq_given[0], "applies to model 'sequence' only")
     sequence = _sequence_base(fixed, options) if model == "sequence" else None
+    from chute.flysight.selection import COMPARE_CHOICES
+
+    cmp = options.get("compare_models") or "default"
+    if cmp not in COMPARE_CHOICES:
+        raise InputError(
+            "compare_models", f"must be one of {', '.join(COMPARE_CHOICES)}, got {cmp!r}"
+        )
     j = analyse_jump(
         tr, fixed, imu, speed=speed, k=kk, half_width=hw, opening=op, fit_imu=fit_imu,
-        sequence=sequence,
+        sequence=sequence, compare_models=cmp, canopy_label=label,
+        compare_sequence=_sequence_base(fixed, options) if cmp == "all" else None,
     )  # fmt: skip
     clock.append(_stage_clock())
     if auto_note is not None:
