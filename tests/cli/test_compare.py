@@ -133,3 +133,18 @@ def test_simulate_human_with_v0_and_fill_fraction(capsys):
     assert part["opening_time_s"] < full["opening_time_s"]
     assert part["altitude_loss_m"] < full["altitude_loss_m"]
     assert part["dri"] == full["dri"]  # the fraction changes the interval, not the history
+
+
+def test_compare_flysight_measured_peak_is_opening_g(capsys):
+    from chute import api
+
+    argv = ["compare", "--flysight", str(FS2 / "TRACK.CSV"), "--sensor", str(FS2 / "SENSOR.CSV")]
+    m = _json(capsys, [*argv, "--json"])["measured"]
+    og = api.flysight(track=str(FS2 / "TRACK.CSV"), compare_models="none").to_dict()
+    assert m["opening_g"] == pytest.approx(og["opening_g"])
+    assert m["opening_g_basis"] == og["opening_g_basis"] == "imu_raw_main_peak"
+    assert m["a_max_g"] == pytest.approx(og["opening_g"] - 1.0)
+    assert "opening g - 1 g (raw IMU main peak" in m["a_max_g_basis"]
+    assert m["a_max_g_incl_line_stretch_spike"] >= m["a_max_g"]
+    assert main(argv) == 0
+    assert "a_max: opening g - 1 g" in capsys.readouterr().out

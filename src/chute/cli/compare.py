@@ -82,7 +82,8 @@ def table_lines(c) -> list[str]:
         mm = c.measured
         lines.append(
             f"{'measured':<11}{mm.a_max_g:>10.3f}{mm.t_max_s:>10.4f}{mm.opening_time_s:>11.4f}"
-            f"{mm.force_n:>11.0f}  ({mm.source}; t_open from line stretch)"
+            f"{mm.force_n:>11.0f}  ({mm.source}; a_max: {mm.a_max_g_basis}; t_open from line "
+            "stretch)"
         )
     ci, eq = c.classical, c.equivalent
     lines += [

@@ -25,6 +25,30 @@ def _stages(ax, j, t0: float) -> None:
     ax.axvline(op.t_end - t0, color="tab:purple", ls="--", lw=1, label="end of opening (detected)")
 
 
+#: What each opening-g basis is, in the plot's words (docs/flysight.md, "Opening g").
+OPENING_G_BASIS = {
+    "imu_raw_main_peak": "raw IMU main peak",
+    "gnss_specific_force": "GNSS |dV/dt - g| peak",
+}
+
+
+def _mark_opening_g(ax, j, t0: float) -> None:
+    """Mark and label the jump's one opening g (``j.opening_g``) and the model's on its basis."""
+    og = getattr(j, "opening_g", None)
+    if not og or not np.isfinite(og.get("g", np.nan)) or not np.isfinite(og.get("utc_s", np.nan)):
+        return
+    what = OPENING_G_BASIS.get(og["basis"], og["basis"])
+    x = og["utc_s"] - t0
+    ax.plot(
+        [x], [og["g"]], marker="v", ms=9, color="tab:purple", ls="none",
+        label=f"opening g {og['g']:.2f} g ({what}; model {og['model_g']:.2f} g)",
+    )  # fmt: skip
+    ax.annotate(
+        f"opening g {og['g']:.2f} g", (x, og["g"]), xytext=(6, 6), textcoords="offset points",
+        fontsize=8, color="tab:purple",
+    )  # fmt: skip
+
+
 def plot_jump(j, axes=None):
     """Speed (top) and specific force |f| (bottom) of one jump: model vs IMU vs GNSS.
 
@@ -91,6 +115,7 @@ def plot_jump(j, axes=None):
     ax_a.plot(
         tm - t0, f.specific_force_g(tm), "-", color="tab:red", lw=1.5, label=f"{f.model} model |f|"
     )
+    _mark_opening_g(ax_a, j, t0)
     _stages(ax_a, j, t0)
     ax_a.axhline(1.0, color="0.8", lw=0.8)
     ax_a.set_xlabel("time since deployment [s]")

@@ -39,6 +39,14 @@ class MeasuredOpening:
     force_n: float
     human: HumanMetrics
     notes: tuple[str, ...] = ()
+    #: What ``a_max_g`` is (FlySight: the jump's opening g - 1 g, on its basis).
+    a_max_g_basis: str = "largest measured deceleration in the opening window"
+    #: FlySight: the jump's one opening g [g] (docs/flysight.md) and its basis; None for risers.
+    opening_g: float | None = None
+    opening_g_basis: str | None = None
+    #: FlySight: the largest measured deceleration over the whole opening, the line-stretch
+    #: spike included [g] (what ``a_max_g`` was before the opening g).
+    a_max_g_incl_spike: float | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready."""
@@ -51,6 +59,10 @@ class MeasuredOpening:
             "human": self.human.to_dict(),
             "human_details": self.human.details_dict(),
             "notes": list(self.notes),
+            "a_max_g_basis": self.a_max_g_basis,
+            "opening_g": self.opening_g,
+            "opening_g_basis": self.opening_g_basis,
+            "a_max_g_incl_line_stretch_spike": self.a_max_g_incl_spike,
         }
 
 
@@ -141,7 +153,10 @@ def flysight_opening(
     The measured deceleration is the IMU's |f| - 1 g when a SENSOR.CSV is given, else minus the
     smoothed derivative of the GNSS speed; time zero at the fitted start of slider descent
     (t_ls + t_ep); opening from the fitted line stretch t_ls to the detected onset of glide;
-    altitude loss from hMSL.
+    altitude loss from hMSL. The measured peak ``a_max_g`` (and its ``t_max_s``) is the jump's
+    one opening g minus 1 g, on its basis (:func:`chute.flysight.jump.opening_g`: the raw IMU
+    main peak after the line-stretch spike, or the GNSS |dV/dt - g| peak without an IMU); the
+    largest deceleration including the spike is kept as ``a_max_g_incl_line_stretch_spike``.
     """
     from chute.flysight.fit import FixedInputs
     from chute.flysight.jump import analyse_jump
@@ -152,7 +167,7 @@ def flysight_opening(
     track = read_track(path, "flysight")
     imu = read_sensor(sensor, 0.0, "sensor") if sensor else None
     fixed = FixedInputs(p.weight, p.density, p.sigma0, p.sigma_f, p.mass)
-    j = analyse_jump(track, fixed, imu)
+    j = analyse_jump(track, fixed, imu, compare_models="none")
     op, fit = j.opening, j.fit
     t_sd = fit.t_ls + fit.t_ep
     t, a, _ = measured_deceleration(j)
@@ -163,17 +178,29 @@ def flysight_opening(
         limit_altitude_loss=limit_altitude_loss,
     )
     i_pk = int(np.argmax(a))
+    og = j.opening_g
+    basis = {
+        "imu_raw_main_peak": "raw IMU main peak (after the line-stretch spike)",
+        "gnss_specific_force": "GNSS |dV/dt - g| peak",
+    }.get(og["basis"], og["basis"])
+    a_pk = (og["g"] - 1.0) * G0
     return MeasuredOpening(
         f"flysight {path}",
         t - t_sd,
         a / G0,
-        float(a[i_pk] / G0),
-        float(t[i_pk] - t_sd),
+        float(og["g"] - 1.0),
+        float(og["utc_s"] - t_sd),
         float(op.t_end - fit.t_ls),
-        m_force(p.total_mass, float(a[i_pk]), p.g),
+        m_force(p.total_mass, float(a_pk), p.g),
         h,
-        (f"fitted t_ep {fit.t_ep:.3f} s, K {fit.k:.4g}, v_ff {fit.v_ff:.2f} m/s",),
-    )
+        (f"fitted t_ep {fit.t_ep:.3f} s, K {fit.k:.4g}, v_ff {fit.v_ff:.2f} m/s",
+         f"measured peak = opening g {og['g']:.3f} g - 1 g ({basis}); the largest deceleration "
+         f"including the line-stretch spike is {a[i_pk] / G0:.3f} g"),
+        f"opening g - 1 g ({basis})",
+        float(og["g"]),
+        og["basis"],
+        float(a[i_pk] / G0),
+    )  # fmt: skip
 
 
 def _with_altitude(h: HumanMetrics, loss: float) -> HumanMetrics:

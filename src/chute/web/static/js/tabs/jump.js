@@ -89,6 +89,12 @@ function pmq(si, sd, dim) {
   return `${shown(si, dim)}${s}`;
 }
 
+// what each opening-g basis is (the same words as the text output and the plot)
+const OPENING_G_BASIS = {
+  imu_raw_main_peak: "raw IMU main peak, after the line-stretch spike",
+  gnss_specific_force: "GNSS |dV/dt − g| peak",
+};
+
 let lastFs = null;
 let lastRl = null;
 export function unitsChanged() {
@@ -106,15 +112,37 @@ function show(d, png, text) {
     ["t_ep", `${pm(d.t_ep_s, d.t_ep_sigma_s)} s`],
     ["v0 (Eq. 8)", `${pmq(d.v0_m_s, d.v0_sigma_m_s, "speed")}`],
     ["K", d.k_fixed ? `${fmt(d.k, 4)} (held)` : pm(d.k, d.k_sigma, 4)],
-    ["a_max model", `${fmt(d.a_max_g_model, 3)} g (smoothed like the data ${fmt(d.a_max_g_model_smoothed, 3)} g)`],
-    ["a_max measured", `${fmt(d.a_max_g_measured, 3)} g (${d.a_max_g_measured_source})`],
+    ["model deceleration peak (a_max)", `${fmt(d.a_max_g_model, 3)} g (smoothed like the data ${fmt(d.a_max_g_model_smoothed, 3)} g)`],
+    ["smoothed main peak − 1 g (a_max measured)", `${fmt(d.a_max_g_measured, 3)} g (${d.a_max_g_measured_source})`],
     ["fit", `${d.fitted_to ?? "GNSS speed"}: RMS ${shown(d.fit_rms_m_s, "speed", 3)} over `
       + `${d.fit_points} points`],
   ];
+  if (d.opening_g !== undefined && d.opening_g !== null) {
+    // the jump's one opening g (docs/flysight.md, "Opening g"), first among the peaks
+    const basis = OPENING_G_BASIS[d.opening_g_basis] ?? d.opening_g_basis;
+    rows.splice(6, 0, ["opening g", `${fmt(d.opening_g, 3)} g (${basis}; model `
+      + `${fmt(d.model_opening_g, 3)} g on the same basis)`]);
+  }
+  if (d.imu_peak_g !== undefined && d.imu_peak_g !== null && Number.isFinite(d.imu_peak_g)) {
+    rows.push(["raw IMU max incl. line-stretch spike", `${fmt(d.imu_peak_g, 3)} g (spike `
+      + `${fmt(d.imu_line_stretch_peak_g, 3)} g)`]);
+  }
+  if (d.a_max_g_gnss !== undefined) {
+    rows.push(["GNSS −d|V|/dt peak", `${fmt(d.a_max_g_gnss, 3)} g (model ${fmt(d.a_max_g_model_gnss, 3)} g)`]);
+  }
+  const ms = d.model_selection;
+  if (ms) {
+    const reps = Object.entries(ms.models).filter(([, m]) => m.reproduces_main_peak !== undefined)
+      .map(([n, m]) => `${n} ${m.reproduces_main_peak ? "reproduces" : "misses"} the main peak`);
+    const dbic = ms.delta_bic_power_law_minus_ipm;
+    rows.push(["model selection", `winner ${ms.winner ?? "none (no model with physical parameters)"}`
+      + (dbic === null || dbic === undefined ? "" : `; ΔBIC power law − IPM ${fmt(dbic, 3)}`)
+      + (reps.length ? `; ${reps.join(", ")}` : "")]);
+  }
   if (d.kind) rows.splice(1, 0, ["kind", d.kind.replace("_", " ")]);
   if (d.r_p !== undefined) rows.push(["R_p", fmt(d.r_p, 4)]);
   if (d.main_peak_error !== undefined) {
-    rows.push(["main peak error", `${fmt(100 * d.main_peak_error, 3)} % (model vs measured main peak, smoothed alike)`]);
+    rows.push(["smoothed main peak error", `${fmt(100 * d.main_peak_error, 3)} % (model vs measured main peak, smoothed alike)`]);
   }
   if (d.good_match !== undefined) rows.push(["good match", String(d.good_match)]);
   if (d.defaults_used && d.defaults_used.length) {
