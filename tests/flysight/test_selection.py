@@ -157,3 +157,12 @@ def test_compare_models_all_adds_the_sequence_model():
     d = api.flysight(track=str(FS2_TRACK), compare_models="all").to_dict()
     seq = d["model_selection"]["models"]["sequence"]
     assert "error" in seq or seq["n_params"] == 3
+
+
+def test_cli_text_prints_model_selection(capsys):
+    from chute.cli.main import main
+
+    assert main(["flysight", str(DATA / "ssscoring-fs1")]) == 0
+    out = capsys.readouterr().out
+    assert "  model selection: winner " in out and "power_law BIC" in out
+    assert "model selection over 3 jumps: wins ipm" in out

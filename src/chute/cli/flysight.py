@@ -208,7 +208,26 @@ def _row(d: dict) -> str:
         f"{d['opening_duration_s']:.2f} s, v_ff {d['v_ff_m_s']:.1f} m/s\n"
         f"  t_ep {d['t_ep_s']:.2f} s, v0 {d['v0_m_s']:.1f} m/s, K {d['k']:.3g}{kf}, R_p "
         f"{d['r_p']:.3g}, fit to {d['fitted_to']}\n  {imu}; model peak at {d['model_peak_at']}"
+        + _selection_line(d.get("model_selection"))
     )
+
+
+def _selection_line(ms: dict | None) -> str:
+    """One text line of a jump's model_selection (empty without one)."""
+    if not ms:
+        return ""
+    parts = []
+    for name, m in ms["models"].items():
+        if "error" in m:
+            parts.append(f"{name} failed ({m['error']})")
+            continue
+        peak = "reproduces" if m["reproduces_main_peak"] else "misses"
+        bad = f", outside {'/'.join(m['outside_physical_ranges'])}" if not m["physical"] else ""
+        parts.append(
+            f"{name} BIC {m['bic']:.1f} ({peak} the main peak: {100 * m['peak_height_error']:+.0f}"
+            f" %, {m['peak_time_error_s']:+.2f} s{bad})"
+        )
+    return f"\n  model selection: winner {ms['winner'] or 'none'}; " + "; ".join(parts)
 
 
 def _print_text(out: dict) -> None:
@@ -235,6 +254,17 @@ def _print_text(out: dict) -> None:
         a = s["imu_peak_g"]
         if a.get("n"):
             print(f"  IMU peak median {a['median']:.2f} g ({a['min']:.2f}-{a['max']:.2f} g)")
+        ms = s.get("model_selection") or {}
+        if ms.get("n_compared"):
+            dbic = ms["median_delta_bic_power_law_minus_ipm"]
+            print(
+                f"  model selection over {ms['n_compared']} jumps: wins "
+                + ", ".join(f"{n} {c}" for n, c in ms["wins"].items())
+                + f" (overall {ms['overall_winner'] or 'none'}); median BIC power law - IPM "
+                + (f"{dbic:+.1f}" if dbic is not None else "n/a")
+                + "; main peak reproduced: "
+                + ", ".join(f"{n} {c}" for n, c in ms["reproduces_main_peak"].items())
+            )
         for n in s.get("notes", []):
             print(f"  note: {n}")
     if "skill" in out:
