@@ -309,10 +309,15 @@ def analyse_jump(
         )
     ms = None
     if compare_models != "none" and sequence is None and k is None and og is not None:
-        ms = _model_selection(
-            good, v, imu, op, fit, og, half_width, excl, s_end, priors, canopy_label, fixed,
-            cda, model_in, compare_models, compare_sequence,
-        )  # fmt: skip
+        from chute.errors import ModelError
+
+        try:
+            ms = _model_selection(
+                good, v, imu, op, fit, og, half_width, excl, s_end, priors, canopy_label,
+                fixed, cda, model_in, compare_models, compare_sequence,
+            )  # fmt: skip
+        except (ModelError, ValueError, FloatingPointError, ZeroDivisionError) as exc:
+            notes.append(f"model selection not done: {exc}")
     return JumpAnalysis(
         track, imu, op, fit, pk, lag, tuple(notes), fixed, cda, st, use_stages, sens, og, ms
     )
