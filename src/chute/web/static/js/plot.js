@@ -59,8 +59,10 @@ function extent(values, log) {
 }
 
 // Draw a line plot into <svg> `svg`.
-// opts: {series: [{x, y, color, dash, label, width, dots}], points: [{x, y, color, label}],
-//        xlabel, ylabel, logx, logy, title, ymin0}
+// opts: {series: [{x, y, color, dash, label, width, dots}], points: [{x, y, color, label,
+//        ylo, yhi}], bands: [{x0, x1, color, opacity}], vlines: [{x, color, dash}],
+//        xlabel, ylabel, logx, logy, title, ymin0, yrange}
+// A series with `dots: true` is drawn as dots (measured samples); a point's ylo/yhi an error bar.
 export function linePlot(svg, opts) {
   while (svg.firstChild) svg.removeChild(svg.firstChild);
   const W = svg.clientWidth || 420;
@@ -72,9 +74,13 @@ export function linePlot(svg, opts) {
   for (const s of opts.series) { xs.push(...s.x); ys.push(...s.y); }
   for (const p of opts.points || []) { xs.push(p.x); ys.push(p.y); }
   let [x0, x1] = opts.xrange || extent(xs, opts.logx);
-  let [y0, y1] = extent(ys, opts.logy);
+  for (const p of opts.points || []) {
+    if (Number.isFinite(p.ylo)) ys.push(p.ylo);
+    if (Number.isFinite(p.yhi)) ys.push(p.yhi);
+  }
+  let [y0, y1] = opts.yrange || extent(ys, opts.logy);
   if (opts.ymin0 && !opts.logy) y0 = Math.min(0, y0);
-  if (!opts.logy) {
+  if (!opts.logy && !opts.yrange) {
     // labelled points need headroom: a label never sits on the frame
     const labelled = (opts.points || []).some((p) => p.label);
     const pad = (labelled ? 0.14 : 0.05) * (y1 - y0);
@@ -114,13 +120,56 @@ export function linePlot(svg, opts) {
   g.appendChild(cp);
   const plotArea = el("g", { "clip-path": `url(#${clip})` });
   g.appendChild(plotArea);
+  for (const b of opts.bands || []) {
+    const a = X(Math.max(b.x0, x0));
+    const z = X(Math.min(b.x1, x1));
+    if (z > a) {
+      plotArea.appendChild(el("rect", { x: a, y: m.t, width: z - a, height: H - m.t - m.b,
+        fill: b.color, "fill-opacity": b.opacity ?? 0.12, class: "band" }));
+    }
+  }
+  for (const v of opts.vlines || []) {
+    plotArea.appendChild(el("line", { x1: X(v.x), x2: X(v.x), y1: m.t, y2: H - m.b,
+      stroke: v.color || "#666", "stroke-dasharray": v.dash || "", "stroke-width": v.width || 1,
+      class: "vline" }));
+  }
   let legendY = m.t + 14;
-  const nLegend = opts.series.filter((s) => s.label).length;
+  const nLegend = opts.series.filter((s) => s.label).length + (opts.legendExtra || []).length;
+  // legend width from its longest label (6.2 px a character at 11 px), at least the old 152 px
+  const labels = [...opts.series.filter((s) => s.label), ...(opts.legendExtra || [])]
+    .map((s) => s.label.length);
+  const LW = Math.max(152, 32 + 6.2 * Math.max(0, ...labels));
   if (nLegend) {  // a white box under the legend: curves never run through its text
-    g.appendChild(el("rect", { x: W - m.r - 154, y: m.t + 2, width: 152, height: 14 * nLegend + 2,
+    g.appendChild(el("rect", { x: W - m.r - LW - 2, y: m.t + 2, width: LW, height: 14 * nLegend + 2,
       fill: "#fff", "fill-opacity": 0.85, class: "legend-box" }));
   }
+  const legendEntry = (s) => {
+    if (s.dots) {
+      g.appendChild(el("circle", { cx: W - m.r - LW + 13, cy: legendY - 4, r: 2.5,
+        fill: s.color || "#1f77b4" }));
+    } else if (s.fill) {
+      g.appendChild(el("rect", { x: W - m.r - LW + 2, y: legendY - 9, width: 22, height: 9,
+        fill: s.fill, "fill-opacity": s.opacity ?? 0.3 }));
+    } else {
+      g.appendChild(el("line", { x1: W - m.r - LW + 2, x2: W - m.r - LW + 24, y1: legendY - 4,
+        y2: legendY - 4, stroke: s.color || "#1f77b4", "stroke-width": 2,
+        "stroke-dasharray": s.dash || "" }));
+    }
+    g.appendChild(el("text", { x: W - m.r - LW + 28, y: legendY, class: "legend-text" }, s.label));
+    legendY += 14;
+  };
   for (const s of opts.series) {
+    if (s.dots) {
+      for (let i = 0; i < s.x.length; i++) {
+        const ok = s.y[i] !== null && Number.isFinite(s.y[i]) && (!opts.logy || s.y[i] > 0);
+        if (ok) {
+          plotArea.appendChild(el("circle", { cx: X(s.x[i]).toFixed(1), cy: Y(s.y[i]).toFixed(1),
+            r: s.r || 2, fill: s.color || "#1f77b4" }));
+        }
+      }
+      if (s.label) legendEntry(s);
+      continue;
+    }
     let d = "";
     let pen = false;
     for (let i = 0; i < s.x.length; i++) {
@@ -131,17 +180,23 @@ export function linePlot(svg, opts) {
     }
     plotArea.appendChild(el("path", { d, fill: "none", stroke: s.color || "#1f77b4",
       "stroke-width": s.width || 2, "stroke-dasharray": s.dash || "" }));
-    if (s.label) {
-      g.appendChild(el("line", { x1: W - m.r - 150, x2: W - m.r - 128, y1: legendY - 4,
-        y2: legendY - 4, stroke: s.color || "#1f77b4", "stroke-width": 2,
-        "stroke-dasharray": s.dash || "" }));
-      g.appendChild(el("text", { x: W - m.r - 124, y: legendY }, s.label));
-      legendY += 14;
-    }
+    if (s.label) legendEntry(s);
   }
-  const legendBox = { x0: W - m.r - 154, y0: m.t, y1: legendY - 8 };
+  for (const s of opts.legendExtra || []) legendEntry(s);
+  const legendBox = { x0: W - m.r - LW - 2, y0: m.t, y1: legendY - 8 };
   const placed = [];
   for (const p of opts.points || []) {
+    if (Number.isFinite(p.ylo) && Number.isFinite(p.yhi)) {
+      const lo = opts.logy ? Math.max(p.ylo, y0) : p.ylo;
+      for (const [a, b] of [[lo, p.yhi]]) {
+        plotArea.appendChild(el("line", { x1: X(p.x), x2: X(p.x), y1: Y(a), y2: Y(b),
+          stroke: p.color || "#d62728", "stroke-width": 1.5, class: "errorbar" }));
+      }
+      for (const v of [lo, p.yhi]) {
+        plotArea.appendChild(el("line", { x1: X(p.x) - 4, x2: X(p.x) + 4, y1: Y(v), y2: Y(v),
+          stroke: p.color || "#d62728", "stroke-width": 1.5 }));
+      }
+    }
     plotArea.appendChild(el("circle", { cx: X(p.x), cy: Y(p.y), r: 5, fill: p.color || "#d62728",
       stroke: "#000" }));
     if (p.label) {
@@ -151,7 +206,7 @@ export function linePlot(svg, opts) {
       g.appendChild(t);
     }
   }
-  return { X, Y };
+  return { X, Y, g, m, W, H };
 }
 
 // Where a point's label goes: right of and above the point, else left, else below; inside the
@@ -298,4 +353,141 @@ export function heatMap(canvas, { x, y, z, xlabel, ylabel, zlabel, marker, sx = 
   return { X, Y, inside: (px, py) => px >= m.l && px <= m.l + pw && py >= m.t && py <= m.t + ph,
     cell: (px, py) => [Math.round(((px - m.l) / pw) * (nx - 1)),
       Math.round(((m.t + ph - py) / ph) * (ny - 1))] };
+}
+
+// Histogram into <svg>: bins `edges` (n + 1) and `heights` (n), with vertical marks
+// [{x, label, color, dash}] whose labels sit in rows above the frame, a row lower whenever a
+// label would touch one already placed (so no two labels overlap, and none leaves the svg).
+// opts: {edges, heights, marks, xlabel, ylabel, title, fill}
+export function histPlot(svg, opts) {
+  while (svg.firstChild) svg.removeChild(svg.firstChild);
+  const W = svg.clientWidth || 420;
+  const H = svg.clientHeight || 260;
+  svg.setAttribute("viewBox", `0 0 ${W} ${H}`);
+  const marks = (opts.marks || []).filter((k) => Number.isFinite(k.x));
+  // label rows: greedy, left to right, in the row band above the frame
+  const rowH = 13;
+  const { edges, heights } = opts;
+  const xs = [...edges, ...marks.map((k) => k.x)];
+  const [x0, x1] = extent(xs, false);
+  const padX = 0.02 * (x1 - x0);
+  const lo = x0 - padX;
+  const hi = x1 + padX;
+  const mL = 58;
+  const mR = 12;
+  const X = (v) => mL + ((v - lo) / (hi - lo)) * (W - mL - mR);
+  const rows = [];
+  const placedMarks = [...marks].sort((a, b) => a.x - b.x).map((k) => {
+    const w = 6.2 * k.label.length + 4;
+    let x = X(k.x) - w / 2;
+    x = Math.min(Math.max(x, 2), W - 2 - w);
+    let r = 0;
+    while (rows[r] !== undefined && rows[r] > x - 4) r++;
+    rows[r] = x + w;
+    return { ...k, lx: x, w, row: r };
+  });
+  const nRows = Math.max(1, rows.length);
+  const m = { l: mL, r: mR, t: (opts.title ? 22 : 6) + nRows * rowH + 4, b: 40 };
+  const y1 = Math.max(...heights, 1e-12) * 1.05;
+  const Y = (v) => H - m.b - (v / y1) * (H - m.t - m.b);
+  const g = el("g", { "font-size": "11", "font-family": "sans-serif" });
+  svg.appendChild(g);
+  g.appendChild(el("rect", { x: m.l, y: m.t, width: W - m.l - m.r, height: H - m.t - m.b,
+    fill: "#fff", stroke: "#999", class: "frame" }));
+  for (const t of niceTicks(lo, hi, 6)) {
+    if (X(t) < m.l - 0.5 || X(t) > W - m.r + 0.5) continue;
+    g.appendChild(el("line", { x1: X(t), x2: X(t), y1: m.t, y2: H - m.b, stroke: "#eee" }));
+    g.appendChild(el("text", { x: X(t), y: H - m.b + 14, "text-anchor": "middle" }, fmt(t, 3)));
+  }
+  for (const t of niceTicks(0, y1, 5)) {
+    g.appendChild(el("line", { x1: m.l, x2: W - m.r, y1: Y(t), y2: Y(t), stroke: "#eee" }));
+    g.appendChild(el("text", { x: m.l - 4, y: Y(t) + 4, "text-anchor": "end" }, fmt(t, 3)));
+  }
+  for (let i = 0; i < heights.length; i++) {
+    const a = X(edges[i]);
+    const b = X(edges[i + 1]);
+    if (!(heights[i] > 0)) continue;
+    g.appendChild(el("rect", { x: a, y: Y(heights[i]), width: Math.max(0.5, b - a),
+      height: Y(0) - Y(heights[i]), fill: opts.fill || "#1f77b4", "fill-opacity": 0.65 }));
+  }
+  for (const k of placedMarks) {
+    const ly = (opts.title ? 22 : 6) + (k.row + 1) * rowH;
+    g.appendChild(el("line", { x1: X(k.x), x2: X(k.x), y1: ly + 2, y2: H - m.b,
+      stroke: k.color || "#444", "stroke-dasharray": k.dash || "", "stroke-width": 1.2,
+      class: "mark" }));
+    g.appendChild(el("text", { x: k.lx + k.w / 2, y: ly, "text-anchor": "middle",
+      fill: k.color || "#444", class: "mark-label" }, k.label));
+  }
+  g.appendChild(el("text", { x: (m.l + W - m.r) / 2, y: H - 6, "text-anchor": "middle" },
+    opts.xlabel || ""));
+  g.appendChild(el("text", { x: 12, y: (m.t + H - m.b) / 2, "text-anchor": "middle",
+    transform: `rotate(-90 12 ${(m.t + H - m.b) / 2})` }, opts.ylabel || ""));
+  if (opts.title) g.appendChild(el("text", { x: m.l, y: 15, "font-weight": "bold" }, opts.title));
+  return { X, Y };
+}
+
+// Grouped bars into <svg>: one group a name, one bar a series, with error bars.
+// opts: {names, series: [{label, color, values, errors}], ylabel, title, ymax}
+export function barPlot(svg, opts) {
+  while (svg.firstChild) svg.removeChild(svg.firstChild);
+  const W = svg.clientWidth || 420;
+  const H = svg.clientHeight || 260;
+  svg.setAttribute("viewBox", `0 0 ${W} ${H}`);
+  const nLeg = opts.series.length;
+  const m = { l: 58, r: 12, t: (opts.title ? 24 : 8) + 14 * nLeg + 4, b: 40 };
+  const { names, series } = opts;
+  let top = 0;
+  let bottom = 0;
+  for (const s of series) {
+    s.values.forEach((v, i) => {
+      const e = (s.errors && s.errors[i]) || 0;
+      if (Number.isFinite(v)) { top = Math.max(top, v + e); bottom = Math.min(bottom, v - e); }
+    });
+  }
+  top = Math.max(opts.ymax ?? 0, top) * 1.05 || 1;
+  const Y = (v) => H - m.b - ((v - bottom) / (top - bottom)) * (H - m.t - m.b);
+  const g = el("g", { "font-size": "11", "font-family": "sans-serif" });
+  svg.appendChild(g);
+  g.appendChild(el("rect", { x: m.l, y: m.t, width: W - m.l - m.r, height: H - m.t - m.b,
+    fill: "#fff", stroke: "#999", class: "frame" }));
+  for (const t of niceTicks(bottom, top, 5)) {
+    g.appendChild(el("line", { x1: m.l, x2: W - m.r, y1: Y(t), y2: Y(t), stroke: "#eee" }));
+    g.appendChild(el("text", { x: m.l - 4, y: Y(t) + 4, "text-anchor": "end" }, fmt(t, 3)));
+  }
+  const gw = (W - m.l - m.r) / Math.max(1, names.length);
+  const bw = Math.min(60, (0.8 * gw) / series.length);
+  names.forEach((name, i) => {
+    const cx = m.l + (i + 0.5) * gw;
+    g.appendChild(el("text", { x: cx, y: H - m.b + 14, "text-anchor": "middle",
+      class: "bar-name" }, name));
+    series.forEach((s, j) => {
+      const v = s.values[i];
+      if (!Number.isFinite(v)) return;
+      const x = cx + (j - series.length / 2) * bw;
+      const a = Y(Math.max(0, v));
+      const b = Y(Math.min(0, v));
+      g.appendChild(el("rect", { x, y: a, width: bw - 2, height: Math.max(0.5, b - a),
+        fill: s.color, class: "bar" }));
+      const e = s.errors && s.errors[i];
+      if (Number.isFinite(e) && e > 0) {
+        const xc = x + bw / 2 - 1;
+        g.appendChild(el("line", { x1: xc, x2: xc, y1: Y(v - e), y2: Y(v + e), stroke: "#000" }));
+        for (const w of [v - e, v + e]) {
+          g.appendChild(el("line", { x1: xc - 4, x2: xc + 4, y1: Y(w), y2: Y(w), stroke: "#000" }));
+        }
+      }
+    });
+  });
+  if (bottom < 0) {
+    g.appendChild(el("line", { x1: m.l, x2: W - m.r, y1: Y(0), y2: Y(0), stroke: "#666" }));
+  }
+  // legend above the frame, never over a bar
+  series.forEach((s, j) => {
+    const y = (opts.title ? 24 : 8) + 14 * (j + 1) - 2;
+    g.appendChild(el("rect", { x: m.l + 4, y: y - 9, width: 14, height: 9, fill: s.color }));
+    g.appendChild(el("text", { x: m.l + 22, y, class: "legend-text" }, s.label));
+  });
+  g.appendChild(el("text", { x: 12, y: (m.t + H - m.b) / 2, "text-anchor": "middle",
+    transform: `rotate(-90 12 ${(m.t + H - m.b) / 2})` }, opts.ylabel || ""));
+  if (opts.title) g.appendChild(el("text", { x: m.l, y: 15, "font-weight": "bold" }, opts.title));
 }
