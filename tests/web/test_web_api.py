@@ -351,6 +351,15 @@ def test_flysight_view_has_the_plot_and_the_cli_text(client):
     assert body["plot_png"].startswith("data:image/png;base64,")
     assert json.loads(body["result_json"]) == body["result"]
     assert body["result"]["a_max_g_measured_source"] == "GNSS -d|V|/dt"
+    # the figure's curves for the page, in SI: model over data, stage times [s]
+    s = body["series"]
+    assert len(s["t_s"]) == len(s["speed_m_s"]) == len(s["f_g"]) > 10
+    assert len(s["model_t_s"]) == len(s["model_speed_m_s"]) == len(s["model_f_g"]) == 600
+    assert s["imu_t_s"] == s["imu_f_g"] == []  # no SENSOR.CSV
+    assert s["t_s"][0] < 0 < s["t_end_s"] <= s["t_s"][-1]
+    assert s["t_ls_s"] <= s["t_sd_s"] <= s["t_full_s"]
+    v0 = body["result"]["v0_m_s"]
+    assert min(s["model_speed_m_s"]) < v0 < max(s["model_speed_m_s"])  # m/s, not ft/s
 
 
 def test_flysight_bad_inputs(client):
@@ -434,6 +443,30 @@ def test_fit_is_the_cli_json(client, capsys, riser_files):
     view = client.post("/api/fit/view", files=files, data={"weight": "205 lbf"}).json()
     assert view["result_json"] == out
     assert view["plot_png"].startswith("data:image/png;base64,")
+    imperial = client.post(
+        "/api/fit/view", files=files, data={"weight": "205 lbf", "units": "imperial"}
+    ).json()
+    assert imperial["result_json"] == out and imperial["plot_png"] != view["plot_png"]
+    bad = client.post("/api/fit/view", files=files, data={"units": "furlongs"})
+    assert bad.status_code == 400 and bad.json()["error"]["field"] == "units"
+    bad = client.post("/api/fit", files=files, data={"units": "si"})  # the view's only
+    assert bad.status_code == 400 and bad.json()["error"]["field"] == "units"
+
+
+def test_fit_figure_gives_v0_in_the_unit_asked(riser_files):
+    import matplotlib.pyplot as plt
+
+    from chute import api
+    from chute.plotting.jump import jump_figure
+
+    ref, j1 = riser_files
+    res = api.fit(reference=ref, predict=[j1], weight="205 lbf")
+    fig = jump_figure(res.comparisons, "ft/s")
+    titles = [a.get_title() for a in fig.axes if a.get_visible()]
+    plt.close(fig)
+    assert f"v0 {res.comparisons[0].v0_m_s / 0.3048:.1f} ft/s" in titles[0]
+    assert f"v0 {res.comparisons[1].v0_m_s / 0.3048:.1f} ft/s" in titles[1]
+    assert not any("m/s" in t for t in titles)
 
 
 def test_fit_bad_inputs(client, riser_files):
@@ -519,6 +552,16 @@ def test_dispersion_is_the_cli_json(client, capsys):
     got.pop("seconds"), want.pop("seconds")  # wall time of the run
     assert got == want  # same seed, same samples
     assert [e["limit_g"] for e in got["exceedance"]] == [5.0, 6.0]
+    view = client.get(
+        "/api/dispersion/view", params=[*params.items(), ("limit", "5 g"), ("limit", "6 g")]
+    ).json()
+    assert list(view["result"]) == list(r.json())  # every key of the JSON, in order
+    hist = view["figure"]["a_max_hist"]  # the bins the page's histogram is drawn from
+    assert sum(hist["counts"]) == view["result"]["counts"]["ok"]
+    assert len(hist["edges_g"]) == len(hist["counts"]) + 1
+    assert (
+        hist["edges_g"][0] <= view["result"]["percentiles"]["a_max_g"]["50"] <= hist["edges_g"][-1]
+    )
 
 
 def test_dispersion_bad_input_and_cap(client):

@@ -274,7 +274,8 @@ def test_flysight_upload_shows_the_fit(server, browser):
     assert "t_ep" in table and "K" in table and "a_max measured" in table
     wait_for(
         lambda: browser.execute_script(
-            "const i = document.getElementById('fs-plot'); return i.complete && i.naturalWidth > 600"
+            "return ['fs-speed', 'fs-force'].every(i => "
+            "document.querySelectorAll(`#${i} path`).length >= 1)"
         ),
         what="the plot of model over data",
     )
@@ -313,6 +314,21 @@ def test_riser_load_upload_shows_the_fit(server, browser, tmp_path):
             "const i = document.getElementById('rl-plot'); return i.complete && i.naturalWidth > 600"
         ),
         what="the plot of the riser-load fit",
+    )
+    # the server's figure in the chosen units (imperial: v0 in ft/s in its titles), asked again
+    # when the units change
+    assert browser.find_element(By.ID, "rl-plot").get_attribute("data-units") == "imperial"
+    browser.find_element(By.CSS_SELECTOR, "input[name=units][value=si]").click()
+    wait_for(
+        lambda: browser.find_element(By.ID, "rl-plot").get_attribute("data-units") == "si",
+        timeout=60,
+        what="the fit's figure in SI",
+    )
+    browser.find_element(By.CSS_SELECTOR, "input[name=units][value=imperial]").click()
+    wait_for(
+        lambda: browser.find_element(By.ID, "rl-plot").get_attribute("data-units") == "imperial",
+        timeout=60,
+        what="the fit's figure in imperial units",
     )
     browser.execute_script("document.getElementById('rl-plot').scrollIntoView()")
     browser.save_screenshot(str(ARTIFACTS / "riser-fit.png"))
@@ -369,7 +385,8 @@ def test_dispersion_tab(server, browser):
     assert float(p50) == pytest.approx(api["percentiles"]["a_max_g"]["50"], rel=1e-12)
     wait_for(
         lambda: browser.execute_script(
-            "const i = document.getElementById('dp-plot'); return i.complete && i.naturalWidth > 600"
+            "return document.querySelectorAll('#dp-hist rect').length > 10"
+            " && document.querySelectorAll('#dp-sobol rect.bar').length === 2"
         ),
         what="the dispersion figure",
     )

@@ -63,7 +63,8 @@ def test_every_form_has_an_area_field(server, browser):  # noqa: F811
 def test_the_explorer_plots_are_legible_at_1400_px(server, at_1400):  # noqa: F811
     load(at_1400, server)
     widths = at_1400.execute_script(
-        "return [...document.querySelectorAll('.plots svg.plot')].map(s => s.clientWidth)"
+        "return [...document.querySelectorAll('#panel-explorer .plots svg.plot')]"
+        ".map(s => s.clientWidth)"
     )
     assert len(widths) == 3 and min(widths) >= 400, widths
     screenshot(at_1400, "serve_explorer.png")
@@ -81,6 +82,16 @@ def _overlap(a, b) -> bool:
     return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
+def _cell_text(driver, selector, i):
+    """The text of the i-th match, or None while the table is being redrawn (a stale cell)."""
+    from selenium.common.exceptions import StaleElementReferenceException
+
+    try:
+        return driver.find_elements("css selector", selector)[i].text or None
+    except (StaleElementReferenceException, IndexError):
+        return None
+
+
 def test_classical_methods_force_in_the_chosen_units_and_labels_inside(server, at_1400):  # noqa: F811
     from starlette.testclient import TestClient
 
@@ -90,9 +101,11 @@ def test_classical_methods_force_in_the_chosen_units_and_labels_inside(server, a
     wait_for(lambda: at_1400.find_elements("css selector", "#cmp-knacke td"), what="table")
     header = at_1400.find_element("css selector", "#cmp-table tr").text
     assert "force [lbf]" in header
-    api = TestClient(create_app()).get("/api/compare", params=PAGE_DEFAULTS | {"weight": "205 lbf"})
+    api = TestClient(create_app(), base_url="http://127.0.0.1").get(
+        "/api/compare", params=PAGE_DEFAULTS | {"weight": "205 lbf"}
+    )
     knacke = next(m for m in api.json()["methods"] if m["name"] == "knacke")
-    shown = float(at_1400.find_elements("css selector", "#cmp-knacke td")[4].text)
+    shown = float(wait_for(lambda: _cell_text(at_1400, "#cmp-knacke td", 4), what="the cell"))
     assert shown == pytest.approx(knacke["force_n"] / LBF, rel=1e-3)
     # every point label inside the frame, off the legend and off each other
     frame = _boxes(at_1400, "#plot-compare rect")[0]
@@ -144,6 +157,112 @@ def test_dispersion_says_when_no_input_is_dispersed(server, browser):  # noqa: F
     assert js_errors(browser) == []
 
 
+def _texts_clear(driver, svg_id):
+    """Every text of the svg inside it and off every other text (1 px of slack for glyph boxes)."""
+    box = _boxes(driver, f"#{svg_id}")[0]
+    texts = [b for b in _boxes(driver, f"#{svg_id} text") if b[2] > b[0]]
+    assert texts, svg_id
+    shrink = [(b[0] + 1, b[1] + 1, b[2] - 1, b[3] - 1) for b in texts]
+    for i, b in enumerate(shrink):
+        assert box[0] <= texts[i][0] and texts[i][2] <= box[2], (svg_id, texts[i], box)
+        assert box[1] <= texts[i][1] and texts[i][3] <= box[3], (svg_id, texts[i], box)
+        for o in shrink[i + 1 :]:
+            assert not _overlap(b, o), (svg_id, b, o)
+
+
+def _svg_text(driver, svg_id) -> list[str]:
+    return driver.execute_script(
+        "return [...document.querySelectorAll(`#${arguments[0]} text`)].map(t => t.textContent)",
+        svg_id,
+    )
+
+
+def test_the_dispersion_tab_draws_its_own_figure(server, at_1400):  # noqa: F811
+    from selenium.webdriver.common.by import By
+    from starlette.testclient import TestClient
+
+    from chute.web.app import create_app
+
+    load(at_1400, server + "?tab=dispersion")
+    for field, text in (
+        ("dp-weight", "normal(205 lbf, 15 lbf)"),
+        ("dp-v_ff", "uniform(160 ft/s, 190 ft/s)"),
+        ("dp-n", "4000"),
+        ("dp-seed", "2"),
+        ("dp-limit", "5 g"),
+    ):
+        at_1400.find_element(By.ID, field).send_keys(text)
+    at_1400.find_element(By.ID, "dp-run").click()
+    wait_for(
+        lambda: at_1400.find_element(By.ID, "dp-result").get_attribute("data-p50"),
+        timeout=90,
+        what="the dispersion",
+    )
+    q = {
+        **PAGE_DEFAULTS,
+        "weight": "normal(205 lbf, 15 lbf)",
+        "v_ff": "uniform(160 ft/s, 190 ft/s)",
+        "n": "4000",
+        "seed": "2",
+        "limit": "5 g",
+    }
+    view = TestClient(create_app(), base_url="http://127.0.0.1").get(
+        "/api/dispersion/view", params=q
+    )
+    body = view.json()
+    r = body["result"]
+    assert json_keys(body["result_json"]) == list(r)  # the CLI's JSON, every key kept
+    hist = body["figure"]["a_max_hist"]
+    assert sum(hist["counts"]) == r["counts"]["ok"]
+    assert len(hist["edges_g"]) == len(hist["counts"]) + 1
+    # no PNG of the CLI in the page: three SVG panels, each >= 400 px wide at 1400 px
+    assert at_1400.find_elements(By.CSS_SELECTOR, "#dp-result img") == []
+    widths = at_1400.execute_script(
+        "return ['dp-hist', 'dp-exceed', 'dp-sobol'].map(i => document.getElementById(i)"
+        ".getBoundingClientRect().width)"
+    )
+    assert min(widths) >= 400, widths
+    # the histogram: one bar a non-empty bin; the percentiles and the limit marked and labelled
+    # (the server's 200 bins merged to 20-80 for the page)
+    bars = at_1400.execute_script(
+        "return document.querySelectorAll('#dp-hist rect:not(.frame)').length"
+    )
+    bins = int(at_1400.find_element(By.ID, "dp-hist").get_attribute("data-bins"))
+    assert 20 <= bins <= 80 and 0 < bars <= bins
+    labels = _svg_text(at_1400, "dp-hist")
+    for q_, v in r["percentiles"]["a_max_g"].items():
+        assert any(t.startswith(f"p{q_} ") and t.endswith(" g") for t in labels), q_
+        assert f"p{q_} {_fmt3(v)} g" in labels, (q_, v, labels)
+    assert "limit 5 g" in labels
+    # the exceedance: the limit's estimate and its interval
+    e = r["exceedance"][0]
+    text = " ".join(_svg_text(at_1400, "dp-exceed"))
+    assert f"5 g: {_fmt3(e['p'])}" in text
+    assert at_1400.find_elements(By.CSS_SELECTOR, "#dp-exceed line.errorbar")
+    # the Sobol' bars: one pair an input, named
+    names = _svg_text(at_1400, "dp-sobol")
+    assert {"weight", "v_ff"} <= set(names)
+    assert len(at_1400.find_elements(By.CSS_SELECTOR, "#dp-sobol rect.bar")) == 4
+    for svg in ("dp-hist", "dp-exceed", "dp-sobol"):
+        _texts_clear(at_1400, svg)
+    at_1400.set_window_size(1400, 1250)  # the form, the numbers and the figure in one shot
+    for svg in ("dp-hist", "dp-exceed", "dp-sobol"):
+        _texts_clear(at_1400, svg)
+    screenshot(at_1400, "serve_dispersion.png")
+    assert js_errors(at_1400) == []
+
+
+def _fmt3(v: float) -> str:
+    """plot.js's fmt(v, 3) for 1e-3 <= |v| < 1e5: Number(v.toPrecision(3)).toString()."""
+    return f"{float(f'{v:.3g}'):g}"
+
+
+def json_keys(text: str) -> list[str]:
+    import json
+
+    return list(json.loads(text))
+
+
 def test_the_jump_tab_shows_the_chosen_units(server, at_1400):  # noqa: F811
     from selenium.webdriver.common.by import By
 
@@ -159,14 +278,35 @@ def test_the_jump_tab_shows_the_chosen_units(server, at_1400):  # noqa: F811
     )
     table = at_1400.find_element(By.ID, "fs-table").text
     assert "ft/s" in table and "m/s" not in table
+    # the figure is the page's own, in the chosen units: speed [ft/s], |f| [g]
+    assert at_1400.find_elements(By.CSS_SELECTOR, "#fs-result img") == []
+    speed = _svg_text(at_1400, "fs-speed")
+    assert "speed [ft/s]" in speed and not any("m/s" in t for t in speed)
+    assert "specific force |f| [g]" in _svg_text(at_1400, "fs-force")
+    ticks_ft = _y_ticks(at_1400, "fs-speed")
+    widths = at_1400.execute_script(
+        "return ['fs-speed', 'fs-force'].map(i => document.getElementById(i)"
+        ".getBoundingClientRect().width)"
+    )
+    assert min(widths) >= 400, widths
+    for svg in ("fs-speed", "fs-force"):
+        _texts_clear(at_1400, svg)
     at_1400.find_element("css selector", "input[name=units][value=si]").click()
     wait_for(lambda: "m/s" in at_1400.find_element(By.ID, "fs-table").text, what="SI")
+    assert "speed [m/s]" in _svg_text(at_1400, "fs-speed")
+    # the same curves, the axis in m/s: its top tick about 0.3048 of the ft/s one
+    ticks_si = _y_ticks(at_1400, "fs-speed")
+    assert max(ticks_si) == pytest.approx(0.3048 * max(ticks_ft), rel=0.35)
     at_1400.find_element("css selector", "input[name=units][value=imperial]").click()
-    wait_for(
-        lambda: at_1400.execute_script(
-            "const i = document.getElementById('fs-plot'); return i.complete && i.naturalWidth > 600"
-        ),
-        what="the plot",
-    )
+    wait_for(lambda: "speed [ft/s]" in _svg_text(at_1400, "fs-speed"), what="imperial again")
     screenshot(at_1400, "serve_flysight.png")
     assert js_errors(at_1400) == []
+
+
+def _y_ticks(driver, svg_id) -> list[float]:
+    """The numbers of the y axis' tick labels (text-anchor end, left of the frame)."""
+    return driver.execute_script(
+        "return [...document.querySelectorAll(`#${arguments[0]} text[text-anchor=end]`)]"
+        ".map(t => parseFloat(t.textContent)).filter(Number.isFinite)",
+        svg_id,
+    )

@@ -17,7 +17,9 @@ def _axes(ax):
     return ax
 
 
-def plot_jump(comparison, ax=None, title: str | None = None, show_raw: bool = True):
+def plot_jump(
+    comparison, ax=None, title: str | None = None, show_raw: bool = True, speed_unit: str = "m/s"
+):
     """Payload deceleration in g vs time since the snatch peak: data, its trend and the model.
 
     The slider-descent stage of the model (start to Sigma_f) is shaded; the early-pressurization
@@ -29,6 +31,7 @@ def plot_jump(comparison, ax=None, title: str | None = None, show_raw: bool = Tr
     ax : matplotlib Axes, optional  Where to draw (a new figure if None).
     title : str, optional  Axes title (default: file name, good match or not).
     show_raw : bool  Draw the raw data (thin grey) besides the 2.5 Hz trend.
+    speed_unit : str  Unit of the v0 in the default title (e.g. ``"ft/s"``; default m/s).
     """
     import numpy as np
 
@@ -54,18 +57,29 @@ def plot_jump(comparison, ax=None, title: str | None = None, show_raw: bool = Tr
     ax.set_xlabel("time since snatch peak [s]")
     ax.set_ylabel("payload deceleration [g]")
     verdict = "good match" if m.good_match else "no match"
-    ax.set_title(title or f"{c.file}: v0 {c.v0_m_s:.1f} m/s, {verdict}", fontsize=9)
+    v0 = _speed(c.v0_m_s, speed_unit)
+    ax.set_title(title or f"{c.file}: v0 {v0:.1f} {speed_unit}, {verdict}", fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, loc="upper left")
     return ax
 
 
-def jump_figure(comparisons):
+def _speed(v_m_s: float, unit: str) -> float:
+    """A speed [m/s] in ``unit``."""
+    if unit == "m/s":
+        return v_m_s
+    from chute.units import from_si
+
+    return from_si(v_m_s, "speed", unit)
+
+
+def jump_figure(comparisons, speed_unit: str = "m/s"):
     """One panel per jump (reference first); returns the Figure.
 
     Parameters
     ----------
     comparisons : list of JumpComparison
+    speed_unit : str  Unit of the v0 in the titles (e.g. ``"ft/s"``; default m/s).
     """
     import matplotlib
 
@@ -79,15 +93,18 @@ def jump_figure(comparisons):
     for i, c in enumerate(comparisons):
         title = None
         if i == 0 and n > 1:
-            title = f"reference {c.file}: K = {c.k:.4g} fitted, v0 {c.v0_m_s:.1f} m/s"
-        plot_jump(c, axes[i // cols][i % cols], title=title)
+            v0 = _speed(c.v0_m_s, speed_unit)
+            title = f"reference {c.file}: K = {c.k:.4g} fitted, v0 {v0:.1f} {speed_unit}"
+        plot_jump(c, axes[i // cols][i % cols], title=title, speed_unit=speed_unit)
     for j in range(n, rows * cols):
         axes[j // cols][j % cols].set_visible(False)
     fig.tight_layout()
     return fig
 
 
-def save_jump_plots(comparisons, path: str | os.PathLike, field: str = "plot") -> None:
+def save_jump_plots(
+    comparisons, path: str | os.PathLike, field: str = "plot", speed_unit: str = "m/s"
+) -> None:
     """:func:`jump_figure`, written atomically as PNG (or any matplotlib format).
 
     Parameters
@@ -95,12 +112,13 @@ def save_jump_plots(comparisons, path: str | os.PathLike, field: str = "plot") -
     comparisons : list of JumpComparison
     path : path-like  Output image; the format follows the suffix (default PNG).
     field : str  Name of the output in error messages.
+    speed_unit : str  Unit of the v0 in the titles (default m/s).
     """
     import matplotlib.pyplot as plt
 
     from chute.io.atomic import atomic_path
 
-    fig = jump_figure(comparisons)
+    fig = jump_figure(comparisons, speed_unit)
     fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
     with atomic_path(path, field) as tmp:
         fig.savefig(tmp, format=fmt, dpi=110)

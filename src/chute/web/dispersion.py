@@ -5,8 +5,10 @@ Routes
 ``GET /api/dispersion?weight=normal(205%20lbf,%2015%20lbf)&...&n=10000&seed=1&limit=5%20g``
     (the scenario fields may hold distributions; ``limit`` may repeat) -> ``chute dispersion
     --json`` (the same bytes).
-``GET /api/dispersion/view?...`` -> ``{"result": <that object>, "plot_png": <data URI>}``, the
-    CLI's ``--plot`` figure (histogram, exceedance, sensitivity).
+``GET /api/dispersion/view?...`` -> ``{"result": <that object>, "result_json": <its text>,
+    "plot_png": <data URI>, "figure": {"a_max_hist": {"edges_g", "counts"} or null}}``: the CLI's
+    ``--plot`` figure (histogram, exceedance, sensitivity), and the a_max histogram it is drawn
+    from, for the page's own SVG figure.
 
 ``POST /api/dispersion`` (and ``/view``) take the same fields as a multipart form, with the
 files that ``empirical(NAME, COLUMN)`` and ``flysight(NAME)`` name as ``file`` parts (NAME is the
@@ -130,7 +132,24 @@ def _view(res) -> Response:
         res.save_figure(image)
         uri = "data:image/png;base64," + base64.b64encode(image.read_bytes()).decode("ascii")
     out = res.to_dict()
-    return json_response({"result": out, "result_json": dumps(out), "plot_png": uri})
+    return json_response(
+        {"result": out, "result_json": dumps(out), "plot_png": uri, "figure": figure_data(res)}
+    )
+
+
+def figure_data(res) -> dict:
+    """What the page draws beside the JSON: ``{"a_max_hist": {"edges_g": [...] [g], "counts":
+    [...]}}`` (the bins of ``chute dispersion --plot``), or ``None`` for no solved sample."""
+    hist = (res.values or {}).get("a_max_hist")
+    if hist is None:
+        return {"a_max_hist": None}
+    edges, counts = hist
+    return {
+        "a_max_hist": {
+            "edges_g": [float(e) for e in edges],
+            "counts": [int(c) for c in counts],
+        }
+    }
 
 
 ROUTES = [

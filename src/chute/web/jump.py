@@ -6,11 +6,13 @@ Routes
     :func:`chute.api.flysight`, e.g. ``weight=190 lbf``) -> ``chute flysight --json``'s object, with
     ``file`` the uploaded file's name (the CLI prints the path it was given).
 ``POST /api/flysight/view`` the same form -> ``{"result": <that object>, "result_json": <its
-    text as the CLI prints it>, "plot_png": <data URI>}``, the CLI's ``--plot`` figure of model
-    over data.
+    text as the CLI prints it>, "plot_png": <data URI>, "series": <the figure's curves>}``: the
+    CLI's ``--plot`` figure of model over data, and its curves in SI (:func:`jump_series`) for the
+    page to draw in the chosen unit system.
 ``POST /api/fit`` (multipart: ``reference``, any number of ``predict``, and keywords of
     :func:`chute.api.fit`) -> ``chute fit --json``'s object; ``POST /api/fit/view`` the same
-    with ``result_json`` and the ``--plot`` figure.
+    with ``result_json`` and the ``--plot`` figure, whose titles give v0 in the unit system of the
+    optional ``units`` field (``si``, default, or ``imperial``; the view only).
 
 Uploads are limited to :data:`MAX_UPLOAD_BYTES`, read into memory, parsed there (stdlib email
 parser) and written only into a private ``tempfile.TemporaryDirectory`` that is removed when the
@@ -59,6 +61,61 @@ def plot_png(jumps) -> str:
     fig.savefig(buf, format="png", dpi=90)
     plt.close(fig)
     return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def _finite(a) -> list:
+    """A float array as a JSON list, non-finite values as None (JSON has no NaN)."""
+    import numpy as np
+
+    a = np.asarray(a, dtype=float)
+    return [float(v) if np.isfinite(v) else None for v in a]
+
+
+def jump_series(j, imu_points: int = 1500) -> dict:
+    """The curves of :func:`chute.plotting.flysight.plot_jump` in SI, for the page to draw.
+
+    Times are seconds since the detected deployment [s]: ``t_s`` (GNSS samples) with
+    ``speed_m_s`` (the fitted speed kind), ``f_g`` (GNSS |dV/dt - g| [g]); ``model_t_s`` with
+    ``model_speed_m_s`` and ``model_f_g``; ``imu_t_s`` with ``imu_f_g`` (IMU |f| averaged over
+    +/- half_width, at most ``imu_points`` samples) or empty lists without a SENSOR.CSV; stage
+    times ``t_ls_s``, ``t_sd_s`` (start of slider descent), ``t_full_s`` (model's end) and
+    ``t_end_s`` (detected end of the opening).
+    """
+    import numpy as np
+
+    from chute.flysight.signals import gnss_specific_force_g, moving_mean, track_speed
+
+    op, f, tr = j.opening, j.fit, j.track
+    t0 = op.t_deploy
+    sel = (tr.t >= t0 - 3.0) & (tr.t <= op.t_end + 4.0)
+    t = tr.t[sel]
+    v = track_speed(tr, op.speed_kind, (op.wind_n, op.wind_e))[sel]
+    tm = np.linspace(t[0], t[-1], 600)
+    out = {
+        "speed_kind": op.speed_kind,
+        "model": f.model,
+        "t_s": _finite(t - t0),
+        "speed_m_s": _finite(v),
+        "f_g": _finite(gnss_specific_force_g(tr, op.half_width)[sel]),
+        "model_t_s": _finite(tm - t0),
+        "model_speed_m_s": _finite(f.history.speed(tm - f.t_ls)),
+        "model_f_g": _finite(f.specific_force_g(tm)),
+        "imu_t_s": [],
+        "imu_f_g": [],
+        "half_width_s": float(op.half_width),
+        "t_ls_s": float(f.t_ls - t0),
+        "t_sd_s": float(f.t_ls + f.t_ep - t0),
+        "t_full_s": float(f.t_ls + f.history.t_end - t0),
+        "t_end_s": float(op.t_end - t0),
+    }
+    if j.imu is not None:
+        iw = (j.imu.t >= t[0]) & (j.imu.t <= t[-1])
+        fi = moving_mean(j.imu.t, j.imu.specific_force_g, op.half_width)[iw]
+        ti = j.imu.t[iw]
+        step = max(1, -(-ti.size // imu_points))
+        out["imu_t_s"] = _finite(ti[::step] - t0)
+        out["imu_f_g"] = _finite(fi[::step])
+    return out
 
 
 async def read_form(
@@ -133,7 +190,12 @@ def flysight_from_form(files, fields, with_plot: bool = False) -> dict:
         out["file"] = track_name
         if not with_plot:
             return out
-        return {"result": out, "result_json": dumps(out), "plot_png": plot_png(jumps)}
+        return {
+            "result": out,
+            "result_json": dumps(out),
+            "plot_png": plot_png(jumps),
+            "series": jump_series(jumps[0]),
+        }
 
 
 #: form fields of the riser-load fit besides the files: ``chute fit`` options
@@ -161,7 +223,12 @@ FIT_FIELDS: tuple[str, ...] = (
 def fit_from_form(files, fields, with_plot: bool = False) -> dict:
     """:func:`chute.api.fit` on uploaded riser-load CSVs: ``reference`` and any ``predict``."""
     from chute import api
+    from chute.web.explorer import UNIT_SYSTEMS
 
+    fields = dict(fields)
+    system = fields.pop("units", "si") if with_plot else "si"
+    if system not in UNIT_SYSTEMS:
+        raise InputError("units", f"expected one of {sorted(UNIT_SYSTEMS)}, got {system!r}")
     check_known({**files, **fields}, ("reference", "predict") + FIT_FIELDS)
     if len(files.get("reference", ())) != 1:
         raise InputError("reference", "upload one riser-load CSV as 'reference'")
@@ -186,7 +253,7 @@ def fit_from_form(files, fields, with_plot: bool = False) -> dict:
         from chute.plotting.jump import save_jump_plots
 
         image = Path(tmp) / "fit.png"
-        save_jump_plots(result.comparisons, image)
+        save_jump_plots(result.comparisons, image, speed_unit=UNIT_SYSTEMS[system]["speed"])
         uri = "data:image/png;base64," + base64.b64encode(image.read_bytes()).decode("ascii")
         return {"result": out, "result_json": dumps(out), "plot_png": uri}
 

@@ -1,11 +1,12 @@
 // Dispersion tab: a Monte Carlo of the scenario whose inputs hold distributions
-// (`chute dispersion`): percentiles, P(a_max > limit), Sobol' indices and the CLI's figure.
+// (`chute dispersion`): percentiles, P(a_max > limit), Sobol' indices, and the figure drawn in
+// the page (plot.js SVG) from the JSON and the a_max histogram /api/dispersion/view returns.
 
 import { ctx, formRequest, optionRows, scenarioParams, setExtra, toDisplay, unit } from "../app.js";
 
 // a distribution string: NAME(...) (what chute.studies.dispersion parses)
 const DISTRIBUTION = /^\s*(normal|uniform|lognormal|triangular|empirical|flysight)\s*\(/i;
-import { fmt } from "../plot.js";
+import { barPlot, fmt, histPlot, linePlot } from "../plot.js";
 
 export const id = "dispersion";
 export const title = "Dispersion";
@@ -31,7 +32,10 @@ export function mount(panel) {
       ${optionRows("dp", FIELDS)}
       <button type="submit" id="dp-run">Run</button> <span id="dp-busy" class="small"></span>
     </form>
-    <div id="dp-result" class="fsresult"></div>`;
+    <div id="dp-result" class="fsresult"></div>
+    <div class="plots" id="dp-figure" style="display: none">
+      <svg id="dp-hist" class="plot dp"></svg><svg id="dp-exceed" class="plot dp"></svg>
+      <svg id="dp-sobol" class="plot dp"></svg></div>`;
   for (const [n] of FIELDS) {
     const e = document.getElementById(`dp-${n}`);
     e.value = ctx.extra[`dp_${n}`] || "";
@@ -52,6 +56,7 @@ async function run() {
   if (p.has("altitude") && p.has("density")) p.delete("density");
   const dispersed = [...p.entries()].filter(([, v]) => DISTRIBUTION.test(v)).map(([k]) => k);
   const res0 = document.getElementById("dp-result");
+  document.getElementById("dp-figure").style.display = "none";
   if (!dispersed.length) {
     res0.innerHTML = `<p id="dp-none" class="notice">No input is dispersed: every value is fixed, `
       + "so every sample would be the same opening. Give a distribution in one of the fields "
@@ -82,7 +87,8 @@ async function run() {
     <table class="fit" id="dp-table"><tr><th></th>${keys.map((k) => `<th>p${k}</th>`).join("")}
     </tr>${pct}</table><ul class="warnings" id="dp-notes"></ul>
     <div class="downloads"><a id="dp-dl" href="#">download JSON</a>
-      <span class="small">(= chute dispersion --json)</span></div><img id="dp-plot" alt="dispersion">`;
+      <span class="small">(= chute dispersion --json)</span>
+      <a id="dp-png" href="#">the CLI's figure (PNG)</a></div>`;
   document.getElementById("dp-counts").textContent = `${r.counts.ok} of ${r.counts.samples} `
     + `samples solved (seed ${r.seed}), ${fmt(r.seconds, 3)} s`;
   res.dataset.p50 = r.percentiles.a_max_g["50"];
@@ -101,10 +107,114 @@ async function run() {
     li.textContent = t;
     ul.appendChild(li);
   }
-  document.getElementById("dp-plot").src = body.plot_png;
+  drawFigure(r, body.figure);
+  const png = document.getElementById("dp-png");
+  png.href = body.plot_png;
+  png.download = "chute-dispersion.png";
   const a = document.getElementById("dp-dl");
   a.href = URL.createObjectURL(new Blob([body.result_json], { type: "application/json" }));
   a.download = "chute-dispersion.json";
+}
+
+const RED = "#d62728";
+const PCT_COLOURS = { 50: "#222", 90: "#555", 99: "#8a5a00", "99.9": "#9467bd" };
+
+// The three panels: a_max histogram with its percentiles and the limits marked; the exceedance
+// P(a_max > a) with each limit's estimate and its 95 % (Wilson) interval; the Sobol' indices.
+function drawFigure(r, fig) {
+  document.getElementById("dp-figure").style.display = "";
+  const hist = fig && fig.a_max_hist;
+  const pcts = r.percentiles.a_max_g || {};
+  const marks = Object.entries(pcts).map(([q, v]) => ({ x: v, label: `p${q} ${fmt(v, 3)} g`,
+    color: PCT_COLOURS[q] || "#444", dash: "4 3" }));
+  for (const e of r.exceedance) {
+    marks.push({ x: e.limit_g, label: `limit ${fmt(e.limit_g, 3)} g`, color: RED });
+  }
+  const hs = document.getElementById("dp-hist");
+  const ex = document.getElementById("dp-exceed");
+  if (!hist) {
+    note(hs, "no solved sample: no histogram");
+    note(ex, "no solved sample: no exceedance");
+  } else {
+    const { edges_g: edges, counts } = hist;
+    const total = counts.reduce((a, b) => a + b, 0) || 1;
+    const [hEdges, hCounts] = rebin(edges, counts, total);
+    const heights = hCounts.map((c, i) => c / total / (hEdges[i + 1] - hEdges[i]));
+    hs.dataset.bins = hCounts.length;
+    histPlot(hs, { edges: hEdges, heights, marks, xlabel: "a_max [g]",
+      ylabel: "probability density [1/g]",
+      title: `peak deceleration a_max (${r.counts.ok} samples)` });
+    // P(a_max > a) at each bin's upper edge; zero (beyond the largest sample) is not drawn
+    let cum = 0;
+    const x = [edges[0]];
+    const y = [1];
+    counts.forEach((c, i) => {
+      cum += c;
+      x.push(edges[i + 1]);
+      y.push(1 - cum / total);
+    });
+    const floor = 0.5 / total;
+    const points = r.exceedance.map((e) => ({
+      x: e.limit_g, y: Math.max(e.p, floor), ylo: Math.max(e.ci_low, floor), yhi: e.ci_high,
+      color: RED,
+      label: `${fmt(e.limit_g, 3)} g: ${fmt(e.p, 3)} [${fmt(e.ci_low, 2)}, ${fmt(e.ci_high, 2)}]`,
+    }));
+    const xs = [...x, ...r.exceedance.map((e) => e.limit_g)];
+    const span = Math.max(...xs) - Math.min(...xs) || 1;
+    linePlot(ex, {
+      series: [{ x, y: y.map((v) => (v > 0 ? v : null)), color: "#1f77b4", label: "P(a_max > a)" }],
+      points, vlines: r.exceedance.map((e) => ({ x: e.limit_g, color: RED, dash: "5 3" })),
+      xrange: [Math.min(...xs) - 0.03 * span, Math.max(...xs) + 0.03 * span],
+      yrange: [floor / 2, 2], logy: true, xlabel: "a [g]", ylabel: "P(a_max > a)",
+      title: "exceedance, 95 % interval at each limit",
+    });
+  }
+  const sv = document.getElementById("dp-sobol");
+  const sens = r.sensitivity || {};
+  const names = Object.keys(sens);
+  if (!names.length) {
+    note(sv, "Sobol' indices not computed (sensitivity_n 0, or no dispersed input)");
+  } else {
+    barPlot(sv, {
+      names,
+      series: [
+        { label: "first order (± 1.96 se)", color: "#1f77b4",
+          values: names.map((k) => sens[k].first_order),
+          errors: names.map((k) => 1.96 * sens[k].first_order_se) },
+        { label: "total (± 1.96 se)", color: "#ff7f0e", values: names.map((k) => sens[k].total),
+          errors: names.map((k) => 1.96 * sens[k].total_se) },
+      ],
+      ymax: 1, ylabel: "Sobol' index of a_max", title: "sensitivity of a_max",
+    });
+  }
+}
+
+// The server's 200 bins merged k at a time so that a bin holds ~ sqrt(n) / 2 samples on average
+// (20 to 80 bins): a histogram of 2000 samples is not noise. The exceedance keeps all 200.
+function rebin(edges, counts, total) {
+  const target = Math.min(80, Math.max(20, Math.round(Math.sqrt(total) / 1.2)));
+  const k = Math.max(1, Math.floor(counts.length / target));
+  if (k === 1) return [edges, counts];
+  const e = [edges[0]];
+  const c = [];
+  for (let i = 0; i < counts.length; i += k) {
+    const j = Math.min(counts.length, i + k);
+    c.push(counts.slice(i, j).reduce((a, b) => a + b, 0));
+    e.push(edges[j]);
+  }
+  return [e, c];
+}
+
+function note(svg, text) {
+  while (svg.firstChild) svg.removeChild(svg.firstChild);
+  const t = document.createElementNS("http://www.w3.org/2000/svg", "text");
+  t.setAttribute("x", "50%");
+  t.setAttribute("y", "50%");
+  t.setAttribute("text-anchor", "middle");
+  t.setAttribute("font-size", "12");
+  t.setAttribute("class", "plot-note");
+  t.textContent = text;
+  svg.appendChild(t);
 }
 
 export function update() {}

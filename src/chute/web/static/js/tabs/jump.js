@@ -2,8 +2,9 @@
 // detection, the fitted IPM over the data, the fitted values, notes and warnings, as
 // `chute flysight --json` / `chute fit --json` give them.
 
-import { formRequest, optionRows, shown, unit } from "../app.js";
-import { fmt } from "../plot.js";
+import { ctx, formRequest, optionRows, shown, toDisplay, unit }
+  from "../app.js";
+import { fmt, linePlot } from "../plot.js";
 
 export const id = "jump";
 export const title = "Jump analysis (FlySight, riser loads)";
@@ -80,7 +81,7 @@ async function run() {
   const body = await formRequest("fs", "/api/flysight/view", { method: "POST", body: data },
     "analysing…");
   if (!body) return;
-  show(body.result, body.plot_png, body.result_json);
+  show(body.result, body.plot_png, body.result_json, body.series);
 }
 
 // a value +- its standard error, both in the chosen unit system
@@ -93,11 +94,11 @@ let lastFs = null;
 let lastRl = null;
 export function unitsChanged() {
   if (lastFs) show(...lastFs);
-  if (lastRl) showFit(...lastRl);
+  if (lastRl) { showFit(...lastRl); fitPlotInUnits(); }
 }
 
-function show(d, png, text) {
-  lastFs = [d, png, text];
+function show(d, png, text, series) {
+  lastFs = [d, png, text, series];
   const pm = (v, s, digits = 3) => `${fmt(v, digits)}${s === null || s === undefined ? "" : ` ± ${fmt(s, 2)}`}`;
   const rows = [
     ["file", `${d.file} (${d.format})`],
@@ -126,7 +127,9 @@ function show(d, png, text) {
     <ul class="warnings" id="fs-notes"></ul>
     <div class="downloads"><a id="fs-dl" href="#">download JSON</a>
       <span class="small">(= chute flysight --json)</span></div>
-    <img id="fs-plot" alt="model over data" src="">`;
+    <a id="fs-png" href="#">the CLI's figure (PNG, SI)</a>
+    <div class="plots" id="fs-figure"><svg id="fs-speed" class="plot jump"></svg>
+      <svg id="fs-force" class="plot jump"></svg></div>`;
   res.querySelectorAll("td").forEach((td, i) => { td.textContent = rows[i][1]; });
   res.dataset.k = d.k;
   res.dataset.tEp = d.t_ep_s;
@@ -136,7 +139,10 @@ function show(d, png, text) {
     li.textContent = n;
     ul.appendChild(li);
   }
-  document.getElementById("fs-plot").src = png;
+  drawJump(series, d);
+  const pngLink = document.getElementById("fs-png");
+  pngLink.href = png;
+  pngLink.download = "chute-flysight.png";
   const blob = new Blob([text], { type: "application/json" });
   const a = document.getElementById("fs-dl");
   a.href = URL.createObjectURL(blob);
@@ -153,10 +159,12 @@ async function runFit() {
     const v = form.elements[n].value.trim();
     if (v) data.append(n, v);
   }
+  withUnits(data);
   const body = await formRequest("rl", "/api/fit/view", { method: "POST", body: data },
     "fitting…");
   if (!body) return;
   showFit(body.result, body.plot_png, body.result_json);
+  document.getElementById("rl-plot").dataset.units = ctx.system;
 }
 
 function showFit(r, png, text) {
@@ -186,6 +194,78 @@ function showFit(r, png, text) {
   const a = document.getElementById("rl-dl");
   a.href = URL.createObjectURL(new Blob([text], { type: "application/json" }));
   a.download = "chute-fit.json";
+}
+
+// The figure of model over data, drawn in the page in the chosen unit system: speed (top panel:
+// GNSS samples and the fitted model) and specific force |f| [g] (GNSS, IMU averaged, model),
+// against the time since the detected deployment, the opening's stages shaded.
+function drawJump(series, d) {
+  const fig = document.getElementById("fs-figure");
+  if (!series) { fig.style.display = "none"; return; }
+  const sp = (a) => a.map((v) => (v === null ? null : toDisplay(v, "speed")));
+  const bands = [
+    { x0: series.t_ls_s, x1: series.t_sd_s, color: "#ff7f0e", opacity: 0.15 },
+    { x0: series.t_sd_s, x1: series.t_full_s, color: "#2ca02c", opacity: 0.1 },
+  ];
+  const vlines = [{ x: 0, color: "#000", dash: "2 3" },
+    { x: series.t_end_s, color: "#9467bd", dash: "6 3" }];
+  const stages = [
+    { label: "early pressurization", fill: "#ff7f0e", opacity: 0.3 },
+    { label: "slider descent (model)", fill: "#2ca02c", opacity: 0.25 },
+    { label: "deployment (detected)", color: "#000", dash: "2 3" },
+    { label: "end of opening (detected)", color: "#9467bd", dash: "6 3" },
+  ];
+  const xrange = [series.t_s[0], series.t_s[series.t_s.length - 1]];
+  const model = (series.model || "model").toUpperCase();
+  linePlot(document.getElementById("fs-speed"), {
+    series: [
+      { x: series.t_s, y: sp(series.speed_m_s), dots: true, r: 2.5, color: "#1f77b4",
+        label: `GNSS ${series.speed_kind} speed` },
+      { x: series.model_t_s, y: sp(series.model_speed_m_s), color: RED_MODEL,
+        label: `${model} model (fitted)` },
+    ],
+    legendExtra: stages, bands, vlines, xrange,
+    xlabel: "time since deployment [s]", ylabel: `speed [${unit("speed")}]`,
+    title: `speed: v0 ${shown(d.v0_m_s, "speed", 3)}, t_ep ${fmt(d.t_ep_s, 3)} s, K ${fmt(d.k, 3)}`,
+  });
+  const force = [
+    { x: series.t_s, y: series.f_g, dots: true, r: 2.5, color: "#1f77b4",
+      label: "GNSS |dV/dt − g|" },
+  ];
+  if (series.imu_t_s.length) {
+    force.push({ x: series.imu_t_s, y: series.imu_f_g, color: "#222", width: 1,
+      label: `IMU |f|, mean ± ${fmt(series.half_width_s, 2)} s` });
+  }
+  force.push({ x: series.model_t_s, y: series.model_f_g, color: RED_MODEL,
+    label: `${model} model |f|` });
+  linePlot(document.getElementById("fs-force"), {
+    series: force, bands, vlines, xrange, ymin0: true,
+    xlabel: "time since deployment [s]", ylabel: "specific force |f| [g]",
+    title: `specific force: a_max model ${fmt(d.a_max_g_model, 3)} g, measured `
+      + `${fmt(d.a_max_g_measured, 3)} g`,
+  });
+  fig.dataset.unit = unit("speed");
+}
+
+const RED_MODEL = "#d62728";
+
+// The riser-load fit's figure is the server's (matplotlib): it is asked for in the chosen unit
+// system (the v0 of its titles), and asked again when the units change.
+function withUnits(data) {
+  data.set("units", ctx.system);
+  lastFitForm = data;
+  return data;
+}
+
+let lastFitForm = null;
+async function fitPlotInUnits() {
+  if (!lastFitForm) return;
+  const body = await formRequest("rl", "/api/fit/view",
+    { method: "POST", body: withUnits(lastFitForm) }, "redrawing…");
+  if (!body) return;
+  const img = document.getElementById("rl-plot");
+  if (lastRl) lastRl[1] = body.plot_png;
+  if (img) { img.src = body.plot_png; img.dataset.units = ctx.system; }
 }
 
 export function update() {}
