@@ -310,3 +310,50 @@ def _y_ticks(driver, svg_id) -> list[float]:
         ".map(t => parseFloat(t.textContent)).filter(Number.isFinite)",
         svg_id,
     )
+
+
+def test_a_custom_canopy_area_clears_sigma_f(server, browser):  # noqa: F811
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import Select
+
+    load(browser, server)
+    Select(browser.find_element(By.ID, "f-canopy")).select_by_value("custom")
+    # the custom canopy starts from the values in use: K, Sigma0, Sigma_f filled in
+    wait_for(lambda: browser.find_element(By.ID, "f-sigma_f").get_attribute("value"), what="Σ_f")
+    k = browser.find_element(By.ID, "f-k").get_attribute("value")
+    s0 = browser.find_element(By.ID, "f-sigma0").get_attribute("value")
+    type_into(browser, "f-area", "170")
+    sigma_f = browser.find_element(By.ID, "f-sigma_f")
+    assert sigma_f.get_attribute("value") == ""
+    assert "derived" in sigma_f.get_attribute("class")
+    assert sigma_f.is_enabled()  # greyed, not locked: typing Sigma_f clears the area again
+    want = simulate(
+        canopy="custom",
+        k=k,
+        sigma0=f"{s0} ft^2",
+        area="170 ft^2",
+        weight="205 lbf",
+        **{k_: v for k_, v in PAGE_DEFAULTS.items() if k_ != "canopy"},
+    )
+    wait_for(lambda: shown_a_max(browser) == f"{want.solution.a_max_g:.4f}", what="area's a_max")
+    assert browser.find_element(By.ID, "err-area").text == ""
+    assert "sigma_f=" not in browser.current_url
+    type_into(browser, "f-sigma_f", "375")
+    assert browser.find_element(By.ID, "f-area").get_attribute("value") == ""
+    want = simulate(
+        canopy="custom",
+        k=k,
+        sigma0=f"{s0} ft^2",
+        sigma_f="375 ft^2",
+        weight="205 lbf",
+        **{k_: v for k_, v in PAGE_DEFAULTS.items() if k_ != "canopy"},
+    )
+    wait_for(lambda: shown_a_max(browser) == f"{want.solution.a_max_g:.4f}", what="Σ_f's a_max")
+    assert "area=" not in browser.current_url
+    # the jump tab's forms behave alike
+    browser.execute_script("document.getElementById('tab-jump').click()")
+    for prefix in ("fs", "rl"):
+        browser.find_element(By.ID, f"{prefix}-sigma_f").send_keys("375 ft^2")
+        browser.find_element(By.ID, f"{prefix}-area").send_keys("170 ft^2")
+        assert browser.find_element(By.ID, f"{prefix}-sigma_f").get_attribute("value") == ""
+    assert js_errors(browser) == []

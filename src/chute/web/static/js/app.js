@@ -138,6 +138,41 @@ export function optionRows(prefix, options) {
     + `<span class="err" id="err-${prefix}-${n}"></span></div>`).join("");
 }
 
+// Σ_f and the canopy area S exclude each other (the library refuses both: "give sigma_f or
+// area, not both"): typing into one clears the other, which is greyed (class "derived") and
+// says so, but stays editable, so the user is never trapped. `cleared(name)` is told of a
+// field this clears (the scenario form keeps its values in ctx).
+export function exclusiveAreaFields(prefix, cleared) {
+  const area = document.getElementById(`${prefix}-area`);
+  const sf = document.getElementById(`${prefix}-sigma_f`);
+  if (!area || !sf) return;
+  const note = { area: "S follows from Σ_f here: typing S clears Σ_f",
+    sigma_f: "Σ_f follows from the canopy area S: typing Σ_f clears S" };
+  const pair = [[area, sf, "sigma_f"], [sf, area, "area"]];
+  const grey = () => {
+    for (const [a, b, bName] of pair) {
+      const derived = a.value.trim() !== "" && b.value.trim() === "";
+      b.classList.toggle("derived", derived);
+      b.dataset.note = derived ? note[bName] : "";
+      b.title = b.dataset.note;
+    }
+  };
+  for (const [a, b, bName] of pair) {
+    a.addEventListener("input", () => {
+      if (a.value.trim() !== "" && b.value !== "") {
+        b.value = "";
+        if (cleared) cleared(bName);
+      }
+      grey();
+    });
+  }
+  if (area.value.trim() && sf.value.trim()) {  // both from a link: the area wins
+    sf.value = "";
+    if (cleared) cleared("sigma_f");
+  }
+  grey();
+}
+
 // A tab form's request: "busy" shown in #PREFIX-busy, a bad field's message beside it
 // (#err-PREFIX-FIELD) or in the page's error box; the answer, or null after an error.
 export async function formRequest(prefix, url, opts, busyText) {
@@ -169,7 +204,8 @@ function placeholders() {
     const v = si[f.name];
     input.placeholder = v === null || v === undefined ? "" : Number(toDisplay(v, f.dim).toPrecision(5)).toString();
     const src = ctx.last.sources[f.name];
-    input.title = src ? `used: ${input.placeholder} ${unit(f.dim)} (${src})` : "";
+    input.title = [src ? `used: ${input.placeholder} ${unit(f.dim)} (${src})` : "",
+      input.dataset.note || ""].filter(Boolean).join("; ");
   }
 }
 
@@ -198,6 +234,8 @@ function buildForm() {
     if (ctx.canopy === "custom" && ctx.last) {
       // start the custom canopy from the values in use
       for (const n of ["k", "sigma0", "sigma_f"]) {
+        // an area S given: Σ_f follows from it (the library refuses both)
+        if (n === "sigma_f" && (ctx.values.area || "").trim()) continue;
         const input = document.getElementById(`f-${n}`);
         if (!input.value) { input.value = input.placeholder; ctx.values[n] = input.value; }
       }
@@ -223,6 +261,7 @@ function buildForm() {
     input.value = ctx.values[f.name] || "";
     input.addEventListener("input", () => { ctx.values[f.name] = input.value; changed(); });
   }
+  exclusiveAreaFields("f", (name) => { ctx.values[name] = ""; });
   for (const s of document.querySelectorAll("input[name=units]")) {
     s.checked = s.value === ctx.system;
     s.addEventListener("change", () => setSystem(s.value));

@@ -2,7 +2,7 @@
 // detection, the fitted IPM over the data, the fitted values, notes and warnings, as
 // `chute flysight --json` / `chute fit --json` give them.
 
-import { ctx, formRequest, optionRows, shown, toDisplay, unit }
+import { ctx, exclusiveAreaFields, formRequest, optionRows, shown, toDisplay, unit }
   from "../app.js";
 import { fmt, linePlot } from "../plot.js";
 
@@ -61,6 +61,8 @@ export function mount(panel) {
     ev.preventDefault();
     runFit();
   });
+  exclusiveAreaFields("fs");
+  exclusiveAreaFields("rl");
   document.getElementById("fs-form").addEventListener("submit", (ev) => {
     ev.preventDefault();
     run();
