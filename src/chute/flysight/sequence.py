@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from functools import cached_property
 from types import SimpleNamespace
 
 import numpy as np
@@ -25,18 +26,56 @@ class SequenceHistory:
     """A sequence solve seen by the fit: ``speed(t_rel)`` [m/s], ``force_g(t_rel, f_pre)`` [g]
     and the attributes the FlySight report reads (``t``, ``v``, ``a_g``, ``sigma``, ``t_end``,
     ``v_ff``, ``t_ep``, ``v0``, ``slider_descent`` with ``r_p``, ``a_max_g``, ``t_max``, ``t_f``,
-    ``v_f``). Times since line stretch [s]."""
+    ``v_f``). Times since line stretch [s].
+
+    ``run`` is :func:`chute.core.opening.solve.solve_segments`'s result: the fit's residuals read
+    the dense output at the data's times only; the sampled :class:`OpeningSolution` (``sol``,
+    with the stage peaks) is built on first use of the report's attributes.
+    """
 
     name = "sequence"
 
-    def __init__(self, sol, p) -> None:
-        self.sol, self.p = sol, p
-        self.t, self.v, self.a_g, self.sigma = sol.t, sol.speed_p, sol.decel_g, sol.sigma
-        self.t_end, self.v_ff, self.t_ep = sol.t_full, p.v_ff, p.t_ep
-        self.v0 = float(sol.at(p.t_ep)["speed_p"][0])
+    def __init__(self, run, p) -> None:
+        self.run, self.p = run, p
+        self.t_end, self.v_ff, self.t_ep = run.bounds[3], p.v_ff, p.t_ep
+        self.v0 = float(self._derived(np.array([p.t_ep]))["speed_p"][0])
+
+    def _derived(self, t: np.ndarray) -> dict:
+        from chute.core.opening.solution import _derived
+
+        return _derived(self.run.segments, t, self.run.rigid)
+
+    @cached_property
+    def sol(self):
+        """The sampled :class:`OpeningSolution` of this solve."""
+        from chute.core.opening.solution import _build
+        from chute.core.opening.solve import DEFAULT_DT_SAMPLE
+
+        r = self.run
+        return _build(self.p, r.rigid, r.segments, r.bounds, DEFAULT_DT_SAMPLE, r.n_rhs)
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.sol.t
+
+    @property
+    def v(self) -> np.ndarray:
+        return self.sol.speed_p
+
+    @property
+    def a_g(self) -> np.ndarray:
+        return self.sol.decel_g
+
+    @property
+    def sigma(self) -> np.ndarray:
+        return self.sol.sigma
+
+    @cached_property
+    def slider_descent(self) -> SimpleNamespace:
+        p, sol = self.p, self.sol
         sd = sol.stage_of("slider_descent")
         w = (p.m_p + p.m_c) * p.g
-        self.slider_descent = SimpleNamespace(
+        return SimpleNamespace(
             r_p=ipm.r_p(p.density, p.k, self.v0, w, p.g),
             a_max_g=sd.peak_g,
             t_max=sd.t_peak - p.t_ep,
@@ -49,7 +88,7 @@ class SequenceHistory:
         out = np.full(t.shape, before)
         m = t >= 0
         if np.any(m):
-            out[m] = self.sol.at(np.minimum(t[m], self.sol.t[-1]))[key]
+            out[m] = self._derived(np.minimum(t[m], self.run.bounds[-1]))[key]
         return out
 
     def speed(self, t_rel) -> np.ndarray:
@@ -63,11 +102,11 @@ class SequenceHistory:
 
 def sequence_model(base):
     """``run(v_ff, t_ep, k) -> SequenceHistory`` on the :class:`OpeningParameters` ``base``."""
-    from chute.core.opening.solve import solve_opening
+    from chute.core.opening.solve import solve_segments
 
     def run(v_ff: float, t_ep: float, k: float) -> SequenceHistory:
         p = replace(base, v_ff=v_ff, t_ep=t_ep, k=k)
-        return SequenceHistory(solve_opening(p), p)
+        return SequenceHistory(solve_segments(p), p)
 
     return run
 
