@@ -107,6 +107,47 @@ def _parse_text(value: str):
     return ureg().Quantity(_INT.sub(r"\1.0", text))
 
 
+#: Plain "NUMBER UNIT" texts read without pint (its import is ~0.25 s of a command's start-up):
+#: (dimension, unit) -> pint's own factor to the SI unit, so that ``x * factor`` is pint's
+#: conversion bit for bit (tests/core/test_units_fast_path.py checks every entry against pint).
+_FAST_UNITS: dict[tuple[str, str], float] = {
+    ("speed", "m/s"): 1.0,
+    ("speed", "ft/s"): 0.30479999999999996,
+    ("speed", "mph"): 0.44704,
+    ("speed", "km/h"): 0.2777777777777778,
+    ("area", "m^2"): 1.0,
+    ("area", "ft^2"): 0.09290303999999999,
+    ("force", "N"): 1.0,
+    ("force", "lbf"): 4.4482216152605005,
+    ("mass", "kg"): 1.0,
+    ("mass", "lb"): 0.4535923700000001,
+    ("density", "kg/m^3"): 1.0,
+    ("density", "slug/ft^3"): 515.3788183931964,
+    ("length", "m"): 1.0,
+    ("length", "ft"): 0.30479999999999996,
+    ("time", "s"): 1.0,
+    ("time", "ms"): 0.001,
+}
+_FAST_TEXT = re.compile(
+    r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?) +([A-Za-z][A-Za-z/^0-9]*)\s*"
+)
+
+
+def _fast_si(value: Any, dimension: str) -> float | None:
+    """``value`` in SI when it is a plain number and a unit of :data:`_FAST_UNITS`, else None
+    (pint reads it)."""
+    if type(value) is not str or len(value) > MAX_TEXT:
+        return None
+    m = _FAST_TEXT.fullmatch(value)
+    if m is None:
+        return None
+    factor = _FAST_UNITS.get((dimension, m.group(2)))
+    if factor is None:
+        return None
+    x = float(m.group(1)) * factor
+    return x if math.isfinite(x) else None
+
+
 def parse_quantity(value: Any, field: str, dimension: str) -> float:
     """Parse a quantity with a unit and return its magnitude in SI [see DIMENSIONS].
 
@@ -120,6 +161,9 @@ def parse_quantity(value: Any, field: str, dimension: str) -> float:
     ------
     InputError  For a bare number, an unreadable string, a wrong dimension or a non-finite value.
     """
+    fast = _fast_si(value, dimension)
+    if fast is not None:
+        return fast
     si_unit, dims, examples = DIMENSIONS[dimension]
     q = _to_quantity(value, field, dimension)
     if dimension == "temperature_difference":
@@ -150,6 +194,12 @@ def parse_quantity(value: Any, field: str, dimension: str) -> float:
 
 def parse_weight(value: Any, field: str = "weight", gravity: float = G0) -> float:
     """Parse a weight [N]: a force, or a mass converted with ``gravity`` [m/s^2] (default G0)."""
+    fast = _fast_si(value, "force")
+    if fast is not None:
+        return fast
+    fast = _fast_si(value, "mass")
+    if fast is not None:
+        return fast * gravity
     if _to_quantity(value, field, "force").check("[mass]"):
         return parse_quantity(value, field, "mass") * gravity
     return parse_quantity(value, field, "force")
