@@ -23,6 +23,17 @@ Figures:
 - ``cold_start``: ``chute flysight FILE --json`` vs ``python -c "import scipy.optimize"``, and
   ``chute simulate --json`` vs ``python -c "import scipy.integrate"``, wall and CPU medians of
   ``--repeats`` paired runs.
+- ``sequence``: ``--model sequence`` on the FS2 sample (``analyse_flysight(..., model=
+  "sequence")``, options as ``fit_one_jump``) in a warm process, CPU median of ``--repeats``
+  runs (the old code: of ``--seq-old-repeats``), beside the code before its compiled
+  integrator (commit :data:`SEQ_OLD_COMMIT`, ``--seq-old-src``), with both fits' t_ls, t_ep, K.
+- ``web_upload``: ``POST /api/flysight`` of the FS2 sample (TRACK.CSV + SENSOR.CSV, weight and
+  area as above) to the in-process app (starlette ``TestClient(create_app(),
+  base_url="http://127.0.0.1")``), warm (one upload first), wall and CPU median of 5.
+
+``--skip SECTION...`` (fit, agreement, population, cold, sequence, web) leaves a section out;
+with ``--sections-from FILE`` a skipped section is copied from that earlier output (marked
+``"from"``), so that one section can be re-measured without the others.
 """
 
 from __future__ import annotations
@@ -41,6 +52,17 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 OLD_COMMIT = "ce2abe7"
+#: The last commit before the whole-opening model's compiled integrator (--model sequence).
+SEQ_OLD_COMMIT = "7bda5bc"
+#: section name of --skip -> key of the output
+SECTIONS = {
+    "fit": "fit_one_jump",
+    "agreement": "agreement",
+    "population": "population",
+    "cold": "cold_start",
+    "sequence": "sequence",
+    "web": "web_upload",
+}
 SHARED = Path("/work/shared/data/flysight")
 FS2_OPTIONS = {"weight": "190 lbf", "area": "120 ft^2"}
 
@@ -114,15 +136,42 @@ def _timed(cmd: list[str], env: dict) -> tuple[float, float]:
     return wall, cpu
 
 
-def _old_tree(given: str | None) -> tuple[Path, Path | None]:
+def _old_tree(given: str | None, commit: str = OLD_COMMIT) -> tuple[Path, Path | None]:
     if given:
         return Path(given), None
     tmp = Path(tempfile.mkdtemp(prefix="chute-old-"))
     subprocess.run(
-        ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tmp / "tree"), OLD_COMMIT],
+        ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tmp / "tree"), commit],
         check=True, capture_output=True,
     )  # fmt: skip
     return tmp / "tree" / "src", tmp
+
+
+# the web upload, in a subprocess with the new code first on sys.path
+WEB_WORKER = r"""
+import json, sys, time
+from pathlib import Path
+from starlette.testclient import TestClient
+from chute.web.app import create_app
+
+d = Path(sys.argv[1])
+files = {"track": ("TRACK.CSV", (d / "TRACK.CSV").read_bytes(), "text/csv"),
+         "sensor": ("SENSOR.CSV", (d / "SENSOR.CSV").read_bytes(), "text/csv")}
+data = json.loads(sys.argv[2])
+client = TestClient(create_app(), base_url="http://127.0.0.1")
+t0, w0 = time.process_time(), time.perf_counter()
+r = client.post("/api/flysight", files=files, data=data)
+first = (time.process_time() - t0, time.perf_counter() - w0)
+assert r.status_code == 200, r.text
+cpu, wall = [], []
+for _ in range(5):
+    t0, w0 = time.process_time(), time.perf_counter()
+    r = client.post("/api/flysight", files=files, data=data)
+    cpu.append(time.process_time() - t0)
+    wall.append(time.perf_counter() - w0)
+    assert r.status_code == 200, r.text
+print(json.dumps({"first": first, "cpu": cpu, "wall": wall}))
+"""
 
 
 def _synth(folder: Path, n: int, seed: int, src: Path) -> None:
@@ -214,12 +263,16 @@ def main(argv=None) -> None:
     ap.add_argument("--skip", nargs="*", default=[], help="sections to skip")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "flysight.json"))
     ap.add_argument("--agreement-from", help="take the agreement section from this earlier JSON")
+    ap.add_argument("--sections-from", help="copy the skipped sections from this earlier JSON")
+    ap.add_argument("--seq-old-src", help=f"src folder of the code before {SEQ_OLD_COMMIT}'s")
+    ap.add_argument("--seq-old-repeats", type=int, default=2)
     a = ap.parse_args(argv)
     new_src = ROOT / "src"
     old_src, tmp = _old_tree(a.old_src)
     synth = Path(a.synth_dir) if a.synth_dir else Path(tempfile.mkdtemp(prefix="chute-fs-synth-"))
     n_synth_dir = max(a.n_synth, a.n_population)
-    _synth(synth, n_synth_dir, 2000, new_src)
+    if not {"agreement", "population"} <= set(a.skip):  # the synthetic jumps they read
+        _synth(synth, n_synth_dir, 2000, new_src)
     result: dict = {
         "machine": {"cpus": os.cpu_count(), "load_avg_at_start": list(os.getloadavg())},
         "old_commit": OLD_COMMIT,
@@ -313,6 +366,58 @@ def main(argv=None) -> None:
             cold["simulate_json"]["target_ratio"] = 1.3
             result["cold_start"] = cold
             print(json.dumps(cold, indent=1), flush=True)
+        if "sequence" not in a.skip:
+            seq_old_src, seq_tmp = _old_tree(a.seq_old_src, SEQ_OLD_COMMIT)
+            try:
+                job = {**fs2, "options": {**fs2["options"], "model": "sequence"}}
+                old = _run_worker(seq_old_src, [job], a.seq_old_repeats + 1)[0]
+            finally:
+                if seq_tmp is not None:
+                    subprocess.run(
+                        ["git", "-C", str(ROOT), "worktree", "remove", "--force",
+                         str(seq_tmp / "tree")], check=False, capture_output=True,
+                    )  # fmt: skip
+                    shutil.rmtree(seq_tmp, ignore_errors=True)
+            new = _run_worker(new_src, [job], a.repeats + 1)[0]
+            o, n = _median(old["cpu"][1:]), _median(new["cpu"][1:])
+            keys = ("t_ls", "t_ep", "k", "sigma_t_ls", "sigma_t_ep", "sigma_k")
+            result["sequence"] = {
+                "file": fs2["track"],
+                "old_commit": SEQ_OLD_COMMIT,
+                "old_cpu_s_median": o,
+                "new_cpu_s_median": n,
+                "old_wall_s_median": _median(old["wall"][1:]),
+                "new_wall_s_median": _median(new["wall"][1:]),
+                "old_first_run_cpu_s": old["cpu"][0],
+                "new_first_run_cpu_s": new["cpu"][0],
+                "speedup_cpu": o / n,
+                "target_cpu_s": 2.0,
+                "new_stage_times_s": new.get("stage_times"),
+                "old_fit": {k: old.get(k) for k in keys},
+                "new_fit": {k: new.get(k) for k in keys},
+                "in_sigma": {
+                    k: abs(new[k] - old[k]) / old[f"sigma_{k}"] for k in ("t_ls", "t_ep", "k")
+                },
+            }
+            print(json.dumps(result["sequence"], indent=1), flush=True)
+        if "web" not in a.skip:
+            d = Path(fs2["track"]).parent
+            out = subprocess.run(
+                [sys.executable, "-c", WEB_WORKER, str(d), json.dumps(fs2["options"])],
+                env=_env(new_src), capture_output=True, text=True, check=True,
+            )  # fmt: skip
+            w = json.loads(out.stdout.strip().splitlines()[-1])
+            result["web_upload"] = {
+                "file": fs2["track"],
+                "request": "POST /api/flysight (TRACK.CSV + SENSOR.CSV), in-process TestClient",
+                "first_cpu_s": w["first"][0],
+                "first_wall_s": w["first"][1],
+                "cpu_s_median": _median(w["cpu"]),
+                "wall_s_median": _median(w["wall"]),
+                "n": len(w["wall"]),
+                "target_wall_s": 1.0,
+            }
+            print(json.dumps(result["web_upload"], indent=1), flush=True)
     finally:
         if tmp is not None:
             subprocess.run(
@@ -320,6 +425,13 @@ def main(argv=None) -> None:
                 check=False, capture_output=True,
             )  # fmt: skip
             shutil.rmtree(tmp, ignore_errors=True)
+    if a.sections_from:
+        earlier = json.loads(Path(a.sections_from).read_text())
+        for name in a.skip:
+            key = SECTIONS.get(name)
+            if key in earlier and key not in result:
+                result[key] = earlier[key]
+                result[key]["from"] = f"an earlier run of this script ({a.sections_from})"
     if a.agreement_from:
         result["agreement"] = json.loads(Path(a.agreement_from).read_text())["agreement"]
         result["agreement"]["from"] = "an earlier run of this script (same code, same files)"
