@@ -20,6 +20,17 @@ def _kernel():
     """Compile (or load from numba's cache) and return the integrator."""
     import numba
 
+    return _integrate_kernel(numba, _accel_kernel(numba))
+
+
+def _accel_kernel(numba):
+    """The compiled specific force of the jumper at one instant (``accel``).
+
+    ``accel(t, u, w, h, sig, p, out)``: time [s], horizontal and vertical (down) velocity [m/s],
+    height [m], the slider-descent drag area [m^2] and the parameters ``p``; writes the specific
+    force ``(fx, fz)`` [m/s^2] in ``out`` and returns the canopy's drag area in use [m^2].
+    """
+
     @numba.njit(cache=True)
     def accel(t, u, w, h, sig, p, out):
         # p: see _params(); returns specific force (fx, fz) in out, and the drag area in use.
@@ -96,6 +107,17 @@ def _kernel():
         out[0] = fx
         out[1] = fz
         return area_c
+
+    return accel
+
+
+def _integrate_kernel(numba, accel):
+    """The compiled fixed-step RK4 integrator (``integrate``) over the compiled ``accel``.
+
+    ``integrate(p, u0, w0, h0, t0, t_end, dt, k, sigma_f, g)`` returns the samples
+    ``(t [s], u [m/s], w [m/s], h [m], fx [m/s^2], fz [m/s^2], sigma [m^2])``; it writes the time
+    of full inflation [s] in ``p[9]``.
+    """
 
     @numba.njit(cache=True)
     def integrate(p, u0, w0, h0, t0, t_end, dt, k, sigma_f, g):
