@@ -306,25 +306,85 @@ def fit_opening(
         IPM ends where the canopy begins to glide; the glide's speed is not the model's.
     """
     run_model = model or ipm_model(canopy)
+    n_par = 2 if k is not None else 3
+    td, vd, w_v, ti, fi, f_pre = _fit_samples(
+        t, v, opening, s_acc, imu, imu_exclude, speed_end, n_par
+    )
+    priors = {n: p for n, p in (priors or {}).items() if p is not None and p[1] and p[1] > 0}
+    lo, hi = _search_bounds(k, t_ep_max)
+    compiled = _CompiledIPM(canopy, opening.v_ff, td, ti) if model is None else None
+    prob = _FitProblem(
+        td, vd, w_v, ti, fi, f_pre, opening, canopy, k, run_model, compiled, priors, lo, hi
+    )
+    best = _fit_passes(prob, opening, imu is not None, k_start, t_ep_max, n_par)
+    return _opening_fit(prob, best, n_par, imu is not None)
+
+
+def _fit_samples(
+    t: np.ndarray,
+    v: np.ndarray,
+    opening: Opening,
+    s_acc: np.ndarray | None,
+    imu: ImuRecord | None,
+    imu_exclude: tuple[float, float] | None,
+    speed_end: float | None,
+    n_par: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+    """The GNSS and IMU samples a fit uses (:func:`_speed_window`, :func:`_imu_window`), the
+    speed cut at ``speed_end`` [s] and the IMU without ``imu_exclude`` [s].
+
+    Returns ``(td [s], vd [m/s], w_v [s/m], ti [s], fi [g], f_pre [g])``.
+
+    Raises
+    ------
+    ModelError  Too few GNSS samples for ``n_par`` parameters.
+    """
     td, vd, w_v = _speed_window(t, v, opening, s_acc)
     if speed_end is not None:
         keep = td <= speed_end
         td, vd, w_v = td[keep], vd[keep], w_v[keep]
-    n_par = 2 if k is not None else 3
     if td.size <= n_par + 1:
         raise ModelError(f"only {td.size} samples in the opening window: too few to fit")
     ti, fi, f_pre = _imu_window(imu, opening)
     if imu_exclude is not None and ti.size:
         keep = (ti < imu_exclude[0]) | (ti > imu_exclude[1])
         ti, fi = ti[keep], fi[keep]
-    t_ref, v_ff = opening.t_deploy, opening.v_ff
-    w_f = [1.0 / 0.3]  # first pass; then the IMU channel's own scatter
-    priors = {n: p for n, p in (priors or {}).items() if p is not None and p[1] and p[1] > 0}
+    return td, vd, w_v, ti, fi, f_pre
 
-    def prior_resid(xs):
+
+def _search_bounds(k: float | None, t_ep_max: float) -> tuple[list[float], list[float]]:
+    """Bounds of the fit's variables ``(1 + t_ls - t_deploy [s], 1 + t_ep [s], log K)`` (no log K
+    with ``k`` held): ``(lo, hi)``."""
+    lo = [1.0 + T_LS_RANGE[0], 1.0] + ([] if k is not None else [math.log(K_BOUNDS[0])])
+    hi = [1.0 + T_LS_RANGE[1], 1.0 + t_ep_max] + ([] if k is not None else [math.log(K_BOUNDS[1])])
+    return lo, hi
+
+
+class _FitProblem:
+    """The weighted residuals of one opening fit and their Jacobian.
+
+    The fit's variables are ``x = (1 + t_ls - t_deploy [s], 1 + t_ep [s], log K)`` (without log K
+    when ``k`` is held). The residuals are the GNSS speed's over its ``sAcc`` [-], the IMU |f|'s
+    times ``w_f`` [1/g] (the IMU channel's scatter, set after a first pass), then one per measured
+    stage in ``priors``.
+    """
+
+    def __init__(
+        self, td, vd, w_v, ti, fi, f_pre, opening, canopy, k, run_model, compiled, priors, lo, hi
+    ) -> None:
+        self.td, self.vd, self.w_v = td, vd, w_v
+        self.ti, self.fi, self.f_pre = ti, fi, f_pre
+        self.t_ref, self.v_ff = opening.t_deploy, opening.v_ff
+        self.canopy, self.k = canopy, k
+        self.run_model, self.compiled = run_model, compiled
+        self.priors, self.lo, self.hi = priors, lo, hi
+        self.w_f = 1.0 / 0.3  # first pass; then the IMU channel's own scatter
+
+    def prior_resid(self, xs: np.ndarray) -> np.ndarray:
         """Residuals of the measured stages, one row per parameter vector."""
+        k, canopy, t_ref, v_ff = self.k, self.canopy, self.t_ref, self.v_ff
         cols = []
-        for n, (mu, sg) in priors.items():
+        for n, (mu, sg) in self.priors.items():
             if n == "t_ls":
                 cols.append((xs[:, 0] - 1.0 + t_ref - mu) / sg)
             elif n == "t_ep":
@@ -355,79 +415,117 @@ def fit_opening(
                 cols.append((np.asarray(t_pk) - mu) / sg)
         return np.stack(cols, axis=1) if cols else np.empty((xs.shape[0], 0))
 
-    def unpack(x):
-        return x[0] - 1.0 + t_ref, x[1] - 1.0, (k if k is not None else math.exp(x[2]))
+    def unpack(self, x) -> tuple[float, float, float]:
+        """``(t_ls [s, UTC POSIX], t_ep [s], K [-])`` of the variables ``x``."""
+        return (
+            x[0] - 1.0 + self.t_ref,
+            x[1] - 1.0,
+            (self.k if self.k is not None else math.exp(x[2])),
+        )
 
-    def parts(x, with_history=True):
-        t_ls, t_ep, kk = unpack(x)
-        hist = run_model(v_ff, t_ep, kk) if with_history or compiled is None else None
+    def parts(self, x, with_history: bool = True):
+        """Unweighted residuals ``(speed [m/s], |f| [g], history)`` at ``x``; the history is None
+        when not asked for and the compiled model gives the residuals."""
+        compiled = self.compiled
+        t_ls, t_ep, kk = self.unpack(x)
+        hist = self.run_model(self.v_ff, t_ep, kk) if with_history or compiled is None else None
         if compiled is not None:
-            vm, fm = compiled.evaluate([t_ls], [t_ep], [kk], f_pre)
-            return vm[0] - vd, fm[0] - fi, hist
-        rv = hist.speed(td - t_ls) - vd
-        rf = hist.force_g(ti - t_ls, f_pre) - fi if ti.size else np.empty(0)
+            vm, fm = compiled.evaluate([t_ls], [t_ep], [kk], self.f_pre)
+            return vm[0] - self.vd, fm[0] - self.fi, hist
+        rv = hist.speed(self.td - t_ls) - self.vd
+        rf = hist.force_g(self.ti - t_ls, self.f_pre) - self.fi if self.ti.size else np.empty(0)
         return rv, rf, hist
 
-    def resid_many(xs):
+    def resid_many(self, xs) -> np.ndarray:
         """Weighted residuals of several parameter vectors (rows), compiled model only."""
         xs = np.atleast_2d(xs)
+        k = self.k
         kk = np.full(xs.shape[0], k) if k is not None else np.exp(xs[:, 2])
-        vm, fm = compiled.evaluate(xs[:, 0] - 1.0 + t_ref, xs[:, 1] - 1.0, kk, f_pre)
-        return np.concatenate([(vm - vd) * w_v, (fm - fi) * w_f[0], prior_resid(xs)], axis=1)
+        vm, fm = self.compiled.evaluate(xs[:, 0] - 1.0 + self.t_ref, xs[:, 1] - 1.0, kk, self.f_pre)
+        return np.concatenate(
+            [(vm - self.vd) * self.w_v, (fm - self.fi) * self.w_f, self.prior_resid(xs)], axis=1
+        )
 
-    def resid(x):
-        if compiled is not None:
-            return resid_many(np.asarray(x, float))[0]
-        rv, rf, _ = parts(x)
-        pr = prior_resid(np.atleast_2d(np.asarray(x, float)))[0]
-        return np.concatenate([rv * w_v, rf * w_f[0], pr])
+    def resid(self, x) -> np.ndarray:
+        """Weighted residuals at ``x``."""
+        if self.compiled is not None:
+            return self.resid_many(np.asarray(x, float))[0]
+        rv, rf, _ = self.parts(x)
+        pr = self.prior_resid(np.atleast_2d(np.asarray(x, float)))[0]
+        return np.concatenate([rv * self.w_v, rf * self.w_f, pr])
 
-    def jac(x):
+    def jac(self, x) -> np.ndarray:
+        """Jacobian of :meth:`resid_many` at ``x`` (compiled model only)."""
         # scipy's own 2-point finite differences (diff_step=1e-4), the columns in one call
         x = np.asarray(x, float)
-        h = _fd_steps(x, np.asarray(lo), np.asarray(hi), 1e-4)
+        h = _fd_steps(x, np.asarray(self.lo), np.asarray(self.hi), 1e-4)
         xs = np.vstack([x, x + np.diag(h)])
-        r = resid_many(xs)
+        r = self.resid_many(xs)
         dx = xs[1:].diagonal() - x
         return ((r[1:] - r[0]) / dx[:, None]).T
 
-    compiled = _CompiledIPM(canopy, v_ff, td, ti) if model is None else None
 
-    lo = [1.0 + T_LS_RANGE[0], 1.0] + ([] if k is not None else [math.log(K_BOUNDS[0])])
-    hi = [1.0 + T_LS_RANGE[1], 1.0 + t_ep_max] + ([] if k is not None else [math.log(K_BOUNDS[1])])
+def _start_vectors(
+    prob: _FitProblem, opening: Opening, k_start: float, t_ep_max: float
+) -> list[list[float]]:
+    """The fit's start vectors: t_ls at the deployment and three t_ep (0.4, 0.1 and 0.72 of the
+    opening's duration, at most ``t_ep_max`` [s]), or the measured t_ls and t_ep (with three K
+    when K is free) when ``priors`` has them."""
+    k, priors, t_ref = prob.k, prob.priors, prob.t_ref
     t_ep0 = 0.4 * min(opening.duration, t_ep_max)
     kx = [] if k is not None else [math.log(k_start)]
+    starts = [[1.0, 1.0 + f * t_ep0, *kx] for f in (1.0, 0.25, 1.8)]
+    if "t_ep" in priors or "t_ls" in priors:
+        x_ls = priors["t_ls"][0] - t_ref + 1.0 if "t_ls" in priors else 1.0
+        x_ep = priors["t_ep"][0] + 1.0 if "t_ep" in priors else 1.0 + t_ep0
+        starts = (
+            [
+                [x_ls, x_ep, *([] if k is not None else [math.log(q)])]
+                for q in (k_start, 10 * k_start, 0.1 * k_start)
+            ]
+            if k is None
+            else [[x_ls, x_ep]]
+        )
+    return starts
+
+
+def _fit_passes(
+    prob: _FitProblem, opening: Opening, with_imu: bool, k_start: float, t_ep_max: float, n_par: int
+):
+    """The least-squares fit: one pass, or with an IMU two (the second weighting the IMU |f| by
+    its scatter about the first's model, from the first's result). Returns SciPy's result."""
     best = None
-    for n_pass in range(2 if imu is not None else 1):
-        starts = [[1.0, 1.0 + f * t_ep0, *kx] for f in (1.0, 0.25, 1.8)]
-        if "t_ep" in priors or "t_ls" in priors:
-            x_ls = priors["t_ls"][0] - t_ref + 1.0 if "t_ls" in priors else 1.0
-            x_ep = priors["t_ep"][0] + 1.0 if "t_ep" in priors else 1.0 + t_ep0
-            starts = (
-                [
-                    [x_ls, x_ep, *([] if k is not None else [math.log(q)])]
-                    for q in (k_start, 10 * k_start, 0.1 * k_start)
-                ]
-                if k is None
-                else [[x_ls, x_ep]]
-            )
+    for n_pass in range(2 if with_imu else 1):
+        starts = _start_vectors(prob, opening, k_start, t_ep_max)
         if best is not None:
             starts = [list(best.x)]
         best = _best_of_starts(
-            resid, starts, lo, hi, n_par, jac=jac if compiled is not None else "2-point"
+            prob.resid,
+            starts,
+            prob.lo,
+            prob.hi,
+            n_par,
+            jac=prob.jac if prob.compiled is not None else "2-point",
         )
-        if imu is not None and n_pass == 0 and ti.size:
-            rf = parts(best.x, with_history=False)[1]
-            w_f[0] = 1.0 / max(float(np.sqrt(np.mean(rf**2))), 0.05)
-    t_ls, t_ep, kk = unpack(best.x)
-    rv, rf, hist = parts(best.x)
+        if with_imu and n_pass == 0 and prob.ti.size:
+            rf = prob.parts(best.x, with_history=False)[1]
+            prob.w_f = 1.0 / max(float(np.sqrt(np.mean(rf**2))), 0.05)
+    return best
+
+
+def _opening_fit(prob: _FitProblem, best, n_par: int, with_imu: bool) -> OpeningFit:
+    """The :class:`OpeningFit` of the best fit: the model, residuals, bounds and uncertainties."""
+    k, canopy, v_ff = prob.k, prob.canopy, prob.v_ff
+    t_ls, t_ep, kk = prob.unpack(best.x)
+    rv, rf, hist = prob.parts(best.x)
     notes: list[str] = []
     names = ["t_ls", "t_ep", "k"][:n_par]
-    at_bound = _at_bound(names, best.x, lo, hi)
+    at_bound = _at_bound(names, best.x, prob.lo, prob.hi)
     for n in at_bound:
         notes.append(f"{n} ended at a bound of its search range: its value is not determined")
-    r_pr = prior_resid(np.atleast_2d(best.x))[0]
-    sig, corr = _uncertainties(best, np.concatenate([rv * w_v, rf * w_f[0], r_pr]), rv * w_v, notes)
+    r_pr = prob.prior_resid(np.atleast_2d(best.x))[0]
+    r_all = np.concatenate([rv * prob.w_v, rf * prob.w_f, r_pr])
+    sig, corr = _uncertainties(best, r_all, rv * prob.w_v, notes)
     for i, n in enumerate(names):
         if n in at_bound:
             sig[i] = np.nan
@@ -445,21 +543,21 @@ def fit_opening(
         sigma_v0=float(abs(dv0) * sig[1]),
         corr_t_ep_k=float(corr[1, 2]) if k is None and np.isfinite(sig[1] * sig[2]) else math.nan,
         k_fixed=k is not None,
-        uses_imu=imu is not None and ti.size > 0,
+        uses_imu=with_imu and prob.ti.size > 0,
         rms=float(np.sqrt(np.mean(rv**2))),
         rms_imu_g=float(np.sqrt(np.mean(rf**2))) if rf.size else math.nan,
-        n_points=int(td.size),
-        n_imu_points=int(ti.size),
+        n_points=int(prob.td.size),
+        n_imu_points=int(prob.ti.size),
         at_bound=at_bound,
         notes=tuple(notes),
-        f_pre=f_pre,
-        t_data=td,
-        v_data=vd,
-        v_model=rv + vd,
+        f_pre=prob.f_pre,
+        t_data=prob.td,
+        v_data=prob.vd,
+        v_model=rv + prob.vd,
         history=hist,
         model=getattr(hist, "name", "ipm"),
         canopy=canopy,
-        held_to=tuple(priors),
+        held_to=tuple(prob.priors),
     )
 
 
