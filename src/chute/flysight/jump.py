@@ -239,15 +239,7 @@ def analyse_jump(
     model_in = replace(fixed, sigma0=fixed.sigma0 + cda, sigma_f=fixed.sigma_f + cda)
     st, priors, s0_meas, stage_notes = _stages(track, imu, op, fixed, half_width, model_in)
     use_stages = bool(priors) and fit_imu and sequence is None
-    if use_stages and s0_meas is not None:
-        model_in = replace(model_in, sigma0=s0_meas)
-    if not use_stages:
-        priors = None
-    excl = s_end = None
-    if use_stages and "t_peak" in priors:
-        s_end = priors["t_peak"][0] + SPEED_AFTER_PEAK
-    if use_stages and st.basis == "imu":
-        excl = (st.t_line_stretch - 0.1, st.t_line_stretch + SPIKE_WINDOW)
+    model_in, priors, excl, s_end = _held_stages(use_stages, st, priors, s0_meas, model_in)
     model = None
     if sequence is not None:
         from chute.flysight.sequence import path_angle, sequence_model
@@ -266,31 +258,8 @@ def analyse_jump(
     pk = peaks(good, v, imu, op, fit, half_width)
     notes = list(op.notes) + list(fit.notes) + stage_notes
     if use_stages:
-        held = ", ".join(priors)
-        s0 = (
-            f"; Sigma0 = the plateau's drag area ({s0_meas:.2f} m^2 with the jumper's)"
-            if s0_meas is not None
-            else f"; no plateau measured: Sigma0 profiled ({s0_profiled:.2f} m^2 with the "
-            "jumper's, least chi^2 over 5-40 ft^2 for the canopy)"
-            if s0_profiled is not None
-            else "; Sigma0 as given (no plateau measured)"
-        )
-        notes.append(
-            f"stages measured (stages.py): the fit is held to the measured {held} within their "
-            f"uncertainties{s0}; K is fitted"
-        )
-    t_sd = fit.t_ls + fit.t_ep
-    t_meas = pk.t_imu_main if math.isfinite(pk.t_imu_main) else pk.t_gnss_peak
-    if t_meas < t_sd:
-        notes.append(
-            f"the measured main peak ({t_meas - fit.t_ls:.2f} s after line stretch) comes before "
-            f"the model's slider descent starts ({fit.t_ep:.2f} s): the IPM stage does not hold it"
-        )
-    if pk.model_peak_at == "line_stretch":
-        notes.append(
-            "the model's largest load is at line stretch (1/2 rho Sigma0 v_ff^2, early "
-            "pressurization), not in slider descent: check Sigma0 and the weight"
-        )
+        notes.append(_held_stages_note(priors, s0_meas, s0_profiled))
+    notes.extend(_peak_timing_notes(fit, pk))
     lag = math.nan
     if imu is not None:
         lag = imu_gnss_lag(track, imu, op, half_width)
@@ -321,6 +290,62 @@ def analyse_jump(
     return JumpAnalysis(
         track, imu, op, fit, pk, lag, tuple(notes), fixed, cda, st, use_stages, sens, og, ms
     )
+
+
+def _held_stages(use_stages: bool, st, priors: dict | None, s0_meas: float | None, model_in):
+    """What a fit held to the measured stages takes from them.
+
+    Returns ``(model_in, priors, imu_exclude, speed_end)``: the fixed inputs with Sigma0 the
+    plateau's drag area [m^2] when measured, the priors (None when the stages are not used), the
+    IMU window of the line-stretch spike left out of the fit (UTC POSIX [s], IMU basis) and the
+    end of the fitted GNSS speed (``SPEED_AFTER_PEAK`` after the measured main peak [s]).
+    """
+    if use_stages and s0_meas is not None:
+        model_in = replace(model_in, sigma0=s0_meas)
+    if not use_stages:
+        priors = None
+    excl = s_end = None
+    if use_stages and "t_peak" in priors:
+        s_end = priors["t_peak"][0] + SPEED_AFTER_PEAK
+    if use_stages and st.basis == "imu":
+        excl = (st.t_line_stretch - 0.1, st.t_line_stretch + SPIKE_WINDOW)
+    return model_in, priors, excl, s_end
+
+
+def _held_stages_note(priors: dict, s0_meas: float | None, s0_profiled: float | None) -> str:
+    """The note of a fit held to the measured stages: which, and where Sigma0 [m^2] came from."""
+    held = ", ".join(priors)
+    s0 = (
+        f"; Sigma0 = the plateau's drag area ({s0_meas:.2f} m^2 with the jumper's)"
+        if s0_meas is not None
+        else f"; no plateau measured: Sigma0 profiled ({s0_profiled:.2f} m^2 with the "
+        "jumper's, least chi^2 over 5-40 ft^2 for the canopy)"
+        if s0_profiled is not None
+        else "; Sigma0 as given (no plateau measured)"
+    )
+    return (
+        f"stages measured (stages.py): the fit is held to the measured {held} within their "
+        f"uncertainties{s0}; K is fitted"
+    )
+
+
+def _peak_timing_notes(fit: OpeningFit, pk) -> list[str]:
+    """Notes on where the peaks fall: the measured main peak [s] before the model's slider
+    descent, or the model's largest load at line stretch."""
+    notes = []
+    t_sd = fit.t_ls + fit.t_ep
+    t_meas = pk.t_imu_main if math.isfinite(pk.t_imu_main) else pk.t_gnss_peak
+    if t_meas < t_sd:
+        notes.append(
+            f"the measured main peak ({t_meas - fit.t_ls:.2f} s after line stretch) comes before "
+            f"the model's slider descent starts ({fit.t_ep:.2f} s): the IPM stage does not hold it"
+        )
+    if pk.model_peak_at == "line_stretch":
+        notes.append(
+            "the model's largest load is at line stretch (1/2 rho Sigma0 v_ff^2, early "
+            "pressurization), not in slider descent: check Sigma0 and the weight"
+        )
+    return notes
 
 
 def _model_selection(good, v, imu, op, fit, og, hw, excl, s_end, priors, label, fixed, cda,

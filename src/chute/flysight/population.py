@@ -386,11 +386,7 @@ def analyse_flysight_folder(
     resume : bool  With ``output``: skip the jumps it (or the journal of a killed run) holds.
     **options : str  As :func:`chute.flysight.report.analyse_flysight`.
     """
-    import contextlib
-    import json
-
-    from chute.flysight.report import scalar_items
-    from chute.io.flysight_output import check_target, jump_rows
+    from chute.io.flysight_output import check_target
 
     folder = Path(folder)
     if resume and output is None:
@@ -401,46 +397,42 @@ def analyse_flysight_folder(
         raise InputError("track", f"no FlySight CSV files in {str(folder)!r}")
     if progress is None:
         progress = sys.stderr.isatty()
+    run = (workers, progress, scheduler, timeout)
+    dicts, reports_at, group_of, order = _analyse_jumps(pairs, options, target, resume, run)
+    jumps, duplicates = _reported_jumps(dicts, group_of, pairs, order)
+    reports = [reports_at[rep] for rep in order if rep in reports_at]
+    if reference is None:
+        return PopulationReport(jumps, reports, duplicates=duplicates)
+    ref_rep, ref = _reference_result(Path(reference), order, pairs, group_of, dicts, options)
+    preds = _predictions(ref, ref_rep, order, dicts, pairs, options, run)
+    return PopulationReport(jumps, reports, ref, preds, duplicates=duplicates)
+
+
+def _analyse_jumps(
+    pairs: list, options: dict, target, resume: bool, run: tuple
+) -> tuple[dict[int, dict], dict[int, Any], dict[int, tuple[str, list[int]]], list[int]]:
+    """Analyse the jumps of ``pairs`` (track, sensor), each content once, resuming from and
+    writing to the output table ``target`` (None: no table).
+
+    ``run`` is ``(workers, progress, scheduler, timeout [s])`` of :func:`_run`. Returns
+    ``(dicts, reports_at, group_of, order)``: the JSON of each representative file (by its index
+    in ``pairs``), the reports of those analysed now, each representative's content hash and the
+    indices of its files, and the representatives in order.
+    """
+    import contextlib
+
+    from chute.io.flysight_output import jump_rows
+
     okey = options_key(options)
     with contextlib.ExitStack() as stack:
         table = stack.enter_context(jump_rows(target, okey, resume)) if target else None
         done = table.done if table is not None else {}
         keys = [resume_key(t, s) for t, s in pairs]
-        groups: dict[str, list[int]] = {}  # content hash -> indices of its files
-        for i, ((t, s), key) in enumerate(zip(pairs, keys, strict=True)):
-            h = done[key]["content_sha256"] if key in done else content_hash(t, s)
-            groups.setdefault(h, []).append(i)
-        dicts: dict[int, dict] = {}  # representative index -> jump JSON
-        group_of: dict[int, tuple[str, list[int]]] = {}
-        jobs, job_index = [], []
-        for h, members in groups.items():
-            old = next((j for j in members if keys[j] in done), None)
-            rep = members[0] if old is None else old
-            group_of[rep] = (h, members)
-            if old is not None:
-                d = json.loads(done[keys[old]]["json"])
-                d["file"] = str(pairs[rep][0])
-                dicts[rep] = d
-            else:
-                jobs.append((*pairs[rep], {}, options))
-                job_index.append(rep)
+        groups = _content_groups(pairs, keys, done)
+        dicts, group_of, jobs, job_index = _plan_jobs(groups, pairs, keys, done, options)
 
         def row(rep: int) -> dict:
-            h, members = group_of[rep]
-            d, (t, s) = dicts[rep], pairs[rep]
-            st = t.stat()
-            out = {"file": d["file"], "error": d.get("error"), **scalar_items(d)}
-            out.update(
-                file_size_bytes=st.st_size,
-                file_mtime_ns=st.st_mtime_ns,
-                sensor_file=None if s is None else str(s),
-                content_sha256=h,
-                duplicates=json.dumps([str(pairs[j][0]) for j in members if j != rep]),
-                resume_keys=json.dumps([keys[j] for j in members]),
-                options_key=okey,
-                json=json.dumps(d, allow_nan=True),
-            )
-            return out
+            return _table_row(rep, group_of, dicts, pairs, keys, okey)
 
         reports_at: dict[int, Any] = {}
 
@@ -454,10 +446,85 @@ def analyse_flysight_folder(
             if table is not None:
                 table.add(row(rep))
 
-        _run(jobs, workers, progress, "jumps", scheduler, timeout, on_result)
+        _run(jobs, run[0], run[1], "jumps", run[2], run[3], on_result)
         order = sorted(dicts)
         if table is not None:
             table.finish([row(rep) for rep in order])
+    return dicts, reports_at, group_of, order
+
+
+def _content_groups(pairs: list, keys: list[str], done: dict) -> dict[str, list[int]]:
+    """The files of each content: content hash -> indices in ``pairs`` (the hash of a file the
+    table ``done`` holds is read from it)."""
+    groups: dict[str, list[int]] = {}  # content hash -> indices of its files
+    for i, ((t, s), key) in enumerate(zip(pairs, keys, strict=True)):
+        h = done[key]["content_sha256"] if key in done else content_hash(t, s)
+        groups.setdefault(h, []).append(i)
+    return groups
+
+
+def _plan_jobs(groups: dict[str, list[int]], pairs: list, keys: list[str], done: dict, options):
+    """One representative file per content: the one already done (its JSON read back), else the
+    first, to analyse.
+
+    Returns ``(dicts, group_of, jobs, job_index)``: the JSON of the representatives done, each
+    representative's (hash, member indices), the jobs of :func:`_run` and their representatives.
+    """
+    import json
+
+    dicts: dict[int, dict] = {}  # representative index -> jump JSON
+    group_of: dict[int, tuple[str, list[int]]] = {}
+    jobs, job_index = [], []
+    for h, members in groups.items():
+        old = next((j for j in members if keys[j] in done), None)
+        rep = members[0] if old is None else old
+        group_of[rep] = (h, members)
+        if old is not None:
+            d = json.loads(done[keys[old]]["json"])
+            d["file"] = str(pairs[rep][0])
+            dicts[rep] = d
+        else:
+            jobs.append((*pairs[rep], {}, options))
+            job_index.append(rep)
+    return dicts, group_of, jobs, job_index
+
+
+def _table_row(
+    rep: int,
+    group_of: dict[int, tuple[str, list[int]]],
+    dicts: dict[int, dict],
+    pairs: list,
+    keys: list[str],
+    okey: str,
+) -> dict:
+    """The output table's row of representative ``rep``: its scalars, file identity (size
+    [bytes], mtime [ns], content hash, duplicates, resume keys), options key and whole JSON."""
+    import json
+
+    from chute.flysight.report import scalar_items
+
+    h, members = group_of[rep]
+    d, (t, s) = dicts[rep], pairs[rep]
+    st = t.stat()
+    out = {"file": d["file"], "error": d.get("error"), **scalar_items(d)}
+    out.update(
+        file_size_bytes=st.st_size,
+        file_mtime_ns=st.st_mtime_ns,
+        sensor_file=None if s is None else str(s),
+        content_sha256=h,
+        duplicates=json.dumps([str(pairs[j][0]) for j in members if j != rep]),
+        resume_keys=json.dumps([keys[j] for j in members]),
+        options_key=okey,
+        json=json.dumps(d, allow_nan=True),
+    )
+    return out
+
+
+def _reported_jumps(
+    dicts: dict[int, dict], group_of: dict, pairs: list, order: list[int]
+) -> tuple[list[dict], list[list[str]]]:
+    """The jumps' JSON in ``order``, a note on each that has duplicates, and the duplicate lists
+    (the reported file first): ``(jumps, duplicates)``."""
     duplicates = []
     jumps = []
     for rep in order:
@@ -468,10 +535,19 @@ def analyse_flysight_folder(
             duplicates.append([d["file"], *others])
             d = {**d, "notes": [*d.get("notes", []), _duplicate_note(others)]}
         jumps.append(d)
-    reports = [reports_at[rep] for rep in order if rep in reports_at]
-    if reference is None:
-        return PopulationReport(jumps, reports, duplicates=duplicates)
-    ref_path = Path(reference)
+    return jumps, duplicates
+
+
+def _reference_result(
+    ref_path: Path, order: list[int], pairs: list, group_of: dict, dicts: dict, options: dict
+) -> tuple[int | None, dict]:
+    """The reference jump's JSON: from the folder's results when it is one of them and was
+    analysed, else analysed now. Returns ``(representative index or None, JSON)``.
+
+    Raises
+    ------
+    InputError  (``reference``) Not a file, its analysis failed, or its K is at a bound.
+    """
     if not ref_path.is_file():
         raise InputError("reference", f"{str(ref_path)!r} is not a file")
     ref_rep = next(
@@ -494,13 +570,21 @@ def analyse_flysight_folder(
             ref = analyse_flysight(ref_path, sensor, **options).to_dict()
         except ChuteError as exc:
             raise InputError("reference", str(exc)) from None
-    k_ref, rho_ref = ref["k"], ref["inputs"]["density_kg_m3"]
     if "k" in ref["at_bound"]:
         raise InputError(
             "reference",
-            f"K of the reference is not determined (K = {k_ref:.3g} at a bound of its search "
+            f"K of the reference is not determined (K = {ref['k']:.3g} at a bound of its search "
             "range): choose another reference jump",
         )
+    return ref_rep, ref
+
+
+def _predictions(
+    ref: dict, ref_rep: int | None, order: list[int], dicts: dict, pairs: list, options, run
+) -> list[dict]:
+    """The other jumps predicted with the reference's K, scaled by the density ratio (GNSS only,
+    no IMU fit): one dict each (or ``{"file", "error"}``)."""
+    k_ref, rho_ref = ref["k"], ref["inputs"]["density_kg_m3"]
     jobs = []
     for rep in order:
         d = dicts[rep]
@@ -510,27 +594,30 @@ def analyse_flysight_folder(
         t, s = pairs[rep]
         jobs.append((t, s, {"k_fixed": k_ref * rho / rho_ref, "fit_imu": False}, options))
     preds = []
-    for r in _run(jobs, workers, progress, "predictions", scheduler, timeout):
+    for r in _run(jobs, run[0], run[1], "predictions", run[2], run[3]):
         if r[0] != "ok":
             preds.append({"file": r[1], "error": r[2]})
             continue
-        d = r[1].to_dict()
-        preds.append(
-            {
-                "file": d["file"],
-                "kind": d["kind"],
-                "v_ff_m_s": d["v_ff_m_s"],
-                "t_ep_s": d["t_ep_s"],
-                "v0_m_s": d["v0_m_s"],
-                "k": d["k"],
-                "density_kg_m3": d["inputs"]["density_kg_m3"],
-                "a_max_g_model": d["a_max_g_model_smoothed"],
-                "a_max_g_measured": d["a_max_g_measured"],
-                "a_max_g_gnss": d["a_max_g_gnss"],
-                "a_max_g_model_gnss": d["a_max_g_model_gnss"],
-                "basis": d["basis"],
-                "imu_peak_g": d["imu_peak_g"],
-                "notes": d["notes"],
-            }
-        )
-    return PopulationReport(jumps, reports, ref, preds, duplicates=duplicates)
+        preds.append(_prediction_dict(r[1].to_dict()))
+    return preds
+
+
+def _prediction_dict(d: dict) -> dict:
+    """The prediction's entry of one jump's JSON ``d``: its speeds [m/s], t_ep [s], K, density
+    [kg/m^3], peaks [g] and notes."""
+    return {
+        "file": d["file"],
+        "kind": d["kind"],
+        "v_ff_m_s": d["v_ff_m_s"],
+        "t_ep_s": d["t_ep_s"],
+        "v0_m_s": d["v0_m_s"],
+        "k": d["k"],
+        "density_kg_m3": d["inputs"]["density_kg_m3"],
+        "a_max_g_model": d["a_max_g_model_smoothed"],
+        "a_max_g_measured": d["a_max_g_measured"],
+        "a_max_g_gnss": d["a_max_g_gnss"],
+        "a_max_g_model_gnss": d["a_max_g_model_gnss"],
+        "basis": d["basis"],
+        "imu_peak_g": d["imu_peak_g"],
+        "notes": d["notes"],
+    }

@@ -295,80 +295,26 @@ def measure_stages(
         payload_drag_area=cda, payload_drag_area_sigma=cda_sig, t_speed_drop=t_drop,
         v_end=v_end, t_end=op.t_end, t_90=t_90, half_width=half_width,
     )  # fmt: skip
-    none_plateau = dict(
-        plateau_found=False, plateau_start=None, plateau_end=None, plateau_level_g=None,
-        plateau_level_sigma_g=None, plateau_scatter_g=None, sigma0_total=None,
-        sigma0_total_sigma=None, sigma0=None, sigma0_sigma=None, t_slider_descent=None,
-        t_slider_descent_sigma=None, v0=None, v0_sigma=None, dv_dt_plateau=None,
-    )  # fmt: skip
     if imu is None or np.count_nonzero((imu.t >= op.t_deploy) & (imu.t <= op.t_end)) < 8:
-        f_g = gnss_specific_force_g(good, half_width)
-        win = (t >= op.t_deploy) & (t <= op.t_end)
-        i = int(np.flatnonzero(win)[np.argmax(f_g[win])]) if np.any(win) else int(np.argmin(
-            np.abs(t - op.t_peak)))  # fmt: skip
-        notes.append(
-            "no IMU: no line-stretch spike and no plateau (the receiver-filtered GNSS velocity "
-            "blurs the stages); line stretch is the GNSS deployment, the main peak the GNSS "
-            f"|dV/dt - g| over +/- {half_width:g} s"
-        )
-        return OpeningStages(
-            basis="gnss", t_line_stretch=op.t_deploy, t_line_stretch_sigma=0.15,
-            line_stretch_spike_g=None, imu_peak_g=None, main_peak_g=float(f_g[i]),
-            main_peak_g_smoothed=float(f_g[i]), t_main_peak=float(t[i]), main_peak_width_s=None,
-            speed_before_main_peak=float(np.interp(t[i] - 0.5, t, v)),
-            notes=tuple(op.notes) + tuple(notes), **common, **none_plateau,
-        )  # fmt: skip
+        return _gnss_stages(good, t, v, op, half_width, notes, common)
     sel = (imu.t >= op.t_deploy - 1.0) & (imu.t <= op.t_end + 1.0)
     ti, fi = imu.t[sel], imu.specific_force_g[sel]
-    # the receiver's filter makes the GNSS velocity lag the IMU: read the speed that goes with
-    # an IMU sample at its time plus the measured lag (imu_gnss_lag), else at its own time
-    lag = imu_gnss_lag(track, imu, op, half_width)
-    if math.isfinite(lag) and abs(lag) < 0.5:
-        t = t + lag
-        notes.append(f"GNSS speed read {-lag:+.2f} s ahead of the IMU (its measured lag)")
-    else:
-        notes.append("IMU-GNSS lag not determined: GNSS speed read at the IMU times")
+    t = _lag_corrected_times(track, imu, op, half_width, t, notes)
     period = float(np.median(np.diff(ti)))
     # 1. line stretch: the spike
-    sp = (ti >= op.t_deploy - 0.3) & (ti <= op.t_deploy + SPIKE_WINDOW)
-    k = int(np.flatnonzero(sp)[np.argmax(fi[sp])])
-    # the spike's sample is inside the snatch; line stretch is half a sample before it
-    t_ls, spike = float(0.5 * (ti[k - 1] + ti[k])) if k > 0 else float(ti[k]), float(fi[k])
-    t_ls_sig = 0.5 * period
+    t_ls, spike, t_ls_sig = _line_stretch(ti, fi, op, period)
     opening_win = (ti >= op.t_deploy - 0.5) & (ti <= op.t_end)
     imu_peak = float(np.max(fi[opening_win]))
     # 5. main peak (smoothed), after the spike window
-    fs = moving_mean(ti, fi, half_width)
-    after = (ti >= t_ls + SPIKE_WINDOW) & (ti <= op.t_end)
-    if np.count_nonzero(after) < 3:
-        after = ti >= t_ls + SPIKE_WINDOW
-    j = int(np.flatnonzero(after)[np.argmax(fs[after])])
-    t_pk, pk_s = float(ti[j]), float(fs[j])
-    near = np.abs(ti - t_pk) <= half_width
-    pk_raw = float(np.max(fi[near & (ti >= t_ls + SPIKE_WINDOW)]))
+    t_pk, pk_s, pk_raw = _main_peak(ti, fi, t_ls, op, half_width)
     # 2. plateau and the start of slider descent
     plat = _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes)
     f3 = moving_mean(ti, fi, 1.5 * period)
     base = plat["level"] if plat is not None else 1.0
     width = _width(ti, f3, t_pk, 0.5 * (base + float(f3[np.argmin(np.abs(ti - t_pk))])))
-    vals = dict(none_plateau)
+    vals = _no_plateau()
     if plat is not None:
-        t_sd, t_sd_sig = plat["t_sd"], plat["t_sd_sigma"]
-        dvdt = smoothed_derivative(t, v, 0.3)
-        a_sd = abs(float(np.interp(t_sd, t, dvdt)))
-        sacc_sd = float(np.interp(t_sd, t, s_acc))
-        v0 = float(np.interp(t_sd, t, v))
-        v0_sig = math.sqrt((t_sd_sig * a_sd) ** 2 + (GNSS_LAG * a_sd) ** 2 + sacc_sd**2)
-        in_p = (t >= plat["start"]) & (t <= t_sd)
-        dv_pl = float(np.mean(dvdt[in_p])) if np.any(in_p) else math.nan
-        s0, s0_sig = plat["sigma_total"], plat["sigma_total_sigma"]
-        vals.update(
-            plateau_found=True, plateau_start=plat["start"], plateau_end=t_sd,
-            plateau_level_g=plat["level"], plateau_level_sigma_g=plat["level_sigma"],
-            plateau_scatter_g=plat["scatter"], sigma0_total=s0, sigma0_total_sigma=s0_sig,
-            sigma0=s0 - cda, sigma0_sigma=math.hypot(s0_sig, cda_sig), t_slider_descent=t_sd,
-            t_slider_descent_sigma=t_sd_sig, v0=v0, v0_sigma=v0_sig, dv_dt_plateau=dv_pl,
-        )  # fmt: skip
+        vals.update(_plateau_values(plat, t, v, s_acc, cda, cda_sig))
         notes.append(
             "Sigma0: median of 2 W |f| / (rho v^2) over the plateau (ground speed, W "
             f"{weight:.0f} N, rho {rho:.3f} kg/m^3), the canopy's minus the jumper's free-fall "
@@ -380,6 +326,116 @@ def measure_stages(
         main_peak_g_smoothed=pk_s, t_main_peak=t_pk, main_peak_width_s=width,
         speed_before_main_peak=float(np.interp(t_pk - 0.5, t, v)),
         notes=tuple(op.notes) + tuple(notes), **common, **vals,
+    )  # fmt: skip
+
+
+def _no_plateau() -> dict:
+    """The :class:`OpeningStages` fields of the plateau and slider descent when none is found."""
+    return dict(
+        plateau_found=False, plateau_start=None, plateau_end=None, plateau_level_g=None,
+        plateau_level_sigma_g=None, plateau_scatter_g=None, sigma0_total=None,
+        sigma0_total_sigma=None, sigma0=None, sigma0_sigma=None, t_slider_descent=None,
+        t_slider_descent_sigma=None, v0=None, v0_sigma=None, dv_dt_plateau=None,
+    )  # fmt: skip
+
+
+def _gnss_stages(
+    good: GnssTrack,
+    t: np.ndarray,
+    v: np.ndarray,
+    op: Opening,
+    half_width: float,
+    notes: list[str],
+    common: dict,
+) -> OpeningStages:
+    """The stages without an IMU: line stretch at the GNSS deployment, the main peak the largest
+    GNSS ``|dV/dt - g|`` [g] over +/- ``half_width`` [s] in the opening; no spike, no plateau."""
+    f_g = gnss_specific_force_g(good, half_width)
+    win = (t >= op.t_deploy) & (t <= op.t_end)
+    i = int(np.flatnonzero(win)[np.argmax(f_g[win])]) if np.any(win) else int(np.argmin(
+        np.abs(t - op.t_peak)))  # fmt: skip
+    notes.append(
+        "no IMU: no line-stretch spike and no plateau (the receiver-filtered GNSS velocity "
+        "blurs the stages); line stretch is the GNSS deployment, the main peak the GNSS "
+        f"|dV/dt - g| over +/- {half_width:g} s"
+    )
+    return OpeningStages(
+        basis="gnss", t_line_stretch=op.t_deploy, t_line_stretch_sigma=0.15,
+        line_stretch_spike_g=None, imu_peak_g=None, main_peak_g=float(f_g[i]),
+        main_peak_g_smoothed=float(f_g[i]), t_main_peak=float(t[i]), main_peak_width_s=None,
+        speed_before_main_peak=float(np.interp(t[i] - 0.5, t, v)),
+        notes=tuple(op.notes) + tuple(notes), **common, **_no_plateau(),
+    )  # fmt: skip
+
+
+def _lag_corrected_times(
+    track: GnssTrack, imu: ImuRecord, op: Opening, half_width: float, t: np.ndarray, notes: list
+) -> np.ndarray:
+    """The GNSS times [s] at which to read the speed that goes with the IMU samples.
+
+    The receiver's filter makes the GNSS velocity lag the IMU: the speed of an IMU sample is read
+    at its time plus the measured lag (:func:`imu_gnss_lag`, when under 0.5 s), else at its own
+    time. Appends a note saying which.
+    """
+    lag = imu_gnss_lag(track, imu, op, half_width)
+    if math.isfinite(lag) and abs(lag) < 0.5:
+        t = t + lag
+        notes.append(f"GNSS speed read {-lag:+.2f} s ahead of the IMU (its measured lag)")
+    else:
+        notes.append("IMU-GNSS lag not determined: GNSS speed read at the IMU times")
+    return t
+
+
+def _line_stretch(
+    ti: np.ndarray, fi: np.ndarray, op: Opening, period: float
+) -> tuple[float, float, float]:
+    """Line stretch from the IMU spike near the deployment: ``(t_ls [s], spike [g], sigma
+    [s])``, half a sample period before the spike's sample (inside the snatch)."""
+    sp = (ti >= op.t_deploy - 0.3) & (ti <= op.t_deploy + SPIKE_WINDOW)
+    k = int(np.flatnonzero(sp)[np.argmax(fi[sp])])
+    # the spike's sample is inside the snatch; line stretch is half a sample before it
+    t_ls, spike = float(0.5 * (ti[k - 1] + ti[k])) if k > 0 else float(ti[k]), float(fi[k])
+    return t_ls, spike, 0.5 * period
+
+
+def _main_peak(
+    ti: np.ndarray, fi: np.ndarray, t_ls: float, op: Opening, half_width: float
+) -> tuple[float, float, float]:
+    """The main peak after the spike window: ``(t [s], smoothed |f| [g], raw |f| [g])``, the
+    largest mean |f| over +/- ``half_width`` [s] and the largest raw |f| within it."""
+    fs = moving_mean(ti, fi, half_width)
+    after = (ti >= t_ls + SPIKE_WINDOW) & (ti <= op.t_end)
+    if np.count_nonzero(after) < 3:
+        after = ti >= t_ls + SPIKE_WINDOW
+    j = int(np.flatnonzero(after)[np.argmax(fs[after])])
+    t_pk, pk_s = float(ti[j]), float(fs[j])
+    near = np.abs(ti - t_pk) <= half_width
+    pk_raw = float(np.max(fi[near & (ti >= t_ls + SPIKE_WINDOW)]))
+    return t_pk, pk_s, pk_raw
+
+
+def _plateau_values(
+    plat: dict, t: np.ndarray, v: np.ndarray, s_acc: np.ndarray, cda: float, cda_sig: float
+) -> dict:
+    """The :class:`OpeningStages` fields of a found plateau: its level, Sigma0 [m^2] (the
+    canopy's, less the jumper's ``cda`` [m^2]), the start of slider descent [s] and v0 there
+    [m/s] with its uncertainty (timing, GNSS lag and sAcc), and the plateau's mean dV/dt [m/s^2].
+    """
+    t_sd, t_sd_sig = plat["t_sd"], plat["t_sd_sigma"]
+    dvdt = smoothed_derivative(t, v, 0.3)
+    a_sd = abs(float(np.interp(t_sd, t, dvdt)))
+    sacc_sd = float(np.interp(t_sd, t, s_acc))
+    v0 = float(np.interp(t_sd, t, v))
+    v0_sig = math.sqrt((t_sd_sig * a_sd) ** 2 + (GNSS_LAG * a_sd) ** 2 + sacc_sd**2)
+    in_p = (t >= plat["start"]) & (t <= t_sd)
+    dv_pl = float(np.mean(dvdt[in_p])) if np.any(in_p) else math.nan
+    s0, s0_sig = plat["sigma_total"], plat["sigma_total_sigma"]
+    return dict(
+        plateau_found=True, plateau_start=plat["start"], plateau_end=t_sd,
+        plateau_level_g=plat["level"], plateau_level_sigma_g=plat["level_sigma"],
+        plateau_scatter_g=plat["scatter"], sigma0_total=s0, sigma0_total_sigma=s0_sig,
+        sigma0=s0 - cda, sigma0_sigma=math.hypot(s0_sig, cda_sig), t_slider_descent=t_sd,
+        t_slider_descent_sigma=t_sd_sig, v0=v0, v0_sigma=v0_sig, dv_dt_plateau=dv_pl,
     )  # fmt: skip
 
 
