@@ -109,3 +109,13 @@ def test_flysight_reads_no_device():
     with pytest.raises(InputError) as exc:
         api.flysight(track=FS2 / "TRACK.CSV", sensor="/dev/zero")
     assert exc.value.field == "sensor" and "not a regular file" in exc.value.message
+
+
+def test_fit_refuses_a_record_without_an_opening(capsys, tmp_path):
+    # issue 17: 'foo [s], bar [N], baz [kPa]' of noise gave exit 0 and K = 3.6e-5
+    rng = np.random.default_rng(1)
+    t = np.arange(0.0, 10.0, 0.01)
+    data = np.column_stack([t, rng.normal(500.0, 50.0, t.size), rng.normal(100.0, 1.0, t.size)])
+    path = _write(tmp_path, "foo.csv", "foo [s],bar [N],baz [kPa]", data)
+    rc, line = _run(capsys, "fit", str(path))
+    assert rc == 2 and "REF.csv" in line and "no opening" in line

@@ -96,6 +96,23 @@ MAX_T_EP_S = 20.0
 MAX_OPENING_S = 60.0
 
 
+#: smallest peak deceleration of an opening [g]: the paper's slider-descent peaks are 3-6 g, real
+#: FlySight openings 2-5 g; a record whose largest force never clearly exceeds the weight holds none
+MIN_PEAK_G = 0.5
+
+
+def _check_deceleration(peak_g: float, field_name: str) -> None:
+    """Refuse a record whose largest trend force decelerates the payload by less than
+    :data:`MIN_PEAK_G` (noise, a wrong column, or a record without the opening)."""
+    if not peak_g >= MIN_PEAK_G:
+        raise InputError(
+            field_name,
+            f"no opening: the largest deceleration in the record is {peak_g:.3g} g (an opening "
+            f"peaks above {MIN_PEAK_G:g} g, the paper's at 3-6 g): check the force columns and "
+            "their units, and that the record holds the opening",
+        )
+
+
 def _check_durations(t_ep: float, t_open: float, field_name: str) -> None:
     """Refuse stage durations no opening has (a time column in the wrong unit, not a jump)."""
     if t_ep > MAX_T_EP_S or t_open > MAX_OPENING_S:
@@ -233,6 +250,7 @@ def detect_stages(
         decel = trend - base
     else:
         decel = trend / payload_mass - g
+        _check_deceleration(float(decel[i_pk]) / g, field_name)
     below = np.flatnonzero(decel[i_pk:] < end_fraction * decel[i_pk])
     t_end = float(t[i_pk + below[0]]) if below.size else float(t[-1])
     _check_durations(t_start - t[i_sn], t_end - t[i_sn], field_name)
