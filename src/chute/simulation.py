@@ -140,7 +140,7 @@ def diagnose(inputs: ResolvedInputs, solution: IPMSolution) -> Simulation:
             from chute.core.eq3 import eq3_sensitivity
 
             try:
-                sens = eq3_sensitivity(p)
+                sens = eq3_sensitivity(p, s.a_max_g)
                 text += "; " + sens.sentence(p.sigma0, p.sigma_f)
             except (ValueError, ArithmeticError, IndexError):  # the variant failed: say less
                 sens = None

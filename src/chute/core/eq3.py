@@ -111,7 +111,10 @@ def _a_max_g(params, g: float | None) -> float:
     return float(np.max(a) / G0)
 
 
-def eq3_sensitivity(params) -> Eq3Sensitivity:
+def eq3_sensitivity(params, a_max_eq6_g: float | None = None) -> Eq3Sensitivity:
     """a_max by Eq. 6 and with Sigma(t) kept in the slider equation, for ``params``
-    (:class:`chute.core.solve.IPMParameters`) [g]."""
-    return Eq3Sensitivity(_a_max_g(params, 0.0), _a_max_g(params, None), _a_max_g(params, 1.0))
+    (:class:`chute.core.solve.IPMParameters`) [g]. ``a_max_eq6_g``: Eq. 6's a_max when the
+    caller has it from its own solve (the same equations; the variant integrator reproduces it
+    to 1e-6, a test checks), saving one of the three solves."""
+    eq6 = _a_max_g(params, 0.0) if a_max_eq6_g is None else float(a_max_eq6_g)
+    return Eq3Sensitivity(eq6, _a_max_g(params, None), _a_max_g(params, 1.0))

@@ -67,7 +67,9 @@ class Settings:
     allow_hosts : tuple of str  More names allowed in the Host header (``--allow-host``).
     request_timeout : float  Deadline of a request [s]; then 504 and the work is abandoned.
     light_workers, heavy_workers : int  Worker threads of each lane.
-    queue : int  Requests that may wait per lane beyond its workers; more answer 503.
+    queue : int  Requests that may wait in the heavy lane beyond its workers; more answer 503.
+    light_queue : int  The same for the light lane: short, since an explorer update that waits
+        behind others is stale by the time it runs (the page sends the next one).
     max_uploads : int  Uploads read at once; more answer 503.
     max_upload_bytes : int  Largest request body [bytes].
     max_parts : int  Largest number of parts of a multipart form.
@@ -82,6 +84,7 @@ class Settings:
     light_workers: int = 2
     heavy_workers: int = 1
     queue: int = 4
+    light_queue: int = 1
     max_uploads: int = 2
     max_upload_bytes: int = 20 * 1024 * 1024
     max_parts: int = 64
@@ -145,9 +148,12 @@ class WorkPool:
 
     def __post_init__(self) -> None:
         s = self.settings
-        for name, workers in (("light", s.light_workers), ("heavy", s.heavy_workers)):
+        for name, workers, queue in (
+            ("light", s.light_workers, s.light_queue),
+            ("heavy", s.heavy_workers, s.queue),
+        ):
             ex = concurrent.futures.ThreadPoolExecutor(workers, thread_name_prefix=f"chute-{name}")
-            self.lanes[name] = _Lane(ex, workers + s.queue)
+            self.lanes[name] = _Lane(ex, workers + queue)
 
     async def run(self, lane: str, fn: Callable[[], Any], seconds_left: float) -> Any:
         """``fn()`` in a worker of ``lane`` under the deadline ``seconds_left`` from now."""
