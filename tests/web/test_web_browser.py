@@ -103,9 +103,16 @@ def browser():
 
 
 def wait_for(predicate, timeout=20.0, what="condition"):
+    """Poll ``predicate`` until it is truthy; an element replaced while it was read (the page
+    redrawing it: StaleElementReferenceException) counts as not yet."""
+    from selenium.common.exceptions import StaleElementReferenceException
+
     end = time.monotonic() + timeout
     while time.monotonic() < end:
-        value = predicate()
+        try:
+            value = predicate()
+        except StaleElementReferenceException:
+            value = None
         if value:
             return value
         time.sleep(0.05)
