@@ -6,29 +6,11 @@ import argparse
 import sys
 from typing import Any
 
+from chute.api import SCENARIO_KEYWORDS
 from chute.errors import InputError
 
-#: option dest -> keyword of chute.simulation.resolve_inputs
-SCENARIO_OPTIONS: dict[str, str] = {
-    "canopy": "canopy",
-    "weight": "weight",
-    "mass": "mass",
-    "density": "density",
-    "altitude": "altitude",
-    "temperature_offset": "temperature_offset",
-    "v0": "v0",
-    "v_ff": "v_ff",
-    "t_ep": "t_ep",
-    "k": "k",
-    "sigma0": "sigma0",
-    "sigma_f": "sigma_f",
-    "dsigma0": "dsigma0",
-    "area": "area",
-    "cd_final": "cd_final",
-    "slider_area": "slider_area",
-    "sigma0_factor": "sigma0_factor",
-    "gravity": "gravity",
-}
+#: the scenario's keywords (of chute.api.simulate and most commands), one option each
+SCENARIO_OPTIONS: tuple[str, ...] = SCENARIO_KEYWORDS
 
 
 #: API field -> its CLI spelling, where that is not ``--`` + the field with dashes (positional
@@ -151,7 +133,7 @@ def print_notes(lines, command: str | None = None, fields=()) -> None:
 
 
 def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = True) -> None:
-    """Add the scenario options (all strings with units; parsed by :func:`resolve_args`)."""
+    """Add the scenario options (all strings with units; parsed by :func:`chute.scenario.resolve_inputs`)."""
     g = parser.add_argument_group(
         "scenario (quantities with units, e.g. '205 lbf', '38 m/s', '20 ft^2'; defaults: the "
         "paper's Sabre 150 reference deployment)"
@@ -192,49 +174,6 @@ def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = Tru
     g.add_argument("--cd-final", metavar="CD", help="C_D(t_f) with --area (default 2.5)")
     g.add_argument("--slider-area", metavar="Q", help="slider area: Sigma0 = factor x slider area")
     g.add_argument("--sigma0-factor", metavar="F", help="Sigma0 / slider area (default 6.5)")
-
-
-def scenario_kwargs(args: argparse.Namespace) -> dict[str, Any]:
-    """The scenario options that were given, as keywords of :func:`chute.simulation.resolve_inputs`."""
-    return {
-        kw: getattr(args, dest)
-        for dest, kw in SCENARIO_OPTIONS.items()
-        if getattr(args, dest, None) is not None
-    }
-
-
-def cli_field(exc: InputError) -> InputError:
-    """Re-spell an API InputError's field as the CLI option (``v_ff`` -> ``--v-ff``)."""
-    if exc.field in SCENARIO_OPTIONS:
-        return InputError(option_name(exc.field), exc.message)
-    return exc
-
-
-def resolve_args(args: argparse.Namespace, **overrides: Any):
-    """Resolve the scenario options into :class:`chute.simulation.ResolvedInputs`."""
-    from chute.scenario import resolve_inputs
-
-    kwargs = scenario_kwargs(args)
-    kwargs.update({k: v for k, v in overrides.items() if v is not None})
-    try:
-        inputs = resolve_inputs(**kwargs)
-    except InputError as exc:
-        raise cli_field(exc) from None
-    return cli_warnings(inputs, getattr(args, "command", None))
-
-
-def cli_warnings(inputs, command: str | None = None):
-    """Re-spell the envelope warnings of resolved inputs with the CLI options (``v_ff`` ->
-    ``--v-ff``) and print them on stderr; returns the inputs with the re-spelled warnings."""
-    import dataclasses
-
-    out = []
-    for text in inputs.warnings:
-        out.append(cli_text(text, command))
-        if not QUIET:
-            prog = f"chute {command}" if command else "chute"
-            print(f"{prog}: warning: {out[-1]}", file=sys.stderr)
-    return dataclasses.replace(inputs, warnings=tuple(out))
 
 
 #: kind of output -> accepted extensions (None: any)
@@ -300,19 +239,6 @@ def add_sequence_options(parser: argparse.ArgumentParser, skip: tuple[str, ...] 
     g.add_argument(
         "--rigid-lines", action="store_true", default=None, help="rigid lines (one body)"
     )
-
-
-def sequence_kwargs(args: argparse.Namespace, skip: tuple[str, ...] = ()) -> dict:
-    """The sequence options given, as keywords; refused with ``--model ipm``."""
-    given = {d: getattr(args, d) for d, _, _ in _OPTIONS if getattr(args, d, None) is not None}
-    if skip:
-        given = {d: v for d, v in given.items() if d not in skip}
-    if args.rigid_lines:
-        given["rigid_lines"] = True
-    if args.model != "sequence" and given:
-        name = option_name(next(iter(given)))
-        raise InputError(name, "applies to --model sequence only")
-    return given
 
 
 class StoreOnce(argparse._StoreAction):
