@@ -18,7 +18,7 @@ from chute import api
 from chute.cli.main import main
 from chute.errors import InputError
 from chute.io.flysight_output import read_rows
-from chute.io.jsonout import dumps
+from chute.io.jsonout import dumps, json_ready
 
 #: per-stage timings of the run itself: the only values that differ between two runs
 TIMINGS = ("stage_times_s", "stage_wall_times_s")
@@ -69,8 +69,11 @@ def test_table_is_one_row_a_jump_with_every_scalar(clean):
         assert row["file"] == jump["file"] and row["error"] is None
         scalars = {k: v for k, v in jump.items() if not isinstance(v, dict | list)}
         for k, v in scalars.items():
-            assert row[k] == pytest.approx(v, nan_ok=True) if isinstance(v, float) else row[k] == v
-        assert _untimed(json.loads(row["json"])) == _untimed(jump)
+            if isinstance(v, float) and v != v:
+                v = None  # NaN is JSON's null, and the table's empty cell
+            assert row[k] == pytest.approx(v) if isinstance(v, float) else row[k] == v
+        # as printed (NaN, an uncertainty not reported, is null there)
+        assert json_ready(_untimed(json.loads(row["json"]))) == json_ready(_untimed(jump))
         assert row["file_size_bytes"] == Path(jump["file"]).stat().st_size
     assert r.to_dict()["summary"]["duplicates"] == []
 

@@ -90,6 +90,7 @@ def opening_history(
     n_ep: int = 200,
     rtol: float = DEFAULT_RTOL,
     n_samples: int = 801,
+    sigma_sd: float | None = None,
 ) -> OpeningHistory:
     """Compute the two-stage opening: constant Sigma0 for t_ep, then the IPM to Sigma_f.
 
@@ -103,9 +104,13 @@ def opening_history(
     sigma0, sigma_f : float  Initial and final drag areas [m^2].
     mass : float, optional  Total mass [kg]; default weight / G0.
     n_ep : int  Samples in the early-pressurization stage.
+    sigma_sd : float, optional  Drag area at the start of slider descent [m^2]; default Sigma0
+        (the paper's IPM, one drag area before slider descent). A measured early-pressurization
+        stage whose drag area grows (a FlySight plateau) starts slider descent at its end value.
     """
     v0 = v0_from_early_pressurization(v_ff, t_ep, sigma0, weight, density, mass)
-    params = IPMParameters(weight, density, v0, k, sigma0, sigma_f, mass=mass)
+    s_sd = sigma0 if sigma_sd is None else sigma_sd
+    params = IPMParameters(weight, density, v0, k, s_sd, sigma_f, mass=mass)
     sol = solve_ipm(params, rtol=rtol, n_samples=n_samples)
     m = params.total_mass
     t_ep_grid = np.linspace(0.0, t_ep, n_ep, endpoint=False) if t_ep > 0 else np.empty(0)

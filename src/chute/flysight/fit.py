@@ -60,6 +60,9 @@ class FixedInputs:
     sigma0 : float  Drag area during early pressurization [m^2].
     sigma_f : float  Drag area at the end of slider descent [m^2].
     mass : float or None  Total mass [kg]; None means weight / G0.
+    sigma_sd : float or None  Drag area at the start of slider descent [m^2]; None means
+        Sigma0 (the paper's IPM). A measured plateau whose drag area grows gives its end value
+        (:attr:`chute.flysight.stages.OpeningStages.sigma_sd_total`).
     """
 
     weight: float
@@ -67,6 +70,7 @@ class FixedInputs:
     sigma0: float
     sigma_f: float
     mass: float | None = None
+    sigma_sd: float | None = None
 
 
 def model_speed(t_rel, v_ff: float, t_ep: float, k: float, c: FixedInputs, *, rtol: float = 1e-9):
@@ -76,7 +80,7 @@ def model_speed(t_rel, v_ff: float, t_ep: float, k: float, c: FixedInputs, *, rt
     """
     hist = opening_history(
         v_ff, t_ep, c.weight, c.density, k, c.sigma0, c.sigma_f, c.mass, n_ep=60, rtol=rtol,
-        n_samples=241,
+        n_samples=241, sigma_sd=c.sigma_sd,
     )  # fmt: skip
     return model_speed_at(np.asarray(t_rel, float), hist, c), hist
 
@@ -136,7 +140,7 @@ def ipm_model(c: FixedInputs):
     def run(v_ff: float, t_ep: float, k: float) -> IPMHistory:
         hist = opening_history(
             v_ff, t_ep, c.weight, c.density, k, c.sigma0, c.sigma_f, c.mass, n_ep=60, rtol=1e-9,
-            n_samples=241,
+            n_samples=241, sigma_sd=c.sigma_sd,
         )  # fmt: skip
         return IPMHistory(hist, c)
 
@@ -169,7 +173,7 @@ class _CompiledIPM:
         c = self.c
         v, sg, _, status = self.kernels.two_stage_many(
             self.tq, t_ls, t_ep, k, self.v_ff, c.weight, self.mass, c.density, c.sigma0,
-            c.sigma_f,
+            c.sigma_f, c.sigma_sd,
         )  # fmt: skip
         if np.any(status != 0):
             raise ModelError("the model did not reach Sigma_f (two-stage kernel)")
@@ -277,6 +281,7 @@ def fit_opening(
     priors: dict | None = None,
     imu_exclude: tuple[float, float] | None = None,
     speed_end: float | None = None,
+    imu_end: float | None = None,
 ) -> OpeningFit:
     """Fit t_ls, t_ep and K (t_ls and t_ep with ``k`` given) to the GNSS speed and the IMU |f|.
 
@@ -304,11 +309,14 @@ def fit_opening(
         fitted: the measured line-stretch spike (the snatch), which the two-stage model lacks.
     speed_end : float, optional  Fit the GNSS speed only up to this time (UTC POSIX [s]): the
         IPM ends where the canopy begins to glide; the glide's speed is not the model's.
+    imu_end : float, optional  Fit the IMU |f| only up to this time (UTC POSIX [s]): the
+        canopy's drag falls as it begins to fly, right after the main peak, while the model's
+        holds Sigma_f.
     """
     run_model = model or ipm_model(canopy)
     n_par = 2 if k is not None else 3
     td, vd, w_v, ti, fi, f_pre = _fit_samples(
-        t, v, opening, s_acc, imu, imu_exclude, speed_end, n_par
+        t, v, opening, s_acc, imu, imu_exclude, speed_end, n_par, imu_end
     )
     priors = {n: p for n, p in (priors or {}).items() if p is not None and p[1] and p[1] > 0}
     lo, hi = _search_bounds(k, t_ep_max)
@@ -329,6 +337,7 @@ def _fit_samples(
     imu_exclude: tuple[float, float] | None,
     speed_end: float | None,
     n_par: int,
+    imu_end: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
     """The GNSS and IMU samples a fit uses (:func:`_speed_window`, :func:`_imu_window`), the
     speed cut at ``speed_end`` [s] and the IMU without ``imu_exclude`` [s].
@@ -346,6 +355,9 @@ def _fit_samples(
     if td.size <= n_par + 1:
         raise ModelError(f"only {td.size} samples in the opening window: too few to fit")
     ti, fi, f_pre = _imu_window(imu, opening)
+    if imu_end is not None and ti.size:
+        keep = ti <= imu_end
+        ti, fi = ti[keep], fi[keep]
     if imu_exclude is not None and ti.size:
         keep = (ti < imu_exclude[0]) | (ti > imu_exclude[1])
         ti, fi = ti[keep], fi[keep]

@@ -147,6 +147,8 @@ class JumpAnalysis:
     opening_g: dict | None = None
     #: IPM vs power law (vs sequence) on the same residuals (:mod:`chute.flysight.selection`).
     model_selection: dict | None = None
+    #: The model's Sigma0 and start-of-slider-descent drag area held from a reference [m^2].
+    model_drag_areas: tuple[float, float] | None = None
 
     @property
     def a_max_g_measured(self) -> float:
@@ -209,6 +211,7 @@ def analyse_jump(
     compare_models: str = "default",
     compare_sequence=None,
     canopy_label: str = "custom",
+    model_drag_areas: tuple[float, float] | None = None,
 ) -> JumpAnalysis:
     """Detect the opening, fit the IPM (K free, or held at ``k``) and compare the peaks.
 
@@ -231,15 +234,20 @@ def analyse_jump(
         (:mod:`chute.flysight.selection`; only for an IPM fit with K free).
     compare_sequence : OpeningParameters, optional  The sequence model's parameters for ``"all"``.
     canopy_label : str  Catalog canopy (the class of K's physical range).
+    model_drag_areas : (float, float), optional  Hold the model's Sigma0 and drag area at the
+        start of slider descent, the jumper's included [m^2]: a prediction with a reference
+        jump's (the paper's workflow keeps Sigma0, Sigma_f, W and K of a configuration fixed).
     """
     op = opening or detect_opening(track, speed, imu=imu, half_width=half_width)
     good, _ = quality_filter(track)
     v = track_speed(good, op.speed_kind, (op.wind_n, op.wind_e))
     cda = payload_drag_area(good, imu, op, fixed, half_width)
     model_in = replace(fixed, sigma0=fixed.sigma0 + cda, sigma_f=fixed.sigma_f + cda)
-    st, priors, s0_meas, stage_notes = _stages(track, imu, op, fixed, half_width, model_in)
+    st, priors, held, stage_notes = _stages(track, imu, op, fixed, half_width, model_in, good, v)
     use_stages = bool(priors) and fit_imu and sequence is None
-    model_in, priors, excl, s_end = _held_stages(use_stages, st, priors, s0_meas, model_in)
+    model_in, priors, excl, s_end = _held_stages(use_stages, st, priors, held, model_in)
+    if model_drag_areas is not None:
+        model_in = replace(model_in, sigma0=model_drag_areas[0], sigma_sd=model_drag_areas[1])
     model = None
     if sequence is not None:
         from chute.flysight.sequence import path_angle, sequence_model
@@ -248,17 +256,12 @@ def analyse_jump(
         model = sequence_model(base)
     fit = fit_opening(
         good.t, v, op, model_in, s_acc=good.s_acc, imu=imu if fit_imu else None, k=k,
-        model=model, priors=priors, imu_exclude=excl, speed_end=s_end,
+        model=model, priors=priors, imu_exclude=excl, speed_end=s_end, imu_end=_imu_end(priors),
     )  # fmt: skip
-    s0_profiled = None
-    if use_stages and s0_meas is None and imu is not None:
-        fit, s0_profiled = _profile_sigma0(
-            good, v, op, model_in, imu, k, priors, excl, fit, cda, s_end
-        )
     pk = peaks(good, v, imu, op, fit, half_width)
     notes = list(op.notes) + list(fit.notes) + stage_notes
     if use_stages:
-        notes.append(_held_stages_note(priors, s0_meas, s0_profiled))
+        notes.append(_held_stages_note(priors, held))
     notes.extend(_peak_timing_notes(fit, pk))
     lag = math.nan
     if imu is not None:
@@ -288,44 +291,75 @@ def analyse_jump(
         except (ModelError, ValueError, FloatingPointError, ZeroDivisionError) as exc:
             notes.append(f"model selection not done: {exc}")
     return JumpAnalysis(
-        track, imu, op, fit, pk, lag, tuple(notes), fixed, cda, st, use_stages, sens, og, ms
-    )
+        track, imu, op, fit, pk, lag, tuple(notes), fixed, cda, st, use_stages, sens, og, ms,
+        model_drag_areas,
+    )  # fmt: skip
 
 
-def _held_stages(use_stages: bool, st, priors: dict | None, s0_meas: float | None, model_in):
+def _held_stages(use_stages: bool, st, priors: dict | None, held: dict | None, model_in):
     """What a fit held to the measured stages takes from them.
 
-    Returns ``(model_in, priors, imu_exclude, speed_end)``: the fixed inputs with Sigma0 the
-    plateau's drag area [m^2] when measured, the priors (None when the stages are not used), the
-    IMU window of the line-stretch spike left out of the fit (UTC POSIX [s], IMU basis) and the
-    end of the fitted GNSS speed (``SPEED_AFTER_PEAK`` after the measured main peak [s]).
+    Returns ``(model_in, priors, imu_exclude, speed_end)``: the fixed inputs with Sigma0 and the
+    drag area at the start of slider descent as measured (``held``, :func:`_stages`), the
+    priors (None when the stages are not used), the IMU window left out of the fit (UTC POSIX
+    [s], IMU basis) and the end of the fitted GNSS speed (``SPEED_AFTER_PEAK`` after the
+    measured main peak [s]).
     """
-    if use_stages and s0_meas is not None:
-        model_in = replace(model_in, sigma0=s0_meas)
+    if use_stages and held is not None:
+        s_sd = held["sigma_sd"]
+        if s_sd is None or not (0.0 < s_sd < model_in.sigma_f):
+            s_sd = held["sigma0"]
+        model_in = replace(model_in, sigma0=held["sigma0"], sigma_sd=s_sd)
     if not use_stages:
         priors = None
     excl = s_end = None
     if use_stages and "t_peak" in priors:
-        s_end = priors["t_peak"][0] + SPEED_AFTER_PEAK
+        s_end = priors["t_peak"][0] + SPEED_AFTER_PEAK[st.basis]
     if use_stages and st.basis == "imu":
-        excl = (st.t_line_stretch - 0.1, st.t_line_stretch + SPIKE_WINDOW)
+        # the spike, and before a held slider descent the early pressurization too: its drag
+        # area grows while the model's holds Sigma0 constant, so it is measured (Sigma0, t_ep,
+        # v0, the drag area at its end), not fitted; the IMU fits slider descent from
+        # PLATEAU_OVERLAP before its start
+        end = st.t_line_stretch + SPIKE_WINDOW
+        if held is not None:
+            end = max(end, held["t_sd"] - PLATEAU_OVERLAP)
+        excl = (st.t_line_stretch - 0.1, end)
     return model_in, priors, excl, s_end
 
 
-def _held_stages_note(priors: dict, s0_meas: float | None, s0_profiled: float | None) -> str:
+def _imu_end(priors: dict | None) -> float | None:
+    """End of the fitted IMU |f| [s]: IMU_AFTER_PEAK after the measured main peak (None without
+    one)."""
+    t_pk = (priors or {}).get("t_peak")
+    return None if t_pk is None else t_pk[0] + IMU_AFTER_PEAK
+
+
+def _held_stages_note(priors: dict, held: dict | None) -> str:
     """The note of a fit held to the measured stages: which, and where Sigma0 [m^2] came from."""
-    held = ", ".join(priors)
-    s0 = (
-        f"; Sigma0 = the plateau's drag area ({s0_meas:.2f} m^2 with the jumper's)"
-        if s0_meas is not None
-        else f"; no plateau measured: Sigma0 profiled ({s0_profiled:.2f} m^2 with the "
-        "jumper's, least chi^2 over 5-40 ft^2 for the canopy)"
-        if s0_profiled is not None
-        else "; Sigma0 as given (no plateau measured)"
+    names = ", ".join(priors)
+    if held is None:
+        s0 = "; Sigma0 as given (no early-pressurization stage measured)"
+    else:
+        where = (
+            "the plateau's drag area"
+            if held["source"] == "plateau"
+            else f"no plateau: the drag area that takes v_ff to v0 over t_ep (Eq. 8), slider "
+            f"descent taken {MAIN_RISE:g} +/- {MAIN_RISE_SIGMA:g} s before the main peak"
+        )
+        s0 = (
+            f"; Sigma0 = {where} ({held['sigma0']:.2f} m^2 with the jumper's), slider descent "
+            f"from the drag area at its start ({held['sigma_sd'] or held['sigma0']:.2f} m^2)"
+        )
+    k_to = (
+        "K is fitted"
+        if held is None
+        else f"K is fitted to the main rise (IMU |f| from {PLATEAU_OVERLAP:g} s before slider "
+        f"descent to {IMU_AFTER_PEAK:g} s after the peak, GNSS speed to "
+        f"{-SPEED_AFTER_PEAK['imu']:g} s before it)"
     )
     return (
-        f"stages measured (stages.py): the fit is held to the measured {held} within their "
-        f"uncertainties{s0}; K is fitted"
+        f"stages measured (stages.py): the fit is held to the measured {names} within their "
+        f"uncertainties{s0}; {k_to}"
     )
 
 
@@ -363,7 +397,7 @@ def _model_selection(good, v, imu, op, fit, og, hw, excl, s_end, priors, label, 
         try:
             seq_fit = fit_opening(
                 good.t, v, op, fit.canopy, s_acc=good.s_acc, imu=imu, model=sequence_model(base),
-                priors=priors, imu_exclude=excl, speed_end=s_end,
+                priors=priors, imu_exclude=excl, speed_end=s_end, imu_end=_imu_end(priors),
             )  # fmt: skip
         except ModelError as exc:
             seq_err = str(exc)
@@ -380,16 +414,25 @@ def _model_selection(good, v, imu, op, fit, og, hw, excl, s_end, priors, label, 
 #: Uncertainty of the data's main-peak time as the model's slider-descent peak time [s]:
 #: IMU (a sample period and the peak's width) and GNSS (receiver filter, +/- half-width slope).
 T_PEAK_SIGMA = {"imu": 0.12, "gnss": 0.3}
-#: With measured stages the GNSS speed is fitted up to this long after the main peak [s]: the
-#: IPM's slider descent ends where the glide begins, whose speed (13-20 m/s) is not the model's.
-SPEED_AFTER_PEAK = 0.5
+#: With measured stages the GNSS speed is fitted up to this long after the main peak [s]. With
+#: an IMU it ends before the peak: the IMU |f| carries the main rise, which the receiver's
+#: filtered speed lags, and after the peak the canopy flies (the IPM ends where the glide
+#: begins; the glide's speed, 13-20 m/s, is not the model's). GNSS alone: the speed is all.
+SPEED_AFTER_PEAK = {"imu": -0.2, "gnss": 0.5}
+#: With a measured main peak the IMU |f| is fitted up to this long after it [s]: the canopy's
+#: drag falls as it begins to fly (0.2-0.6 s wide main peaks on real openings), the model's not.
+IMU_AFTER_PEAK = 0.02
+#: With a measured plateau, the IMU |f| is fitted from this long before slider descent [s].
+PLATEAU_OVERLAP = 0.2
 
 
-def _stages(track, imu, op, fixed, hw, model_in):
-    """Measured stages and the fit's priors from them: (stages or None, priors, Sigma0 or None,
+def _stages(track, imu, op, fixed, hw, model_in, good, v):
+    """Measured stages and the fit's priors from them: (stages or None, priors, held or None,
     notes). Priors: the main peak's time (always, when it comes after the line-stretch spike
-    window); with an IMU the spike's time (line stretch); with a plateau its t_ep and v0 (and
-    its drag area is Sigma0)."""
+    window); with an IMU the spike's time (line stretch); with a plateau its t_ep and v0, and
+    ``held`` = {"sigma0": the plateau's drag area, "sigma_sd": the drag area at its end, "t_sd":
+    its end, "source": "plateau"} [m^2, s]. Without a plateau but with a main peak at least
+    :data:`LATE_PEAK` s after line stretch, the same from the main rise (:func:`_main_rise`)."""
     from chute.errors import ModelError
     from chute.flysight.stages import measure_stages
 
@@ -405,7 +448,7 @@ def _stages(track, imu, op, fixed, hw, model_in):
         priors["t_peak"] = (st.t_main_peak, T_PEAK_SIGMA[st.basis])
     if st.basis == "imu":
         priors["t_ls"] = (st.t_line_stretch, max(st.t_line_stretch_sigma, 0.02))
-    sigma0 = None
+    held = None
     if st.plateau_found:
         if not (0.0 < st.t_ep <= 5.0) or not (0.0 < st.sigma0_total < model_in.sigma_f):
             notes.append(
@@ -415,52 +458,70 @@ def _stages(track, imu, op, fixed, hw, model_in):
         else:
             priors["t_ep"] = (st.t_ep, max(st.t_ep_sigma, 0.03))
             priors["v0"] = (st.v0, max(st.v0_sigma, 0.3))
-            sigma0 = st.sigma0_total
-    return st, priors, sigma0, notes
+            held = dict(
+                sigma0=st.sigma0_total,
+                sigma_sd=st.sigma_sd_total,
+                t_sd=st.t_slider_descent,
+                source="plateau",
+            )
+    elif st.basis == "imu" and st.main_peak_after_line_stretch >= LATE_PEAK:
+        held = _main_rise(st, imu, good, v, fixed, model_in)
+        if held is not None:
+            priors["t_ep"] = (held.pop("t_ep"), MAIN_RISE_SIGMA)
+            priors["v0"] = held.pop("v0")
+    return st, priors, held, notes
 
 
-#: Canopy Sigma0 values profiled when no plateau is measured [m^2] (5-40 ft^2).
-SIGMA0_PROFILE = np.geomspace(5.0, 40.0, 7) * 0.09290304
+#: Without a plateau, a main peak this long after line stretch still has an early-pressurization
+#: stage before it [s], whose end is taken MAIN_RISE before the peak (the real main rise lasts
+#: 0.2-0.6 s, issue 21), within MAIN_RISE_SIGMA [s].
+LATE_PEAK = 1.0
+MAIN_RISE = 0.4
+MAIN_RISE_SIGMA = 0.25
 
 
-def _profile_sigma0(good, v, op, model_in, imu, k, priors, excl, fit0, cda, s_end):
-    """Without a measured plateau: the fit at each canopy Sigma0 of SIGMA0_PROFILE, the one of
-    least chi^2 (GNSS over sAcc, IMU over the given-Sigma0 fit's RMS, and the priors) kept.
-    Returns (fit, Sigma0 with the jumper's [m^2])."""
-    from chute.errors import ModelError
+def _main_rise(st, imu, good, v, fixed, model_in) -> dict | None:
+    """Early pressurization read from the main rise when no plateau was found: slider descent
+    starts MAIN_RISE s before the main peak (within MAIN_RISE_SIGMA), v0 is the GNSS speed then
+    (its uncertainty from the speed's slope over that time, sAcc and the receiver's lag), Sigma0
+    the drag area that takes v_ff to v0 over t_ep under Eq. 8, and the drag area at the start of
+    slider descent the median of 2 W |f| / (rho v^2) over the 0.5 s before it. None when Eq. 8
+    has no such Sigma0 (the speed did not fall, or fell faster than any drag area allows)."""
+    from scipy.optimize import brentq
 
-    s_f = max(fit0.rms_imu_g, 0.05) if math.isfinite(fit0.rms_imu_g) else 0.3
-    sel = (imu.t >= op.t_deploy - 0.5) & (imu.t <= op.t_end)
-    if excl is not None:
-        sel &= (imu.t < excl[0]) | (imu.t > excl[1])
-    ti, fi = imu.t[sel], imu.specific_force_g[sel]
-    sa = np.interp(fit0.t_data, good.t, np.where(np.isfinite(good.s_acc), good.s_acc, 0.3))
-    w_v = 1.0 / np.maximum(sa, 0.1)
+    from chute.core.inputs import v0_from_early_pressurization
+    from chute.flysight.signals import smoothed_derivative
 
-    def chi2(f):
-        r = np.sum(((f.v_model - f.v_data) * w_v) ** 2)
-        r += np.sum(((f.specific_force_g(ti) - fi) / s_f) ** 2)
-        t_pk = priors.get("t_peak")
-        if t_pk is not None:
-            sd = f.history.slider_descent
-            r += ((f.t_ls + f.t_ep + sd.t_max - t_pk[0]) / t_pk[1]) ** 2
-        return float(r)
+    t_sd = st.t_main_peak - MAIN_RISE
+    t_ep = t_sd - st.t_line_stretch
+    v0 = float(np.interp(t_sd, good.t, v))
+    slope = abs(float(np.interp(t_sd, good.t, smoothed_derivative(good.t, v, 0.3))))
+    s_acc = float(np.interp(t_sd, good.t, np.where(np.isfinite(good.s_acc), good.s_acc, 0.3)))
+    v0_sig = math.sqrt((MAIN_RISE_SIGMA * slope) ** 2 + (0.1 * slope) ** 2 + s_acc**2)
+    w, rho = fixed.weight, fixed.density
 
-    best, best_c, best_s = fit0, chi2(fit0), model_in.sigma0
-    for s0 in SIGMA0_PROFILE + cda:
-        if s0 >= model_in.sigma_f:
-            continue
-        try:
-            f = fit_opening(
-                good.t, v, op, replace(model_in, sigma0=float(s0)), s_acc=good.s_acc, imu=imu,
-                k=k, priors=priors, imu_exclude=excl, speed_end=s_end,
-            )  # fmt: skip
-        except ModelError:
-            continue
-        c = chi2(f)
-        if c < best_c:
-            best, best_c, best_s = f, c, float(s0)
-    return best, best_s
+    def miss(s0):
+        return v0_from_early_pressurization(st.v_ff, t_ep, s0, w, rho) - v0
+
+    lo, hi = 0.05, 0.95 * model_in.sigma_f
+    if not (miss(lo) > 0.0 > miss(hi)):
+        return None
+    s0 = float(brentq(miss, lo, hi, xtol=1e-6))
+    sel = (imu.t >= t_sd - 0.5) & (imu.t <= t_sd)
+    s_sd = s0
+    if np.count_nonzero(sel) >= 3:
+        vi = np.interp(imu.t[sel], good.t, v)
+        s_sd = float(np.median(2.0 * w * imu.specific_force_g[sel] / (rho * vi**2)))
+        if not (0.0 < s_sd < model_in.sigma_f):
+            s_sd = s0
+    return dict(
+        sigma0=s0,
+        sigma_sd=s_sd,
+        t_sd=t_sd,
+        t_ep=t_ep,
+        v0=(v0, max(v0_sig, 0.3)),
+        source="main_rise",
+    )
 
 
 def _imu_period(t: np.ndarray) -> float:

@@ -174,8 +174,12 @@ def _ep_speed(t, v_ff, v_t, g):
 
 
 @njit(cache=True)
-def _two_stage(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, out_v, out_s, info):
+def _two_stage(
+    tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd, out_v, out_s, info
+):
     """One model history at the sorted times ``tq - t_ls``; returns a status code.
+
+    Early pressurization is at ``sigma0``; slider descent starts at rest from ``sigma_sd``.
 
     ``info`` receives (v0, t_f, v_f, steps): the speed at the start of slider descent, its
     duration [s], the speed at its end [m/s] and the number of Taylor steps.
@@ -184,7 +188,8 @@ def _two_stage(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, out_
     g = weight / mass
     c = rho / (2.0 * mass)
     if not (
-        v_ff > 0.0 and t_ep >= 0.0 and k >= 0.0 and sigma0 > 0.0 and sigma_f > sigma0
+        v_ff > 0.0 and t_ep >= 0.0 and k >= 0.0 and sigma0 > 0.0 and sigma_sd > 0.0
+        and sigma_f > sigma_sd
         and weight > 0.0 and mass > 0.0 and rho > 0.0 and math.isfinite(t_ls + t_ep + k + v_ff)
     ):  # fmt: skip
         return STATUS_INVALID
@@ -203,7 +208,7 @@ def _two_stage(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, out_
     cd = np.empty(ORDER + 1)
     w = np.empty(ORDER)
     p = np.empty(ORDER)
-    v, sg, ds = v0, sigma0, 0.0
+    v, sg, ds = v0, sigma_sd, 0.0
     tau = 0.0
     t_sd = t_ls + t_ep  # start of slider descent on the query clock
     done = False
@@ -271,16 +276,17 @@ def _two_stage(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, out_
 
 @njit(cache=True)
 def _two_stage_many(
-    tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, out_v, out_s, info, status
-):
+    tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd, out_v, out_s, info,
+    status,
+):  # fmt: skip
     for j in range(t_ls.size):
         status[j] = _two_stage(
-            tq, t_ls[j], t_ep[j], k[j], v_ff, weight, mass, rho, sigma0, sigma_f, out_v[j],
-            out_s[j], info[j],
+            tq, t_ls[j], t_ep[j], k[j], v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd,
+            out_v[j], out_s[j], info[j],
         )  # fmt: skip
 
 
-def two_stage_many(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f):
+def two_stage_many(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd=None):
     """The two-stage model at the sorted times ``tq`` for each parameter set.
 
     Parameters
@@ -290,6 +296,8 @@ def two_stage_many(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f):
         early-pressurization time [s] and K [-].
     v_ff, weight, mass, rho, sigma0, sigma_f : float  Speed at line stretch [m/s], W [N],
         m [kg], density [kg/m^3], Sigma0 and Sigma_f [m^2].
+    sigma_sd : float, optional  Drag area at the start of slider descent [m^2] (default
+        Sigma0: the paper's IPM; a measured plateau's drag area at its end otherwise).
 
     Returns
     -------
@@ -308,6 +316,7 @@ def two_stage_many(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f):
     status = np.empty(n, dtype=np.int8)
     _two_stage_many(
         tq, t_ls, t_ep, k, float(v_ff), float(weight), float(mass), float(rho), float(sigma0),
-        float(sigma_f), out_v, out_s, info, status,
+        float(sigma_f), float(sigma0 if sigma_sd is None else sigma_sd), out_v, out_s, info,
+        status,
     )  # fmt: skip
     return out_v, out_s, info, status

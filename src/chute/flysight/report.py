@@ -254,8 +254,13 @@ class FlysightReport:
             "stages_used": j.stages_used,
             "fit_held_to": list(j.fit.held_to),
             "sigma0_model_m2": j.fit.canopy.sigma0,
-            "sigma0_source": "measured (early-pressurization plateau)"
-            if j.stages_used
+            "sigma_sd_model_m2": j.fit.canopy.sigma_sd
+            if j.fit.canopy.sigma_sd is not None
+            else j.fit.canopy.sigma0,
+            "sigma0_source": "measured (early-pressurization stage)"
+            if j.fit.canopy.sigma_sd is not None and j.stages_used
+            else "the reference jump's (prediction)"
+            if j.model_drag_areas is not None
             else "given (inputs) + the jumper's drag area",
             "plausible": pl.plausible,
             "plausibility": pl.to_dict(),
@@ -401,6 +406,7 @@ def analyse_flysight(
     density_si: float | None = None,
     fit_imu: bool = True,
     auto_sensor: bool = True,
+    model_drag_areas: tuple[float, float] | None = None,
     **options: Any,
 ) -> FlysightReport:
     """Analyse one FlySight jump: read, detect, fit the IPM, compare the peaks.
@@ -413,6 +419,8 @@ def analyse_flysight(
     density_si : float, optional  Air density to use [kg/m^3] (prediction mode), over the
         ``density``/``altitude`` options.
     fit_imu : bool  Fit the IMU |f| with the GNSS speed (default True).
+    model_drag_areas : (float, float), optional  The model's Sigma0 and drag area at the start of
+        slider descent, the jumper's included [m^2] (prediction mode: the reference jump's).
     auto_sensor : bool  Without ``sensor``, use the SENSOR.CSV beside a ``TRACK.CSV`` (a note
         says so), as folder mode does.
     **options : str  The ``chute flysight`` options with underscores, as strings with units
@@ -468,6 +476,7 @@ def analyse_flysight(
     j = analyse_jump(
         tr, fixed, imu, speed=speed, k=kk, half_width=hw, opening=op, fit_imu=fit_imu,
         sequence=sequence, compare_models=cmp, canopy_label=label,
+        model_drag_areas=model_drag_areas,
         compare_sequence=_sequence_base(fixed, options) if cmp == "all" else None,
     )  # fmt: skip
     clock.append(_stage_clock())

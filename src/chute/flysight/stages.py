@@ -65,11 +65,17 @@ SPIKE_WINDOW = 0.35
 MIN_PLATEAU = 0.4
 #: The main peak stands clear of the plateau by at least this [g].
 MIN_PEAK_EXCESS = 0.3
+#: The breakpoint fit (plateau, then the main rise) uses this long before the rise's top [s].
+HINGE_WINDOW = 1.2
 #: The receiver's lag of the GNSS velocity, an uncertainty of v0 [s].
 GNSS_LAG = 0.1
 M2_PER_FT2 = 0.09290304
 #: Relative uncertainty of the free-fall drag area as the jumper's drag under the canopy [-].
 PAYLOAD_CDA_REL = 0.15
+
+
+#: The end of the plateau over which the drag area at the start of slider descent is read [s].
+SD_END_WINDOW = 0.5
 
 
 def _r(x: float | None, nd: int = 4) -> float | None:
@@ -95,6 +101,10 @@ class OpeningStages:
     sigma0_total, sigma0_total_sigma : float or None  Whole system's drag area over the
         plateau, 2 W |f| / (rho v^2), median, and its uncertainty [m^2].
     sigma0, sigma0_sigma : float or None  The canopy's: the same minus the jumper's [m^2].
+    sigma_sd_total, sigma_sd_total_sigma : float or None  Whole system's drag area at the end of
+        the plateau (its last :data:`SD_END_WINDOW` s), where slider descent starts [m^2]: the
+        paper's Sigma0 "just before slider descent". It exceeds ``sigma0_total`` when the drag
+        area grows over the plateau (|f| held while the speed falls).
     payload_drag_area, payload_drag_area_sigma : float  The jumper's, from free fall [m^2].
     t_slider_descent, t_slider_descent_sigma : float or None  Start of slider descent [s].
     v0, v0_sigma : float or None  GNSS 3-D speed at t_slider_descent [m/s].
@@ -131,6 +141,8 @@ class OpeningStages:
     sigma0_total_sigma: float | None
     sigma0: float | None
     sigma0_sigma: float | None
+    sigma_sd_total: float | None
+    sigma_sd_total_sigma: float | None
     payload_drag_area: float
     payload_drag_area_sigma: float
     t_slider_descent: float | None
@@ -226,6 +238,9 @@ class OpeningStages:
             "sigma0_sigma_m2": _r(self.sigma0_sigma),
             "sigma0_ft2": ft2(self.sigma0),
             "sigma0_sigma_ft2": ft2(self.sigma0_sigma),
+            "sigma_sd_total_m2": _r(self.sigma_sd_total),
+            "sigma_sd_total_sigma_m2": _r(self.sigma_sd_total_sigma),
+            "sigma_sd_total_ft2": ft2(self.sigma_sd_total),
             "payload_drag_area_m2": _r(self.payload_drag_area),
             "payload_drag_area_sigma_m2": _r(self.payload_drag_area_sigma),
             "slider_descent_s": rel(self.t_slider_descent),
@@ -334,8 +349,9 @@ def _no_plateau() -> dict:
     return dict(
         plateau_found=False, plateau_start=None, plateau_end=None, plateau_level_g=None,
         plateau_level_sigma_g=None, plateau_scatter_g=None, sigma0_total=None,
-        sigma0_total_sigma=None, sigma0=None, sigma0_sigma=None, t_slider_descent=None,
-        t_slider_descent_sigma=None, v0=None, v0_sigma=None, dv_dt_plateau=None,
+        sigma0_total_sigma=None, sigma0=None, sigma0_sigma=None, sigma_sd_total=None,
+        sigma_sd_total_sigma=None, t_slider_descent=None, t_slider_descent_sigma=None, v0=None,
+        v0_sigma=None, dv_dt_plateau=None,
     )  # fmt: skip
 
 
@@ -434,7 +450,9 @@ def _plateau_values(
         plateau_found=True, plateau_start=plat["start"], plateau_end=t_sd,
         plateau_level_g=plat["level"], plateau_level_sigma_g=plat["level_sigma"],
         plateau_scatter_g=plat["scatter"], sigma0_total=s0, sigma0_total_sigma=s0_sig,
-        sigma0=s0 - cda, sigma0_sigma=math.hypot(s0_sig, cda_sig), t_slider_descent=t_sd,
+        sigma0=s0 - cda, sigma0_sigma=math.hypot(s0_sig, cda_sig),
+        sigma_sd_total=plat["sigma_sd_total"], sigma_sd_total_sigma=plat["sigma_sd_total_sigma"],
+        t_slider_descent=t_sd,
         t_slider_descent_sigma=t_sd_sig, v0=v0, v0_sigma=v0_sig, dv_dt_plateau=dv_pl,
     )  # fmt: skip
 
@@ -488,11 +506,15 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
         lv = float(np.median(fr[tr <= t_sd])) if np.any(tr <= t_sd) else float(fr[0])
         top = lv + 0.7 * (pk_s - lv)
         f3 = moving_mean(tr, fr, 0.1)
-        up = np.flatnonzero(f3 >= top)
-        end = tr[up[0]] if up.size else t_pk
-        use = tr <= max(end, start + MIN_PLATEAU)
+        # the rise's top: the last upward crossing of ``top`` before the peak (an earlier one
+        # is the spike's tail or a swing, not the main rise)
+        below = np.flatnonzero((f3 < top) & (tr < t_pk))
+        end = tr[min(below[-1] + 1, tr.size - 1)] if below.size else t_pk
+        # the hinge sees the last HINGE_WINDOW s before the rise's top only: earlier, the
+        # recovery from the mid-opening dip would pass for the start of the rise
+        use = (tr <= max(end, start + MIN_PLATEAU)) & (tr >= end - HINGE_WINDOW)
         tt, ff = tr[use], fr[use]
-        g_try = np.arange(start, tt[-1] - 0.05, 0.01)
+        g_try = np.arange(max(start, end - HINGE_WINDOW), tt[-1] - 0.05, 0.01) if tt.size else tt
         if tt.size < 6 or g_try.size < 3:
             break
         grid, n_fit = g_try, tt.size
@@ -513,9 +535,12 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
         )
         return None
     med = float(np.median(fr[pl]))
-    if pk_s - med < max(MIN_PEAK_EXCESS, 2.0 * scatter):
+    # the main peak is narrow (0.2-0.6 s): its height over the plateau on the 0.1 s mean
+    near = np.abs(tr - t_pk) <= 0.15
+    pk_c = max(pk_s, float(np.max(moving_mean(tr, fr, 0.1)[near]))) if np.any(near) else pk_s
+    if pk_c - med < max(MIN_PEAK_EXCESS, 2.0 * scatter):
         notes.append(
-            f"no plateau: the main peak ({pk_s:.2f} g smoothed) does not stand clear of the "
+            f"no plateau: the main peak ({pk_c:.2f} g, 0.1 s mean) does not stand clear of the "
             f"|f| before it ({med:.2f} g, scatter {scatter:.2f} g)"
         )
         return None
@@ -536,9 +561,19 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
     s_tot = float(np.median(sig_i))
     s_sig = 1.2533 * _mad(sig_i) / math.sqrt(n_eff)
     s_sig = math.hypot(s_sig, s_tot * 2.0 * 0.3 / float(np.median(vp)))
+    end = tr[pl] >= t_sd - SD_END_WINDOW
+    if np.count_nonzero(end) < 3:
+        end = np.arange(n_pl) >= n_pl - 3
+    s_end = float(np.median(sig_i[end]))
+    n_end = max(np.count_nonzero(end) / 2.0, 1.0)
+    s_end_sig = math.hypot(
+        1.2533 * _mad(sig_i[end]) / math.sqrt(n_end),
+        s_end * 2.0 * 0.3 / float(np.median(vp[end])),
+    )
     return dict(
         start=start, t_sd=t_sd, t_sd_sigma=t_sd_sig, level=med, level_sigma=lev_sig,
-        scatter=scatter, sigma_total=s_tot, sigma_total_sigma=s_sig,
+        scatter=scatter, sigma_total=s_tot, sigma_total_sigma=s_sig, sigma_sd_total=s_end,
+        sigma_sd_total_sigma=s_end_sig,
     )  # fmt: skip
 
 
