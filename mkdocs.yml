@@ -27,10 +27,12 @@ plugins:
       handlers:
         python:
           paths: [src]
-          # docstring items written "name : type  description" on one line (scripts/griffe_docstrings.py)
-          extensions:
-            - scripts/griffe_docstrings.py:SplitItemLines
           options:
+            # docstring items written "name : type  description" on one line, and the chute.api
+            # signatures as help() shows them (scripts/griffe_docstrings.py)
+            extensions:
+              - scripts/griffe_docstrings.py:SplitItemLines
+              - scripts/griffe_docstrings.py:RuntimeSignatures
             docstring_style: numpy
             members_order: source
             show_source: false

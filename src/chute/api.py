@@ -41,17 +41,31 @@ F = TypeVar("F", bound=Callable[..., Any])
 COMMANDS: dict[str, str] = {}
 
 
-def command(name: str | None = None) -> Callable[[F], F]:
+def command(
+    name: str | None = None,
+    *,
+    shared: dict[str | None, tuple[str, ...]] | None = None,
+    config: bool = False,
+) -> Callable[[F], F]:
     """Register a function of this module as the library twin of ``chute NAME``.
 
     The wrapper refuses positional arguments and unknown keywords with an :class:`InputError`
     naming the keyword (not Python's ``TypeError``), so that a typo in a notebook reads like a
     typo on the command line.
+
+    ``shared`` declares the keyword groups that several commands take (the scenario's
+    :data:`SCENARIO_KEYWORDS`, the whole-opening model's :data:`SEQUENCE_KEYWORDS`): own keyword
+    -> the group that follows it in the signature (``None``: the group comes first). The function
+    takes them as ``**scenario`` (only those given, not None); its published signature
+    (``help()``, :func:`inspect.signature`, :func:`defaults`) names each, default None.
+    ``config`` lets a TOML file (the keyword ``config``) give the keywords a call leaves out
+    (:func:`chute.studies.dispersion.inputs.config_keywords`); the keywords given win.
     """
 
     def wrap(func: F) -> F:
-        sig = inspect.signature(func)
+        sig = _signature(func, shared or {})
         allowed = [p for p in sig.parameters if not p.startswith("_")]
+        grouped = {n for group in (shared or {}).values() for n in group}
 
         @functools.wraps(func)
         def checked(*args: Any, **kwargs: Any) -> Any:
@@ -67,17 +81,61 @@ def command(name: str | None = None) -> Callable[[F], F]:
                         key,
                         f"unknown input of chute.api.{func.__name__}; expected one of {allowed}",
                     )
-            return func(**kwargs)
+            if config:
+                kwargs = _with_config(kwargs, sig.parameters)
+            return func(**{k: v for k, v in kwargs.items() if v is not None or k not in grouped})
 
+        # the published signature, on the function too (what tools that unwrap it show)
+        func.__signature__ = checked.__signature__ = sig  # type: ignore[attr-defined]
         COMMANDS[name or func.__name__.replace("_", "-")] = func.__name__
         return checked  # type: ignore[return-value]
 
     return wrap
 
 
+def _signature(func: Callable[..., Any], shared: dict[str | None, tuple[str, ...]]):
+    """``func``'s signature with its ``**`` keywords replaced by the ``shared`` groups, each
+    after the keyword it is keyed by (see :func:`command`)."""
+    sig = inspect.signature(func)
+
+    def group(after: str | None) -> list[inspect.Parameter]:
+        kind = inspect.Parameter.KEYWORD_ONLY
+        return [
+            inspect.Parameter(n, kind, default=None, annotation=_ANNOTATIONS.get(n, "Any"))
+            for n in shared.get(after, ())
+        ]
+
+    params = group(None)
+    for p in sig.parameters.values():
+        if p.kind is not inspect.Parameter.VAR_KEYWORD:
+            params += [p, *group(p.name)]
+    return sig.replace(parameters=params)
+
+
+#: annotations of the shared keywords that are not ``Any``
+_ANNOTATIONS = {"rigid_lines": "bool | None"}
+
+
+def _with_config(kwargs: dict[str, Any], names) -> dict[str, Any]:
+    """The keywords of a call with those that the TOML file ``config`` gives (and the call
+    leaves out, or gives as None) added (see :func:`chute.studies.dispersion.inputs.load_config`)."""
+    path = kwargs.get("config")
+    if path is None:
+        return kwargs
+    if kwargs.get("_allow_files") is False:
+        raise InputError("config", "this server reads no files named in a request")
+    from chute.studies.dispersion.inputs import config_keywords
+
+    from_file = config_keywords(path, SCENARIO_KEYWORDS)
+    return {
+        **{k: v for k, v in from_file.items() if k in names},
+        **{k: v for k, v in kwargs.items() if v is not None},
+    }
+
+
 def defaults(func: Callable[..., Any]) -> dict[str, Any]:
     """The default of every keyword of a ``chute.api`` function (what ``--help`` shows)."""
-    sig = inspect.signature(inspect.unwrap(func))
+    sig = inspect.signature(func)
     return {n: p.default for n, p in sig.parameters.items() if p.default is not inspect._empty}
 
 
@@ -127,48 +185,33 @@ SEQUENCE_KEYWORDS: tuple[str, ...] = (
 )
 
 
+#: scenario keywords of ``size_scaling`` (v0 comes from Eq. 8)
+SIZE_SCALING_KEYWORDS: tuple[str, ...] = tuple(n for n in SCENARIO_KEYWORDS if n != "v0")
+
+#: scenario keywords of ``synth`` (the scenario but v0 and dsigma0)
+RISER_SCENARIO_KEYWORDS: tuple[str, ...] = tuple(
+    n for n in SCENARIO_KEYWORDS if n not in ("v0", "dsigma0")
+)
+
+#: scenario keywords of ``fit`` (those of ``synth`` but t_ep, which is measured)
+FIT_SCENARIO_KEYWORDS: tuple[str, ...] = tuple(n for n in RISER_SCENARIO_KEYWORDS if n != "t_ep")
+
+#: keywords of the whole-opening model that ``fit`` takes with ``model="sequence"``
+FIT_SEQUENCE_KEYWORDS: tuple[str, ...] = tuple(
+    n for n in SEQUENCE_KEYWORDS if n != "line_frequency"
+)
+
+
 def _given(values: dict[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
     """The keywords among ``names`` that were given (not None)."""
     return {n: values[n] for n in names if values.get(n) is not None}
 
 
-@command()
+@command(shared={"model": SCENARIO_KEYWORDS + SEQUENCE_KEYWORDS})
 def simulate(
     *,
     model: str = "ipm",
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v0: Any = None,
-    v_ff: Any = None,
-    t_ep: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    dsigma0: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
-    canopy_mass: Any = None,
-    line_frequency: Any = None,
-    line_ea: Any = None,
-    line_damping: Any = None,
-    path_angle: Any = None,
-    glide_ratio: Any = None,
-    snatch_speed: Any = None,
-    line_length: Any = None,
-    apparent_mass_coeff: Any = None,
-    payload_drag_area: Any = None,
-    glide_sink: Any = None,
-    glide_tau: Any = None,
-    glide_duration: Any = None,
-    fill_time: Any = None,
-    rigid_lines: bool | None = None,
+    **given: Any,
 ):
     """Solve one opening: ``chute simulate``.
 
@@ -194,9 +237,8 @@ def simulate(
     chute.simulation.Simulation (``model="ipm"``) or chute.opening_scenario.OpeningSimulation
     (``model="sequence"``); both have ``to_dict()``, ``to_frame()`` and ``plot(ax=...)``.
     """
-    values = locals()
-    scenario = _given(values, SCENARIO_KEYWORDS)
-    sequence = _given(values, SEQUENCE_KEYWORDS)
+    scenario = _given(given, SCENARIO_KEYWORDS)
+    sequence = _given(given, SEQUENCE_KEYWORDS)
     if model not in ("ipm", "sequence"):
         raise InputError("model", f"must be 'ipm' or 'sequence', got {model!r}")
     if model == "sequence":
@@ -266,27 +308,9 @@ def canopies():
 # --------------------------------------------------------------------------------------------
 
 
-@command()
+@command(shared={None: SCENARIO_KEYWORDS})
 def compare(
     *,
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v0: Any = None,
-    v_ff: Any = None,
-    t_ep: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    dsigma0: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
     n_fill: Any = None,
     j: Any = None,
     c_x: Any = None,
@@ -299,6 +323,7 @@ def compare(
     flysight: Any = None,
     sensor: Any = None,
     payload_mass: Any = None,
+    **scenario: Any,
 ):
     """The IPM beside Pflanz, Knacke and the power-law inflation: ``chute compare``.
 
@@ -337,17 +362,10 @@ def compare(
         The four methods, the IPM's equivalent classical constants and the human-factors
         metrics; ``to_dict()``, ``to_frame()`` (one row a method) and ``plot(ax=...)``.
     """
-    values = locals()
+    options = dict(locals())
     from chute.studies.compare import comparison
 
-    return comparison(
-        scenario=_given(values, SCENARIO_KEYWORDS),
-        **{
-            name: values[name]
-            for name in inspect.signature(compare).parameters
-            if name not in SCENARIO_KEYWORDS
-        },
-    )
+    return comparison(scenario=options.pop("scenario"), **options)
 
 
 # --------------------------------------------------------------------------------------------
@@ -355,51 +373,9 @@ def compare(
 # --------------------------------------------------------------------------------------------
 
 
-def _with_config(func: F) -> F:
-    """Let a TOML file (the keyword ``config``) give the keywords a call leaves out (see
-    :func:`chute.studies.dispersion.inputs.load_config`); the keywords given win."""
-
-    @functools.wraps(func)
-    def merged(**kwargs: Any) -> Any:
-        path = kwargs.get("config")
-        if path is not None and kwargs.get("_allow_files") is False:
-            raise InputError("config", "this server reads no files named in a request")
-        if path is not None:
-            from chute.studies.dispersion.inputs import config_keywords
-
-            names = inspect.signature(func).parameters
-            from_file = config_keywords(path, SCENARIO_KEYWORDS)
-            kwargs = {
-                **{k: v for k, v in from_file.items() if k in names},
-                **{k: v for k, v in kwargs.items() if v is not None},
-            }
-        return func(**kwargs)
-
-    return merged  # type: ignore[return-value]
-
-
-@command()
-@_with_config
+@command(shared={None: SCENARIO_KEYWORDS}, config=True)
 def dispersion(
     *,
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v0: Any = None,
-    v_ff: Any = None,
-    t_ep: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    dsigma0: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
     n: int = 10_000,
     seed: int = 0,
     limit: Any = (),
@@ -414,6 +390,7 @@ def dispersion(
     progress: Any = None,
     _allow_files: bool = True,
     _uploads: Any = None,
+    **scenario: Any,
 ):
     """Monte Carlo of a scenario whose inputs may hold distributions: ``chute dispersion``.
 
@@ -455,9 +432,8 @@ def dispersion(
     """
     from chute.studies.dispersion.run import dispersion_study
 
-    values = locals()
     return dispersion_study(
-        _given(values, SCENARIO_KEYWORDS),
+        scenario,
         n=n,
         seed=seed,
         limit=limit,
@@ -474,38 +450,20 @@ def dispersion(
     )
 
 
-@command()
-@_with_config
+@command(shared={"slider_mass_ref": SCENARIO_KEYWORDS}, config=True)
 def design(
     *,
     vary: str,
     range: Any,  # noqa: A002 - the option's name (``--range``)
     target: str,
     slider_mass_ref: Any = None,
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v0: Any = None,
-    v_ff: Any = None,
-    t_ep: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    dsigma0: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
     n: int = 100_000,
     seed: int = 0,
     rank_correlation: Any = None,
     config: str | None = None,
     chunk_size: int = 1 << 20,
     progress: bool | None = None,
+    **scenario: Any,
 ):
     """The value of one design variable at which a target on a_max is just met: ``chute design``.
 
@@ -538,9 +496,8 @@ def design(
     """
     from chute.studies.dispersion.design import design_study
 
-    values = locals()
     return design_study(
-        _given(values, SCENARIO_KEYWORDS),
+        scenario,
         vary=vary,
         range=range,
         target=target,
@@ -697,7 +654,7 @@ def universal(*, r_p: Any, z0: Any, sigma_ratio: Any, check: bool = False):
     return universal_table(r_p, z0, sigma_ratio, check=check)
 
 
-@command("design-map")
+@command("design-map", shared={"z": SCENARIO_KEYWORDS})
 def design_map(
     *,
     x: Any = None,
@@ -706,24 +663,7 @@ def design_map(
     y_range: Any = None,
     n: Any = 100,
     z: str = "a_max",
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v0: Any = None,
-    v_ff: Any = None,
-    t_ep: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    dsigma0: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
+    **scenario: Any,
 ):
     """a_max/g (or t_f) over a grid of two inputs around a design (the web page's design map).
 
@@ -744,32 +684,11 @@ def design_map(
     """
     from chute.studies.design_map import design_map as run
 
-    scenario = _given(locals(), SCENARIO_KEYWORDS)
     return run(x=x, x_range=x_range, y=y, y_range=y_range, n=n, z=z, **scenario)
 
 
-@command("scaling-view")
-def scaling_view(
-    *,
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v0: Any = None,
-    v_ff: Any = None,
-    t_ep: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    dsigma0: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
-):
+@command("scaling-view", shared={None: SCENARIO_KEYWORDS})
+def scaling_view(**scenario: Any):
     """a_max/g vs R_p around a design: Eq. 11 and the exact curve with K varied (the web
     page's scaling view, the paper's Fig. 9 with the design on it).
 
@@ -785,7 +704,7 @@ def scaling_view(
     """
     from chute.studies.design_map import scaling_view as run
 
-    return run(**_given(locals(), SCENARIO_KEYWORDS))
+    return run(**scenario)
 
 
 # --------------------------------------------------------------------------------------------
@@ -793,28 +712,12 @@ def scaling_view(
 # --------------------------------------------------------------------------------------------
 
 
-@command("size-scaling")
+@command("size-scaling", shared={"opening": SIZE_SCALING_KEYWORDS})
 def size_scaling(
     *,
     sigma: Any = "0.89",
     opening: str = "both",
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v_ff: Any = None,
-    t_ep: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    dsigma0: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
+    **scenario: Any,
 ):
     """Size scaling of a_max and t_max (Eqs. 14-20, Fig. 10): ``chute size-scaling``.
 
@@ -838,11 +741,10 @@ def size_scaling(
     """
     from chute.studies.scaling.size import size_scaling_study
 
-    scenario = _given(locals(), SCENARIO_KEYWORDS)
     return size_scaling_study(sigma=sigma, opening=opening, **scenario)
 
 
-@command("k-scaling")
+@command("k-scaling", shared={"no_simulation": SCENARIO_KEYWORDS})
 def k_scaling(
     *,
     a_max_g: Any = None,
@@ -851,24 +753,7 @@ def k_scaling(
     density2: Any = None,
     altitude2: Any = None,
     no_simulation: bool = False,
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v0: Any = None,
-    v_ff: Any = None,
-    t_ep: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    dsigma0: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
+    **scenario: Any,
 ):
     """Predict a_max and t_max at another rho K (Eqs. 21-22): ``chute k-scaling``.
 
@@ -890,7 +775,6 @@ def k_scaling(
     """
     from chute.studies.scaling.k import k_scaling_study
 
-    scenario = _given(locals(), SCENARIO_KEYWORDS)
     return k_scaling_study(
         a_max_g=a_max_g,
         t_max=t_max,
@@ -906,13 +790,8 @@ def k_scaling(
 # fit, synth
 # --------------------------------------------------------------------------------------------
 
-#: scenario keywords of ``synth`` and ``fit`` (the scenario but v0 and dsigma0; ``fit`` refuses t_ep)
-RISER_SCENARIO_KEYWORDS: tuple[str, ...] = tuple(
-    n for n in SCENARIO_KEYWORDS if n not in ("v0", "dsigma0")
-)
 
-
-@command()
+@command(shared={"population": RISER_SCENARIO_KEYWORDS})
 def synth(
     *,
     out: Any = None,
@@ -921,22 +800,6 @@ def synth(
     same_canopy: bool = False,
     kind: str | None = None,
     population: str = "default",
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v_ff: Any = None,
-    t_ep: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
     rate: Any = "1000 Hz",
     noise: Any = "20 N",
     f_n: Any = "6 Hz",
@@ -948,6 +811,7 @@ def synth(
     units: str = "lbf",
     hand_switch: bool = False,
     switch_delay: Any = "0.15 s",
+    **scenario: Any,
 ):
     """Write a synthetic jump with its truth: ``chute synth``.
 
@@ -1004,7 +868,7 @@ def synth(
 
     return synth_record(
         out,
-        scenario=_given(locals(), RISER_SCENARIO_KEYWORDS),
+        scenario=scenario,
         rate=rate,
         noise=noise,
         f_n=f_n,
@@ -1019,33 +883,12 @@ def synth(
     )
 
 
-#: keywords of the whole-opening model that ``fit`` takes with ``model="sequence"``
-FIT_SEQUENCE_KEYWORDS: tuple[str, ...] = tuple(
-    n for n in SEQUENCE_KEYWORDS if n != "line_frequency"
-)
-
-
-@command()
+@command(shared={"model": FIT_SCENARIO_KEYWORDS, "fit_fill_time": FIT_SEQUENCE_KEYWORDS})
 def fit(
     *,
     reference: Any,
     predict: Any = (),
     model: str = "ipm",
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    v_ff: Any = None,
-    k: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    area: Any = None,
-    cd_final: Any = None,
-    slider_area: Any = None,
-    sigma0_factor: Any = None,
-    gravity: Any = None,
     payload_mass: Any = None,
     fit_sigma0: bool = False,
     fit_t_ep: bool = True,
@@ -1053,20 +896,7 @@ def fit(
     line_frequency: Any = "auto",
     fit_line_frequency: bool = False,
     fit_fill_time: bool = False,
-    canopy_mass: Any = None,
-    line_ea: Any = None,
-    line_damping: Any = None,
-    path_angle: Any = None,
-    glide_ratio: Any = None,
-    snatch_speed: Any = None,
-    line_length: Any = None,
-    apparent_mass_coeff: Any = None,
-    payload_drag_area: Any = None,
-    glide_sink: Any = None,
-    glide_tau: Any = None,
-    glide_duration: Any = None,
-    fill_time: Any = None,
-    rigid_lines: bool | None = None,
+    **given: Any,
 ):
     """Fit K on a reference riser-load jump, predict other jumps by their v0: ``chute fit``.
 
@@ -1118,9 +948,9 @@ def fit(
     if isinstance(predict, str) or not hasattr(predict, "__iter__"):
         predict = [predict]
     predict = list(predict)
-    scenario = _given(values, RISER_SCENARIO_KEYWORDS)
-    sequence = _given(values, FIT_SEQUENCE_KEYWORDS)
-    if rigid_lines is False:
+    scenario = _given(given, FIT_SCENARIO_KEYWORDS)
+    sequence = _given(given, FIT_SEQUENCE_KEYWORDS)
+    if given.get("rigid_lines") is False:
         sequence.pop("rigid_lines", None)
     from chute.riser.fit import fit_jumps, fit_whole_opening
 
@@ -1136,7 +966,7 @@ def fit(
             line_frequency=line_frequency,
             **common,
         )
-    scenario.pop("k", None)
+    k = scenario.pop("k", None)
     return fit_jumps(
         reference,
         predict,
