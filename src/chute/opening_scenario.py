@@ -287,16 +287,10 @@ _PARAM_FIELD = {
 
 
 def _parameters(inputs, m_p, m_c, k_l, c_a, g, val) -> OpeningParameters:
-    ip = inputs.params
     return OpeningParameters(
         m_p=m_p,
         m_c=m_c,
-        density=ip.density,
-        v_ff=inputs.v_ff,
-        t_ep=inputs.t_ep,
-        k=ip.k,
-        sigma0=ip.sigma0,
-        sigma_f=ip.sigma_f,
+        **inputs.values("density", "v_ff", "t_ep", "k", "sigma0", "sigma_f"),
         path_angle=val["path_angle"],
         snatch_dv=val["snatch_speed"],
         line_length=val["line_length"],

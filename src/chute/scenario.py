@@ -78,6 +78,16 @@ class ResolvedInputs:
     reference: str = ""
     sigma: float | None = None
 
+    def values(self, *names: str) -> dict[str, Any]:
+        """The SI values ``names`` by name, each from this record or, where it has no such
+        field (``weight``, ``density``, ``k``, ...), from :attr:`params`: the keywords of the
+        records built from a scenario (``Configuration(**inputs.values("weight", ...))``)."""
+        return {n: getattr(self if n in _OWN_FIELDS else self.params, n) for n in names}
+
+
+#: the fields of ResolvedInputs itself (the others are the IPMParameters')
+_OWN_FIELDS = frozenset(ResolvedInputs.__dataclass_fields__)
+
 
 @dataclass(frozen=True)
 class SizeScaling:

@@ -354,15 +354,8 @@ def fit_jumps(
     inp = resolve_inputs(**scenario)
     if inp.v_ff is None:
         raise InputError("v_ff", "fit needs the free-fall speed v_ff for Eq. 8")
-    p = inp.params
-    cfg = Configuration(
-        weight=p.weight,
-        density=p.density,
-        v_ff=inp.v_ff,
-        sigma0=p.sigma0,
-        sigma_f=p.sigma_f,
-        mass=p.mass,
-        payload_mass=parse_mass(payload_mass, "payload_mass") if payload_mass else None,
+    cfg = Configuration.from_inputs(
+        inp, parse_mass(payload_mass, "payload_mass") if payload_mass else None
     )
     line = parse_line_frequency(line_frequency)
     start = {"k0": parse_dimensionless(k, "k")} if k is not None else {}

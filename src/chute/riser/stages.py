@@ -51,6 +51,13 @@ class RiserMasses:
     """Masses of a configuration with ``weight`` [N], ``mass`` [kg] or None and ``payload_mass``
     [kg] or None (a mixin for the frozen dataclasses of the synthetic jump and the fit)."""
 
+    @classmethod
+    def from_inputs(cls, inputs, payload_mass: float | None = None, **more):
+        """The record of a resolved scenario (:class:`chute.scenario.ResolvedInputs`): W, rho,
+        v_ff, Sigma0, Sigma_f and the mass from it, ``payload_mass`` [kg] and ``more`` as given."""
+        fixed = inputs.values("weight", "density", "v_ff", "sigma0", "sigma_f", "mass")
+        return cls(**fixed, payload_mass=payload_mass, **more)
+
     @property
     def total_mass(self) -> float:
         """Total mass m [kg]: ``mass`` if given, else W / G0."""

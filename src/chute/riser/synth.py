@@ -406,25 +406,26 @@ def synth_record(
     out: str | os.PathLike,
     *,
     scenario: dict,
-    rate: object = "1000 Hz",
-    noise: object = "20 N",
-    f_n: object = "6 Hz",
-    zeta: object = "0.15",
-    fluctuation: object = "0.02",
-    snatch: object = None,
-    payload_mass: object = None,
-    seed: int = 0,
-    units: str = "lbf",
-    hand_switch: bool = False,
-    switch_delay: object = "0.15 s",
+    rate: object,
+    noise: object,
+    f_n: object,
+    zeta: object,
+    fluctuation: object,
+    snatch: object,
+    payload_mass: object,
+    seed: int,
+    units: str,
+    hand_switch: bool,
+    switch_delay: object,
 ) -> SynthResult:
     """Generate one synthetic riser-load jump and write ``out`` and its truth JSON.
 
     ``scenario``: keywords of :func:`chute.scenario.resolve_inputs` (quantities with units;
     ``v_ff`` and ``t_ep`` give v0 by Eq. 8). The other inputs are quantities with units (``rate``
     [Hz], ``noise`` and ``snatch`` forces, ``f_n`` [Hz], ``switch_delay`` [s], ``payload_mass``)
-    or numbers (``zeta``, ``fluctuation``), as :class:`SynthConfig` documents. Errors name these
-    keywords (``fluctuation``, not ``drag_fluctuation``).
+    or numbers (``zeta``, ``fluctuation``), as :class:`SynthConfig` documents; their defaults are
+    those of :func:`chute.api.synth`. Errors name these keywords (``fluctuation``, not
+    ``drag_fluctuation``).
     """
     from chute.io.atomic import check_output
     from chute.scenario import resolve_inputs
@@ -434,20 +435,13 @@ def synth_record(
     if units not in ("lbf", "N"):
         raise InputError("units", f"must be 'N' or 'lbf', got {units!r}")
     inp = resolve_inputs(**scenario)
-    p = inp.params
     if inp.v_ff is None or inp.t_ep is None:
         raise InputError("v_ff", "synth needs v_ff and t_ep (it computes v0 by Eq. 8)")
     try:
-        cfg = SynthConfig(
-            weight=p.weight,
-            density=p.density,
-            v_ff=inp.v_ff,
-            sigma0=p.sigma0,
-            sigma_f=p.sigma_f,
-            mass=p.mass,
-            payload_mass=parse_mass(payload_mass, "payload_mass") if payload_mass else None,
-            t_ep=inp.t_ep,
-            k=p.k,
+        cfg = SynthConfig.from_inputs(
+            inp,
+            parse_mass(payload_mass, "payload_mass") if payload_mass else None,
+            **inp.values("t_ep", "k"),
             rate=parse_quantity(rate, "rate", "frequency"),
             noise=parse_weight(noise, "noise"),
             f_n=parse_quantity(f_n, "f_n", "frequency"),

@@ -89,7 +89,7 @@ def riser_opening(
     p = inputs.params
     if inputs.v_ff is None:
         raise InputError("v_ff", "a riser record needs the free-fall speed v_ff (altitude loss)")
-    cfg = Configuration(p.weight, p.density, inputs.v_ff, p.sigma0, p.sigma_f, p.mass, payload_mass)
+    cfg = Configuration.from_inputs(inputs, payload_mass)
     rec = read_riser_csv(path, field="riser")
     st = detect_stages(
         rec.t, rec.force, rec.switch, payload_mass=cfg.m_p, g=cfg.g, field_name="riser"

@@ -122,15 +122,7 @@ def resolve_nominal(fixed: dict[str, Any]) -> Nominal:
             fixed["temperature_offset"], "temperature_offset", "temperature_difference"
         )
     return Nominal(
-        weight=p.weight,
-        mass=p.mass,
-        density=p.density,
-        v0=p.v0,
-        v_ff=r.v_ff,
-        t_ep=r.t_ep,
-        k=p.k,
-        sigma0=p.sigma0,
-        sigma_f=p.sigma_f,
+        **r.values("weight", "mass", "density", "v0", "v_ff", "t_ep", "k", "sigma0", "sigma_f"),
         altitude=r.altitude,
         temperature_offset=d_t,
         weight_given=fixed.get("weight") is not None or fixed.get("mass") is None,
