@@ -7,23 +7,22 @@ import argparse
 from chute.cli.common import print_json
 from chute.units import from_si
 
-
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the canopies subcommand."""
-    c = sub.add_parser(
-        "canopies",
-        help="list the canopy catalog (the paper's Table 1)",
-        description="List the canopy catalog: the paper's Table 1 with Sigma0, Sigma_f, K and "
-        "t_ep, and beside each canopy the a_max of its reference deployment (the paper's: W 205 "
-        "lbf, rho 0.00211 slug/ft^3, v_ff 176 ft/s) and the a_max the size laws predict by "
-        "resizing the Sabre 150 to its area (Sigma0 x sigma^2, K x sigma^3, t_ep x sigma), with "
-        "the reason for any difference. Resize any of them with --canopy NAME --area Q.",
-    )
-    c.add_argument("--json", action="store_true", help="print the catalog as JSON (SI units)")
-    c.set_defaults(func=run_canopies)
+HELP = "list the canopy catalog (the paper's Table 1)"
+DESCRIPTION = (
+    "List the canopy catalog: the paper's Table 1 with Sigma0, Sigma_f, K and "
+    "t_ep, and beside each canopy the a_max of its reference deployment (the paper's: W 205 "
+    "lbf, rho 0.00211 slug/ft^3, v_ff 176 ft/s) and the a_max the size laws predict by "
+    "resizing the Sabre 150 to its area (Sigma0 x sigma^2, K x sigma^3, t_ep x sigma), with "
+    "the reason for any difference. Resize any of them with --canopy NAME --area Q."
+)
 
 
-def run_canopies(args: argparse.Namespace) -> int:
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute canopies``."""
+    p.add_argument("--json", action="store_true", help="print the catalog as JSON (SI units)")
+
+
+def run(args: argparse.Namespace) -> int:
     """Run ``chute canopies``."""
     from chute import api
 

@@ -13,23 +13,23 @@ from chute.cli.common import (
     print_warnings,
 )
 
+HELP = "IPM vs Pflanz, Knacke and power-law inflation; human-factors metrics"
+DESCRIPTION = (
+    "Solve one scenario (the options of 'chute simulate') with the IPM and the "
+    "classical methods (Pflanz's X1, Knacke's C_x X1, the power-law drag-area growth with "
+    "gravity), print a table, the IPM's equivalent n_fill, C_x and j, and the human-factors "
+    "metrics (peak g, time above 3/5 g, onset rate, DRI, opening time, altitude loss). "
+    "Sources and assumptions: docs/methods.md."
+)
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the compare subcommand."""
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute compare``."""
     from chute import api
 
     def default(name: str):
         return api_default(api.compare, name)
 
-    p = sub.add_parser(
-        "compare",
-        help="IPM vs Pflanz, Knacke and power-law inflation; human-factors metrics",
-        description="Solve one scenario (the options of 'chute simulate') with the IPM and the "
-        "classical methods (Pflanz's X1, Knacke's C_x X1, the power-law drag-area growth with "
-        "gravity), print a table, the IPM's equivalent n_fill, C_x and j, and the human-factors "
-        "metrics (peak g, time above 3/5 g, onset rate, DRI, opening time, altitude loss). "
-        "Sources and assumptions: docs/methods.md.",
-    )
     add_scenario_options(p)
     c = p.add_argument_group("classical methods")
     c.add_argument("--n-fill", metavar="X", help="canopy fill constant n (t_f = n D_0 / v_s)")
@@ -63,7 +63,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     m.add_argument("--payload-mass", metavar="Q", help="mass on the risers with --riser")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.add_argument("--plot", metavar="FILE", help="write a PNG of a(t) overlaid")
-    p.set_defaults(func=run_compare)
 
 
 def table_lines(c) -> list[str]:
@@ -116,7 +115,7 @@ def table_lines(c) -> list[str]:
     return lines
 
 
-def run_compare(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute compare``: argparse -> :func:`chute.api.compare` -> print/write."""
     from chute import api
 

@@ -9,37 +9,36 @@ from chute import api
 from chute.cli.common import api_kwargs, print_json
 from chute.cli.dispersion import add_study_options
 
+HELP = "the value of one design variable at which a target on a_max is just met"
+DESCRIPTION = (
+    "Vary one variable over a range and find, by a monotonicity-checked scan and "
+    "brentq, where a_max (single scenario) or a percentile of it (under distributions) meets "
+    "the target."
+)
 
-def register(sub) -> None:
-    """Add the ``design`` subcommand."""
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute design``."""
     from chute.studies.dispersion.design import VARIABLES
 
-    d = sub.add_parser(
-        "design",
-        help="the value of one design variable at which a target on a_max is just met",
-        description="Vary one variable over a range and find, by a monotonicity-checked scan and "
-        "brentq, where a_max (single scenario) or a percentile of it (under distributions) meets "
-        "the target.",
-    )
-    add_study_options(d, api.design)
-    d.add_argument("--vary", required=True, choices=list(VARIABLES))
-    d.add_argument("--range", required=True, metavar="LO,HI", help="e.g. '150 ft/s,220 ft/s'")
-    d.add_argument(
+    add_study_options(p, api.design)
+    p.add_argument("--vary", required=True, choices=list(VARIABLES))
+    p.add_argument("--range", required=True, metavar="LO,HI", help="e.g. '150 ft/s,220 ft/s'")
+    p.add_argument(
         "--target", required=True, metavar="T", help="'a_max <= 4 g' or 'p99(a_max) <= 4 g'"
     )
-    d.add_argument(
+    p.add_argument(
         "--slider-mass-ref",
         metavar="Q",
         help="slider mass at which the scenario's K holds (with --vary slider_mass)",
     )
-    d.add_argument(
+    p.add_argument(
         "--progress",
         action=argparse.BooleanOptionalAction,
         default=None,
         help="progress bar of the evaluations on stderr (default: only on a terminal, with "
         "distributions)",
     )
-    d.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:

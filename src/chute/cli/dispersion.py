@@ -36,19 +36,20 @@ def add_study_options(p: argparse.ArgumentParser, func) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-def register(sub) -> None:
-    """Add the ``dispersion`` subcommand."""
+HELP = "Monte Carlo of a scenario whose options hold distributions"
+DESCRIPTION = (
+    "Percentiles of a_max, t_max, t_f, opening time and altitude loss, "
+    "P(a_max > limit) with 95% Wilson intervals, the share of early-pressurization peaks and "
+    "Sobol' indices of a_max, over N samples of a scenario whose options may hold "
+    "distributions: normal(mean, sd), uniform(lo, hi), lognormal(median, log_sd), "
+    "triangular(lo, mode, hi), empirical(FILE, COLUMN[, UNIT]), flysight(FILE.json); "
+    "truncate with lo=Q, hi=Q."
+)
+
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute dispersion``."""
     func = api.dispersion
-    p = sub.add_parser(
-        "dispersion",
-        help="Monte Carlo of a scenario whose options hold distributions",
-        description="Percentiles of a_max, t_max, t_f, opening time and altitude loss, "
-        "P(a_max > limit) with 95% Wilson intervals, the share of early-pressurization peaks and "
-        "Sobol' indices of a_max, over N samples of a scenario whose options may hold "
-        "distributions: normal(mean, sd), uniform(lo, hi), lognormal(median, log_sd), "
-        "triangular(lo, mode, hi), empirical(FILE, COLUMN[, UNIT]), flysight(FILE.json); "
-        "truncate with lo=Q, hi=Q.",
-    )
     add_study_options(p, func)
     p.add_argument("--limit", action="append", metavar="A", help="exceedance limit, e.g. '5 g'")
     p.add_argument("--plot", metavar="FILE", help="PNG: histogram, exceedance, sensitivity")
@@ -85,7 +86,6 @@ def register(sub) -> None:
         default=None,
         help="progress bar on stderr (default: only on a terminal)",
     )
-    p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -21,75 +21,74 @@ from chute.cli.common import (
 )
 from chute.errors import InputError
 
+HELP = "fit K on a reference riser-load jump, predict other jumps by their v0 alone"
+DESCRIPTION = (
+    "Detect the snatch and slider-descent peaks, take v0 from Eq. 8 with the "
+    "measured t_ep and the given v_ff, fit K (and t_ep, optionally Sigma0) to the slider-"
+    "descent part of REF.csv, then predict each --predict jump with the same K, Sigma0, "
+    "Sigma_f, W, rho and its own v0. --t-ep and --v0 are not options: t_ep is measured."
+)
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the fit subcommand."""
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute fit``."""
     from chute import api
 
-    f = sub.add_parser(
-        "fit",
-        help="fit K on a reference riser-load jump, predict other jumps by their v0 alone",
-        description="Detect the snatch and slider-descent peaks, take v0 from Eq. 8 with the "
-        "measured t_ep and the given v_ff, fit K (and t_ep, optionally Sigma0) to the slider-"
-        "descent part of REF.csv, then predict each --predict jump with the same K, Sigma0, "
-        "Sigma_f, W, rho and its own v0. --t-ep and --v0 are not options: t_ep is measured.",
-    )
-    f.add_argument("reference", metavar="REF.csv", help="reference jump (riser-load CSV)")
-    f.add_argument(
+    p.add_argument("reference", metavar="REF.csv", help="reference jump (riser-load CSV)")
+    p.add_argument(
         "--predict",
         nargs="+",
         metavar="JUMP.csv",
         help="other jumps of the same configuration",
     )
-    add_scenario_options(f, include_v0=False)
-    f.add_argument(
+    add_scenario_options(p, include_v0=False)
+    p.add_argument(
         "--payload-mass",
         metavar="Q",
         help="mass on the risers m_p for a = F/m_p - g (default: total mass)",
     )
-    f.add_argument("--fit-sigma0", action="store_true", default=None, help="fit Sigma0 as well")
-    f.add_argument(
+    p.add_argument("--fit-sigma0", action="store_true", default=None, help="fit Sigma0 as well")
+    p.add_argument(
         "--no-fit-t-ep",
         dest="fit_t_ep",
         action="store_false",
         default=None,
         help="keep the detected t_ep on the reference (default: fit it)",
     )
-    f.add_argument(
+    p.add_argument(
         "--stage-source",
         choices=("auto", "peak", "switch"),
         help="start of slider descent from the hand switch when present (auto, the default), "
         "the peak rule, or the switch",
     )
-    f.add_argument(
+    p.add_argument(
         "--line-frequency",
         metavar="Q",
         help="line natural frequency in the fit: auto, none or e.g. '6 Hz' (default "
         f"{api_default(api.fit, 'line_frequency')})",
     )
-    f.add_argument(
+    p.add_argument(
         "--fit-line-frequency",
         action="store_true",
         default=None,
         help="--model sequence: fit the line frequency as well (start: --line-frequency)",
     )
-    f.add_argument(
+    p.add_argument(
         "--fit-fill-time",
         action="store_true",
         default=None,
         help="--model sequence: fit the drag area's growth time to Sigma0 (start: --fill-time)",
     )
-    add_sequence_options(f, skip=("line_frequency",))
-    f.add_argument("--plot", metavar="FILE", help="write model-vs-data plots (PNG)")
-    f.add_argument(
+    add_sequence_options(p, skip=("line_frequency",))
+    p.add_argument("--plot", metavar="FILE", help="write model-vs-data plots (PNG)")
+    p.add_argument(
         "--json",
         action="store_true",
         help='print {"reference": {...}, "predictions": [...]} (SI units)',
     )
-    f.set_defaults(func=run_fit)
 
 
-def run_fit(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute fit``: argparse -> :func:`chute.api.fit` -> print and plot."""
     from chute import api
 

@@ -21,23 +21,23 @@ from pathlib import Path
 from chute.cli.common import api_default, api_kwargs, check_outputs, print_json
 from chute.errors import InputError
 
+HELP = "find the opening in FlySight logs and fit t_ep, v0 and K"
+DESCRIPTION = (
+    "Find the opening in FlySight logs and fit the IPM to it: one jump (TRACK a "
+    "track CSV, with its SENSOR.CSV for the IMU peak), or a folder of jumps whose reference "
+    "jump's fitted K predicts the others. --area is the canopy's planform area S (Sigma0 = "
+    "cd0 S, Sigma_f = cd_final S), as in every chute command."
+)
 
-def register(subparsers) -> None:
-    """Add the ``flysight`` command."""
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute flysight``."""
     from chute import api
     from chute.flysight.report import DEFAULT_CD0
 
     def default(name: str):
         return api_default(api.flysight, name)
 
-    p = subparsers.add_parser(
-        "flysight",
-        help="find the opening in FlySight logs and fit t_ep, v0 and K",
-        description="Find the opening in FlySight logs and fit the IPM to it: one jump (TRACK a "
-        "track CSV, with its SENSOR.CSV for the IMU peak), or a folder of jumps whose reference "
-        "jump's fitted K predicts the others. --area is the canopy's planform area S (Sigma0 = "
-        "cd0 S, Sigma_f = cd_final S), as in every chute command.",
-    )
     p.add_argument("track", metavar="TRACK", help="FlySight 1/2 track CSV, or a folder of them")
     p.add_argument("--sensor", metavar="FILE", help="FlySight 2 SENSOR.CSV (IMU peak)")
     p.add_argument(
@@ -129,7 +129,6 @@ def register(subparsers) -> None:
     )
     p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
     p.add_argument("--plot", metavar="FILE", help="write a plot of model and data (png, pdf, svg)")
-    p.set_defaults(func=run_flysight)
 
 
 def _say_defaults(d: dict) -> None:
@@ -139,7 +138,7 @@ def _say_defaults(d: dict) -> None:
         print(f"chute flysight: defaults used: {msg}", file=sys.stderr)
 
 
-def run_flysight(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute flysight``: argparse -> :func:`chute.api.flysight` -> print and plot."""
     from chute import api
 

@@ -13,16 +13,16 @@ from chute.cli.common import (
     respelled,
 )
 
+HELP = "predict a_max, t_max at another rho K (Eqs. 21-22), by power law and simulation"
+DESCRIPTION = (
+    "Given a_max and t_max of design 1 (measured: --a-max-g, --t-max; else "
+    "simulated from the scenario options), predict design 2 with another K and/or density at "
+    "the same W and v0: by Eqs. 21-22, and exactly by solving both designs."
+)
 
-def register(subparsers) -> None:
-    """Add the k-scaling subcommand."""
-    p = subparsers.add_parser(
-        "k-scaling",
-        help="predict a_max, t_max at another rho K (Eqs. 21-22), by power law and simulation",
-        description="Given a_max and t_max of design 1 (measured: --a-max-g, --t-max; else "
-        "simulated from the scenario options), predict design 2 with another K and/or density at "
-        "the same W and v0: by Eqs. 21-22, and exactly by solving both designs.",
-    )
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute k-scaling``."""
     p.add_argument("--a-max-g", metavar="A", help="measured peak deceleration of design 1 [g]")
     p.add_argument(
         "--t-max", metavar="Q", help="measured time of the peak of design 1, e.g. '0.46 s'"
@@ -34,10 +34,9 @@ def register(subparsers) -> None:
     p.add_argument("--no-simulation", action="store_true", default=None, help="power law only")
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
     add_scenario_options(p)
-    p.set_defaults(func=run_k_scaling)
 
 
-def run_k_scaling(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute k-scaling``."""
     from chute import api
     from chute.errors import InputError

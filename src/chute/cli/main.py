@@ -1,8 +1,9 @@
 """Entry point of the ``chute`` command.
 
-Subcommands live in their own modules under :mod:`chute.cli`; each exposes
-``register(subparsers)`` that adds its parser and sets ``func`` (called with the parsed args,
-returning an exit status). Only the invoked subcommand's module is imported, so that a call
+Subcommands live in their own modules under :mod:`chute.cli`, one a command; each exposes
+``HELP`` (the line of ``chute --help``), ``DESCRIPTION`` (of ``chute COMMAND --help``),
+``add_options(parser)`` and ``run(args)`` (called with the parsed args, returning an exit
+status); :func:`build_parser` makes each subparser from them. Only the invoked subcommand's module is imported, so that a call
 pays for nothing it does not use.
 
 Exit status: 0 success; 2 bad input (one line on stderr naming the field, no traceback);
@@ -60,15 +61,17 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"chute {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
-    modules = [COMMANDS[only]] if only in COMMANDS else list(dict.fromkeys(COMMANDS.values()))
-    for name in modules:
+    commands = {only: COMMANDS[only]} if only in COMMANDS else COMMANDS
+    for command, name in commands.items():
         try:
             mod = importlib.import_module(name)
         except ModuleNotFoundError as exc:  # a subcommand not built yet
             if exc.name != name:
                 raise
             continue
-        mod.register(sub)
+        p = sub.add_parser(command, help=mod.HELP, description=mod.DESCRIPTION)
+        mod.add_options(p)
+        p.set_defaults(func=mod.run)
     for cmd in sub.choices.values():  # every command: --quiet (warnings and notes hidden)
         if "--quiet" not in cmd._option_string_actions:
             cmd.add_argument(

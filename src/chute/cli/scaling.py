@@ -7,19 +7,19 @@ import sys
 
 from chute.cli.common import api_default, api_kwargs, check_outputs, print_json
 
+HELP = "fit Eqs. 11-13 (a_max, t_max vs R_p) over a sweep; compare with the paper"
+DESCRIPTION = (
+    "Fit a_max/g = c R_p^e and t_max g/v0 = c' R_p^e' (log-log least squares) over "
+    "a sweep of IPM designs, derive v0 = c'' R_p^e'' a_max t_max (Eq. 13), and print the "
+    "paper's published fits beside them."
+)
 
-def register(subparsers) -> None:
-    """Add the scaling subcommand."""
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute scaling``."""
     from chute import api
 
     n, seed = api_default(api.scaling, "n"), api_default(api.scaling, "seed")
-    p = subparsers.add_parser(
-        "scaling",
-        help="fit Eqs. 11-13 (a_max, t_max vs R_p) over a sweep; compare with the paper",
-        description="Fit a_max/g = c R_p^e and t_max g/v0 = c' R_p^e' (log-log least squares) over "
-        "a sweep of IPM designs, derive v0 = c'' R_p^e'' a_max t_max (Eq. 13), and print the "
-        "paper's published fits beside them.",
-    )
     p.add_argument(
         "--input", metavar="SWEEP", help="sweep file (.csv or .parquet from chute sweep)"
     )
@@ -33,7 +33,6 @@ def register(subparsers) -> None:
     )
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
     p.add_argument("--plot", metavar="FILE", help="draw Fig. 9 (log-log cloud and fits) to FILE")
-    p.set_defaults(func=run_scaling)
 
 
 NAMES = {
@@ -43,7 +42,7 @@ NAMES = {
 }
 
 
-def run_scaling(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute scaling``."""
     import numpy as np
 

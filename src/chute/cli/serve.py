@@ -7,20 +7,20 @@ import socket
 
 from chute.errors import InputError
 
+HELP = "start the local web explorer (http://127.0.0.1:8765/)"
+DESCRIPTION = (
+    "Serve chute's web page, five tabs over the same library and JSON as the "
+    "CLI: Opening explorer (chute simulate), Design map & scaling law (the universal map, "
+    "chute scaling), Classical methods (chute compare), Dispersion (chute dispersion) and "
+    "Jump analysis (FlySight, riser loads: chute flysight, chute fit). Binds to 127.0.0.1 "
+    "(this machine only) unless --host says otherwise; answers only requests whose Host "
+    "header names the bound host or a loopback name (see docs/serve.md for the threat "
+    "model)."
+)
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ``serve`` subcommand."""
-    p = sub.add_parser(
-        "serve",
-        help="start the local web explorer (http://127.0.0.1:8765/)",
-        description="Serve chute's web page, five tabs over the same library and JSON as the "
-        "CLI: Opening explorer (chute simulate), Design map & scaling law (the universal map, "
-        "chute scaling), Classical methods (chute compare), Dispersion (chute dispersion) and "
-        "Jump analysis (FlySight, riser loads: chute flysight, chute fit). Binds to 127.0.0.1 "
-        "(this machine only) unless --host says otherwise; answers only requests whose Host "
-        "header names the bound host or a loopback name (see docs/serve.md for the threat "
-        "model).",
-    )
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute serve``."""
     p.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
     p.add_argument("--port", type=int, default=8765, help="TCP port (default 8765; 0: any free)")
     p.add_argument("--open", action="store_true", help="open the page in the web browser")
@@ -46,7 +46,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="N",
         help="requests that may wait for a worker, per lane (default 4); more answer 503",
     )
-    p.set_defaults(func=run_serve)
 
 
 def bind(host: str, port: int) -> socket.socket:
@@ -69,7 +68,7 @@ def bind(host: str, port: int) -> socket.socket:
     return sock
 
 
-def run_serve(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute serve`` until SIGINT or SIGTERM (which stop it within ~2 s, the requests in
     flight answered 503)."""
     import threading

@@ -15,22 +15,21 @@ from chute.cli.common import (
 )
 from chute.units import from_si
 
+HELP = "solve the IPM slider-descent stage for one scenario"
+DESCRIPTION = (
+    "Solve Potvin's IPM (Eqs. 1 and 6) from Sigma0 to Sigma_f. With no options: the "
+    "paper's Sabre 150 reference deployment (v_ff 176 ft/s, t_ep 1.18 s, Sigma0 20 ft^2, "
+    "W 205 lbf, rho 0.00211 slug/ft^3)."
+)
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the simulate, v0 and canopies subcommands."""
-    p = sub.add_parser(
-        "simulate",
-        help="solve the IPM slider-descent stage for one scenario",
-        description="Solve Potvin's IPM (Eqs. 1 and 6) from Sigma0 to Sigma_f. With no options: the "
-        "paper's Sabre 150 reference deployment (v_ff 176 ft/s, t_ep 1.18 s, Sigma0 20 ft^2, "
-        "W 205 lbf, rho 0.00211 slug/ft^3).",
-    )
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute simulate``."""
     add_scenario_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.add_argument("--csv", metavar="FILE", help="write the time series to a CSV file")
     p.add_argument("--plot", metavar="FILE", help="write a PNG of a(t) [g], v(t), Sigma(t)")
     add_sequence_options(p)
-    p.set_defaults(func=run_simulate)
 
 
 def summary_lines(sim) -> list[str]:
@@ -89,7 +88,7 @@ def notes(sim) -> list[str]:
     return [w for w in sim.warnings if w not in given]
 
 
-def run_simulate(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute simulate``: argparse -> :func:`chute.api.simulate` -> print/write."""
     from chute import api
 

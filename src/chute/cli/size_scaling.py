@@ -14,20 +14,20 @@ from chute.cli.common import (
     print_warnings,
 )
 
+HELP = "size scaling of a_max, t_max (Eqs. 14-20, Fig. 10): power laws and simulation"
+DESCRIPTION = (
+    "Chute 2 = chute 1 with all lengths x sigma (Sigma0, Sigma_f ~ sigma^2, "
+    "t_ep ~ sigma, K ~ sigma^3; v0 from Eq. 8, or v0 = v_ff for instant openings), by the "
+    "paper's power laws (Eqs. 15-18) and by full IPM simulation. Chute 1 defaults to the "
+    "catalog's Sabre 150 reference deployment."
+)
 
-def register(subparsers) -> None:
-    """Add the size-scaling subcommand."""
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute size-scaling``."""
     from chute import api
 
     sigma = api_default(api.size_scaling, "sigma")
-    p = subparsers.add_parser(
-        "size-scaling",
-        help="size scaling of a_max, t_max (Eqs. 14-20, Fig. 10): power laws and simulation",
-        description="Chute 2 = chute 1 with all lengths x sigma (Sigma0, Sigma_f ~ sigma^2, "
-        "t_ep ~ sigma, K ~ sigma^3; v0 from Eq. 8, or v0 = v_ff for instant openings), by the "
-        "paper's power laws (Eqs. 15-18) and by full IPM simulation. Chute 1 defaults to the "
-        "catalog's Sabre 150 reference deployment.",
-    )
     p.add_argument(
         "--sigma",
         help=f"scale factor(s): one value or a comma list (default {sigma}, Sabre 120/150)",
@@ -36,7 +36,6 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
     p.add_argument("--plot", metavar="FILE", help="draw Fig. 10 (a_max ratio vs sigma) to FILE")
     add_scenario_options(p, include_v0=False)
-    p.set_defaults(func=run_size_scaling)
 
 
 def _print_warnings(warnings) -> None:
@@ -48,7 +47,7 @@ def _print_warnings(warnings) -> None:
         print_warnings([text], "size-scaling")
 
 
-def run_size_scaling(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute size-scaling``."""
     from chute import api
 

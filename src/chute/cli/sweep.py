@@ -26,17 +26,16 @@ _HELP = {
 }
 
 
-def register(subparsers) -> None:
-    """Add the ``sweep`` subcommand."""
-    p = subparsers.add_parser(
-        "sweep",
-        help="solve many designs (random or grid) into a CSV/Parquet file",
-        description=(
-            "Solve N designs (random, seeded, or on a grid) into a CSV or Parquet file, in "
-            "chunks, locally or on a Dask cluster. Ranges are 'MIN,MAX' quantities with units "
-            "(or one value to fix a variable); defaults are typical of manned sport canopies."
-        ),
-    )
+HELP = "solve many designs (random or grid) into a CSV/Parquet file"
+DESCRIPTION = (
+    "Solve N designs (random, seeded, or on a grid) into a CSV or Parquet file, in "
+    "chunks, locally or on a Dask cluster. Ranges are 'MIN,MAX' quantities with units "
+    "(or one value to fix a variable); defaults are typical of manned sport canopies."
+)
+
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute sweep``."""
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--n", type=int, metavar="N", help="number of random designs")
     mode.add_argument(
@@ -77,7 +76,6 @@ def register(subparsers) -> None:
         default=None,
         help="progress bar on stderr (default: only on a terminal)",
     )
-    p.set_defaults(func=run_sweep)
 
 
 def _print(kind: str, text: str) -> None:
@@ -100,7 +98,7 @@ def _print(kind: str, text: str) -> None:
     print(f"chute sweep: {text}", file=sys.stderr)
 
 
-def run_sweep(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute sweep``: argparse -> :func:`chute.api.sweep` -> a JSON summary on stdout."""
     from chute import api
     from chute.cli.common import api_kwargs, respelled

@@ -16,79 +16,78 @@ from chute.cli.common import (
     print_warnings,
 )
 
+HELP = "write a synthetic riser-load CSV of one opening, and its truth JSON"
+DESCRIPTION = (
+    "Generate a riser-load record from known parameters: snatch pulse, early "
+    "pressurization at Sigma0, the IPM slider descent, a line/riser spring-damper "
+    "(natural frequency f_n, damping zeta) driven by the model drag with a stochastic "
+    "fluctuation, and Gaussian sensor noise. Writes OUT.csv and OUT.truth.json."
+)
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the synth subcommand."""
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute synth``."""
     from chute import api
 
     def default(name: str):
         return api_default(api.synth, name)
 
-    s = sub.add_parser(
-        "synth",
-        help="write a synthetic riser-load CSV of one opening, and its truth JSON",
-        description="Generate a riser-load record from known parameters: snatch pulse, early "
-        "pressurization at Sigma0, the IPM slider descent, a line/riser spring-damper "
-        "(natural frequency f_n, damping zeta) driven by the model drag with a stochastic "
-        "fluctuation, and Gaussian sensor noise. Writes OUT.csv and OUT.truth.json.",
-    )
-    s.add_argument("out", metavar="OUT.csv", nargs="?", help="output CSV (riser loads)")
-    s.add_argument(
+    p.add_argument("out", metavar="OUT.csv", nargs="?", help="output CSV (riser loads)")
+    p.add_argument(
         "--flysight",
         metavar="DIR",
         help="write synthetic FlySight 2 jumps instead (TRACK.CSV + SENSOR.CSV + truth.json in "
         "DIR, or in DIR/jump_NNN with --n; seeded, with real-log artefacts)",
     )
-    s.add_argument(
+    p.add_argument(
         "--n", type=int, metavar="N", help=f"with --flysight: jumps (default {default('n')})"
     )
-    s.add_argument(
+    p.add_argument(
         "--same-canopy",
         action="store_true",
         help="with --flysight: one jumper and canopy (W, Sigma0, Sigma_f, K) for all the jumps",
     )
-    s.add_argument(
+    p.add_argument(
         "--kind",
         choices=("free_fall", "hop_and_pop"),
         help="with --flysight: the kind of jump (default: 60/40 at random)",
     )
-    s.add_argument(
+    p.add_argument(
         "--population",
         choices=("default", "real"),
         help="with --flysight: which population of jumps; 'real' is built to issue 21's "
         f"statistics of real openings (default {default('population')})",
     )
-    add_scenario_options(s, include_v0=False)
-    s.add_argument("--rate", metavar="Q", help=f"sample rate (default {default('rate')})")
-    s.add_argument("--noise", metavar="Q", help=f"sensor noise sigma (default {default('noise')})")
-    s.add_argument("--f-n", metavar="Q", help=f"line natural frequency (default {default('f_n')})")
-    s.add_argument("--zeta", metavar="Z", help=f"line damping ratio (default {default('zeta')})")
-    s.add_argument(
+    add_scenario_options(p, include_v0=False)
+    p.add_argument("--rate", metavar="Q", help=f"sample rate (default {default('rate')})")
+    p.add_argument("--noise", metavar="Q", help=f"sensor noise sigma (default {default('noise')})")
+    p.add_argument("--f-n", metavar="Q", help=f"line natural frequency (default {default('f_n')})")
+    p.add_argument("--zeta", metavar="Z", help=f"line damping ratio (default {default('zeta')})")
+    p.add_argument(
         "--fluctuation",
         metavar="X",
         help=f"relative rms of the drag fluctuation (default {default('fluctuation')})",
     )
-    s.add_argument("--snatch", metavar="Q", help="snatch pulse height (default: the weight)")
-    s.add_argument("--payload-mass", metavar="Q", help="mass on the risers (default total mass)")
-    s.add_argument("--seed", type=int, help=f"random seed (default {default('seed')})")
-    s.add_argument(
+    p.add_argument("--snatch", metavar="Q", help="snatch pulse height (default: the weight)")
+    p.add_argument("--payload-mass", metavar="Q", help="mass on the risers (default total mass)")
+    p.add_argument("--seed", type=int, help=f"random seed (default {default('seed')})")
+    p.add_argument(
         "--units",
         choices=("lbf", "N"),
         help=f"force unit of the CSV (default {default('units')})",
     )
-    s.add_argument(
+    p.add_argument(
         "--hand-switch", action="store_true", default=None, help="record a hand-switch channel"
     )
-    s.add_argument(
+    p.add_argument(
         "--switch-delay",
         metavar="Q",
         help=f"jumper's hand-switch reaction delay (default {default('switch_delay')})",
     )
-    s.add_argument("--json", action="store_true", help="print the truth as JSON")
-    s.set_defaults(func=run_synth)
+    p.add_argument("--json", action="store_true", help="print the truth as JSON")
 
 
-def run_synth(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute synth``: argparse -> :func:`chute.api.synth` -> print."""
     from chute import api
 

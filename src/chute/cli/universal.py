@@ -7,16 +7,16 @@ import sys
 
 from chute.cli.common import api_kwargs, print_json, respelled
 
+HELP = "universal map lookup: A_max, tau_max, tau_f from (R_p, Z0, Sigma_f/Sigma0)"
+DESCRIPTION = (
+    "Interpolate the packaged universal map of the dimensionless IPM "
+    "(new relative to the paper): a_max/g, t_max g/v0 and t_f g/v0 as functions of R_p, "
+    "Z0 = (v0/v_T)^2 and Sigma_f/Sigma0."
+)
 
-def register(subparsers) -> None:
-    """Add the universal subcommand."""
-    p = subparsers.add_parser(
-        "universal",
-        help="universal map lookup: A_max, tau_max, tau_f from (R_p, Z0, Sigma_f/Sigma0)",
-        description="Interpolate the packaged universal map of the dimensionless IPM "
-        "(new relative to the paper): a_max/g, t_max g/v0 and t_f g/v0 as functions of R_p, "
-        "Z0 = (v0/v_T)^2 and Sigma_f/Sigma0.",
-    )
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute universal``."""
     p.add_argument("--r-p", required=True, help="R_p (one value or a comma list)")
     p.add_argument("--z0", required=True, help="Z0 (one value or a comma list)")
     p.add_argument("--sigma-ratio", required=True, help="Sigma_f/Sigma0 (value or comma list)")
@@ -27,10 +27,9 @@ def register(subparsers) -> None:
         help="also solve directly and report the error",
     )
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
-    p.set_defaults(func=run_universal)
 
 
-def run_universal(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute universal``."""
     from chute import api
     from chute.errors import InputError

@@ -7,31 +7,30 @@ import argparse
 from chute.cli.common import api_kwargs, print_json, print_warnings
 from chute.units import from_si
 
+HELP = "speed at the start of slider descent from early pressurization (Eq. 8)"
+DESCRIPTION = (
+    "v0 from the free-fall speed v_ff and the early-pressurization time t_ep under a "
+    "constant drag area Sigma0 (Eq. 8); prints v0 and the terminal speed v_T under Sigma0."
+)
 
-def register(sub: argparse._SubParsersAction) -> None:
-    """Add the v0 subcommand."""
-    q = sub.add_parser(
-        "v0",
-        help="speed at the start of slider descent from early pressurization (Eq. 8)",
-        description="v0 from the free-fall speed v_ff and the early-pressurization time t_ep under a "
-        "constant drag area Sigma0 (Eq. 8); prints v0 and the terminal speed v_T under Sigma0.",
-    )
-    q.add_argument("--v-ff", metavar="Q", required=True, help="free-fall speed, e.g. '176 ft/s'")
-    q.add_argument(
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute v0``."""
+    p.add_argument("--v-ff", metavar="Q", required=True, help="free-fall speed, e.g. '176 ft/s'")
+    p.add_argument(
         "--t-ep", metavar="Q", required=True, help="early-pressurization time, e.g. '1.18 s'"
     )
-    q.add_argument("--sigma0", metavar="Q", required=True, help="drag area, e.g. '20 ft^2'")
-    q.add_argument("--weight", metavar="Q", required=True, help="total weight, e.g. '205 lbf'")
-    q.add_argument("--mass", metavar="Q", help="total mass (default weight / 9.80665 m/s^2)")
-    air = q.add_mutually_exclusive_group(required=True)
+    p.add_argument("--sigma0", metavar="Q", required=True, help="drag area, e.g. '20 ft^2'")
+    p.add_argument("--weight", metavar="Q", required=True, help="total weight, e.g. '205 lbf'")
+    p.add_argument("--mass", metavar="Q", help="total mass (default weight / 9.80665 m/s^2)")
+    air = p.add_mutually_exclusive_group(required=True)
     air.add_argument("--density", metavar="Q", help="air density, e.g. '0.00211 slug/ft^3'")
     air.add_argument("--altitude", metavar="Q", help="altitude MSL for the ISA, e.g. '4000 ft'")
-    q.add_argument("--temperature-offset", metavar="Q", help="ISA temperature deviation")
-    q.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
-    q.set_defaults(func=run_v0)
+    p.add_argument("--temperature-offset", metavar="Q", help="ISA temperature deviation")
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
 
 
-def run_v0(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute v0`` (Eq. 8)."""
     from chute import api
 
