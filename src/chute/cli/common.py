@@ -176,6 +176,34 @@ def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = Tru
     g.add_argument("--sigma0-factor", metavar="F", help="Sigma0 / slider area (default 6.5)")
 
 
+def add_flag(parser, option: str, help: str) -> None:  # noqa: A002 - argparse's keyword
+    """A ``store_true`` option that is None when not given, so that the library's default holds
+    (:func:`api_kwargs` passes only the options given)."""
+    parser.add_argument(option, action="store_true", default=None, help=help)
+
+
+def add_progress_option(
+    parser,
+    help: str = "progress bar on stderr (default: only on a terminal)",  # noqa: A002
+) -> None:
+    """``--progress/--no-progress``, None when not given (the library decides: a terminal)."""
+    parser.add_argument(
+        "--progress", action=argparse.BooleanOptionalAction, default=None, help=help
+    )
+
+
+def add_scheduler_options(
+    parser, func, scheduler: str = "Dask scheduler, e.g. tcp://h:8786", timeout: str | None = None
+) -> None:
+    """``--scheduler ADDRESS`` and ``--scheduler-timeout Q`` (its default read from the
+    ``chute.api`` function ``func``), then ``--progress``."""
+    if timeout is None:
+        timeout = f"time to connect (default {api_default(func, 'scheduler_timeout')!r})"
+    parser.add_argument("--scheduler", metavar="ADDRESS", help=scheduler)
+    parser.add_argument("--scheduler-timeout", metavar="Q", help=timeout)
+    add_progress_option(parser)
+
+
 #: kind of output -> accepted extensions (None: any)
 OUTPUT_KINDS: dict[str, tuple[str, ...] | None] = {
     "csv": (".csv",),

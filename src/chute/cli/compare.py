@@ -4,6 +4,7 @@ equivalent classical constants and the human-factors metrics (issue 11)."""
 from __future__ import annotations
 
 import argparse
+from functools import partial
 
 from chute.cli.common import (
     add_scenario_options,
@@ -27,8 +28,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     """The options of ``chute compare``."""
     from chute import api
 
-    def default(name: str):
-        return api_default(api.compare, name)
+    default = partial(api_default, api.compare)  # the library's default of a keyword
 
     add_scenario_options(p)
     c = p.add_argument_group("classical methods")

@@ -10,7 +10,13 @@ from __future__ import annotations
 import argparse
 
 from chute import api
-from chute.cli.common import add_scenario_options, api_default, api_kwargs, print_json
+from chute.cli.common import (
+    add_scenario_options,
+    add_scheduler_options,
+    api_default,
+    api_kwargs,
+    print_json,
+)
 
 
 def add_study_options(p: argparse.ArgumentParser, func) -> None:
@@ -74,18 +80,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="skip the altitude loss (the distance series of the solve, ~10 %% of its time)",
     )
-    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://h:8786")
-    p.add_argument(
-        "--scheduler-timeout",
-        metavar="Q",
-        help=f"time to connect (default {api_default(func, 'scheduler_timeout')!r})",
-    )
-    p.add_argument(
-        "--progress",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="progress bar on stderr (default: only on a terminal)",
-    )
+    add_scheduler_options(p, func)
 
 
 def run(args: argparse.Namespace) -> int:

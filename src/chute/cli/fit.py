@@ -11,6 +11,7 @@ import math
 import sys
 
 from chute.cli.common import (
+    add_flag,
     add_scenario_options,
     add_sequence_options,
     api_default,
@@ -47,7 +48,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
         metavar="Q",
         help="mass on the risers m_p for a = F/m_p - g (default: total mass)",
     )
-    p.add_argument("--fit-sigma0", action="store_true", default=None, help="fit Sigma0 as well")
+    add_flag(p, "--fit-sigma0", "fit Sigma0 as well")
     p.add_argument(
         "--no-fit-t-ep",
         dest="fit_t_ep",
@@ -67,17 +68,15 @@ def add_options(p: argparse.ArgumentParser) -> None:
         help="line natural frequency in the fit: auto, none or e.g. '6 Hz' (default "
         f"{api_default(api.fit, 'line_frequency')})",
     )
-    p.add_argument(
+    add_flag(
+        p,
         "--fit-line-frequency",
-        action="store_true",
-        default=None,
-        help="--model sequence: fit the line frequency as well (start: --line-frequency)",
+        "--model sequence: fit the line frequency as well (start: --line-frequency)",
     )
-    p.add_argument(
+    add_flag(
+        p,
         "--fit-fill-time",
-        action="store_true",
-        default=None,
-        help="--model sequence: fit the drag area's growth time to Sigma0 (start: --fill-time)",
+        "--model sequence: fit the drag area's growth time to Sigma0 (start: --fill-time)",
     )
     add_sequence_options(p, skip=("line_frequency",))
     p.add_argument("--plot", metavar="FILE", help="write model-vs-data plots (PNG)")

@@ -16,9 +16,17 @@ from __future__ import annotations
 
 import argparse
 import sys
+from functools import partial
 from pathlib import Path
 
-from chute.cli.common import api_default, api_kwargs, check_outputs, print_json
+from chute.cli.common import (
+    add_flag,
+    add_scheduler_options,
+    api_default,
+    api_kwargs,
+    check_outputs,
+    print_json,
+)
 from chute.errors import InputError
 
 HELP = "find the opening in FlySight logs and fit t_ep, v0 and K"
@@ -35,8 +43,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     from chute import api
     from chute.flysight.report import DEFAULT_CD0
 
-    def default(name: str):
-        return api_default(api.flysight, name)
+    default = partial(api_default, api.flysight)  # the library's default of a keyword
 
     p.add_argument("track", metavar="TRACK", help="FlySight 1/2 track CSV, or a folder of them")
     p.add_argument("--sensor", metavar="FILE", help="FlySight 2 SENSOR.CSV (IMU peak)")
@@ -99,33 +106,19 @@ def add_options(p: argparse.ArgumentParser) -> None:
     )
     f = p.add_argument_group("folder mode")
     f.add_argument("--workers", type=int, metavar="N", help="processes (default: all cores)")
-    f.add_argument(
-        "--scheduler",
-        metavar="ADDRESS",
-        help="run the jumps as Dask tasks on this cluster, e.g. tcp://h:8786 (its workers "
+    add_scheduler_options(
+        f,
+        api.flysight,
+        scheduler="run the jumps as Dask tasks on this cluster, e.g. tcp://h:8786 (its workers "
         "read the files at the same paths)",
-    )
-    f.add_argument(
-        "--scheduler-timeout",
-        metavar="Q",
-        help=f"time to connect (default {default('scheduler_timeout')!r})",
-    )
-    f.add_argument(
-        "--progress",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="progress bar on stderr (default: only on a terminal)",
     )
     f.add_argument(
         "--output",
         metavar="FILE",
         help="per-jump table, .csv or .parquet (one row a jump; renamed into place at the end)",
     )
-    f.add_argument(
-        "--resume",
-        action="store_true",
-        default=None,
-        help="with --output: skip the jumps it (or an interrupted run's journal) holds",
+    add_flag(
+        f, "--resume", "with --output: skip the jumps it (or an interrupted run's journal) holds"
     )
     p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
     p.add_argument("--plot", metavar="FILE", help="write a plot of model and data (png, pdf, svg)")

@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from chute.cli.common import (
+    add_flag,
     add_scenario_options,
     api_kwargs,
     print_json,
@@ -31,7 +32,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     air = p.add_mutually_exclusive_group()
     air.add_argument("--density2", metavar="Q", help="air density of design 2")
     air.add_argument("--altitude2", metavar="Q", help="altitude of design 2 (ISA)")
-    p.add_argument("--no-simulation", action="store_true", default=None, help="power law only")
+    add_flag(p, "--no-simulation", "power law only")
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
     add_scenario_options(p)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from chute.cli.common import api_default, api_kwargs, check_outputs, print_json
+from chute.cli.common import add_flag, api_default, api_kwargs, check_outputs, print_json
 
 HELP = "fit Eqs. 11-13 (a_max, t_max vs R_p) over a sweep; compare with the paper"
 DESCRIPTION = (
@@ -25,11 +25,8 @@ def add_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--n", type=int, help=f"designs of the own sweep (default {n})")
     p.add_argument("--seed", type=int, help=f"seed of the own sweep (default {seed})")
-    p.add_argument(
-        "--all-peaks",
-        action="store_true",
-        default=None,
-        help="also use lanes whose peak is at the start or the end of slider descent",
+    add_flag(
+        p, "--all-peaks", "also use lanes whose peak is at the start or the end of slider descent"
     )
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
     p.add_argument("--plot", metavar="FILE", help="draw Fig. 9 (log-log cloud and fits) to FILE")

@@ -43,7 +43,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--seed", type=int, help="seed of the random designs (default 0)")
     from chute import api
-    from chute.cli.common import api_default, option_name
+    from chute.cli.common import add_scheduler_options, api_default, option_name
     from chute.studies.sweep import DEFAULT_RANGES
 
     for name, r in DEFAULT_RANGES.items():
@@ -67,15 +67,8 @@ def add_options(p: argparse.ArgumentParser) -> None:
         help="keep complete chunks of an interrupted run beside FILE and continue after the "
         "last one (same sweep options); the finished file equals an uninterrupted run's",
     )
-    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://h:8786")
     timeout = api_default(api.sweep, "scheduler_timeout")
-    p.add_argument("--scheduler-timeout", metavar="Q", help=f"time to connect ('{timeout}')")
-    p.add_argument(
-        "--progress",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="progress bar on stderr (default: only on a terminal)",
-    )
+    add_scheduler_options(p, api.sweep, timeout=f"time to connect ('{timeout}')")
 
 
 def _print(kind: str, text: str) -> None:

@@ -7,6 +7,7 @@ synthetic FlySight 2 jumps.
 from __future__ import annotations
 
 import argparse
+from functools import partial
 
 from chute.cli.common import (
     add_scenario_options,
@@ -29,8 +30,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     """The options of ``chute synth``."""
     from chute import api
 
-    def default(name: str):
-        return api_default(api.synth, name)
+    default = partial(api_default, api.synth)  # the library's default of a keyword
 
     p.add_argument("out", metavar="OUT.csv", nargs="?", help="output CSV (riser loads)")
     p.add_argument(

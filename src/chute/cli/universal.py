@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from chute.cli.common import api_kwargs, print_json, respelled
+from chute.cli.common import add_flag, api_kwargs, print_json, respelled
 
 HELP = "universal map lookup: A_max, tau_max, tau_f from (R_p, Z0, Sigma_f/Sigma0)"
 DESCRIPTION = (
@@ -20,12 +20,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--r-p", required=True, help="R_p (one value or a comma list)")
     p.add_argument("--z0", required=True, help="Z0 (one value or a comma list)")
     p.add_argument("--sigma-ratio", required=True, help="Sigma_f/Sigma0 (value or comma list)")
-    p.add_argument(
-        "--check",
-        action="store_true",
-        default=None,
-        help="also solve directly and report the error",
-    )
+    add_flag(p, "--check", "also solve directly and report the error")
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
 
 
