@@ -49,6 +49,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from chute.core.constants import G0
+from chute.core.records import json_fields
 from chute.errors import InputError
 
 #: Lumbar-spine SDOF model of the DRI (Stech and Payne 1969; MIL-S-9479).
@@ -58,6 +59,16 @@ DRI_ZETA = 0.224
 ONSET_FILTER_HZ = 3.0
 #: Thresholds of the time-above metrics [g].
 G_LEVELS = (3.0, 5.0)
+#: The keys of the ``human`` JSON object (issue 11), in its order.
+HUMAN_KEYS = (
+    "peak_g",
+    "time_above_3g_s",
+    "time_above_5g_s",
+    "onset_rate_g_s",
+    "dri",
+    "opening_time_s",
+    "altitude_loss_m",
+)
 
 
 @dataclass(frozen=True)
@@ -97,15 +108,7 @@ class HumanMetrics:
 
     def to_dict(self) -> dict:
         """The ``human`` JSON object (exactly the keys of issue 11)."""
-        return {
-            "peak_g": self.peak_g,
-            "time_above_3g_s": self.time_above_3g_s,
-            "time_above_5g_s": self.time_above_5g_s,
-            "onset_rate_g_s": self.onset_rate_g_s,
-            "dri": self.dri,
-            "opening_time_s": self.opening_time_s,
-            "altitude_loss_m": self.altitude_loss_m,
-        }
+        return json_fields(self, *HUMAN_KEYS)
 
     def limits_dict(self) -> dict:
         """The user's limits beside the values: {name: {value, limit, within}}."""

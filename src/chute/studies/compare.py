@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from chute.core.constants import G0
+from chute.core.records import json_fields
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import InputError, check_positive
 from chute.methods.human import ONSET_FILTER_HZ, HumanMetrics, model_opening_human
@@ -81,15 +82,7 @@ class MethodResult:
 
     def to_dict(self) -> dict:
         """JSON-ready: the issue's keys plus ``human`` (null without a history)."""
-        return {
-            "name": self.name,
-            "a_max_g": self.a_max_g,
-            "t_max_s": self.t_max_s,
-            "opening_time_s": self.opening_time_s,
-            "force_n": self.force_n,
-            "assumptions": list(self.assumptions),
-            "human": None if self.human is None else self.human.to_dict(),
-        }
+        return json_fields(self)
 
 
 @dataclass(frozen=True)
@@ -117,15 +110,7 @@ class EquivalentConstants:
 
     def to_dict(self) -> dict:
         """JSON-ready."""
-        return {
-            "n_fill": self.n_fill,
-            "c_x": self.c_x,
-            "j": self.j,
-            "mass_ratio": self.mass_ratio,
-            "x1": self.x1,
-            "power_law_a_max_g": self.power_law_a_max_g,
-            "notes": list(self.notes),
-        }
+        return json_fields(self)
 
 
 @dataclass(frozen=True)

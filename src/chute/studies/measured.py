@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from chute.core.constants import G0
+from chute.core.records import json_fields
 from chute.errors import InputError
 from chute.methods.human import ONSET_FILTER_HZ, HumanMetrics, human_metrics
 from chute.scenario import ResolvedInputs
@@ -51,17 +52,10 @@ class MeasuredOpening:
     def to_dict(self) -> dict:
         """JSON-ready."""
         return {
-            "source": self.source,
-            "a_max_g": self.a_max_g,
-            "t_max_s": self.t_max_s,
-            "opening_time_s": self.opening_time_s,
-            "force_n": self.force_n,
+            **json_fields(self, "source", "a_max_g", "t_max_s", "opening_time_s", "force_n"),
             "human": self.human.to_dict(),
             "human_details": self.human.details_dict(),
-            "notes": list(self.notes),
-            "a_max_g_basis": self.a_max_g_basis,
-            "opening_g": self.opening_g,
-            "opening_g_basis": self.opening_g_basis,
+            **json_fields(self, "notes", "a_max_g_basis", "opening_g", "opening_g_basis"),
             "a_max_g_incl_line_stretch_spike": self.a_max_g_incl_spike,
         }
 

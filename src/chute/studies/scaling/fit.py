@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from chute.core.records import json_fields
 from chute.core.scaling import EQ11_A_MAX, EQ12_T_MAX, EQ13_IPM, PowerLaw
 from chute.errors import InputError
 
@@ -180,13 +181,7 @@ class ScalingFits:
 
     def to_dict(self) -> dict:
         """Plain dictionary for JSON: ``{"a_max": {...}, "t_max": {...}, "ipm": {...}, "n": n}``."""
-        return {
-            "a_max": self.a_max.to_dict(),
-            "t_max": self.t_max.to_dict(),
-            "ipm": self.ipm.to_dict(),
-            "n": self.n,
-            "r_p_range": list(self.r_p_range),
-        }
+        return json_fields(self)
 
 
 def combine_ipm(a_fit: PowerLawFit, t_fit: PowerLawFit, cross_covariance=None) -> tuple:

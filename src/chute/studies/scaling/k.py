@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 from chute import budget
 from chute.core import scaling
 from chute.core.constants import G0
+from chute.core.records import json_fields
 from chute.core.solve import IPMParameters, solve_ipm
 from chute.errors import check_positive
 
@@ -121,15 +122,7 @@ class KScalingStudy:
 
     def to_dict(self) -> dict:
         """The JSON of ``chute k-scaling --json``."""
-        return {
-            "design_1": self.design_1,
-            "k1": self.k1,
-            "k2": self.k2,
-            "density1": self.density1,
-            "density2": self.density2,
-            "results": [r.to_dict() for r in self.results],
-            "warnings": list(self.warnings),
-        }
+        return json_fields(self)
 
     def to_frame(self):
         """One row a method (pandas)."""

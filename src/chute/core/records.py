@@ -1,0 +1,29 @@
+"""The JSON-ready form of result records (their ``to_dict()``), one rule for all of them.
+
+A result is a frozen dataclass whose scalar fields are its JSON keys (SI units in the names) and
+whose arrays are left out of its repr (``field(repr=False)``); :func:`json_fields` turns the
+fields named, or all those in the repr, into a dict: tuples and lists as lists, nested records
+as their ``to_dict()``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import fields
+from typing import Any
+
+
+def json_value(value: Any) -> Any:
+    """``value`` ready for JSON: a tuple or list as a list (each item so), a record as its
+    ``to_dict()``, anything else as it is."""
+    if isinstance(value, tuple | list):
+        return [json_value(v) for v in value]
+    to_dict = getattr(value, "to_dict", None)
+    return to_dict() if callable(to_dict) else value
+
+
+def json_fields(record: Any, *names: str) -> dict[str, Any]:
+    """``{name: json_value(record.name)}`` for the fields ``names`` of a dataclass record, in
+    that order (default: every field shown in its repr, in declaration order)."""
+    if not names:
+        names = tuple(f.name for f in fields(record) if f.repr)
+    return {name: json_value(getattr(record, name)) for name in names}
