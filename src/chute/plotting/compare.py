@@ -55,7 +55,7 @@ def save_comparison_figure(comparison, path: str | os.PathLike, field: str = "pl
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from chute.io.atomic import atomic_path
+    from chute.plotting.figure import write_figure
 
     fig, ax = plt.subplots(figsize=(8, 5))
     plot_comparison(comparison, ax)
@@ -69,6 +69,4 @@ def save_comparison_figure(comparison, path: str | os.PathLike, field: str = "pl
         fontsize="x-small",
     )
     fig.tight_layout(rect=(0, 0.03, 1, 1))
-    with atomic_path(path, field) as tmp:
-        fig.savefig(tmp, format="png", dpi=120)
-    plt.close(fig)
+    write_figure(fig, path, field)

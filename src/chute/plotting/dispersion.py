@@ -92,11 +92,7 @@ def plot_dispersion(result, ax=None):
 def save_dispersion_figure(result, path, field: str = "plot") -> None:
     """Write :func:`plot_dispersion`'s figure to a PNG (atomic write; ``field`` names the path in
     an error)."""
-    from chute.io.atomic import atomic_path
+    from chute.plotting.figure import write_figure
 
-    plt = _plt()
-    axs = plot_dispersion(result)
-    fig = axs[0].figure
-    with atomic_path(path, field) as tmp:
-        fig.savefig(tmp, format="png", dpi=110)
-    plt.close(fig)
+    _plt()
+    write_figure(plot_dispersion(result)[0].figure, path, field, dpi=110)

@@ -114,12 +114,6 @@ def save_jump_plots(
     field : str  Name of the output in error messages.
     speed_unit : str  Unit of the v0 in the titles (default m/s).
     """
-    import matplotlib.pyplot as plt
+    from chute.plotting.figure import write_figure
 
-    from chute.io.atomic import atomic_path
-
-    fig = jump_figure(comparisons, speed_unit)
-    fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
-    with atomic_path(path, field) as tmp:
-        fig.savefig(tmp, format=fmt, dpi=110)
-    plt.close(fig)
+    write_figure(jump_figure(comparisons, speed_unit), path, field, dpi=110, fmt=None)

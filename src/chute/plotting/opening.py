@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 
+from chute.plotting.figure import stacked_panels, write_figure
 from chute.plotting.timeseries import _axes
 
 _COLORS = ("#f2d7d5", "#d6eaf8", "#d5f5e3", "#fcf3cf")
@@ -15,17 +16,6 @@ def _finish(ax, ylabel: str, xlabel: str = "time since line stretch [s]"):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right", fontsize="x-small")
     return ax
-
-
-def _save(fig, path, field: str) -> None:
-    """Write ``fig`` as PNG atomically and close it."""
-    import matplotlib.pyplot as plt
-
-    from chute.io.atomic import atomic_path
-
-    with atomic_path(path, field) as tmp:
-        fig.savefig(tmp, format="png", dpi=120)
-    plt.close(fig)
 
 
 def mark_stages(solution, ax, t_offset: float = 0.0):
@@ -105,17 +95,8 @@ def save_opening_figure(
     solution, path: str | os.PathLike, title: str = "", field: str = "plot"
 ) -> None:
     """Loads, speeds and drag areas on one figure (stages marked), written atomically as PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 9))
-    plot_opening_loads(solution, axes[0])
-    plot_opening_speeds(solution, axes[1])
-    plot_opening_areas(solution, axes[2])
-    for ax in axes[:2]:
-        ax.set_xlabel("")
+    panels = (plot_opening_loads, plot_opening_speeds, plot_opening_areas)
+    fig, axes = stacked_panels(solution, panels, figsize=(8, 9))
     axes[0].set_title(title or "whole opening", fontsize="medium", pad=14)
     p = solution.params
     lines = "rigid lines" if solution.rigid else f"k_l {p.line_stiffness:.4g} N/m"
@@ -128,7 +109,7 @@ def save_opening_figure(
         fontsize="x-small",
     )
     fig.tight_layout(rect=(0, 0.02, 1, 1))
-    _save(fig, path, field)
+    write_figure(fig, path, field)
 
 
 def plot_sequence_fit(fit, ax=None):
@@ -152,4 +133,4 @@ def save_sequence_fit_figure(fit, path: str | os.PathLike, field: str = "plot") 
     plot_sequence_fit(fit, ax)
     ax.set_title(f"{fit.file}: whole-opening fit", fontsize="medium", pad=14)
     fig.tight_layout()
-    _save(fig, path, field)
+    write_figure(fig, path, field)

@@ -192,13 +192,9 @@ def plot_universal_error(
 
 def save(fig_or_ax, path, field: str = "plot") -> None:
     """Save the figure of an Axes (or array of Axes) atomically to ``path`` (PNG, PDF, SVG...)."""
-    from pathlib import Path
-
-    from chute.io.atomic import atomic_path
+    from chute.plotting.figure import write_figure
 
     ax = np.ravel(fig_or_ax)[0] if isinstance(fig_or_ax, (list, tuple, np.ndarray)) else fig_or_ax
     fig = ax.figure if hasattr(ax, "figure") else fig_or_ax
-    suffix = Path(path).suffix.lstrip(".").lower() or "png"
-    with atomic_path(path, field) as tmp:
-        fig.savefig(tmp, format=suffix, dpi=130)
-    _plt().close(fig)
+    _plt()
+    write_figure(fig, path, field, dpi=130, fmt=None)

@@ -70,19 +70,10 @@ def save_solution_figure(
     solution, path: str | os.PathLike, title: str = "", field: str = "plot"
 ) -> None:
     """Three stacked panels, a(t) in g, v(t), Sigma(t), written atomically as PNG."""
-    import matplotlib
+    from chute.plotting.figure import stacked_panels, write_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from chute.io.atomic import atomic_path
-
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 8))
-    plot_deceleration(solution, axes[0])
-    plot_speed(solution, axes[1])
-    plot_drag_area(solution, axes[2])
-    for ax in axes[:2]:
-        ax.set_xlabel("")
+    panels = (plot_deceleration, plot_speed, plot_drag_area)
+    fig, axes = stacked_panels(solution, panels, figsize=(7, 8))
     p = solution.params
     axes[0].set_title(title or "IPM slider descent", fontsize="medium")
     fig.text(
@@ -94,6 +85,4 @@ def save_solution_figure(
         fontsize="x-small",
     )
     fig.tight_layout(rect=(0, 0.02, 1, 1))
-    with atomic_path(path, field) as tmp:
-        fig.savefig(tmp, format="png", dpi=120)
-    plt.close(fig)
+    write_figure(fig, path, field)

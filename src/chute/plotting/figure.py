@@ -1,0 +1,37 @@
+"""What the figure writers share: panels stacked on one time axis, and the atomic write."""
+
+from __future__ import annotations
+
+import os
+
+
+def stacked_panels(solution, panels, figsize: tuple[float, float]):
+    """A figure of ``len(panels)`` panels on one shared time axis, each drawn by its
+    ``panel(solution, ax)``, the time label on the bottom one only. Returns (fig, axes)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=figsize)
+    for panel, ax in zip(panels, axes, strict=True):
+        panel(solution, ax)
+    for ax in axes[:-1]:
+        ax.set_xlabel("")
+    return fig, axes
+
+
+def write_figure(
+    fig, path: str | os.PathLike, field: str = "plot", dpi: int = 120, fmt: str | None = "png"
+) -> None:
+    """Write ``fig`` to ``path`` atomically (``field`` names the path in an error) and close it;
+    ``fmt=None``: the format of the path's suffix (PNG without one)."""
+    import matplotlib.pyplot as plt
+
+    from chute.io.atomic import atomic_path
+
+    if fmt is None:
+        fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
+    with atomic_path(path, field) as tmp:
+        fig.savefig(tmp, format=fmt, dpi=dpi)
+    plt.close(fig)
