@@ -60,13 +60,9 @@ def save_comparison_figure(comparison, path: str | os.PathLike, field: str = "pl
     fig, ax = plt.subplots(figsize=(8, 5))
     plot_comparison(comparison, ax)
     h = comparison.human
-    fig.text(
-        0.01,
-        0.005,
+    footer = (
         f"IPM human factors: peak {h.peak_g:.2f} g, >3 g {h.time_above_3g_s:.3f} s, onset "
         f"{h.onset_rate_g_s:.3g} g/s ({h.onset_filter_hz:g} Hz low-pass), DRI {h.dri:.3g}, "
-        f"opening {h.opening_time_s:.3g} s, altitude loss {h.altitude_loss_m:.3g} m",
-        fontsize="x-small",
+        f"opening {h.opening_time_s:.3g} s, altitude loss {h.altitude_loss_m:.3g} m"
     )
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
-    write_figure(fig, path, field)
+    write_figure(fig, path, field, footer=(footer, 0.03))

@@ -22,14 +22,25 @@ def stacked_panels(solution, panels, figsize: tuple[float, float]):
 
 
 def write_figure(
-    fig, path: str | os.PathLike, field: str = "plot", dpi: int = 120, fmt: str | None = "png"
+    fig,
+    path: str | os.PathLike,
+    field: str = "plot",
+    dpi: int = 120,
+    fmt: str | None = "png",
+    footer: tuple[str, float] | None = None,
 ) -> None:
     """Write ``fig`` to ``path`` atomically (``field`` names the path in an error) and close it;
-    ``fmt=None``: the format of the path's suffix (PNG without one)."""
+    ``fmt=None``: the format of the path's suffix (PNG without one). ``footer``: (a line of
+    small print along the bottom, the height kept free for it as a fraction of the figure), the
+    figure then laid out tightly above it."""
     import matplotlib.pyplot as plt
 
     from chute.io.atomic import atomic_path
 
+    if footer is not None:
+        text, height = footer
+        fig.text(0.01, 0.005, text, fontsize="x-small")
+        fig.tight_layout(rect=(0, height, 1, 1))
     if fmt is None:
         fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
     with atomic_path(path, field) as tmp:

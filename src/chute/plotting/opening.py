@@ -100,16 +100,12 @@ def save_opening_figure(
     axes[0].set_title(title or "whole opening", fontsize="medium", pad=14)
     p = solution.params
     lines = "rigid lines" if solution.rigid else f"k_l {p.line_stiffness:.4g} N/m"
-    fig.text(
-        0.01,
-        0.005,
+    footer = (
         f"m_p {p.m_p:.1f} kg, m_c {p.m_c:.2f} kg, rho {p.density:.4f} kg/m^3, v_ff {p.v_ff:.2f} "
         f"m/s, t_ep {p.t_ep:.3g} s, K {p.k:.4g}, Sigma0 {p.sigma0:.3g}, Sigma_f {p.sigma_f:.3g} "
-        f"m^2, {lines}, zeta {p.line_damping:.3g}",
-        fontsize="x-small",
+        f"m^2, {lines}, zeta {p.line_damping:.3g}"
     )
-    fig.tight_layout(rect=(0, 0.02, 1, 1))
-    write_figure(fig, path, field)
+    write_figure(fig, path, field, footer=(footer, 0.02))
 
 
 def plot_sequence_fit(fit, ax=None):

@@ -44,24 +44,22 @@ def plot_deceleration(solution, ax=None, t_offset: float = 0.0, label: str = "IP
 
 def plot_speed(solution, ax=None, unit: str = "m/s", **kw):
     """Descent speed vs time (m/s or ft/s). Returns the Axes."""
-    ax = _axes(ax)
-    from chute.units import from_si
-
-    ax.plot(solution.t, from_si(solution.v, "speed", unit), **kw)
-    ax.set_xlabel("time since start of slider descent [s]")
-    ax.set_ylabel(f"descent speed [{unit}]")
-    ax.grid(True, alpha=0.3)
-    return ax
+    return _history(ax, solution, "v", "speed", unit, f"descent speed [{unit}]", **kw)
 
 
 def plot_drag_area(solution, ax=None, unit: str = "m^2", **kw):
     """Drag area Sigma = C_D S vs time (m^2 or ft^2). Returns the Axes."""
-    ax = _axes(ax)
+    return _history(ax, solution, "sigma", "area", unit, f"drag area Sigma [{unit}]", **kw)
+
+
+def _history(ax, solution, name: str, kind: str, unit: str, ylabel: str, **kw):
+    """The series ``name`` of a solve (a quantity of ``kind``) in ``unit`` vs time."""
     from chute.units import from_si
 
-    ax.plot(solution.t, from_si(solution.sigma, "area", unit), **kw)
+    ax = _axes(ax)
+    ax.plot(solution.t, from_si(getattr(solution, name), kind, unit), **kw)
     ax.set_xlabel("time since start of slider descent [s]")
-    ax.set_ylabel(f"drag area Sigma [{unit}]")
+    ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
     return ax
 
@@ -76,13 +74,9 @@ def save_solution_figure(
     fig, axes = stacked_panels(solution, panels, figsize=(7, 8))
     p = solution.params
     axes[0].set_title(title or "IPM slider descent", fontsize="medium")
-    fig.text(
-        0.01,
-        0.005,
+    footer = (
         f"W {p.weight:.0f} N, rho {p.density:.4f} kg/m^3, v0 {p.v0:.2f} m/s, "
         f"K {p.k:.4g}, Sigma0 {p.sigma0:.3g} m^2, Sigma_f {p.sigma_f:.3g} m^2, "
-        f"R_p {solution.r_p:.4g}",
-        fontsize="x-small",
+        f"R_p {solution.r_p:.4g}"
     )
-    fig.tight_layout(rect=(0, 0.02, 1, 1))
-    write_figure(fig, path, field)
+    write_figure(fig, path, field, footer=(footer, 0.02))
