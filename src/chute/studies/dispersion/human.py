@@ -22,21 +22,12 @@ import math
 import numpy as np
 
 from chute import budget
+from chute.methods.human import HUMAN_KEYS  # the metrics: the keys of the human object
 
 #: Default subsample size of the human metrics (the first min(N, HUMAN_N) samples).
 HUMAN_N = 500
 #: Percentiles of the human metrics reported [0-100].
 HUMAN_PERCENTILES = (50.0, 90.0, 99.0)
-#: The metrics (the keys of issue 11's ``human`` object).
-HUMAN_KEYS = (
-    "peak_g",
-    "time_above_3g_s",
-    "time_above_5g_s",
-    "onset_rate_g_s",
-    "dri",
-    "opening_time_s",
-    "altitude_loss_m",
-)
 
 
 def _at(a, i: int) -> float | None:
