@@ -10,7 +10,13 @@ from __future__ import annotations
 import argparse
 
 from chute import api
-from chute.cli.common import add_scenario_options, api_default, api_kwargs, print_json
+from chute.cli.common import (
+    add_scenario_options,
+    add_scheduler_options,
+    api_default,
+    api_kwargs,
+    print_json,
+)
 
 
 def add_study_options(p: argparse.ArgumentParser, func) -> None:
@@ -36,19 +42,20 @@ def add_study_options(p: argparse.ArgumentParser, func) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-def register(sub) -> None:
-    """Add the ``dispersion`` subcommand."""
+HELP = "Monte Carlo of a scenario whose options hold distributions"
+DESCRIPTION = (
+    "Percentiles of a_max, t_max, t_f, opening time and altitude loss, "
+    "P(a_max > limit) with 95% Wilson intervals, the share of early-pressurization peaks and "
+    "Sobol' indices of a_max, over N samples of a scenario whose options may hold "
+    "distributions: normal(mean, sd), uniform(lo, hi), lognormal(median, log_sd), "
+    "triangular(lo, mode, hi), empirical(FILE, COLUMN[, UNIT]), flysight(FILE.json); "
+    "truncate with lo=Q, hi=Q."
+)
+
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute dispersion``."""
     func = api.dispersion
-    p = sub.add_parser(
-        "dispersion",
-        help="Monte Carlo of a scenario whose options hold distributions",
-        description="Percentiles of a_max, t_max, t_f, opening time and altitude loss, "
-        "P(a_max > limit) with 95% Wilson intervals, the share of early-pressurization peaks and "
-        "Sobol' indices of a_max, over N samples of a scenario whose options may hold "
-        "distributions: normal(mean, sd), uniform(lo, hi), lognormal(median, log_sd), "
-        "triangular(lo, mode, hi), empirical(FILE, COLUMN[, UNIT]), flysight(FILE.json); "
-        "truncate with lo=Q, hi=Q.",
-    )
     add_study_options(p, func)
     p.add_argument("--limit", action="append", metavar="A", help="exceedance limit, e.g. '5 g'")
     p.add_argument("--plot", metavar="FILE", help="PNG: histogram, exceedance, sensitivity")
@@ -73,19 +80,7 @@ def register(sub) -> None:
         default=None,
         help="skip the altitude loss (the distance series of the solve, ~10 %% of its time)",
     )
-    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://h:8786")
-    p.add_argument(
-        "--scheduler-timeout",
-        metavar="Q",
-        help=f"time to connect (default {api_default(func, 'scheduler_timeout')!r})",
-    )
-    p.add_argument(
-        "--progress",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="progress bar on stderr (default: only on a terminal)",
-    )
-    p.set_defaults(func=run)
+    add_scheduler_options(p, func)
 
 
 def run(args: argparse.Namespace) -> int:

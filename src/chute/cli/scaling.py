@@ -5,35 +5,31 @@ from __future__ import annotations
 import argparse
 import sys
 
-from chute.cli.common import api_default, api_kwargs, check_outputs, print_json
+from chute.cli.common import add_flag, api_default, api_kwargs, check_outputs, print_json
+
+HELP = "fit Eqs. 11-13 (a_max, t_max vs R_p) over a sweep; compare with the paper"
+DESCRIPTION = (
+    "Fit a_max/g = c R_p^e and t_max g/v0 = c' R_p^e' (log-log least squares) over "
+    "a sweep of IPM designs, derive v0 = c'' R_p^e'' a_max t_max (Eq. 13), and print the "
+    "paper's published fits beside them."
+)
 
 
-def register(subparsers) -> None:
-    """Add the scaling subcommand."""
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute scaling``."""
     from chute import api
 
     n, seed = api_default(api.scaling, "n"), api_default(api.scaling, "seed")
-    p = subparsers.add_parser(
-        "scaling",
-        help="fit Eqs. 11-13 (a_max, t_max vs R_p) over a sweep; compare with the paper",
-        description="Fit a_max/g = c R_p^e and t_max g/v0 = c' R_p^e' (log-log least squares) over "
-        "a sweep of IPM designs, derive v0 = c'' R_p^e'' a_max t_max (Eq. 13), and print the "
-        "paper's published fits beside them.",
-    )
     p.add_argument(
         "--input", metavar="SWEEP", help="sweep file (.csv or .parquet from chute sweep)"
     )
     p.add_argument("--n", type=int, help=f"designs of the own sweep (default {n})")
     p.add_argument("--seed", type=int, help=f"seed of the own sweep (default {seed})")
-    p.add_argument(
-        "--all-peaks",
-        action="store_true",
-        default=None,
-        help="also use lanes whose peak is at the start or the end of slider descent",
+    add_flag(
+        p, "--all-peaks", "also use lanes whose peak is at the start or the end of slider descent"
     )
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
     p.add_argument("--plot", metavar="FILE", help="draw Fig. 9 (log-log cloud and fits) to FILE")
-    p.set_defaults(func=run_scaling)
 
 
 NAMES = {
@@ -43,7 +39,7 @@ NAMES = {
 }
 
 
-def run_scaling(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute scaling``."""
     import numpy as np
 

@@ -26,17 +26,16 @@ _HELP = {
 }
 
 
-def register(subparsers) -> None:
-    """Add the ``sweep`` subcommand."""
-    p = subparsers.add_parser(
-        "sweep",
-        help="solve many designs (random or grid) into a CSV/Parquet file",
-        description=(
-            "Solve N designs (random, seeded, or on a grid) into a CSV or Parquet file, in "
-            "chunks, locally or on a Dask cluster. Ranges are 'MIN,MAX' quantities with units "
-            "(or one value to fix a variable); defaults are typical of manned sport canopies."
-        ),
-    )
+HELP = "solve many designs (random or grid) into a CSV/Parquet file"
+DESCRIPTION = (
+    "Solve N designs (random, seeded, or on a grid) into a CSV or Parquet file, in "
+    "chunks, locally or on a Dask cluster. Ranges are 'MIN,MAX' quantities with units "
+    "(or one value to fix a variable); defaults are typical of manned sport canopies."
+)
+
+
+def add_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``chute sweep``."""
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--n", type=int, metavar="N", help="number of random designs")
     mode.add_argument(
@@ -44,7 +43,7 @@ def register(subparsers) -> None:
     )
     p.add_argument("--seed", type=int, help="seed of the random designs (default 0)")
     from chute import api
-    from chute.cli.common import api_default, option_name
+    from chute.cli.common import add_scheduler_options, api_default, option_name
     from chute.studies.sweep import DEFAULT_RANGES
 
     for name, r in DEFAULT_RANGES.items():
@@ -68,16 +67,8 @@ def register(subparsers) -> None:
         help="keep complete chunks of an interrupted run beside FILE and continue after the "
         "last one (same sweep options); the finished file equals an uninterrupted run's",
     )
-    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://h:8786")
     timeout = api_default(api.sweep, "scheduler_timeout")
-    p.add_argument("--scheduler-timeout", metavar="Q", help=f"time to connect ('{timeout}')")
-    p.add_argument(
-        "--progress",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="progress bar on stderr (default: only on a terminal)",
-    )
-    p.set_defaults(func=run_sweep)
+    add_scheduler_options(p, api.sweep, timeout=f"time to connect ('{timeout}')")
 
 
 def _print(kind: str, text: str) -> None:
@@ -100,7 +91,7 @@ def _print(kind: str, text: str) -> None:
     print(f"chute sweep: {text}", file=sys.stderr)
 
 
-def run_sweep(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``chute sweep``: argparse -> :func:`chute.api.sweep` -> a JSON summary on stdout."""
     from chute import api
     from chute.cli.common import api_kwargs, respelled

@@ -55,20 +55,14 @@ def save_comparison_figure(comparison, path: str | os.PathLike, field: str = "pl
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from chute.io.atomic import atomic_path
+    from chute.plotting.figure import write_figure
 
     fig, ax = plt.subplots(figsize=(8, 5))
     plot_comparison(comparison, ax)
     h = comparison.human
-    fig.text(
-        0.01,
-        0.005,
+    footer = (
         f"IPM human factors: peak {h.peak_g:.2f} g, >3 g {h.time_above_3g_s:.3f} s, onset "
         f"{h.onset_rate_g_s:.3g} g/s ({h.onset_filter_hz:g} Hz low-pass), DRI {h.dri:.3g}, "
-        f"opening {h.opening_time_s:.3g} s, altitude loss {h.altitude_loss_m:.3g} m",
-        fontsize="x-small",
+        f"opening {h.opening_time_s:.3g} s, altitude loss {h.altitude_loss_m:.3g} m"
     )
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
-    with atomic_path(path, field) as tmp:
-        fig.savefig(tmp, format="png", dpi=120)
-    plt.close(fig)
+    write_figure(fig, path, field, footer=(footer, 0.03))

@@ -1,0 +1,48 @@
+"""What the figure writers share: panels stacked on one time axis, and the atomic write."""
+
+from __future__ import annotations
+
+import os
+
+
+def stacked_panels(solution, panels, figsize: tuple[float, float]):
+    """A figure of ``len(panels)`` panels on one shared time axis, each drawn by its
+    ``panel(solution, ax)``, the time label on the bottom one only. Returns (fig, axes)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=figsize)
+    for panel, ax in zip(panels, axes, strict=True):
+        panel(solution, ax)
+    for ax in axes[:-1]:
+        ax.set_xlabel("")
+    return fig, axes
+
+
+def write_figure(
+    fig,
+    path: str | os.PathLike,
+    field: str = "plot",
+    dpi: int = 120,
+    fmt: str | None = "png",
+    footer: tuple[str, float] | None = None,
+) -> None:
+    """Write ``fig`` to ``path`` atomically (``field`` names the path in an error) and close it;
+    ``fmt=None``: the format of the path's suffix (PNG without one). ``footer``: (a line of
+    small print along the bottom, the height kept free for it as a fraction of the figure), the
+    figure then laid out tightly above it."""
+    import matplotlib.pyplot as plt
+
+    from chute.io.atomic import atomic_path
+
+    if footer is not None:
+        text, height = footer
+        fig.text(0.01, 0.005, text, fontsize="x-small")
+        fig.tight_layout(rect=(0, height, 1, 1))
+    if fmt is None:
+        fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
+    with atomic_path(path, field) as tmp:
+        fig.savefig(tmp, format=fmt, dpi=dpi)
+    plt.close(fig)
