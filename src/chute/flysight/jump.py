@@ -404,7 +404,7 @@ def _model_selection(good, v, imu, op, fit, og, hw, excl, s_end, priors, label, 
     ms = compare(
         good=good, v=v, imu=imu, op=op, fit=fit, og=og, hw=hw, imu_exclude=excl,
         speed_end=s_end, t_ls_prior=(priors or {}).get("t_ls"), canopy_label=label,
-        sigma_f_canopy=fixed.sigma_f, cda=cda, sequence_fit=seq_fit,
+        sigma_f_canopy=fixed.sigma_f, cda=cda, sequence_fit=seq_fit, imu_end=_imu_end(priors),
     )  # fmt: skip
     if seq_err is not None:
         ms["models"]["sequence"] = {"error": seq_err}
@@ -464,7 +464,7 @@ def _stages(track, imu, op, fixed, hw, model_in, good, v):
                 t_sd=st.t_slider_descent,
                 source="plateau",
             )
-    elif st.basis == "imu" and st.main_peak_after_line_stretch >= LATE_PEAK:
+    elif st.main_peak_after_line_stretch >= LATE_PEAK:
         held = _main_rise(st, imu, good, v, fixed, model_in)
         if held is not None:
             priors["t_ep"] = (held.pop("t_ep"), MAIN_RISE_SIGMA)
@@ -485,7 +485,8 @@ def _main_rise(st, imu, good, v, fixed, model_in) -> dict | None:
     starts MAIN_RISE s before the main peak (within MAIN_RISE_SIGMA), v0 is the GNSS speed then
     (its uncertainty from the speed's slope over that time, sAcc and the receiver's lag), Sigma0
     the drag area that takes v_ff to v0 over t_ep under Eq. 8, and the drag area at the start of
-    slider descent the median of 2 W |f| / (rho v^2) over the 0.5 s before it. None when Eq. 8
+    slider descent the median of 2 W |f| / (rho v^2) over the 0.5 s before it (Sigma0 without
+    an IMU). None when Eq. 8
     has no such Sigma0 (the speed did not fall, or fell faster than any drag area allows)."""
     from scipy.optimize import brentq
 
@@ -507,8 +508,8 @@ def _main_rise(st, imu, good, v, fixed, model_in) -> dict | None:
     if not (miss(lo) > 0.0 > miss(hi)):
         return None
     s0 = float(brentq(miss, lo, hi, xtol=1e-6))
-    sel = (imu.t >= t_sd - 0.5) & (imu.t <= t_sd)
     s_sd = s0
+    sel = np.zeros(0, bool) if imu is None else (imu.t >= t_sd - 0.5) & (imu.t <= t_sd)
     if np.count_nonzero(sel) >= 3:
         vi = np.interp(imu.t[sel], good.t, v)
         s_sd = float(np.median(2.0 * w * imu.specific_force_g[sel] / (rho * vi**2)))

@@ -15,7 +15,7 @@ when asked (``compare_models="all"``): it is slow.
 
 Power-law parameters fitted: ``t_s`` (held to the measured line stretch within its uncertainty
 when the IMU measured it, as the IPM fit is), ``t_f`` and ``j``; Sigma0 and Sigma_f are the
-IPM fit's (Sigma0 measured from the plateau or profiled, the jumper's drag area included). The
+IPM fit's (Sigma0 measured from the plateau or the main rise, the jumper's drag area included). The
 fill constant is Knacke's ``n_fill = t_f v_s / D_0`` with ``v_s`` the speed at t_s and
 ``D_0 = sqrt(4 S / pi)``, ``S = Sigma_f / cd_final`` (the canopy's, without the jumper's).
 
@@ -206,8 +206,9 @@ def fit_power_law(data: dict, c, v_s: float, t_ls0: float, t_ls_prior=None) -> d
     return {"t_s": t_s, "t_f": t_f, "j": j, "history": PowerLawHistory(t_f, j, v_s, c)}
 
 
-def common_data(good, v, s_acc, imu, op, fit, imu_exclude, speed_end) -> dict:
-    """The residuals' data and weights, the IPM fit's windows (module doc)."""
+def common_data(good, v, s_acc, imu, op, fit, imu_exclude, speed_end, imu_end=None) -> dict:
+    """The residuals' data and weights, the IPM fit's windows (module doc): the GNSS speed up to
+    ``speed_end``, the IMU up to ``imu_end`` without ``imu_exclude`` (UTC POSIX [s])."""
     from chute.flysight.fit import _imu_window, _speed_window
 
     td, vd, wv = _speed_window(good.t, v, op, s_acc)
@@ -215,6 +216,9 @@ def common_data(good, v, s_acc, imu, op, fit, imu_exclude, speed_end) -> dict:
         keep = td <= speed_end
         td, vd, wv = td[keep], vd[keep], wv[keep]
     ti, fi, f_pre = _imu_window(imu, op)
+    if imu_end is not None and ti.size:
+        keep = ti <= imu_end
+        ti, fi = ti[keep], fi[keep]
     if imu_exclude is not None and ti.size:
         keep = (ti < imu_exclude[0]) | (ti > imu_exclude[1])
         ti, fi = ti[keep], fi[keep]
@@ -293,14 +297,14 @@ def physical(name: str, params: dict, sigma0_canopy: float, k_range) -> tuple[bo
 
 def compare(
     *, good, v, imu, op, fit, og: dict, hw: float, imu_exclude, speed_end, t_ls_prior,
-    canopy_label: str, sigma_f_canopy: float, cda: float, sequence_fit=None,
+    canopy_label: str, sigma_f_canopy: float, cda: float, sequence_fit=None, imu_end=None,
 ) -> dict:  # fmt: skip
     """The ``model_selection`` object of one jump (module doc)."""
     from chute.catalog import defaults
     from chute.flysight.plausibility import K_FACTOR, SIGMA0_FT2, catalog_k
 
     c = fit.canopy
-    data = common_data(good, v, good.s_acc, imu, op, fit, imu_exclude, speed_end)
+    data = common_data(good, v, good.s_acc, imu, op, fit, imu_exclude, speed_end, imu_end)
     _, kc = catalog_k(canopy_label, sigma_f_canopy)
     k_range = (kc / K_FACTOR, kc * K_FACTOR)
     s0_canopy = c.sigma0 - cda
