@@ -58,3 +58,10 @@ def test_prediction_calibrated_on_real_like_population(tmp_path):
     assert 0.40 <= s["coverage_50"] <= 0.60
     assert s["crps_g"] < p["scores"]["climatology"]["crps_g"]
     assert prediction(d["jumps"])["n"] == p["n"]
+    # the fit held to the measured stages (issue 21): the model's largest load in slider descent
+    # (19 of 40 before), K near the generator's (the catalog's 0.08 at the median; it was 0.004)
+    jumps = [j for j in d["jumps"] if not j.get("error")]
+    assert np.mean([j["model_peak_at"] == "slider_descent" for j in jumps]) >= 0.8
+    assert 0.04 <= d["summary"]["k"]["median"] <= 0.16
+    ms = d["summary"]["model_selection"]
+    assert ms["overall_winner"] == "ipm" and ms["reproduces_main_peak"]["ipm"] >= 10
