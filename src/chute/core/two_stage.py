@@ -91,6 +91,7 @@ def opening_history(
     rtol: float = DEFAULT_RTOL,
     n_samples: int = 801,
     sigma_sd: float | None = None,
+    sigma_ls: float | None = None,
 ) -> OpeningHistory:
     """Compute the two-stage opening: constant Sigma0 for t_ep, then the IPM to Sigma_f.
 
@@ -107,15 +108,26 @@ def opening_history(
     sigma_sd : float, optional  Drag area at the start of slider descent [m^2]; default Sigma0
         (the paper's IPM, one drag area before slider descent). A measured early-pressurization
         stage whose drag area grows (a FlySight plateau) starts slider descent at its end value.
+    sigma_ls : float, optional  Drag area at line stretch [m^2]: early pressurization's drag area
+        then grows linearly from it to the start of slider descent's (``sigma_sd``, or Sigma0),
+        integrated (rtol 1e-11) instead of Eq. 8's constant Sigma0; v0 is where it ends, and
+        slider descent starts growing at the ramp's rate (dSigma/dt continuous; at rest after a
+        shrinking ramp).
     """
-    v0 = v0_from_early_pressurization(v_ff, t_ep, sigma0, weight, density, mass)
     s_sd = sigma0 if sigma_sd is None else sigma_sd
-    params = IPMParameters(weight, density, v0, k, s_sd, sigma_f, mass=mass)
-    sol = solve_ipm(params, rtol=rtol, n_samples=n_samples)
-    m = params.total_mass
+    m = weight / G0 if mass is None else mass
     t_ep_grid = np.linspace(0.0, t_ep, n_ep, endpoint=False) if t_ep > 0 else np.empty(0)
-    v_ep = early_pressurization_speed(t_ep_grid, v_ff, sigma0, weight, density, m)
-    a_ep = ipm.deceleration(v_ep, sigma0, weight, m, density)
+    if sigma_ls is None:
+        v0 = v0_from_early_pressurization(v_ff, t_ep, sigma0, weight, density, mass)
+        v_ep = early_pressurization_speed(t_ep_grid, v_ff, sigma0, weight, density, m)
+        s_ep = np.full_like(t_ep_grid, sigma0)
+    else:
+        v0, v_ep = ramp_speed(t_ep_grid, t_ep, v_ff, sigma_ls, s_sd, weight, density, m)
+        s_ep = sigma_ls + (s_sd - sigma_ls) * t_ep_grid / t_ep if t_ep > 0 else t_ep_grid
+    rate = max((s_sd - sigma_ls) / t_ep, 0.0) if sigma_ls is not None and t_ep > 0 else 0.0
+    params = IPMParameters(weight, density, v0, k, s_sd, sigma_f, mass=mass, dsigma0=rate)
+    sol = solve_ipm(params, rtol=rtol, n_samples=n_samples)
+    a_ep = ipm.deceleration(v_ep, s_ep, weight, m, density)
     t = np.concatenate([t_ep_grid, t_ep + sol.t])
     a = np.concatenate([a_ep, sol.a])
     return OpeningHistory(
@@ -123,7 +135,7 @@ def opening_history(
         v=np.concatenate([v_ep, sol.v]),
         a=a,
         a_g=a / G0,
-        sigma=np.concatenate([np.full_like(t_ep_grid, sigma0), sol.sigma]),
+        sigma=np.concatenate([s_ep, sol.sigma]),
         in_slider_descent=np.concatenate(
             [np.zeros(t_ep_grid.size, bool), np.ones(sol.t.size, bool)]
         ),
@@ -132,3 +144,34 @@ def opening_history(
         v0=float(v0),
         slider_descent=sol,
     )
+
+
+def ramp_speed(
+    t: np.ndarray,
+    t_ep: float,
+    v_ff: float,
+    sigma_ls: float,
+    sigma_sd: float,
+    weight: float,
+    density: float,
+    mass: float,
+) -> tuple[float, np.ndarray]:
+    """Speed under a drag area growing linearly from ``sigma_ls`` to ``sigma_sd`` over ``t_ep``:
+    ``m dv/dt = W - 1/2 rho Sigma(t) v^2`` from ``v(0) = v_ff`` (DOP853, rtol 1e-11).
+
+    Returns ``(v(t_ep) [m/s], v(t) [m/s])`` at the times ``t`` in [0, t_ep] [s].
+    """
+    from scipy.integrate import solve_ivp
+
+    t = np.asarray(t, float)
+    if t_ep <= 0:
+        return float(v_ff), np.full_like(t, v_ff)
+    rate = (sigma_sd - sigma_ls) / t_ep
+    g, c = weight / mass, 0.5 * density / mass
+
+    def rhs(tt, y):
+        return [g - c * (sigma_ls + rate * tt) * y[0] ** 2]
+
+    sol = solve_ivp(rhs, (0.0, t_ep), [v_ff], method="DOP853", rtol=1e-11, atol=1e-12,
+                    dense_output=True)  # fmt: skip
+    return float(sol.y[0, -1]), sol.sol(t)[0] if t.size else np.empty(0)

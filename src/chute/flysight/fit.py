@@ -45,6 +45,9 @@ from chute.signal import integrated_autocorrelation_time
 SPIKE_WINDOW = 0.35
 K_BOUNDS = (1e-4, 10.0)
 T_EP_MAX = 5.0
+#: The compiled fit finds the model's slider-descent peak on a grid from this long before to
+#: this long after the measured main peak [s] (Eq. 12's t_max where the grid has none).
+PEAK_GRID = (3.0, 1.5)
 #: t_ls is searched within this many seconds of the detected deployment [s].
 T_LS_RANGE = (-0.6, 1.5)
 
@@ -63,6 +66,9 @@ class FixedInputs:
     sigma_sd : float or None  Drag area at the start of slider descent [m^2]; None means
         Sigma0 (the paper's IPM). A measured plateau whose drag area grows gives its end value
         (:attr:`chute.flysight.stages.OpeningStages.sigma_sd_total`).
+    sigma_ls : float or None  Drag area at line stretch [m^2]: early pressurization's then grows
+        linearly to ``sigma_sd`` (a measured plateau: |f| held while the speed falls); None
+        means the constant Sigma0 of Eq. 8.
     """
 
     weight: float
@@ -71,6 +77,7 @@ class FixedInputs:
     sigma_f: float
     mass: float | None = None
     sigma_sd: float | None = None
+    sigma_ls: float | None = None
 
 
 def model_speed(t_rel, v_ff: float, t_ep: float, k: float, c: FixedInputs, *, rtol: float = 1e-9):
@@ -80,7 +87,7 @@ def model_speed(t_rel, v_ff: float, t_ep: float, k: float, c: FixedInputs, *, rt
     """
     hist = opening_history(
         v_ff, t_ep, c.weight, c.density, k, c.sigma0, c.sigma_f, c.mass, n_ep=60, rtol=rtol,
-        n_samples=241, sigma_sd=c.sigma_sd,
+        n_samples=241, sigma_sd=c.sigma_sd, sigma_ls=c.sigma_ls,
     )  # fmt: skip
     return model_speed_at(np.asarray(t_rel, float), hist, c), hist
 
@@ -140,7 +147,7 @@ def ipm_model(c: FixedInputs):
     def run(v_ff: float, t_ep: float, k: float) -> IPMHistory:
         hist = opening_history(
             v_ff, t_ep, c.weight, c.density, k, c.sigma0, c.sigma_f, c.mass, n_ep=60, rtol=1e-9,
-            n_samples=241, sigma_sd=c.sigma_sd,
+            n_samples=241, sigma_sd=c.sigma_sd, sigma_ls=c.sigma_ls,
         )  # fmt: skip
         return IPMHistory(hist, c)
 
@@ -157,23 +164,49 @@ class _CompiledIPM:
     interpolation's error (~1e-3 m/s), far below the data's noise.
     """
 
-    def __init__(self, c: FixedInputs, v_ff: float, td: np.ndarray, ti: np.ndarray) -> None:
+    def __init__(
+        self, c: FixedInputs, v_ff: float, td: np.ndarray, ti: np.ndarray, tg: np.ndarray
+    ) -> None:
         from chute.flysight.signals import kernels
 
         self.kernels = kernels()
         self.c, self.v_ff = c, float(v_ff)
         self.mass = c.weight / G0 if c.mass is None else c.mass
-        tq = np.concatenate([td, ti])
+        tq = np.concatenate([td, ti, tg])
         self.order = np.argsort(tq, kind="stable")
         self.tq = np.ascontiguousarray(tq[self.order])
-        self.n_v = td.size
+        self.n_v, self.n_i = td.size, ti.size
+        self.tg = tg
 
-    def evaluate(self, t_ls, t_ep, k, f_pre: float):
-        """Speed [m/s] and |f| [g] at the GNSS and IMU samples, one row per parameter set."""
+    def peak_times(self, f_grid: np.ndarray, t_sd: np.ndarray) -> np.ndarray:
+        """The model's slider-descent |f| peak time [s] per row, from its values ``f_grid`` on
+        the grid ``tg`` (parabola through the largest sample and its neighbours, so that it
+        moves continuously with the parameters); nan without grid points in slider descent."""
+        tg = self.tg
+        out = np.full(f_grid.shape[0], np.nan)
+        if tg.size < 3:
+            return out
+        h = tg[1] - tg[0]
+        for r in range(f_grid.shape[0]):
+            fr = np.where(tg >= t_sd[r], f_grid[r], -np.inf)
+            i = int(np.argmax(fr))
+            if not np.isfinite(fr[i]):
+                continue
+            if 0 < i < tg.size - 1 and np.isfinite(fr[i - 1]):
+                a, b, c3 = fr[i - 1], fr[i], fr[i + 1]
+                den = a - 2.0 * b + c3
+                out[r] = tg[i] + (0.5 * h * (a - c3) / den if den < 0 else 0.0)
+            else:
+                out[r] = tg[i]
+        return out
+
+    def evaluate(self, t_ls, t_ep, k, f_pre: float, with_peak: bool = False):
+        """Speed [m/s] and |f| [g] at the GNSS and IMU samples, one row per parameter set (and
+        with ``with_peak`` the model's slider-descent peak time on the grid [s])."""
         c = self.c
         v, sg, _, status = self.kernels.two_stage_many(
             self.tq, t_ls, t_ep, k, self.v_ff, c.weight, self.mass, c.density, c.sigma0,
-            c.sigma_f, c.sigma_sd,
+            c.sigma_f, c.sigma_sd, c.sigma_ls,
         )  # fmt: skip
         if np.any(status != 0):
             raise ModelError("the model did not reach Sigma_f (two-stage kernel)")
@@ -184,7 +217,27 @@ class _CompiledIPM:
         out_f = np.empty_like(f)
         out_v[:, self.order] = v
         out_f[:, self.order] = f
-        return out_v[:, : self.n_v], out_f[:, self.n_v :]
+        n_vi = self.n_v + self.n_i
+        if with_peak:
+            t_sd = np.asarray(t_ls, float) + np.asarray(t_ep, float)
+            return out_v[:, : self.n_v], out_f[:, self.n_v : n_vi], self.peak_times(
+                out_f[:, n_vi:], t_sd
+            )
+        return out_v[:, : self.n_v], out_f[:, self.n_v : n_vi]
+
+
+#: Scale of the fit's soft-L1 loss (in units of the weighted residuals).
+F_SCALE = 2.0
+
+
+def _gaussian_under_soft_l1(r: np.ndarray) -> np.ndarray:
+    """The residuals ``r'`` whose soft-L1 cost is ``r^2``: the priors of the measured stages stay
+    Gaussian constraints (a measurement held to its uncertainty), while the robust loss lets the
+    data's outliers (spike, surge) go. ``rho(z) = 2 (sqrt(1 + z) - 1)`` with ``z = (r'/f)^2`` and
+    a cost ``f^2 rho``, so ``r' = sign(r) f sqrt((1 + r^2 / (2 f^2))^2 - 1)``."""
+    f = F_SCALE
+    u = 1.0 + r * r / (2.0 * f * f)
+    return np.sign(r) * f * np.sqrt(u * u - 1.0)
 
 
 def _fd_steps(x: np.ndarray, lo: np.ndarray, hi: np.ndarray, rel_step: float) -> np.ndarray:
@@ -320,7 +373,11 @@ def fit_opening(
     )
     priors = {n: p for n, p in (priors or {}).items() if p is not None and p[1] and p[1] > 0}
     lo, hi = _search_bounds(k, t_ep_max)
-    compiled = _CompiledIPM(canopy, opening.v_ff, td, ti) if model is None else None
+    tg = np.empty(0)
+    if "t_peak" in priors:
+        # the model's own peak, on a 5 ms grid about the measured one (the t_peak prior)
+        tg = priors["t_peak"][0] + np.arange(-PEAK_GRID[0], PEAK_GRID[1], 0.005)
+    compiled = _CompiledIPM(canopy, opening.v_ff, td, ti, tg) if model is None else None
     prob = _FitProblem(
         td, vd, w_v, ti, fi, f_pre, opening, canopy, k, run_model, compiled, priors, lo, hi
     )
@@ -392,8 +449,9 @@ class _FitProblem:
         self.priors, self.lo, self.hi = priors, lo, hi
         self.w_f = 1.0 / 0.3  # first pass; then the IMU channel's own scatter
 
-    def prior_resid(self, xs: np.ndarray) -> np.ndarray:
-        """Residuals of the measured stages, one row per parameter vector."""
+    def prior_resid(self, xs: np.ndarray, t_model_peak: np.ndarray | None = None) -> np.ndarray:
+        """Residuals of the measured stages, one row per parameter vector (``t_model_peak``: the
+        model's own slider-descent peak times [s], else t_ls + t_ep + Eq. 12's t_max)."""
         k, canopy, t_ref, v_ff = self.k, self.canopy, self.t_ref, self.v_ff
         cols = []
         for n, (mu, sg) in self.priors.items():
@@ -402,29 +460,22 @@ class _FitProblem:
             elif n == "t_ep":
                 cols.append((xs[:, 1] - 1.0 - mu) / sg)
             elif n == "v0":
-                v0s = [
-                    v0_from_early_pressurization(
-                        v_ff,
-                        max(x1 - 1.0, 0.0),
-                        canopy.sigma0,
-                        canopy.weight,
-                        canopy.density,
-                        canopy.mass,
-                    )  # fmt: skip
-                    for x1 in xs[:, 1]
-                ]
-                cols.append((np.asarray(v0s) - mu) / sg)
+                v0s = ep_v0(v_ff, np.maximum(xs[:, 1] - 1.0, 0.0), canopy)
+                cols.append((v0s - mu) / sg)
             elif n == "t_peak":
                 # the model's slider-descent peak: t_ls + t_ep + t_max, t_max from Eq. 12
                 kk = np.full(xs.shape[0], k) if k is not None else np.exp(xs[:, 2])
-                t_pk = []
-                for x0, x1, k1 in zip(xs[:, 0], xs[:, 1], kk, strict=True):
-                    tep = max(x1 - 1.0, 0.0)
-                    v0 = v0_from_early_pressurization(
-                        v_ff, tep, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
-                    )
-                    t_pk.append(x0 - 1.0 + t_ref + tep + t_max_eq12(v0, k1, canopy))
-                cols.append((np.asarray(t_pk) - mu) / sg)
+                teps = np.maximum(xs[:, 1] - 1.0, 0.0)
+                v0s = ep_v0(v_ff, teps, canopy)
+                t_pk = np.array(
+                    [
+                        x0 - 1.0 + t_ref + tep + t_max_eq12(v0, k1, canopy)
+                        for x0, tep, v0, k1 in zip(xs[:, 0], teps, v0s, kk, strict=True)
+                    ]
+                )
+                if t_model_peak is not None:
+                    t_pk = np.where(np.isfinite(t_model_peak), t_model_peak, t_pk)
+                cols.append((t_pk - mu) / sg)
         return np.stack(cols, axis=1) if cols else np.empty((xs.shape[0], 0))
 
     def unpack(self, x) -> tuple[float, float, float]:
@@ -453,17 +504,18 @@ class _FitProblem:
         xs = np.atleast_2d(xs)
         k = self.k
         kk = np.full(xs.shape[0], k) if k is not None else np.exp(xs[:, 2])
-        vm, fm = self.compiled.evaluate(xs[:, 0] - 1.0 + self.t_ref, xs[:, 1] - 1.0, kk, self.f_pre)
-        return np.concatenate(
-            [(vm - self.vd) * self.w_v, (fm - self.fi) * self.w_f, self.prior_resid(xs)], axis=1
+        vm, fm, t_pk = self.compiled.evaluate(
+            xs[:, 0] - 1.0 + self.t_ref, xs[:, 1] - 1.0, kk, self.f_pre, with_peak=True
         )
+        pr = _gaussian_under_soft_l1(self.prior_resid(xs, t_pk))
+        return np.concatenate([(vm - self.vd) * self.w_v, (fm - self.fi) * self.w_f, pr], axis=1)
 
     def resid(self, x) -> np.ndarray:
         """Weighted residuals at ``x``."""
         if self.compiled is not None:
             return self.resid_many(np.asarray(x, float))[0]
         rv, rf, _ = self.parts(x)
-        pr = self.prior_resid(np.atleast_2d(np.asarray(x, float)))[0]
+        pr = _gaussian_under_soft_l1(self.prior_resid(np.atleast_2d(np.asarray(x, float)))[0])
         return np.concatenate([rv * self.w_v, rf * self.w_f, pr])
 
     def jac(self, x) -> np.ndarray:
@@ -635,7 +687,7 @@ def _best_of_starts(
         try:
             r = least_squares(
                 resid, start, jac=jac, bounds=(lo, hi), diff_step=1e-4, loss="soft_l1",
-                f_scale=2.0, x_scale=[0.1, 0.1, 0.5][:n_par],
+                f_scale=F_SCALE, x_scale=[0.1, 0.1, 0.5][:n_par],
             )  # fmt: skip
         except ModelError:
             continue
@@ -694,12 +746,30 @@ def _uncertainties(
 
 
 def _dv0_dt_ep(v_ff: float, t_ep: float, canopy: FixedInputs) -> float:
-    """Sensitivity of Eq. 8's v0 [m/s] to t_ep [s], by a 1e-4 s forward difference [m/s^2]."""
-    return (
-        v0_from_early_pressurization(
-            v_ff, t_ep + 1e-4, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
+    """Sensitivity of the early-pressurization v0 [m/s] to t_ep [s], by a 1e-4 s forward
+    difference [m/s^2]."""
+    v = ep_v0(v_ff, np.array([t_ep + 1e-4, t_ep]), canopy)
+    return float((v[0] - v[1]) / 1e-4)
+
+
+def ep_v0(v_ff: float, t_ep: np.ndarray, canopy: FixedInputs) -> np.ndarray:
+    """Speed at the end of early pressurization [m/s] for each t_ep [s]: Eq. 8 under a constant
+    Sigma0, or with ``canopy.sigma_ls`` the linear drag-area ramp to ``sigma_sd`` (the compiled
+    kernel's integration)."""
+    t_ep = np.atleast_1d(np.asarray(t_ep, float))
+    c = canopy
+    if c.sigma_ls is None:
+        return np.array(
+            [
+                v0_from_early_pressurization(v_ff, t, c.sigma0, c.weight, c.density, c.mass)
+                for t in t_ep
+            ]
         )
-        - v0_from_early_pressurization(
-            v_ff, t_ep, canopy.sigma0, canopy.weight, canopy.density, canopy.mass
-        )
-    ) / 1e-4
+    from chute.flysight.signals import kernels
+
+    mass = c.weight / G0 if c.mass is None else c.mass
+    _, _, info, _ = kernels().two_stage_many(
+        np.empty(0), np.zeros(t_ep.size), t_ep, 0.0, v_ff, c.weight, mass, c.density, c.sigma0,
+        c.sigma_f, c.sigma_sd, c.sigma_ls,
+    )  # fmt: skip
+    return info[:, 0]

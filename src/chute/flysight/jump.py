@@ -309,7 +309,10 @@ def _held_stages(use_stages: bool, st, priors: dict | None, held: dict | None, m
         s_sd = held["sigma_sd"]
         if s_sd is None or not (0.0 < s_sd < model_in.sigma_f):
             s_sd = held["sigma0"]
-        model_in = replace(model_in, sigma0=held["sigma0"], sigma_sd=s_sd)
+        s_ls = held.get("sigma_ls")
+        if s_ls is not None and not (0.0 < s_ls < model_in.sigma_f):
+            s_ls = None
+        model_in = replace(model_in, sigma0=held["sigma0"], sigma_sd=s_sd, sigma_ls=s_ls)
     if not use_stages:
         priors = None
     excl = s_end = None
@@ -462,6 +465,7 @@ def _stages(track, imu, op, fixed, hw, model_in, good, v):
                 sigma0=st.sigma0_total,
                 sigma_sd=st.sigma_sd_total,
                 t_sd=st.t_slider_descent,
+                sigma_ls=st.sigma_ls_total,
                 source="plateau",
             )
     elif st.main_peak_after_line_stretch >= LATE_PEAK:
@@ -508,21 +512,50 @@ def _main_rise(st, imu, good, v, fixed, model_in) -> dict | None:
     if not (miss(lo) > 0.0 > miss(hi)):
         return None
     s0 = float(brentq(miss, lo, hi, xtol=1e-6))
-    s_sd = s0
+    s_sd = None
     sel = np.zeros(0, bool) if imu is None else (imu.t >= t_sd - 0.5) & (imu.t <= t_sd)
     if np.count_nonzero(sel) >= 3:
         vi = np.interp(imu.t[sel], good.t, v)
         s_sd = float(np.median(2.0 * w * imu.specific_force_g[sel] / (rho * vi**2)))
         if not (0.0 < s_sd < model_in.sigma_f):
-            s_sd = s0
+            s_sd = None
+    s_ls = _ramp_start(st.v_ff, t_ep, v0, s_sd, replace(model_in, sigma0=s0))
+    if s_ls is None:
+        s_sd = s0 if s_sd is None else s_sd
+    elif s_sd is None:
+        s_sd = EP_GROWTH * s_ls
     return dict(
-        sigma0=s0,
-        sigma_sd=s_sd,
-        t_sd=t_sd,
-        t_ep=t_ep,
-        v0=(v0, max(v0_sig, 0.3)),
-        source="main_rise",
-    )
+        sigma0=s0, sigma_sd=s_sd, t_sd=t_sd, t_ep=t_ep, v0=(v0, max(v0_sig, 0.3)),
+        sigma_ls=s_ls, source="main_rise",
+    )  # fmt: skip
+
+
+#: Without an IMU, how much early pressurization's drag area grows from line stretch to slider
+#: descent: issue 21's real plateau, |f| held near 1.73 g while the speed falls from ~50 to
+#: ~32 m/s, is a drag area growing (50 / 32)^2 = 2.4 times.
+EP_GROWTH = 2.4
+
+
+def _ramp_start(v_ff, t_ep, v0, s_sd, canopy) -> float | None:
+    """The drag area at line stretch [m^2] of the linear early-pressurization ramp that takes
+    v_ff to v0 [m/s] over t_ep [s], ending at ``s_sd`` [m^2] (None: at EP_GROWTH times its start);
+    None when no ramp within (0.05 m^2, Sigma_f) does."""
+    from scipy.optimize import brentq
+
+    from chute.flysight.fit import ep_v0
+
+    def miss(s_ls):
+        end = EP_GROWTH * s_ls if s_sd is None else s_sd
+        c = replace(canopy, sigma_ls=s_ls, sigma_sd=end)
+        return float(ep_v0(v_ff, np.array([t_ep]), c)[0]) - v0
+
+    hi = 0.95 * canopy.sigma_f / (EP_GROWTH if s_sd is None else 1.0)
+    try:
+        if not (miss(0.05) > 0.0 > miss(hi)):
+            return None
+        return float(brentq(miss, 0.05, hi, xtol=1e-6))
+    except (ValueError, FloatingPointError):
+        return None
 
 
 def _imu_period(t: np.ndarray) -> float:

@@ -174,12 +174,81 @@ def _ep_speed(t, v_ff, v_t, g):
 
 
 @njit(cache=True)
+def _segment(v, sg, ds, g, c, k, sigma_stop, duration, tq, q, t0, s_scale, out_v, out_s, work):
+    """Integrate (v, Sigma, dSigma/dt) from query-clock time ``t0`` until Sigma reaches
+    ``sigma_stop`` (``duration < 0``) or for ``duration`` [s], writing the dense output at the
+    queries ``tq[q:]`` inside. Returns ``(v, Sigma, dSigma/dt, elapsed, q, steps, status)``."""
+    cv, cs, cd, w, p = work[0], work[1], work[2], work[3, :ORDER], work[4, :ORDER]
+    nq = tq.size
+    tau = 0.0
+    steps = 0
+    done = duration == 0.0
+    while not done:
+        if steps >= MAX_STEPS:
+            return v, sg, ds, tau, q, steps, STATUS_FAILED
+        if tau > T_MAX:
+            return v, sg, ds, tau, q, steps, STATUS_NOT_REACHED
+        steps += 1
+        _coefficients(v, sg, ds, g, c, k, cv, cs, cd, w, p)
+        h = _step_size(cv, cs, cd, abs(v), s_scale)
+        if not (h > 0.0):
+            return v, sg, ds, tau, q, steps, STATUS_FAILED
+        h = min(h, T_MAX)
+        if duration > 0.0:
+            if tau + h >= duration:
+                h = duration - tau
+                done = True
+        else:
+            s_end = _horner(cs, h)
+            if s_end >= sigma_stop:
+                # root of Sigma(s) = sigma_stop in (0, h]: bracketed Newton (Sigma rises
+                # monotonically)
+                lo_, hi_ = 0.0, h
+                x = h * (sigma_stop - sg) / (s_end - sg) if s_end > sg else h
+                for _ in range(60):
+                    f, df = _horner_d(cs, x)
+                    f -= sigma_stop
+                    if f > 0.0:
+                        hi_ = x
+                    else:
+                        lo_ = x
+                    xn = x - f / df if df > 0.0 else 0.5 * (lo_ + hi_)
+                    if not (lo_ <= xn <= hi_):
+                        xn = 0.5 * (lo_ + hi_)
+                    if abs(xn - x) <= 1e-15 * max(xn, 1e-300):
+                        x = xn
+                        break
+                    x = xn
+                h = x
+                done = True
+        # dense output at the queries inside this step
+        while q < nq and (tq[q] - t0) - tau <= h:
+            x = (tq[q] - t0) - tau
+            if x < 0.0:
+                x = 0.0
+            out_v[q] = _horner(cv, x)
+            out_s[q] = _horner(cs, x)
+            q += 1
+        v_new = _horner(cv, h)
+        s_new = sigma_stop if (done and duration < 0.0) else _horner(cs, h)
+        d_new = _horner(cd, h)
+        v, sg, ds = v_new, s_new, d_new
+        tau += h
+    return v, sg, ds, tau, q, steps, STATUS_OK
+
+
+@njit(cache=True)
 def _two_stage(
-    tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd, out_v, out_s, info
-):
+    tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd, sigma_ls, out_v, out_s,
+    info,
+):  # fmt: skip
     """One model history at the sorted times ``tq - t_ls``; returns a status code.
 
-    Early pressurization is at ``sigma0``; slider descent starts at rest from ``sigma_sd``.
+    Early pressurization is at ``sigma0`` (closed form, Eq. 8) when ``sigma_ls <= 0``, else its
+    drag area grows linearly from ``sigma_ls`` at line stretch to ``sigma_sd`` at its end
+    (integrated); slider descent starts from ``sigma_sd``, at rest after a constant Sigma0 (the
+    paper's IPM) or growing at the ramp's rate (the drag area's rate continuous; at rest after a
+    shrinking ramp).
 
     ``info`` receives (v0, t_f, v_f, steps): the speed at the start of slider descent, its
     duration [s], the speed at its end [m/s] and the number of Taylor steps.
@@ -187,83 +256,63 @@ def _two_stage(
     nq = tq.size
     g = weight / mass
     c = rho / (2.0 * mass)
+    ramp = sigma_ls > 0.0
     if not (
         v_ff > 0.0 and t_ep >= 0.0 and k >= 0.0 and sigma0 > 0.0 and sigma_sd > 0.0
-        and sigma_f > sigma_sd
+        and sigma_f > sigma_sd and (not ramp or sigma_ls < sigma_f)
         and weight > 0.0 and mass > 0.0 and rho > 0.0 and math.isfinite(t_ls + t_ep + k + v_ff)
     ):  # fmt: skip
         return STATUS_INVALID
-    v_t0 = math.sqrt(2.0 * weight / (rho * sigma0))
-    v0 = _ep_speed(t_ep, v_ff, v_t0, g)
-    info[0] = v0
+    work = np.empty((5, ORDER + 1))
     q = 0
-    # before line stretch, and early pressurization
-    while q < nq and tq[q] - t_ls < t_ep:
-        tr = tq[q] - t_ls
-        out_v[q] = v_ff if tr < 0.0 else _ep_speed(tr, v_ff, v_t0, g)
-        out_s[q] = sigma0
-        q += 1
-    cv = np.empty(ORDER + 1)
-    cs = np.empty(ORDER + 1)
-    cd = np.empty(ORDER + 1)
-    w = np.empty(ORDER)
-    p = np.empty(ORDER)
-    v, sg, ds = v0, sigma_sd, 0.0
-    tau = 0.0
-    t_sd = t_ls + t_ep  # start of slider descent on the query clock
-    done = False
     steps = 0
-    while not done:
-        if steps >= MAX_STEPS:
-            info[3] = steps
-            return STATUS_FAILED
-        if tau > T_MAX:
-            info[3] = steps
-            return STATUS_NOT_REACHED
-        steps += 1
-        _coefficients(v, sg, ds, g, c, k, cv, cs, cd, w, p)
-        h = _step_size(cv, cs, cd, abs(v), sigma_f)
-        if not (h > 0.0):
-            info[3] = steps
-            return STATUS_FAILED
-        h = min(h, T_MAX)
-        s_end = _horner(cs, h)
-        if s_end >= sigma_f:
-            # root of Sigma(s) = sigma_f in (0, h]: bracketed Newton (Sigma rises monotonically)
-            lo_, hi_ = 0.0, h
-            x = h * (sigma_f - sg) / (s_end - sg) if s_end > sg else h
-            for _ in range(60):
-                f, df = _horner_d(cs, x)
-                f -= sigma_f
-                if f > 0.0:
-                    hi_ = x
-                else:
-                    lo_ = x
-                xn = x - f / df if df > 0.0 else 0.5 * (lo_ + hi_)
-                if not (lo_ <= xn <= hi_):
-                    xn = 0.5 * (lo_ + hi_)
-                if abs(xn - x) <= 1e-15 * max(xn, 1e-300):
-                    x = xn
-                    break
-                x = xn
-            h = x
-            done = True
-        # dense output at the queries inside this step
-        while q < nq and (tq[q] - t_sd) - tau <= h:
-            x = (tq[q] - t_sd) - tau
-            if x < 0.0:
-                x = 0.0
-            out_v[q] = _horner(cv, x)
-            out_s[q] = _horner(cs, x)
+    rate = 0.0
+    if ramp:
+        while q < nq and tq[q] - t_ls < 0.0:
+            out_v[q] = v_ff
+            out_s[q] = sigma_ls
             q += 1
-        v_new = _horner(cv, h)
-        s_new = sigma_f if done else _horner(cs, h)
-        d_new = _horner(cd, h)
-        v, sg, ds = v_new, s_new, d_new
-        tau += h
+        rate = (sigma_sd - sigma_ls) / t_ep if t_ep > 0.0 else 0.0
+        v0, _, _, _, q, steps, status = _segment(
+            v_ff, sigma_ls, rate, g, c, 0.0, -1.0, t_ep, tq, q, t_ls, sigma_f, out_v, out_s, work
+        )
+        if status != STATUS_OK:
+            info[3] = steps
+            return status
+    else:
+        v_t0 = math.sqrt(2.0 * weight / (rho * sigma0))
+        v0 = _ep_speed(t_ep, v_ff, v_t0, g)
+        # before line stretch, and early pressurization
+        while q < nq and tq[q] - t_ls < t_ep:
+            tr = tq[q] - t_ls
+            out_v[q] = v_ff if tr < 0.0 else _ep_speed(tr, v_ff, v_t0, g)
+            out_s[q] = sigma0
+            q += 1
+    info[0] = v0
+    t_sd = t_ls + t_ep  # start of slider descent on the query clock
+    v, _, _, tau, q, n_sd, status = _segment(
+        v0,
+        sigma_sd,
+        max(rate, 0.0),
+        g,
+        c,
+        k,
+        sigma_f,
+        -1.0,
+        tq,
+        q,
+        t_sd,
+        sigma_f,
+        out_v,
+        out_s,
+        work,
+    )
+    steps += n_sd
+    info[3] = steps
+    if status != STATUS_OK:
+        return status
     info[1] = tau
     info[2] = v
-    info[3] = steps
     # after slider descent: a fall under Sigma_f from v_f
     v_tf = math.sqrt(2.0 * weight / (rho * sigma_f))
     t_end = t_sd + tau
@@ -276,17 +325,19 @@ def _two_stage(
 
 @njit(cache=True)
 def _two_stage_many(
-    tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd, out_v, out_s, info,
-    status,
+    tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd, sigma_ls, out_v, out_s,
+    info, status,
 ):  # fmt: skip
     for j in range(t_ls.size):
         status[j] = _two_stage(
             tq, t_ls[j], t_ep[j], k[j], v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd,
-            out_v[j], out_s[j], info[j],
+            sigma_ls, out_v[j], out_s[j], info[j],
         )  # fmt: skip
 
 
-def two_stage_many(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd=None):
+def two_stage_many(
+    tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, sigma_sd=None, sigma_ls=None
+):
     """The two-stage model at the sorted times ``tq`` for each parameter set.
 
     Parameters
@@ -298,6 +349,9 @@ def two_stage_many(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, 
         m [kg], density [kg/m^3], Sigma0 and Sigma_f [m^2].
     sigma_sd : float, optional  Drag area at the start of slider descent [m^2] (default
         Sigma0: the paper's IPM; a measured plateau's drag area at its end otherwise).
+    sigma_ls : float, optional  Drag area at line stretch [m^2]: early pressurization's drag
+        area then grows linearly to ``sigma_sd`` (integrated); default None, a constant Sigma0
+        (Eq. 8's closed form).
 
     Returns
     -------
@@ -316,7 +370,7 @@ def two_stage_many(tq, t_ls, t_ep, k, v_ff, weight, mass, rho, sigma0, sigma_f, 
     status = np.empty(n, dtype=np.int8)
     _two_stage_many(
         tq, t_ls, t_ep, k, float(v_ff), float(weight), float(mass), float(rho), float(sigma0),
-        float(sigma_f), float(sigma0 if sigma_sd is None else sigma_sd), out_v, out_s, info,
-        status,
+        float(sigma_f), float(sigma0 if sigma_sd is None else sigma_sd),
+        -1.0 if sigma_ls is None else float(sigma_ls), out_v, out_s, info, status,
     )  # fmt: skip
     return out_v, out_s, info, status

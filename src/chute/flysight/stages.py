@@ -105,6 +105,9 @@ class OpeningStages:
         the plateau (its last :data:`SD_END_WINDOW` s), where slider descent starts [m^2]: the
         paper's Sigma0 "just before slider descent". It exceeds ``sigma0_total`` when the drag
         area grows over the plateau (|f| held while the speed falls).
+    sigma_ls_total : float or None  Where early pressurization's linear drag-area ramp starts at
+        line stretch [m^2]: the ramp ending at ``sigma_sd_total`` whose mean is
+        ``sigma0_total`` (not below the jumper's own).
     payload_drag_area, payload_drag_area_sigma : float  The jumper's, from free fall [m^2].
     t_slider_descent, t_slider_descent_sigma : float or None  Start of slider descent [s].
     v0, v0_sigma : float or None  GNSS 3-D speed at t_slider_descent [m/s].
@@ -143,6 +146,7 @@ class OpeningStages:
     sigma0_sigma: float | None
     sigma_sd_total: float | None
     sigma_sd_total_sigma: float | None
+    sigma_ls_total: float | None
     payload_drag_area: float
     payload_drag_area_sigma: float
     t_slider_descent: float | None
@@ -241,6 +245,7 @@ class OpeningStages:
             "sigma_sd_total_m2": _r(self.sigma_sd_total),
             "sigma_sd_total_sigma_m2": _r(self.sigma_sd_total_sigma),
             "sigma_sd_total_ft2": ft2(self.sigma_sd_total),
+            "sigma_ls_total_m2": _r(self.sigma_ls_total),
             "payload_drag_area_m2": _r(self.payload_drag_area),
             "payload_drag_area_sigma_m2": _r(self.payload_drag_area_sigma),
             "slider_descent_s": rel(self.t_slider_descent),
@@ -350,7 +355,7 @@ def _no_plateau() -> dict:
         plateau_found=False, plateau_start=None, plateau_end=None, plateau_level_g=None,
         plateau_level_sigma_g=None, plateau_scatter_g=None, sigma0_total=None,
         sigma0_total_sigma=None, sigma0=None, sigma0_sigma=None, sigma_sd_total=None,
-        sigma_sd_total_sigma=None, t_slider_descent=None, t_slider_descent_sigma=None, v0=None,
+        sigma_sd_total_sigma=None, sigma_ls_total=None, t_slider_descent=None, t_slider_descent_sigma=None, v0=None,
         v0_sigma=None, dv_dt_plateau=None,
     )  # fmt: skip
 
@@ -452,6 +457,7 @@ def _plateau_values(
         plateau_scatter_g=plat["scatter"], sigma0_total=s0, sigma0_total_sigma=s0_sig,
         sigma0=s0 - cda, sigma0_sigma=math.hypot(s0_sig, cda_sig),
         sigma_sd_total=plat["sigma_sd_total"], sigma_sd_total_sigma=plat["sigma_sd_total_sigma"],
+        sigma_ls_total=plat["sigma_ls_total"],
         t_slider_descent=t_sd,
         t_slider_descent_sigma=t_sd_sig, v0=v0, v0_sigma=v0_sig, dv_dt_plateau=dv_pl,
     )  # fmt: skip
@@ -570,10 +576,14 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
         1.2533 * _mad(sig_i[end]) / math.sqrt(n_end),
         s_end * 2.0 * 0.3 / float(np.median(vp[end])),
     )
+    # where early pressurization's linear ramp starts at line stretch: the ramp ending at s_end
+    # whose mean is the plateau's median drag area (the speed it takes off over the stage is
+    # then the plateau's), not below the jumper's own
+    s_ls = max(2.0 * s_tot - s_end, cda)
     return dict(
         start=start, t_sd=t_sd, t_sd_sigma=t_sd_sig, level=med, level_sigma=lev_sig,
         scatter=scatter, sigma_total=s_tot, sigma_total_sigma=s_sig, sigma_sd_total=s_end,
-        sigma_sd_total_sigma=s_end_sig,
+        sigma_sd_total_sigma=s_end_sig, sigma_ls_total=s_ls,
     )  # fmt: skip
 
 
