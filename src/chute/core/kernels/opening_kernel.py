@@ -150,6 +150,124 @@ def _dense(y_old, q, h, x, out):
 
 
 @njit(cache=True)
+def _initial_step(rigid, stage, a, y, f, t0, t1, rtol, atol, ytmp, k1):
+    """SciPy's initial step (order 4) from ``(t0, y)`` with slope ``f``: ``k1`` and ``ytmp``
+    are scratch."""
+    span = t1 - t0
+    scale = atol + np.abs(y) * rtol
+    d0, d1 = _norm(y / scale), _norm(f / scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, span)
+    for i in range(y.size):
+        ytmp[i] = y[i] + h0 * f[i]
+    rhs(rigid, stage, t0 + h0, ytmp, a, k1)
+    d2 = _norm((k1 - f) / scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
+    return min(100 * h0, h1, span)
+
+
+@njit(cache=True)
+def _dopri_step(rigid, stage, a, t, y, h, k, ytmp, y_new):
+    """One Dormand-Prince step of size ``h``: the stages into ``k`` (``k[0]`` is the slope at
+    ``(t, y)`` on entry, ``k[6]`` the slope at the new point on return), the 5th-order state
+    into ``y_new``."""
+    n = y.size
+    for s in range(1, 6):
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += _A[s, j] * k[j, i]
+            ytmp[i] = y[i] + h * acc
+        rhs(rigid, stage, t + _C[s] * h, ytmp, a, k[s])
+    for i in range(n):
+        acc = 0.0
+        for j in range(6):
+            acc += _B[j] * k[j, i]
+        y_new[i] = y[i] + h * acc
+    rhs(rigid, stage, t + h, y_new, a, k[6])
+
+
+@njit(cache=True)
+def _error_norm(k, h, y, y_new, rtol, atol, err):
+    """RMS of the embedded error estimate on ``atol + max(|y|, |y_new|) rtol``."""
+    for i in range(y.size):
+        acc = 0.0
+        for j in range(7):
+            acc += _E[j] * k[j, i]
+        sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+        err[i] = acc * h / sc
+    return _norm(err)
+
+
+@njit(cache=True)
+def _step_factor(en, rejected):
+    """Factor on the step after an accepted step of error norm ``en`` < 1 (never > 1 right
+    after a rejection)."""
+    if en == 0.0:
+        factor = _MAX_FACTOR
+    else:
+        factor = min(_MAX_FACTOR, _SAFETY * en**-0.2)
+    if rejected:
+        factor = min(1.0, factor)
+    return factor
+
+
+@njit(cache=True)
+def _grown(ts, ys, qs, n_steps, cap):
+    """``ts``, ``ys``, ``qs`` copied into arrays for ``cap`` steps (the first ``n_steps``)."""
+    n = ys.shape[1]
+    ts2 = np.empty(cap + 1)
+    ts2[: n_steps + 1] = ts[: n_steps + 1]
+    ys2 = np.empty((cap + 1, n))
+    ys2[: n_steps + 1] = ys[: n_steps + 1]
+    qs2 = np.empty((cap, n, 4))
+    qs2[:n_steps] = qs[:n_steps]
+    return ts2, ys2, qs2
+
+
+@njit(cache=True)
+def _dense_matrix(k, q):
+    """The step's dense-output matrix ``q = K^T P`` (``n x 4``)."""
+    for i in range(q.shape[0]):
+        for m in range(4):
+            acc = 0.0
+            for j in range(7):
+                acc += k[j, i] * P[j, m]
+            q[i, m] = acc
+
+
+@njit(cache=True)
+def _crossed(event, g_old, g_new):
+    """Whether the event function crossed zero in its direction over the step."""
+    if event == EV_MAX_STRETCH:
+        return g_old >= 0.0 and g_new <= 0.0
+    return g_old <= 0.0 and g_new >= 0.0
+
+
+@njit(cache=True)
+def _locate_event(event, sigma_f, t_old, y_old, q, h, g_old, ytmp, y_ev):
+    """Time of the event inside the step from ``t_old``, by bisection on its dense output
+    (to ``4 eps``, as ``brentq``); the state there into ``y_ev``."""
+    lo, hi = 0.0, 1.0
+    g_lo = g_old  # g_lo has the sign of g_old
+    for _ in range(200):
+        if (hi - lo) * h <= 4.0 * 2.220446049250313e-16 * abs(t_old + lo * h):
+            break
+        mid = 0.5 * (lo + hi)
+        _dense(y_old, q, h, mid, ytmp)
+        gm = _event(event, ytmp, sigma_f)
+        if (gm > 0.0) == (g_lo > 0.0) and gm != 0.0:
+            lo, g_lo = mid, gm
+        else:
+            hi = mid
+    _dense(y_old, q, h, hi, y_ev)
+    return t_old + hi * h
+
+
+@njit(cache=True)
 def integrate_stage(rigid, stage, a, y0, t0, t1, rtol, atol, event, sigma_f, max_evals):
     """Integrate one stage from ``t0`` to ``t1`` or a terminal ``event``.
 
@@ -171,23 +289,8 @@ def integrate_stage(rigid, stage, a, y0, t0, t1, rtol, atol, event, sigma_f, max
     ts[0] = t0
     ys[0] = y
     rhs(rigid, stage, t0, y, a, f)
-    nfev = 1
-    # SciPy's initial step (order 4)
-    span = t1 - t0
-    scale = atol + np.abs(y) * rtol
-    d0, d1 = _norm(y / scale), _norm(f / scale)
-    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    h0 = min(h0, span)
-    for i in range(n):
-        ytmp[i] = y[i] + h0 * f[i]
-    rhs(rigid, stage, t0 + h0, ytmp, a, k[1])
-    nfev += 1
-    d2 = _norm((k[1] - f) / scale) / h0
-    if d1 <= 1e-15 and d2 <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
-    h_abs = min(100 * h0, h1, span)
+    h_abs = _initial_step(rigid, stage, a, y, f, t0, t1, rtol, atol, ytmp, k[1])
+    nfev = 2
     t = t0
     g_old = _event(event, y, sigma_f) if event != EV_NONE else 0.0
     n_steps = 0
@@ -206,56 +309,21 @@ def integrate_stage(rigid, stage, a, y0, t0, t1, rtol, atol, event, sigma_f, max
             h = t_new - t
             h_abs = abs(h)
             k[0] = f
-            for s in range(1, 6):
-                for i in range(n):
-                    acc = 0.0
-                    for j in range(s):
-                        acc += _A[s, j] * k[j, i]
-                    ytmp[i] = y[i] + h * acc
-                rhs(rigid, stage, t + _C[s] * h, ytmp, a, k[s])
-            for i in range(n):
-                acc = 0.0
-                for j in range(6):
-                    acc += _B[j] * k[j, i]
-                y_new[i] = y[i] + h * acc
-            rhs(rigid, stage, t + h, y_new, a, k[6])
+            _dopri_step(rigid, stage, a, t, y, h, k, ytmp, y_new)
             nfev += 6
             if nfev > max_evals:
                 return ST_EVAL_LIMIT, n_steps, ts, ys, qs, t_ev, y_ev, nfev
-            for i in range(n):
-                acc = 0.0
-                for j in range(7):
-                    acc += _E[j] * k[j, i]
-                sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-                err[i] = acc * h / sc
-            en = _norm(err)
+            en = _error_norm(k, h, y, y_new, rtol, atol, err)
             if en < 1.0:
-                if en == 0.0:
-                    factor = _MAX_FACTOR
-                else:
-                    factor = min(_MAX_FACTOR, _SAFETY * en**-0.2)
-                if rejected:
-                    factor = min(1.0, factor)
-                h_abs *= factor
+                h_abs *= _step_factor(en, rejected)
                 break
             h_abs *= max(_MIN_FACTOR, _SAFETY * en**-0.2)
             rejected = True
         if n_steps == cap:
             cap *= 2
-            ts2 = np.empty(cap + 1)
-            ts2[: n_steps + 1] = ts[: n_steps + 1]
-            ys2 = np.empty((cap + 1, n))
-            ys2[: n_steps + 1] = ys[: n_steps + 1]
-            qs2 = np.empty((cap, n, 4))
-            qs2[:n_steps] = qs[:n_steps]
-            ts, ys, qs = ts2, ys2, qs2
+            ts, ys, qs = _grown(ts, ys, qs, n_steps, cap)
         q = qs[n_steps]
-        for i in range(n):
-            for m in range(4):
-                acc = 0.0
-                for j in range(7):
-                    acc += k[j, i] * P[j, m]
-                q[i, m] = acc
+        _dense_matrix(k, q)
         y_old = y.copy()
         t_old = t
         t = t_new
@@ -266,26 +334,8 @@ def integrate_stage(rigid, stage, a, y0, t0, t1, rtol, atol, event, sigma_f, max
         ys[n_steps] = y
         if event != EV_NONE:
             g_new = _event(event, y, sigma_f)
-            if event == EV_MAX_STRETCH:
-                hit = g_old >= 0.0 and g_new <= 0.0
-            else:
-                hit = g_old <= 0.0 and g_new >= 0.0
-            if hit:
-                # bisection on the step's dense output (g_lo has the sign of g_old)
-                lo, hi = 0.0, 1.0
-                g_lo = g_old
-                for _ in range(200):
-                    if (hi - lo) * h <= 4.0 * 2.220446049250313e-16 * abs(t_old + lo * h):
-                        break
-                    mid = 0.5 * (lo + hi)
-                    _dense(y_old, q, h, mid, ytmp)
-                    gm = _event(event, ytmp, sigma_f)
-                    if (gm > 0.0) == (g_lo > 0.0) and gm != 0.0:
-                        lo, g_lo = mid, gm
-                    else:
-                        hi = mid
-                t_ev = t_old + hi * h
-                _dense(y_old, q, h, hi, y_ev)
+            if _crossed(event, g_old, g_new):
+                t_ev = _locate_event(event, sigma_f, t_old, y_old, q, h, g_old, ytmp, y_ev)
                 return ST_EVENT, n_steps, ts, ys, qs, t_ev, y_ev, nfev
             g_old = g_new
     return ST_DONE, n_steps, ts, ys, qs, t_ev, y_ev, nfev
