@@ -18,6 +18,7 @@ from scipy.integrate import solve_ivp
 
 from chute.core import ipm
 from chute.core.constants import G0
+from chute.core.history import StageHistory
 from chute.core.inputs import t_f_estimate
 from chute.errors import InputError, ModelError, check_positive
 
@@ -91,26 +92,18 @@ class IPMParameters:
 
 
 @dataclass(frozen=True)
-class IPMSolution:
-    """Result of one IPM slider-descent solve. Speeds positive downward.
+class IPMSolution(StageHistory):
+    """Result of one IPM slider-descent solve: the :class:`~chute.core.history.StageHistory`
+    fields (``t``, ``v``, ``a`` by Eq. 1, ``a_g``, ``sigma``; ``a_max`` ... ``v_f``, times since the
+    start of slider descent, ``t_f`` the end of a time-bounded run that does not reach Sigma_f),
+    and these.
 
     Attributes
     ----------
     params : IPMParameters  The inputs.
     status : str  ``"sigma_f_reached"`` or ``"t_end_reached"`` (time-bounded run only).
     message : str  Human-readable status.
-    t : ndarray  Sample times [s].
-    v : ndarray  Speed [m/s].
-    a : ndarray  Deceleration [m/s^2] (Eq. 1; positive = slowing).
-    a_g : ndarray  Deceleration in standard g [-].
-    sigma : ndarray  Drag area [m^2].
     dsigma : ndarray  Drag-area rate [m^2/s].
-    a_max : float  Peak deceleration in slider descent [m/s^2].
-    a_max_g : float  Peak deceleration [g].
-    t_max : float  Time of the peak since the start of slider descent [s].
-    a_max_location : str  ``"start"`` (t = 0), ``"interior"`` or ``"end"`` (t = t_f).
-    t_f : float  End of the run: time Sigma reaches Sigma_f [s] (or t_end if not reached).
-    v_f : float  Speed at t_f [m/s].
     t_f_estimate : float  Closed-form t_f of the erratum note (nan when K = 0) [s].
     r_p : float  R_p, Eq. (10) [-].
     z0 : float  (v0/v_T)^2 [-].
@@ -123,18 +116,7 @@ class IPMSolution:
     params: IPMParameters
     status: str
     message: str
-    t: np.ndarray = field(repr=False)
-    v: np.ndarray = field(repr=False)
-    a: np.ndarray = field(repr=False)
-    a_g: np.ndarray = field(repr=False)
-    sigma: np.ndarray = field(repr=False)
     dsigma: np.ndarray = field(repr=False)
-    a_max: float
-    a_max_g: float
-    t_max: float
-    a_max_location: str
-    t_f: float
-    v_f: float
     t_f_estimate: float
     r_p: float
     z0: float

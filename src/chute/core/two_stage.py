@@ -14,6 +14,7 @@ import numpy as np
 
 from chute.core import ipm
 from chute.core.constants import G0
+from chute.core.history import SpeedHistory
 from chute.core.inputs import v0_from_early_pressurization
 from chute.core.solve import DEFAULT_RTOL, IPMParameters, IPMSolution, solve_ipm
 
@@ -43,16 +44,13 @@ def early_pressurization_speed(
 
 
 @dataclass(frozen=True)
-class OpeningHistory:
-    """Early pressurization followed by IPM slider descent, on one time axis.
+class OpeningHistory(SpeedHistory):
+    """Early pressurization followed by IPM slider descent, on one time axis: the
+    :class:`~chute.core.history.SpeedHistory` arrays (``t`` since the start of early
+    pressurization) and these.
 
     Attributes
     ----------
-    t : ndarray  Time since the start of early pressurization [s].
-    v : ndarray  Speed, positive downward [m/s].
-    a : ndarray  Deceleration [m/s^2] (positive = slowing).
-    a_g : ndarray  Deceleration [g].
-    sigma : ndarray  Drag area [m^2].
     in_slider_descent : ndarray of bool  True from t_ep on.
     v_ff : float  Speed at the start of early pressurization [m/s].
     t_ep : float  Early-pressurization time [s].
@@ -60,11 +58,6 @@ class OpeningHistory:
     slider_descent : IPMSolution  The IPM solve (its times are relative to t_ep).
     """
 
-    t: np.ndarray = field(repr=False)
-    v: np.ndarray = field(repr=False)
-    a: np.ndarray = field(repr=False)
-    a_g: np.ndarray = field(repr=False)
-    sigma: np.ndarray = field(repr=False)
     in_slider_descent: np.ndarray = field(repr=False)
     v_ff: float
     t_ep: float

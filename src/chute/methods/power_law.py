@@ -24,43 +24,23 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from chute.core.constants import G0
+from chute.core.history import StageHistory
 from chute.core.solve import DEFAULT_N_SAMPLES, DEFAULT_RTOL, _run_stage, _sample
 from chute.errors import InputError, check_positive
 
 
 @dataclass(frozen=True)
-class PowerLawSolution:
-    """One power-law inflation. Speeds positive downward; times from the start of inflation.
+class PowerLawSolution(StageHistory):
+    """One power-law inflation: the :class:`~chute.core.history.StageHistory` fields (times
+    from the start of inflation, ``t_f`` the fill time) and these.
 
     Attributes
     ----------
-    t : ndarray  Times [s].
-    v : ndarray  Speed [m/s].
-    a : ndarray  Deceleration [m/s^2] (positive = slowing).
-    a_g : ndarray  Deceleration [g].
-    sigma : ndarray  Drag area [m^2].
     z : ndarray  Distance fallen since the start [m].
-    a_max : float  Peak deceleration [m/s^2].
-    a_max_g : float  Peak deceleration [g].
-    t_max : float  Time of the peak [s].
-    a_max_location : str  "start", "interior" or "end".
-    t_f : float  Fill time [s].
-    v_f : float  Speed at t_f [m/s].
     j : float  Growth exponent [-].
     """
 
-    t: np.ndarray = field(repr=False)
-    v: np.ndarray = field(repr=False)
-    a: np.ndarray = field(repr=False)
-    a_g: np.ndarray = field(repr=False)
-    sigma: np.ndarray = field(repr=False)
     z: np.ndarray = field(repr=False)
-    a_max: float
-    a_max_g: float
-    t_max: float
-    a_max_location: str
-    t_f: float
-    v_f: float
     j: float
 
 
