@@ -183,10 +183,15 @@ def parse_quantity(value: Any, field: str, dimension: str) -> float:
             mag = q.to(si_unit).magnitude
         except Exception:  # overflow in the conversion
             raise InputError(field, f"cannot convert {str(value)!r} to {si_unit}") from None
+    return _finite(mag, value, field, "value")
+
+
+def _finite(mag: Any, value: Any, field: str, what: str) -> float:
+    """``mag`` (read from ``value``) as one finite float, else InputError on ``field``."""
     try:
         mag = float(mag)
     except (TypeError, ValueError, OverflowError):
-        raise InputError(field, f"expected one value, got {str(value)!r:.60}") from None
+        raise InputError(field, f"expected one {what}, got {str(value)!r:.60}") from None
     if not math.isfinite(mag):
         raise InputError(field, f"must be finite, got {value!r}")
     return mag
@@ -217,30 +222,21 @@ def parse_dimensionless(value: Any, field: str) -> float:
     if isinstance(value, bool):
         raise InputError(field, f"expected a number, got {value!r}")
     if isinstance(value, (int, float)):
-        mag = float(value)
-    else:
-        reg = ureg()
-        if not isinstance(value, str | reg.Quantity):
-            raise InputError(field, f"expected a number, got {value!r:.60}")
-        try:
-            q = value if isinstance(value, reg.Quantity) else _parse_text(str(value))
-            if isinstance(q, reg.Quantity) and q.dimensionless:
-                q = q.to("dimensionless")
-        except Exception:
-            raise InputError(field, f"expected a dimensionless number, got {value!r}") from None
-        if isinstance(q, reg.Quantity):
-            if not q.dimensionless:
-                raise InputError(field, f"is dimensionless; got {value!r} with unit {q.units}")
-            mag = q.to("dimensionless").magnitude
-        else:
-            mag = q
-        try:
-            mag = float(mag)
-        except (TypeError, ValueError, OverflowError):
-            raise InputError(field, f"expected one number, got {str(value)!r:.60}") from None
-    if not math.isfinite(mag):
-        raise InputError(field, f"must be finite, got {value!r}")
-    return mag
+        return _finite(value, value, field, "number")
+    reg = ureg()
+    if not isinstance(value, str | reg.Quantity):
+        raise InputError(field, f"expected a number, got {value!r:.60}")
+    try:
+        q = value if isinstance(value, reg.Quantity) else _parse_text(str(value))
+        if isinstance(q, reg.Quantity) and q.dimensionless:
+            q = q.to("dimensionless")
+    except Exception:
+        raise InputError(field, f"expected a dimensionless number, got {value!r}") from None
+    if isinstance(q, reg.Quantity):
+        if not q.dimensionless:
+            raise InputError(field, f"is dimensionless; got {value!r} with unit {q.units}")
+        q = q.to("dimensionless").magnitude
+    return _finite(q, value, field, "number")
 
 
 def from_si(value, dimension: str, unit: str):
@@ -275,6 +271,4 @@ def parse_angle(value: Any, field: str) -> float:
         mag = float(q.to("radian").magnitude)
     except Exception:
         raise InputError(field, f"{value!r} is not an angle; expected e.g. {examples}") from None
-    if not math.isfinite(mag):
-        raise InputError(field, f"must be finite, got {value!r}")
-    return mag
+    return _finite(mag, value, field, "angle")
