@@ -364,3 +364,18 @@ def test_invalid_samples_are_counted_and_left_out():
     c = d["counts"]
     assert c["invalid"] > 50 and c["ok"] + c["invalid"] + c["not_reached"] + c["failed"] == 4000
     assert d["exceedance"][0]["n"] == c["ok"]
+
+
+def test_scenario_kernel_roles_follow_the_dispersable_inputs():
+    """ROLES is spec.INPUTS, and the kernel's index constants name the role at that index."""
+    from chute.studies.dispersion import scenario_kernel as sk
+    from chute.studies.dispersion.spec import INPUTS
+
+    assert sk.ROLES == tuple(INPUTS)
+    index = {
+        "_W": "weight", "_M": "mass", "_RHO": "density", "_ALT": "altitude",
+        "_DT": "temperature_offset", "_V0": "v0", "_VFF": "v_ff", "_TEP": "t_ep", "_K": "k",
+        "_S0": "sigma0", "_SF": "sigma_f", "_SLA": "slider_area", "_S0F": "sigma0_factor",
+        "_AREA": "area", "_CDF": "cd_final",
+    }  # fmt: skip
+    assert {c: sk.ROLES[getattr(sk, c)] for c in index} == index

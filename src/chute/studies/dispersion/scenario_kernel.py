@@ -17,27 +17,12 @@ import numba
 import numpy as np
 
 from chute.studies.dispersion.sampling_kernel import CHUNK, _isa_block, _isa_range, _ppf_block
+from chute.studies.dispersion.spec import INPUTS
 from chute.studies.dispersion.vmath import exp_v, log_v
 
 #: the inputs a scenario may disperse, in the order of the ``slots`` and ``nominal`` arrays
-#: (chute.studies.dispersion.run.INPUTS)
-ROLES = (
-    "weight",
-    "mass",
-    "density",
-    "altitude",
-    "temperature_offset",
-    "v0",
-    "v_ff",
-    "t_ep",
-    "k",
-    "sigma0",
-    "sigma_f",
-    "slider_area",
-    "sigma0_factor",
-    "area",
-    "cd_final",
-)
+#: (:data:`chute.studies.dispersion.spec.INPUTS`; the indices below follow it)
+ROLES = tuple(INPUTS)
 (_W, _M, _RHO, _ALT, _DT, _V0, _VFF, _TEP, _K, _S0, _SF, _SLA, _S0F, _AREA, _CDF) = range(15)
 #: rows of the output of :func:`derive_inputs`
 OUT_ROWS = (
