@@ -37,26 +37,22 @@ _EXP_MAX = 709.782712893384  # ln(max double)
 _EXP_MIN = -708.3964185322641  # ln(smallest normal double)
 
 
-@intrinsic
-def _bits_to_float(typingctx, bits):
-    """Reinterpret an int64's bits as a float64 (an LLVM bitcast, no memory)."""
-    sig = types.float64(types.int64)
+def _bitcast(name: str, src, dst):
+    """An intrinsic that reinterprets a ``src`` value's bits as a ``dst`` (an LLVM bitcast, no
+    memory)."""
 
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], context.get_value_type(types.float64))
+    def cast(typingctx, value):
+        def codegen(context, builder, signature, args):
+            return builder.bitcast(args[0], context.get_value_type(dst))
 
-    return sig, codegen
+        return dst(src), codegen
+
+    cast.__name__ = cast.__qualname__ = name
+    return intrinsic(cast)
 
 
-@intrinsic
-def _float_to_bits(typingctx, value):
-    """Reinterpret a float64's bits as an int64 (an LLVM bitcast, no memory)."""
-    sig = types.int64(types.float64)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], context.get_value_type(types.int64))
-
-    return sig, codegen
+_bits_to_float = _bitcast("_bits_to_float", types.int64, types.float64)
+_float_to_bits = _bitcast("_float_to_bits", types.float64, types.int64)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
