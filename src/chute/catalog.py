@@ -14,6 +14,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from chute.core.records import json_fields
 from chute.errors import InputError
 from chute.units import parse_quantity, parse_weight
 
@@ -64,20 +65,10 @@ class Canopy:
 
     def to_dict(self) -> dict:
         """JSON-ready record, SI units in the key names (``chute canopies --json``)."""
-        return {
-            "name": self.name,
-            "model": self.model,
-            "cells": self.cells,
-            "area_m2": self.area_m2,
-            "modifications": self.modifications,
-            "manufacturer": self.manufacturer,
-            "sigma0_m2": self.sigma0_m2,
-            "sigma_f_m2": self.sigma_f_m2,
-            "k": self.k,
-            "t_ep_s": self.t_ep_s,
-            "provenance": self.provenance,
-            "notes": list(self.notes),
-        }
+        return json_fields(
+            self, "name", "model", "cells", "area_m2", "modifications", "manufacturer",
+            "sigma0_m2", "sigma_f_m2", "k", "t_ep_s", "provenance", "notes",
+        )  # fmt: skip
 
 
 def _key(name: str) -> str:
