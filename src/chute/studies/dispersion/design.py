@@ -473,17 +473,9 @@ def design_study(
     """
     import sys
 
-    from chute.studies.dispersion.inputs import spec_from_scenario, value_parser
-    from chute.studies.dispersion.run import _count
+    from chute.studies.dispersion.inputs import count_input, spec_from_scenario, value_parser
 
-    if isinstance(rank_correlation, str):
-        rank_correlation = [rank_correlation]
-    spec = spec_from_scenario(
-        scenario,
-        n=_count(n, "n"),
-        seed=_count(seed, "seed"),
-        rank_correlation=rank_correlation,
-    )
+    spec = spec_from_scenario(scenario, n=n, seed=seed, rank_correlation=rank_correlation)
     if vary not in VARIABLES:
         raise InputError("vary", f"unknown variable {vary!r}; expected one of {list(VARIABLES)}")
     other = _FIXED_BY.get(vary)
@@ -507,7 +499,7 @@ def design_study(
         factor = defaults()["sigma0_over_slider_area"]
     chunk = None
     if chunk_size is not None:
-        chunk = _count(chunk_size, "chunk_size")
+        chunk = count_input(chunk_size, "chunk_size")
         if chunk < 1:
             raise InputError("chunk_size", f"must be >= 1, got {chunk}")
     if progress is None:

@@ -163,12 +163,26 @@ def parse_rank_correlation(items) -> dict[tuple[str, str], float]:
     return out
 
 
+def count_input(value: Any, field: str) -> int:
+    """An integer input (an int, or a string of one, as a query sends it)."""
+    if isinstance(value, bool):
+        raise InputError(field, f"must be an integer, got {value!r}")
+    if isinstance(value, int):
+        return value
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    try:
+        return int(str(value).strip())
+    except ValueError:
+        raise InputError(field, f"must be an integer, got {value!r}") from None
+
+
 def spec_from_scenario(
     scenario: dict[str, Any],
     *,
     n: int,
     seed: int = 0,
-    limits: list | tuple = (),
+    limits: list | tuple | str | None = (),
     rank_correlation=None,
     percentiles=None,
     altitude_loss: bool = True,
@@ -180,15 +194,20 @@ def spec_from_scenario(
     Parameters
     ----------
     scenario : dict  resolve_inputs keywords; values are quantities or distribution strings.
-    n, seed : int  Samples, seed.
-    limits : list  Exceedance limits, accelerations (``"5 g"``).
-    rank_correlation : list of 'A,B=RHO' or dict, optional  Spearman rank correlations.
+    n, seed : int  Samples, seed (an int, or a string of one, as a query sends it).
+    limits : list or str  Exceedance limits, accelerations (``"5 g"``).
+    rank_correlation : list of 'A,B=RHO', one such str, or dict, optional  Spearman rank
+        correlations.
     percentiles : tuple of float, optional  Percentiles reported (default 50, 90, 99, 99.9).
     altitude_loss : bool  Compute the altitude lost during the opening (default True).
     allow_files, uploads : as for
         :func:`~chute.studies.dispersion.distributions.parse_distribution` (the server: no
         files from disk, only the uploaded ones).
     """
+    n, seed = count_input(n, "n"), count_input(seed, "seed")
+    limits = [limits] if isinstance(limits, str) else list(limits or ())
+    if isinstance(rank_correlation, str):
+        rank_correlation = [rank_correlation]
     fixed, dists = split_scenario(scenario, allow_files, uploads)
     nominal = resolve_nominal(fixed)
     kw = {} if percentiles is None else {"percentiles": tuple(percentiles)}

@@ -50,6 +50,7 @@ from typing import Any
 import numpy as np
 
 from chute.errors import InputError
+from chute.studies.dispersion.inputs import count_input
 from chute.studies.dispersion.samples import (  # noqa: F401  (re-exported)
     isa_density_many,
     scenario_arrays,
@@ -401,26 +402,23 @@ def dispersion_study(
     from chute.studies.dispersion.inputs import spec_from_scenario
     from chute.units import parse_quantity
 
-    limits = [limit] if isinstance(limit, str) else list(limit or ())
-    if isinstance(rank_correlation, str):
-        rank_correlation = [rank_correlation]
     spec = spec_from_scenario(
         scenario,
-        n=_count(n, "n"),
-        seed=_count(seed, "seed"),
-        limits=limits,
+        n=n,
+        seed=seed,
+        limits=limit,
         rank_correlation=rank_correlation,
         altitude_loss=bool(altitude_loss),
         allow_files=allow_files,
         uploads=uploads,
     )
-    chunk = _count(chunk_size, "chunk_size") or DEFAULT_CHUNK  # 0: the default, as ever
+    chunk = count_input(chunk_size, "chunk_size") or DEFAULT_CHUNK  # 0: the default, as ever
     if chunk < 1:
         raise InputError("chunk_size", f"must be >= 1, got {chunk}")
-    sens = _count(sensitivity_n, "sensitivity_n")
+    sens = count_input(sensitivity_n, "sensitivity_n")
     if sens < 0:
         raise InputError("sensitivity_n", f"must be >= 0, got {sens}")
-    human = None if human_n is None else _count(human_n, "human_n")
+    human = None if human_n is None else count_input(human_n, "human_n")
     if human is not None and human < 0:
         raise InputError("human_n", f"must be >= 0, got {human}")
     timeout = parse_quantity(scheduler_timeout, "scheduler_timeout", "time")
@@ -446,17 +444,3 @@ def dispersion_study(
     finally:
         if bar is not None:
             bar.close()
-
-
-def _count(value: Any, field: str) -> int:
-    """An integer input (an int, or a string of one, as a query sends it)."""
-    if isinstance(value, bool):
-        raise InputError(field, f"must be an integer, got {value!r}")
-    if isinstance(value, int):
-        return value
-    if isinstance(value, float) and value.is_integer():
-        return int(value)
-    try:
-        return int(str(value).strip())
-    except ValueError:
-        raise InputError(field, f"must be an integer, got {value!r}") from None
