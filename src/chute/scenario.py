@@ -19,13 +19,13 @@ numbers each hold something it cannot, and are built from it:
 - :class:`chute.studies.dispersion.spec.Nominal`: the fixed values of a Monte Carlo, flattened
   to plain floats for the numba kernel, with the rules (weight given or derived, K scale) that
   decide how sampled inputs combine;
-- :class:`chute.studies.scaling.size.ReferenceDeployment`: a deployment described from free fall
+- :class:`chute.core.two_stage.ReferenceDeployment`: a deployment described from free fall
   (v_ff, t_ep, K, Sigma0, Sigma_f) with no v0 yet: the size laws scale these and Eq. 8 makes v0;
 - :class:`chute.riser.fit_model.Configuration` and :class:`chute.flysight.fit.FixedInputs`: what
   the fits hold fixed across jumps (no v0, no t_ep: they are measured or fitted per jump), the
   former with the riser masses;
-- :class:`chute.riser.synth.SynthConfig`: a synthetic riser record's truth plus its sensor and
-  line-dynamics parameters.
+- :class:`chute.riser.synth.SynthConfig`: a synthetic riser record's truth (a
+  ReferenceDeployment, which it extends) plus its sensor and line-dynamics parameters.
 """
 
 from __future__ import annotations

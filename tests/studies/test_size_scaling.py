@@ -9,13 +9,9 @@ import pytest
 
 from chute.cli.main import main
 from chute.core.solve import IPMParameters
+from chute.core.two_stage import ReferenceDeployment
 from chute.studies.scaling.k import k_scaling_power_law, k_scaling_simulation
-from chute.studies.scaling.size import (
-    ReferenceDeployment,
-    default_reference,
-    large_sigma_limit,
-    size_scaling,
-)
+from chute.studies.scaling.size import default_reference, large_sigma_limit, size_scaling
 
 #: The paper's reference deployment in SI (Size Scaling section; K = 0.0786 is the catalog's)
 REF = ReferenceDeployment(

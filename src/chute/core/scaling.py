@@ -32,6 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from chute.errors import InputError
+
 
 @dataclass(frozen=True)
 class PowerLaw:
@@ -135,6 +137,14 @@ def size_scaling_exponents(a_exponent: float = 0.332, t_exponent: float = -0.354
         "a_sigma_large": 3.0 * e - 6.0 * e,
         "t_sigma_large": 3.0 * ep - (1.0 + 6.0 * ep),
     }
+
+
+def check_scale_factor(sigma: float) -> float:
+    """The size scale factor sigma as a float; InputError unless finite and > 0."""
+    sigma = float(sigma)
+    if not (np.isfinite(sigma) and sigma > 0.0):
+        raise InputError("sigma", f"the scale factor must be a finite number > 0, got {sigma!r}")
+    return sigma
 
 
 def k_size_scaled(k, sigma):

@@ -8,11 +8,11 @@ stretch on a FlySight log). Speeds positive downward.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from chute.core import ipm
+from chute.core import ipm, scaling
 from chute.core.constants import G0
 from chute.core.history import SpeedHistory
 from chute.core.inputs import v0_from_early_pressurization
@@ -125,3 +125,66 @@ def opening_history(
         v0=float(v0),
         slider_descent=sol,
     )
+
+
+@dataclass(frozen=True)
+class ReferenceDeployment:
+    """A deployment described from free fall: Eq. (8) inputs plus the IPM's inputs, in SI (what
+    the size laws scale, and the truth of a synthetic riser record).
+
+    Attributes
+    ----------
+    weight : float  Total suspended weight W [N].
+    density : float  Air density rho [kg/m^3].
+    v_ff : float  Free-fall speed at the start of early pressurization [m/s].
+    t_ep : float  Early-pressurization time [s].
+    k : float  Spreading-rate constant K [-].
+    sigma0 : float  Drag area before slider descent [m^2].
+    sigma_f : float  Drag area at the end of slider descent [m^2].
+    mass : float or None  Total mass [kg] (None: W / G0).
+    """
+
+    weight: float
+    density: float
+    v_ff: float
+    t_ep: float
+    k: float
+    sigma0: float
+    sigma_f: float
+    mass: float | None = None
+
+    def v0(self, opening: str = "nominal") -> float:
+        """Speed at the start of slider descent [m/s]: Eq. (8), or v_ff for an instant opening."""
+        if opening == "instant":
+            return self.v_ff
+        return v0_from_early_pressurization(
+            self.v_ff, self.t_ep, self.sigma0, self.weight, self.density, self.mass
+        )
+
+    @property
+    def v_t(self) -> float:
+        """Terminal speed under Sigma0 [m/s]."""
+        return ipm.terminal_speed(self.weight, self.density, self.sigma0)
+
+    def parameters(self, opening: str = "nominal") -> IPMParameters:
+        """The IPM inputs of this deployment."""
+        return IPMParameters(
+            self.weight,
+            self.density,
+            self.v0(opening),
+            self.k,
+            self.sigma0,
+            self.sigma_f,
+            mass=self.mass,
+        )
+
+    def scaled(self, sigma: float) -> ReferenceDeployment:
+        """The same design with all lengths times sigma (Sigma ~ sigma^2, t_ep ~ sigma, K ~ sigma^3)."""
+        sigma = scaling.check_scale_factor(sigma)
+        return replace(
+            self,
+            t_ep=self.t_ep * sigma,
+            k=float(scaling.k_size_scaled(self.k, sigma)),
+            sigma0=self.sigma0 * sigma**2,
+            sigma_f=self.sigma_f * sigma**2,
+        )

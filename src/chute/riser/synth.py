@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from chute.core.two_stage import early_pressurization_speed, opening_history
+from chute.core.two_stage import ReferenceDeployment, early_pressurization_speed, opening_history
 from chute.errors import InputError
 from chute.riser.stages import RiserMasses
 
@@ -46,19 +46,14 @@ INTERNAL_RATE = 5000.0
 
 
 @dataclass(frozen=True)
-class SynthConfig(RiserMasses):
-    """Parameters of one synthetic jump [SI].
+class SynthConfig(ReferenceDeployment, RiserMasses):
+    """Parameters of one synthetic jump [SI]: its truth, a
+    :class:`~chute.core.two_stage.ReferenceDeployment` (``weight``, ``density``, ``v_ff`` at line
+    stretch, ``t_ep`` from the snatch peak to the start of slider descent, ``k``, ``sigma0``
+    during early pressurization, ``sigma_f``, ``mass``), and these.
 
     Attributes
     ----------
-    weight : float  Total suspended weight W [N].
-    density : float  Air density rho [kg/m^3].
-    v_ff : float  Free-fall speed at line stretch [m/s].
-    t_ep : float  Early-pressurization time, snatch peak to start of slider descent [s].
-    k : float  Spreading-rate constant K [-].
-    sigma0 : float  Drag area during early pressurization [m^2].
-    sigma_f : float  Drag area at the end of slider descent [m^2].
-    mass : float or None  Total mass [kg]; None means W / G0.
     payload_mass : float or None  Mass hanging on the risers m_p [kg]; None means the total mass.
     rate : float  Sample rate of the record [Hz].
     noise : float  Sensor noise standard deviation on the total force [N].
@@ -76,14 +71,6 @@ class SynthConfig(RiserMasses):
     seed : int  Seed of the random generator.
     """
 
-    weight: float
-    density: float
-    v_ff: float
-    t_ep: float
-    k: float
-    sigma0: float
-    sigma_f: float
-    mass: float | None = None
     payload_mass: float | None = None
     rate: float = 1000.0
     noise: float = 20.0

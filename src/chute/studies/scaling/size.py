@@ -16,81 +16,19 @@ sigma = 1).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from chute import budget
 from chute.core import scaling
-from chute.core.inputs import v0_from_early_pressurization
-from chute.core.ipm import terminal_speed
-from chute.core.solve import IPMParameters, IPMSolution, solve_ipm
+from chute.core.scaling import check_scale_factor
+from chute.core.solve import IPMSolution, solve_ipm
+from chute.core.two_stage import ReferenceDeployment
 from chute.errors import InputError
 
 OPENINGS = ("nominal", "instant")
 METHODS = ("power_law", "simulation")
-
-
-@dataclass(frozen=True)
-class ReferenceDeployment:
-    """A deployment described from free fall: Eq. (8) inputs plus the IPM's inputs, in SI.
-
-    Attributes
-    ----------
-    weight : float  Total suspended weight W [N].
-    density : float  Air density rho [kg/m^3].
-    v_ff : float  Free-fall speed at the start of early pressurization [m/s].
-    t_ep : float  Early-pressurization time [s].
-    k : float  Spreading-rate constant K [-].
-    sigma0 : float  Drag area before slider descent [m^2].
-    sigma_f : float  Drag area at the end of slider descent [m^2].
-    mass : float or None  Total mass [kg] (None: W / G0).
-    """
-
-    weight: float
-    density: float
-    v_ff: float
-    t_ep: float
-    k: float
-    sigma0: float
-    sigma_f: float
-    mass: float | None = None
-
-    def v0(self, opening: str = "nominal") -> float:
-        """Speed at the start of slider descent [m/s]: Eq. (8), or v_ff for an instant opening."""
-        if opening == "instant":
-            return self.v_ff
-        return v0_from_early_pressurization(
-            self.v_ff, self.t_ep, self.sigma0, self.weight, self.density, self.mass
-        )
-
-    @property
-    def v_t(self) -> float:
-        """Terminal speed under Sigma0 [m/s]."""
-        return terminal_speed(self.weight, self.density, self.sigma0)
-
-    def parameters(self, opening: str = "nominal") -> IPMParameters:
-        """The IPM inputs of this deployment."""
-        return IPMParameters(
-            self.weight,
-            self.density,
-            self.v0(opening),
-            self.k,
-            self.sigma0,
-            self.sigma_f,
-            mass=self.mass,
-        )
-
-    def scaled(self, sigma: float) -> ReferenceDeployment:
-        """The same design with all lengths times sigma (Sigma ~ sigma^2, t_ep ~ sigma, K ~ sigma^3)."""
-        sigma = _check_sigma(sigma)
-        return replace(
-            self,
-            t_ep=self.t_ep * sigma,
-            k=float(scaling.k_size_scaled(self.k, sigma)),
-            sigma0=self.sigma0 * sigma**2,
-            sigma_f=self.sigma_f * sigma**2,
-        )
 
 
 def default_reference() -> ReferenceDeployment:
@@ -108,13 +46,6 @@ def from_resolved(resolved) -> ReferenceDeployment:
     return ReferenceDeployment(
         p.weight, p.density, resolved.v_ff, resolved.t_ep, p.k, p.sigma0, p.sigma_f, p.mass
     )
-
-
-def _check_sigma(sigma: float) -> float:
-    sigma = float(sigma)
-    if not (np.isfinite(sigma) and sigma > 0.0):
-        raise InputError("sigma", f"the scale factor must be a finite number > 0, got {sigma!r}")
-    return sigma
 
 
 @dataclass(frozen=True)
@@ -179,7 +110,7 @@ def size_scaling(
     list of SizeScalingPoint  Ordered by sigma, then opening, then method.
     """
     ref = default_reference() if reference is None else reference
-    sig = [_check_sigma(s) for s in np.atleast_1d(np.asarray(sigmas, dtype=float))]
+    sig = [check_scale_factor(s) for s in np.atleast_1d(np.asarray(sigmas, dtype=float))]
     for o in openings:
         if o not in OPENINGS:
             raise InputError("opening", f"must be one of {', '.join(OPENINGS)}, got {o!r}")
