@@ -220,8 +220,10 @@ class _CompiledIPM:
         n_vi = self.n_v + self.n_i
         if with_peak:
             t_sd = np.asarray(t_ls, float) + np.asarray(t_ep, float)
-            return out_v[:, : self.n_v], out_f[:, self.n_v : n_vi], self.peak_times(
-                out_f[:, n_vi:], t_sd
+            return (
+                out_v[:, : self.n_v],
+                out_f[:, self.n_v : n_vi],
+                self.peak_times(out_f[:, n_vi:], t_sd),
             )
         return out_v[:, : self.n_v], out_f[:, self.n_v : n_vi]
 
