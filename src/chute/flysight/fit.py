@@ -737,11 +737,13 @@ def _uncertainties(
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(sig, sig)
     off = np.abs(corr[np.triu_indices(n_par, 1)])
-    ill = cond > 1e10 or (off.size and np.nanmax(off) > 0.995)
+    off = off[np.isfinite(off)]
+    largest = float(np.max(off)) if off.size else math.nan
+    ill = cond > 1e10 or not np.all(np.isfinite(sig)) or largest > 0.995
     if ill:
         notes.append(
             f"ill-conditioned fit (condition number {cond:.2g}, largest correlation "
-            f"{np.nanmax(off):.3f}): the uncertainties are not reported"
+            f"{largest:.3f}): the uncertainties are not reported"
         )
         sig[:] = np.nan
     return sig, corr
