@@ -225,8 +225,8 @@ def test_prediction_skill_on_one_synthetic_canopy(tmp_path, capsys):
     # 16 seeded jumps of one jumper on one canopy (same W, Sigma0, Sigma_f, K; own v_ff, t_ep,
     # kind and artefacts): the paper's workflow (K from a reference, each jump's own v0) must
     # beat "the mean of the other jumps" and track the peaks (measured on 30 such jumps: median
-    # |error| 0.31 g vs 0.31 g for that baseline and 0.23 g for the v_ff^2 scaling, correlation
-    # 0.94, since the fit is held to the measured stages; 0.175 g before; docs/flysight.md).
+    # |error| 0.14 g vs 0.31 g for that baseline and 0.23 g for the v_ff^2 scaling, correlation
+    # 0.79, the predictions holding the reference's model drag areas; docs/flysight.md).
     truths = write_synthetic_flysight(tmp_path / "pop", 100, n=16, same_canopy=True)
     c = truths[0]["config"]
     argv = ["flysight", str(tmp_path / "pop"), "--json", "--weight", f"{c['weight']!r} N"]

@@ -148,7 +148,7 @@ class JumpAnalysis:
     #: IPM vs power law (vs sequence) on the same residuals (:mod:`chute.flysight.selection`).
     model_selection: dict | None = None
     #: The model's Sigma0 and start-of-slider-descent drag area held from a reference [m^2].
-    model_drag_areas: tuple[float, float] | None = None
+    model_drag_areas: tuple[float, float, float | None] | None = None
 
     @property
     def a_max_g_measured(self) -> float:
@@ -211,7 +211,7 @@ def analyse_jump(
     compare_models: str = "default",
     compare_sequence=None,
     canopy_label: str = "custom",
-    model_drag_areas: tuple[float, float] | None = None,
+    model_drag_areas: tuple[float, float, float | None] | None = None,
 ) -> JumpAnalysis:
     """Detect the opening, fit the IPM (K free, or held at ``k``) and compare the peaks.
 
@@ -234,9 +234,10 @@ def analyse_jump(
         (:mod:`chute.flysight.selection`; only for an IPM fit with K free).
     compare_sequence : OpeningParameters, optional  The sequence model's parameters for ``"all"``.
     canopy_label : str  Catalog canopy (the class of K's physical range).
-    model_drag_areas : (float, float), optional  Hold the model's Sigma0 and drag area at the
-        start of slider descent, the jumper's included [m^2]: a prediction with a reference
-        jump's (the paper's workflow keeps Sigma0, Sigma_f, W and K of a configuration fixed).
+    model_drag_areas : (float, float, float or None), optional  Hold the model's Sigma0, drag
+        area at the start of slider descent and at line stretch (None: a constant Sigma0 before
+        slider descent), the jumper's included [m^2]: a prediction with a reference jump's (the
+        paper's workflow keeps Sigma0, Sigma_f, W and K of a configuration fixed).
     """
     op = opening or detect_opening(track, speed, imu=imu, half_width=half_width)
     good, _ = quality_filter(track)
@@ -247,7 +248,8 @@ def analyse_jump(
     use_stages = bool(priors) and fit_imu and sequence is None
     model_in, priors, excl, s_end = _held_stages(use_stages, st, priors, held, model_in)
     if model_drag_areas is not None:
-        model_in = replace(model_in, sigma0=model_drag_areas[0], sigma_sd=model_drag_areas[1])
+        s0, s_sd, s_ls = model_drag_areas
+        model_in = replace(model_in, sigma0=s0, sigma_sd=s_sd, sigma_ls=s_ls)
     model = None
     if sequence is not None:
         from chute.flysight.sequence import path_angle, sequence_model

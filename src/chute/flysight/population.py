@@ -1,8 +1,8 @@
 """A folder of FlySight jumps: every jump analysed in parallel, a summary, and prediction skill.
 
 Prediction (``reference``): K is fitted on the reference jump (GNSS speed + IMU); every other jump
-is predicted with the same Sigma0 (and drag area at the start of slider descent: the reference's
-model's, measured on its stages), Sigma_f and W, with K scaled by its own air density,
+is predicted with the same Sigma0 (and early-pressurization ramp and drag area at the start of
+slider descent: the reference's model's, measured on its stages), Sigma_f and W, with K scaled by its own air density,
 ``K = K_ref rho / rho_ref`` (Eq. 7: K is proportional to rho), with its own v_ff and its own t_ep.
 t_ep (with t_ls) is measured on the jump from its **GNSS speed only**, K held: the IMU stays an
 independent measurement of the peak, which is what is predicted. Compared are the measured main
@@ -595,7 +595,9 @@ def _predictions(
         t, s = pairs[rep]
         held = {"k_fixed": k_ref * rho / rho_ref, "fit_imu": False}
         if ref.get("sigma_sd_model_m2") is not None:
-            held["model_drag_areas"] = (ref["sigma0_model_m2"], ref["sigma_sd_model_m2"])
+            held["model_drag_areas"] = (
+                ref["sigma0_model_m2"], ref["sigma_sd_model_m2"], ref.get("sigma_ls_model_m2")
+            )
         jobs.append((t, s, held, options))
     preds = []
     for r in _run(jobs, run[0], run[1], "predictions", run[2], run[3]):

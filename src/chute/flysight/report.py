@@ -257,6 +257,7 @@ class FlysightReport:
             "sigma_sd_model_m2": j.fit.canopy.sigma_sd
             if j.fit.canopy.sigma_sd is not None
             else j.fit.canopy.sigma0,
+            "sigma_ls_model_m2": j.fit.canopy.sigma_ls,
             "sigma0_source": "measured (early-pressurization stage)"
             if j.fit.canopy.sigma_sd is not None and j.stages_used
             else "the reference jump's (prediction)"
@@ -406,7 +407,7 @@ def analyse_flysight(
     density_si: float | None = None,
     fit_imu: bool = True,
     auto_sensor: bool = True,
-    model_drag_areas: tuple[float, float] | None = None,
+    model_drag_areas: tuple[float, float, float | None] | None = None,
     **options: Any,
 ) -> FlysightReport:
     """Analyse one FlySight jump: read, detect, fit the IPM, compare the peaks.
@@ -419,8 +420,9 @@ def analyse_flysight(
     density_si : float, optional  Air density to use [kg/m^3] (prediction mode), over the
         ``density``/``altitude`` options.
     fit_imu : bool  Fit the IMU |f| with the GNSS speed (default True).
-    model_drag_areas : (float, float), optional  The model's Sigma0 and drag area at the start of
-        slider descent, the jumper's included [m^2] (prediction mode: the reference jump's).
+    model_drag_areas : (float, float, float or None), optional  The model's Sigma0, drag area at
+        the start of slider descent and at line stretch (None: a constant Sigma0 before slider
+        descent), the jumper's included [m^2] (prediction mode: the reference jump's).
     auto_sensor : bool  Without ``sensor``, use the SENSOR.CSV beside a ``TRACK.CSV`` (a note
         says so), as folder mode does.
     **options : str  The ``chute flysight`` options with underscores, as strings with units
