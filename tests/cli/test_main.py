@@ -1,10 +1,11 @@
 """The ``chute`` entry point itself (the subcommands have their own test modules)."""
 
+import os
 import subprocess
 import sys
 
 import chute
-from chute.cli.main import main
+from chute.cli.main import BLAS_THREAD_VARS, main
 
 
 def test_version_prints_the_package_version(capsys):
@@ -22,6 +23,37 @@ def test_version_through_the_real_entry_point():
         check=False,
     )
     assert (done.returncode, done.stdout, done.stderr) == (0, "chute 0.1.0\n", "")
+
+
+def _blas_threads_after_a_command(env: dict, before: str = "") -> str:
+    """Exit status, OpenBLAS thread counts and OPENBLAS_NUM_THREADS after ``chute simulate
+    --json`` run by ``main()`` in a fresh process (``before``: code run first)."""
+    code = (
+        f"{before}\n"
+        "import contextlib, io, os\n"
+        "from chute.cli.main import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    rc = main(['simulate', '--json'])\n"
+        "from threadpoolctl import threadpool_info\n"
+        "n = sorted({i['num_threads'] for i in threadpool_info() if i['internal_api'] == 'openblas'})\n"
+        "print(rc, n, os.environ.get('OPENBLAS_NUM_THREADS'))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    return done.stdout.strip()
+
+
+def test_a_command_starts_openblas_with_one_thread_unless_the_environment_sets_a_count():
+    """No idle BLAS pool spinning at start-up; a user's thread count and a caller's own process
+    (numpy already loaded) are left alone."""
+    env = {k: v for k, v in os.environ.items() if k not in BLAS_THREAD_VARS}
+    two = min(2, os.cpu_count() or 1)
+    assert _blas_threads_after_a_command(env) == "0 [1] 1"
+    assert _blas_threads_after_a_command({**env, "OPENBLAS_NUM_THREADS": "2"}) == f"0 [{two}] 2"
+    assert _blas_threads_after_a_command({**env, "OMP_NUM_THREADS": "2"}) == f"0 [{two}] None"
+    rc, *_, var = _blas_threads_after_a_command(env, "import numpy").split()
+    assert (rc, var) == ("0", "None")
 
 
 def test_package_version_is_the_one_in_pyproject():

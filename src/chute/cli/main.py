@@ -82,6 +82,28 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+#: environment variables that set OpenBLAS's thread count (a user's setting is kept)
+BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
+
+
+def _one_blas_thread() -> None:
+    """One OpenBLAS thread for the command (and the worker processes it starts), unless the
+    environment sets a count or numpy is already loaded (a caller's own process).
+
+    chute's linear algebra is small (least-squares steps on Jacobians of 2-4 columns, the DRI's
+    4x4 ``expm``; the heavy work is in numba kernels), so a pool buys nothing; but numpy and SciPy
+    each start one when they load, whose idle threads spin (~0.1 s of CPU per command on the
+    project's 2-core machine) and make small calls slower under load (see
+    :func:`chute.web.app.limit_blas_threads`). Results do not change: OpenBLAS runs calls this
+    small on one thread anyway.
+    """
+    import os
+
+    if "numpy" in sys.modules or any(v in os.environ for v in BLAS_THREAD_VARS):
+        return
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
+
 class Terminated(BaseException):
     """Raised in the main thread on SIGTERM, so that temporary files are removed as on SIGINT."""
 
@@ -146,6 +168,7 @@ def main(argv: list[str] | None = None) -> int:
     from chute.errors import ChuteError, InputError
 
     argv = sys.argv[1:] if argv is None else list(argv)
+    _one_blas_thread()
     first = next((a for a in argv if not a.startswith("-")), None)
     parser = build_parser(first)
     try:
