@@ -22,7 +22,8 @@ Figures:
   workers, wall time including process start (and the children's CPU).
 - ``cold_start``: ``chute flysight FILE --json`` vs ``python -c "import scipy.optimize"``, and
   ``chute simulate --json`` vs ``python -c "import scipy.integrate"``, wall and CPU medians of
-  ``--repeats`` paired runs.
+  ``--repeats`` paired runs, each version run once first (numba's disk cache and Python's
+  bytecode cache filled, as in an installed copy).
 - ``sequence``: ``--model sequence`` on the FS2 sample (``analyse_flysight(..., model=
   "sequence")``, options as ``fit_one_jump``) in a warm process, CPU median of ``--repeats``
   runs (the old code: of ``--seq-old-repeats``), beside the code before its compiled
@@ -108,6 +109,9 @@ print(json.dumps(out))
 def _env(src: Path) -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = str(src)
+    # each tree keeps its bytecode cache, as an installed copy has it (a caller's
+    # PYTHONDONTWRITEBYTECODE would make every cold start compile chute's ~40 modules again)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     env.setdefault("NUMBA_NUM_THREADS", "1")
     return env
 
@@ -339,7 +343,8 @@ def main(argv=None) -> None:
             cold = {}
             for key, (cmd, base) in pairs.items():
                 rows = {"new": [], "old": [], "baseline": []}
-                _timed(cmd, _env(new_src))  # fill numba's disk cache once
+                for src in (new_src, old_src):  # fill numba's and Python's caches once
+                    _timed(cmd, _env(src))
                 for _ in range(a.repeats):
                     rows["baseline"].append(_timed(base, _env(new_src)))
                     rows["new"].append(_timed(cmd, _env(new_src)))
@@ -362,6 +367,7 @@ def main(argv=None) -> None:
                 )
                 fig["baseline"] = " ".join(base[1:])
                 cold[key] = fig
+            cold["caches"] = "numba's disk cache and chute's bytecode filled by a first run"
             cold["flysight_file"]["target_ratio"] = 2.0
             cold["simulate_json"]["target_ratio"] = 1.3
             result["cold_start"] = cold

@@ -56,6 +56,34 @@ def test_a_command_starts_openblas_with_one_thread_unless_the_environment_sets_a
     assert (rc, var) == ("0", "None")
 
 
+def test_the_entry_point_exits_without_teardown_but_as_a_normal_exit_would():
+    """run()/_exit(): the status, every byte written to stdout and stderr, the atexit handlers
+    and the non-daemon threads of a normal exit; only the interpreter's teardown is skipped."""
+    code = (
+        "import atexit, sys, threading, time\n"
+        "from chute.cli.main import _exit\n"
+        "atexit.register(lambda: print('atexit ran'))\n"
+        "threading.Thread(target=lambda: (time.sleep(0.3), print('thread done'))).start()\n"
+        "sys.stdout.write('x' * 1_000_000 + '\\n')\n"
+        "sys.stderr.write('to stderr')\n"
+        "_exit(3)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # stdout buffered
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert done.returncode == 3
+    assert done.stdout == "x" * 1_000_000 + "\nthread done\natexit ran\n"
+    assert done.stderr == "to stderr"
+
+
+def test_the_console_script_is_the_fast_exit_entry_point():
+    import tomllib
+    from pathlib import Path
+
+    pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
+    scripts = tomllib.loads(pyproject.read_text())["project"]["scripts"]
+    assert scripts == {"chute": "chute.cli.main:run"}
+
+
 def test_package_version_is_the_one_in_pyproject():
     import tomllib
     from pathlib import Path

@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 from chute import __version__
 
@@ -224,5 +225,39 @@ def main(argv: list[str] | None = None) -> int:
         _restore(old)
 
 
+def _exit(code: int) -> NoReturn:
+    """End the process with status ``code`` as a normal exit would, but without the teardown.
+
+    A normal exit waits for the non-daemon threads, runs the ``atexit`` handlers (worker pools,
+    Dask clusters, temporary folders, logging), flushes stdout and stderr, and then frees every
+    module and object: with numba's kernels loaded that last step alone costs ~0.15 s of CPU,
+    after the command's output is written. This does the first three, then ``os._exit`` (as
+    mypy's ``--fast-exit`` does, and multiprocessing's forked workers); a normal exit where the
+    interpreter lacks the two hooks.
+    """
+    import atexit
+    import os
+    import threading
+
+    shutdown = getattr(threading, "_shutdown", None)
+    run_exitfuncs = getattr(atexit, "_run_exitfuncs", None)
+    if shutdown is None or run_exitfuncs is None:
+        raise SystemExit(code)
+    shutdown()
+    run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is not None:
+                stream.flush()
+        except (OSError, ValueError):  # stdout a closed pipe: what a normal exit reports
+            code = code or 120
+    os._exit(code)
+
+
+def run() -> NoReturn:
+    """The ``chute`` command: :func:`main` on ``sys.argv``, then :func:`_exit` with its status."""
+    _exit(main())
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    run()
