@@ -437,7 +437,8 @@ def main(argv=None) -> None:
             key = SECTIONS.get(name)
             if key in earlier and key not in result:
                 result[key] = earlier[key]
-                result[key]["from"] = f"an earlier run of this script ({a.sections_from})"
+                # a section copied before keeps its own provenance
+                result[key].setdefault("from", f"an earlier run of this script ({a.sections_from})")
     if a.agreement_from:
         result["agreement"] = json.loads(Path(a.agreement_from).read_text())["agreement"]
         result["agreement"]["from"] = "an earlier run of this script (same code, same files)"
