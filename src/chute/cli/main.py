@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 from chute import __version__
 
@@ -82,6 +83,28 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+#: environment variables that set OpenBLAS's thread count (a user's setting is kept)
+BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
+
+
+def _one_blas_thread() -> None:
+    """One OpenBLAS thread for the command (and the worker processes it starts), unless the
+    environment sets a count or numpy is already loaded (a caller's own process).
+
+    chute's linear algebra is small (least-squares steps on Jacobians of 2-4 columns, the DRI's
+    4x4 ``expm``; the heavy work is in numba kernels), so a pool buys nothing; but numpy and SciPy
+    each start one when they load, whose idle threads spin (~0.1 s of CPU per command on the
+    project's 2-core machine) and make small calls slower under load (see
+    :func:`chute.web.app.limit_blas_threads`). Results do not change: OpenBLAS runs calls this
+    small on one thread anyway.
+    """
+    import os
+
+    if "numpy" in sys.modules or any(v in os.environ for v in BLAS_THREAD_VARS):
+        return
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
+
 class Terminated(BaseException):
     """Raised in the main thread on SIGTERM, so that temporary files are removed as on SIGINT."""
 
@@ -146,6 +169,7 @@ def main(argv: list[str] | None = None) -> int:
     from chute.errors import ChuteError, InputError
 
     argv = sys.argv[1:] if argv is None else list(argv)
+    _one_blas_thread()
     first = next((a for a in argv if not a.startswith("-")), None)
     parser = build_parser(first)
     try:
@@ -201,5 +225,39 @@ def main(argv: list[str] | None = None) -> int:
         _restore(old)
 
 
+def _exit(code: int) -> NoReturn:
+    """End the process with status ``code`` as a normal exit would, but without the teardown.
+
+    A normal exit waits for the non-daemon threads, runs the ``atexit`` handlers (worker pools,
+    Dask clusters, temporary folders, logging), flushes stdout and stderr, and then frees every
+    module and object: with numba's kernels loaded that last step alone costs ~0.15 s of CPU,
+    after the command's output is written. This does the first three, then ``os._exit`` (as
+    mypy's ``--fast-exit`` does, and multiprocessing's forked workers); a normal exit where the
+    interpreter lacks the two hooks.
+    """
+    import atexit
+    import os
+    import threading
+
+    shutdown = getattr(threading, "_shutdown", None)
+    run_exitfuncs = getattr(atexit, "_run_exitfuncs", None)
+    if shutdown is None or run_exitfuncs is None:
+        raise SystemExit(code)
+    shutdown()
+    run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is not None:
+                stream.flush()
+        except (OSError, ValueError):  # stdout a closed pipe: what a normal exit reports
+            code = code or 120
+    os._exit(code)
+
+
+def run() -> NoReturn:
+    """The ``chute`` command: :func:`main` on ``sys.argv``, then :func:`_exit` with its status."""
+    _exit(main())
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    run()
