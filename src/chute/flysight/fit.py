@@ -370,7 +370,7 @@ def fit_opening(
     """
     run_model = model or ipm_model(canopy)
     n_par = 2 if k is not None else 3
-    td, vd, w_v, ti, fi, f_pre = _fit_samples(
+    td, vd, w_v, ti, fi, f_pre = fit_samples(
         t, v, opening, s_acc, imu, imu_exclude, speed_end, n_par, imu_end
     )
     priors = {n: p for n, p in (priors or {}).items() if p is not None and p[1] and p[1] > 0}
@@ -387,7 +387,7 @@ def fit_opening(
     return _opening_fit(prob, best, n_par, imu is not None)
 
 
-def _fit_samples(
+def fit_samples(
     t: np.ndarray,
     v: np.ndarray,
     opening: Opening,

@@ -645,3 +645,33 @@ def opening_g(good: GnssTrack, imu, op: Opening, fit: OpeningFit, pk: Peaks, hw:
 
 
 nan = math.nan
+
+
+def jump_series(j: JumpAnalysis) -> dict:
+    """The time series a jump's figure and the web page's chart draw, on the UTC POSIX clock:
+    ``t0`` (the detected deployment [s]), the GNSS samples from 3 s before it to 4 s after the
+    end of the opening (``sel`` into the track, ``t`` [s], ``v`` the fitted speed [m/s],
+    ``f_gnss`` |dV/dt - g| [g]), the model on 600 points over the same span (``tm`` [s],
+    ``v_model`` [m/s], ``f_model`` [g]) and the IMU there (``imu_t`` [s], ``imu_f`` raw |f| and
+    ``imu_f_mean`` its mean over +/- half-width [g]; empty without a SENSOR.CSV)."""
+    from chute.flysight.signals import gnss_specific_force_g, moving_mean, track_speed
+
+    op, f, tr = j.opening, j.fit, j.track
+    t0 = op.t_deploy
+    sel = (tr.t >= t0 - 3.0) & (tr.t <= op.t_end + 4.0)
+    t = tr.t[sel]
+    tm = np.linspace(t[0], t[-1], 600)
+    out = {
+        "t0": t0, "sel": sel, "t": t,
+        "v": track_speed(tr, op.speed_kind, (op.wind_n, op.wind_e))[sel],
+        "f_gnss": gnss_specific_force_g(tr, op.half_width)[sel],
+        "tm": tm, "v_model": f.history.speed(tm - f.t_ls), "f_model": f.specific_force_g(tm),
+        "imu_t": np.empty(0), "imu_f": np.empty(0), "imu_f_mean": np.empty(0),
+    }  # fmt: skip
+    if j.imu is not None:
+        iw = (j.imu.t >= t[0]) & (j.imu.t <= t[-1])
+        fi = j.imu.specific_force_g
+        out.update(
+            imu_t=j.imu.t[iw], imu_f=fi[iw], imu_f_mean=moving_mean(j.imu.t, fi, op.half_width)[iw]
+        )
+    return out

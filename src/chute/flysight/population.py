@@ -596,7 +596,9 @@ def _predictions(
         held = {"k_fixed": k_ref * rho / rho_ref, "fit_imu": False}
         if ref.get("sigma_sd_model_m2") is not None:
             held["model_drag_areas"] = (
-                ref["sigma0_model_m2"], ref["sigma_sd_model_m2"], ref.get("sigma_ls_model_m2")
+                ref["sigma0_model_m2"],
+                ref["sigma_sd_model_m2"],
+                ref.get("sigma_ls_model_m2"),
             )
         jobs.append((t, s, held, options))
     preds = []

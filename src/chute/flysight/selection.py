@@ -208,20 +208,13 @@ def fit_power_law(data: dict, c, v_s: float, t_ls0: float, t_ls_prior=None) -> d
 
 def common_data(good, v, s_acc, imu, op, fit, imu_exclude, speed_end, imu_end=None) -> dict:
     """The residuals' data and weights, the IPM fit's windows (module doc): the GNSS speed up to
-    ``speed_end``, the IMU up to ``imu_end`` without ``imu_exclude`` (UTC POSIX [s])."""
-    from chute.flysight.fit import _imu_window, _speed_window
+    ``speed_end``, the IMU up to ``imu_end`` without ``imu_exclude`` (UTC POSIX [s]), as the fit
+    takes them (:func:`chute.flysight.fit.fit_samples`)."""
+    from chute.flysight.fit import fit_samples
 
-    td, vd, wv = _speed_window(good.t, v, op, s_acc)
-    if speed_end is not None:
-        keep = td <= speed_end
-        td, vd, wv = td[keep], vd[keep], wv[keep]
-    ti, fi, f_pre = _imu_window(imu, op)
-    if imu_end is not None and ti.size:
-        keep = ti <= imu_end
-        ti, fi = ti[keep], fi[keep]
-    if imu_exclude is not None and ti.size:
-        keep = (ti < imu_exclude[0]) | (ti > imu_exclude[1])
-        ti, fi = ti[keep], fi[keep]
+    td, vd, wv, ti, fi, f_pre = fit_samples(
+        good.t, v, op, s_acc, imu, imu_exclude, speed_end, 0, imu_end
+    )
     rms_f = fit.rms_imu_g if math.isfinite(fit.rms_imu_g) else 0.3
     return {"td": td, "vd": vd, "w_v": wv, "ti": ti, "fi": fi, "f_pre": f_pre,
             "w_f": 1.0 / max(rms_f, 0.05)}  # fmt: skip

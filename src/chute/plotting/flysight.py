@@ -67,18 +67,14 @@ def plot_jump(j, axes=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from chute.flysight.signals import gnss_specific_force_g, moving_mean, track_speed
+    from chute.flysight.jump import jump_series
 
     if axes is None:
         fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7.5, 6.5), constrained_layout=True)
     ax_v, ax_a = axes
     op, f, tr = j.opening, j.fit, j.track
-    t0 = op.t_deploy
-    sel = (tr.t >= t0 - 3.0) & (tr.t <= op.t_end + 4.0)
-    t = tr.t[sel]
-    v = track_speed(tr, op.speed_kind, (op.wind_n, op.wind_e))[sel]
-    tm = np.linspace(t[0], t[-1], 600)
-    vm = f.history.speed(tm - f.t_ls)
+    sr = jump_series(j)
+    t0, sel, t, v, tm, vm = sr["t0"], sr["sel"], sr["t"], sr["v"], sr["tm"], sr["v_model"]
     ax_v.plot(t - t0, v, "o", ms=3, color="tab:blue", label=f"GNSS {op.speed_kind} speed")
     ax_v.plot(t - t0, tr.vel_d[sel], ".", ms=2, color="0.6", label="GNSS velD")
     ax_v.plot(
@@ -98,23 +94,16 @@ def plot_jump(j, axes=None):
     )
     ax_v.set_ylabel("speed [m/s]")
     ax_v.legend(fontsize=7, loc="upper right")
-    f_gnss = gnss_specific_force_g(tr, op.half_width)[sel]
+    f_gnss = sr["f_gnss"]
     ax_a.plot(t - t0, f_gnss, "o-", ms=3, lw=0.8, color="tab:blue", label="GNSS |dV/dt - g|")
     if j.imu is not None:
-        iw = (j.imu.t >= t[0]) & (j.imu.t <= t[-1])
-        fi = j.imu.specific_force_g
-        ax_a.plot(j.imu.t[iw] - t0, fi[iw], "-", color="0.6", lw=0.6, label="IMU |f| (raw)")
+        ti = sr["imu_t"] - t0
+        ax_a.plot(ti, sr["imu_f"], "-", color="0.6", lw=0.6, label="IMU |f| (raw)")
         ax_a.plot(
-            j.imu.t[iw] - t0,
-            moving_mean(j.imu.t, fi, op.half_width)[iw],
-            "-",
-            color="k",
-            lw=1,
+            ti, sr["imu_f_mean"], "-", color="k", lw=1,
             label=f"IMU |f|, mean over +/- {op.half_width:g} s",
-        )
-    ax_a.plot(
-        tm - t0, f.specific_force_g(tm), "-", color="tab:red", lw=1.5, label=f"{f.model} model |f|"
-    )
+        )  # fmt: skip
+    ax_a.plot(tm - t0, sr["f_model"], "-", color="tab:red", lw=1.5, label=f"{f.model} model |f|")
     _mark_opening_g(ax_a, j, t0)
     _stages(ax_a, j, t0)
     ax_a.axhline(1.0, color="0.8", lw=0.8)

@@ -81,25 +81,21 @@ def jump_series(j, imu_points: int = 1500) -> dict:
     times ``t_ls_s``, ``t_sd_s`` (start of slider descent), ``t_full_s`` (model's end) and
     ``t_end_s`` (detected end of the opening).
     """
-    import numpy as np
 
-    from chute.flysight.signals import gnss_specific_force_g, moving_mean, track_speed
+    from chute.flysight.jump import jump_series
 
-    op, f, tr = j.opening, j.fit, j.track
-    t0 = op.t_deploy
-    sel = (tr.t >= t0 - 3.0) & (tr.t <= op.t_end + 4.0)
-    t = tr.t[sel]
-    v = track_speed(tr, op.speed_kind, (op.wind_n, op.wind_e))[sel]
-    tm = np.linspace(t[0], t[-1], 600)
+    op, f = j.opening, j.fit
+    sr = jump_series(j)
+    t0 = sr["t0"]
     out = {
         "speed_kind": op.speed_kind,
         "model": f.model,
-        "t_s": _finite(t - t0),
-        "speed_m_s": _finite(v),
-        "f_g": _finite(gnss_specific_force_g(tr, op.half_width)[sel]),
-        "model_t_s": _finite(tm - t0),
-        "model_speed_m_s": _finite(f.history.speed(tm - f.t_ls)),
-        "model_f_g": _finite(f.specific_force_g(tm)),
+        "t_s": _finite(sr["t"] - t0),
+        "speed_m_s": _finite(sr["v"]),
+        "f_g": _finite(sr["f_gnss"]),
+        "model_t_s": _finite(sr["tm"] - t0),
+        "model_speed_m_s": _finite(sr["v_model"]),
+        "model_f_g": _finite(sr["f_model"]),
         "imu_t_s": [],
         "imu_f_g": [],
         "half_width_s": float(op.half_width),
@@ -109,9 +105,7 @@ def jump_series(j, imu_points: int = 1500) -> dict:
         "t_end_s": float(op.t_end - t0),
     }
     if j.imu is not None:
-        iw = (j.imu.t >= t[0]) & (j.imu.t <= t[-1])
-        fi = moving_mean(j.imu.t, j.imu.specific_force_g, op.half_width)[iw]
-        ti = j.imu.t[iw]
+        ti, fi = sr["imu_t"], sr["imu_f_mean"]
         step = max(1, -(-ti.size // imu_points))
         out["imu_t_s"] = _finite(ti[::step] - t0)
         out["imu_f_g"] = _finite(fi[::step])

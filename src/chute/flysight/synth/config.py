@@ -171,16 +171,7 @@ def random_config(
         k=k,
         t_ep=rng.uniform(0.3, 1.8),
         cda_jumper=2.0 * weight / (rho_ref * v_term**2),
-        cda_pc=rng.uniform(0.02, 0.12),
-        pc_jerk_g=rng.uniform(0.3, 1.5),
-        t_pc=rng.uniform(0.4, 1.0),
-        delay=rng.uniform(25.0, 55.0) if kind == "free_fall" else rng.uniform(1.5, 5.0),
-        airspeed_exit=rng.uniform(35.0, 45.0),
-        wind=rng.uniform(-8.0, 8.0),
-        heading=rng.uniform(0.0, 2.0 * math.pi),
-        exit_altitude=rng.uniform(3500.0, 4200.0)
-        if kind == "free_fall"
-        else rng.uniform(1200.0, 1800.0),
+        **_exit_draws(rng, kind),
         snatch_g=rng.uniform(0.3, 1.5),
         snatch_duration=rng.uniform(0.08, 0.2),
         hdip=rng.uniform(1.0, 4.0),
@@ -192,6 +183,36 @@ def random_config(
         sigma_glide=rng.uniform(3.0, 4.5),
         glide_ratio=rng.uniform(2.0, 3.0),
         tau_glide=rng.uniform(0.6, 1.5),
+        **_log_draws(rng),
+    )
+
+
+FT2 = 0.09290304
+LBF = 4.4482216152605
+
+
+def _exit_draws(rng: np.random.Generator, kind: str) -> dict:
+    """The exit of a jump, drawn alike in every population (and in this order): the pilot
+    chute, the delay, the aircraft's airspeed, the wind, the heading and the exit altitude."""
+    return dict(
+        cda_pc=rng.uniform(0.02, 0.12),
+        pc_jerk_g=rng.uniform(0.3, 1.5),
+        t_pc=rng.uniform(0.4, 1.0),
+        delay=rng.uniform(25.0, 55.0) if kind == "free_fall" else rng.uniform(1.5, 5.0),
+        airspeed_exit=rng.uniform(35.0, 45.0),
+        wind=rng.uniform(-8.0, 8.0),
+        heading=rng.uniform(0.0, 2.0 * math.pi),
+        exit_altitude=rng.uniform(3500.0, 4200.0)
+        if kind == "free_fall"
+        else rng.uniform(1200.0, 1800.0),
+    )
+
+
+def _log_draws(rng: np.random.Generator) -> dict:
+    """The logger's artefacts, drawn alike in every population (and in this order): GNSS rate,
+    filter and accuracy, start-up and malformed rows, IMU noise and motion, the sensor clock, the
+    ride to altitude and the noise seed."""
+    return dict(
         gnss_rate=5.0 if rng.random() < 0.5 else 10.0,
         gnss_tau=rng.uniform(0.05, 0.2),
         s_acc=rng.uniform(0.2, 0.5),
@@ -205,10 +226,6 @@ def random_config(
         ride=rng.uniform(15.0, 40.0),
         seed=int(rng.integers(0, 2**31)),
     )
-
-
-FT2 = 0.09290304
-LBF = 4.4482216152605
 
 
 def real_config(
@@ -263,16 +280,7 @@ def real_config(
         k=k,
         t_ep=float(np.clip(rng.normal(2.0, 0.4), 1.2, 3.2)),
         cda_jumper=2.0 * weight / (rho_ref * v_term**2),
-        cda_pc=rng.uniform(0.02, 0.12),
-        pc_jerk_g=rng.uniform(0.3, 1.5),
-        t_pc=rng.uniform(0.4, 1.0),
-        delay=rng.uniform(25.0, 55.0) if kind == "free_fall" else rng.uniform(1.5, 5.0),
-        airspeed_exit=rng.uniform(35.0, 45.0),
-        wind=rng.uniform(-8.0, 8.0),
-        heading=rng.uniform(0.0, 2.0 * math.pi),
-        exit_altitude=rng.uniform(3500.0, 4200.0)
-        if kind == "free_fall"
-        else rng.uniform(1200.0, 1800.0),
+        **_exit_draws(rng, kind),
         snatch_g=rng.uniform(0.2, 1.6),
         snatch_duration=rng.uniform(0.08, 0.25),
         hdip=rng.uniform(1.0, 4.0),
@@ -284,18 +292,7 @@ def real_config(
         sigma_glide=rng.uniform(5.0, 7.0),
         glide_ratio=rng.uniform(2.0, 3.0),
         tau_glide=rng.uniform(8.0, 14.0),
-        gnss_rate=5.0 if rng.random() < 0.5 else 10.0,
-        gnss_tau=rng.uniform(0.05, 0.2),
-        s_acc=rng.uniform(0.2, 0.5),
-        n_startup=int(rng.integers(5, 40)),
-        n_malformed=int(rng.integers(0, 4)),
-        imu_noise=rng.uniform(0.01, 0.04),
-        imu_motion=rng.uniform(0.03, 0.15),
-        clock_offset=LOG_START_POSIX - rng.uniform(10.0, 30000.0),
-        clock_drift_ppm=rng.uniform(-30.0, 30.0),
-        time_outlier=rng.choice([-1.0, 1.0]) * rng.uniform(0.8, 1.2),
-        ride=rng.uniform(15.0, 40.0),
-        seed=int(rng.integers(0, 2**31)),
+        **_log_draws(rng),
         # a faster jumper's canopy fills faster (the inflow grows with the speed)
         ep_growth=rng.uniform(0.8, 2.0) * (v_term / 49.5) ** 2,
         tau_cd=rng.uniform(0.15, 0.35),
