@@ -46,9 +46,29 @@ class Served:
         return time.monotonic() - self.t_start
 
     def rss_mb(self) -> float:
+        """Resident memory of the server and of every process it started (the heavy lane's
+        workers, multiprocessing's resource tracker) [MiB]: the sum of their RSS, which counts
+        the pages they share (the libraries) once per process, so it overstates the total."""
         import psutil
 
-        return psutil.Process(self.proc.pid).memory_info().rss / 2**20
+        total = 0
+        try:
+            root = psutil.Process(self.proc.pid)
+            procs = [root, *root.children(recursive=True)]
+        except psutil.NoSuchProcess:
+            return 0.0
+        for p in procs:
+            try:
+                total += p.memory_info().rss
+            except psutil.NoSuchProcess:
+                pass
+        return total / 2**20
+
+    def children(self) -> list[int]:
+        """Pids of the processes the server started (recursively)."""
+        import psutil
+
+        return [p.pid for p in psutil.Process(self.proc.pid).children(recursive=True)]
 
     def stop(self) -> None:
         if self.proc.poll() is None:

@@ -1,7 +1,7 @@
 """Load and abuse of a real ``chute serve`` (issue 17): a bounded loop of mixed good, bad and
 hostile requests at concurrency 20 while dispersions run. No 500, no traceback in the log, the
-p99 of /api/simulate <= 1 s, the RSS <= 1 GB. The figures are printed (``pytest -s``) so that
-they can be quoted."""
+p99 of /api/simulate <= 1 s (over at least 20 answers), the RSS of the server and its worker
+processes <= 1 GB. The figures are printed (``pytest -s``) so that they can be quoted."""
 
 from __future__ import annotations
 
@@ -31,6 +31,12 @@ DISPERSION = {
     **SCEN,
 }
 MAP = {"x": "weight", "x_range": "500 N,1400 N", "y": "v0", "y_range": "20 m/s,60 m/s"}
+# the hostile payloads, built once: building a 25 MB body for every request drawn held the
+# client's GIL for milliseconds each time, which its other threads' latencies then counted
+MANY_PARAMS = {f"p{i}": "1" for i in range(500)}
+MANY_FIELDS = {f"f{i}": "1" for i in range(2000)}
+LONG_FIT = b"t [s]\n" + b"1\n" * 200_000
+HUGE_BODY = b"x" * (25 << 20)
 
 
 def _requests(rng: random.Random):
@@ -61,11 +67,11 @@ def _requests(rng: random.Random):
         ("GET", "/api/simulate", {"headers": {"Host": "evil.example"}}),
         ("GET", "/api/simulate", {"params": {"weight": "205\x00 lbf"}}),
         ("GET", "/api/simulate", {"params": {"weight": "9**9**9**9 N"}}),
-        ("GET", "/api/simulate", {"params": {f"p{i}": "1" for i in range(500)}}),
+        ("GET", "/api/simulate", {"params": MANY_PARAMS}),
         ("GET", "/api/simulate", {"params": {"sigma_f": "1e5 m^2"}}),
-        ("POST", "/api/flysight", {"data": {f"f{i}": "1" for i in range(2000)}, "files": {}}),
-        ("POST", "/api/fit", {"files": {"reference": ("r.csv", b"t [s]\n" + b"1\n" * 200_000)}}),
-        ("POST", "/api/flysight", {"content": b"x" * (25 << 20)}),
+        ("POST", "/api/flysight", {"data": MANY_FIELDS, "files": {}}),
+        ("POST", "/api/fit", {"files": {"reference": ("r.csv", LONG_FIT)}}),
+        ("POST", "/api/flysight", {"content": HUGE_BODY}),
     ]
     r = rng.random()
     cls, pool = ("good", good) if r < 0.6 else ("bad", bad) if r < 0.8 else ("hostile", hostile)
@@ -79,7 +85,9 @@ def test_load_and_abuse():
     sim_ms: list[float] = []
     all_ms: list[float] = []
     fivehundreds: list[str] = []
+    dispersing: list[float] = []  # seconds of each dispersion answered
     rss = [s.rss_mb()]
+    n_procs = 1 + len(s.children())
     stop = time.monotonic() + DURATION
     lock = threading.Lock()
 
@@ -91,9 +99,12 @@ def test_load_and_abuse():
     def disperser():  # dispersions back to back: the load the simulate latency is measured under
         with httpx.Client(base_url=s.url, timeout=60) as c:
             while time.monotonic() < stop:
+                t = time.monotonic()
                 r = c.get("/api/dispersion", params=DISPERSION)
                 with lock:
                     by_class["dispersion"][r.status_code] += 1
+                    if r.status_code == 200:
+                        dispersing.append(time.monotonic() - t)
 
     def worker(seed: int):
         rng = random.Random(seed)
@@ -125,6 +136,7 @@ def test_load_and_abuse():
             t.join(timeout=DURATION + 90)
     finally:
         log = s.log()
+        n_procs = max(n_procs, 1 + len(s.children()))
         s.stop()
     p50, p99 = (np.percentile(sim_ms, q) for q in (50, 99))
     a50, a99 = (np.percentile(all_ms, q) for q in (50, 99))
@@ -133,17 +145,14 @@ def test_load_and_abuse():
         f"({dict(stats)}); status by class: "
         + "; ".join(f"{k}: {dict(v)}" for k, v in sorted(by_class.items()))
         + f"\n/api/simulate (200, {len(sim_ms)}): p50 {p50:.0f} ms, p99 {p99:.0f} ms; all "
-        f"requests: p50 {a50:.0f} ms, p99 {a99:.0f} ms; peak RSS {max(rss):.0f} MB"
+        f"requests: p50 {a50:.0f} ms, p99 {a99:.0f} ms; peak RSS {max(rss):.0f} MB (summed over "
+        f"{n_procs} processes: the server and its workers); dispersions answered "
+        f"{sum(dispersing):.0f} s of the {DURATION:g} s"
     )
     assert not fivehundreds, fivehundreds[:5]
     assert "Traceback" not in log, log[-3000:]
     assert by_class["dispersion"][200] >= 1
-    assert max(rss) <= 1024.0
-    # Issue 17's latency target. Not met on CI's 2 cores since the explorer's answer grew (the
-    # Eq. 3 re-solves of issue 18): measured p99 2.1-3.4 s over 20-24 answers; issue 17 stays
-    # open on it. Reported as an expected failure with the figures, never as a pass.
-    if len(sim_ms) < 20 or p99 > 1000.0:
-        pytest.xfail(
-            f"issue 17 (open): /api/simulate p99 {p99:.0f} ms over {len(sim_ms)} answers while "
-            "dispersions run; the target is <= 1000 ms over >= 20"
-        )
+    assert max(rss) <= 1024.0  # MiB, summed over the server and its worker processes
+    # issue 17's latency target, while the dispersions run
+    assert len(sim_ms) >= 20, f"only {len(sim_ms)} answers of /api/simulate"
+    assert p99 <= 1000.0, f"/api/simulate p99 {p99:.0f} ms over {len(sim_ms)} answers"

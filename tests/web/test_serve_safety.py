@@ -167,6 +167,9 @@ def test_busy_deadline_and_clean_shutdown():
         # the pool is free again after the abandoned work stopped
         time.sleep(1.0)
         assert get(s, "/api/simulate").status_code == 200
+        # and so is the heavy lane (its worker stopped, or was killed and replaced)
+        assert get(s, "/api/dispersion", n="100", k="lognormal(0.08, 0.2)").status_code == 200
+        workers = s.children()
         # SIGTERM during a request: the client gets a JSON 503, the server exits within 2 s
         with concurrent.futures.ThreadPoolExecutor(1) as ex:
             f = ex.submit(get, s, "/api/dispersion", **BIG)
@@ -178,5 +181,51 @@ def test_busy_deadline_and_clean_shutdown():
             assert error(f.result(), 503)
         assert stopped <= 2.0, stopped
         assert "Traceback" not in s.log() and "Error" not in s.log(), s.log()
+        end = time.monotonic() + 2.0  # no worker left behind (nor multiprocessing's tracker)
+        while _alive(workers) and time.monotonic() < end:
+            time.sleep(0.1)
+        assert workers and not _alive(workers), _alive(workers)
+    finally:
+        s.stop()
+
+
+def _alive(pids: list[int]) -> list[int]:
+    import psutil
+
+    out = []
+    for pid in pids:
+        try:
+            if psutil.Process(pid).status() != psutil.STATUS_ZOMBIE:
+                out.append(pid)
+        except psutil.NoSuchProcess:
+            pass
+    return out
+
+
+def test_worker_processes_die_with_the_server():
+    """Issue 17 item 6 for the server's own workers: SIGKILL of ``chute serve`` (no chance to
+    clean up) while its heavy worker computes a dispersion (seconds more of work) leaves no
+    worker process 2 s later (the issue asks 5 s)."""
+    import psutil
+
+    s = Served()
+    try:
+        workers = s.children()
+        heavy = [p for p in map(psutil.Process, workers) if p.nice() > 0]
+        assert len(workers) >= 2 and len(heavy) == 1, workers  # both lanes in processes
+        cpu0 = sum(heavy[0].cpu_times()[:2])
+        with concurrent.futures.ThreadPoolExecutor(1) as ex:
+            f = ex.submit(get, s, "/api/dispersion", **BIG)
+            end = time.monotonic() + 10.0  # until the worker is well into it
+            while sum(heavy[0].cpu_times()[:2]) - cpu0 < 0.5 and time.monotonic() < end:
+                time.sleep(0.05)
+            s.proc.kill()
+            s.proc.wait(timeout=10)
+            end = time.monotonic() + 2.0
+            while _alive(workers) and time.monotonic() < end:
+                time.sleep(0.1)
+            assert not _alive(workers), _alive(workers)
+            with pytest.raises(httpx.HTTPError):
+                f.result()
     finally:
         s.stop()

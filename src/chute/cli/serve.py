@@ -44,7 +44,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=int,
         default=4,
         metavar="N",
-        help="requests that may wait for a worker, per lane (default 4); more answer 503",
+        help="requests that may wait for a worker of the heavy lane (studies, maps, uploads; "
+        "default 4); more answer 503 (the explorer's light lane has no queue)",
     )
     p.set_defaults(func=run_serve)
 
@@ -95,6 +96,7 @@ def run_serve(args: argparse.Namespace) -> int:
         allow_hosts=tuple(args.allow_host),
         request_timeout=timeout,
         queue=args.queue,
+        processes=True,
     )
     app = create_app(settings, warm_up=True)
     print(f"chute serve: {url} (Ctrl-C stops)", flush=True)

@@ -77,12 +77,14 @@ def create_app(settings: Settings | None = None, warm_up: bool = False) -> Starl
     Parameters
     ----------
     settings : chute.web.guard.Settings, optional  Limits (default: loopback, 30 s deadline).
-    warm_up : bool  Do each tab's work once at start in a background thread
-        (:mod:`chute.web.warmup`; ``chute serve`` does), logging when ready.
+    warm_up : bool  Do each tab's work once at start in a background thread (or in the
+        worker processes of its lane, with ``settings.processes``; :mod:`chute.web.warmup`;
+        ``chute serve`` does), logging when ready.
 
     Limits this process to one BLAS thread (:func:`limit_blas_threads`). The pool is
     ``app.state.pool`` (:class:`chute.web.guard.WorkPool`); ``pool.stop()`` cancels the work
-    in flight, answering 503 to each request.
+    in flight, answering 503 to each request. With ``settings.processes`` the lanes' worker
+    processes start with the app's lifespan and end with it.
     """
     import asyncio
 
@@ -100,14 +102,20 @@ def create_app(settings: Settings | None = None, warm_up: bool = False) -> Starl
     async def lifespan(app):
         pool.stopping = asyncio.Event()
         pool.loop = asyncio.get_running_loop()
-        if warm_up:
-            from chute.web import warmup
+        from chute.web import warmup
 
+        if settings.processes:  # each lane's workers warm up its tabs; this process none
+            light = warmup.LIGHT_STEPS if warm_up else ()
+            heavy = tuple(k for k in warmup.STEPS if k not in light) if warm_up else ()
+            pool.start({"light": light, "heavy": heavy})
+            if warm_up:
+                warmup.start(_log_line, pool.cancelled, (), pool.wait_ready)
+        elif warm_up:
             warmup.start(_log_line, pool.cancelled)
         try:
             yield
         finally:
-            pool.stop()
+            pool.close()
 
     app = Starlette(
         routes=routes,

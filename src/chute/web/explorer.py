@@ -12,6 +12,8 @@ Routes
 
 from __future__ import annotations
 
+import functools
+
 from starlette.requests import Request
 from starlette.responses import Response
 from starlette.routing import Route
@@ -79,11 +81,19 @@ def api_explore(request: Request) -> Response:
     return json_response({"result": sim.to_dict(), "series": series(sim)})
 
 
-def api_canopies(request: Request) -> Response:
+@functools.cache
+def canopies_json() -> bytes:
+    """``chute canopies --json``'s bytes, computed once: the built-in catalog does not change
+    while the server runs, and its size-law checks simulate two openings a canopy (~0.4 s of
+    the light lane's CPU a request, before this was cached)."""
     from chute import api
 
+    return json_response(api.canopies().to_dict()).body
+
+
+def api_canopies(request: Request) -> Response:
     check_known(request.query_params, ())
-    return json_response(api.canopies().to_dict())
+    return Response(canopies_json(), media_type="application/json")
 
 
 def api_units(request: Request) -> Response:

@@ -8,14 +8,17 @@ work pool off the event loop, a deadline per request, and cancellation at shutdo
   hold a NUL, a byte-order mark or another control character; at most
   :attr:`Settings.max_params` parameters and :attr:`Settings.max_query_bytes` bytes of query.
 - :func:`guarded` wraps every route's endpoint: the work runs in a :class:`WorkPool` (two
-  lanes of worker threads, ``light`` for the explorer's single solves and ``heavy`` for the
-  rest: comparisons, maps, dispersion and uploads), with a queue limit answering 503 JSON with ``Retry-After`` when full; a deadline
-  (:attr:`Settings.request_timeout`) after which the request answers 504 JSON and its work is
-  abandoned (:mod:`chute.budget` stops the solves and the dispersion chunks in the worker); at
-  shutdown every request in flight answers 503 JSON and its work is cancelled the same way.
-  A multipart upload is read on the event loop (bounded in bytes, at most
-  :attr:`Settings.max_uploads` at once) and parsed in the worker, with its part count and the
-  size of its text fields bounded.
+  lanes, ``light`` for the explorer's single solves and ``heavy`` for the rest: comparisons,
+  maps, dispersion and uploads; in worker threads or, with :attr:`Settings.processes` as
+  ``chute serve`` has it, in worker processes, the heavy lane's at a lower CPU priority:
+  :mod:`chute.web.procs`), with a queue limit answering 503 JSON with ``Retry-After`` when
+  full; a deadline (:attr:`Settings.request_timeout`) after which the
+  request answers 504 JSON and its work is abandoned (:mod:`chute.budget` stops the solves and
+  the dispersion chunks in the worker; a worker process still busy a moment later is killed
+  and replaced); at shutdown every request in flight answers 503 JSON and its work is
+  cancelled the same way (worker processes get SIGTERM). A multipart upload is read on the
+  event loop (bounded in bytes, at most :attr:`Settings.max_uploads` at once) and parsed in
+  the worker, with its part count and the size of its text fields bounded.
 """
 
 from __future__ import annotations
@@ -66,10 +69,20 @@ class Settings:
     host : str  The bound host (allowed in the Host header unless it is a wildcard address).
     allow_hosts : tuple of str  More names allowed in the Host header (``--allow-host``).
     request_timeout : float  Deadline of a request [s]; then 504 and the work is abandoned.
-    light_workers, heavy_workers : int  Worker threads of each lane.
+    light_workers, heavy_workers : int  Workers of each lane (threads, or processes with
+        ``processes``).
+    processes : bool  Run both lanes in worker processes (:mod:`chute.web.procs`), started
+        with the app's lifespan, instead of threads of the server: the event loop then shares
+        its GIL with no solve (``chute serve`` does; the default keeps an in-process app,
+        e.g. a test client's, in one process).
+    heavy_nice : int  Niceness added to the heavy lane's worker processes: the event loop and
+        the explorer's requests win the CPU over a long study (2: 64 % of their weight).
     queue : int  Requests that may wait in the heavy lane beyond its workers; more answer 503.
-    light_queue : int  The same for the light lane: short, since an explorer update that waits
-        behind others is stale by the time it runs (the page sends the next one).
+    light_queue : int  The same for the light lane: none by default, since an explorer update
+        that waits behind others is stale by the time it runs (the page sends the next one),
+        and a far-out design may hold a worker for the whole 1 s solve budget: the light
+        lane's three workers take as many requests as two workers and a queue of one did,
+        and none of them waits.
     max_uploads : int  Uploads read at once; more answer 503.
     max_upload_bytes : int  Largest request body [bytes].
     max_parts : int  Largest number of parts of a multipart form.
@@ -81,10 +94,12 @@ class Settings:
     host: str = "127.0.0.1"
     allow_hosts: tuple[str, ...] = ()
     request_timeout: float = 30.0
-    light_workers: int = 2
+    light_workers: int = 3
     heavy_workers: int = 1
+    processes: bool = False
+    heavy_nice: int = 2
     queue: int = 4
-    light_queue: int = 1
+    light_queue: int = 0
     max_uploads: int = 2
     max_upload_bytes: int = 20 * 1024 * 1024
     max_parts: int = 64
@@ -137,7 +152,10 @@ class _Lane:
 
 @dataclass
 class WorkPool:
-    """Two lanes of worker threads with bounded queues, and the server's stop switch."""
+    """Two lanes of workers with bounded queues, and the server's stop switch.
+
+    Each lane has a thread pool; with :attr:`Settings.processes`, its threads hand their work
+    to the lane's worker processes, :attr:`procs` (started by :meth:`start`)."""
 
     settings: Settings
     lanes: dict[str, _Lane] = field(default_factory=dict)
@@ -145,6 +163,7 @@ class WorkPool:
     stopping: asyncio.Event | None = None
     loop: asyncio.AbstractEventLoop | None = None
     uploads: int = 0
+    procs: dict[str, Any] = field(default_factory=dict)  # lane -> chute.web.procs.ProcessLane
 
     def __post_init__(self) -> None:
         s = self.settings
@@ -177,6 +196,46 @@ class WorkPool:
         cf.add_done_callback(ln.release)  # when the thread is done, not when the request is
         return await asyncio.wrap_future(cf)
 
+    def start(self, warm: dict[str, tuple[str, ...]] | None = None) -> None:
+        """Start the lanes' worker processes (with :attr:`Settings.processes`); those of lane
+        ``name`` first do the warm-up steps ``warm[name]`` (:data:`chute.web.warmup.STEPS`)."""
+        s = self.settings
+        if not s.processes or self.procs or self.cancelled.is_set():
+            return
+        from chute.web.procs import ProcessLane
+
+        warm = warm or {}
+        for name, workers, nice in (
+            ("light", s.light_workers, 0),
+            ("heavy", s.heavy_workers, s.heavy_nice),
+        ):
+            self.procs[name] = ProcessLane(workers, nice, warm.get(name, ()))
+
+    def wait_ready(self) -> tuple[dict[str, float], list[str]]:
+        """Block until the worker processes have warmed up: the steps' times and failures."""
+        times: dict[str, float] = {}
+        failures: list[str] = []
+        for lane in self.procs.values():
+            more, bad = lane.wait_ready(self.cancelled)
+            times.update(more)
+            failures += bad
+        return times, failures
+
+    def in_process(
+        self, lane: str, endpoint: Callable, scope: dict, body: bytes | None
+    ) -> Callable[[], Any]:
+        """The work of a request, run by a worker process of ``lane`` (in a lane thread)."""
+        from chute.web import procs
+
+        task_scope = procs.picklable_scope(scope)
+
+        def fn():
+            when = budget.deadline()
+            task = (endpoint, task_scope, body, when, self.settings)
+            return procs.reraise(self.procs[lane].call(task, when, self.cancelled))
+
+        return fn
+
     def stop(self) -> None:
         """Cancel the work in flight and answer 503 to every request (thread- and signal-safe)."""
         self.cancelled.set()
@@ -184,6 +243,14 @@ class WorkPool:
             self.loop.call_soon_threadsafe(self.stopping.set)
         for ln in self.lanes.values():
             ln.executor.shutdown(wait=False, cancel_futures=True)
+        for lane in self.procs.values():
+            lane.stop()
+
+    def close(self) -> None:
+        """:meth:`stop`, then wait (<= 1 s) for the worker processes to end."""
+        self.stop()
+        for lane in self.procs.values():
+            lane.close()
 
 
 def error_json(status: int, message: str, field: str | None = None, **headers: str) -> Response:
@@ -289,7 +356,12 @@ def guarded(endpoint: Callable, pool: WorkPool) -> Callable:
             if is_async:  # an upload: read the body here (bounded), parse and analyse there
                 body_task = _read_upload(request, pool)
                 body = await asyncio.wait_for(body_task, s.request_timeout)
-                fn = _async_in_thread(endpoint, request, body, s)
+                if lane in pool.procs:
+                    fn = pool.in_process(lane, endpoint, request.scope, body)
+                else:
+                    fn = _async_in_thread(endpoint, request, body, s)
+            elif lane in pool.procs:
+                fn = pool.in_process(lane, endpoint, request.scope, None)
             else:
 
                 def fn():
@@ -318,8 +390,9 @@ def guarded(endpoint: Callable, pool: WorkPool) -> Callable:
         except ChuteError:
             raise  # the app's handlers: 400 for InputError, 422 for ModelError
         except Exception as exc:  # a bug: one line in the log, JSON to the client, no traceback
-            log.error("internal error on %s: %s: %s", request.url.path, type(exc).__name__, exc)
-            return error_json(500, f"internal error ({type(exc).__name__}); see the server log")
+            name = getattr(exc, "remote_name", type(exc).__name__)  # a worker process's
+            log.error("internal error on %s: %s: %s", request.url.path, name, exc)
+            return error_json(500, f"internal error ({name}); see the server log")
 
     wrapper.__name__ = getattr(endpoint, "__name__", "endpoint")
     wrapper.__doc__ = endpoint.__doc__
@@ -414,21 +487,27 @@ def _async_in_thread(endpoint, request: Request, body: bytes, s: Settings) -> Ca
     """An async endpoint run to completion on its own event loop in the worker thread, reading
     the body already received."""
     scope = request.scope
+    return lambda: run_async_endpoint(endpoint, scope, body, s)
 
-    def fn():
-        check_multipart(request.headers.get("content-type", ""), body, s)
-        sent = False
 
-        async def receive():
-            nonlocal sent
-            if sent:
-                return {"type": "http.disconnect"}
-            sent = True
-            return {"type": "http.request", "body": body, "more_body": False}
+def run_async_endpoint(endpoint, scope: dict, body: bytes, s: Settings) -> Response:
+    """An async endpoint run to completion on its own event loop (in a worker thread or
+    process), its request's body ``body`` already received: the multipart checks first."""
+    content_type = ""
+    for k, v in scope.get("headers", ()):
+        if k == b"content-type":
+            content_type = v.decode("latin-1")
+    check_multipart(content_type, body, s)
+    sent = False
 
-        return asyncio.run(endpoint(Request(scope, receive)))
+    async def receive():
+        nonlocal sent
+        if sent:
+            return {"type": "http.disconnect"}
+        sent = True
+        return {"type": "http.request", "body": body, "more_body": False}
 
-    return fn
+    return asyncio.run(endpoint(Request(scope, receive)))
 
 
 def seconds(text: str, field: str) -> float:

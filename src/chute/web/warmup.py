@@ -4,7 +4,9 @@ of SciPy, pandas or matplotlib inside a request).
 
 The numba kernels are compiled with ``cache=True``: on a warm disk cache this loads the machine
 code (seconds); on a cold one (a fresh clone) it compiles it once and stores it. The log says
-when the server is ready.
+when the server is ready. With the lanes in worker processes (:mod:`chute.web.procs`), each
+worker does its lane's steps (the light lane's: :data:`LIGHT_STEPS`) and the ready line waits
+for all of them.
 """
 
 from __future__ import annotations
@@ -20,11 +22,12 @@ _SCENARIO = {"canopy": "Sabre 150", "altitude": "4000 ft", "v_ff": "176 ft/s", "
 def _explorer() -> None:
     from chute import api
     from chute.io.timeseries import timeseries_csv_text
+    from chute.web.explorer import canopies_json
 
     sim = api.simulate(**_SCENARIO)
     sim.to_dict()
     timeseries_csv_text(sim.solution)
-    api.canopies().to_dict()
+    canopies_json()  # computed once, then served from memory
 
 
 def _designmap() -> None:
@@ -88,27 +91,61 @@ STEPS: dict[str, Callable[[], None]] = {
 }
 
 
-def warm_up(log: Callable[[str], None], stop: threading.Event | None = None) -> dict[str, float]:
-    """Run every tab's warm-up once; ``log`` gets one line a tab and the ready line. Returns the
-    seconds each took. A step that fails is logged and skipped (the request will say why)."""
+#: the steps of the tabs whose work runs in the light lane (in the server's own process)
+LIGHT_STEPS: tuple[str, ...] = ("explorer",)
+
+
+def run_steps(names, stop: threading.Event | None = None) -> tuple[dict[str, float], list[str]]:
+    """The warm-up steps ``names`` (keys of :data:`STEPS`) once each: the seconds each took,
+    and a line for each that failed (skipped: the request will say why)."""
     times: dict[str, float] = {}
-    t0 = time.monotonic()
-    for name, step in STEPS.items():
+    failures: list[str] = []
+    for name in names:
         if stop is not None and stop.is_set():
-            return times
+            break
         t = time.monotonic()
         try:
-            step()
+            STEPS[name]()
         except Exception as exc:  # noqa: BLE001 - a warm-up failure must not stop the server
-            log(f"chute serve: warm-up of {name} failed: {type(exc).__name__}: {exc}")
+            failures.append(f"chute serve: warm-up of {name} failed: {type(exc).__name__}: {exc}")
         times[name] = time.monotonic() - t
-    done = ", ".join(f"{k} {v:.1f} s" for k, v in times.items())
+    return times, failures
+
+
+def warm_up(
+    log: Callable[[str], None],
+    stop: threading.Event | None = None,
+    names=tuple(STEPS),
+    elsewhere: Callable[[], tuple[dict[str, float], list[str]]] | None = None,
+) -> dict[str, float]:
+    """Run the warm-up steps ``names`` once (every tab's by default); ``elsewhere``, if given,
+    waits for the steps done in other processes (the heavy lane's workers) and gives their
+    times and failures. ``log`` gets a line per failure and the ready line. Returns the
+    seconds each step took."""
+    t0 = time.monotonic()
+    times, failures = run_steps(names, stop)
+    if elsewhere is not None:
+        more, bad = elsewhere()
+        times.update(more)
+        failures += bad
+    for line in failures:
+        log(line)
+    if stop is not None and stop.is_set():
+        return times
+    done = ", ".join(f"{k} {times[k]:.1f} s" for k in STEPS if k in times)
     log(f"chute serve: ready (warm-up {time.monotonic() - t0:.1f} s: {done})")
     return times
 
 
-def start(log: Callable[[str], None], stop: threading.Event | None = None) -> threading.Thread:
+def start(
+    log: Callable[[str], None],
+    stop: threading.Event | None = None,
+    names=tuple(STEPS),
+    elsewhere: Callable[[], tuple[dict[str, float], list[str]]] | None = None,
+) -> threading.Thread:
     """:func:`warm_up` in a daemon thread."""
-    th = threading.Thread(target=warm_up, args=(log, stop), name="chute-warmup", daemon=True)
+    th = threading.Thread(
+        target=warm_up, args=(log, stop, names, elsewhere), name="chute-warmup", daemon=True
+    )
     th.start()
     return th
