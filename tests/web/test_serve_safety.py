@@ -229,3 +229,42 @@ def test_worker_processes_die_with_the_server():
                 f.result()
     finally:
         s.stop()
+
+
+def _stuck(request):  # a worker's endpoint that never reaches a budget check
+    time.sleep(60)
+
+
+def _quick(request):
+    from starlette.responses import Response
+
+    return Response(request.query_params["x"])
+
+
+def test_a_worker_past_its_deadline_is_killed_and_replaced():
+    """Work that ignores the deadline: its worker process is killed 1 s after it
+    (``chute.web.procs.GRACE_S``), the caller gets ``budget.Expired``, and a fresh worker
+    answers the next request."""
+    import threading
+
+    from chute import budget
+    from chute.web import procs
+    from chute.web.guard import Settings
+
+    lane = procs.ProcessLane(1, 0, ())
+    try:
+        scope = {"type": "http", "method": "GET", "path": "/", "query_string": b"x=ok"}
+        scope["headers"] = []
+        lane.wait_ready()  # the task then starts at once: its worker is busy at the deadline
+        first = lane.pids()
+        stop = threading.Event()
+        t = time.monotonic()
+        with pytest.raises(budget.Expired, match="deadline"):
+            lane.call((_stuck, scope, None, t + 0.5, Settings()), t + 0.5, stop)
+        assert time.monotonic() - t <= 0.5 + procs.GRACE_S + 1.0
+        assert lane.pids() != first and not _alive(first)
+        t = time.monotonic() + 30.0
+        answer = lane.call((_quick, scope, None, t, Settings()), t, stop)
+        assert procs.reraise(answer).body == b"ok"
+    finally:
+        lane.close()
