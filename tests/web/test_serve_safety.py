@@ -261,7 +261,10 @@ def test_a_worker_past_its_deadline_is_killed_and_replaced():
         t = time.monotonic()
         with pytest.raises(budget.Expired, match="deadline"):
             lane.call((_stuck, scope, None, t + 0.5, Settings()), t + 0.5, stop)
-        assert time.monotonic() - t <= 0.5 + procs.GRACE_S + 1.0
+        assert time.monotonic() - t <= 0.5 + procs.GRACE_S + 1.5  # (a new worker spawned)
+        end = time.monotonic() + 2.0  # SIGTERM sent: the process ends
+        while _alive(first) and time.monotonic() < end:
+            time.sleep(0.05)
         assert lane.pids() != first and not _alive(first)
         t = time.monotonic() + 30.0
         answer = lane.call((_quick, scope, None, t, Settings()), t, stop)
