@@ -44,7 +44,8 @@ def add_options(p: argparse.ArgumentParser) -> None:
         type=int,
         default=4,
         metavar="N",
-        help="requests that may wait for a worker, per lane (default 4); more answer 503",
+        help="requests that may wait for a worker of the heavy lane (studies, maps, uploads; "
+        "default 4); more answer 503 (the explorer's light lane has no queue)",
     )
 
 
@@ -94,6 +95,7 @@ def run(args: argparse.Namespace) -> int:
         allow_hosts=tuple(args.allow_host),
         request_timeout=timeout,
         queue=args.queue,
+        processes=True,
     )
     app = create_app(settings, warm_up=True)
     print(f"chute serve: {url} (Ctrl-C stops)", flush=True)
