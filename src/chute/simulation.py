@@ -178,7 +178,18 @@ def simulate(**kwargs: Any) -> Simulation:
 
     try:
         solution = solve_ipm(inputs.params, deadline=budget.solve_deadline())
+        if solution.t_f > SLIDER_DESCENT_MAX:
+            raise ModelError(
+                f"the canopy takes {solution.t_f:.3g} s to reach full drag area (slider descent "
+                f"longer than {SLIDER_DESCENT_MAX:g} s, R_p = {solution.r_p:.3g}): that is not an "
+                "opening; check K, the weight and the drag areas"
+            )
     except ModelError as exc:  # the unusual inputs behind a failed solve go with it
         exc.warnings = tuple(inputs.warnings)
         raise
     return diagnose(inputs, solution)
+
+
+#: A slider descent longer than this is refused [s]: real ones last ~0.5-5 s (the paper); the
+#: IPM solved for K 1e-9 gives hours, a number that describes no opening.
+SLIDER_DESCENT_MAX = 600.0
