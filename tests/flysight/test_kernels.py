@@ -97,6 +97,41 @@ def test_two_stage_kernel_equals_solve_ipm(v_ff, t_ep, k):
     assert info[0, 2] == pytest.approx(sd.v_f, rel=1e-10)
 
 
+@pytest.mark.parametrize(
+    ("v_ff", "t_ep", "k", "s_ls", "s_sd"),
+    [(50.0, 2.0, 0.08, 1.2, 2.8), (30.0, 1.0, 0.01, 2.0, 2.0), (45.0, 1.5, 0.3, 2.9, 2.1)],
+)  # fmt: skip
+def test_two_stage_kernel_with_a_ramp_equals_opening_history(v_ff, t_ep, k, s_ls, s_sd):
+    """Early pressurization as a linear drag-area ramp (sigma_ls -> sigma_sd), slider descent
+    continuing its rate (at rest after a shrinking ramp): the compiled kernel against
+    opening_history's DOP853 solves (rtol 1e-12), v0, t_f, v_f and the speed at its samples."""
+    from chute.core.two_stage import opening_history
+
+    w, rho, s0, sf = 845.16, 1.06, 1.9, 28.0
+    m = w / 9.80665
+    h = opening_history(
+        v_ff, t_ep, w, rho, k, s0, sf, m, n_ep=50, rtol=1e-12, n_samples=801, sigma_sd=s_sd,
+        sigma_ls=s_ls,
+    )  # fmt: skip
+    tq = np.sort(np.r_[-0.5, h.t[1:-1]])
+    v, s, info, status = signals.kernels().two_stage_many(
+        tq, [0.0], t_ep, k, v_ff, w, m, rho, s0, sf, s_sd, s_ls
+    )
+    assert status[0] == 0
+    sd = h.slider_descent
+    assert info[0, 0] == pytest.approx(h.v0, rel=1e-10)
+    assert info[0, 1] == pytest.approx(sd.t_f, rel=1e-9)
+    assert info[0, 2] == pytest.approx(sd.v_f, rel=1e-9)
+    assert sd.params.dsigma0 == pytest.approx(max((s_sd - s_ls) / t_ep, 0.0))
+    ref_v = np.interp(tq, h.t, h.v)
+    ref_v[tq < 0] = v_ff
+    np.testing.assert_allclose(v[0], ref_v, rtol=1e-9)
+    # the ramp: the drag area at line stretch and at the start of slider descent
+    assert s[0][np.searchsorted(tq, 0.0)] == pytest.approx(
+        s_ls + (s_sd - s_ls) * tq[np.searchsorted(tq, 0.0)] / t_ep, rel=1e-9
+    )
+
+
 def test_two_stage_kernel_many_sets_and_bad_input():
     w, rho, s0, sf = 845.16, 1.10, 1.98, 28.37
     tq = np.linspace(-1, 6, 50)
