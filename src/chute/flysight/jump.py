@@ -490,10 +490,11 @@ def _main_rise(st, imu, good, v, fixed, model_in) -> dict | None:
     """Early pressurization read from the main rise when no plateau was found: slider descent
     starts MAIN_RISE s before the main peak (within MAIN_RISE_SIGMA), v0 is the GNSS speed then
     (its uncertainty from the speed's slope over that time, sAcc and the receiver's lag), Sigma0
-    the drag area that takes v_ff to v0 over t_ep under Eq. 8, and the drag area at the start of
-    slider descent the median of 2 W |f| / (rho v^2) over the 0.5 s before it (Sigma0 without
-    an IMU). None when Eq. 8
-    has no such Sigma0 (the speed did not fall, or fell faster than any drag area allows)."""
+    the constant drag area that takes v_ff to v0 over t_ep under Eq. 8, the ramp's end the
+    median of 2 W |f| / (rho v^2) over the 0.5 s before slider descent (without an IMU:
+    EP_GROWTH times its start) and its start the one that takes v_ff to v0 (:func:`_ramp_start`;
+    no ramp, a constant Sigma0, where none does). None when Eq. 8 has no such Sigma0 (the speed
+    did not fall, or fell faster than any drag area allows)."""
     from scipy.optimize import brentq
 
     from chute.core.inputs import v0_from_early_pressurization
