@@ -78,10 +78,12 @@ ISSUE_21 = {
 }
 
 
-#: Statistics the population misses on these seeds (by up to ~1.1x the tolerance; measured
+#: Statistics the population misses on these seeds (by up to ~1.5x the tolerance; measured
 #: with the surge-to-glide transition, the catalog's K and the body swing): the smoothed main
 #: peak's median (2.52 g vs 2.76), the main peak's time p10 (1.75 s vs 1.15), the plateau
-#: level's p10 (1.36 g vs 1.56), the speed before the main peak's p90 (39 m/s vs 35).
+#: level's p10 (1.357 g vs 1.56), the speed before the main peak's median (33.6 m/s vs 32).
+#: (A retuning that passed all nine here missed four on seeds 3000-3119, where this one misses
+#: three: it was not kept.)
 #: Recorded as expected failures so that a fix shows as XPASS.
 KNOWN_MISSES = {
     "|f| smoothed +/- 0.25 s, main peak",

@@ -257,7 +257,7 @@ def real_config(
     - the line oscillation is larger (15-40 %), the main peak's raw height over its smoothed one.
 
     Known misses (the test's xfails): the smoothed main peak a little low, t_90 scattering too
-    little (p10 ~5.9 s vs 3.6), fewer clear plateaus (55-62 % vs 71 %).
+    little (p10 ~5.9 s vs 3.6). Clear plateaus are found on 69 % (seeds 3000-3119; real 71 %).
 
     Parameters as :func:`random_config` (``canopy_seed``: jumper and canopy shared).
     """
