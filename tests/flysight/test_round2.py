@@ -65,3 +65,27 @@ def test_prediction_calibrated_on_real_like_population(tmp_path):
     assert 0.04 <= d["summary"]["k"]["median"] <= 0.16
     ms = d["summary"]["model_selection"]
     assert ms["overall_winner"] == "ipm" and ms["reproduces_main_peak"]["ipm"] >= 10
+
+
+def test_ramp_start_inverts_the_early_pressurization_ramp():
+    # the drag area at line stretch that takes v_ff to v0 over t_ep (jump._ramp_start) is the one
+    # the ramp was built with (fit.ep_v0, the compiled kernel's integration); with the ramp's
+    # end unknown (no IMU) it grows EP_GROWTH times; an impossible v0 gives None
+    from chute.flysight.fit import FixedInputs, ep_v0
+    from chute.flysight.jump import EP_GROWTH, _ramp_start
+
+    c = FixedInputs(845.0, 1.06, 1.9, 28.0, sigma_ls=1.1, sigma_sd=2.7)
+    v0 = float(ep_v0(50.0, [2.0], c)[0])
+    assert 25.0 < v0 < 45.0
+    assert _ramp_start(50.0, 2.0, v0, 2.7, c) == pytest.approx(1.1, rel=1e-5)
+    c2 = FixedInputs(845.0, 1.06, 1.9, 28.0, sigma_ls=1.1, sigma_sd=EP_GROWTH * 1.1)
+    v2 = float(ep_v0(50.0, [2.0], c2)[0])
+    assert _ramp_start(50.0, 2.0, v2, None, c) == pytest.approx(1.1, rel=1e-5)
+    assert _ramp_start(50.0, 2.0, 60.0, 2.7, c) is None  # v0 above v_ff: no drag area gives it
+    # a constant Sigma0 (no ramp) is Eq. 8
+    from chute.core.inputs import v0_from_early_pressurization
+
+    c0 = FixedInputs(845.0, 1.06, 1.9, 28.0)
+    assert ep_v0(50.0, [2.0], c0)[0] == pytest.approx(
+        v0_from_early_pressurization(50.0, 2.0, 1.9, 845.0, 1.06)
+    )
