@@ -202,9 +202,10 @@ class _CompiledIPM:
 
     def evaluate(self, t_ls, t_ep, k, f_pre: float, with_peak: bool = False):
         """Speed [m/s] and |f| [g] at the GNSS and IMU samples, one row per parameter set (and
-        with ``with_peak`` the model's slider-descent peak time on the grid [s])."""
+        with ``with_peak`` the model's slider-descent peak time on the grid [s] and its v0, the
+        speed at the end of early pressurization [m/s])."""
         c = self.c
-        v, sg, _, status = self.kernels.two_stage_many(
+        v, sg, info, status = self.kernels.two_stage_many(
             self.tq, t_ls, t_ep, k, self.v_ff, c.weight, self.mass, c.density, c.sigma0,
             c.sigma_f, c.sigma_sd, c.sigma_ls,
         )  # fmt: skip
@@ -224,6 +225,7 @@ class _CompiledIPM:
                 out_v[:, : self.n_v],
                 out_f[:, self.n_v : n_vi],
                 self.peak_times(out_f[:, n_vi:], t_sd),
+                info[:, 0],
             )
         return out_v[:, : self.n_v], out_f[:, self.n_v : n_vi]
 
@@ -451,10 +453,19 @@ class _FitProblem:
         self.priors, self.lo, self.hi = priors, lo, hi
         self.w_f = 1.0 / 0.3  # first pass; then the IMU channel's own scatter
 
-    def prior_resid(self, xs: np.ndarray, t_model_peak: np.ndarray | None = None) -> np.ndarray:
+    def prior_resid(
+        self,
+        xs: np.ndarray,
+        t_model_peak: np.ndarray | None = None,
+        v0s: np.ndarray | None = None,
+    ) -> np.ndarray:
         """Residuals of the measured stages, one row per parameter vector (``t_model_peak``: the
-        model's own slider-descent peak times [s], else t_ls + t_ep + Eq. 12's t_max)."""
+        model's own slider-descent peak times [s], else t_ls + t_ep + Eq. 12's t_max; ``v0s``:
+        the model's speeds at the end of early pressurization [m/s], else :func:`ep_v0`)."""
         k, canopy, t_ref, v_ff = self.k, self.canopy, self.t_ref, self.v_ff
+        teps = np.maximum(xs[:, 1] - 1.0, 0.0)
+        if v0s is None and ("v0" in self.priors or "t_peak" in self.priors):
+            v0s = ep_v0(v_ff, teps, canopy)
         cols = []
         for n, (mu, sg) in self.priors.items():
             if n == "t_ls":
@@ -462,13 +473,10 @@ class _FitProblem:
             elif n == "t_ep":
                 cols.append((xs[:, 1] - 1.0 - mu) / sg)
             elif n == "v0":
-                v0s = ep_v0(v_ff, np.maximum(xs[:, 1] - 1.0, 0.0), canopy)
                 cols.append((v0s - mu) / sg)
             elif n == "t_peak":
                 # the model's slider-descent peak: t_ls + t_ep + t_max, t_max from Eq. 12
                 kk = np.full(xs.shape[0], k) if k is not None else np.exp(xs[:, 2])
-                teps = np.maximum(xs[:, 1] - 1.0, 0.0)
-                v0s = ep_v0(v_ff, teps, canopy)
                 t_pk = np.array(
                     [
                         x0 - 1.0 + t_ref + tep + t_max_eq12(v0, k1, canopy)
@@ -506,10 +514,10 @@ class _FitProblem:
         xs = np.atleast_2d(xs)
         k = self.k
         kk = np.full(xs.shape[0], k) if k is not None else np.exp(xs[:, 2])
-        vm, fm, t_pk = self.compiled.evaluate(
+        vm, fm, t_pk, v0s = self.compiled.evaluate(
             xs[:, 0] - 1.0 + self.t_ref, xs[:, 1] - 1.0, kk, self.f_pre, with_peak=True
         )
-        pr = _gaussian_under_soft_l1(self.prior_resid(xs, t_pk))
+        pr = _gaussian_under_soft_l1(self.prior_resid(xs, t_pk, v0s))
         return np.concatenate([(vm - self.vd) * self.w_v, (fm - self.fi) * self.w_f, pr], axis=1)
 
     def resid(self, x) -> np.ndarray:

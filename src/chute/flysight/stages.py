@@ -508,10 +508,10 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
         return None
     tr, fr = ti[reg], fi[reg]
     level, t_sd, chi, grid, n_fit = math.nan, t_pk, None, None, 0
+    f3 = moving_mean(tr, fr, 0.1)
     for _ in range(3):  # the fit's end depends on the level: iterate
         lv = float(np.median(fr[tr <= t_sd])) if np.any(tr <= t_sd) else float(fr[0])
         top = lv + 0.7 * (pk_s - lv)
-        f3 = moving_mean(tr, fr, 0.1)
         # the rise's top: the last upward crossing of ``top`` before the peak (an earlier one
         # is the spike's tail or a swing, not the main rise)
         below = np.flatnonzero((f3 < top) & (tr < t_pk))
@@ -543,7 +543,7 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
     med = float(np.median(fr[pl]))
     # the main peak is narrow (0.2-0.6 s): its height over the plateau on the 0.1 s mean
     near = np.abs(tr - t_pk) <= 0.15
-    pk_c = max(pk_s, float(np.max(moving_mean(tr, fr, 0.1)[near]))) if np.any(near) else pk_s
+    pk_c = max(pk_s, float(np.max(f3[near]))) if np.any(near) else pk_s
     if pk_c - med < max(MIN_PEAK_EXCESS, 2.0 * scatter):
         notes.append(
             f"no plateau: the main peak ({pk_c:.2f} g, 0.1 s mean) does not stand clear of the "
