@@ -89,3 +89,32 @@ def test_ramp_start_inverts_the_early_pressurization_ramp():
     assert ep_v0(50.0, [2.0], c0)[0] == pytest.approx(
         v0_from_early_pressurization(50.0, 2.0, 1.9, 845.0, 1.06)
     )
+
+
+def _jump(i: int, basis: str, g: float, g_gnss: float) -> dict:
+    # a minimal jump JSON row for chute.flysight.prediction (fields it reads)
+    return {
+        "file": f"j{i}", "opening_g": g, "opening_g_basis": basis, "opening_g_gnss": g_gnss,
+        "v_ff_m_s": 50.0 + i % 3, "t_ep_s": 1.5, "k": 0.08, "sigma0_model_m2": 2.0,
+        "inputs": {"density_kg_m3": 1.1, "weight_n": 845.0, "sigma0_m2": 2.0},
+    }  # fmt: skip
+
+
+def test_prediction_compares_a_mixed_population_on_the_gnss_basis():
+    # Five GNSS-only jumps and one with an IMU whose raw peak (5 g) is far above its GNSS-basis
+    # value (3 g): the IMU jump is predicted, and predicts, on the GNSS basis; with one basis
+    # throughout, that basis is used.
+    from chute.flysight.prediction import common_basis
+
+    gnss = [_jump(i, "gnss_specific_force", 2.8 + 0.1 * i, 2.8 + 0.1 * i) for i in range(5)]
+    imu = _jump(5, "imu_raw_main_peak", 5.0, 3.0)
+    p = prediction([*gnss, imu])
+    assert p["opening_g_basis_used"] == "gnss_specific_force"
+    assert p["opening_g_bases"] == ["gnss_specific_force", "imu_raw_main_peak"]
+    row = next(r for r in p["jumps"] if r["file"] == "j5")
+    assert row["opening_g"] == 3.0
+    # no member of any ensemble is the IMU's 5 g
+    assert max(max(r["interval_90_g"]) for r in p["jumps"]) < 4.0
+    assert common_basis(gnss) == "gnss_specific_force"
+    assert common_basis([imu] * 5) == "imu_raw_main_peak"
+    assert prediction([imu] * 5)["opening_g_basis_used"] == "imu_raw_main_peak"

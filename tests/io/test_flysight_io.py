@@ -230,3 +230,72 @@ def test_clock_fit_recovers_offset_and_drift(tmp_path):
     expect = GPS_EPOCH_POSIX + week * 604800 + tow0 - 18.0 + 0.25 * (1 + drift)
     assert imu.t[0] == pytest.approx(expect, abs=1e-5)
     np.testing.assert_allclose(imu.specific_force_g, 1.0)
+
+
+# --- the whole-array parse of clean files (issue 20) against the row-by-row parse ------------
+
+
+def _read_both(path: Path, monkeypatch, reader):
+    """(whole-array result, row-by-row result) of one reader on one file."""
+    import chute.io.flysight_parse as fp
+
+    fast = reader(path)
+    with monkeypatch.context() as m:
+        m.setattr(fp, "_parse_clean", lambda *a, **k: None)
+        slow = reader(path)
+    return fast, slow
+
+
+def _assert_same(a, b):
+    import dataclasses
+
+    for f in dataclasses.fields(a):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if isinstance(x, np.ndarray):
+            assert x.dtype == y.dtype and np.array_equal(x, y, equal_nan=True), f.name
+        else:
+            assert x == y, f.name
+
+
+@pytest.mark.parametrize("path", [FS2_TRACK, *FS1], ids=lambda p: p.name)
+def test_whole_array_track_parse_equals_row_by_row(path, monkeypatch):
+    _assert_same(*_read_both(path, monkeypatch, read_track))
+
+
+def test_whole_array_sensor_parse_equals_row_by_row(monkeypatch):
+    _assert_same(*_read_both(FS2_SENSOR, monkeypatch, read_sensor))
+
+
+_ODD_ROWS = {
+    "spaces around numbers": lambda f: [f[0], f[1], " " + f[2] + " "] + f[3:],
+    "trailing comma": lambda f: f + [""],
+    "underscore in a number": lambda f: f[:4] + [f[4].replace(".", "_0.", 1)] + f[5:],
+    "NaN in an optional column": lambda f: f[:8] + ["nan"] + f[9:],
+    "inf in a required column": lambda f: f[:4] + ["inf"] + f[5:],
+    "one field short": lambda f: f[:-1],
+    "non-ASCII digits in the time": lambda f: [f[0], f[1].replace("2", "\u0662", 1)] + f[2:],
+    "leap second": lambda f: [f[0], f[1][:17] + "60" + f[1][19:]] + f[2:],
+}
+
+
+@pytest.mark.parametrize("what", list(_ODD_ROWS))
+def test_whole_array_parse_leaves_odd_rows_to_the_row_by_row_parse(what, tmp_path, monkeypatch):
+    # One odd row in the middle of the FS2 track: both parses must give the same arrays and the
+    # same skipped rows (the whole-array parse hands such files to the row-by-row one).
+    lines = FS2_TRACK.read_text().splitlines()
+    i = next(k for k, s in enumerate(lines) if s.startswith("$GNSS,")) + 200
+    lines[i] = ",".join(_ODD_ROWS[what](lines[i].split(",")))
+    path = tmp_path / "TRACK.CSV"
+    path.write_text("\n".join(lines) + "\n")
+    _assert_same(*_read_both(path, monkeypatch, read_track))
+
+
+def test_whole_array_parse_of_a_time_going_back(tmp_path, monkeypatch):
+    lines = FS2_SENSOR.read_text().splitlines()
+    imu = [k for k, s in enumerate(lines) if s.startswith("$IMU,")]
+    lines[imu[300]], lines[imu[301]] = lines[imu[301]], lines[imu[300]]
+    path = tmp_path / "SENSOR.CSV"
+    path.write_text("\n".join(lines) + "\n")
+    fast, slow = _read_both(path, monkeypatch, read_sensor)
+    _assert_same(fast, slow)
+    assert any("does not increase" in r.reason for r in fast.skipped)

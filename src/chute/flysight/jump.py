@@ -617,8 +617,11 @@ def opening_g(good: GnssTrack, imu, op: Opening, fit: OpeningFit, pk: Peaks, hw:
     With an IMU: the largest raw |f| sample after the line-stretch spike window (0.35 s after
     line stretch) to the end of the opening, 1 g included: what a g-meter on the jumper shows
     for the main (slider-descent) load. Without (FlySight 1): the largest GNSS |dV/dt - g|
-    (slope over +/- half-width) over the opening, the quantity its plot shows.
+    (slope over +/- half-width) over the opening, the quantity its plot shows. ``gnss_g`` and
+    ``gnss_model_g`` are the GNSS basis's on every jump, so that a population of jumps with and
+    without an IMU can be compared on one basis.
     """
+    gnss = _gnss_opening_g(good, op, fit, hw)
     if imu is not None and math.isfinite(pk.imu_main_g):
         sel = (imu.t >= fit.t_ls + SPIKE_WINDOW) & (imu.t <= op.t_end)
         ti = imu.t[sel]
@@ -629,7 +632,14 @@ def opening_g(good: GnssTrack, imu, op: Opening, fit: OpeningFit, pk: Peaks, hw:
             "utc_s": float(ti[i]) if ti.size else math.nan,
             "model_g": float(np.max(fm)),
             "basis": "imu_raw_main_peak",
+            "gnss_g": gnss["g"],
+            "gnss_model_g": gnss["model_g"],
         }
+    return gnss | {"gnss_g": gnss["g"], "gnss_model_g": gnss["model_g"]}
+
+
+def _gnss_opening_g(good: GnssTrack, op: Opening, fit: OpeningFit, hw: float) -> dict:
+    """:func:`opening_g` on the GNSS basis, which every jump has."""
     t = good.t
     win = (t >= op.t_deploy - 0.5) & (t <= op.t_end)
     f = gnss_specific_force_g(good, hw)

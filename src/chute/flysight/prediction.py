@@ -19,6 +19,12 @@ intervals. K is proportional to rho (Eq. 7).
 **Baselines** (ensembles of the same size): climatology, the other jumps' opening g as measured;
 the v_ff^2 scaling, ``1 + (g_j - 1) (v_ff_i / v_ff_j)^2``.
 
+**One basis**: the jumps are compared on their opening-g basis when they all share one; a
+population that mixes jumps with and without an IMU is compared on the GNSS basis, which every
+jump has (``opening_g_gnss``): an IMU's raw peak is a different quantity from a GNSS peak
+smoothed over +/- half-width, and predicting one from the other would widen the ensemble by
+the difference between the bases (``opening_g_basis_used``).
+
 **Scores, leave-one-out**: coverage of the central 50 % and 90 % intervals (order statistics
 of the ensemble, :func:`interval`),
 CRPS (ensemble form ``E|X - y| - E|X - X'| / 2``, [g]) of each, and the point skill of each
@@ -36,17 +42,34 @@ from chute.core.constants import G0
 from chute.core.inputs import v0_from_early_pressurization
 from chute.core.ipm import r_p
 
+#: the opening-g basis every jump has (docs/flysight.md, "Opening g")
+GNSS_BASIS = "gnss_specific_force"
 
-def _inputs(d: dict) -> dict | None:
-    """The prediction inputs of one jump's JSON, or None when it cannot take part."""
-    if "error" in d or d.get("opening_g") is None or not math.isfinite(d["opening_g"]):
+
+def common_basis(jumps: list[dict]) -> str | None:
+    """The opening-g basis the jumps are compared on: theirs when they all share one, else the
+    GNSS basis, which every jump has (an IMU peak is not predicted from GNSS peaks)."""
+    bases = {d.get("opening_g_basis") for d in jumps if "error" not in d}
+    return bases.pop() if len(bases) == 1 else GNSS_BASIS
+
+
+def _opening_g(d: dict, basis: str | None) -> float | None:
+    if d.get("opening_g_basis") == basis:
+        return d.get("opening_g")
+    return d.get("opening_g_gnss") if basis == GNSS_BASIS else None
+
+
+def _inputs(d: dict, basis: str | None) -> dict | None:
+    """The prediction inputs of one jump's JSON on ``basis``, or None when it cannot take part."""
+    g = None if "error" in d else _opening_g(d, basis)
+    if g is None or not math.isfinite(g):
         return None
     st = d.get("stages") or {}
     t_ep_meas = st.get("t_ep_s") if d.get("stages_used") and st.get("plateau_found") else None
     return {
         "file": d["file"],
-        "g": float(d["opening_g"]),
-        "basis": d.get("opening_g_basis"),
+        "g": float(g),
+        "basis": basis,
         "v_ff": float(d["v_ff_m_s"]),
         "rho": float(d["inputs"]["density_kg_m3"]),
         "weight": float(d["inputs"]["weight_n"]),
@@ -67,7 +90,8 @@ def _peak_g(v_ff, t_ep, sigma0, weight, rho, k) -> float:
 
 def ensembles(jumps: list[dict]) -> tuple[list[dict], dict[str, np.ndarray]]:
     """(inputs of the jumps used, {"model", "climatology", "v_ff_squared"}: n x (n-1) arrays)."""
-    xs = [x for x in (_inputs(d) for d in jumps) if x is not None]
+    basis = common_basis(jumps)
+    xs = [x for x in (_inputs(d, basis) for d in jumps) if x is not None]
     n = len(xs)
     own = np.array(
         [_peak_g(x["v_ff"], x["t_ep"], x["sigma0"], x["weight"], x["rho"], x["k"]) for x in xs]
@@ -151,9 +175,10 @@ def prediction(jumps: list[dict]) -> dict:
             "mean_interval_90_width_g": float(np.mean(hi90 - lo90)),
         }
     c_m, c_c = scores["model"]["crps_g"], scores["climatology"]["crps_g"]
-    bases = sorted({x["basis"] for x in xs if x["basis"]})
+    bases = sorted({d["opening_g_basis"] for d in jumps if d.get("opening_g_basis")})
     return {
         "n": n,
+        "opening_g_basis_used": xs[0]["basis"],
         "method": "leave-one-out; each other jump's opening g carried to this jump's v_ff, "
         "density (and measured t_ep) by Eq. 11 with its own K, Sigma0, W (K scaled with rho)",
         "opening_g_bases": bases,

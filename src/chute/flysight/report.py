@@ -242,6 +242,8 @@ class FlysightReport:
             "opening_g_basis": og["basis"],
             "opening_g_utc": utc_iso(og["utc_s"]) if math.isfinite(og["utc_s"]) else None,
             "model_opening_g": og["model_g"],
+            "opening_g_gnss": og["gnss_g"],
+            "model_opening_g_gnss": og["gnss_model_g"],
             "main_peak_error_basis": "smoothed: IMU |f| and the model at the IMU times, both "
             "averaged over +/- half-width"
             if j.imu is not None

@@ -58,7 +58,7 @@ from chute.io.flysight_parse import (
     _detect_format,
     _fs2_header,
     _number,
-    _parse_rows,
+    parse_data,
     parse_utc,
     read_lines,
 )
@@ -98,24 +98,18 @@ def read_track(path: str | Path, field_name: str = "track") -> GnssTrack:
             )
         columns = cols["GNSS"]
         _check_columns(columns, TRACK_REQUIRED, f"{p!r} ($COL,GNSS)", field_name)
-        rows = []
-        for i in range(start, len(lines)):
-            text = lines[i].strip()
-            if text.startswith("$GNSS,"):
-                rows.append((i + 1, text.rstrip(",").split(",")[1:], text))
+        tag = "GNSS"
     else:
         firmware = ""
         columns = [c.strip() for c in lines[0].strip().lstrip("\ufeff").split(",")]
         _check_columns(columns, TRACK_REQUIRED, f"{p!r} (FlySight 1 header)", field_name)
         start = 2 if len(lines) > 1 and lines[1].strip().startswith(",") else 1
-        rows = [
-            (i + 1, lines[i].strip().split(","), lines[i].strip())
-            for i in range(start, len(lines))
-            if lines[i].strip()
-        ]
-    if not rows:
+        tag = None
+    data, n, skipped = parse_data(
+        lines, start, tag, columns, TRACK_REQUIRED, TRACK_OPTIONAL, parse_utc, strict=True
+    )
+    if n == 0:
         raise InputError(field_name, f"{p!r} has a {fmt} header but no data rows")
-    data, n, skipped = _parse_rows(rows, columns, TRACK_REQUIRED, TRACK_OPTIONAL, parse_utc)
     if data["time"].size < 2:
         why = (
             f" (first skipped row, line {skipped[0].line}: {skipped[0].reason})" if skipped else ""
@@ -168,14 +162,12 @@ def read_sensor(
         if sensor not in cols:
             raise InputError(field_name, f"{p!r} has no $COL,{sensor} header: not a SENSOR.CSV")
         _check_columns(cols[sensor], required, f"{p!r} ($COL,{sensor})", field_name)
-    groups: dict[str, list] = {"IMU": [], "TIME": []}
-    for i in range(start, len(lines)):
-        text = lines[i].strip()
-        key = text.split(",", 1)[0][1:]
-        if key in groups:
-            groups[key].append((i + 1, text.rstrip(",").split(",")[1:], text))
-    imu, n_imu, skipped_imu = _parse_rows(groups["IMU"], cols["IMU"], IMU_REQUIRED, (), _number)
-    tim, _, skipped_time = _parse_rows(groups["TIME"], cols["TIME"], TIME_REQUIRED, (), _number)
+    imu, n_imu, skipped_imu = parse_data(
+        lines, start, "IMU", cols["IMU"], IMU_REQUIRED, (), _number
+    )
+    tim, _, skipped_time = parse_data(
+        lines, start, "TIME", cols["TIME"], TIME_REQUIRED, (), _number
+    )
     if imu["time"].size == 0:
         raise InputError(field_name, f"{p!r} has no usable $IMU rows")
     if tim["time"].size < 2:

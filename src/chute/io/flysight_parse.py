@@ -9,6 +9,7 @@ every row skipped and why (:class:`~chute.io.flysight_records.SkippedRow`).
 from __future__ import annotations
 
 import calendar
+import io
 import math
 import re
 from datetime import UTC, datetime
@@ -161,6 +162,150 @@ def _parse_rows(rows, columns, required, optional, time_parser):
             out[c].append(v)
     arrays = {c: np.asarray(v, dtype=float) for c, v in out.items()}
     return arrays, n, skipped
+
+
+def data_lines(lines: list[str], start: int, tag: str | None, strict: bool = False):
+    """The ``(line number, stripped text)`` of the data lines from ``start``.
+
+    For a FlySight 2 file, those whose first field, less its first character, is ``tag``
+    (``$IMU,...`` for ``"IMU"``), or with ``strict`` those that start ``$tag,``; for a FlySight 1
+    file (``tag=None``) every non-empty line.
+    """
+    texts = enumerate((s.strip() for s in lines[start:]), start + 1)
+    if tag is None:
+        return [(i, s) for i, s in texts if s]
+    head, n = tag + ",", len(tag) + 1
+    if strict:
+        return [(i, s) for i, s in texts if s.startswith("$" + head)]
+    return [(i, s) for i, s in texts if s[1 : n + 1] == head or s[1:] == tag]
+
+
+def parse_data(
+    lines: list[str],
+    start: int,
+    tag: str | None,
+    columns,
+    required,
+    optional,
+    time_parser,
+    strict: bool = False,
+):
+    """Parse the data lines of :func:`data_lines`; returns (dict of arrays, n_rows, skipped).
+
+    Clean files (every row with the header's field count, readable times that increase, finite
+    required numbers) are parsed column by column; any other file row by row by
+    :func:`_parse_rows`, with each skipped row reported. Both give the same arrays.
+    """
+    body = lines[start:]
+    if tag is None:
+        texts = [s for s in body if s]
+    else:
+        head = f"${tag},"
+        texts = [s for s in body if s.startswith(head)]
+        if "\n".join(body).count(tag) != len(texts):  # another line may carry the tag
+            texts = []
+    fast = _parse_clean(texts, columns, required, optional, time_parser, tag is not None)
+    if fast is not None:
+        return fast
+    rows = [
+        (i, s.rstrip(",").split(",")[1:] if tag is not None else s.split(","), s)
+        for i, s in data_lines(lines, start, tag, strict)
+    ]
+    return _parse_rows(rows, columns, required, optional, time_parser)
+
+
+def _parse_clean(texts, columns, required, optional, time_parser, tagged):
+    """:func:`parse_data` on whole arrays, or None where a row needs the row-by-row parse."""
+    if not texts or time_parser not in (_number, parse_utc):
+        return None
+    joined = "\n".join(texts)
+    if tagged and (",\n" in joined or joined.endswith(",")):
+        joined = "\n".join(s.rstrip(",") for s in texts)
+    n_fields = len(columns) + (1 if tagged else 0)
+    # every row has the header's field count: commas counted between the line ends
+    text = np.frombuffer(joined.encode(), np.uint8)
+    commas = np.cumsum(text == ord(","))
+    ends = np.flatnonzero(text == ord("\n"))
+    per_row = np.diff(np.concatenate(([0], commas[ends], commas[-1:])))
+    if per_row.size != len(texts) or (per_row != n_fields - 1).any():
+        return None
+    skip = 1 if tagged else 0
+    index = {name: i + skip for i, name in enumerate(columns)}
+    wanted = [c for c in required if c != "time"] + [c for c in optional if c in index]
+    numeric = ([] if time_parser is parse_utc else ["time"]) + wanted
+    try:
+        table = np.loadtxt(
+            io.StringIO(joined),
+            delimiter=",",
+            usecols=[index[c] for c in numeric],
+            comments=None,
+            ndmin=2,
+            dtype=float,
+        )
+        if time_parser is parse_utc:
+            i_time = index["time"]
+            t = _utc_array(np.array([s.split(",", i_time + 1)[i_time] for s in texts]))
+        else:
+            t = table[:, 0].copy()
+    except ValueError:
+        return None
+    if t is None or not np.isfinite(t).all() or not (np.diff(t) > 0).all():
+        return None
+    out = {"time": t}
+    for k, c in enumerate(numeric):
+        if c == "time":
+            continue
+        out[c] = np.ascontiguousarray(table[:, k])
+        finite = np.isfinite(out[c])
+        if not finite.all():
+            if c in required:
+                return None
+            out[c][~finite] = np.nan
+    return out, len(texts), []
+
+
+def _utc_array(col: np.ndarray) -> np.ndarray | None:
+    """:func:`parse_utc` of an array of timestamps of one length with ASCII digits [s], or None
+    where any differs (those are left to :func:`parse_utc`, which reports them one by one)."""
+    n_char = col.dtype.itemsize // 4
+    if n_char < 20 or n_char == 21 or n_char > 30 or (np.char.str_len(col) != n_char).any():
+        return None
+    code = np.ascontiguousarray(col).view(np.uint32).reshape(-1, n_char).astype(np.int64)
+    marks = {4: "-", 7: "-", 10: "T", 13: ":", 16: ":", n_char - 1: "Z"}
+    if n_char > 20:
+        marks[19] = "."
+    for k, ch in marks.items():
+        if (code[:, k] != ord(ch)).any():
+            return None
+    digits = [k for k in range(n_char) if k not in marks]
+    d = code[:, digits] - ord("0")
+    if ((d < 0) | (d > 9)).any():
+        return None
+
+    def number(first: int, n: int) -> np.ndarray:
+        value = np.zeros(len(d), np.int64)
+        for k in range(first, first + n):
+            value = value * 10 + d[:, k]
+        return value
+
+    y, mo, day, hh, mm, ss = (number(2 * k + 2 if k else 0, 2 if k else 4) for k in range(6))
+    if not (
+        (y >= 1).all()
+        and ((mo >= 1) & (mo <= 12)).all()
+        and ((day >= 1) & (day <= 31)).all()
+        and (hh < 24).all()
+        and (mm < 60).all()
+        and (ss <= 60).all()
+    ):
+        return None
+    # calendar.timegm: the days to the first of the month, then the day of the month added on
+    first = (((y - 1970) * 12 + mo - 1).astype("datetime64[M]")).astype("datetime64[D]")
+    days = first.astype(np.int64) + day - 1
+    whole = (days * 86400 + hh * 3600 + mm * 60 + ss).astype(float)
+    n_frac = n_char - 21
+    if n_frac <= 0:
+        return whole
+    return whole + number(14, n_frac) / float(10**n_frac)
 
 
 def _check_columns(columns, required, what: str, field_name: str) -> None:
