@@ -1,5 +1,6 @@
 """Signal tools shared by the riser-load, FlySight and human-factors code: a zero-phase
-low-pass, a robust noise estimate, and the integrated autocorrelation time of fit residuals.
+low-pass, a robust noise estimate, and the integrated autocorrelation time of fit residuals
+with the standard errors of a least-squares fit it inflates.
 
 Residuals sampled at 1000 Hz (riser loads) or 13 Hz (FlySight IMU) are strongly correlated, so
 the naive standard error of a fitted parameter is too small by ``sqrt(tau_int)``; the fits of
@@ -26,6 +27,25 @@ def integrated_autocorrelation_time(r: np.ndarray) -> float:
     neg = np.flatnonzero(acf[1:] <= 0.0)
     last = int(neg[0]) if neg.size else n - 1
     return float(max(1.0, 1.0 + 2.0 * acf[1 : last + 1].sum()))
+
+
+def inflated_standard_errors(res, n_par: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """Standard errors of the ``n_par`` parameters of a ``scipy.optimize.least_squares`` result
+    ``res``, in the solver's units of the parameters.
+
+    Returns ``(sd, sd_naive, tau)``: the errors of independent residuals ``sd_naive`` (from
+    ``s^2 (J^T J)^-1``; nan when the Jacobian is singular), those inflated by the square root of
+    the residuals' integrated autocorrelation time, ``sd``, and ``tau`` [samples].
+    """
+    r = res.fun
+    s2 = float(r @ r) / max(r.size - n_par, 1)
+    tau = integrated_autocorrelation_time(r)
+    try:
+        cov = np.linalg.inv(res.jac.T @ res.jac) * s2
+    except np.linalg.LinAlgError:
+        cov = np.full((n_par, n_par), np.nan)
+    sd_naive = np.sqrt(np.abs(np.diag(cov)))
+    return sd_naive * math.sqrt(tau), sd_naive, tau
 
 
 def lowpass(t: np.ndarray, y: np.ndarray, cutoff: float) -> np.ndarray:

@@ -3,7 +3,8 @@
 A result is a frozen dataclass whose scalar fields are its JSON keys (SI units in the names) and
 whose arrays are left out of its repr (``field(repr=False)``); :func:`json_fields` turns the
 fields named, or all those in the repr, into a dict: tuples and lists as lists, nested records
-as their ``to_dict()``.
+as their ``to_dict()``. A record whose JSON is all of those fields inherits its ``to_dict()``
+from :class:`JsonRecord`.
 """
 
 from __future__ import annotations
@@ -27,3 +28,12 @@ def json_fields(record: Any, *names: str) -> dict[str, Any]:
     if not names:
         names = tuple(f.name for f in fields(record) if f.repr)
     return {name: json_value(getattr(record, name)) for name in names}
+
+
+class JsonRecord:
+    """Mixin of a result dataclass whose ``to_dict()`` is :func:`json_fields` of all its fields
+    in the repr."""
+
+    def to_dict(self) -> dict:
+        """JSON-ready: every field in the repr, in declaration order (:func:`json_fields`)."""
+        return json_fields(self)

@@ -48,6 +48,16 @@ def _shifted(stage, dt: float):
     return dataclasses.replace(stage, t_start=stage.t_start + dt, t_end=stage.t_end + dt)
 
 
+def _stage_curves(solution, ax, curves, **kw):
+    """Stages marked, then each ``(attribute, label, style)`` of ``curves`` of the solution vs
+    time (``style`` and ``kw``: matplotlib keywords). Returns the Axes."""
+    ax = _axes(ax)
+    mark_stages(solution, ax)
+    for name, label, style in curves:
+        ax.plot(solution.t, getattr(solution, name), label=label, **style, **kw)
+    return ax
+
+
 def plot_opening_loads(solution, ax=None, **kw):
     """Payload specific force |f| (IMU) and deceleration in g vs time, stages marked.
 
@@ -57,11 +67,12 @@ def plot_opening_loads(solution, ax=None, **kw):
     ax : matplotlib Axes, optional  Where to draw (a new figure if None).
     Returns the Axes.
     """
-    ax = _axes(ax)
     s = solution
-    mark_stages(s, ax)
-    ax.plot(s.t, s.imu_g, label="payload specific force |f| (IMU)", **kw)
-    ax.plot(s.t, s.decel_g, label="payload deceleration", lw=1.0, **kw)
+    curves = (
+        ("imu_g", "payload specific force |f| (IMU)", {}),
+        ("decel_g", "payload deceleration", {"lw": 1.0}),
+    )
+    ax = _stage_curves(s, ax, curves, **kw)
     for st in s.stages:
         if st.peak_g == st.peak_g:
             ax.plot([st.t_peak], [st.peak_g], "kv", ms=4)
@@ -71,24 +82,19 @@ def plot_opening_loads(solution, ax=None, **kw):
 
 def plot_opening_speeds(solution, ax=None, **kw):
     """Payload and canopy speeds and the payload's vertical speed vs time, stages marked."""
-    ax = _axes(ax)
-    s = solution
-    mark_stages(s, ax)
-    ax.plot(s.t, s.speed_p, label="payload speed", **kw)
-    ax.plot(s.t, s.w_p, label="payload vertical speed", **kw)
-    if not s.rigid:
-        ax.plot(s.t, s.speed_c, label="canopy airspeed", lw=0.8, **kw)
-    return _finish(ax, "speed [m/s]")
+    curves = [("speed_p", "payload speed", {}), ("w_p", "payload vertical speed", {})]
+    if not solution.rigid:
+        curves.append(("speed_c", "canopy airspeed", {"lw": 0.8}))
+    return _finish(_stage_curves(solution, ax, curves, **kw), "speed [m/s]")
 
 
 def plot_opening_areas(solution, ax=None, **kw):
     """Drag-area state Sigma and the drag area acting (Sigma_D) vs time, stages marked."""
-    ax = _axes(ax)
-    s = solution
-    mark_stages(s, ax)
-    ax.plot(s.t, s.sigma, label="Sigma (spreading, Eq. 6)", **kw)
-    ax.plot(s.t, s.sigma_drag, label="drag area acting", ls="--", **kw)
-    return _finish(ax, "drag area [m^2]")
+    curves = (
+        ("sigma", "Sigma (spreading, Eq. 6)", {}),
+        ("sigma_drag", "drag area acting", {"ls": "--"}),
+    )
+    return _finish(_stage_curves(solution, ax, curves, **kw), "drag area [m^2]")
 
 
 def save_opening_figure(

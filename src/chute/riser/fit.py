@@ -45,7 +45,7 @@ from chute.riser.fit_model import (
 from chute.riser.fit_results import JumpComparison, ReferenceFit, RiserFit, SequenceFitResult
 from chute.riser.match import estimate_line_frequency, line_filter, match_metrics
 from chute.riser.stages import Stages, detect_stages, force_to_deceleration
-from chute.signal import integrated_autocorrelation_time
+from chute.signal import inflated_standard_errors
 
 
 def _data_g(force: np.ndarray, cfg: Configuration) -> np.ndarray:
@@ -180,7 +180,7 @@ def fit_reference(
     k, t_ep, s0 = unpack(res.x)
     r = res.fun
     n = r.size
-    sd, sd_naive, tau = _standard_errors(res, len(names))
+    sd, sd_naive, tau = inflated_standard_errors(res, len(names))
     # the parameters are log K and log Sigma0: d(exp x) = exp(x) dx
     k_sd, k_sd_naive = k * sd[0], k * sd_naive[0]
     t_sd = float(sd[names.index("t_ep")]) if fit_t_ep else math.nan
@@ -235,26 +235,6 @@ def _free_parameters(
         min(max(x, a + 1e-9), b - 1e-9) for x, a, b in zip(x0[1:], lo[1:], hi[1:], strict=True)
     ]
     return names, x0, lo, hi
-
-
-def _standard_errors(res, n_par: int) -> tuple[np.ndarray, np.ndarray, float]:
-    """Standard errors of the fitted parameters (log K, t_ep [s], log Sigma0).
-
-    Returns ``(sd, sd_naive, tau)``: the errors inflated by the square root of the residuals'
-    integrated autocorrelation time ``tau`` [samples], and the errors of independent residuals
-    (nan when the Jacobian is singular).
-    """
-    r = res.fun
-    n = r.size
-    s2 = float(r @ r) / max(n - n_par, 1)
-    tau = integrated_autocorrelation_time(r)
-    try:
-        cov = np.linalg.inv(res.jac.T @ res.jac) * s2
-    except np.linalg.LinAlgError:
-        cov = np.full((n_par, n_par), np.nan)
-    sd_naive = np.sqrt(np.abs(np.diag(cov)))
-    sd = sd_naive * math.sqrt(tau)
-    return sd, sd_naive, tau
 
 
 def _line_frequency(record, st: Stages, line_frequency) -> float:

@@ -33,7 +33,7 @@ from chute.core.opening.solve import solve_opening
 from chute.errors import InputError, ModelError
 from chute.riser.fit_model import LINE_FREQUENCY_DEFAULT_HZ, T_EP_RANGE_S
 from chute.riser.stages import Stages, detect_stages
-from chute.signal import integrated_autocorrelation_time
+from chute.signal import inflated_standard_errors
 
 #: fit window: from this long after the aligned line stretch to this long after the detected end
 #: of inflation [s]. Starting after line stretch keeps the step of the line damper's force there
@@ -460,16 +460,8 @@ def _standard_errors(res, npar: int, scale: np.ndarray) -> tuple[np.ndarray, flo
 
     Returns ``(sd, tau)``: nan errors when the Jacobian is singular; tau in samples.
     """
-    r = res.fun
-    n = r.size
-    s2 = float(r @ r) / max(n - npar, 1)
-    tau = integrated_autocorrelation_time(r)
-    try:
-        cov = np.linalg.inv(res.jac.T @ res.jac) * s2
-        sd = np.sqrt(np.abs(np.diag(cov))) * math.sqrt(tau) * scale
-    except np.linalg.LinAlgError:
-        sd = np.full(npar, math.nan)
-    return sd, tau
+    sd, _, tau = inflated_standard_errors(res, npar)
+    return sd * scale, tau
 
 
 def _at_bound(names: list[str], x_fit, lo, hi, scale: np.ndarray) -> tuple[str, ...]:

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from chute.core.constants import G0
-from chute.core.records import json_fields
+from chute.core.records import JsonRecord
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import InputError, check_positive
 from chute.methods.human import ONSET_FILTER_HZ, HumanMetrics, model_opening_human
@@ -53,7 +53,7 @@ METHOD_NAMES = ("ipm", "pflanz", "knacke", "power_law")
 
 
 @dataclass(frozen=True)
-class MethodResult:
+class MethodResult(JsonRecord):
     """One method's answer for the scenario.
 
     Attributes
@@ -80,13 +80,9 @@ class MethodResult:
     t: np.ndarray | None = field(default=None, repr=False)
     a_g: np.ndarray | None = field(default=None, repr=False)
 
-    def to_dict(self) -> dict:
-        """JSON-ready: the issue's keys plus ``human`` (null without a history)."""
-        return json_fields(self)
-
 
 @dataclass(frozen=True)
-class EquivalentConstants:
+class EquivalentConstants(JsonRecord):
     """Classical constants that reproduce the IPM's fill time, t_max and peak force.
 
     Attributes
@@ -107,10 +103,6 @@ class EquivalentConstants:
     x1: float
     power_law_a_max_g: float
     notes: tuple[str, ...] = ()
-
-    def to_dict(self) -> dict:
-        """JSON-ready."""
-        return json_fields(self)
 
 
 @dataclass(frozen=True)
@@ -338,46 +330,45 @@ def _ipm_method(inputs: ResolvedInputs, sol: IPMSolution, human: HumanMetrics) -
     )
 
 
-def _pflanz_method(inputs: ResolvedInputs, cl: _Classical) -> MethodResult:
-    """Pflanz's X1 row (a peak, no history)."""
+def _peak_method(
+    name: str, inputs: ResolvedInputs, cl: _Classical, force: float, notes: tuple[str, ...]
+) -> MethodResult:
+    """The row of a classical peak formula (no history): a_max = F/m - g at Pflanz's t_max, the
+    fill time as the opening time, ``notes`` then the assumptions the methods share."""
     p = inputs.params
-    force = pflanz_force(cl.x1, p.density, cl.v_s, cl.cds)
-    common = cl.shared_assumptions()
     return MethodResult(
-        "pflanz",
+        name,
         (force / p.total_mass - p.g) / G0,
         cl.t_peak,
         cl.t_f,
         force,
-        (
-            f"Pflanz: no gravity during the fill, drag area from zero as (t/t_f)^j, j = {cl.j:g}",
-            f"A = 2m/(rho (CdS)_0 v_s t_f) = {cl.mass_ratio:.4g}, X1 = {cl.x1:.4g}; C_x = 1",
-            "a_max = F/m - g; t_max = Pflanz's tau* t_f",
-            "X1 from the closed form of these assumptions; Knacke's Fig. 5-51 chart reads lower "
-            "(up to ~40 % for j = 2; see docs/methods.md)",
-            *common,
-        ),
+        (*notes, *cl.shared_assumptions()),
     )
+
+
+def _pflanz_method(inputs: ResolvedInputs, cl: _Classical) -> MethodResult:
+    """Pflanz's X1 row (a peak, no history)."""
+    force = pflanz_force(cl.x1, inputs.params.density, cl.v_s, cl.cds)
+    notes = (
+        f"Pflanz: no gravity during the fill, drag area from zero as (t/t_f)^j, j = {cl.j:g}",
+        f"A = 2m/(rho (CdS)_0 v_s t_f) = {cl.mass_ratio:.4g}, X1 = {cl.x1:.4g}; C_x = 1",
+        "a_max = F/m - g; t_max = Pflanz's tau* t_f",
+        "X1 from the closed form of these assumptions; Knacke's Fig. 5-51 chart reads lower "
+        "(up to ~40 % for j = 2; see docs/methods.md)",
+    )
+    return _peak_method("pflanz", inputs, cl, force, notes)
 
 
 def _knacke_method(inputs: ResolvedInputs, cl: _Classical) -> MethodResult:
     """Knacke's C_x X1 row (a peak, no history)."""
-    p = inputs.params
-    force = knacke_force(cl.c_x, cl.x1, p.density, cl.v_s, cl.cds)
-    return MethodResult(
-        "knacke",
-        (force / p.total_mass - p.g) / G0,
-        cl.t_peak,
-        cl.t_f,
-        force,
-        (
-            f"Knacke: F = C_x X1 q_s (CdS)_0, C_x = {cl.c_x:g}"
-            + (" (from --c-x)" if cl.c_x_given else ""),
-            cl.table_note(),
-            f"X1 = {cl.x1:.4g} from Pflanz (A = {cl.mass_ratio:.4g}, j = {cl.j:g}); t_max as Pflanz",
-            *cl.shared_assumptions(),
-        ),
+    force = knacke_force(cl.c_x, cl.x1, inputs.params.density, cl.v_s, cl.cds)
+    notes = (
+        f"Knacke: F = C_x X1 q_s (CdS)_0, C_x = {cl.c_x:g}"
+        + (" (from --c-x)" if cl.c_x_given else ""),
+        cl.table_note(),
+        f"X1 = {cl.x1:.4g} from Pflanz (A = {cl.mass_ratio:.4g}, j = {cl.j:g}); t_max as Pflanz",
     )
+    return _peak_method("knacke", inputs, cl, force, notes)
 
 
 def _power_law_method(

@@ -34,6 +34,7 @@ from starlette.requests import Request
 from starlette.responses import Response
 from starlette.routing import Route
 
+from chute.api import FIT_SCENARIO_KEYWORDS
 from chute.errors import InputError
 from chute.io.jsonout import dumps
 from chute.web.http import check_known, error_response, json_response
@@ -192,22 +193,9 @@ def flysight_from_form(files, fields, with_plot: bool = False) -> dict:
         }
 
 
-#: form fields of the riser-load fit besides the files: ``chute fit`` options
-FIT_FIELDS: tuple[str, ...] = (
-    "canopy",
-    "weight",
-    "mass",
-    "density",
-    "altitude",
-    "temperature_offset",
-    "v_ff",
-    "k",
-    "sigma0",
-    "sigma_f",
-    "area",
-    "cd_final",
-    "slider_area",
-    "sigma0_factor",
+#: form fields of the riser-load fit besides the files: ``chute fit`` options (its scenario
+#: keywords but gravity, and the riser fit's own)
+FIT_FIELDS: tuple[str, ...] = tuple(n for n in FIT_SCENARIO_KEYWORDS if n != "gravity") + (
     "payload_mass",
     "stage_source",
     "line_frequency",
