@@ -15,14 +15,15 @@ import argparse
 import json
 import sys
 
-#: variable -> (example for the help, SI unit of the default shown)
-_HELP = {
-    "weight": ("'110 lbf,315 lbf'", "N"),
-    "density": ("'0.0014 slug/ft^3,0.0024 slug/ft^3'", "kg/m^3"),
-    "v0": ("'20 m/s,60 m/s'", "m/s"),
-    "sigma0": ("'5 ft^2,40 ft^2'", "m^2"),
-    "sigma_f": ("'20 m^2,80 m^2'", "m^2"),
-    "k": ("'0.01,0.5'", ""),
+#: variable -> example range for the help (the default is shown in the SI unit of the
+#: variable's dimension, :data:`chute.studies.sweep.VARIABLES`)
+_EXAMPLES = {
+    "weight": "'110 lbf,315 lbf'",
+    "density": "'0.0014 slug/ft^3,0.0024 slug/ft^3'",
+    "v0": "'20 m/s,60 m/s'",
+    "sigma0": "'5 ft^2,40 ft^2'",
+    "sigma_f": "'20 m^2,80 m^2'",
+    "k": "'0.01,0.5'",
 }
 
 
@@ -44,10 +45,12 @@ def add_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, help="seed of the random designs (default 0)")
     from chute import api
     from chute.cli.common import add_scheduler_options, api_default, option_name
-    from chute.studies.sweep import DEFAULT_RANGES
+    from chute.studies.sweep import DEFAULT_RANGES, VARIABLES
+    from chute.units import DIMENSIONS
 
     for name, r in DEFAULT_RANGES.items():
-        example, unit = _HELP[name]
+        example, dim = _EXAMPLES[name], VARIABLES[name][0]
+        unit = "" if dim == "dimensionless" else DIMENSIONS[dim][0]
         text = f"{name} range, e.g. {example} (default {r.low:g}-{r.high:g}{' ' + unit if unit else ''}"
         text += ", log-uniform)" if r.log else ")"
         p.add_argument(option_name(name), metavar="MIN,MAX", dest=name, help=text)

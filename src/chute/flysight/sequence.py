@@ -22,6 +22,11 @@ import numpy as np
 from chute.core import ipm
 
 
+def _of_sol(name: str, doc: str) -> property:
+    """A read-only attribute: the array ``name`` of the sampled solve ``sol``."""
+    return property(lambda self: getattr(self.sol, name), doc=doc)
+
+
 class SequenceHistory:
     """A sequence solve seen by the fit: ``speed(t_rel)`` [m/s], ``force_g(t_rel, f_pre)`` [g]
     and the attributes the FlySight report reads (``t``, ``v``, ``a_g``, ``sigma``, ``t_end``,
@@ -54,21 +59,10 @@ class SequenceHistory:
         r = self.run
         return _build(self.p, r.rigid, r.segments, r.bounds, DEFAULT_DT_SAMPLE, r.n_rhs)
 
-    @property
-    def t(self) -> np.ndarray:
-        return self.sol.t
-
-    @property
-    def v(self) -> np.ndarray:
-        return self.sol.speed_p
-
-    @property
-    def a_g(self) -> np.ndarray:
-        return self.sol.decel_g
-
-    @property
-    def sigma(self) -> np.ndarray:
-        return self.sol.sigma
+    t = _of_sol("t", "Times of the sampled solve since line stretch [s].")
+    v = _of_sol("speed_p", "Payload speed [m/s].")
+    a_g = _of_sol("decel_g", "Payload deceleration [g].")
+    sigma = _of_sol("sigma", "Drag-area state Sigma [m^2].")
 
     @cached_property
     def slider_descent(self) -> SimpleNamespace:
