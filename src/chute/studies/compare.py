@@ -54,7 +54,8 @@ METHOD_NAMES = ("ipm", "pflanz", "knacke", "power_law")
 
 @dataclass(frozen=True)
 class MethodResult(JsonRecord):
-    """One method's answer for the scenario.
+    """One method's answer for the scenario; ``to_dict()``: the issue's keys plus ``human``
+    (null without a history).
 
     Attributes
     ----------
