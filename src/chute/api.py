@@ -21,7 +21,7 @@ Conventions, the same for every function here:
   prints, SI units in the key names), ``to_frame()`` where the result is tabular (pandas) and
   ``plot(ax=...)`` where the command draws a figure.
 
-The CLI (:mod:`chute.cli`) and the web page (:mod:`chute.web`) are thin shells over these
+The command line (the ``cli`` package) and the web page (``web``) are thin shells over these
 functions; nothing in the library imports either. Heavy modules are imported inside each
 function so that ``import chute.api`` stays cheap.
 """
