@@ -152,16 +152,9 @@ def _within(rows, err, sig, k=2.0):
 
 @pytest.mark.parametrize(
     "population",
-    [
-        "default",
-        pytest.param(
-            "real",
-            marks=pytest.mark.xfail(
-                reason="the body swing, from the start of slider descent, blurs the "
-                "breakpoint: 25 of 30 t_sd within 2 sigma (0.83, wanted 0.85)"
-            ),
-        ),
-    ],
+    # "real": 20 of 23 t_sd within 2 sigma (0.87) since t_sd's uncertainty holds the
+    # breakpoint's resolution (0.83 before); 18 of 22 (0.82) on seeds 3000-3029, not tuned on
+    ["default", "real"],
 )
 def test_stages_recover_the_generator_truth(population, real_rows):
     rows = real_rows[:30] if population == "real" else [

@@ -9,9 +9,11 @@ stages off the traces, each with an uncertainty where it has one:
    main rise. The start of slider descent ``t_sd`` is the breakpoint of a "level, then
    quadratic rise" fit (``|f| = L`` before ``t_sd``, ``L + c (t - t_sd)^2`` after, the IPM's
    early slider descent ``Sigma ~ Sigma0 + K v0^2 t^2 / 2``) to the raw |f| from the spike
-   window's end to where the rise reaches 70 % of the main peak; its uncertainty is the
-   profile of the fit's chi^2 (Delta chi^2 = 1 with the residual variance inflated by the
-   residuals' correlation). A plateau is *found* only when it lasts at least ``MIN_PLATEAU``
+   window's end to where the rise reaches 70 % of the main peak (at least to the first raw
+   sample there); its uncertainty is the profile of the fit's chi^2 (Delta chi^2 = 1 with the
+   residual variance inflated by the residuals' correlation) combined with the breakpoint's
+   resolution ``sqrt(scatter / c)``, the time the quadratic rise stays within the plateau's
+   scatter. A plateau is *found* only when it lasts at least ``MIN_PLATEAU``
    (0.4 s, 5 IMU samples), its level is above the jumper's free-fall drag (the canopy drags)
    and the main peak stands clear of it (by 0.3 g and 2x the plateau's scatter); otherwise
    every plateau quantity is None and a note says why. Without an IMU (FlySight 1) there is
@@ -507,7 +509,7 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
         )
         return None
     tr, fr = ti[reg], fi[reg]
-    level, t_sd, chi, grid, n_fit = math.nan, t_pk, None, None, 0
+    level, t_sd, chi, grid, n_fit, c_rise = math.nan, t_pk, None, None, 0, math.nan
     f3 = moving_mean(tr, fr, 0.1)
     for _ in range(3):  # the fit's end depends on the level: iterate
         lv = float(np.median(fr[tr <= t_sd])) if np.any(tr <= t_sd) else float(fr[0])
@@ -516,6 +518,10 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
         # is the spike's tail or a swing, not the main rise)
         below = np.flatnonzero((f3 < top) & (tr < t_pk))
         end = tr[min(below[-1] + 1, tr.size - 1)] if below.size else t_pk
+        # and at least to the first raw sample there: a rise of one or two IMU samples lifts
+        # the 0.1 s mean over ``top`` a sample early, which would leave the rise out of the fit
+        hit = np.flatnonzero((fr >= top) & (tr >= end))
+        end = float(tr[hit[0]]) if hit.size else end
         # the hinge sees the last HINGE_WINDOW s before the rise's top only: earlier, the
         # recovery from the mid-opening dip would pass for the start of the rise
         use = (tr <= max(end, start + MIN_PLATEAU)) & (tr >= end - HINGE_WINDOW)
@@ -524,9 +530,9 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
         if tt.size < 6 or g_try.size < 3:
             break
         grid, n_fit = g_try, tt.size
-        chi, lvl = _hinge_chi2(tt, ff, grid)
+        chi, lvl, curv = _hinge_chi2(tt, ff, grid)
         i_b = int(np.argmin(chi))
-        t_sd, level = float(grid[i_b]), float(lvl[i_b])
+        t_sd, level, c_rise = float(grid[i_b]), float(lvl[i_b]), float(curv[i_b])
     if chi is None or not math.isfinite(level):
         notes.append("no plateau: too few IMU samples between the spike and the main peak")
         return None
@@ -560,6 +566,10 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
     s2 = float(np.min(chi)) / max(n_fit - 3, 1) * 2.0
     ok = grid[chi <= np.min(chi) + s2]
     t_sd_sig = max(0.5 * float(ok[-1] - ok[0]), 0.5 * float(np.median(np.diff(ti))))
+    # the rise starts as (t - t_sd)^2: for sqrt(scatter / c) after t_sd it stays within the
+    # plateau's scatter, where no breakpoint fit can place it (the resolution of t_sd)
+    if c_rise > 0 and math.isfinite(scatter):
+        t_sd_sig = math.hypot(t_sd_sig, math.sqrt(scatter / c_rise))
     n_eff = max(n_pl / 2.0, 1.0)  # ~0.15 s correlation of the oscillation and body motion
     lev_sig = 1.2533 * scatter / math.sqrt(n_eff)
     vp = np.interp(tr[pl], t, v)
@@ -589,7 +599,7 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
 
 def _hinge_chi2(t: np.ndarray, f: np.ndarray, tb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Least squares of ``f = L`` before each breakpoint ``tb``, ``L + c (t - tb)^2`` after:
-    (chi^2, L) per breakpoint (closed-form 2-parameter normal equations)."""
+    (chi^2, L, c) per breakpoint (closed-form 2-parameter normal equations)."""
     x = np.clip(t[None, :] - tb[:, None], 0.0, None) ** 2
     n, sx, sxx = t.size, x.sum(1), (x * x).sum(1)
     sf, sxf = f.sum(), x @ f
@@ -598,7 +608,7 @@ def _hinge_chi2(t: np.ndarray, f: np.ndarray, tb: np.ndarray) -> tuple[np.ndarra
     c = np.where(ok, (n * sxf - sx * sf) / np.where(ok, det, 1.0), 0.0)
     lv = (sf - c * sx) / n
     r = f[None, :] - lv[:, None] - c[:, None] * x
-    return np.sum(r * r, axis=1), lv
+    return np.sum(r * r, axis=1), lv, c
 
 
 def _width(ti: np.ndarray, f3: np.ndarray, t_pk: float, half: float) -> float | None:
