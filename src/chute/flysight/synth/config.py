@@ -269,17 +269,14 @@ def real_config(
     weight = crng.uniform(165.0, 215.0) * LBF
     rho_ref = 1.06
     slow = rng.random() < 0.25
-    v_term = rng.uniform(33.0, 46.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
+    v_term = rng.uniform(30.0, 45.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
     k = float(np.exp(crng.normal(np.log(0.08), 1.0)))
     sigma0 = area * rng.uniform(0.045, 0.07)
-    return FlysightJumpConfig(
-        kind=kind,
-        weight=weight,
-        sigma0=sigma0,
-        sigma_f=area * crng.uniform(0.4, 0.7),
-        k=k,
-        t_ep=float(np.clip(rng.normal(2.0, 0.4), 1.2, 3.2)),
-        cda_jumper=2.0 * weight / (rho_ref * v_term**2),
+    sigma_f = area * crng.uniform(0.5, 0.9)
+    # the airspeed at which the slider starts down (slider, pack job) [m/s]
+    v_release = float(np.clip(rng.normal(RELEASE_SPEED, RELEASE_SPEED_SD), 26.0, 37.0))
+    cda_jumper = 2.0 * weight / (rho_ref * v_term**2)
+    d = dict(
         **_exit_draws(rng, kind),
         snatch_g=rng.uniform(0.2, 1.6),
         snatch_duration=rng.uniform(0.08, 0.25),
@@ -293,11 +290,83 @@ def real_config(
         glide_ratio=rng.uniform(2.0, 3.0),
         tau_glide=rng.uniform(8.0, 14.0),
         **_log_draws(rng),
-        # a faster jumper's canopy fills faster (the inflow grows with the speed)
-        ep_growth=rng.uniform(0.8, 2.0) * (v_term / 49.5) ** 2,
-        tau_cd=rng.uniform(0.15, 0.35),
+    )
+    # a faster jumper's canopy fills faster (the inflow grows with the speed): the relative
+    # growth of the drag area per second of early pressurization [1/s]
+    growth_rate = 0.5 * rng.uniform(0.8, 2.0) * (v_term / 49.5)
+    late = dict(
+        tau_cd=rng.uniform(0.25, 0.5),
         surge_frac=rng.uniform(0.15, 0.3),
         body_g=rng.uniform(0.0, 1.2),
         body_freq=rng.uniform(1.0, 2.0),
         body_phase=rng.uniform(0.0, 2.0 * math.pi),
     )
+    # the cells need about a second to pressurize, whatever the speed [s]
+    t_min = rng.uniform(0.8, 1.2)
+    t_ep = _release_time(
+        d, kind, weight, v_term, cda_jumper, sigma0, growth_rate, v_release, t_min, 3.4
+    )
+    return FlysightJumpConfig(
+        kind=kind,
+        weight=weight,
+        sigma0=sigma0,
+        sigma_f=sigma_f,
+        k=k,
+        t_ep=t_ep,
+        cda_jumper=cda_jumper,
+        ep_growth=growth_rate * t_ep,
+        **d,
+        **late,
+    )
+
+
+#: Median airspeed at which the real-like population's slider starts down [m/s], and the
+#: jump-to-jump spread of it (slider size and grommets, pack job) [m/s].
+RELEASE_SPEED = 31.0
+RELEASE_SPEED_SD = 1.8
+
+
+def _release_time(
+    d: dict,
+    kind: str,
+    weight: float,
+    v_term: float,
+    cda_jumper: float,
+    sigma0: float,
+    growth_rate: float,
+    v_release: float,
+    t_min: float,
+    t_max: float,
+) -> float:
+    """The early-pressurization time of a real-like jump [s]: from line stretch until the
+    airspeed has fallen to ``v_release`` [m/s] (the slider, held up by the relative wind on
+    it, starts down), at least ``t_min`` and at most ``t_max`` [s].
+
+    The speed is integrated (5 ms Euler steps) along a vertical path under the jumper's drag
+    area ``cda_jumper`` plus the canopy's, ``sigma0 (1 + growth_rate t)`` [m^2, 1/s] less the
+    mid-opening dip of ``d``, from the free-fall speed ``v_term`` [m/s] at the ISA density of
+    the deployment altitude (estimated from the exit altitude and the delay; a hop-and-pop
+    starts from its speed after the delay). The generator's flight differs a little (path
+    angle, snatch, line oscillation): the truth's v0 is within ~1 m/s of ``v_release``.
+    """
+    from chute.core.atmosphere import isa_density
+
+    g = 9.80665
+    if kind == "free_fall":
+        h_ls = d["exit_altitude"] - v_term * max(d["delay"] - 5.0, 0.0)
+        rho = float(isa_density(max(h_ls, 0.0)))
+        v = v_term * math.sqrt(1.06 / rho)
+    else:
+        rho = float(isa_density(d["exit_altitude"]))
+        v_z = v_term * math.tanh(g * d["delay"] / v_term)
+        v = math.hypot(v_z, d["airspeed_exit"] * math.exp(-d["delay"] / 3.0))
+    q = 0.5 * rho / (weight / g)
+    dt, t = 0.005, 0.0
+    while t < t_max:
+        if v <= v_release and t >= t_min:
+            return t
+        x = (t - d["dip_at"]) / d["dip_width"]
+        dip = 1.0 - d["dip_depth"] * math.exp(-0.5 * x * x)
+        v += (g - q * (cda_jumper + sigma0 * (1.0 + growth_rate * t) * dip) * v * v) * dt
+        t += dt
+    return t_max
