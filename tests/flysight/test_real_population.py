@@ -6,10 +6,11 @@ Every target number below is from issue 21 ("Real openings, round 2", section "W
 population looks like" and the paragraph on the stages): medians and p10-p90 of the 49 real free
 falls. The tolerances are ours, stated per statistic. The jumps are generated in memory
 (chute.flysight.synth.records.jump_records, the logs trimmed to 20 s before line stretch as the
-shared test logs are). The population's ranges were chosen on seeds 0-59 and, for the last
-adjustments (line oscillation, t_ep's spread, the share of slow fallers; then the surge to
-glide, K, Sigma_f and the body swing), on these seeds 1000-1059 too; seeds 2000-2119 and
-3000-3119 were only measured (their numbers are in the issue-21 reports).
+shared test logs are). The population's current ranges (the slider's release speed ending early
+pressurization, the growth per second, K's scatter, Sigma_f, the C_D fall, the slow fallers,
+the line oscillation) were chosen on seeds 5000-5599 only, a sample ten times this one; these
+seeds 1000-1059 and seeds 3000-3119 were measured afterwards, without further changes (earlier
+ranges had been chosen on seeds 0-59 and 1000-1059, and overfitted them).
 """
 
 import math
@@ -78,19 +79,11 @@ ISSUE_21 = {
 }
 
 
-#: Statistics the population misses on these seeds (by up to ~1.5x the tolerance; measured
-#: with the surge-to-glide transition, the catalog's K and the body swing): the smoothed main
-#: peak's median (2.52 g vs 2.76), the main peak's time p10 (1.75 s vs 1.15), the plateau
-#: level's p10 (1.357 g vs 1.56), the speed before the main peak's median (33.6 m/s vs 32).
-#: (A retuning that passed all nine here missed four on seeds 3000-3119, where this one misses
-#: three: it was not kept.)
-#: Recorded as expected failures so that a fix shows as XPASS.
-KNOWN_MISSES = {
-    "|f| smoothed +/- 0.25 s, main peak",
-    "main peak after the speed drop",
-    "plateau level",
-    "speed just before the main peak",
-}
+#: Statistics the population misses on these seeds: none (all nine within the tolerances
+#: on these seeds and on the tuning sample 5000-5599; on seeds 3000-3119 Sigma0's median, 24.3
+#: ft^2 vs 21, and p10, 20.7 vs 18, miss: Sigma0 runs 2-3 ft^2 high on every sample).
+#: A statistic put here is recorded as an expected failure, so that a fix shows as XPASS.
+KNOWN_MISSES: set[str] = set()
 
 
 @pytest.mark.parametrize(
@@ -139,9 +132,8 @@ def test_real_population_time_to_90_percent_of_the_speed_change(real_rows):
     assert abs(got[0] - 6.2) <= 1.0 and abs(got[1] - 8.0) <= 1.5
 
 
-@pytest.mark.xfail(reason="t_90's p10 is 5.9 s (real 3.6): the settling time scatters too little")
 def test_real_population_time_to_90_percent_spread(real_rows):
-    # issue 21: p10 3.6 s; tolerance 1.5 s
+    # issue 21: p10 3.6 s; tolerance 1.5 s (2.9 s on these seeds and on 3000-3119)
     assert abs(np.percentile(_col(real_rows, "t_90_s"), 10) - 3.6) <= 1.5
 
 
@@ -152,16 +144,10 @@ def _within(rows, err, sig, k=2.0):
 
 @pytest.mark.parametrize(
     "population",
-    [
-        "default",
-        pytest.param(
-            "real",
-            marks=pytest.mark.xfail(
-                reason="the body swing, from the start of slider descent, blurs the "
-                "breakpoint: 25 of 30 t_sd within 2 sigma (0.83, wanted 0.85)"
-            ),
-        ),
-    ],
+    # the real-like population: 23 of the 27 t_sd within 2 sigma on these seeds' first 30
+    # (0.85; 0.85-0.86 on 3000-3119 and 5000-5599: the body swing, from the start of slider
+    # descent, blurs the breakpoint)
+    ["default", "real"],
 )
 def test_stages_recover_the_generator_truth(population, real_rows):
     rows = real_rows[:30] if population == "real" else [

@@ -239,25 +239,39 @@ def real_config(
     :func:`chute.flysight.stages.measure_stages` reproduce the issue's distributions (median,
     p10-p90; tests/flysight/test_real_population.py):
 
-    - **early pressurization** lasts t_ep ~ 2.0 s (1.2-3.2 s) and its drag area *grows* as the
-      canopy pressurizes (``ep_growth`` 0.8-2 x (v_term / 49.5)^2, from 4.5-7 % of S), which holds
-      |f| on a plateau near 1.7 g while the speed falls almost linearly (a constant Sigma0
-      would make |f| fall with v^2);
+    - **early pressurization ends at a speed, not after a time**: the slider, held up at the
+      canopy by the relative wind on it, starts down once the airspeed has fallen to a release
+      speed of ~32 m/s (sd 1.8 m/s, 26-37: slider, grommets, pack job), and not before the
+      cells have had 0.6-1.0 s to pressurize (at most 3.4 s): t_ep is computed from the draw
+      (:func:`_release_time`). The issue's speed just before the main peak, 29-35 m/s across
+      v_ff of 36-52 m/s, is what says so (a t_ep drawn on its own carries v_ff's scatter into
+      v0); it also makes the peak follow v_ff only weakly;
+    - the early-pressurization drag area *grows* as the canopy pressurizes, from 4.5-7 % of S
+      at line stretch, by 0.5-1.1 of it per second x (v_term / 49.5): the inflow that fills the
+      cells grows with the speed (a constant filling distance, as round canopies show); it
+      holds |f| on a plateau near 1.7 g while the speed falls almost linearly (a constant
+      Sigma0 would make |f| fall with v^2);
     - **K** is the catalog's Sabre 150 value (0.08) at the median and scatters log-normally
-      (x/÷ 2.7 at one sigma: slider, fabric, pack job); the slider descent ends (the canopy
-      starts to fly) at Sigma_f = 0.4-0.7 S: a short, sharp main rise (0.2-0.6 s);
-    - **surge to glide** (``tau_cd``, ``surge_frac``): C_D falls within 0.15-0.35 s of full
-      inflation, the canopy surges at 15-30 % of the glide's force and settles to a braked
-      glide (drag area 5-7 m^2) over 8-14 s: the speed drifts down for seconds after the peak;
+      (x/÷ 1.8 at one sigma: slider, fabric, pack job); the slider descent ends (the canopy
+      starts to fly) at Sigma_f = 0.55-0.8 S, the drag of a canopy spread but not yet flying
+      (C_D well under the paper's round canopies' 2-3): a short, sharp main rise (0.2-0.6 s);
+    - **surge to glide** (``tau_cd``, ``surge_frac``): C_D falls within 0.25-0.5 s of full
+      inflation (the canopy pitching forward to fly; the issue's main peak is ~0.5 s wide), the
+      canopy surges at 15-30 % of the glide's force and settles to a braked glide (drag area
+      5-7 m^2) over 8-14 s: the speed drifts down for seconds after the peak;
     - **body swing** at the sensor (``body_g`` 0-1.2 g, 1-2 Hz, random phase): the load the
-      IMU's |f| sees at the narrow peak is not the canopy's alone; with K's scatter it makes
-      the peak follow v_ff only weakly (the issue's r = 0.21);
-    - **body position**: most jumpers fall at 46-54 m/s, a quarter slower (33-46 m/s: a flatter,
+      IMU's |f| sees at the narrow peak is not the canopy's alone;
+    - **body position**: most jumpers fall at 46-54 m/s, a quarter slower (30-45 m/s: a flatter,
       wider position, a bigger suit), the issue's left tail of v_ff;
-    - the line oscillation is larger (15-40 %), the main peak's raw height over its smoothed one.
+    - the line oscillation is larger than the default population's (10-30 %): the main peak's
+      raw height over its smoothed one (the issue's 3.78 g raw over 2.76 g smoothed).
 
-    Known misses (the test's xfails): the smoothed main peak a little low, t_90 scattering too
-    little (p10 ~5.9 s vs 3.6). Clear plateaus are found on 69 % (seeds 3000-3119; real 71 %).
+    Measured (these ranges were chosen on seeds 5000-5599 only; the test's seeds 1000-1059 and
+    seeds 3000-3119 were measured afterwards, unchanged): all nine of the issue's statistics
+    within the test's tolerances on 5000-5599 and on 1000-1059; on 3000-3119 all but Sigma0,
+    whose median and p10 run high there (24.3 and 20.7 ft^2 vs 21 and 18; its median is 2-3
+    ft^2 high on every sample). t_90 6.6 s (2.9-7.8; real 6.2, 3.6-8.0). Clear plateaus are found on
+    82-88 % (real 71 %).
 
     Parameters as :func:`random_config` (``canopy_seed``: jumper and canopy shared).
     """
@@ -270,10 +284,10 @@ def real_config(
     rho_ref = 1.06
     slow = rng.random() < 0.25
     v_term = rng.uniform(30.0, 45.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
-    k = float(np.exp(crng.normal(np.log(0.08), 1.0)))
+    k = float(np.exp(crng.normal(np.log(0.08), 0.6)))
     sigma0 = area * rng.uniform(0.045, 0.07)
-    sigma_f = area * crng.uniform(0.5, 0.9)
-    # the airspeed at which the slider starts down (slider, pack job) [m/s]
+    sigma_f = area * crng.uniform(0.55, 0.8)
+    # the airspeed at which the slider starts down (slider, grommets, pack job) [m/s]
     v_release = float(np.clip(rng.normal(RELEASE_SPEED, RELEASE_SPEED_SD), 26.0, 37.0))
     cda_jumper = 2.0 * weight / (rho_ref * v_term**2)
     d = dict(
@@ -284,7 +298,7 @@ def real_config(
         dip_depth=rng.uniform(0.0, 0.6),
         dip_at=rng.uniform(0.2, 0.6),
         dip_width=rng.uniform(0.1, 0.3),
-        osc_rel=rng.uniform(0.15, 0.4),
+        osc_rel=rng.uniform(0.1, 0.3),
         osc_freq=rng.uniform(4.0, 8.0),
         sigma_glide=rng.uniform(5.0, 7.0),
         glide_ratio=rng.uniform(2.0, 3.0),
@@ -293,7 +307,7 @@ def real_config(
     )
     # a faster jumper's canopy fills faster (the inflow grows with the speed): the relative
     # growth of the drag area per second of early pressurization [1/s]
-    growth_rate = 0.5 * rng.uniform(0.8, 2.0) * (v_term / 49.5)
+    growth_rate = 0.5 * rng.uniform(1.0, 2.2) * (v_term / 49.5)
     late = dict(
         tau_cd=rng.uniform(0.25, 0.5),
         surge_frac=rng.uniform(0.15, 0.3),
@@ -301,8 +315,8 @@ def real_config(
         body_freq=rng.uniform(1.0, 2.0),
         body_phase=rng.uniform(0.0, 2.0 * math.pi),
     )
-    # the cells need about a second to pressurize, whatever the speed [s]
-    t_min = rng.uniform(0.8, 1.2)
+    # the cells need 0.6-1.0 s to pressurize, however fast the speed falls [s]
+    t_min = rng.uniform(0.6, 1.0)
     t_ep = _release_time(
         d, kind, weight, v_term, cda_jumper, sigma0, growth_rate, v_release, t_min, 3.4
     )
@@ -320,9 +334,10 @@ def real_config(
     )
 
 
-#: Median airspeed at which the real-like population's slider starts down [m/s], and the
-#: jump-to-jump spread of it (slider size and grommets, pack job) [m/s].
-RELEASE_SPEED = 31.0
+#: Median airspeed at which the real-like population's slider starts down [m/s] (issue 21: ~32
+#: m/s just before the main peak), and its jump-to-jump spread (slider, grommets, pack job)
+#: [m/s].
+RELEASE_SPEED = 32.0
 RELEASE_SPEED_SD = 1.8
 
 
