@@ -144,9 +144,10 @@ def _within(rows, err, sig, k=2.0):
 
 @pytest.mark.parametrize(
     "population",
-    # the real-like population: t_sd within 2 sigma on these seeds' first 30 (numbers in the
-    # lead's issue-21 report; the body swing, from the start of slider descent, blurs the
-    # breakpoint; t_sd's uncertainty holds the breakpoint's resolution sqrt(scatter / c))
+    # the real-like population: 24 of the 27 t_sd within 2 sigma on these seeds' first 30
+    # (0.89; 0.89 on 3000-3029, not tuned on), since t_sd's uncertainty holds the breakpoint's
+    # resolution sqrt(scatter / c) (0.85 without: the body swing, from the start of slider
+    # descent, blurs the breakpoint)
     ["default", "real"],
 )
 def test_stages_recover_the_generator_truth(population, real_rows):

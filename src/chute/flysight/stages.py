@@ -9,8 +9,7 @@ stages off the traces, each with an uncertainty where it has one:
    main rise. The start of slider descent ``t_sd`` is the breakpoint of a "level, then
    quadratic rise" fit (``|f| = L`` before ``t_sd``, ``L + c (t - t_sd)^2`` after, the IPM's
    early slider descent ``Sigma ~ Sigma0 + K v0^2 t^2 / 2``) to the raw |f| from the spike
-   window's end to where the rise reaches 70 % of the main peak (at least to the first raw
-   sample there); its uncertainty is the profile of the fit's chi^2 (Delta chi^2 = 1 with the
+   window's end to where the rise reaches 70 % of the main peak; its uncertainty is the profile of the fit's chi^2 (Delta chi^2 = 1 with the
    residual variance inflated by the residuals' correlation) combined with the breakpoint's
    resolution ``sqrt(scatter / c)``, the time the quadratic rise stays within the plateau's
    scatter. A plateau is *found* only when it lasts at least ``MIN_PLATEAU``
@@ -518,10 +517,6 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
         # is the spike's tail or a swing, not the main rise)
         below = np.flatnonzero((f3 < top) & (tr < t_pk))
         end = tr[min(below[-1] + 1, tr.size - 1)] if below.size else t_pk
-        # and at least to the first raw sample there: a rise of one or two IMU samples lifts
-        # the 0.1 s mean over ``top`` a sample early, which would leave the rise out of the fit
-        hit = np.flatnonzero((fr >= top) & (tr >= end))
-        end = float(tr[hit[0]]) if hit.size else end
         # the hinge sees the last HINGE_WINDOW s before the rise's top only: earlier, the
         # recovery from the mid-opening dip would pass for the start of the rise
         use = (tr <= max(end, start + MIN_PLATEAU)) & (tr >= end - HINGE_WINDOW)
