@@ -118,3 +118,29 @@ def test_prediction_compares_a_mixed_population_on_the_gnss_basis():
     assert common_basis(gnss) == "gnss_specific_force"
     assert common_basis([imu] * 5) == "imu_raw_main_peak"
     assert prediction([imu] * 5)["opening_g_basis_used"] == "imu_raw_main_peak"
+
+
+def test_prediction_carries_measured_v0_between_jumps_with_plateaus():
+    # With both jumps' v0 measured (a plateau), the member is g_j times Eq. 11 at v0_i over
+    # Eq. 11 at v0_j (K and W jump j's; Eq. 10's R_p): computed here from chute.core.ipm.r_p.
+    from chute.core.constants import G0
+    from chute.core.ipm import r_p
+    from chute.flysight.prediction import ensembles
+
+    rows = []
+    for i, v0 in enumerate((30.0, 32.0, 34.0, 31.0, 33.0)):
+        d = _jump(i, "imu_raw_main_peak", 3.5 + 0.1 * i, 3.0)
+        d["stages_used"] = True
+        d["stages"] = {"plateau_found": True, "t_ep_s": 2.0, "v0_m_s": v0, "sigma0_m2": 1.8}
+        rows.append(d)
+    xs, ens = ensembles(rows)
+
+    def peak(v0):
+        return 1.0 + 0.360 * r_p(1.1, 0.08, v0, 845.0, G0) ** 0.332
+
+    expect = rows[1]["opening_g"] * peak(30.0) / peak(32.0)
+    assert ens["model"][0, 0] == pytest.approx(expect, rel=1e-12)
+    # a jump without a plateau is carried by Eq. 8 from v_ff as before: v_ff matters again
+    rows[0]["stages"]["plateau_found"] = False
+    _, ens2 = ensembles(rows)
+    assert ens2["model"][0, 0] != pytest.approx(expect, rel=1e-6)

@@ -11,7 +11,11 @@ IPM's peak law (Eq. 11, ``a_max / g = 0.360 R_p^0.332``, Eq. 10's R_p with Eq. 8
     g_ij = g_j x (1 + a(v0(v_ff_i, t_ep_i, Sigma0_j, rho_i), K_j rho_i / rho_j))
                / (1 + a(v0(v_ff_j, t_ep_j, Sigma0_j, rho_j), K_j))
 
-with t_ep_i jump *i*'s measured t_ep when it has one, else t_ep_j. At i = j the member is the
+with t_ep_i jump *i*'s measured t_ep when it has one, else t_ep_j. When both jumps have a
+measured start of slider descent (a plateau), their measured v0 (the GNSS speed there) stand in
+for Eq. 8's: ``g_ij = g_j x (1 + a(v0_i, K_j rho_i / rho_j)) / (1 + a(v0_j, K_j))``; on real
+openings v0 varies much less than v_ff (the issue's speed before the main peak: 29-35 m/s for
+v_ff 36-52), so Eq. 8's v0 from v_ff would carry a dependence the jumps do not show. At i = j the member is the
 jump's own measurement: when the model carries the conditions right, the members are
 exchangeable draws of jump *i*'s opening g, and the ensemble's quantiles are calibrated
 intervals. K is proportional to rho (Eq. 7).
@@ -75,6 +79,7 @@ def _inputs(d: dict, basis: str | None) -> dict | None:
         "weight": float(d["inputs"]["weight_n"]),
         "t_ep": float(d["t_ep_s"]),
         "t_ep_measured": t_ep_meas,
+        "v0_measured": (st.get("v0_m_s") if t_ep_meas is not None else None),
         "k": float(d["k"]),
         "sigma0": float(d.get("sigma0_model_m2") or d["inputs"]["sigma0_m2"]),
         "sigma0_canopy": (st.get("sigma0_m2") if t_ep_meas is not None else None),
@@ -82,9 +87,10 @@ def _inputs(d: dict, basis: str | None) -> dict | None:
     }
 
 
-def _peak_g(v_ff, t_ep, sigma0, weight, rho, k) -> float:
-    """1 + Eq. 11's a_max/g for these inputs [g]."""
-    v0 = v0_from_early_pressurization(v_ff, max(t_ep, 0.0), sigma0, weight, rho, None)
+def _peak_g(v_ff, t_ep, sigma0, weight, rho, k, v0=None) -> float:
+    """1 + Eq. 11's a_max/g for these inputs [g]; v0 from Eq. 8 unless given [m/s]."""
+    if v0 is None:
+        v0 = v0_from_early_pressurization(v_ff, max(t_ep, 0.0), sigma0, weight, rho, None)
     return 1.0 + 0.360 * r_p(rho, k, v0, weight, G0) ** 0.332
 
 
@@ -102,16 +108,16 @@ def ensembles(jumps: list[dict]) -> tuple[list[dict], dict[str, np.ndarray]]:
         for j, xj in enumerate(xs):
             if i == j:
                 continue
-            t_ep = xi["t_ep_measured"] if xi["t_ep_measured"] is not None else xj["t_ep"]
-            g_ij = _peak_g(
-                xi["v_ff"],
-                t_ep,
-                xj["sigma0"],
-                xj["weight"],
-                xi["rho"],
-                xj["k"] * xi["rho"] / xj["rho"],
-            )
-            out["model"][i, col] = xj["g"] * g_ij / own[j]
+            k_i = xj["k"] * xi["rho"] / xj["rho"]
+            if xi["v0_measured"] is not None and xj["v0_measured"] is not None:
+                # both jumps' v0 measured at the start of slider descent: Eq. 11 between them
+                g_ij = _peak_g(0, 0, 0, xj["weight"], xi["rho"], k_i, xi["v0_measured"])
+                g_jj = _peak_g(0, 0, 0, xj["weight"], xj["rho"], xj["k"], xj["v0_measured"])
+            else:
+                t_ep = xi["t_ep_measured"] if xi["t_ep_measured"] is not None else xj["t_ep"]
+                g_ij = _peak_g(xi["v_ff"], t_ep, xj["sigma0"], xj["weight"], xi["rho"], k_i)
+                g_jj = own[j]
+            out["model"][i, col] = xj["g"] * g_ij / g_jj
             out["climatology"][i, col] = xj["g"]
             out["v_ff_squared"][i, col] = 1.0 + (xj["g"] - 1.0) * (xi["v_ff"] / xj["v_ff"]) ** 2
             col += 1
