@@ -226,7 +226,7 @@ def test_prediction_skill_on_one_synthetic_canopy(tmp_path, capsys):
     # kind and artefacts): the paper's workflow (K from a reference, each jump's own v0) must
     # beat "the mean of the other jumps" and the v_ff^2 scaling of the reference's peak, and
     # track the peaks (measured on 30 such jumps: median |error| 0.14 g vs 0.31 g and 0.23 g,
-    # correlation 0.79; on these 16: 0.19 g vs 0.35 g and 0.22 g, correlation 0.69 where the
+    # correlation 0.76; on these 16: 0.19 g vs 0.35 g and 0.22 g, correlation 0.64 where the
     # v_ff^2 scaling's is 0.93, this population's peaks following v_ff^2 closely by construction;
     # before issue 21's second round the model lost to the v_ff^2 scaling; docs/flysight.md).
     truths = write_synthetic_flysight(tmp_path / "pop", 100, n=16, same_canopy=True)
