@@ -265,6 +265,12 @@ def analyse_jump(
     if use_stages:
         notes.append(_held_stages_note(priors, held))
     notes.extend(_peak_timing_notes(fit, pk))
+    if k is None and not fit.uses_imu:
+        notes.append(
+            "GNSS only: K is not measurable from the speed alone (on synthetic jumps the "
+            "GNSS-only fit gives 0.26x the true K on real-like openings, 1.5x on model-like "
+            "ones; docs/flysight.md): take K from a jump with a SENSOR.CSV or the catalog"
+        )
     lag = math.nan
     if imu is not None:
         lag = imu_gnss_lag(track, imu, op, half_width)

@@ -156,6 +156,10 @@ def summary(jumps: list[dict]) -> dict:
             "cv": float(np.std(ks) / np.mean(ks)) if len(ks) > 1 else None,
             "n_at_bound": sum(1 for j in ok if j["at_bound"]),
         },
+        "k_by_basis": {
+            basis: _stats([j["k"] for j in ok if not j["at_bound"] and _k_basis(j) == basis])
+            for basis in ("imu", "gnss_only")
+        },
         "r_p": _stats([j["r_p"] for j in ok]),
         "imu_peak_g": _stats([j["imu_peak_g"] for j in ok]),
         "a_max_g_measured": _stats([j["a_max_g_measured"] for j in ok]),
@@ -165,6 +169,11 @@ def summary(jumps: list[dict]) -> dict:
         },
         "model_selection": _selection_summary(ok),
     }
+
+
+def _k_basis(j: dict) -> str:
+    """What a jump's K was fitted to: ``"imu"`` (with the IMU |f|) or ``"gnss_only"``."""
+    return j.get("k_measured_by") or ("imu" if j.get("fit_imu_points") else "gnss_only")
 
 
 def _selection_summary(ok: list[dict]) -> dict:

@@ -254,6 +254,9 @@ class FlysightReport:
             "sensor_basis": sens or None,
             "stages": None if st is None else st.to_dict(),
             "stages_used": j.stages_used,
+            "k_measured_by": "given"
+            if j.fit.k_fixed
+            else ("imu" if j.fit.uses_imu else "gnss_only"),
             "fit_held_to": list(j.fit.held_to),
             "sigma0_model_m2": j.fit.canopy.sigma0,
             "sigma_sd_model_m2": j.fit.canopy.sigma_sd
