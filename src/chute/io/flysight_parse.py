@@ -12,6 +12,7 @@ import calendar
 import io
 import math
 import re
+from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -164,7 +165,9 @@ def _parse_rows(rows, columns, required, optional, time_parser):
     return arrays, n, skipped
 
 
-def data_lines(lines: list[str], start: int, tag: str | None, strict: bool = False):
+def data_lines(
+    lines: list[str], start: int, tag: str | None, strict: bool = False
+) -> list[tuple[int, str]]:
     """The ``(line number, stripped text)`` of the data lines from ``start``.
 
     For a FlySight 2 file, those whose first field, less its first character, is ``tag``
@@ -184,12 +187,12 @@ def parse_data(
     lines: list[str],
     start: int,
     tag: str | None,
-    columns,
-    required,
-    optional,
-    time_parser,
+    columns: list[str],
+    required: tuple[str, ...],
+    optional: tuple[str, ...],
+    time_parser: Callable[[str], float],
     strict: bool = False,
-):
+) -> tuple[dict[str, np.ndarray], int, list[SkippedRow]]:
     """Parse the data lines of :func:`data_lines`; returns (dict of arrays, n_rows, skipped).
 
     Clean files (every row with the header's field count, readable times that increase, finite
