@@ -15,8 +15,8 @@ with t_ep_i jump *i*'s measured t_ep when it has one, else t_ep_j. When both jum
 measured start of slider descent (a plateau), their measured v0 (the GNSS speed there) stand in
 for Eq. 8's: ``g_ij = g_j x (1 + a(v0_i, K_j rho_i / rho_j)) / (1 + a(v0_j, K_j))``; on real
 openings v0 varies much less than v_ff (the issue's speed before the main peak: 29-35 m/s for
-v_ff 36-52), so Eq. 8's v0 from v_ff would carry a dependence the jumps do not show. At i = j the member is the
-jump's own measurement: when the model carries the conditions right, the members are
+v_ff 36-52), so Eq. 8's v0 from v_ff would carry a dependence the jumps do not show. At i = j
+the member is the jump's own measurement: when the model carries the conditions right, the members are
 exchangeable draws of jump *i*'s opening g, and the ensemble's quantiles are calibrated
 intervals. K is proportional to rho (Eq. 7).
 
@@ -87,11 +87,15 @@ def _inputs(d: dict, basis: str | None) -> dict | None:
     }
 
 
-def _peak_g(v_ff, t_ep, sigma0, weight, rho, k, v0=None) -> float:
-    """1 + Eq. 11's a_max/g for these inputs [g]; v0 from Eq. 8 unless given [m/s]."""
-    if v0 is None:
-        v0 = v0_from_early_pressurization(v_ff, max(t_ep, 0.0), sigma0, weight, rho, None)
+def _peak_law(v0, weight, rho, k) -> float:
+    """1 + Eq. 11's a_max/g at the start-of-slider-descent speed ``v0`` [m/s] [g]."""
     return 1.0 + 0.360 * r_p(rho, k, v0, weight, G0) ** 0.332
+
+
+def _peak_g(v_ff, t_ep, sigma0, weight, rho, k) -> float:
+    """:func:`_peak_law` with Eq. 8's v0 for these inputs [g]."""
+    v0 = v0_from_early_pressurization(v_ff, max(t_ep, 0.0), sigma0, weight, rho, None)
+    return _peak_law(v0, weight, rho, k)
 
 
 def ensembles(jumps: list[dict]) -> tuple[list[dict], dict[str, np.ndarray]]:
@@ -111,8 +115,8 @@ def ensembles(jumps: list[dict]) -> tuple[list[dict], dict[str, np.ndarray]]:
             k_i = xj["k"] * xi["rho"] / xj["rho"]
             if xi["v0_measured"] is not None and xj["v0_measured"] is not None:
                 # both jumps' v0 measured at the start of slider descent: Eq. 11 between them
-                g_ij = _peak_g(0, 0, 0, xj["weight"], xi["rho"], k_i, xi["v0_measured"])
-                g_jj = _peak_g(0, 0, 0, xj["weight"], xj["rho"], xj["k"], xj["v0_measured"])
+                g_ij = _peak_law(xi["v0_measured"], xj["weight"], xi["rho"], k_i)
+                g_jj = _peak_law(xj["v0_measured"], xj["weight"], xj["rho"], xj["k"])
             else:
                 t_ep = xi["t_ep_measured"] if xi["t_ep_measured"] is not None else xj["t_ep"]
                 g_ij = _peak_g(xi["v_ff"], t_ep, xj["sigma0"], xj["weight"], xi["rho"], k_i)

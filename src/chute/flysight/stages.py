@@ -9,12 +9,13 @@ stages off the traces, each with an uncertainty where it has one:
    main rise. The start of slider descent ``t_sd`` is the breakpoint of a "level, then
    quadratic rise" fit (``|f| = L`` before ``t_sd``, ``L + c (t - t_sd)^2`` after, the IPM's
    early slider descent ``Sigma ~ Sigma0 + K v0^2 t^2 / 2``) to the raw |f| from the spike
-   window's end to where the rise reaches 70 % of the main peak; its uncertainty is the profile of the fit's chi^2 (Delta chi^2 = 1 with the
-   residual variance inflated by the residuals' correlation) combined with the breakpoint's
-   resolution ``sqrt(scatter / c)``, the time the quadratic rise stays within the plateau's
-   scatter. A plateau is *found* only when it lasts at least ``MIN_PLATEAU``
-   (0.4 s, 5 IMU samples), its level is above the jumper's free-fall drag (the canopy drags)
-   and the main peak stands clear of it (by 0.3 g and 2x the plateau's scatter); otherwise
+   window's end to where the rise reaches 70 % of the main peak; its uncertainty is the
+   profile of the fit's chi^2 (Delta chi^2 = 1 with the residual variance inflated by the
+   residuals' correlation) combined with the breakpoint's resolution ``sqrt(scatter / c)``, the
+   time the quadratic rise stays within the plateau's scatter. A plateau is *found* only when
+   it lasts at least ``MIN_PLATEAU`` (0.4 s, 5 IMU samples), its level is above the jumper's
+   free-fall drag (the canopy drags) and the main peak stands clear of it (by 0.3 g and 2x the
+   plateau's scatter); otherwise
    every plateau quantity is None and a note says why. Without an IMU (FlySight 1) there is
    no plateau: the GNSS velocity, filtered by the receiver, blurs 1-2 s stages.
 3. **Drag area of early pressurization.** In the IPM's vertical descent drag is the only
