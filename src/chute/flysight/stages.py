@@ -15,9 +15,9 @@ stages off the traces, each with an uncertainty where it has one:
    time the quadratic rise stays within the plateau's scatter. A plateau is *found* only when
    it lasts at least ``MIN_PLATEAU`` (0.4 s, 5 IMU samples), its level is above the jumper's
    free-fall drag (the canopy drags) and the main peak stands clear of it (by 0.3 g and 2x the
-   plateau's scatter); otherwise
-   every plateau quantity is None and a note says why. Without an IMU (FlySight 1) there is
-   no plateau: the GNSS velocity, filtered by the receiver, blurs 1-2 s stages.
+   plateau's scatter); otherwise every plateau quantity is None and a note says why. Without
+   an IMU (FlySight 1) there is no plateau: the GNSS velocity, filtered by the receiver, blurs
+   1-2 s stages.
 3. **Drag area of early pressurization.** In the IPM's vertical descent drag is the only
    non-gravitational force, so the IMU reads ``|f| = D / W`` (in g) and, per sample,
    ``Sigma_total = 2 W |f| / (rho v^2)`` (v the GNSS 3-D speed at the IMU time): the drag area
