@@ -144,3 +144,66 @@ def test_prediction_carries_measured_v0_between_jumps_with_plateaus():
     rows[0]["stages"]["plateau_found"] = False
     _, ens2 = ensembles(rows)
     assert ens2["model"][0, 0] != pytest.approx(expect, rel=1e-6)
+
+
+def test_ramp_fit_recovers_a_linear_drag_area_ramp():
+    # |f| = q(t) Sigma(t) with Sigma linear from line stretch (t = 0) to slider descent (t = 2 s)
+    # and q = rho v^2 / 2 W for a speed falling 50 -> 32 m/s: the fitted ramp is the one built
+    # (exact data: to 1e-9); a few outlying samples (a body swing) barely move it (Huber weights)
+    from chute.flysight.stages import _ramp_fit
+
+    t = np.linspace(0.35, 2.0, 40)
+    v = 50.0 - 9.0 * t
+    q = 0.5 * 1.06 * v**2 / 845.0
+    s_ls, s_sd = 1.1, 2.7
+    f = q * (s_ls + (s_sd - s_ls) * t / 2.0)
+    got = _ramp_fit(t, f, q, 0.0, 2.0, 20.0)
+    assert got[0] == pytest.approx(s_ls, rel=1e-9) and got[1] == pytest.approx(s_sd, rel=1e-9)
+    noisy = f + np.random.default_rng(1).normal(0.0, 0.05, t.size)
+    noisy[[5, 17, 30]] += 1.5
+    got = _ramp_fit(t, noisy, q, 0.0, 2.0, 20.0)
+    assert got[0] == pytest.approx(s_ls, rel=0.1) and got[1] == pytest.approx(s_sd, rel=0.05)
+    assert 0.0 < got[2] < 0.2
+    assert _ramp_fit(t[:4], f[:4], q[:4], 0.0, 2.0, 2.0) is None
+
+
+def test_hinge_window_grows_until_the_breakpoint_is_bracketed():
+    # a plateau, then a slow rise starting 2.0 s before its top (longer than HINGE_WINDOW):
+    # the breakpoint is found at the rise's start, not at the first point of a 1.2 s window
+    from chute.flysight.stages import HINGE_WINDOW, _hinge_search
+
+    t = np.arange(0.35, 4.0, 1 / 13)
+    t_b, end = 1.5, 3.5
+    f = 1.7 + 0.4 * np.clip(t - t_b, 0.0, None) ** 2
+    assert end - t_b > HINGE_WINDOW
+    grid, _, _, _, _, i_b = _hinge_search(t, f, 0.35, end, end)
+    assert grid[i_b] == pytest.approx(t_b, abs=0.02)
+    assert i_b > 0
+
+
+@pytest.mark.slow
+def test_prediction_calibrated_when_pooled_over_independent_populations(tmp_path):
+    # One folder's coverage scatters widely (a calibrated 50 % interval covers 40-60 % of 30
+    # jumps with probability 0.80 only), so calibration is checked on 8 independent real-like
+    # populations of 30 pooled (seeds 100 apart: chute synth gives jump i of seed s the seed
+    # s + i): 240 leave-one-out predictions, the bands 3 binomial sigmas (0.50 +/- 0.097,
+    # 0.90 +/- 0.058). Measured: 0.517 / 0.908, CRPS 0.447 g against climatology's 0.484 g.
+    from chute import api
+
+    in50, in90, crps_m, crps_c, ns = [], [], [], [], []
+    for seed in range(10000, 10800, 100):
+        folder = tmp_path / str(seed)
+        api.synth(flysight=str(folder), n=30, population="real", seed=seed)
+        d = api.flysight(track=str(folder), weight="190 lbf", area="150 ft^2", workers=2)
+        p = d.to_dict()["prediction"]
+        s = p["scores"]
+        in50.append(s["model"]["coverage_50"] * p["n"])
+        in90.append(s["model"]["coverage_90"] * p["n"])
+        crps_m.append(s["model"]["crps_g"] * p["n"])
+        crps_c.append(s["climatology"]["crps_g"] * p["n"])
+        ns.append(p["n"])
+        assert p["n"] >= 28
+    total = sum(ns)
+    assert 0.40 <= sum(in50) / total <= 0.60
+    assert 0.84 <= sum(in90) / total <= 0.96
+    assert sum(crps_m) < sum(crps_c)

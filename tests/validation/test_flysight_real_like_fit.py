@@ -76,8 +76,10 @@ def test_model_peak_in_slider_descent_when_the_data_peak_is_late(real_fits):
     assert len(late) >= 20
     in_sd = np.mean([a.peaks.model_peak_at == "slider_descent" for a in late])
     # issue 21: "wherever the data's main peak is after the line-stretch spike"; before the fit
-    # was held to the measured stages, 19 of 40 on the real-like population (seed 2100)
-    assert in_sd >= 0.8, in_sd
+    # was held to the measured stages, 19 of 40 on the real-like population (seed 2100); on
+    # these seeds 24 of 26 with the median-built ramp, 26 of 26 with the ramp fitted to the
+    # plateau's |f| (stages._ramp_fit)
+    assert in_sd >= 0.9, in_sd
 
 
 def test_model_peak_time_matches_the_data(real_fits):

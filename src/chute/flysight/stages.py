@@ -76,10 +76,6 @@ M2_PER_FT2 = 0.09290304
 PAYLOAD_CDA_REL = 0.15
 
 
-#: The end of the plateau over which the drag area at the start of slider descent is read [s].
-SD_END_WINDOW = 0.5
-
-
 def _r(x: float | None, nd: int = 4) -> float | None:
     return None if x is None or not math.isfinite(x) else round(float(x), nd)
 
@@ -103,13 +99,14 @@ class OpeningStages:
     sigma0_total, sigma0_total_sigma : float or None  Whole system's drag area over the
         plateau, 2 W |f| / (rho v^2), median, and its uncertainty [m^2].
     sigma0, sigma0_sigma : float or None  The canopy's: the same minus the jumper's [m^2].
-    sigma_sd_total, sigma_sd_total_sigma : float or None  Whole system's drag area at the end of
-        the plateau (its last :data:`SD_END_WINDOW` s), where slider descent starts [m^2]: the
-        paper's Sigma0 "just before slider descent". It exceeds ``sigma0_total`` when the drag
-        area grows over the plateau (|f| held while the speed falls).
-    sigma_ls_total : float or None  Where early pressurization's linear drag-area ramp starts at
-        line stretch [m^2]: the ramp ending at ``sigma_sd_total`` whose mean is
-        ``sigma0_total`` (not below the jumper's own).
+    sigma_sd_total, sigma_sd_total_sigma : float or None  Whole system's drag area where slider
+        descent starts, the end of early pressurization's linear drag-area ramp fitted to |f|
+        over the plateau (``1/2 rho Sigma(t) v^2 / W``, robust least squares), and its
+        uncertainty [m^2]: the paper's Sigma0 "just before slider descent". It exceeds
+        ``sigma0_total`` when the drag area grows over the plateau (|f| held while the speed
+        falls).
+    sigma_ls_total : float or None  The same ramp's start at line stretch [m^2] (not below the
+        jumper's own).
     payload_drag_area, payload_drag_area_sigma : float  The jumper's, from free fall [m^2].
     t_slider_descent, t_slider_descent_sigma : float or None  Start of slider descent [s].
     v0, v0_sigma : float or None  GNSS 3-D speed at t_slider_descent [m/s].
@@ -519,15 +516,13 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
         below = np.flatnonzero((f3 < top) & (tr < t_pk))
         end = tr[min(below[-1] + 1, tr.size - 1)] if below.size else t_pk
         # the hinge sees the last HINGE_WINDOW s before the rise's top only: earlier, the
-        # recovery from the mid-opening dip would pass for the start of the rise
-        use = (tr <= max(end, start + MIN_PLATEAU)) & (tr >= end - HINGE_WINDOW)
-        tt, ff = tr[use], fr[use]
-        g_try = np.arange(max(start, end - HINGE_WINDOW), tt[-1] - 0.05, 0.01) if tt.size else tt
-        if tt.size < 6 or g_try.size < 3:
+        # recovery from the mid-opening dip would pass for the start of the rise; a breakpoint
+        # at the window's first point is not bracketed (a slow rise, at a hop-and-pop's low
+        # speed, starts earlier): the window grows by HINGE_WINDOW, up to the spike window
+        fit = _hinge_search(tr, fr, start, max(end, start + MIN_PLATEAU), end)
+        if fit is None:
             break
-        grid, n_fit = g_try, tt.size
-        chi, lvl, curv = _hinge_chi2(tt, ff, grid)
-        i_b = int(np.argmin(chi))
+        grid, n_fit, chi, lvl, curv, i_b = fit
         t_sd, level, c_rise = float(grid[i_b]), float(lvl[i_b]), float(curv[i_b])
     if chi is None or not math.isfinite(level):
         notes.append("no plateau: too few IMU samples between the spike and the main peak")
@@ -573,24 +568,73 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
     s_tot = float(np.median(sig_i))
     s_sig = 1.2533 * _mad(sig_i) / math.sqrt(n_eff)
     s_sig = math.hypot(s_sig, s_tot * 2.0 * 0.3 / float(np.median(vp)))
-    end = tr[pl] >= t_sd - SD_END_WINDOW
-    if np.count_nonzero(end) < 3:
-        end = np.arange(n_pl) >= n_pl - 3
-    s_end = float(np.median(sig_i[end]))
-    n_end = max(np.count_nonzero(end) / 2.0, 1.0)
-    s_end_sig = math.hypot(
-        1.2533 * _mad(sig_i[end]) / math.sqrt(n_end),
-        s_end * 2.0 * 0.3 / float(np.median(vp[end])),
-    )
-    # where early pressurization's linear ramp starts at line stretch: the ramp ending at s_end
-    # whose mean is the plateau's median drag area (the speed it takes off over the stage is
-    # then the plateau's), not below the jumper's own
-    s_ls = max(2.0 * s_tot - s_end, cda)
+    # early pressurization's linear drag-area ramp, line stretch to slider descent, fitted to
+    # |f| over the plateau (1/2 rho Sigma(t) v^2 / W with the GNSS speed): on real plateaus |f|
+    # is held while the speed falls, so the drag area grows convexly (as 1/v^2); the ramp's
+    # load then tracks the plateau's from its start (a ramp built from medians, ending at the
+    # last 0.5 s and averaging the plateau's median, started 1.4x above the plateau's load
+    # at line stretch and put the model's largest load there on low-K jumps)
+    q = 0.5 * rho * vp**2 / weight
+    ramp = _ramp_fit(tr[pl], fr[pl], q, t_ls, t_sd, n_eff)
+    if ramp is not None:
+        s_ls, s_end, s_end_sig = ramp
+        s_end_sig = math.hypot(s_end_sig, s_end * 2.0 * 0.3 / float(np.median(vp)))
+    else:  # too few samples for a slope: a constant drag area, the plateau's median
+        s_ls, s_end, s_end_sig = s_tot, s_tot, s_sig
+    s_ls = max(s_ls, cda)
     return dict(
         start=start, t_sd=t_sd, t_sd_sigma=t_sd_sig, level=med, level_sigma=lev_sig,
         scatter=scatter, sigma_total=s_tot, sigma_total_sigma=s_sig, sigma_sd_total=s_end,
         sigma_sd_total_sigma=s_end_sig, sigma_ls_total=s_ls,
     )  # fmt: skip
+
+
+def _ramp_fit(t, f, q, t_ls, t_sd, n_eff) -> tuple[float, float, float] | None:
+    """The linear drag-area ramp ``Sigma(t)`` from ``t_ls`` to ``t_sd`` [s] whose load
+    ``q Sigma(t)`` best matches the |f| samples ``f`` [g] (``q = rho v^2 / 2 W`` [g/m^2]),
+    robustly (Huber weights, 1.345 x the residuals' MAD scale): (Sigma at t_ls, Sigma at t_sd,
+    the latter's uncertainty [m^2], the residual variance inflated by ``n / n_eff``), or None
+    when the samples do not span the plateau or the ramp leaves (0, inf)."""
+    if t.size < 6 or t_sd - t_ls <= 0 or np.ptp(t) < 0.3:
+        return None
+    x = (t - t_ls) / (t_sd - t_ls)
+    a = np.column_stack([q * (1.0 - x), q * x])
+    w = np.ones_like(f)
+    for _ in range(5):
+        coef = np.linalg.lstsq(a * w[:, None], f * w, rcond=None)[0]
+        r = f - a @ coef
+        scale = 1.4826 * float(np.median(np.abs(r))) + 1e-12
+        u = np.abs(r) / (1.345 * scale)
+        w = np.sqrt(np.where(u <= 1.0, 1.0, 1.0 / np.maximum(u, 1e-12)))
+    s_ls, s_sd = (float(c) for c in coef)
+    if not (math.isfinite(s_ls) and math.isfinite(s_sd)) or s_sd <= 0.0:
+        return None
+    aw = a * w[:, None]
+    var = float(np.sum((w * r) ** 2)) / max(t.size - 2, 1) * (t.size / n_eff)
+    cov = var * np.linalg.inv(aw.T @ aw)
+    return s_ls, s_sd, math.sqrt(max(float(cov[1, 1]), 0.0))
+
+
+def _hinge_search(tr, fr, start, last, end):
+    """The plateau-then-rise breakpoint fit (:func:`_hinge_chi2`) over the samples from
+    HINGE_WINDOW s before the rise's top ``end`` to ``last`` [s], the window widened by
+    HINGE_WINDOW while the best breakpoint is its first (up to ``start``, 4 widenings):
+    (grid, samples used, chi^2, level, curvature, best index), or None (too few samples)."""
+    width, out = HINGE_WINDOW, None
+    for _ in range(4):
+        use = (tr <= last) & (tr >= end - width)
+        tt, ff = tr[use], fr[use]
+        lo = max(start, end - width)
+        grid = np.arange(lo, tt[-1] - 0.05, 0.01) if tt.size else tt
+        if tt.size < 6 or grid.size < 3:
+            return out
+        chi, lvl, curv = _hinge_chi2(tt, ff, grid)
+        i_b = int(np.argmin(chi))
+        out = (grid, tt.size, chi, lvl, curv, i_b)
+        if i_b > 0 or lo <= start:
+            return out
+        width += HINGE_WINDOW
+    return out
 
 
 def _hinge_chi2(t: np.ndarray, f: np.ndarray, tb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
