@@ -207,3 +207,42 @@ def test_prediction_calibrated_when_pooled_over_independent_populations(tmp_path
     assert 0.40 <= sum(in50) / total <= 0.60
     assert 0.84 <= sum(in90) / total <= 0.96
     assert sum(crps_m) < sum(crps_c)
+
+
+def test_reference_skill_on_the_opening_g_basis():
+    # three predicted jumps on the reference's basis (one on another basis is left out): the
+    # model's errors, the mean of the others and 1 + (g_ref - 1)(v_ff / v_ff_ref)^2, by hand
+    from chute.flysight.population import _opening_g_skill
+
+    b = "imu_raw_main_peak"
+    ref = {"file": "r", "opening_g": 3.0, "model_opening_g": 3.3, "opening_g_basis": b}
+    ref["v_ff_m_s"] = 40.0
+    preds = [
+        {"file": "a", "opening_g": 2.0, "model_opening_g": 2.5, "v_ff_m_s": 40.0},
+        {"file": "b", "opening_g": 4.0, "model_opening_g": 3.5, "v_ff_m_s": 20.0},
+        {"file": "c", "opening_g": 3.0, "model_opening_g": 3.1, "v_ff_m_s": 40.0},
+        {"file": "d", "opening_g": 9.0, "model_opening_g": 1.0, "v_ff_m_s": 40.0},
+    ]
+    for p in preds[:3]:
+        p["opening_g_basis"] = b
+    preds[3]["opening_g_basis"] = "gnss_specific_force"
+    pop = [ref] + preds
+    out = _opening_g_skill(ref, preds, pop)
+    assert out["n"] == 3 and out["opening_g_basis"] == b
+    assert out["model"]["median_abs_error_g"] == pytest.approx(0.5)
+    assert out["model"]["mean_error_g"] == pytest.approx((0.5 - 0.5 + 0.1) / 3)
+    # others on the basis: a -> mean(3, 4, 3), b -> mean(3, 2, 3), c -> mean(3, 2, 4)
+    loo = np.array([10 / 3, 8 / 3, 3.0]) - np.array([2.0, 4.0, 3.0])
+    assert out["baseline_mean_of_others"]["median_abs_error_g"] == pytest.approx(
+        np.median(np.abs(loo))
+    )
+    scaled = np.array([3.0, 1.0 + 2.0 * 0.25, 3.0]) - np.array([2.0, 4.0, 3.0])
+    assert out["baseline_v_ff_squared"]["mean_abs_error_g"] == pytest.approx(
+        np.mean(np.abs(scaled))
+    )
+    assert out["reference_model_over_measured"] == pytest.approx(1.1)
+    # the model's 0.5 g against the mean of the others' 4/3 g and the v_ff^2 scaling's 1.0 g
+    assert out["beats_both_baselines"] is True
+    worse = [{**p, "model_opening_g": p["opening_g"] + 1.5} for p in preds]
+    assert _opening_g_skill(ref, worse, [ref] + worse)["beats_both_baselines"] is False
+    assert _opening_g_skill({**ref, "opening_g_basis": None}, preds, pop)["n"] == 0

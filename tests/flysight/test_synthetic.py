@@ -242,6 +242,8 @@ def test_prediction_skill_on_one_synthetic_canopy(tmp_path, capsys):
         assert main(argv) == 0
         sk = json.loads(capsys.readouterr().out)["skill"]
         assert sk["model"]["n"] == 15 and sk["n_imu_basis"] == 15
+        assert sk["opening_g"]["n"] == 15
+        assert sk["opening_g"]["opening_g_basis"] == "imu_raw_main_peak"
         errs.append(
             [
                 sk[k]["median_abs_error_g"]

@@ -261,6 +261,7 @@ def _print_text(out: dict) -> None:
             print(f"  note: {n}")
     if "skill" in out:
         sk = out["skill"]
+        print("  skill on the smoothed main peak (|f| - 1 g, mean over +/- half-width):")
         for name in ("model", "baseline_mean_of_others", "baseline_v_ff_squared"):
             e = sk[name]
             if e.get("n"):
@@ -269,3 +270,13 @@ def _print_text(out: dict) -> None:
                     f"{e['mean_abs_error_g']:.2f} g, correlation {e['correlation']}"
                 )
         print(f"  model beats both baselines: {sk['beats_both_baselines']}")
+        og = sk.get("opening_g") or {}
+        if og.get("n"):
+            print(
+                f"  on the opening-g basis ({og['opening_g_basis']}, {og['n']} jumps): model "
+                f"{og['model']['median_abs_error_g']:.2f} g, mean of others "
+                f"{og['baseline_mean_of_others']['median_abs_error_g']:.2f} g, v_ff^2 "
+                f"{og['baseline_v_ff_squared']['median_abs_error_g']:.2f} g (median |error|); "
+                f"the model on the reference itself {og['reference_model_over_measured']:.2f}x "
+                "its measured opening g"
+            )

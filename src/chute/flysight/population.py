@@ -251,6 +251,40 @@ def skill(reference: dict, predictions: list[dict], population: list[dict]) -> d
         "the IMU sample times averaged alike, when the jump and the reference have an IMU; else "
         "the GNSS -d|V|/dt peak vs the model speed differentiated alike"
     )
+    res["opening_g"] = _opening_g_skill(reference, ok, pop)
+    return res
+
+
+def _opening_g_skill(reference: dict, ok: list[dict], pop: list[dict]) -> dict:
+    """Skill on the opening-g basis (docs/flysight.md, "Opening g"; with an IMU the raw main
+    peak, which keeps the narrow real peak's height, against the model at the IMU sample times
+    filtered as the sensor) beside the two baselines on the same basis, on the jumps sharing the
+    reference's basis; ``reference_model_over_measured`` says how well the model reproduces the
+    reference jump itself."""
+    basis = reference.get("opening_g_basis")
+    g_ref, m_ref = reference.get("opening_g"), reference.get("model_opening_g")
+    use = [p for p in ok if p.get("opening_g_basis") == basis and p.get("model_opening_g")]
+    if not (basis and g_ref and m_ref and use):
+        return {"n": 0, "note": "no prediction shares the reference's opening-g basis"}
+    meas = np.array([p["opening_g"] for p in use], float)
+    others = [
+        float(np.mean([j["opening_g"] for j in pop
+                       if j["file"] != p["file"] and j.get("opening_g_basis") == basis]))
+        for p in use
+    ]  # fmt: skip
+    v = np.array([p["v_ff_m_s"] / reference["v_ff_m_s"] for p in use], float)
+    res = {
+        "n": len(use),
+        "opening_g_basis": basis,
+        "model": _errors(np.array([p["model_opening_g"] for p in use], float), meas),
+        "baseline_mean_of_others": _errors(np.array(others, float), meas),
+        "baseline_v_ff_squared": _errors(1.0 + (g_ref - 1.0) * v**2, meas),
+        "reference_model_over_measured": float(m_ref / g_ref),
+    }
+    base = ("baseline_mean_of_others", "baseline_v_ff_squared")
+    res["beats_both_baselines"] = bool(
+        res["model"]["median_abs_error_g"] < min(res[b]["median_abs_error_g"] for b in base)
+    )
     return res
 
 
@@ -636,5 +670,8 @@ def _prediction_dict(d: dict) -> dict:
         "a_max_g_model_gnss": d["a_max_g_model_gnss"],
         "basis": d["basis"],
         "imu_peak_g": d["imu_peak_g"],
+        "opening_g": d.get("opening_g"),
+        "model_opening_g": d.get("model_opening_g"),
+        "opening_g_basis": d.get("opening_g_basis"),
         "notes": d["notes"],
     }
