@@ -14,7 +14,6 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from chute.core import ipm
 from chute.core.constants import G0
@@ -261,6 +260,10 @@ def _run_stage(
 
 
 def _solve(fun, t_bound, y0, args, rtol, scale, ev_end, ev_peak):
+    # imported here: the compiled paths (FlySight fits, sweeps) never need it, and it is
+    # a fifth of `chute flysight FILE`'s cold start
+    from scipy.integrate import solve_ivp
+
     with np.errstate(all="ignore"):
         return solve_ivp(
             fun,
