@@ -594,7 +594,8 @@ def _ramp_fit(t, f, q, t_ls, t_sd, n_eff) -> tuple[float, float, float] | None:
     ``q Sigma(t)`` best matches the |f| samples ``f`` [g] (``q = rho v^2 / 2 W`` [g/m^2]),
     robustly (Huber weights, 1.345 x the residuals' MAD scale): (Sigma at t_ls, Sigma at t_sd,
     the latter's uncertainty [m^2], the residual variance inflated by ``n / n_eff``), or None
-    when the samples do not span the plateau or the ramp leaves (0, inf)."""
+    when the samples do not span the plateau or the ramp's end is not positive (a start below
+    the jumper's own drag area is raised to it by the caller)."""
     if t.size < 6 or t_sd - t_ls <= 0 or np.ptp(t) < 0.3:
         return None
     x = (t - t_ls) / (t_sd - t_ls)
