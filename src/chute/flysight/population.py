@@ -217,19 +217,20 @@ def skill(reference: dict, predictions: list[dict], population: list[dict]) -> d
     """
     ok = [p for p in predictions if "error" not in p]
     pop = [j for j in population if "error" not in j]
+    # each jump's measured peak as the others see it: on the IMU basis where both have an IMU
+    on = {
+        b: {j["file"]: _basis_values(j, "imu" if b == "imu" and j["basis"] == "imu" else "gnss")[0]
+            for j in pop}
+        for b in ("imu", "gnss")
+    }  # fmt: skip
     meas, model, loo, scaled, bases = [], [], [], [], []
     for p in ok:
         basis = "imu" if p["basis"] == "imu" and reference["basis"] == "imu" else "gnss"
         m, mod = _basis_values(p, basis)
-        others = [
-            _basis_values(j, "imu" if basis == "imu" and j["basis"] == "imu" else "gnss")[0]
-            for j in pop
-            if j["file"] != p["file"]
-        ]
         ref_m = _basis_values(reference, basis)[0]
         meas.append(m)
         model.append(mod)
-        loo.append(float(np.mean(others)) if others else math.nan)
+        loo.append(_mean_of_others(on[basis], p["file"]))
         scaled.append(ref_m * (p["v_ff_m_s"] / reference["v_ff_m_s"]) ** 2)
         bases.append(basis)
     meas_a = np.array(meas, float)
@@ -255,6 +256,14 @@ def skill(reference: dict, predictions: list[dict], population: list[dict]) -> d
     return res
 
 
+def _mean_of_others(values: dict[str, float], file: str) -> float:
+    """Mean of ``values`` (by file) without ``file``'s own (nan when no other is left)."""
+    n, total = len(values), sum(values.values())
+    if file in values:
+        n, total = n - 1, total - values[file]
+    return total / n if n > 0 else math.nan
+
+
 def _opening_g_skill(reference: dict, ok: list[dict], pop: list[dict]) -> dict:
     """Skill on the opening-g basis (docs/flysight.md, "Opening g"; with an IMU the raw main
     peak, which keeps the narrow real peak's height, against the model at the IMU sample times
@@ -267,11 +276,8 @@ def _opening_g_skill(reference: dict, ok: list[dict], pop: list[dict]) -> dict:
     if not (basis and g_ref and m_ref and use):
         return {"n": 0, "note": "no prediction shares the reference's opening-g basis"}
     meas = np.array([p["opening_g"] for p in use], float)
-    others = [
-        float(np.mean([j["opening_g"] for j in pop
-                       if j["file"] != p["file"] and j.get("opening_g_basis") == basis]))
-        for p in use
-    ]  # fmt: skip
+    on_basis = {j["file"]: j["opening_g"] for j in pop if j.get("opening_g_basis") == basis}
+    others = [_mean_of_others(on_basis, p["file"]) for p in use]
     v = np.array([p["v_ff_m_s"] / reference["v_ff_m_s"] for p in use], float)
     res = {
         "n": len(use),
