@@ -7,19 +7,27 @@
 
 Conventions, the same for every function here:
 
-- **Keyword inputs only.** Dimensional inputs are strings with units (``"205 lbf"``) or pint
-  Quantities; a bare number for a dimensional input is refused. Dimensionless inputs (K, C_D,
-  counts, seeds) are plain numbers. A few inputs are SI floats under an ``_si`` name where that
-  is the documented convention.
-- **Defaults live here**, in each function's signature (``None``: taken from the canopy catalog
-  or the paper's reference deployment, see :mod:`chute.catalog`); ``chute COMMAND --help`` reads
-  them from here.
-- **Errors** are :class:`chute.errors.InputError` with ``field`` the keyword's name (an unknown
-  keyword included: ``simulate(foo=1)`` names ``foo``), and :class:`chute.errors.ModelError` when
-  the model cannot reach its end state.
-- **Results** are objects with ``to_dict()`` (exactly the JSON that ``chute COMMAND --json``
-  prints, SI units in the key names), ``to_frame()`` where the result is tabular (pandas) and
-  ``plot(ax=...)`` where the command draws a figure.
+- **Keyword inputs only**, each written in the function's signature with its type (an editor, a
+  type checker and :func:`inspect.signature` see them; chute ships ``py.typed``). Dimensional
+  inputs are :data:`~chute.units.QuantityLike`: strings with units (``"205 lbf"``) or pint
+  Quantities of any registry; a bare number for a dimensional input is refused. Dimensionless
+  inputs (K, C_D, counts, seeds) are plain numbers (numpy scalars included).
+- **One scenario.** The commands that model an opening take the fields of
+  :class:`chute.scenario.Scenario` as keywords (``canopy``, ``weight``, ... ``gravity``), and a
+  whole record as ``scenario=``; a keyword given beside the record wins over its field.
+  ``area`` is the canopy's planform area S in every command (the size laws resize the canopy).
+- **Defaults live here**, in each signature. ``None`` means "from the canopy catalog or the
+  paper's reference deployment" (:func:`chute.scenario.reference_defaults`); :func:`defaults`
+  gives each keyword's effective default and ``chute COMMAND --help`` reads them from here.
+- **Errors** are :class:`chute.errors.InputError` with ``field`` the keyword's name: a bad value,
+  an unknown keyword (``simulate(foo=1)`` names ``foo``), a missing required one, a positional
+  argument; and :class:`chute.errors.ModelError` when the model cannot reach its end state.
+- **Results** have ``to_dict()`` (a dict: the JSON of ``chute COMMAND --json``, SI units in the
+  key names), ``to_frame()`` (pandas) and, where the command draws a figure, ``plot(ax=None)``
+  and ``save(path)``.
+- **Renamed keywords** keep their old name for one release, with a ``DeprecationWarning``:
+  ``size_scaling(sigma=)`` is ``scale``, ``synth(out=)`` is ``output`` and ``synth(flysight=DIR)``
+  is ``output=DIR, format="flysight"``, ``fit(k=)`` is ``k_start``.
 
 The command line (the ``cli`` package) and the web page (``web``) are thin shells over these
 functions; nothing in the library imports either. Heavy modules are imported inside each
@@ -30,12 +38,40 @@ from __future__ import annotations
 
 import functools
 import inspect
-from collections.abc import Callable
-from typing import Any, TypeVar
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Literal, ParamSpec, TypeVar
 
 from chute.errors import InputError
 
-F = TypeVar("F", bound=Callable[..., Any])
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from chute.catalog import Catalog
+    from chute.core.universal import UniversalTable
+    from chute.flysight.population import PopulationReport
+    from chute.flysight.report import FlysightReport
+    from chute.flysight.synth.write import FlysightSynthResult
+    from chute.io.files import FileSource
+    from chute.opening_scenario import OpeningSimulation
+    from chute.riser.fit_results import RiserFit, SequenceFitResult
+    from chute.riser.synth import SynthResult
+    from chute.scenario import EarlyPressurization, Scenario
+    from chute.simulation import Simulation
+    from chute.studies.compare import Comparison
+    from chute.studies.design_map import DesignMap, ScalingView
+    from chute.studies.dispersion.design import DesignResult
+    from chute.studies.dispersion.run import DispersionResult
+    from chute.studies.scaling.fit import ScalingResult
+    from chute.studies.scaling.k import KScalingStudy
+    from chute.studies.scaling.size import SizeScalingResult
+    from chute.studies.sweep import SweepResult
+    from chute.units import NumberLike, QuantityLike
+
+    PathLike = str | Path
+
+P = ParamSpec("P")
+R = TypeVar("R")
 
 #: command name (as typed after ``chute``) -> function of this module
 COMMANDS: dict[str, str] = {}
@@ -44,89 +80,95 @@ COMMANDS: dict[str, str] = {}
 def command(
     name: str | None = None,
     *,
-    shared: dict[str | None, tuple[str, ...]] | None = None,
+    aliases: Mapping[str, tuple[str, Mapping[str, Any]]] | None = None,
+    refused: Mapping[str, str] | None = None,
     config: bool = False,
-) -> Callable[[F], F]:
+) -> Callable[[Callable[P, R]], Callable[P, R]]:
     """Register a function of this module as the library twin of ``chute NAME``.
 
-    The wrapper refuses positional arguments and unknown keywords with an :class:`InputError`
-    naming the keyword (not Python's ``TypeError``), so that a typo in a notebook reads like a
-    typo on the command line.
+    The function's own signature is its published one (``functools.wraps``: an editor, a type
+    checker and :func:`inspect.signature` all see the source's). The wrapper turns Python's
+    ``TypeError`` for a positional argument, an unknown or a missing keyword into an
+    :class:`InputError` naming the keyword, so that a typo in a notebook reads like a typo on the
+    command line.
 
-    ``shared`` declares the keyword groups that several commands take (the scenario's
-    :data:`SCENARIO_KEYWORDS`, the whole-opening model's :data:`SEQUENCE_KEYWORDS`): own keyword
-    -> the group that follows it in the signature (``None``: the group comes first). The function
-    takes them as ``**scenario`` (only those given, not None); its published signature
-    (``help()``, :func:`inspect.signature`, :func:`defaults`) names each, default None.
-    ``config`` lets a TOML file (the keyword ``config``) give the keywords a call leaves out
-    (:func:`chute.studies.dispersion.inputs.config_keywords`); the keywords given win.
+    Parameters
+    ----------
+    name : str, optional  The command's name (default: the function's, ``_`` as ``-``).
+    aliases : mapping, optional  Deprecated keyword -> (its new keyword, keywords it implies):
+        the old name still works for one release, with a DeprecationWarning.
+    refused : mapping, optional  Keyword -> why this command does not take it (a scenario field
+        that the command computes, e.g. ``size_scaling``'s v0 from Eq. 8).
+    config : bool  A TOML file (the keyword ``config``) gives the keywords a call leaves out
+        (:func:`chute.studies.dispersion.inputs.config_keywords`); the keywords given win.
     """
 
-    def wrap(func: F) -> F:
-        sig = _signature(func, shared or {})
-        allowed = [p for p in sig.parameters if not p.startswith("_")]
-        grouped = {n for group in (shared or {}).values() for n in group}
+    def wrap(func: Callable[P, R]) -> Callable[P, R]:
+        sig = inspect.signature(func)
+        params = sig.parameters
+        required = [n for n, p in params.items() if p.default is inspect.Parameter.empty]
 
         @functools.wraps(func)
-        def checked(*args: Any, **kwargs: Any) -> Any:
+        def checked(*args: P.args, **kwargs: P.kwargs) -> R:
             if args:
                 raise InputError(
-                    allowed[0] if allowed else func.__name__,
+                    next(iter(params), func.__name__),
                     f"chute.api.{func.__name__} takes keyword inputs only, e.g. "
-                    f"{func.__name__}({', '.join(f'{a}=...' for a in allowed[:2])})",
+                    f"{func.__name__}({', '.join(f'{a}=...' for a in list(params)[:2])})",
                 )
-            for key in kwargs:
-                if key not in sig.parameters:
+            given: dict[str, Any] = dict(kwargs)
+            for old, (new, implied) in (aliases or {}).items():
+                if old in given:
+                    _deprecated(func.__name__, old, new, implied)
+                    if new in given and given[new] is not None:
+                        raise InputError(old, f"give {new} (the new name of {old}), not both")
+                    given[new] = given.pop(old)
+                    given.update(implied)
+            for key in given:
+                if key in (refused or {}):
+                    raise InputError(key, (refused or {})[key])
+                if key not in params:
                     raise InputError(
                         key,
-                        f"unknown input of chute.api.{func.__name__}; expected one of {allowed}",
+                        f"unknown input of chute.api.{func.__name__}; expected one of "
+                        f"{list(params)}",
                     )
             if config:
-                kwargs = _with_config(kwargs, sig.parameters)
-            return func(**{k: v for k, v in kwargs.items() if v is not None or k not in grouped})
+                given = _with_config(given, params)
+            missing = [n for n in required if n not in given]
+            if missing:
+                raise InputError(
+                    missing[0],
+                    f"is required: chute.api.{func.__name__} needs {', '.join(missing)}",
+                )
+            return func(**given)
 
-        # the published signature, on the function too (what tools that unwrap it show)
-        func.__signature__ = checked.__signature__ = sig  # type: ignore[attr-defined]
         COMMANDS[name or func.__name__.replace("_", "-")] = func.__name__
-        return checked  # type: ignore[return-value]
+        return checked
 
     return wrap
 
 
-def _signature(func: Callable[..., Any], shared: dict[str | None, tuple[str, ...]]):
-    """``func``'s signature with its ``**`` keywords replaced by the ``shared`` groups, each
-    after the keyword it is keyed by (see :func:`command`)."""
-    sig = inspect.signature(func)
-
-    def group(after: str | None) -> list[inspect.Parameter]:
-        kind = inspect.Parameter.KEYWORD_ONLY
-        return [
-            inspect.Parameter(n, kind, default=None, annotation=_ANNOTATIONS.get(n, "Any"))
-            for n in shared.get(after, ())
-        ]
-
-    params = group(None)
-    for p in sig.parameters.values():
-        if p.kind is not inspect.Parameter.VAR_KEYWORD:
-            params += [p, *group(p.name)]
-    return sig.replace(parameters=params)
+def _deprecated(func: str, old: str, new: str, implied: Mapping[str, Any]) -> None:
+    also = "".join(f", {k}={v!r}" for k, v in implied.items())
+    warnings.warn(
+        f"chute.api.{func}({old}=...) is deprecated and will be removed in the next release: "
+        f"use {new}=...{also}",
+        DeprecationWarning,
+        stacklevel=3,
+    )
 
 
-#: annotations of the shared keywords that are not ``Any``
-_ANNOTATIONS = {"rigid_lines": "bool | None"}
-
-
-def _with_config(kwargs: dict[str, Any], names) -> dict[str, Any]:
+def _with_config(kwargs: dict[str, Any], names: Mapping[str, Any]) -> dict[str, Any]:
     """The keywords of a call with those that the TOML file ``config`` gives (and the call
-    leaves out, or gives as None) added (see :func:`chute.studies.dispersion.inputs.load_config`)."""
+    leaves out, or gives as None) added (see :func:`chute.studies.dispersion.inputs.load_config`);
+    the file is read through the call's ``files`` source (default the file system)."""
     path = kwargs.get("config")
     if path is None:
         return kwargs
-    if kwargs.get("_allow_files") is False:
-        raise InputError("config", "this server reads no files named in a request")
     from chute.studies.dispersion.inputs import config_keywords
 
-    from_file = config_keywords(path, SCENARIO_KEYWORDS)
+    from_file = config_keywords(path, SCENARIO_KEYWORDS, files=kwargs.get("files"))
     return {
         **{k: v for k, v in from_file.items() if k in names},
         **{k: v for k, v in kwargs.items() if v is not None},
@@ -134,16 +176,42 @@ def _with_config(kwargs: dict[str, Any], names) -> dict[str, Any]:
 
 
 def defaults(func: Callable[..., Any]) -> dict[str, Any]:
-    """The default of every keyword of a ``chute.api`` function (what ``--help`` shows)."""
-    sig = inspect.signature(func)
-    return {n: p.default for n, p in sig.parameters.items() if p.default is not inspect._empty}
+    """The default of every keyword of a ``chute.api`` function, as ``--help`` shows it.
+
+    A scenario keyword whose signature default is None (filled from the catalog) has here the
+    value used when it is not given with the default canopy, the paper's Sabre 150 reference
+    deployment (:func:`chute.scenario.reference_defaults`: ``weight`` "205 lbf", ``k`` 0.0786,
+    ...); the others their signature default.
+    """
+    from chute.scenario import reference_defaults
+
+    ref = reference_defaults()
+    out = {}
+    for n, p in inspect.signature(func).parameters.items():
+        if p.default is inspect.Parameter.empty:
+            continue
+        out[n] = ref[n] if p.default is None and n in ref else p.default
+    return out
 
 
-# --------------------------------------------------------------------------------------------
-# simulate, v0, canopies
-# --------------------------------------------------------------------------------------------
+def _scenario(values: Mapping[str, Any], without: tuple[str, ...] = ()) -> dict[str, Any]:
+    """The scenario of an api call: its ``scenario`` record (if any) with the scenario keywords
+    given beside it put in; the fields given, less ``without`` (refused with a message naming
+    the command when the record holds one)."""
+    from chute.scenario import Scenario
 
-#: keywords of the IPM scenario (:func:`chute.scenario.resolve_inputs`), shared by the commands
+    record = values.get("scenario")
+    if record is not None and not isinstance(record, Scenario):
+        raise InputError("scenario", f"expected a chute.scenario.Scenario, got {record!r:.60}")
+    merged = (record or Scenario()).with_values(dict(values))
+    if record is not None:
+        for name in without:
+            if getattr(record, name) is not None:
+                raise InputError(name, "is not an input of this command (see its docstring)")
+    return merged.given(without=without)
+
+
+#: keywords of the IPM scenario: the fields of :class:`chute.scenario.Scenario`, in order
 SCENARIO_KEYWORDS: tuple[str, ...] = (
     "canopy",
     "weight",
@@ -165,7 +233,7 @@ SCENARIO_KEYWORDS: tuple[str, ...] = (
     "gravity",
 )
 
-#: keywords of the whole-opening model (``model="sequence"``), with their defaults
+#: keywords of the whole-opening model (``model="sequence"``)
 SEQUENCE_KEYWORDS: tuple[str, ...] = (
     "canopy_mass",
     "line_frequency",
@@ -184,16 +252,13 @@ SEQUENCE_KEYWORDS: tuple[str, ...] = (
     "rigid_lines",
 )
 
-
-#: scenario keywords of ``size_scaling`` (v0 comes from Eq. 8)
-SIZE_SCALING_KEYWORDS: tuple[str, ...] = tuple(n for n in SCENARIO_KEYWORDS if n != "v0")
-
 #: scenario keywords of ``synth`` (the scenario but v0 and dsigma0)
 RISER_SCENARIO_KEYWORDS: tuple[str, ...] = tuple(
     n for n in SCENARIO_KEYWORDS if n not in ("v0", "dsigma0")
 )
 
-#: scenario keywords of ``fit`` (those of ``synth`` but t_ep, which is measured)
+#: scenario keywords of ``fit`` (those of ``synth`` but t_ep, which is measured; its ``k`` is
+#: the keyword ``k_start``, the start value of the fitted K)
 FIT_SCENARIO_KEYWORDS: tuple[str, ...] = tuple(n for n in RISER_SCENARIO_KEYWORDS if n != "t_ep")
 
 #: keywords of the whole-opening model that ``fit`` takes with ``model="sequence"``
@@ -202,68 +267,107 @@ FIT_SEQUENCE_KEYWORDS: tuple[str, ...] = tuple(
 )
 
 
-def _given(values: dict[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
+def _given(values: Mapping[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
     """The keywords among ``names`` that were given (not None)."""
     return {n: values[n] for n in names if values.get(n) is not None}
 
 
-@command(shared={"model": SCENARIO_KEYWORDS + SEQUENCE_KEYWORDS})
+# --------------------------------------------------------------------------------------------
+# simulate, v0, canopies
+# --------------------------------------------------------------------------------------------
+
+
+@command()
 def simulate(
     *,
-    model: str = "ipm",
-    **given: Any,
-):
+    model: Literal["ipm", "sequence"] = "ipm",
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v0: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    t_ep: QuantityLike | None = None,
+    k: NumberLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    dsigma0: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
+    canopy_mass: QuantityLike | None = None,
+    line_frequency: QuantityLike | None = None,
+    line_ea: QuantityLike | None = None,
+    line_damping: NumberLike | None = None,
+    path_angle: QuantityLike | None = None,
+    glide_ratio: NumberLike | None = None,
+    snatch_speed: QuantityLike | None = None,
+    line_length: QuantityLike | None = None,
+    apparent_mass_coeff: NumberLike | None = None,
+    payload_drag_area: QuantityLike | None = None,
+    glide_sink: QuantityLike | None = None,
+    glide_tau: QuantityLike | None = None,
+    glide_duration: QuantityLike | None = None,
+    fill_time: QuantityLike | None = None,
+    rigid_lines: bool | None = None,
+) -> Simulation | OpeningSimulation:
     """Solve one opening: ``chute simulate``.
 
     Parameters
     ----------
-    model : str
+    model : {"ipm", "sequence"}
         ``"ipm"`` (default): the paper's slider-descent stage (Eqs. 1 and 6) from v0, with v0 by
         Eq. 8 from ``v_ff`` and ``t_ep``. ``"sequence"``: the whole opening (line stretch,
         snatch, early pressurization, slider descent, glide) as two bodies on elastic lines.
-    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0,
-    sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
-        The scenario (:func:`chute.scenario.resolve_inputs`): quantities with units, K and C_D
-        dimensionless; a value not given comes from the canopy (default the Sabre 150 reference
-        deployment of the paper's size-scaling study).
-    canopy_mass, line_frequency, line_ea, line_damping, path_angle, glide_ratio, snatch_speed,
-    line_length, apparent_mass_coeff, payload_drag_area, glide_sink, glide_tau, glide_duration,
-    fill_time, rigid_lines
+    scenario : chute.scenario.Scenario, optional
+        A whole scenario record; the keywords below, where given, win over its fields.
+    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0, sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
+        The scenario (:class:`chute.scenario.Scenario`: quantities with units, K and C_D
+        dimensionless); a value not given comes from the canopy (default the Sabre 150
+        reference deployment of the paper's size-scaling study: 205 lbf, 0.00211 slug/ft^3,
+        v_ff 176 ft/s, t_ep 1.18 s, Sigma0 20 ft^2, Sigma_f 375 ft^2, K 0.0786).
+    canopy_mass, line_frequency, line_ea, line_damping, path_angle, glide_ratio, snatch_speed, line_length, apparent_mass_coeff, payload_drag_area, glide_sink, glide_tau, glide_duration, fill_time, rigid_lines
         ``model="sequence"`` only (:func:`chute.opening_scenario.resolve_opening`, defaults in
         docs/sequence.md); refused with ``model="ipm"``.
 
     Returns
     -------
     chute.simulation.Simulation (``model="ipm"``) or chute.opening_scenario.OpeningSimulation
-    (``model="sequence"``); both have ``to_dict()``, ``to_frame()`` and ``plot(ax=...)``.
+    (``model="sequence"``).
     """
-    scenario = _given(given, SCENARIO_KEYWORDS)
-    sequence = _given(given, SEQUENCE_KEYWORDS)
+    values = locals()
+    given = _scenario(values)
+    sequence = _given(values, SEQUENCE_KEYWORDS)
     if model not in ("ipm", "sequence"):
         raise InputError("model", f"must be 'ipm' or 'sequence', got {model!r}")
     if model == "sequence":
         from chute.opening_scenario import simulate_opening
 
-        return simulate_opening(**scenario, **sequence)
+        return simulate_opening(**given, **sequence)
     if sequence:
         raise InputError(next(iter(sequence)), "applies to model 'sequence' only")
     from chute.simulation import simulate as simulate_ipm
 
-    return simulate_ipm(**scenario)
+    return simulate_ipm(**given)
 
 
 @command()
 def v0(
     *,
-    v_ff: Any,
-    t_ep: Any,
-    sigma0: Any,
-    weight: Any,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-):
+    v_ff: QuantityLike,
+    t_ep: QuantityLike,
+    sigma0: QuantityLike,
+    weight: QuantityLike,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+) -> EarlyPressurization:
     """The speed at the start of slider descent by Eq. 8: ``chute v0``.
 
     Parameters
@@ -288,15 +392,15 @@ def v0(
 
 
 @command()
-def canopies():
+def canopies() -> Catalog:
     """The canopy catalog (the paper's Table 1 with chute's assumptions): ``chute canopies``.
 
     Returns
     -------
     chute.catalog.Catalog  The canopies, each value with its provenance, and beside each the
     a_max of its reference deployment and what the size laws predict from the Sabre 150 (with
-    the reason for a difference: :func:`chute.catalog.size_law_check`); ``to_dict()`` is the
-    list ``chute canopies --json`` prints, ``to_frame()`` one row a canopy.
+    the reason for a difference: :func:`chute.catalog.size_law_check`); ``to_frame()`` one row
+    a canopy.
     """
     from chute.catalog import catalog
 
@@ -308,29 +412,47 @@ def canopies():
 # --------------------------------------------------------------------------------------------
 
 
-@command(shared={None: SCENARIO_KEYWORDS})
+@command()
 def compare(
     *,
-    n_fill: Any = None,
-    j: Any = None,
-    c_x: Any = None,
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v0: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    t_ep: QuantityLike | None = None,
+    k: NumberLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    dsigma0: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
+    n_fill: NumberLike | None = None,
+    j: NumberLike | None = None,
+    c_x: NumberLike | None = None,
     canopy_type: str = "ram-air",
-    fill_fraction: Any = 1.0,
-    onset_filter: Any = "3 Hz",
-    limit_opening_time: Any = None,
-    limit_altitude_loss: Any = None,
-    riser: Any = None,
-    flysight: Any = None,
-    sensor: Any = None,
-    payload_mass: Any = None,
-    **scenario: Any,
-):
+    fill_fraction: NumberLike = 1.0,
+    onset_filter: QuantityLike = "3 Hz",
+    limit_opening_time: QuantityLike | None = None,
+    limit_altitude_loss: QuantityLike | None = None,
+    riser: PathLike | None = None,
+    flysight: PathLike | None = None,
+    sensor: PathLike | None = None,
+    payload_mass: QuantityLike | None = None,
+) -> Comparison:
     """The IPM beside Pflanz, Knacke and the power-law inflation: ``chute compare``.
 
     Parameters
     ----------
-    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0,
-    sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
+    scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win).
+    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0, sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
         The scenario, as in :func:`simulate`; ``area`` is also the canopy area S_0 of the
         classical nominal diameter D_0 = sqrt(4 S_0/pi) (default: the catalog canopy's area).
     n_fill : number, optional
@@ -360,12 +482,29 @@ def compare(
     -------
     chute.studies.compare.Comparison
         The four methods, the IPM's equivalent classical constants and the human-factors
-        metrics; ``to_dict()``, ``to_frame()`` (one row a method) and ``plot(ax=...)``.
+        metrics; ``to_dict()``, ``to_frame()`` (one row a method) and ``plot(ax=None)``.
     """
-    options = dict(locals())
+    values = locals()
+    options = {n: values[n] for n in _COMPARE_OPTIONS}
     from chute.studies.compare import comparison
 
-    return comparison(scenario=options.pop("scenario"), **options)
+    return comparison(scenario=_scenario(values), **options)
+
+
+_COMPARE_OPTIONS = (
+    "n_fill",
+    "j",
+    "c_x",
+    "canopy_type",
+    "fill_fraction",
+    "onset_filter",
+    "limit_opening_time",
+    "limit_altitude_loss",
+    "riser",
+    "flysight",
+    "sensor",
+    "payload_mass",
+)
 
 
 # --------------------------------------------------------------------------------------------
@@ -373,31 +512,48 @@ def compare(
 # --------------------------------------------------------------------------------------------
 
 
-@command(shared={None: SCENARIO_KEYWORDS}, config=True)
+@command(config=True)
 def dispersion(
     *,
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v0: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    t_ep: QuantityLike | None = None,
+    k: NumberLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    dsigma0: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
     n: int = 10_000,
     seed: int = 0,
-    limit: Any = (),
-    rank_correlation: Any = None,
-    config: str | None = None,
+    limit: QuantityLike | Sequence[QuantityLike] = (),
+    rank_correlation: Sequence[str] | Mapping[str, float] | None = None,
+    config: PathLike | None = None,
     chunk_size: int = 1 << 20,
     sensitivity_n: int = 1 << 14,
     human_n: int = 500,
     altitude_loss: bool = True,
-    scheduler: Any = None,
-    scheduler_timeout: Any = "30 s",
-    progress: Any = None,
-    _allow_files: bool = True,
-    _uploads: Any = None,
-    **scenario: Any,
-):
+    scheduler: str | None = None,
+    scheduler_timeout: QuantityLike = "30 s",
+    progress: bool | Callable[[int], None] | None = None,
+    files: FileSource | None = None,
+) -> DispersionResult:
     """Monte Carlo of a scenario whose inputs may hold distributions: ``chute dispersion``.
 
     Parameters
     ----------
-    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0,
-    sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
+    scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win).
+    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0, sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
         The scenario, as for :func:`simulate`; any of the dispersable inputs
         (:data:`chute.studies.dispersion.spec.INPUTS`) may instead hold a distribution string:
         ``"normal(205 lbf, 15 lbf)"``, ``"uniform(lo, hi)"``, ``"lognormal(median, log_sd)"``,
@@ -405,10 +561,11 @@ def dispersion(
         ``"flysight(JUMPS.json)"``; truncate with ``lo=Q, hi=Q``.
     n : int  Samples [-].
     seed : int  Seed; the same seed gives the same samples whatever the chunking [-].
-    limit : sequence of quantity  Exceedance limits on a_max [e.g. ["5 g", "6 g"]; "g" is g0].
+    limit : quantity or sequence of quantity  Exceedance limits on a_max [e.g. ["5 g", "6 g"];
+        "g" is standard gravity g0 here, never gram: :func:`chute.units.parse_g`].
     rank_correlation : sequence of str or dict, optional  Spearman rank correlations of two
         dispersed inputs, ``["weight,v_ff=0.5"]`` or ``{"weight,v_ff": 0.5}``.
-    config : str, optional  A TOML file giving the scenario, n, seed, limits, chunk_size,
+    config : path, optional  A TOML file giving the scenario, n, seed, limits, chunk_size,
         sensitivity_n, human_n and rank_correlation; keywords given here win over it.
     chunk_size : int  Samples per chunk (per Dask task) [-].
     sensitivity_n : int  Base sample of the Sobol' indices, N (d + 2) more solves; 0 skips [-].
@@ -417,23 +574,23 @@ def dispersion(
     altitude_loss : bool  Compute the altitude loss (about 10 % of the solve's time).
     scheduler : str, optional  Dask scheduler address [e.g. "tcp://host:8786"].
     scheduler_timeout : quantity  Time to connect to the scheduler [e.g. "30 s"].
-    progress : bool or callable, optional  A progress bar on stderr (None: only when stderr is a
-        terminal), or a function called with the samples of each finished chunk.
-    _allow_files : bool  Internal (``chute serve``): False refuses the forms that read a file
-        (``empirical(FILE, ...)``, ``flysight(FILE)``, ``config``) unless FILE is in
-        ``_uploads``.
-    _uploads : mapping of str to bytes, optional  Internal: the files of a request, by name.
+    progress : bool or callable, optional  Progress as the work proceeds: True a bar on stderr,
+        False none, None a bar only when stderr is a terminal; a callable is called with the
+        number of samples of each finished chunk (and no bar is drawn).
+    files : chute.io.files.FileSource, optional  Where the files that inputs name are read
+        (``empirical(FILE, ...)``, ``flysight(FILE)``, ``config``): default the file system;
+        ``chute serve`` gives the request's uploads only (:class:`chute.io.files.Uploads`).
 
     Returns
     -------
     chute.studies.dispersion.run.DispersionResult  ``to_dict()`` (the JSON of ``chute
-    dispersion --json``), ``to_frame(table)`` (percentiles, exceedance, sensitivity) and
-    ``plot(ax=...)`` (histogram, exceedance, sensitivity).
+    dispersion --json``), ``to_frame(table)`` (percentiles, exceedance, sensitivity),
+    ``plot(ax=None)`` (histogram, exceedance, sensitivity) and ``save(path)``.
     """
     from chute.studies.dispersion.run import dispersion_study
 
     return dispersion_study(
-        scenario,
+        _scenario(locals()),
         n=n,
         seed=seed,
         limit=limit,
@@ -445,26 +602,44 @@ def dispersion(
         scheduler=scheduler,
         scheduler_timeout=scheduler_timeout,
         progress=progress,
-        allow_files=_allow_files,
-        uploads=_uploads,
+        files=files,
     )
 
 
-@command(shared={"slider_mass_ref": SCENARIO_KEYWORDS}, config=True)
+@command(config=True)
 def design(
     *,
     vary: str,
-    range: Any,  # noqa: A002 - the option's name (``--range``)
+    range: str | Sequence[QuantityLike],  # noqa: A002 - the option's name (``--range``)
     target: str,
-    slider_mass_ref: Any = None,
+    slider_mass_ref: QuantityLike | None = None,
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v0: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    t_ep: QuantityLike | None = None,
+    k: NumberLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    dsigma0: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
     n: int = 100_000,
     seed: int = 0,
-    rank_correlation: Any = None,
-    config: str | None = None,
+    rank_correlation: Sequence[str] | Mapping[str, float] | None = None,
+    config: PathLike | None = None,
     chunk_size: int = 1 << 20,
     progress: bool | None = None,
-    **scenario: Any,
-):
+    files: FileSource | None = None,
+) -> DesignResult:
     """The value of one design variable at which a target on a_max is just met: ``chute design``.
 
     Parameters
@@ -475,19 +650,22 @@ def design(
     range : str or pair of quantity  Its range, ``"LO,HI"`` or ``("150 ft/s", "220 ft/s")``; the
         answer is written in the unit of HI.
     target : str  ``"a_max <= 4 g"`` (single scenario) or ``"p99(a_max) <= 4 g"`` (under
-        distributions).
+        distributions); "g" is standard gravity.
     slider_mass_ref : quantity, optional  Slider mass at which the scenario's K holds, with
         ``vary="slider_mass"`` (K proportional to 1/m_slider, Eq. 7) [e.g. "1 lb"].
-    canopy, weight, ..., gravity
+    scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win).
+    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0, sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
         The scenario, as for :func:`dispersion` (inputs may hold distributions).
     n : int  Samples per evaluation under distributions (1 without) [-].
     seed : int  Seed (common random numbers across evaluations) [-].
     rank_correlation : sequence of str or dict, optional  As for :func:`dispersion`.
-    config : str, optional  A TOML file as for :func:`dispersion` (scenario, n, seed,
+    config : path, optional  A TOML file as for :func:`dispersion` (scenario, n, seed,
         chunk_size, rank_correlation); keywords given here win over it.
     chunk_size : int  Samples per chunk of each evaluation [-].
     progress : bool, optional  A progress bar of the evaluations on stderr (None: only when
         stderr is a terminal and inputs are dispersed).
+    files : chute.io.files.FileSource, optional  Where ``config`` is read (as for
+        :func:`dispersion`).
 
     Returns
     -------
@@ -497,7 +675,7 @@ def design(
     from chute.studies.dispersion.design import design_study
 
     return design_study(
-        scenario,
+        _scenario(locals()),
         vary=vary,
         range=range,
         target=target,
@@ -518,27 +696,26 @@ def design(
 @command()
 def sweep(
     *,
-    output: Any,
+    output: PathLike,
     n: int | None = None,
-    grid: Any = None,
+    grid: str | Mapping[str, int] | None = None,
     seed: int | None = None,
-    weight: Any = None,
-    density: Any = None,
-    v0: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    k: Any = None,
-    altitude: Any = None,
-    log: Any = None,
-    linear: Any = None,
-    config: str | None = None,
+    weight: str | Sequence[QuantityLike] | None = None,
+    density: str | Sequence[QuantityLike] | None = None,
+    v0: str | Sequence[QuantityLike] | None = None,
+    sigma0: str | Sequence[QuantityLike] | None = None,
+    sigma_f: str | Sequence[QuantityLike] | None = None,
+    k: str | Sequence[NumberLike] | None = None,
+    altitude: str | Sequence[QuantityLike] | None = None,
+    log: str | Sequence[str] | None = None,
+    linear: str | Sequence[str] | None = None,
+    config: PathLike | None = None,
     chunk_size: int | None = None,
     resume: bool = False,
     scheduler: Any = None,
-    scheduler_timeout: Any = "30 s",
-    progress: bool | None = None,
-    _notify: Callable[[str, str], None] | None = None,
-):
+    scheduler_timeout: QuantityLike = "30 s",
+    progress: bool | Callable[[str, str], None] | None = None,
+) -> SweepResult:
     """Solve N designs (random, seeded, or on a grid) into a CSV or Parquet file: ``chute sweep``.
 
     Parameters
@@ -553,13 +730,16 @@ def sweep(
         :data:`chute.studies.sweep.DEFAULT_RANGES` (typical manned sport canopies).
     altitude : str, optional  Density range from ISA altitudes MSL [e.g. "0 ft,15000 ft"].
     log, linear : str or list, optional  Variables sampled in log / linearly ("k,sigma0").
-    config : str, optional  TOML file of ranges, n, seed, grid, chunk_size (inputs win).
+    config : path, optional  TOML file of ranges, n, seed, grid, chunk_size (inputs win).
     chunk_size : int, optional  Designs per chunk (default 2^20).
     resume : bool  Continue an interrupted run of the same sweep (complete chunks kept beside
         the file); the finished file equals an uninterrupted run's.
     scheduler : str or distributed.Client, optional  Dask scheduler, e.g. "tcp://h:8786".
     scheduler_timeout : quantity  Time to connect to the scheduler [e.g. "30 s"].
-    progress : bool, optional  Progress bar on stderr (None: only on a terminal).
+    progress : bool or callable, optional  Progress as the work proceeds: True a bar on stderr,
+        False none, None a bar only on a terminal; a callable is called ``progress(kind, text)``
+        as things happen (a warning before a large file, a resumed chunk, ...) and no bar is
+        drawn.
 
     Returns
     -------
@@ -602,32 +782,31 @@ def sweep(
         scheduler=scheduler,
         timeout=timeout,
         progress=progress,
-        notify=_notify,
     )
 
 
 @command()
 def scaling(
     *,
-    input: str | None = None,
+    input: PathLike | None = None,  # noqa: A002 - the option's name (``--input``)
     n: int = 2000,
     seed: int = 1,
     all_peaks: bool = False,
-):
+) -> ScalingResult:
     """Fit the scaling laws (Eqs. 11-13) over a sweep and compare with the paper: ``chute scaling``.
 
     Parameters
     ----------
-    input : str, optional  A sweep file (.csv or .parquet from ``chute sweep``); default an own
+    input : path, optional  A sweep file (.csv or .parquet from ``chute sweep``); default an own
         random sweep of ``n`` designs (default ranges) solved in memory.
     n : int  Designs of the own sweep.
-    seed : int  Seed of the own sweep.
+    seed : int  Seed of the own sweep (1: the sweep the README's figures come from).
     all_peaks : bool  Also use designs whose peak is at the start or end of slider descent.
 
     Returns
     -------
     chute.studies.scaling.fit.ScalingResult  ``to_dict()``, ``to_frame()`` (the designs
-    fitted) and ``plot(ax=...)`` (Fig. 9).
+    fitted), ``plot(ax=None)`` (Fig. 9) and ``save(path)``.
     """
     from chute.studies.scaling.fit import scaling_study
 
@@ -635,7 +814,13 @@ def scaling(
 
 
 @command()
-def universal(*, r_p: Any, z0: Any, sigma_ratio: Any, check: bool = False):
+def universal(
+    *,
+    r_p: float | str | Sequence[float],
+    z0: float | str | Sequence[float],
+    sigma_ratio: float | str | Sequence[float],
+    check: bool = False,
+) -> UniversalTable:
     """Look up the universal map of the dimensionless IPM: ``chute universal``.
 
     Parameters
@@ -647,24 +832,42 @@ def universal(*, r_p: Any, z0: Any, sigma_ratio: Any, check: bool = False):
 
     Returns
     -------
-    chute.core.universal.UniversalTable  ``to_dict()`` (one object a point), ``to_frame()``.
+    chute.core.universal.UniversalTable  ``to_dict()``, ``to_frame()`` (one row a point).
     """
     from chute.core.universal import universal_table
 
     return universal_table(r_p, z0, sigma_ratio, check=check)
 
 
-@command("design-map", shared={"z": SCENARIO_KEYWORDS})
+@command("design-map")
 def design_map(
     *,
-    x: Any = None,
-    x_range: Any = None,
-    y: Any = None,
-    y_range: Any = None,
-    n: Any = 100,
-    z: str = "a_max",
-    **scenario: Any,
-):
+    x: str | None = None,
+    x_range: str | None = None,
+    y: str | None = None,
+    y_range: str | None = None,
+    n: int = 100,
+    z: Literal["a_max", "t_f"] = "a_max",
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v0: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    t_ep: QuantityLike | None = None,
+    k: NumberLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    dsigma0: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
+) -> DesignMap:
     """a_max/g (or t_f) over a grid of two inputs around a design (the web page's design map).
 
     Parameters
@@ -673,29 +876,53 @@ def design_map(
         v_ff, t_ep (different).
     x_range, y_range : str  ``"MIN,MAX"`` with units [e.g. "500 N,1400 N"].
     n : int  Points along each axis (2-400).
-    z : str  ``"a_max"`` (a_max/g) or ``"t_f"`` (end of slider descent [s]).
-    canopy, weight, ... gravity
-        The design (:func:`chute.scenario.resolve_inputs`), as for :func:`simulate`.
+    z : {"a_max", "t_f"}  ``"a_max"`` (a_max/g) or ``"t_f"`` (end of slider descent [s]).
+    scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win).
+    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0, sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
+        The design, as for :func:`simulate`.
 
     Returns
     -------
     chute.studies.design_map.DesignMap  ``to_dict()`` (the JSON of ``/api/map``),
-    ``to_frame()``, ``plot(ax=...)``.
+    ``to_frame()``, ``plot(ax=None)``.
     """
     from chute.studies.design_map import design_map as run
 
-    return run(x=x, x_range=x_range, y=y, y_range=y_range, n=n, z=z, **scenario)
+    values = locals()
+    return run(x=x, x_range=x_range, y=y, y_range=y_range, n=n, z=z, **_scenario(values))
 
 
-@command("scaling-view", shared={None: SCENARIO_KEYWORDS})
-def scaling_view(**scenario: Any):
+@command("scaling-view")
+def scaling_view(
+    *,
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v0: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    t_ep: QuantityLike | None = None,
+    k: NumberLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    dsigma0: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
+) -> ScalingView:
     """a_max/g vs R_p around a design: Eq. 11 and the exact curve with K varied (the web
     page's scaling view, the paper's Fig. 9 with the design on it).
 
     Parameters
     ----------
-    canopy, weight, ... gravity
-        The design (:func:`chute.scenario.resolve_inputs`), as for :func:`simulate`.
+    scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win).
+    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0, sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
+        The design, as for :func:`simulate`.
 
     Returns
     -------
@@ -704,7 +931,7 @@ def scaling_view(**scenario: Any):
     """
     from chute.studies.design_map import scaling_view as run
 
-    return run(**scenario)
+    return run(**_scenario(locals()))
 
 
 # --------------------------------------------------------------------------------------------
@@ -712,62 +939,109 @@ def scaling_view(**scenario: Any):
 # --------------------------------------------------------------------------------------------
 
 
-@command("size-scaling", shared={"opening": SIZE_SCALING_KEYWORDS})
+@command(
+    "size-scaling",
+    aliases={"sigma": ("scale", {})},
+    refused={
+        "v0": "is not an input of size_scaling: chute 1's v0 comes from Eq. 8 (v_ff, t_ep, "
+        "Sigma0, W, rho) for nominal openings and is v_ff for instant ones; give v_ff and t_ep"
+    },
+)
 def size_scaling(
     *,
-    sigma: Any = "0.89",
-    opening: str = "both",
-    **scenario: Any,
-):
+    scale: str | float | Sequence[float] = "0.89",
+    opening: Literal["nominal", "instant", "both"] = "both",
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    t_ep: QuantityLike | None = None,
+    k: NumberLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    dsigma0: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
+) -> SizeScalingResult:
     """Size scaling of a_max and t_max (Eqs. 14-20, Fig. 10): ``chute size-scaling``.
 
-    Chute 2 = chute 1 with all lengths x sigma (Sigma0, Sigma_f ~ sigma^2, t_ep ~ sigma,
-    K ~ sigma^3; v0 from Eq. 8, or v0 = v_ff for instant openings), by the paper's power laws
-    (Eqs. 15-18) and by full IPM simulation.
+    Chute 2 = chute 1 with all lengths x scale (Sigma0, Sigma_f ~ scale^2, t_ep ~ scale,
+    K ~ scale^3; v0 from Eq. 8, or v0 = v_ff for instant openings), by the paper's power laws
+    (Eqs. 15-18) and by full IPM simulation. (The paper calls the scale factor sigma; chute keeps
+    ``sigma`` for drag areas.)
 
     Parameters
     ----------
-    sigma : str, float or list  Scale factor(s) [-]: one value or a comma list (default 0.89,
-        Sabre 120/150).
-    opening : str  ``"nominal"``, ``"instant"`` or ``"both"``.
-    canopy, weight, ... gravity
-        Chute 1 (:func:`chute.scenario.resolve_inputs`; v0 comes from Eq. 8), default the
-        catalog's Sabre 150 reference deployment.
+    scale : str, float or list  Linear scale factor(s) [-]: one value or a comma list (default
+        0.89, Sabre 120/150). Formerly ``sigma`` (deprecated alias).
+    opening : {"nominal", "instant", "both"}  Which openings.
+    scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win); its
+        v0 must be None.
+    canopy, weight, mass, density, altitude, temperature_offset, v_ff, t_ep, k, sigma0, sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
+        Chute 1 (v0 comes from Eq. 8), default the catalog's Sabre 150 reference deployment.
 
     Returns
     -------
-    chute.studies.scaling.size.SizeScalingResult  ``to_dict()`` (one object a point),
-    ``to_frame()``, ``plot(ax=...)`` (Fig. 10).
+    chute.studies.scaling.size.SizeScalingResult  ``to_dict()``, ``to_frame()`` (one row a
+    point), ``plot(ax=None)`` (Fig. 10) and ``save(path)``.
     """
     from chute.studies.scaling.size import size_scaling_study
 
-    return size_scaling_study(sigma=sigma, opening=opening, **scenario)
+    values = locals()
+    return size_scaling_study(sigma=scale, opening=opening, **_scenario(values, ("v0",)))
 
 
-@command("k-scaling", shared={"no_simulation": SCENARIO_KEYWORDS})
+@command("k-scaling")
 def k_scaling(
     *,
-    a_max_g: Any = None,
-    t_max: Any = None,
-    k2: Any = None,
-    density2: Any = None,
-    altitude2: Any = None,
+    a_max_g: NumberLike | QuantityLike | None = None,
+    t_max: QuantityLike | None = None,
+    k2: NumberLike | None = None,
+    density2: QuantityLike | None = None,
+    altitude2: QuantityLike | None = None,
     no_simulation: bool = False,
-    **scenario: Any,
-):
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v0: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    t_ep: QuantityLike | None = None,
+    k: NumberLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    dsigma0: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
+) -> KScalingStudy:
     """Predict a_max and t_max at another rho K (Eqs. 21-22): ``chute k-scaling``.
 
     Parameters
     ----------
-    a_max_g : float, optional  Measured peak deceleration of design 1 [g] (with ``t_max``;
-        default: design 1 simulated from the scenario).
+    a_max_g : number or quantity, optional  Measured peak deceleration of design 1 [g]: a
+        number in g, or an acceleration (``"4.6 g"``, g being standard gravity, or
+        ``"45 m/s^2"``) (with ``t_max``; default: design 1 simulated from the scenario).
     t_max : quantity, optional  Measured time of that peak [e.g. "0.46 s"].
-    k2 : float, optional  K of design 2 [-] (default: design 1's).
+    k2 : number, optional  K of design 2 [-] (default: design 1's).
     density2 : quantity, optional  Air density of design 2 (default: design 1's).
     altitude2 : quantity, optional  Altitude of design 2 for the ISA, instead of ``density2``.
     no_simulation : bool  The power law only.
-    canopy, weight, ... gravity
-        Design 1 (:func:`chute.scenario.resolve_inputs`), as for :func:`simulate`.
+    scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win).
+    canopy, weight, mass, density, altitude, temperature_offset, v0, v_ff, t_ep, k, sigma0, sigma_f, dsigma0, area, cd_final, slider_area, sigma0_factor, gravity
+        Design 1, as for :func:`simulate`.
 
     Returns
     -------
@@ -775,6 +1049,7 @@ def k_scaling(
     """
     from chute.studies.scaling.k import k_scaling_study
 
+    values = locals()
     return k_scaling_study(
         a_max_g=a_max_g,
         t_max=t_max,
@@ -782,7 +1057,7 @@ def k_scaling(
         density2=density2,
         altitude2=altitude2,
         no_simulation=no_simulation,
-        **scenario,
+        **_scenario(values),
     )
 
 
@@ -791,52 +1066,68 @@ def k_scaling(
 # --------------------------------------------------------------------------------------------
 
 
-@command(shared={"population": RISER_SCENARIO_KEYWORDS})
+@command(aliases={"out": ("output", {}), "flysight": ("output", {"format": "flysight"})})
 def synth(
     *,
-    out: Any = None,
-    flysight: Any = None,
+    output: PathLike | None = None,
+    format: Literal["riser", "flysight"] = "riser",  # noqa: A002 - a file format
     n: int = 1,
     same_canopy: bool = False,
-    kind: str | None = None,
-    population: str = "default",
-    rate: Any = "1000 Hz",
-    noise: Any = "20 N",
-    f_n: Any = "6 Hz",
-    zeta: Any = "0.15",
-    fluctuation: Any = "0.02",
-    snatch: Any = None,
-    payload_mass: Any = None,
+    kind: Literal["free_fall", "hop_and_pop"] | None = None,
+    population: Literal["default", "real"] = "default",
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    t_ep: QuantityLike | None = None,
+    k: NumberLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
+    rate: QuantityLike = "1000 Hz",
+    noise: QuantityLike = "20 N",
+    f_n: QuantityLike = "6 Hz",
+    zeta: NumberLike = "0.15",
+    fluctuation: NumberLike = "0.02",
+    snatch: QuantityLike | None = None,
+    payload_mass: QuantityLike | None = None,
     seed: int = 0,
-    units: str = "lbf",
+    units: Literal["lbf", "N"] = "lbf",
     hand_switch: bool = False,
-    switch_delay: Any = "0.15 s",
-    **scenario: Any,
-):
+    switch_delay: QuantityLike = "0.15 s",
+) -> SynthResult | FlysightSynthResult:
     """Write a synthetic jump with its truth: ``chute synth``.
 
     Parameters
     ----------
-    out : path
-        The riser-load CSV to write (its truth goes beside it as ``NAME.truth.json``): snatch
-        pulse, early pressurization at Sigma0, the IPM slider descent, a line/riser
-        spring-damper with a stochastic drag fluctuation, and Gaussian sensor noise
-        (:mod:`chute.riser.synth`).
-    flysight : path
-        Instead of ``out``: a folder for synthetic FlySight 2 jumps (TRACK.CSV, SENSOR.CSV and
-        truth.json; in ``flysight/jump_NNN`` with ``n > 1``), seeded, with real-log artefacts
-        (:mod:`chute.flysight.synth`).
-    n : int  With ``flysight``: the number of jumps [1, 10000].
-    same_canopy : bool  With ``flysight``: one jumper and canopy (W, Sigma0, Sigma_f, K) for all.
-    kind : str, optional  With ``flysight``: ``"free_fall"`` or ``"hop_and_pop"`` (default:
-        60/40 at random).
-    population : str  With ``flysight``: ``"default"`` or ``"real"`` (jumps built to issue
-        21's statistics of 49 real free falls: plateau, Sigma0, v0, peaks, weak peak-v_ff
-        correlation; :func:`chute.flysight.synth.config.real_config`).
-    canopy, weight, mass, density, altitude, temperature_offset, v_ff, t_ep, k, sigma0, sigma_f,
-    area, cd_final, slider_area, sigma0_factor, gravity
-        The scenario of the riser-load jump (:func:`chute.scenario.resolve_inputs`; default the
-        paper's Sabre 150 reference deployment); v0 by Eq. 8 from ``v_ff`` and ``t_ep``.
+    output : path
+        With ``format="riser"`` (default): the riser-load CSV to write (its truth goes beside it
+        as ``NAME.truth.json``): snatch pulse, early pressurization at Sigma0, the IPM slider
+        descent, a line/riser spring-damper with a stochastic drag fluctuation, and Gaussian
+        sensor noise (:mod:`chute.riser.synth`). With ``format="flysight"``: a folder for
+        synthetic FlySight 2 jumps (TRACK.CSV, SENSOR.CSV and truth.json; in
+        ``flysight/jump_NNN`` with ``n > 1``), seeded, with real-log artefacts
+        (:mod:`chute.flysight.synth`). Formerly ``out`` (and ``flysight=DIR``: deprecated).
+    format : {"riser", "flysight"}  What to write.
+    n : int  FlySight: the number of jumps [1, 10000].
+    same_canopy : bool  FlySight: one jumper and canopy (W, Sigma0, Sigma_f, K) for all.
+    kind : {"free_fall", "hop_and_pop"}, optional  FlySight: the kind of jump (default: 60/40
+        at random).
+    population : {"default", "real"}  FlySight: ``"real"`` builds jumps to issue 21's statistics
+        of 49 real free falls (:func:`chute.flysight.synth.config.real_config`).
+    scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win); its
+        v0 and dsigma0 must be None.
+    canopy, weight, mass, density, altitude, temperature_offset, v_ff, t_ep, k, sigma0, sigma_f, area, cd_final, slider_area, sigma0_factor, gravity
+        The scenario of the riser-load jump (default the paper's Sabre 150 reference
+        deployment); v0 by Eq. 8 from ``v_ff`` and ``t_ep``.
     rate : quantity  Sample rate [e.g. "1000 Hz"].
     noise : quantity  Sensor noise standard deviation [force, e.g. "20 N"].
     f_n : quantity  Line natural frequency [e.g. "6 Hz"].
@@ -844,31 +1135,33 @@ def synth(
     fluctuation : number  Relative rms of the drag fluctuation [-].
     snatch : quantity, optional  Snatch pulse height [force] (default: the weight).
     payload_mass : quantity, optional  Mass on the risers (default the total mass).
-    seed : int  Random seed (with ``flysight``: of the first jump, the next ones seed + 1, ...).
-    units : str  Force unit of the CSV: ``"lbf"`` or ``"N"``.
+    seed : int  Random seed (FlySight: of the first jump, the next ones seed + 1, ...).
+    units : {"lbf", "N"}  Force unit of the CSV.
     hand_switch : bool  Record a hand-switch channel.
     switch_delay : quantity  The jumper's hand-switch reaction delay [time].
 
     Returns
     -------
-    chute.riser.synth.SynthResult (``out``: ``to_dict()``, ``to_frame()`` the record) or
-    chute.flysight.synth.write.FlysightSynthResult (``flysight``: one row a jump).
+    chute.riser.synth.SynthResult (riser: ``to_dict()``, ``to_frame()`` the record) or
+    chute.flysight.synth.write.FlysightSynthResult (FlySight: one row a jump).
     """
-    if flysight is not None:
+    if format not in ("riser", "flysight"):
+        raise InputError("format", f"must be 'riser' or 'flysight', got {format!r}")
+    if output is None:
+        raise InputError("output", "give the output (a CSV file, or a folder with flysight)")
+    values = locals()
+    given = _scenario(values, ("v0", "dsigma0"))
+    if format == "flysight":
         from chute.flysight.synth.write import synth_flysight
 
-        if out is not None:
-            raise InputError("flysight", "writes a folder: give flysight without out")
         return synth_flysight(
-            flysight, seed=seed, n=n, kind=kind, same_canopy=same_canopy, population=population
+            output, seed=seed, n=n, kind=kind, same_canopy=same_canopy, population=population
         )
-    if out is None:
-        raise InputError("out", "give the output CSV (or flysight, a folder)")
     from chute.riser.synth import synth_record
 
     return synth_record(
-        out,
-        scenario=scenario,
+        output,
+        scenario=given,
         rate=rate,
         noise=noise,
         f_n=f_n,
@@ -883,21 +1176,50 @@ def synth(
     )
 
 
-@command(shared={"model": FIT_SCENARIO_KEYWORDS, "fit_fill_time": FIT_SEQUENCE_KEYWORDS})
+@command(aliases={"k": ("k_start", {})})
 def fit(
     *,
-    reference: Any,
-    predict: Any = (),
-    model: str = "ipm",
-    payload_mass: Any = None,
+    reference: PathLike,
+    predict: PathLike | Sequence[PathLike] = (),
+    model: Literal["ipm", "sequence"] = "ipm",
+    payload_mass: QuantityLike | None = None,
     fit_sigma0: bool = False,
     fit_t_ep: bool = True,
-    stage_source: str = "auto",
-    line_frequency: Any = "auto",
+    stage_source: Literal["auto", "peak", "switch"] = "auto",
+    line_frequency: QuantityLike = "auto",
     fit_line_frequency: bool = False,
     fit_fill_time: bool = False,
-    **given: Any,
-):
+    k_start: NumberLike | None = None,
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    v_ff: QuantityLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd_final: NumberLike | None = None,
+    slider_area: QuantityLike | None = None,
+    sigma0_factor: NumberLike | None = None,
+    gravity: QuantityLike | None = None,
+    canopy_mass: QuantityLike | None = None,
+    line_ea: QuantityLike | None = None,
+    line_damping: NumberLike | None = None,
+    path_angle: QuantityLike | None = None,
+    glide_ratio: NumberLike | None = None,
+    snatch_speed: QuantityLike | None = None,
+    line_length: QuantityLike | None = None,
+    apparent_mass_coeff: NumberLike | None = None,
+    payload_drag_area: QuantityLike | None = None,
+    glide_sink: QuantityLike | None = None,
+    glide_tau: QuantityLike | None = None,
+    glide_duration: QuantityLike | None = None,
+    fill_time: QuantityLike | None = None,
+    rigid_lines: bool | None = None,
+) -> RiserFit | SequenceFitResult:
     """Fit K on a reference riser-load jump, predict other jumps by their v0: ``chute fit``.
 
     Detects the snatch and slider-descent peaks, takes v0 from Eq. 8 with the measured t_ep and
@@ -908,69 +1230,72 @@ def fit(
     Parameters
     ----------
     reference : path  The reference jump (riser-load CSV, :func:`chute.io.riser.read_riser_csv`).
-    predict : sequence of path  Other jumps of the same configuration (``model="ipm"`` only).
-    model : str
+    predict : path or sequence of path  Other jumps of the same configuration (``"ipm"`` only).
+    model : {"ipm", "sequence"}
         ``"ipm"`` (default): the two-stage IPM on the slider descent. ``"sequence"``: the
         whole-opening model over the whole record (:mod:`chute.riser.fit_sequence`).
-    canopy, weight, mass, density, altitude, temperature_offset, v_ff, sigma0, sigma_f, area,
-    cd_final, slider_area, sigma0_factor, gravity
-        The configuration (:func:`chute.scenario.resolve_inputs`), quantities with units;
-        ``v_ff`` is needed for Eq. 8 (default the reference deployment's).
-    k : number, optional  Start value of K [-] (default 0.08, the start of
-        :func:`chute.riser.fit.fit_reference`, with ``"ipm"``; the canopy's K with ``"sequence"``).
     payload_mass : quantity, optional  Mass on the risers m_p in a = F/m_p - g (default the
         total mass; ``"ipm"`` only).
     fit_sigma0 : bool  Fit Sigma0 as well.
     fit_t_ep : bool  Fit t_ep (default); False keeps the detected t_ep on the reference.
-    stage_source : str  Start of slider descent from the hand switch when present
-        (``"auto"``), the peak rule (``"peak"``) or the switch (``"switch"``).
+    stage_source : {"auto", "peak", "switch"}  Start of slider descent from the hand switch when
+        present (``"auto"``), the peak rule (``"peak"``) or the switch (``"switch"``).
     line_frequency : str or quantity  Line natural frequency in the fit: ``"auto"`` (the
         record's spectral peak), ``"none"`` (no line dynamics; rigid lines with ``"sequence"``)
         or e.g. ``"6 Hz"`` [Hz].
     fit_line_frequency, fit_fill_time : bool  ``"sequence"`` only: fit the line frequency (start
         value ``line_frequency``) and the drag area's growth time to Sigma0 (start ``fill_time``).
-    canopy_mass, line_ea, line_damping, path_angle, glide_ratio, snatch_speed, line_length,
-    apparent_mass_coeff, payload_drag_area, glide_sink, glide_tau, glide_duration, fill_time,
-    rigid_lines
+    k_start : number, optional  Start value of the fitted K [-] (default 0.08, the start of
+        :func:`chute.riser.fit.fit_reference`, with ``"ipm"``; the canopy's K with
+        ``"sequence"``). Formerly ``k`` (deprecated alias; ``--k`` on the command line).
+    scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win); its
+        v0, dsigma0, t_ep and k must be None.
+    canopy, weight, mass, density, altitude, temperature_offset, v_ff, sigma0, sigma_f, area, cd_final, slider_area, sigma0_factor, gravity
+        The configuration, quantities with units; ``v_ff`` is needed for Eq. 8 (default the
+        reference deployment's).
+    canopy_mass, line_ea, line_damping, path_angle, glide_ratio, snatch_speed, line_length, apparent_mass_coeff, payload_drag_area, glide_sink, glide_tau, glide_duration, fill_time, rigid_lines
         ``"sequence"`` only: the whole-opening model's inputs (as :func:`simulate`).
 
     Returns
     -------
     chute.riser.fit_results.RiserFit (``"ipm"``) or chute.riser.fit_results.SequenceFitResult
     (``"sequence"``): ``to_dict()`` (``{"reference", "predictions", ...}``), ``to_frame()`` (one
-    row a jump) and ``plot(ax=...)``.
+    row a jump), ``plot(ax=None)`` and ``save(path)``.
     """
     values = locals()
     if model not in ("ipm", "sequence"):
         raise InputError("model", f"must be 'ipm' or 'sequence', got {model!r}")
     if stage_source not in ("auto", "peak", "switch"):
         raise InputError("stage_source", f"must be auto, peak or switch, got {stage_source!r}")
-    if isinstance(predict, str) or not hasattr(predict, "__iter__"):
-        predict = [predict]
-    predict = list(predict)
-    scenario = _given(given, FIT_SCENARIO_KEYWORDS)
-    sequence = _given(given, FIT_SEQUENCE_KEYWORDS)
-    if given.get("rigid_lines") is False:
+    predicted = (
+        [predict] if isinstance(predict, str) or not hasattr(predict, "__iter__") else predict
+    )
+    paths = list(predicted)
+    given = _scenario(values, ("v0", "dsigma0", "t_ep", "k"))
+    if k_start is not None:
+        given["k"] = k_start
+    sequence = _given(values, FIT_SEQUENCE_KEYWORDS)
+    if rigid_lines is False:
         sequence.pop("rigid_lines", None)
     from chute.riser.fit import fit_jumps, fit_whole_opening
 
     common = dict(fit_t_ep=fit_t_ep, fit_sigma0=fit_sigma0, stage_source=stage_source)
-    _check_fit_model(values, predict, sequence)
+    _check_fit_model(values, paths, sequence)
     if model == "sequence":
         return fit_whole_opening(
             reference,
-            scenario=scenario,
+            scenario=given,
             sequence=sequence,
             fit_line_frequency=fit_line_frequency,
             fit_fill_time=fit_fill_time,
             line_frequency=line_frequency,
             **common,
         )
-    k = scenario.pop("k", None)
+    k = given.pop("k", None)
     return fit_jumps(
         reference,
-        predict,
-        scenario=scenario,
+        paths,
+        scenario=given,
         payload_mass=payload_mass,
         k=k,
         line_frequency=line_frequency,
@@ -978,7 +1303,7 @@ def fit(
     )
 
 
-def _check_fit_model(values: dict[str, Any], predict: list, sequence: dict[str, Any]) -> None:
+def _check_fit_model(values: Mapping[str, Any], predict: list, sequence: dict[str, Any]) -> None:
     """Refuse the inputs of :func:`fit` that do not apply to its ``model``."""
     if values["model"] == "sequence":
         for name, given in (("predict", predict), ("payload_mass", values["payload_mass"])):
@@ -1005,37 +1330,38 @@ def _check_fit_model(values: dict[str, Any], predict: list, sequence: dict[str, 
 @command()
 def flysight(
     *,
-    track: Any,
-    sensor: Any = None,
-    reference: Any = None,
-    speed: str = "total",
-    half_width: Any = "0.25 s",
-    leap_seconds: Any = "0 s",
-    canopy: Any = None,
-    weight: Any = None,
-    mass: Any = None,
-    density: Any = None,
-    altitude: Any = None,
-    temperature_offset: Any = None,
-    sigma0: Any = None,
-    sigma_f: Any = None,
-    area: Any = None,
-    cd0: Any = None,
-    cd_final: Any = None,
-    k: Any = None,
-    model: str = "ipm",
-    canopy_mass: Any = None,
-    line_frequency: Any = None,
-    line_damping: Any = None,
-    glide_ratio: Any = None,
-    compare_models: str = "default",
+    track: PathLike,
+    sensor: PathLike | None = None,
+    reference: PathLike | None = None,
+    speed: Literal["total", "vertical", "air"] = "total",
+    half_width: QuantityLike = "0.25 s",
+    leap_seconds: QuantityLike = "0 s",
+    scenario: Scenario | None = None,
+    canopy: str | None = None,
+    weight: QuantityLike | None = None,
+    mass: QuantityLike | None = None,
+    density: QuantityLike | None = None,
+    altitude: QuantityLike | None = None,
+    temperature_offset: QuantityLike | None = None,
+    sigma0: QuantityLike | None = None,
+    sigma_f: QuantityLike | None = None,
+    area: QuantityLike | None = None,
+    cd0: NumberLike | None = None,
+    cd_final: NumberLike | None = None,
+    k: NumberLike | None = None,
+    model: Literal["ipm", "sequence"] = "ipm",
+    canopy_mass: QuantityLike | None = None,
+    line_frequency: QuantityLike | None = None,
+    line_damping: NumberLike | None = None,
+    glide_ratio: NumberLike | None = None,
+    compare_models: Literal["default", "all", "none"] = "default",
     workers: int | None = None,
-    scheduler: Any = None,
-    scheduler_timeout: Any = "30 s",
+    scheduler: str | None = None,
+    scheduler_timeout: QuantityLike = "30 s",
     progress: bool | None = None,
-    output: Any = None,
+    output: PathLike | None = None,
     resume: bool = False,
-):
+) -> FlysightReport | PopulationReport:
     """Find the opening in FlySight logs and fit t_ep, v0 and K: ``chute flysight``.
 
     Parameters
@@ -1046,22 +1372,27 @@ def flysight(
     sensor : path, optional  One jump: the FlySight 2 SENSOR.CSV (IMU peak).
     reference : path, optional  Folder mode: the jump whose fitted K predicts the others (each
         with its own v_ff and t_ep, the same Sigma0, Sigma_f, W; K scaled with rho).
-    speed : str  Speed fitted: ``"total"`` (3-D ground speed), ``"vertical"`` or ``"air"``
-        (3-D minus the free-fall wind).
+    speed : {"total", "vertical", "air"}  Speed fitted: the 3-D ground speed, velD, or the 3-D
+        speed minus the free-fall wind.
     half_width : quantity  Half-width of the differentiating window [0.05 s, 2 s].
     leap_seconds : quantity  GPS-UTC offset removed from the SENSOR $TIME clock [0 s, 60 s].
-    canopy, weight, mass, density, altitude, temperature_offset, sigma0, sigma_f
-        Jumper and canopy, quantities with units (default the paper's Sabre 150 reference
-        deployment; density from the ISA at the deployment altitude).
-    area : quantity, optional  Canopy area S: Sigma0 = cd0 S, Sigma_f = cd_final S.
-    cd0, cd_final : number, optional  With ``area`` (defaults 20/150 and the catalog's 2.5).
-    k : number, optional  Hold K at this value [-] (fit t_ep only).
-    model : str  ``"ipm"`` (two-stage IPM) or ``"sequence"`` (snatch, elastic lines, glide).
+    scenario : chute.scenario.Scenario, optional  The jumper and canopy as a record (the
+        keywords below win); v0, v_ff, t_ep and dsigma0 are measured on each jump, so must be
+        None.
+    canopy, weight, mass, density, altitude, temperature_offset, sigma0, sigma_f, area, cd_final
+        Jumper and canopy, as for :func:`simulate` (default the paper's Sabre 150 reference
+        deployment; density from the ISA at the deployment altitude). ``area`` is the planform
+        area S, as in every command: the canopy is resized by the size laws (Sigma0 x
+        scale^2, Sigma_f = cd_final S).
+    cd0 : number, optional  With ``area``: Sigma0 = cd0 S instead of the size law [-].
+    k : number, optional  The canopy's K, held (only t_ep is fitted) [-].
+    model : {"ipm", "sequence"}  The two-stage IPM, or the whole opening (snatch, elastic lines,
+        glide).
     canopy_mass, line_frequency, line_damping, glide_ratio
         ``model="sequence"`` only (defaults 3 kg, 6 Hz, 0.15, 2.5).
-    compare_models : str  Models compared on each jump's residuals (``model_selection``):
-        ``"default"`` (the IPM and the power-law drag-area growth), ``"all"`` (and the
-        whole-opening sequence model: slow) or ``"none"``.
+    compare_models : {"default", "all", "none"}  Models compared on each jump's residuals
+        (``model_selection``): the IPM and the power-law drag-area growth, those and the
+        whole-opening sequence model (slow), or none.
     workers : int, optional  Folder mode: processes [1, 256] (default all cores).
     scheduler : str, optional  Folder mode: run the jumps as Dask tasks on this cluster instead
         of a local process pool [e.g. "tcp://host:8786"]; its workers read the files at the
@@ -1080,13 +1411,19 @@ def flysight(
     -------
     chute.flysight.report.FlysightReport (one jump) or
     chute.flysight.population.PopulationReport (a folder): ``to_dict()``, ``to_frame()`` (one row
-    a jump) and ``plot(ax=...)``.
+    a jump) and ``plot(ax=None)``.
     """
     from pathlib import Path
 
     from chute.flysight.report import OPTION_KEYS
 
     values = locals()
+    measured = ("v0", "v_ff", "t_ep", "dsigma0")
+    jumper = _scenario(values, measured)
+    for name in jumper:
+        if name not in OPTION_KEYS:
+            raise InputError(name, "is not an input of flysight (see chute.api.flysight)")
+    values.update(jumper)
     options = {key: values[key] for key in OPTION_KEYS if values.get(key) is not None}
     path = Path(track)
     if not path.exists():

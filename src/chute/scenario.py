@@ -1,13 +1,18 @@
-"""Scenario inputs of the notebook-facing API: quantities with units in, SI inputs out.
+"""The scenario: one opening's inputs as a user gives them, and the one resolver to SI.
 
-:func:`resolve_inputs` parses every dimensional input (a string with a unit or a pint Quantity;
-bare numbers are refused), fills the gaps from the canopy catalog or the paper's reference
-deployment, checks each value against :mod:`chute.core.envelope` and returns :class:`ResolvedInputs`
-with the source of every value. :mod:`chute.simulation` solves and diagnoses them.
+:class:`Scenario` is **the** scenario record of chute: canopy, jumper, air and deployment, each
+field a quantity with its unit (a string such as ``"205 lbf"`` or a pint Quantity of any registry;
+bare numbers refused), K and the C_D-like factors dimensionless, None = not given. Every command
+of :mod:`chute.api` takes its fields as keywords (and a whole record as ``scenario=``).
 
-**The scenario records.** :class:`ResolvedInputs` is the one record of a scenario as a user gave
-it (SI values, their sources, the envelope's warnings). The other records that carry a scenario's
-numbers each hold something it cannot, and are built from it:
+:func:`resolve_inputs` (also :meth:`Scenario.resolve`) is the one resolver: it parses every
+value, fills the gaps from the canopy catalog or the paper's reference deployment, applies the
+size laws when ``area`` (the planform area S, in every command) is given, checks each value
+against :mod:`chute.core.envelope` and returns :class:`ResolvedInputs` with the source of every
+value. :mod:`chute.simulation` solves and diagnoses them; the FlySight workflow takes the same
+record and holds its drag areas, weight and air fixed across jumps.
+
+**The records built from a resolved scenario**, each holding something it cannot:
 
 - :class:`chute.core.solve.IPMParameters`: the slider-descent stage alone (v0, no v_ff/t_ep), the
   pure core's input, which knows no catalog and no sources;
@@ -17,22 +22,21 @@ numbers each hold something it cannot, and are built from it:
   the catalog, with the v0 the paper states (which Eq. 8 does not give) and each value's
   provenance: the source the defaults of ResolvedInputs come from;
 - :class:`chute.studies.dispersion.spec.Nominal`: the fixed values of a Monte Carlo, flattened
-  to plain floats for the numba kernel, with the rules (weight given or derived, K scale) that
-  decide how sampled inputs combine;
+  to plain floats for the numba kernel;
 - :class:`chute.core.two_stage.ReferenceDeployment`: a deployment described from free fall
   (v_ff, t_ep, K, Sigma0, Sigma_f) with no v0 yet: the size laws scale these and Eq. 8 makes v0;
 - :class:`chute.riser.fit_model.Configuration` and :class:`chute.flysight.fit.FixedInputs`: what
   the fits hold fixed across jumps (no v0, no t_ep: they are measured or fitted per jump), the
   former with the riser masses;
-- :class:`chute.riser.synth.SynthConfig`: a synthetic riser record's truth (a
-  ReferenceDeployment, which it extends) plus its sensor and line-dynamics parameters.
+- :class:`chute.riser.synth.SynthConfig`: a synthetic riser record's truth plus its sensor and
+  line-dynamics parameters.
 """
 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass, field, fields, replace
+from typing import TYPE_CHECKING, Any
 
 from chute.catalog import defaults as catalog_defaults
 from chute.catalog import get_canopy, reference_scenario
@@ -43,6 +47,118 @@ from chute.core.inputs import sigma0_from_slider, sigma_f_from_area, v0_from_ear
 from chute.core.solve import IPMParameters
 from chute.errors import InputError, check_positive
 from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
+
+if TYPE_CHECKING:
+    from chute.units import NumberLike, QuantityLike
+
+
+@dataclass(frozen=True, kw_only=True)
+class Scenario:
+    """One opening scenario as given: the inputs of every chute command that models an opening.
+
+    Every field is optional (None: the canopy catalog's value, or the paper's Sabre 150 reference
+    deployment's, or a size law's; :func:`reference_defaults` lists them). Dimensional fields are
+    quantities with units: strings (``"205 lbf"``) or pint Quantities of any registry; a bare
+    number is refused. In :func:`chute.api.dispersion` and :func:`chute.api.design` a field may
+    hold a distribution (``"normal(205 lbf, 15 lbf)"``).
+
+    Attributes
+    ----------
+    canopy : str  Catalog name [e.g. "Sabre 150"] (``chute canopies``), or ``"custom"`` with
+        ``area`` or the drag areas.
+    weight : quantity  Total suspended weight [force, or a mass times g0; e.g. "205 lbf"].
+    mass : quantity  Total mass [e.g. "93 kg"] (default weight / gravity).
+    density : quantity  Air density [e.g. "0.00211 slug/ft^3"] (or ``altitude``).
+    altitude : quantity  Altitude MSL for the ICAO standard atmosphere [e.g. "4000 ft"].
+    temperature_offset : quantity  ISA temperature deviation [e.g. "10 K"], with ``altitude``.
+    v0 : quantity  Speed at the start of slider descent [e.g. "39 m/s"] (or ``v_ff`` and ``t_ep``,
+        Eq. 8).
+    v_ff : quantity  Free-fall speed at deployment [e.g. "176 ft/s"].
+    t_ep : quantity  Early-pressurization time [e.g. "1.18 s"].
+    k : number  Spreading-rate constant K of Eq. 6 [-].
+    sigma0 : quantity  Drag area before slider descent Sigma0 [e.g. "20 ft^2"].
+    sigma_f : quantity  Drag area at the end of slider descent Sigma_f [e.g. "375 ft^2"].
+    dsigma0 : quantity  Initial drag-area rate dSigma/dt(0) [e.g. "0 m^2/s"].
+    area : quantity  The canopy's planform area S [e.g. "170 ft^2"]: the canopy is resized by the
+        paper's size laws (sigma = sqrt(S / S_ref): Sigma0 x sigma^2, K x sigma^3, t_ep x sigma,
+        each where not given; Sigma_f = cd_final x S).
+    cd_final : number  C_D(t_f), with ``area`` [-] (default 2.5, the paper's 2-3).
+    slider_area : quantity  Slider area [e.g. "6 ft^2"]; then Sigma0 = sigma0_factor x slider_area.
+    sigma0_factor : number  Sigma0 / slider area [-] (default 6.5, the paper's 5-8).
+    gravity : quantity  Local gravity relating weight and mass [e.g. "9.81 m/s^2"] (default g0).
+    """
+
+    canopy: str | None = None
+    weight: QuantityLike | None = None
+    mass: QuantityLike | None = None
+    density: QuantityLike | None = None
+    altitude: QuantityLike | None = None
+    temperature_offset: QuantityLike | None = None
+    v0: QuantityLike | None = None
+    v_ff: QuantityLike | None = None
+    t_ep: QuantityLike | None = None
+    k: NumberLike | None = None
+    sigma0: QuantityLike | None = None
+    sigma_f: QuantityLike | None = None
+    dsigma0: QuantityLike | None = None
+    area: QuantityLike | None = None
+    cd_final: NumberLike | None = None
+    slider_area: QuantityLike | None = None
+    sigma0_factor: NumberLike | None = None
+    gravity: QuantityLike | None = None
+
+    def given(self, *, without: tuple[str, ...] = ()) -> dict[str, Any]:
+        """The fields given (not None), by name, less those in ``without``."""
+        return {
+            f.name: getattr(self, f.name)
+            for f in fields(self)
+            if getattr(self, f.name) is not None and f.name not in without
+        }
+
+    def with_values(self, values: dict[str, Any]) -> Scenario:
+        """This scenario with the scenario fields among ``values`` that are not None put in (the
+        keywords of an api call over its ``scenario=`` record)."""
+        changes = {n: values[n] for n in SCENARIO_FIELDS if values.get(n) is not None}
+        return replace(self, **changes) if changes else self
+
+    def resolve(self) -> ResolvedInputs:
+        """The scenario in SI with every gap filled and every value's source
+        (:func:`resolve_inputs`)."""
+        return resolve_inputs(**self.given())
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields given, each as text (``"205 lbf"``; a number as it is)."""
+        return {
+            n: v if isinstance(v, int | float | str) else str(v) for n, v in self.given().items()
+        }
+
+
+#: the fields of :class:`Scenario`, in order: the scenario keywords of every command
+SCENARIO_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(Scenario))
+
+
+def reference_defaults() -> dict[str, Any]:
+    """What each scenario field is when not given, with the default canopy (the paper's Sabre 150
+    reference deployment, :mod:`chute.catalog`): text with units, as a user would give them."""
+    ref = reference_scenario()
+    cat = get_canopy(ref.canopy)
+    coeff = catalog_defaults()
+    ft2 = 0.3048**2
+    return {
+        "canopy": ref.canopy,
+        "weight": f"{ref.weight / 4.4482216152605:.6g} lbf",
+        "density": f"{ref.density / 515.3788183931961:.6g} slug/ft^3",
+        "v_ff": f"{ref.v_ff / 0.3048:.6g} ft/s",
+        "t_ep": f"{ref.t_ep:.6g} s",
+        "k": cat.k,
+        "sigma0": f"{ref.sigma0 / ft2:.6g} ft^2",
+        "sigma_f": f"{cat.sigma_f_m2 / ft2:.6g} ft^2",
+        "dsigma0": "0 m^2/s",
+        "area": f"{cat.area_m2 / ft2:.6g} ft^2",
+        "cd_final": coeff["cd_final"],
+        "sigma0_factor": coeff["sigma0_over_slider_area"],
+        "gravity": f"{G0:g} m/s^2",
+    }
 
 
 @dataclass(frozen=True)

@@ -4,6 +4,16 @@ Every dimensional input is a string with a unit (``"205 lb"``, ``"38 m/s"``, ``"
 ``"0.00211 slug/ft^3"``, ``"4000 ft"``) or a :class:`pint.Quantity`. A bare number for a
 dimensional quantity is refused with :class:`chute.errors.InputError`.
 
+A Quantity of any pint registry is accepted (the user's own ``pint.UnitRegistry()``, pint's
+application registry, or chute's :func:`ureg`): one from another registry is re-read in chute's
+by its magnitude and unit name. A plain number (``int``, ``float`` or a numpy scalar, e.g. a
+value read from an array) is a number wherever a dimensionless input is expected.
+
+**"g" means standard gravity where an acceleration is meant.** pint reads ``"4.6 g"`` as 4.6
+gram; chute's inputs that hold an acceleration or a value in g (a limit on a_max, a measured
+a_max_g) read ``"4.6 g"`` (also ``g0``, ``g_0``, ``G``) as 4.6 x 9.80665 m/s^2
+(:func:`parse_g`). No other input of chute takes "g".
+
 Weight accepts a force (``lbf``, ``N``) or a mass (``lb``, ``kg``); a mass is turned into a weight
 with standard gravity G0 = 9.80665 m/s^2, as the field's "205 lb jumper" means 205 lbf.
 """
@@ -11,12 +21,21 @@ with standard gravity G0 = 9.80665 m/s^2, as the field's "205 lb jumper" means 2
 from __future__ import annotations
 
 import math
+import numbers
 import re
 from functools import lru_cache
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 from chute.core.constants import G0
 from chute.errors import InputError
+
+if TYPE_CHECKING:
+    import pint
+
+#: a dimensional input: a string with a unit (``"205 lbf"``) or a pint Quantity (any registry)
+QuantityLike: TypeAlias = "str | pint.Quantity"
+#: a dimensionless input: a number (numpy scalars included) or a string such as ``"0.0786"``
+NumberLike: TypeAlias = "float | int | str"
 
 #: dimension name -> (SI unit string, pint dimensionality string, examples for messages)
 DIMENSIONS: dict[str, tuple[str, str, str]] = {
@@ -68,12 +87,44 @@ def ureg():
         return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
 
 
+def _is_number(value: Any) -> bool:
+    """A plain real number: int, float or a numpy scalar (not a bool, not numpy's bool)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def _is_foreign_quantity(value: Any) -> bool:
+    """A pint Quantity of some registry (duck-typed: pint is imported only when needed)."""
+    return (
+        type(value).__module__.split(".")[0] == "pint"
+        and hasattr(value, "magnitude")
+        and hasattr(value, "units")
+    )
+
+
+def _own_quantity(value: Any, field: str):
+    """``value``, a Quantity of any pint registry, as a Quantity of chute's registry (by its
+    magnitude and unit name), or None when it is not a Quantity."""
+    reg = ureg()
+    if isinstance(value, reg.Quantity):
+        return value
+    if not _is_foreign_quantity(value):
+        return None
+    try:
+        return reg.Quantity(value.magnitude, str(value.units))
+    except Exception:  # a unit the user defined in their own registry
+        raise InputError(
+            field,
+            f"cannot read the unit {str(value.units)!r:.60} of {value!s:.60} in chute's registry",
+        ) from None
+
+
 def _to_quantity(value: Any, field: str, dimension: str):
     reg = ureg()
     examples = DIMENSIONS[dimension][2]
-    if isinstance(value, reg.Quantity):
-        return value
-    if isinstance(value, bool) or isinstance(value, (int, float)):
+    own = _own_quantity(value, field)
+    if own is not None:
+        return own
+    if isinstance(value, bool) or _is_number(value):
         raise InputError(
             field, f"needs a unit (a {dimension}, e.g. {examples}); got bare {value!r}"
         )
@@ -221,13 +272,14 @@ def parse_dimensionless(value: Any, field: str) -> float:
     """Parse a dimensionless number (e.g. K); a string with a unit other than none is refused."""
     if isinstance(value, bool):
         raise InputError(field, f"expected a number, got {value!r}")
-    if isinstance(value, (int, float)):
+    if _is_number(value):
         return _finite(value, value, field, "number")
     reg = ureg()
-    if not isinstance(value, str | reg.Quantity):
+    own = _own_quantity(value, field)
+    if own is None and not isinstance(value, str):
         raise InputError(field, f"expected a number, got {value!r:.60}")
     try:
-        q = value if isinstance(value, reg.Quantity) else _parse_text(str(value))
+        q = own if own is not None else _parse_text(str(value))
         if isinstance(q, reg.Quantity) and q.dimensionless:
             q = q.to("dimensionless")
     except Exception:
@@ -257,10 +309,11 @@ def parse_angle(value: Any, field: str) -> float:
     """Parse an angle with its unit (e.g. ``"90 deg"``, ``"1.2 rad"``) [rad]; a bare number is refused."""
     reg = ureg()
     examples = "'90 deg', '1.57 rad'"
-    if isinstance(value, bool) or isinstance(value, (int, float)):
+    if isinstance(value, bool) or _is_number(value):
         raise InputError(field, f"needs a unit (an angle, e.g. {examples}); got bare {value!r}")
+    own = _own_quantity(value, field)
     try:
-        q = value if isinstance(value, reg.Quantity) else reg.Quantity(str(value).strip())
+        q = own if own is not None else reg.Quantity(str(value).strip())
     except Exception:
         raise InputError(
             field, f"cannot read {value!r} as an angle: expected e.g. {examples}"
@@ -272,3 +325,51 @@ def parse_angle(value: Any, field: str) -> float:
     except Exception:
         raise InputError(field, f"{value!r} is not an angle; expected e.g. {examples}") from None
     return _finite(mag, value, field, "angle")
+
+
+#: the spellings of standard gravity in an acceleration (``"5 g"``), see the module docstring
+G_UNITS = ("g", "G", "g0", "g_0")
+
+
+def parse_g(value: Any, field: str, *, allow_number: bool = False) -> float:
+    """An acceleration in units of standard gravity [g]: ``"5 g"`` (g is g0 = 9.80665 m/s^2 here,
+    never gram), ``"49 m/s^2"``, a pint Quantity of an acceleration, or with ``allow_number`` a
+    plain number already in g.
+
+    Raises
+    ------
+    InputError  For an unreadable text, a bare number (without ``allow_number``), a unit that is
+        not an acceleration, or a non-finite value.
+    """
+    if isinstance(value, bool):
+        raise InputError(
+            field, f"expected an acceleration, e.g. '5 g' or '49 m/s^2'; got {value!r}"
+        )
+    if _is_number(value):
+        if allow_number:
+            return _finite(value, value, field, "number")
+        raise InputError(field, f"needs a unit, e.g. '5 g' or '49 m/s^2'; got bare {value!r}")
+    q = _own_quantity(value, field)
+    if q is None:
+        if not isinstance(value, str):
+            raise InputError(field, f"expected e.g. '5 g' or '49 m/s^2'; got {value!r:.60}")
+        text = value.strip()
+        parts = text.split()
+        if len(parts) == 2 and parts[1] in G_UNITS:
+            text = f"{parts[0]} g_0"
+        elif allow_number and len(parts) == 1:
+            return parse_dimensionless(text, field)
+        try:
+            q = _parse_text(text)
+        except Exception:
+            raise InputError(
+                field, f"cannot read {value!r:.80}: expected e.g. '5 g' or '49 m/s^2'"
+            ) from None
+    reg = ureg()
+    if not isinstance(q, reg.Quantity) or q.dimensionless:
+        raise InputError(field, f"needs a unit, e.g. '5 g' or '49 m/s^2'; got {value!r}")
+    if not q.check("[acceleration]"):
+        raise InputError(
+            field, f"{str(value)!r} is not an acceleration; expected e.g. '5 g' or '49 m/s^2'"
+        )
+    return _finite(q.to("m/s^2").magnitude / G0, value, field, "acceleration")

@@ -85,7 +85,7 @@ def test_unknown_keyword_names_it():
     assert exc.value.field == "nfill"
     with pytest.raises(InputError) as exc:
         api.compare({"n_fill": 8})
-    assert exc.value.field == "canopy"
+    assert exc.value.field == "scenario"
 
 
 @pytest.mark.parametrize(

@@ -96,7 +96,7 @@ def test_defaults_live_in_the_signature():
         (dict(half_width="5 s"), "half_width"),
         (dict(leap_seconds="99 s"), "leap_seconds"),
         (dict(workers=0), "workers"),
-        (dict(area="150 ft^2", sigma0="2 m^2"), "area"),
+        (dict(area="150 ft^2", sigma_f="2 m^2"), "area"),
         (dict(cd0="0.1"), "cd0"),
         (dict(weight="90"), "weight"),
         (dict(speed="sideways"), "speed"),

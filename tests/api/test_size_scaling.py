@@ -13,7 +13,7 @@ from chute.errors import InputError
 
 
 def test_to_dict_equals_cli_json(capsys):
-    res = api.size_scaling(sigma="0.8,1.2", opening="nominal", weight="190 lbf")
+    res = api.size_scaling(scale="0.8,1.2", opening="nominal", weight="190 lbf")
     argv = ["size-scaling", "--sigma", "0.8,1.2", "--opening", "nominal", "--weight", "190 lbf"]
     assert main([*argv, "--json"]) == 0
     assert res.to_dict() == json.loads(capsys.readouterr().out)
@@ -28,15 +28,15 @@ def test_defaults_are_the_papers_sabre_120_150():
 
 def test_unknown_keyword():
     with pytest.raises(InputError) as e:
-        api.size_scaling(scale=0.9)
-    assert e.value.field == "scale"
+        api.size_scaling(scales=0.9)
+    assert e.value.field == "scales"
 
 
 @pytest.mark.parametrize(
     "kw, field",
     [
-        (dict(sigma="0,1"), "sigma"),
-        (dict(sigma="1e308"), "sigma"),
+        (dict(scale="0,1"), "scale"),
+        (dict(scale="1e308"), "scale"),
         (dict(opening="slow"), "opening"),
         (dict(weight="12"), "weight"),
     ],

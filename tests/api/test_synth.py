@@ -29,7 +29,7 @@ def test_riser_synth_is_the_cli_json(tmp_path, capsys):
         capsys, "synth", str(tmp_path / "cli.csv"), "--rate", "200 Hz", "--seed", "3",
         "--t-ep", "0.9 s", "--units", "N", "--hand-switch",
     )  # fmt: skip
-    r = api.synth(out=str(tmp_path / "api.csv"), **kw)
+    r = api.synth(output=str(tmp_path / "api.csv"), **kw)
     got = as_json(r)
     assert got.pop("file").endswith("api.csv") and want.pop("file").endswith("cli.csv")
     assert got.pop("truth_file").endswith("api.truth.json")
@@ -65,18 +65,19 @@ def test_defaults_live_in_the_signature():
 @pytest.mark.parametrize(
     "kw, field",
     [
-        (dict(out="x.csv", foo=1), "foo"),
-        (dict(out="x.csv", fluctuation="-1"), "fluctuation"),  # SynthConfig's drag_fluctuation
-        (dict(out="x.csv", rate="1000"), "rate"),
-        (dict(out="x.csv", seed=-1), "seed"),
-        (dict(out="x.csv", payload_mass="-1 kg"), "payload_mass"),
-        (dict(out="x.csv", units="kg"), "units"),
-        (dict(out="x.txt"), "out"),
-        (dict(), "out"),
-        (dict(flysight="d", n=0), "n"),
-        (dict(flysight="d", seed=-1), "seed"),
-        (dict(flysight="d", kind="wingsuit"), "kind"),
-        (dict(flysight="d", out="x.csv"), "flysight"),
+        (dict(output="x.csv", foo=1), "foo"),
+        (dict(output="x.csv", fluctuation="-1"), "fluctuation"),  # SynthConfig's drag_fluctuation
+        (dict(output="x.csv", rate="1000"), "rate"),
+        (dict(output="x.csv", seed=-1), "seed"),
+        (dict(output="x.csv", payload_mass="-1 kg"), "payload_mass"),
+        (dict(output="x.csv", units="kg"), "units"),
+        (dict(output="x.txt"), "output"),
+        (dict(), "output"),
+        (dict(output="d", format="flysight", n=0), "n"),
+        (dict(output="d", format="flysight", seed=-1), "seed"),
+        (dict(output="d", format="flysight", kind="wingsuit"), "kind"),
+        (dict(output="d", format="tar"), "format"),
+        (dict(flysight="d", output="x.csv"), "flysight"),
     ],
 )
 def test_bad_inputs_name_the_api_field(tmp_path, monkeypatch, kw, field):
@@ -90,3 +91,16 @@ def test_bad_inputs_name_the_api_field(tmp_path, monkeypatch, kw, field):
 def test_positional_inputs_are_refused():
     with pytest.raises(InputError):
         api.synth("x.csv")
+
+
+def test_renamed_keywords_still_work_with_a_deprecation_warning(tmp_path):
+    """``out`` and ``flysight=DIR`` are the old names of ``output`` (and ``format="flysight"``):
+    kept for one release, each with a DeprecationWarning, giving the same files."""
+    with pytest.warns(DeprecationWarning, match="use output="):
+        old = api.synth(out=str(tmp_path / "old.csv"), seed=3)
+    new = api.synth(output=str(tmp_path / "new.csv"), seed=3)
+    assert (tmp_path / "old.csv").read_bytes() == (tmp_path / "new.csv").read_bytes()
+    assert old.to_dict()["a_max_g"] == new.to_dict()["a_max_g"]
+    with pytest.warns(DeprecationWarning, match='format=.flysight.'):
+        api.synth(flysight=str(tmp_path / "fs"), seed=3)
+    assert (tmp_path / "fs" / "TRACK.CSV").exists()

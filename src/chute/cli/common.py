@@ -19,6 +19,9 @@ SCENARIO_OPTIONS: tuple[str, ...] = SCENARIO_KEYWORDS
 OPTION_NAMES: dict[str | tuple[str, str], str] = {
     ("fit", "reference"): "REF.csv",
     ("synth", "out"): "OUT.csv",
+    ("synth", "output"): "OUT.csv",
+    ("fit", "k_start"): "--k",
+    ("size-scaling", "scale"): "--sigma",
     ("flysight", "track"): "TRACK",
 }
 

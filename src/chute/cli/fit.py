@@ -95,7 +95,10 @@ def run(args: argparse.Namespace) -> int:
     if args.t_ep is not None:
         suffix = " --model sequence" if args.model == "sequence" else ""
         raise InputError("t_ep", f"is not an option of fit{suffix}")
-    result = api.fit(**api_kwargs(args, api.fit))
+    kw = api_kwargs(args, api.fit)
+    if args.k is not None:  # --k: the start value of the fitted K
+        kw["k_start"] = args.k
+    result = api.fit(**kw)
     if args.model == "sequence":
         return _print_sequence(args, result)
     print_warnings(result.warnings, "fit")

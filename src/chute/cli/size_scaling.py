@@ -27,9 +27,11 @@ def add_options(p: argparse.ArgumentParser) -> None:
     """The options of ``chute size-scaling``."""
     from chute import api
 
-    sigma = api_default(api.size_scaling, "sigma")
+    sigma = api_default(api.size_scaling, "scale")
     p.add_argument(
         "--sigma",
+        dest="scale",
+        metavar="SIGMA",
         help=f"scale factor(s): one value or a comma list (default {sigma}, Sabre 120/150)",
     )
     p.add_argument("--opening", choices=("nominal", "instant", "both"))

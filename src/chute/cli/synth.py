@@ -91,7 +91,16 @@ def run(args: argparse.Namespace) -> int:
     """Run ``chute synth``: argparse -> :func:`chute.api.synth` -> print."""
     from chute import api
 
-    r = api.synth(**api_kwargs(args, api.synth))
+    kw = api_kwargs(args, api.synth)
+    if args.flysight is not None:
+        if args.out is not None:
+            from chute.errors import InputError
+
+            raise InputError("flysight", "writes a folder: give --flysight without OUT.csv")
+        kw.update(output=args.flysight, format="flysight")
+    elif args.out is not None:
+        kw["output"] = args.out
+    r = api.synth(**kw)
     if args.flysight is not None:
         if args.json:
             print_json(r.to_dict())

@@ -5,8 +5,9 @@ with a reference jump whose K predicts the others) are the library entry points;
 flysight`` and the web page call them and print their ``to_dict()``.
 
 Inputs are strings with units, as in :func:`chute.simulation.simulate`: ``weight="190 lbf"``,
-``canopy="Sabre 120"``, ``sigma0="16 ft^2"``, ``sigma_f="300 ft^2"``, ``area="120 ft^2"`` (then
-Sigma0 = cd0 x area, Sigma_f = cd_final x area), ``density`` or ``altitude`` (default: the ISA at
+``canopy="Sabre 120"``, ``sigma0="16 ft^2"``, ``sigma_f="300 ft^2"``, ``area="120 ft^2"`` (the
+planform area S: the canopy resized by the size laws, as in every command; ``cd0`` sets Sigma0 =
+cd0 x area), ``density`` or ``altitude`` (default: the ISA at
 the deployment hMSL), ``k`` (hold K).
 """
 
@@ -21,7 +22,8 @@ import numpy as np
 
 from chute.errors import InputError, check_positive
 
-#: Sigma0 / S of the paper's Sabre 150 reference set (20 ft^2 / 150 ft^2), used with ``area``.
+#: Sigma0 / S of the paper's Sabre 150 reference set (20 ft^2 / 150 ft^2): what the size laws give
+#: with ``area`` and the default canopy (``cd0`` replaces it).
 DEFAULT_CD0 = 20.0 / 150.0
 #: Inputs that fix the model (the rest of a scenario, v_ff, t_ep and K, come from the jump).
 FIXED_KEYS = ("canopy", "weight", "mass", "density", "sigma0", "sigma_f")
@@ -37,44 +39,38 @@ SEQUENCE_KEYS = ("canopy_mass", "line_frequency", "line_damping", "glide_ratio")
 def resolve_fixed(options: dict, altitude_m: float, density: float | None = None):
     """Weight, density, Sigma0, Sigma_f from the options; returns (FixedInputs, sources, label).
 
+    The options' scenario fields go through the one scenario resolver
+    (:meth:`chute.scenario.Scenario.resolve`), as in every command: ``area`` is the planform
+    area S and resizes the canopy by the size laws (Sigma0 x scale^2, Sigma_f = cd_final S), with
+    the same ``sources`` text. FlySight's own ``cd0`` (with ``area``) sets Sigma0 = cd0 S instead
+    of the size law. The air is the option's, else the reference jump's ``density`` [kg/m^3],
+    else the ISA at the deployment's ``altitude_m`` [m].
+
     ``label`` is the catalog canopy whose values were used, or ``"custom"`` when Sigma0 and
     Sigma_f both came from the options (or from ``area``) and no ``canopy`` was named.
     ``sources`` lists only the inputs the model uses.
     """
-    from chute.catalog import defaults
     from chute.flysight.fit import FixedInputs
-    from chute.scenario import resolve_inputs
-    from chute.units import parse_dimensionless, parse_quantity
+    from chute.scenario import SCENARIO_FIELDS, Scenario
+    from chute.units import parse_dimensionless, parse_quantity, quantity
 
     o = {k: v for k, v in options.items() if v is not None}
-    if "area" in o and ("sigma0" in o or "sigma_f" in o):
-        raise InputError("area", "give area (with cd0, cd_final) or sigma0, sigma_f, not both")
-    if "area" not in o and ("cd0" in o or "cd_final" in o):
-        raise InputError("cd0" if "cd0" in o else "cd_final", "needs area")
-    kw = {k: o[k] for k in ("canopy", "weight", "mass", "density", "altitude") if k in o}
-    if "temperature_offset" in o:
-        kw["temperature_offset"] = o["temperature_offset"]
+    if "cd0" in o and "area" not in o:
+        raise InputError("cd0", "needs area")
+    fields = {k: o[k] for k in SCENARIO_FIELDS if k in o}
     src_extra = {}
-    if "area" in o:
-        area = parse_quantity(o["area"], "area", "area")
-        cd0 = parse_dimensionless(o["cd0"], "cd0") if "cd0" in o else DEFAULT_CD0
-        cdf = (
-            parse_dimensionless(o["cd_final"], "cd_final")
-            if "cd_final" in o
-            else defaults()["cd_final"]
-        )
-        check_positive("cd0", cd0)
-        check_positive("cd_final", cdf)
-        kw["sigma0"], kw["sigma_f"] = f"{cd0 * area!r} m^2", f"{cdf * area!r} m^2"
-        src_extra = {"sigma0": f"area x cd0 {cd0:.4g}", "sigma_f": f"area x cd_final {cdf:g}"}
-    else:
-        kw.update({k: o[k] for k in ("sigma0", "sigma_f") if k in o})
+    if "cd0" in o:
+        if "sigma0" in o:
+            raise InputError("cd0", "give sigma0 or cd0 (Sigma0 = cd0 x area), not both")
+        cd0 = check_positive("cd0", parse_dimensionless(o["cd0"], "cd0"))
+        fields["sigma0"] = quantity(cd0 * parse_quantity(o["area"], "area", "area"), "m^2")
+        src_extra["sigma0"] = f"area x cd0 {cd0:.4g}"
     if density is not None:
-        kw.pop("altitude", None)
-        kw["density"] = f"{density!r} kg/m^3"
-    elif "density" not in kw and "altitude" not in kw:
-        kw["altitude"] = f"{altitude_m!r} m"
-    res = resolve_inputs(**kw)
+        fields.pop("altitude", None)
+        fields["density"] = quantity(density, "kg/m^3")
+    elif "density" not in fields and "altitude" not in fields:
+        fields["altitude"] = quantity(altitude_m, "m")
+    res = Scenario(**fields).resolve()
     sources = {k: v for k, v in res.sources.items() if k in FIXED_KEYS}
     sources.update(src_extra)
     if density is not None:
@@ -82,7 +78,7 @@ def resolve_fixed(options: dict, altitude_m: float, density: float | None = None
     elif "density" not in o and "altitude" not in o:
         sources["density"] = f"ISA at the deployment hMSL {altitude_m:.0f} m"
     custom = "canopy" not in o and ("area" in o or ("sigma0" in o and "sigma_f" in o))
-    label = "custom" if custom else res.canopy
+    label = "custom" if custom else res.reference
     if custom:
         sources.pop("canopy", None)
     if "mass" not in o:

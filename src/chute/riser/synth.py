@@ -418,7 +418,7 @@ def synth_record(
     from chute.scenario import resolve_inputs
     from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
 
-    check_output(out, "out", (".csv",))
+    check_output(out, "output", (".csv",))
     if units not in ("lbf", "N"):
         raise InputError("units", f"must be 'N' or 'lbf', got {units!r}")
     inp = resolve_inputs(**scenario)
@@ -442,5 +442,5 @@ def synth_record(
     except InputError as exc:
         raise InputError(_KEYWORDS.get(exc.field, exc.field), exc.message) from None
     jump = synthesize(cfg)
-    csv_path, truth = write_synthetic(jump, out, units=units, field="out")
+    csv_path, truth = write_synthetic(jump, out, units=units, field="output")
     return SynthResult(jump, csv_path, truth, tuple(inp.warnings))
