@@ -14,11 +14,14 @@ slider-descent peak. How each change enters the model:
   `chute size-scaling` computes.
 """
 
+from typing import Any
+
+from chute import api
 from chute.catalog import get_canopy
-from chute.simulation import simulate
+from chute.simulation import Simulation
 
 K150 = get_canopy("Sabre 150").k
-CASES = {
+CASES: dict[str, dict[str, Any]] = {
     "reference (Sabre 150, 205 lbf, 4000 ft)": {},
     "slider twice as heavy (K / 2, Eq. 7)": {"k": K150 / 2},
     "jumper 250 lbf": {"weight": "250 lbf"},
@@ -26,6 +29,13 @@ CASES = {
     "t_ep 1.5 s instead of 1.18 s": {"t_ep": "1.5 s"},
     "Sabre 120 (catalog)": {"canopy": "Sabre 120"},
 }
+
+
+def simulate(**kw: Any) -> Simulation:
+    """The IPM (``api.simulate``'s default model) for one case."""
+    sim = api.simulate(model="ipm", **kw)
+    assert isinstance(sim, Simulation)
+    return sim
 
 
 def main() -> None:

@@ -40,7 +40,7 @@ import functools
 import inspect
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from typing import TYPE_CHECKING, Any, Literal, ParamSpec, TypeVar
+from typing import TYPE_CHECKING, Any, Literal, ParamSpec, TypeVar, cast
 
 from chute.errors import InputError
 
@@ -141,7 +141,7 @@ def command(
                     missing[0],
                     f"is required: chute.api.{func.__name__} needs {', '.join(missing)}",
                 )
-            return func(**given)
+            return cast("Callable[..., R]", func)(**given)
 
         COMMANDS[name or func.__name__.replace("_", "-")] = func.__name__
         return checked
@@ -767,7 +767,7 @@ def sweep(
         altitude=altitude,
         log=log,
         linear=linear,
-        config=config,
+        config=None if config is None else str(config),
         chunk_size=chunk_size,
     )
     timeout = parse_quantity(scheduler_timeout, "scheduler_timeout", "time")
@@ -775,7 +775,7 @@ def sweep(
         raise InputError("scheduler_timeout", f"must be in 0-3600 s, got {timeout:g} s")
     return sweep_file(
         spec,
-        output,
+        str(output),
         chunk_size=chunk,
         warnings=warnings,
         resume=resume,
@@ -810,7 +810,9 @@ def scaling(
     """
     from chute.studies.scaling.fit import scaling_study
 
-    return scaling_study(input=input, n=n, seed=seed, all_peaks=all_peaks)
+    return scaling_study(
+        input=None if input is None else str(input), n=n, seed=seed, all_peaks=all_peaks
+    )
 
 
 @command()
@@ -1279,7 +1281,6 @@ def fit(
         sequence.pop("rigid_lines", None)
     from chute.riser.fit import fit_jumps, fit_whole_opening
 
-    common = dict(fit_t_ep=fit_t_ep, fit_sigma0=fit_sigma0, stage_source=stage_source)
     _check_fit_model(values, paths, sequence)
     if model == "sequence":
         return fit_whole_opening(
@@ -1289,7 +1290,9 @@ def fit(
             fit_line_frequency=fit_line_frequency,
             fit_fill_time=fit_fill_time,
             line_frequency=line_frequency,
-            **common,
+            fit_t_ep=fit_t_ep,
+            fit_sigma0=fit_sigma0,
+            stage_source=stage_source,
         )
     k = given.pop("k", None)
     return fit_jumps(
@@ -1299,7 +1302,9 @@ def fit(
         payload_mass=payload_mass,
         k=k,
         line_frequency=line_frequency,
-        **common,
+        fit_t_ep=fit_t_ep,
+        fit_sigma0=fit_sigma0,
+        stage_source=stage_source,
     )
 
 
@@ -1343,12 +1348,12 @@ def flysight(
     density: QuantityLike | None = None,
     altitude: QuantityLike | None = None,
     temperature_offset: QuantityLike | None = None,
+    k: NumberLike | None = None,
     sigma0: QuantityLike | None = None,
     sigma_f: QuantityLike | None = None,
     area: QuantityLike | None = None,
     cd0: NumberLike | None = None,
     cd_final: NumberLike | None = None,
-    k: NumberLike | None = None,
     model: Literal["ipm", "sequence"] = "ipm",
     canopy_mass: QuantityLike | None = None,
     line_frequency: QuantityLike | None = None,
