@@ -790,7 +790,7 @@ def scaling(
     *,
     input: PathLike | None = None,  # noqa: A002 - the option's name (``--input``)
     n: int = 2000,
-    seed: int = 1,
+    seed: int = 0,
     all_peaks: bool = False,
 ) -> ScalingResult:
     """Fit the scaling laws (Eqs. 11-13) over a sweep and compare with the paper: ``chute scaling``.
@@ -800,7 +800,7 @@ def scaling(
     input : path, optional  A sweep file (.csv or .parquet from ``chute sweep``); default an own
         random sweep of ``n`` designs (default ranges) solved in memory.
     n : int  Designs of the own sweep.
-    seed : int  Seed of the own sweep (1: the sweep the README's figures come from).
+    seed : int  Seed of the own sweep (0, as every seeded command's default).
     all_peaks : bool  Also use designs whose peak is at the start or end of slider descent.
 
     Returns
