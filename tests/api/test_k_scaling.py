@@ -50,3 +50,15 @@ def test_bad_value_names_the_field(kw, field):
     with pytest.raises(InputError) as e:
         api.k_scaling(**kw)
     assert e.value.field == field
+
+
+def test_g_in_a_measured_a_max_is_standard_gravity_not_gram():
+    """ "4.6 g" means 4.6 g0 (chute.units.parse_g), as in dispersion's limits; 45.11 m/s^2 is
+    4.6 g0 to 4 digits (45.11 / 9.80665 = 4.5999)."""
+    as_number = api.k_scaling(a_max_g=4.6, t_max="0.46 s", k2=0.1).to_dict()
+    assert api.k_scaling(a_max_g="4.6 g", t_max="0.46 s", k2=0.1).to_dict() == as_number
+    in_si = api.k_scaling(a_max_g="45.11 m/s^2", t_max="0.46 s", k2=0.1).to_dict()
+    assert in_si["results"][0]["a_max_1_g"] == pytest.approx(4.6, rel=1e-4)
+    with pytest.raises(InputError) as e:
+        api.k_scaling(a_max_g="4.6 kg", t_max="0.46 s")
+    assert e.value.field == "a_max_g"

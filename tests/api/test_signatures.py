@@ -189,3 +189,10 @@ def test_defaults_give_the_values_actually_used():
             "sigma_f": sim.inputs.params.sigma_f, "density": sim.inputs.params.density,
         }.get(name, got)  # fmt: skip
         assert value == pytest.approx(got, rel=1e-5), name
+
+
+def test_every_seeded_command_defaults_to_seed_0():
+    for name in COMMAND_FUNCTIONS:
+        p = inspect.signature(getattr(api, name)).parameters.get("seed")
+        if p is not None and p.default is not None:
+            assert p.default == 0, name

@@ -290,3 +290,12 @@ def test_distance_similarity_of_reduced_form():
     r1 = solve_batch(**REF, distance=True)
     r2 = solve_batch(**other, distance=True)
     assert r2.distance_m == pytest.approx(float(r1.distance_m) * c**2, rel=1e-9)
+
+
+def test_complex_input_is_refused_not_cast():
+    """numpy would keep the real part of a complex array with only a ComplexWarning."""
+    with pytest.raises(InputError) as e:
+        solve_batch(
+            weight=np.array([900 + 1j]), density=1.1, v0=40.0, k=0.08, sigma0=1.9, sigma_f=30.0
+        )
+    assert e.value.field == "weight" and "complex" in e.value.message

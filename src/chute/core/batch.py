@@ -134,6 +134,8 @@ def _flat(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
     """
     reject_quantity(name, value)
     is_bool = isinstance(value, bool | np.bool_) or np.asarray(value).dtype == np.bool_
+    if np.iscomplexobj(value):  # numpy would drop the imaginary part with only a warning
+        raise InputError(name, f"expected real numbers (an SI array), got complex {value!r:.60}")
     try:
         a = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):

@@ -155,7 +155,7 @@ def k_scaling_study(
     from chute.core import envelope
     from chute.errors import InputError, ModelError
     from chute.scenario import resolve_inputs
-    from chute.units import parse_dimensionless, parse_quantity
+    from chute.units import parse_dimensionless, parse_g, parse_quantity
 
     inputs = resolve_inputs(**scenario)
     p1 = inputs.params
@@ -178,7 +178,7 @@ def k_scaling_study(
     if (a_max_g is None) != (t_max is None):
         raise InputError("a_max_g", "give both a_max_g and t_max (measured), or neither")
     if a_max_g is not None:
-        a1 = parse_dimensionless(a_max_g, "a_max_g")
+        a1 = parse_g(a_max_g, "a_max_g", allow_number=True)  # "4.6 g" is 4.6 g0, not gram
         t1 = parse_quantity(t_max, "t_max", "time")
         source = "measured"
         if not a1 > 0.0:
