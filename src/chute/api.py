@@ -997,7 +997,7 @@ def size_scaling(
     from chute.studies.scaling.size import size_scaling_study
 
     values = locals()
-    return size_scaling_study(sigma=scale, opening=opening, **_scenario(values, ("v0",)))
+    return size_scaling_study(scale=scale, opening=opening, **_scenario(values, ("v0",)))
 
 
 @command("k-scaling")

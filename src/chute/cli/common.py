@@ -135,48 +135,63 @@ def print_notes(lines, command: str | None = None, fields=()) -> None:
         print(f"note: {cli_text(text, command, fields)}")
 
 
-def add_scenario_options(parser: argparse.ArgumentParser, include_v0: bool = True) -> None:
-    """Add the scenario options (all strings with units; parsed by :func:`chute.scenario.resolve_inputs`)."""
-    g = parser.add_argument_group(
-        "scenario (quantities with units, e.g. '205 lbf', '38 m/s', '20 ft^2'; defaults: the "
-        "paper's Sabre 150 reference deployment)"
-    )
-    g.add_argument(
-        "--canopy",
-        metavar="NAME",
-        help="catalog canopy (see 'chute canopies'), or 'custom' with --area or the drag areas",
-    )
-    g.add_argument(
-        "--weight", metavar="Q", help="total suspended weight, e.g. '205 lbf' or '93 kg'"
-    )
-    g.add_argument("--mass", metavar="Q", help="total mass (default weight / 9.80665 m/s^2)")
-    g.add_argument(
-        "--gravity", metavar="Q", help="local gravity W/m (default standard 9.80665 m/s^2)"
-    )
-    air = g.add_mutually_exclusive_group()
-    air.add_argument("--density", metavar="Q", help="air density, e.g. '0.00211 slug/ft^3'")
-    air.add_argument("--altitude", metavar="Q", help="altitude MSL for the ISA, e.g. '4000 ft'")
-    g.add_argument(
-        "--temperature-offset", metavar="Q", help="ISA temperature deviation, e.g. '10 K'"
-    )
-    if include_v0:
-        g.add_argument("--v0", metavar="Q", help="speed at the start of slider descent")
-    g.add_argument("--v-ff", metavar="Q", help="free-fall speed at deployment (Eq. 8)")
-    g.add_argument("--t-ep", metavar="Q", help="early-pressurization time (Eq. 8)")
-    g.add_argument("--k", metavar="K", help="spreading-rate constant K (dimensionless)")
-    g.add_argument("--sigma0", metavar="Q", help="drag area before slider descent")
-    g.add_argument("--sigma-f", metavar="Q", help="drag area at the end of slider descent")
-    g.add_argument("--dsigma0", metavar="Q", help="initial drag-area rate (default '0 m^2/s')")
-    g.add_argument(
-        "--area",
-        metavar="Q",
-        help="the canopy's planform area S, e.g. '170 ft^2': resizes the canopy (default the "
+#: scenario option -> (metavar, help): the one description of each, shared by every command
+SCENARIO_HELP: dict[str, tuple[str, str]] = {
+    "canopy": (
+        "NAME",
+        "catalog canopy (see 'chute canopies'), or 'custom' with --area or the drag areas",
+    ),
+    "weight": ("Q", "total suspended weight, e.g. '205 lbf' or '93 kg'"),
+    "mass": ("Q", "total mass (default weight / 9.80665 m/s^2)"),
+    "density": ("Q", "air density, e.g. '0.00211 slug/ft^3'"),
+    "altitude": ("Q", "altitude MSL for the ISA, e.g. '4000 ft'"),
+    "temperature_offset": ("Q", "ISA temperature deviation, e.g. '10 K'"),
+    "v0": ("Q", "speed at the start of slider descent"),
+    "v_ff": ("Q", "free-fall speed at deployment (Eq. 8)"),
+    "t_ep": ("Q", "early-pressurization time (Eq. 8)"),
+    "k": ("K", "spreading-rate constant K (dimensionless)"),
+    "sigma0": ("Q", "drag area before slider descent"),
+    "sigma_f": ("Q", "drag area at the end of slider descent"),
+    "dsigma0": ("Q", "initial drag-area rate (default '0 m^2/s')"),
+    "area": (
+        "Q",
+        "the canopy's planform area S, e.g. '170 ft^2': resizes the canopy (default the "
         "Sabre 150) by sigma = sqrt(S/S_ref): Sigma0 x sigma^2, K x sigma^3, t_ep x sigma where "
         "not given, Sigma_f = C_D(t_f) x S",
-    )
-    g.add_argument("--cd-final", metavar="CD", help="C_D(t_f) with --area (default 2.5)")
-    g.add_argument("--slider-area", metavar="Q", help="slider area: Sigma0 = factor x slider area")
-    g.add_argument("--sigma0-factor", metavar="F", help="Sigma0 / slider area (default 6.5)")
+    ),
+    "cd_final": ("CD", "C_D(t_f) with --area (default 2.5)"),
+    "slider_area": ("Q", "slider area: Sigma0 = factor x slider area"),
+    "sigma0_factor": ("F", "Sigma0 / slider area (default 6.5)"),
+    "gravity": ("Q", "local gravity W/m (default standard 9.80665 m/s^2)"),
+}
+
+SCENARIO_TITLE = (
+    "scenario (quantities with units, e.g. '205 lbf', '38 m/s', '20 ft^2'; defaults: the "
+    "paper's Sabre 150 reference deployment)"
+)
+
+
+def add_scenario_options(
+    parser: argparse.ArgumentParser,
+    include_v0: bool = True,
+    *,
+    only: tuple[str, ...] | None = None,
+    title: str = SCENARIO_TITLE,
+    help_for: dict[str, str] | None = None,
+):
+    """Add the scenario options (strings with units, parsed by :func:`chute.scenario.resolve_inputs`):
+    all of :data:`SCENARIO_HELP` (less ``--v0`` without ``include_v0``), or those in ``only``,
+    with the help texts of ``help_for`` where a command says more. Returns the option group."""
+    names = only or tuple(n for n in SCENARIO_OPTIONS if include_v0 or n != "v0")
+    g = parser.add_argument_group(title)
+    air = g.add_mutually_exclusive_group()  # --density or --altitude
+    for name in names:
+        metavar, text = SCENARIO_HELP[name]
+        target = air if name in ("density", "altitude") else g
+        target.add_argument(
+            option_name(name), metavar=metavar, help=(help_for or {}).get(name, text)
+        )
+    return g
 
 
 def add_flag(parser, option: str, help: str) -> None:  # noqa: A002 - argparse's keyword

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from chute.cli.common import (
     add_flag,
+    add_scenario_options,
     add_scheduler_options,
     api_default,
     api_kwargs,
@@ -33,8 +34,9 @@ HELP = "find the opening in FlySight logs and fit t_ep, v0 and K"
 DESCRIPTION = (
     "Find the opening in FlySight logs and fit the IPM to it: one jump (TRACK a "
     "track CSV, with its SENSOR.CSV for the IMU peak), or a folder of jumps whose reference "
-    "jump's fitted K predicts the others. --area is the canopy's planform area S (Sigma0 = "
-    "cd0 S, Sigma_f = cd_final S), as in every chute command."
+    "jump's fitted K predicts the others. --area is the canopy's planform area S, as in every "
+    "chute command: the canopy is resized by the size laws (Sigma0 x sigma^2, Sigma_f = "
+    "cd_final S; --cd0 sets Sigma0 = cd0 S instead)."
 )
 
 
@@ -67,26 +69,25 @@ def add_options(p: argparse.ArgumentParser) -> None:
         help="GPS-UTC offset removed from the SENSOR $TIME clock (default "
         f"'{default('leap_seconds')}')",
     )
-    g = p.add_argument_group(
-        "jumper and canopy (quantities with units; defaults: the paper's "
-        "Sabre 150 reference deployment, density from the ISA at the "
-        "deployment altitude)"
-    )
-    g.add_argument("--canopy", metavar="NAME", help="catalog canopy (see 'chute canopies')")
-    g.add_argument("--weight", metavar="Q", help="total suspended weight, e.g. '205 lbf', '93 kg'")
-    g.add_argument("--mass", metavar="Q", help="total mass (default weight / 9.80665 m/s^2)")
-    air = g.add_mutually_exclusive_group()
-    air.add_argument("--density", metavar="Q", help="air density, e.g. '1.1 kg/m^3'")
-    air.add_argument("--altitude", metavar="Q", help="altitude MSL for the ISA (default: hMSL)")
-    g.add_argument("--temperature-offset", metavar="Q", help="ISA temperature deviation, '10 K'")
-    g.add_argument("--sigma0", metavar="Q", help="drag area before slider descent, e.g. '20 ft^2'")
-    g.add_argument("--sigma-f", metavar="Q", help="drag area at the end of slider descent")
+    g = add_scenario_options(
+        p,
+        only=(
+            "canopy", "weight", "mass", "density", "altitude", "temperature_offset", "k",
+            "sigma0", "sigma_f", "area", "cd_final",
+        ),
+        title="jumper and canopy (quantities with units; defaults: the paper's Sabre 150 "
+        "reference deployment, density from the ISA at the deployment altitude)",
+        help_for={
+            "altitude": "altitude MSL for the ISA (default: hMSL)",
+            "k": "hold K at this value (fit t_ep only)",
+            "cd_final": "C_D(t_f) with --area (default: catalog, 2.5)",
+        },
+    )  # fmt: skip
     g.add_argument(
-        "--area", metavar="Q", help="canopy area S: Sigma0 = cd0 S, Sigma_f = cd_final S"
+        "--cd0",
+        metavar="X",
+        help=f"Sigma0 = cd0 S with --area (default: the size law, {DEFAULT_CD0:.4g} for the Sabre 150)",
     )
-    g.add_argument("--cd0", metavar="X", help=f"Sigma0 / S with --area (default {DEFAULT_CD0:.4g})")
-    g.add_argument("--cd-final", metavar="X", help="C_D(t_f) with --area (default: catalog, 2.5)")
-    g.add_argument("--k", metavar="K", help="hold K at this value (fit t_ep only)")
     m = p.add_argument_group("model")
     m.add_argument(
         "--model",

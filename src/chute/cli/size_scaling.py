@@ -41,10 +41,13 @@ def add_options(p: argparse.ArgumentParser) -> None:
 
 
 def _print_warnings(warnings) -> None:
-    """The warnings on stderr, ``sigma`` spelled ``--sigma`` in the envelope's texts."""
+    """The warnings on stderr, the scale factor (``scale``) spelled ``--sigma`` in the envelope's
+    texts."""
     for text in warnings:
-        head, sep, rest = text.partition(": sigma ")
-        if sep and head.startswith("sigma "):
+        if text.startswith("scale "):
+            text = "--sigma " + text.removeprefix("scale ")
+        head, sep, rest = text.partition(": scale ")
+        if sep:
             text = f"{head}: --sigma {rest}"
         print_warnings([text], "size-scaling")
 

@@ -173,7 +173,7 @@ def large_sigma_limit(sigmas, reference: ReferenceDeployment | None = None) -> d
     }
 
 
-def parse_sigmas(value, field: str = "sigma") -> list[float]:
+def parse_sigmas(value, field: str = "scale") -> list[float]:
     """Scale factors from ``"0.8,0.89,1.2"``, a number or a list; each finite and > 0."""
     items = value.split(",") if isinstance(value, str) else np.atleast_1d(value).tolist()
     out = []
@@ -227,12 +227,13 @@ class SizeScalingResult:
         return plot_fig10(dense, limit, ax=ax)
 
 
-def size_scaling_study(sigma="0.89", opening: str = "both", **scenario) -> SizeScalingResult:
+def size_scaling_study(scale="0.89", opening: str = "both", **scenario) -> SizeScalingResult:
     """Size scaling around a scenario (chute 1), by power law and by simulation.
 
     Parameters
     ----------
-    sigma : str, float or list  Scale factor(s) [-]: one value or a comma list.
+    scale : str, float or list  Linear scale factor(s) [-] (the paper's sigma of Eqs. 14-20):
+        one value or a comma list.
     opening : str  ``"nominal"``, ``"instant"`` or ``"both"``.
     **scenario  Keywords of :func:`chute.scenario.resolve_inputs` (no v0: it comes from Eq. 8).
     """
@@ -241,7 +242,7 @@ def size_scaling_study(sigma="0.89", opening: str = "both", **scenario) -> SizeS
 
     if opening not in (*OPENINGS, "both"):
         raise InputError("opening", f"must be one of nominal, instant, both, got {opening!r}")
-    sigmas = parse_sigmas(sigma)
+    sigmas = parse_sigmas(scale)
     resolved = resolve_inputs(**scenario)
     ref = from_resolved(resolved)
     warnings = list(resolved.warnings)
@@ -249,17 +250,17 @@ def size_scaling_study(sigma="0.89", opening: str = "both", **scenario) -> SizeS
         try:
             unusual = envelope.check_all(
                 {
-                    "sigma0": (ref.sigma0 * sg * sg, "sigma"),
-                    "sigma_f": (ref.sigma_f * sg * sg, "sigma"),
-                    "k": (ref.k * sg * sg * sg, "sigma"),
-                    "t_ep": (ref.t_ep * sg, "sigma"),
+                    "sigma0": (ref.sigma0 * sg * sg, "scale"),
+                    "sigma_f": (ref.sigma_f * sg * sg, "scale"),
+                    "k": (ref.k * sg * sg * sg, "scale"),
+                    "t_ep": (ref.t_ep * sg, "scale"),
                 }
             )
         except InputError as exc:
             raise InputError(
-                "sigma", f"scale factor {sg:g} gives a chute 2 with {exc.message}"
+                "scale", f"scale factor {sg:g} gives a chute 2 with {exc.message}"
             ) from None
-        warnings += [f"sigma {sg:g}: {text}" for text in unusual]
+        warnings += [f"scale {sg:g}: {text}" for text in unusual]
     openings = OPENINGS if opening == "both" else (opening,)
     points = size_scaling(sigmas, ref, openings)
     for pt in points:
