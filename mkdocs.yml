@@ -28,11 +28,10 @@ plugins:
         python:
           paths: [src]
           options:
-            # docstring items written "name : type  description" on one line, and the chute.api
-            # signatures as help() shows them (scripts/griffe_docstrings.py)
+            # docstring items written "name : type  description" on one line
+            # (scripts/griffe_docstrings.py); the chute.api signatures are the source's own
             extensions:
               - scripts/griffe_docstrings.py:SplitItemLines
-              - scripts/griffe_docstrings.py:RuntimeSignatures
             docstring_style: numpy
             members_order: source
             show_source: false

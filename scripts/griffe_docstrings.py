@@ -49,34 +49,3 @@ class SplitItemLines(griffe.Extension):
     def on_instance(self, *, node, obj, agent, **kwargs) -> None:
         if obj.docstring is not None:
             obj.docstring.value = split_items(obj.docstring.value)
-
-
-class RuntimeSignatures(griffe.Extension):
-    """The ``chute.api`` commands that take a shared keyword group as ``**scenario`` (see
-    :func:`chute.api.command`) are shown with the signature they publish (``__signature__``, what
-    ``help()`` shows), which names each keyword of the group, instead of the one in the source."""
-
-    def on_function_instance(self, *, func: griffe.Function, **kwargs) -> None:
-        if not any(p.kind is griffe.ParameterKind.var_keyword for p in func.parameters):
-            return
-        if not any(str(d.value).startswith("command(") for d in func.decorators):
-            return
-        try:
-            sig = griffe.dynamic_import(func.path).__signature__
-        except (ImportError, AttributeError):
-            return
-        static = {p.name: p for p in func.parameters}
-        params = []
-        for p in sig.parameters.values():
-            if p.name in static:
-                params.append(static[p.name])
-                continue
-            params.append(
-                griffe.Parameter(
-                    p.name,
-                    annotation=p.annotation,
-                    kind=griffe.ParameterKind(p.kind.description),
-                    default=repr(p.default),
-                )
-            )
-        func.parameters = griffe.Parameters(*params)
