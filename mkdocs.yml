@@ -53,6 +53,7 @@ nav:
       - Classical methods: methods.md
       - Input envelope and hardening: hardening.md
       - The web explorer: serve.md
+  - Glossary (names and units): glossary.md
   - API reference:
       - chute.api: api.md
       - chute.scenario: reference/scenario.md
