@@ -12,9 +12,10 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 from chute.core.records import json_fields
+from chute.core.results import Result, one_axes
 from chute.errors import InputError
 from chute.units import parse_quantity, parse_weight
 
@@ -71,8 +72,12 @@ class Canopy:
         )  # fmt: skip
 
 
-def _key(name: str) -> str:
+def name_key(name: str) -> str:
+    """The form of a canopy name that names are matched by (lower case, letters and digits)."""
     return re.sub(r"[^a-z0-9]", "", name.lower())
+
+
+_key = name_key
 
 
 @lru_cache(maxsize=4)
@@ -173,81 +178,86 @@ class SizeLawCheck:
         }
 
 
-#: relative difference of an input or of a_max under which a catalog canopy "follows" the size
-#: laws (the catalog rounds its assumed values to 3 digits)
-SIZE_LAW_TOLERANCE = 0.01
-
-
-def size_law_check(canopy: Canopy) -> SizeLawCheck:
-    """Simulate ``canopy``'s reference deployment and the Sabre 150 resized to its area, and say
-    which of its inputs (Sigma0, K, t_ep, Sigma_f) differ from the size laws' and why."""
-    from chute.simulation import simulate
-
-    ref_name = reference_scenario().canopy
-    cat = simulate(canopy=canopy.name)
-    law = simulate(area=f"{canopy.area_m2!r} m^2")
-    a_cat, a_law = cat.solution.a_max_g, law.solution.a_max_g
-    if _key(canopy.name) == _key(ref_name):
-        return SizeLawCheck(canopy.name, a_cat, a_law, "the reference canopy of the size laws")
-    pc, pl = cat.inputs.params, law.inputs.params
-    ft2 = 0.3048**2
-    diffs = []
-    for label, field_name, vc, vl, unit, scale in (
-        ("Sigma0", "sigma0", pc.sigma0, pl.sigma0, "ft^2", ft2),
-        ("K", "k", pc.k, pl.k, "", 1.0),
-        ("t_ep", "t_ep", cat.inputs.t_ep, law.inputs.t_ep, "s", 1.0),
-        ("Sigma_f", "sigma_f", pc.sigma_f, pl.sigma_f, "ft^2", ft2),
-    ):
-        if abs(vc - vl) > SIZE_LAW_TOLERANCE * abs(vl):
-            src = canopy.provenance.get(field_name) or cat.inputs.sources.get(field_name, "")
-            diffs.append(
-                f"{label} {vc / scale:.4g}{' ' + unit if unit else ''} ({src}) where the size "
-                f"laws give {vl / scale:.4g}{' ' + unit if unit else ''}"
-            )
-    if diffs:
-        way = "softer" if a_cat < a_law else "harder"
-        note = f"opens {way} than the size laws predict: " + "; ".join(diffs)
-    elif abs(a_cat - a_law) <= SIZE_LAW_TOLERANCE * a_law:
-        note = f"follows the size laws from the {ref_name} (its values are them, rounded)"
-    else:
-        note = "differs through inputs rounded in the catalog"
-    return SizeLawCheck(canopy.name, a_cat, a_law, note)
-
-
 @dataclass(frozen=True)
-class Catalog:
+class Catalog(Result):
     """The canopy catalog as one result (:func:`chute.api.canopies`).
 
     Attributes
     ----------
     canopies : tuple of Canopy  In file order.
-    checks : tuple of SizeLawCheck  Each canopy against the size laws (empty: not computed).
+    checks : tuple of SizeLawCheck  Each canopy against the size laws (empty: not computed;
+        :func:`chute.studies.canopies.checked_catalog` computes them).
+
+    ``to_dict()`` is ``{"canopies": [...]}``; ``chute canopies --json`` prints that list
+    (``JSON_LIST``, :func:`chute.core.results.json_document`).
     """
+
+    JSON_LIST: ClassVar[str | None] = "canopies"
 
     canopies: tuple[Canopy, ...]
     checks: tuple[SizeLawCheck, ...] = ()
 
-    def to_dict(self) -> list[dict]:
-        """The list ``chute canopies --json`` prints (SI units in the key names), with each
-        canopy's size-law check when computed."""
+    def to_dict(self) -> dict[str, list[dict]]:
+        """``{"canopies": [...]}``: each canopy's record (SI units in the key names) with its
+        size-law check when computed."""
         checks = {c.name: c.to_dict() for c in self.checks}
-        return [c.to_dict() | checks.get(c.name, {}) for c in self.canopies]
+        return {"canopies": [c.to_dict() | checks.get(c.name, {}) for c in self.canopies]}
 
     def to_frame(self):
         """One row a canopy (pandas DataFrame; provenance and notes left out)."""
         import pandas as pd
 
         rows = [
-            {k: v for k, v in c.items() if k not in ("provenance", "notes")} for c in self.to_dict()
+            {k: v for k, v in c.items() if k not in ("provenance", "notes")}
+            for c in self.to_dict()["canopies"]
         ]
         return pd.DataFrame(rows)
 
+    def plot(self, ax=None):
+        """One bar pair a canopy on ``ax`` (one Axes; new if None); returns the Axes. With the
+        size-law checks: a_max of its reference deployment beside the Sabre 150 resized to its
+        area [g]; without: its drag areas Sigma0 and Sigma_f [m^2]."""
+        import numpy as np
+
+        ax = one_axes(ax, figsize=(8.0, 4.5))
+        names = [c.name for c in self.canopies]
+        x = np.arange(len(names))
+        if self.checks:
+            by_name = {c.name: c for c in self.checks}
+            bars = (
+                ("reference deployment", [by_name[n].a_max_reference_g for n in names]),
+                ("size laws from the Sabre 150", [by_name[n].a_max_size_laws_g for n in names]),
+            )
+            ax.set_ylabel("a_max [g]")
+            ax.set_title("catalog canopies: a_max, reference deployment vs size laws")
+        else:
+            bars = (
+                ("Sigma0", [c.sigma0_m2 for c in self.canopies]),
+                ("Sigma_f", [c.sigma_f_m2 for c in self.canopies]),
+            )
+            ax.set_ylabel("drag area [m^2]")
+            ax.set_yscale("log")
+            ax.set_title("catalog canopies: drag areas")
+        for off, (label, values) in zip((-0.2, 0.2), bars, strict=True):
+            ax.bar(x + off, values, 0.4, label=label)
+        ax.set_xticks(x, names, rotation=30, ha="right", fontsize="small")
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend(fontsize="small")
+        return ax
+
 
 def catalog(path: str | None = None, check: bool = False) -> Catalog:
-    """The whole catalog as a :class:`Catalog`; with ``check``, each canopy's
-    :func:`size_law_check` (built-in catalog only: the checks use it)."""
-    cans = _canopies(path)
-    return Catalog(cans, tuple(size_law_check(c) for c in cans) if check else ())
+    """The whole catalog as a :class:`Catalog` (no size-law checks:
+    :func:`chute.studies.canopies.checked_catalog` simulates them).
+
+    ``check=True`` is transitional: :func:`chute.api.canopies` calls it until it calls
+    ``checked_catalog()``; it then goes (it imports the studies layer, above this one).
+    """
+    if check:  # transitional, see the docstring
+        from chute.studies.canopies import checked_catalog
+
+        return checked_catalog(path)
+    return Catalog(_canopies(path))
 
 
 def get_canopy(name: str, path: str | None = None) -> Canopy:

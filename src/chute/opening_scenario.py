@@ -24,6 +24,7 @@ from chute.core.inputs import t_f_estimate
 from chute.core.opening.model import OpeningParameters, stiffness_from_ea, stiffness_from_frequency
 from chute.core.opening.solution import OpeningSolution
 from chute.core.opening.solve import solve_opening
+from chute.core.results import Result, one_axes
 from chute.errors import InputError, check_positive
 from chute.units import parse_angle, parse_dimensionless, parse_mass, parse_quantity
 
@@ -76,7 +77,7 @@ def _parse(name: str, value: Any) -> float:
 
 
 @dataclass(frozen=True)
-class OpeningSimulation:
+class OpeningSimulation(Result):
     """One whole-opening scenario: inputs, the solve and its diagnostics.
 
     Attributes
@@ -107,10 +108,18 @@ class OpeningSimulation:
         return pd.DataFrame(opening_columns(self.solution), columns=list(COLUMNS))
 
     def plot(self, ax=None, **kw):
-        """The payload's deceleration and specific force [g] on ``ax``; returns the axes."""
+        """The payload's deceleration and specific force [g] on ``ax`` (one Axes; new if None);
+        returns the Axes (``kw``: matplotlib line keywords)."""
         from chute.plotting.opening import plot_opening_loads
 
-        return plot_opening_loads(self.solution, ax=ax, **kw)
+        return plot_opening_loads(self.solution, ax=one_axes(ax), **kw)
+
+    def figure(self):
+        """The figure of :meth:`save` and ``chute simulate --model sequence --plot``: loads,
+        speeds and drag areas stacked (stages marked), the inputs in a footer."""
+        from chute.plotting.opening import opening_figure
+
+        return opening_figure(self.solution, title=f"whole opening: {self.inputs.canopy}")
 
     def human(self, **kwargs: Any):
         """Human-factors metrics (:func:`chute.methods.human.human_metrics`) of the payload's

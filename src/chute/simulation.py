@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from chute.core.constants import G0
+from chute.core.results import Result, one_axes
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import ModelError
 from chute.scenario import ResolvedInputs, resolve_inputs
@@ -30,7 +31,7 @@ EQ3_HOLDS_BELOW = 0.1
 
 
 @dataclass(frozen=True)
-class Simulation:
+class Simulation(Result):
     """One IPM scenario: its inputs, the slider-descent solution and the validity diagnostics.
 
     Attributes
@@ -65,10 +66,10 @@ class Simulation:
         return {
             "a_max_g": None if acc else s.a_max_g,
             "a_max_m_s2": None if acc else s.a_max,
-            "t_max_s": None if acc else s.t_max,
+            "t_max_s": None if acc else s.t_max_s,
             "a_max_location": "none" if acc else s.a_max_location,
             "accelerating_throughout": acc,
-            "t_f_s": s.t_f,
+            "t_f_s": s.t_f_s,
             "t_f_estimate_s": s.t_f_estimate,
             "v0_m_s": p.v0,
             "v_f_m_s": s.v_f,
@@ -110,10 +111,18 @@ class Simulation:
         return pd.DataFrame(timeseries_columns(self.solution), columns=list(COLUMNS))
 
     def plot(self, ax=None, **kw):
-        """a(t) [g] of the slider descent on ``ax`` (new axes if None); returns the axes."""
+        """a(t) [g] of the slider descent on ``ax`` (one Axes; new if None); returns the Axes
+        (``kw``: matplotlib line keywords)."""
         from chute.plotting.timeseries import plot_deceleration
 
-        return plot_deceleration(self.solution, ax=ax, **kw)
+        return plot_deceleration(self.solution, ax=one_axes(ax), **kw)
+
+    def figure(self):
+        """The figure of :meth:`save` and ``chute simulate --plot``: a(t) [g], v(t), Sigma(t)
+        stacked, the inputs in a footer."""
+        from chute.plotting.timeseries import solution_figure
+
+        return solution_figure(self.solution, title=f"IPM slider descent: {self.inputs.canopy}")
 
     def human(self, **kwargs: Any):
         """Human-factors metrics of this opening (:func:`chute.methods.human.model_opening_human`;
@@ -178,9 +187,9 @@ def simulate(**kwargs: Any) -> Simulation:
 
     try:
         solution = solve_ipm(inputs.params, deadline=budget.solve_deadline())
-        if solution.t_f > SLIDER_DESCENT_MAX:
+        if solution.t_f_s > SLIDER_DESCENT_MAX:
             raise ModelError(
-                f"the canopy takes {solution.t_f:.3g} s to reach full drag area (slider descent "
+                f"the canopy takes {solution.t_f_s:.3g} s to reach full drag area (slider descent "
                 f"longer than {SLIDER_DESCENT_MAX:g} s, R_p = {solution.r_p:.3g}): that is not an "
                 "opening; check K, the weight and the drag areas"
             )

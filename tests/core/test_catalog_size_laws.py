@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 
 from chute import api
-from chute.catalog import SIZE_LAW_TOLERANCE, canopies, size_law_check
+from chute.catalog import canopies
+from chute.studies.canopies import SIZE_LAW_TOLERANCE, size_law_check
 from chute.cli.main import main
 
 

@@ -29,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     result = api.canopies()
     cat = result.canopies
     if args.json:
-        print_json(result.to_dict())
+        print_json(result)
         return 0
     checks = {c.name: c for c in result.checks}
     print(

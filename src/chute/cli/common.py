@@ -214,21 +214,33 @@ OUTPUT_KINDS: dict[str, tuple[str, ...] | None] = {
 def check_outputs(args: argparse.Namespace, **dests: str) -> None:
     """Check the output paths given (``dest=kind``; kinds: csv, sweep, plot) before any work:
     an empty name, a directory, an unwritable folder or an unknown extension is refused."""
-    from chute.io.atomic import PLOT_EXTENSIONS, check_output
+    from chute.core.results import FIGURE_SUFFIXES
+    from chute.io.atomic import check_output
 
     for dest, kind in dests.items():
         value = getattr(args, dest, None)
         if value is None:
             continue
         field = "OUT.csv" if dest == "out" else option_name(dest)
-        check_output(value, field, PLOT_EXTENSIONS if kind == "plot" else OUTPUT_KINDS[kind])
+        check_output(value, field, FIGURE_SUFFIXES if kind == "plot" else OUTPUT_KINDS[kind])
 
 
 def print_json(obj: Any) -> None:
-    """Print one JSON document to stdout (non-finite floats become null; chute.io.jsonout)."""
+    """Print one JSON document to stdout (non-finite floats become null; chute.io.jsonout).
+
+    ``obj`` is a result (anything with ``to_dict()``: its document is
+    :func:`chute.core.results.json_document`, the one rule of every command) or a plain dict or
+    list."""
+    from chute.core.results import json_document
     from chute.io.jsonout import dumps
 
-    sys.stdout.write(dumps(obj))
+    sys.stdout.write(dumps(json_document(obj) if hasattr(obj, "to_dict") else obj))
+
+
+def save_plot(result: Any, path: str) -> None:
+    """Write ``--plot``: the result's figure through its ``save`` (png, pdf or svg, from the
+    suffix; :class:`chute.core.results.Result`)."""
+    result.save(path, field=option_name("plot"))
 
 
 #: option dest -> keyword of chute.api.simulate with model 'sequence'

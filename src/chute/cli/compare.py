@@ -12,6 +12,7 @@ from chute.cli.common import (
     api_kwargs,
     print_json,
     print_warnings,
+    save_plot,
 )
 
 HELP = "IPM vs Pflanz, Knacke and power-law inflation; human-factors metrics"
@@ -122,9 +123,7 @@ def run(args: argparse.Namespace) -> int:
     c = api.compare(**api_kwargs(args, api.compare))
     print_warnings(c.inputs.warnings, "compare")
     if args.plot:
-        from chute.plotting.compare import save_comparison_figure
-
-        save_comparison_figure(c, args.plot)
+        save_plot(c, args.plot)
     if args.json:
         print_json(c.to_dict())
     else:

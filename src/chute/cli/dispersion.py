@@ -15,7 +15,9 @@ from chute.cli.common import (
     add_scheduler_options,
     api_default,
     api_kwargs,
+    check_outputs,
     print_json,
+    save_plot,
 )
 
 
@@ -85,15 +87,12 @@ def add_options(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``chute dispersion``."""
-    if args.plot:
-        from chute.io.atomic import check_output
-
-        check_output(args.plot, "plot")  # refuse an unwritable folder before the run
+    check_outputs(args, plot="plot")  # refuse an unwritable folder before the run
     res = api.dispersion(**api_kwargs(args, api.dispersion))
     if args.plot:
-        res.save_figure(args.plot)
+        save_plot(res, args.plot)
     if args.json:
-        print_json(res.to_dict())
+        print_json(res)
     else:
         print("\n".join(summary_lines(res)))
     return 0

@@ -19,6 +19,7 @@ from chute.cli.common import (
     check_outputs,
     print_json,
     print_warnings,
+    save_plot,
 )
 from chute.errors import InputError
 
@@ -104,9 +105,7 @@ def run(args: argparse.Namespace) -> int:
     for note in [] if common.QUIET else result.notes:
         print(f"chute fit: warning: {common.cli_text(note, 'fit')}", file=sys.stderr)
     if args.plot:
-        from chute.plotting.jump import save_jump_plots
-
-        save_jump_plots(result.comparisons, args.plot)
+        save_plot(result, args.plot)
     if args.json:
         print_json(result.to_dict())
         return 0
@@ -144,9 +143,7 @@ def _print_sequence(args: argparse.Namespace, result) -> int:
     """Plot and print a ``--model sequence`` fit."""
     fit = result.fit
     if args.plot:
-        from chute.plotting.opening import save_sequence_fit_figure
-
-        save_sequence_fit_figure(fit, args.plot)
+        save_plot(result, args.plot)
     if args.json:
         print_json(result.to_dict())
         return 0

@@ -53,8 +53,8 @@ def run(args: argparse.Namespace) -> int:
         print_json(d)
         return 0
     r0 = res.results[0]
-    a1, t1 = r0.a_max_1_g, r0.t_max_1
-    rk1, rk2 = res.density1 * res.k1, res.density2 * res.k2
+    a1, t1 = r0.a_max_1_g, r0.t_max_1_s
+    rk1, rk2 = res.density1_kg_m3 * res.k1, res.density2_kg_m3 * res.k2
     w = sys.stdout.write
     w(
         f"design 1 ({res.design_1}): a_max = {a1:.4g} g, t_max = {t1:.4g} s; rho K: "
@@ -63,6 +63,6 @@ def run(args: argparse.Namespace) -> int:
     for r in res.results:
         w(
             f"  {r.method:11s} a_max = {r.a_max_2_g:.4g} g (x{r.a_max_ratio:.4f}), "
-            f"t_max = {r.t_max_2:.4g} s (x{r.t_max_ratio:.4f})\n"
+            f"t_max = {r.t_max_2_s:.4g} s (x{r.t_max_ratio:.4f})\n"
         )
     return 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from chute.cli.common import add_flag, api_default, api_kwargs, check_outputs, print_json
+from chute.cli.common import add_flag, api_default, api_kwargs, check_outputs, print_json, save_plot
 
 HELP = "fit Eqs. 11-13 (a_max, t_max vs R_p) over a sweep; compare with the paper"
 DESCRIPTION = (
@@ -48,9 +48,7 @@ def run(args: argparse.Namespace) -> int:
     check_outputs(args, plot="plot")
     res = api.scaling(**api_kwargs(args, api.scaling))
     if args.plot:
-        from chute.plotting.scaling import save
-
-        save(res.plot(), args.plot)
+        save_plot(res, args.plot)
     if args.json:
         print_json(res.to_dict())
         return 0

@@ -12,6 +12,7 @@ from chute.cli.common import (
     print_json,
     print_notes,
     print_warnings,
+    save_plot,
 )
 from chute.units import from_si
 
@@ -40,11 +41,11 @@ def summary_lines(sim) -> list[str]:
         "end": "at the end of slider descent",
         "interior": "during slider descent",
     }[s.a_max_location]
-    head = f"a_max {s.a_max_g:.3f} g at t_max {s.t_max:.4f} s"
+    head = f"a_max {s.a_max_g:.3f} g at t_max {s.t_max_s:.4f} s"
     if s.accelerating_throughout:
         head = "no opening shock (the payload accelerates throughout)"
     lines = [
-        f"{head}; slider descent ends at t_f {s.t_f:.4f} s ({i.canopy}, v0 {p.v0:.2f} m/s)",
+        f"{head}; slider descent ends at t_f {s.t_f_s:.4f} s ({i.canopy}, v0 {p.v0:.2f} m/s)",
         "",
         "inputs",
         f"  canopy       {i.canopy}",
@@ -68,8 +69,8 @@ def summary_lines(sim) -> list[str]:
         f"  Sigma_f      {p.sigma_f:.4f} m^2 ({from_si(p.sigma_f, 'area', 'ft^2'):.2f} ft^2)",
         "results (slider descent, Eqs. 1 and 6)",
         a_line,
-        f"  t_max        {s.t_max:.4f} s after the start of slider descent",
-        f"  t_f          {s.t_f:.4f} s (closed-form estimate of the erratum note: {s.t_f_estimate:.4f} s)",
+        f"  t_max        {s.t_max_s:.4f} s after the start of slider descent",
+        f"  t_f          {s.t_f_s:.4f} s (closed-form estimate of the erratum note: {s.t_f_estimate:.4f} s)",
         f"  v_f          {s.v_f:.3f} m/s ({from_si(s.v_f, 'speed', 'ft/s'):.1f} ft/s)",
         f"  R_p          {s.r_p:.5g} (Eq. 10); Z0 = (v0/v_T)^2 = {s.z0:.4f}, v_T {s.v_t:.3f} m/s",
         f"  Eq. 3 ratio  {s.eq3_ratio:.3g} ({sim.eq3_status})",
@@ -102,11 +103,7 @@ def run(args: argparse.Namespace) -> int:
 
         write_timeseries_csv(sim.solution, args.csv)
     if args.plot:
-        from chute.plotting.timeseries import save_solution_figure
-
-        save_solution_figure(
-            sim.solution, args.plot, title=f"IPM slider descent: {sim.inputs.canopy}"
-        )
+        save_plot(sim, args.plot)
     if args.json:
         print_json(sim.to_dict())
     else:
@@ -124,9 +121,7 @@ def print_sequence(args: argparse.Namespace, sim) -> int:
 
         write_opening_csv(sim.solution, args.csv)
     if args.plot:
-        from chute.plotting.opening import save_opening_figure
-
-        save_opening_figure(sim.solution, args.plot, title=f"whole opening: {sim.inputs.canopy}")
+        save_plot(sim, args.plot)
     d = sim.to_dict()
     if args.json:
         print_json(d)

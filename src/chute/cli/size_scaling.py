@@ -12,6 +12,7 @@ from chute.cli.common import (
     check_outputs,
     print_json,
     print_warnings,
+    save_plot,
 )
 
 HELP = "size scaling of a_max, t_max (Eqs. 14-20, Fig. 10): power laws and simulation"
@@ -55,11 +56,9 @@ def run(args: argparse.Namespace) -> int:
     res = api.size_scaling(**api_kwargs(args, api.size_scaling))
     _print_warnings(res.warnings)
     if args.plot:
-        from chute.plotting.scaling import save
-
-        save(res.plot(), args.plot)
+        save_plot(res, args.plot)
     if args.json:
-        print_json(res.to_dict())
+        print_json(res)
         return 0
     ref = res.reference
     w = sys.stdout.write
@@ -74,6 +73,6 @@ def run(args: argparse.Namespace) -> int:
     for p in res.points:
         w(
             f"{p.sigma:6.3f} {p.opening:8s} {p.method:11s} {p.v0_ratio:9.4f} {p.a_max_ratio:12.4f} "
-            f"{p.t_max_ratio:12.4f} {p.a_max_g:10.4f} {p.t_max:10.4f}  {p.a_max_location}\n"
+            f"{p.t_max_ratio:12.4f} {p.a_max_g:10.4f} {p.t_max_s:10.4f}  {p.a_max_location}\n"
         )
     return 0

@@ -30,13 +30,13 @@ def run(args: argparse.Namespace) -> int:
     from chute.errors import InputError
 
     try:
-        rows = api.universal(**api_kwargs(args, api.universal)).to_dict()
+        table = api.universal(**api_kwargs(args, api.universal))
     except InputError as exc:  # a message naming the other inputs names their options
         raise respelled(exc, ("r_p", "z0", "sigma_ratio"), "universal") from None
     if args.json:
-        print_json(rows)
+        print_json(table)
         return 0
-    for row in rows:
+    for row in table.to_dict()["rows"]:
         sys.stdout.write(
             f"R_p {row['r_p']:.5g}  Z0 {row['z0']:.5g}  Sigma_f/Sigma0 {row['sigma_ratio']:.5g}: "
             f"a_max/g {row['a_max_g']:.8g}  t_max g/v0 {row['tau_max']:.8g}  t_f g/v0 "

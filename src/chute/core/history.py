@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from chute.core.results import deprecated_alias
+
 
 @dataclass(frozen=True)
 class SpeedHistory:
@@ -40,17 +42,37 @@ class StageHistory(SpeedHistory):
 
     Attributes
     ----------
-    a_max : float  Peak deceleration [m/s^2].
+    a_max : float  Peak deceleration [m/s^2] (also as ``a_max_m_s2``).
     a_max_g : float  Peak deceleration [g].
-    t_max : float  Time of the peak [s].
-    a_max_location : str  ``"start"`` (t = 0), ``"interior"`` or ``"end"`` (t = t_f).
-    t_f : float  End of the run: time Sigma reaches Sigma_f [s].
-    v_f : float  Speed at t_f [m/s].
+    t_max_s : float  Time of the peak [s] (``t_max``: its deprecated name).
+    a_max_location : str  ``"start"`` (t = 0), ``"interior"`` or ``"end"`` (t = t_f_s).
+    t_f_s : float  End of the run: time Sigma reaches Sigma_f [s] (``t_f``: deprecated name).
+    v_f : float  Speed at t_f_s [m/s] (also as ``v_f_m_s``).
     """
 
     a_max: float
     a_max_g: float
-    t_max: float
+    t_max_s: float
     a_max_location: str
-    t_f: float
+    t_f_s: float
     v_f: float
+
+    @property
+    def t_max(self) -> float:
+        """Deprecated: :attr:`t_max_s` [s]."""
+        return deprecated_alias(self, "t_max", "t_max_s")
+
+    @property
+    def t_f(self) -> float:
+        """Deprecated: :attr:`t_f_s` [s]."""
+        return deprecated_alias(self, "t_f", "t_f_s")
+
+    @property
+    def a_max_m_s2(self) -> float:
+        """Peak deceleration [m/s^2] (:attr:`a_max`, its unit in the name)."""
+        return self.a_max
+
+    @property
+    def v_f_m_s(self) -> float:
+        """Speed at the end of the run [m/s] (:attr:`v_f`, its unit in the name)."""
+        return self.v_f

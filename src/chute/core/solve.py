@@ -131,6 +131,16 @@ class IPMSolution(StageHistory):
         return not self.a_max > 0.0
 
     @property
+    def t_f_estimate_s(self) -> float:
+        """Closed-form t_f of the erratum note [s] (:attr:`t_f_estimate`, unit in the name)."""
+        return self.t_f_estimate
+
+    @property
+    def v_t_m_s(self) -> float:
+        """Terminal speed under Sigma0 [m/s] (:attr:`v_t`, its unit in the name)."""
+        return self.v_t
+
+    @property
     def reached_sigma_f(self) -> bool:
         """Whether the run ended at Sigma = Sigma_f."""
         return self.status == "sigma_f_reached"
@@ -402,9 +412,9 @@ def solve_ipm(
         dsigma=dsigma,
         a_max=a_max,
         a_max_g=a_max / G0,
-        t_max=t_max,
+        t_max_s=t_max,
         a_max_location=where,
-        t_f=t_f,
+        t_f_s=t_f,
         v_f=v_f,
         t_f_estimate=tfe,
         r_p=p.r_p,

@@ -67,7 +67,7 @@ class OpeningHistory(SpeedHistory):
     @property
     def t_end(self) -> float:
         """End of slider descent since the start of early pressurization [s]."""
-        return self.t_ep + self.slider_descent.t_f
+        return self.t_ep + self.slider_descent.t_f_s
 
 
 def opening_history(

@@ -26,9 +26,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import ClassVar
 
 import numpy as np
 
+from chute.core.results import Result, one_axes
 from chute.errors import InputError, reject_quantity
 
 LAYOUT_VERSION = 2
@@ -315,7 +317,7 @@ def _values(value, field: str) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class UniversalTable:
+class UniversalTable(Result):
     """Universal-map lookups at a list of points (``chute universal``).
 
     Attributes
@@ -323,13 +325,18 @@ class UniversalTable:
     rows : tuple of dict  One a point: ``r_p``, ``z0``, ``sigma_ratio``, ``a_max_g``,
         ``tau_max``, ``tau_f`` [-], ``a_max_location``, and with ``check`` a ``direct`` dict
         of the same values solved directly (rtol 1e-13).
+
+    ``to_dict()`` is ``{"rows": [...]}``; ``chute universal --json`` prints that list
+    (``JSON_LIST``, :func:`chute.core.results.json_document`).
     """
+
+    JSON_LIST: ClassVar[str | None] = "rows"
 
     rows: tuple[dict, ...]
 
-    def to_dict(self) -> list[dict]:
-        """The JSON list of ``chute universal --json``."""
-        return [dict(r) for r in self.rows]
+    def to_dict(self) -> dict[str, list[dict]]:
+        """``{"rows": [...]}``, one dict a point."""
+        return {"rows": [dict(r) for r in self.rows]}
 
     def to_frame(self):
         """One row a point (pandas); the direct solve's values as ``direct_*`` columns."""
@@ -341,6 +348,32 @@ class UniversalTable:
             row.update({f"direct_{k}": v for k, v in r.get("direct", {}).items()})
             flat.append(row)
         return pd.DataFrame(flat)
+
+    def plot(self, ax=None):
+        """a_max/g of each point against R_p (log-log) on ``ax`` (one Axes; new if None), one
+        marker a (Z0, Sigma_f/Sigma0) pair, the direct solve's value beside it when checked;
+        returns the Axes."""
+        ax = one_axes(ax, figsize=(6.5, 4.5))
+        groups: dict[tuple[float, float], list[dict]] = {}
+        for r in self.rows:
+            groups.setdefault((r["z0"], r["sigma_ratio"]), []).append(r)
+        for i, ((z0, ratio), rows) in enumerate(groups.items()):
+            rows = sorted(rows, key=lambda r: r["r_p"])
+            color = f"C{i % 10}"
+            label = f"map: Z0 {z0:.4g}, Sigma_f/Sigma0 {ratio:.4g}"
+            x = [r["r_p"] for r in rows]
+            ax.plot(x, [r["a_max_g"] for r in rows], "o-", color=color, label=label, ms=4)
+            if all("direct" in r for r in rows):
+                direct = [r["direct"]["a_max_g"] for r in rows]
+                ax.plot(x, direct, "x", color=color, ms=7, label="direct solve")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("$R_p$")
+        ax.set_ylabel("$a_{max}/g$")
+        ax.set_title("universal map lookups", fontsize="medium")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize="x-small")
+        return ax
 
 
 def universal_table(r_p, z0, sigma_ratio, check: bool = False) -> UniversalTable:

@@ -598,7 +598,7 @@ def sensor_peaks(imu: ImuRecord, op: Opening, fit: OpeningFit, st) -> dict:
     i_m = int(np.argmax(np.where(main, fm, -np.inf)))
     h = fit.history
     sd = getattr(h, "slider_descent", None)
-    t_model_sd = fit.t_ls + fit.t_ep + sd.t_max if sd is not None else float(ti[i_m])
+    t_model_sd = fit.t_ls + fit.t_ep + sd.t_max_s if sd is not None else float(ti[i_m])
     t_data = st.t_main_peak if st is not None else float(ti[i_d])
     spike_end = (st.t_line_stretch if st is not None else fit.t_ls) + SPIKE_WINDOW
     all_max = int(np.argmax(fm))

@@ -72,8 +72,8 @@ class SequenceHistory:
         return SimpleNamespace(
             r_p=ipm.r_p(p.density, p.k, self.v0, w, p.g),
             a_max_g=sd.peak_g,
-            t_max=sd.t_peak - p.t_ep,
-            t_f=sol.t_full - p.t_ep,
+            t_max_s=sd.t_peak - p.t_ep,
+            t_f_s=sol.t_full - p.t_ep,
             v_f=sol.v_f,
         )
 

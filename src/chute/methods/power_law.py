@@ -128,9 +128,9 @@ def solve_power_law(
         z=z,
         a_max=run.a_max,
         a_max_g=run.a_max / G0,
-        t_max=run.t_max,
+        t_max_s=run.t_max,
         a_max_location=run.where,
-        t_f=run.t_f,
+        t_f_s=run.t_f,
         v_f=float(run.y_f[0]),
         j=j,
     )

@@ -48,14 +48,15 @@ def plot_comparison(comparison, ax=None):
     return ax
 
 
-def save_comparison_figure(comparison, path: str | os.PathLike, field: str = "plot") -> None:
-    """Write :func:`plot_comparison` as a PNG, atomically."""
+def comparison_figure(comparison):
+    """:func:`plot_comparison` with the IPM's human-factors metrics in a footer: the Figure of
+    ``chute compare --plot``."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from chute.plotting.figure import write_figure
+    from chute.plotting.figure import add_footer
 
     fig, ax = plt.subplots(figsize=(8, 5))
     plot_comparison(comparison, ax)
@@ -65,4 +66,11 @@ def save_comparison_figure(comparison, path: str | os.PathLike, field: str = "pl
         f"{h.onset_rate_g_s:.3g} g/s ({h.onset_filter_hz:g} Hz low-pass), DRI {h.dri:.3g}, "
         f"opening {h.opening_time_s:.3g} s, altitude loss {h.altitude_loss_m:.3g} m"
     )
-    write_figure(fig, path, field, footer=(footer, 0.03))
+    return add_footer(fig, (footer, 0.03))
+
+
+def save_comparison_figure(comparison, path: str | os.PathLike, field: str = "plot") -> None:
+    """:func:`comparison_figure`, written atomically as PNG."""
+    from chute.plotting.figure import write_figure
+
+    write_figure(comparison_figure(comparison), path, field)

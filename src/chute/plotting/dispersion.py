@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from chute.plotting.scaling import _axes, _plt
+from chute.plotting.scaling import _axes
 
 
 def plot_a_max_histogram(edges, counts, ax=None):
@@ -67,18 +67,28 @@ def plot_sensitivity(sensitivity: dict, ax=None):
     return ax
 
 
+#: the panels of :func:`plot_dispersion`, main first
+DISPERSION_PANELS = ("a_max histogram", "exceedance", "sensitivity")
+
+
 def plot_dispersion(result, ax=None):
     """The three panels of a :class:`~chute.studies.dispersion.run.DispersionResult`: a_max
     histogram, exceedance with the limits, Sobol' indices.
 
-    ``ax`` : sequence of three matplotlib Axes, optional  Where to draw (default a new 15 x 4.5
-    in figure). Returns the three axes.
+    ``ax`` : Axes or sequence of three Axes, optional  Where to draw: three Axes
+    (:data:`DISPERSION_PANELS`), or one Axes (the histogram only); default a new 15 x 4.5 in
+    figure. Returns the three axes (the one Axes when one was given).
     """
-    axs = _axes(ax, ncols=3, figsize=(15, 4.5))
+    from chute.core.results import panel_axes
+
+    axs, drawn = panel_axes(ax, DISPERSION_PANELS, figsize=(15, 4.5))
     hist = (result.values or {}).get("a_max_hist")
     if hist is not None:
         plot_a_max_histogram(*hist, ax=axs[0])
-        plot_exceedance(*hist, limits=result.exceedance, ax=axs[1])
+        if axs[1] is not None:
+            plot_exceedance(*hist, limits=result.exceedance, ax=axs[1])
+    if axs[2] is None:
+        return drawn
     if result.sensitivity:
         plot_sensitivity(result.sensitivity, ax=axs[2])
     else:  # say why the panel is empty
@@ -86,13 +96,10 @@ def plot_dispersion(result, ax=None):
         note = "Sobol' indices not computed\n(sensitivity_n 0, or no dispersed input)"
         axs[2].text(0.5, 0.5, note, ha="center", va="center", transform=axs[2].transAxes)
     axs[0].figure.suptitle(f"dispersion: {result.counts['ok']} samples, seed {result.spec.seed}")
-    return axs
+    return drawn
 
 
 def save_dispersion_figure(result, path, field: str = "plot") -> None:
-    """Write :func:`plot_dispersion`'s figure to a PNG (atomic write; ``field`` names the path in
-    an error)."""
-    from chute.plotting.figure import write_figure
-
-    _plt()
-    write_figure(plot_dispersion(result)[0].figure, path, field, dpi=110)
+    """Write :func:`plot_dispersion`'s figure to ``path`` (png, pdf or svg from the suffix;
+    atomic write; ``field`` names the path in an error): the result's ``save``."""
+    result.save(path, field=field)

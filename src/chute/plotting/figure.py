@@ -21,6 +21,16 @@ def stacked_panels(solution, panels, figsize: tuple[float, float]):
     return fig, axes
 
 
+def add_footer(fig, footer: tuple[str, float]):
+    """A line of small print along the bottom of ``fig``: ``footer`` is (the text, the height
+    kept free for it as a fraction of the figure), the figure laid out tightly above it.
+    Returns the figure."""
+    text, height = footer
+    fig.text(0.01, 0.005, text, fontsize="x-small")
+    fig.tight_layout(rect=(0, height, 1, 1))
+    return fig
+
+
 def write_figure(
     fig,
     path: str | os.PathLike,
@@ -38,9 +48,7 @@ def write_figure(
     from chute.io.atomic import atomic_path
 
     if footer is not None:
-        text, height = footer
-        fig.text(0.01, 0.005, text, fontsize="x-small")
-        fig.tight_layout(rect=(0, height, 1, 1))
+        add_footer(fig, footer)
     if fmt is None:
         fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
     with atomic_path(path, field) as tmp:

@@ -44,14 +44,14 @@ def plot_jump(
         ax.plot(t[keep], c.a_g_data[keep], color="0.65", lw=0.5, label="data (raw)")
     ax.plot(t[keep], c.a_g_trend[keep], color="C0", lw=1.5, label="data (2.5 Hz trend)")
     sd0 = c.t_sd_start_s - t0
-    sd1 = sd0 + c.solution.t_f
+    sd1 = sd0 + c.solution.t_f_s
     model = np.where(keep, c.a_g_model, np.nan)
     ep = t < sd0
     ax.plot(t[ep], model[ep], color="C3", lw=1.2, ls="--", label="model, early pressurization")
     ax.plot(t[~ep], model[~ep], color="C3", lw=2.0, label=f"IPM, K = {c.k:.4g}")
     ax.axvspan(sd0, sd1, color="C3", alpha=0.08, label="slider descent (model)")
     ax.axvline(0.0, color="k", lw=0.8, ls=":")
-    ax.plot([c.solution.t_max + sd0], [m.a_max_g_model], "v", color="C3")
+    ax.plot([c.solution.t_max_s + sd0], [m.a_max_g_model], "v", color="C3")
     if math.isfinite(m.t_max_s_measured):
         ax.plot([m.t_max_s_measured + sd0], [m.a_max_g_measured], "^", color="C0")
     ax.set_xlabel("time since snatch peak [s]")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 
-from chute.plotting.figure import stacked_panels, write_figure
+from chute.plotting.figure import add_footer, stacked_panels, write_figure
 from chute.plotting.timeseries import _axes
 
 _COLORS = ("#f2d7d5", "#d6eaf8", "#d5f5e3", "#fcf3cf")
@@ -97,10 +97,9 @@ def plot_opening_areas(solution, ax=None, **kw):
     return _finish(_stage_curves(solution, ax, curves, **kw), "drag area [m^2]")
 
 
-def save_opening_figure(
-    solution, path: str | os.PathLike, title: str = "", field: str = "plot"
-) -> None:
-    """Loads, speeds and drag areas on one figure (stages marked), written atomically as PNG."""
+def opening_figure(solution, title: str = ""):
+    """Loads, speeds and drag areas on one figure (stages marked), the inputs in a footer: the
+    Figure of ``chute simulate --model sequence --plot``."""
     panels = (plot_opening_loads, plot_opening_speeds, plot_opening_areas)
     fig, axes = stacked_panels(solution, panels, figsize=(8, 9))
     axes[0].set_title(title or "whole opening", fontsize="medium", pad=14)
@@ -111,7 +110,14 @@ def save_opening_figure(
         f"m/s, t_ep {p.t_ep:.3g} s, K {p.k:.4g}, Sigma0 {p.sigma0:.3g}, Sigma_f {p.sigma_f:.3g} "
         f"m^2, {lines}, zeta {p.line_damping:.3g}"
     )
-    write_figure(fig, path, field, footer=(footer, 0.02))
+    return add_footer(fig, (footer, 0.02))
+
+
+def save_opening_figure(
+    solution, path: str | os.PathLike, title: str = "", field: str = "plot"
+) -> None:
+    """:func:`opening_figure`, written atomically as PNG."""
+    write_figure(opening_figure(solution, title), path, field)
 
 
 def plot_sequence_fit(fit, ax=None):
@@ -124,8 +130,9 @@ def plot_sequence_fit(fit, ax=None):
     return _finish(ax, "riser force [N]", "record time [s]")
 
 
-def save_sequence_fit_figure(fit, path: str | os.PathLike, field: str = "plot") -> None:
-    """The sequence fit on one figure, written atomically as PNG."""
+def sequence_fit_figure(fit):
+    """The sequence fit on one figure, titled: the Figure of ``chute fit --model sequence
+    --plot``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -135,4 +142,9 @@ def save_sequence_fit_figure(fit, path: str | os.PathLike, field: str = "plot") 
     plot_sequence_fit(fit, ax)
     ax.set_title(f"{fit.file}: whole-opening fit", fontsize="medium", pad=14)
     fig.tight_layout()
-    write_figure(fig, path, field)
+    return fig
+
+
+def save_sequence_fit_figure(fit, path: str | os.PathLike, field: str = "plot") -> None:
+    """:func:`sequence_fit_figure`, written atomically as PNG."""
+    write_figure(sequence_fit_figure(fit), path, field)

@@ -27,6 +27,10 @@ def _axes(ax, ncols: int = 1, figsize=(6.0, 4.5)):
     return axs
 
 
+#: the panels of Fig. 9 (:func:`plot_fig9`), main first
+FIG9_PANELS = ("a_max", "t_max")
+
+
 def plot_fig9(r_p, a_max_g, tau_max, fits=None, published=True, axes=None):
     """Fig. 9: a_max/g and t_max g/v0 vs R_p (log-log) with the fitted and published laws.
 
@@ -35,15 +39,17 @@ def plot_fig9(r_p, a_max_g, tau_max, fits=None, published=True, axes=None):
     r_p, a_max_g, tau_max : arrays  R_p [-], a_max/g [-], t_max g/v0 [-] of the designs.
     fits : chute.studies.scaling.fit.ScalingFits, optional  Fitted laws to draw.
     published : bool  Also draw the paper's Eqs. 11-12 (dashed).
-    axes : pair of Axes, optional  Where to draw (left: a_max, right: t_max).
+    axes : Axes or pair of Axes, optional  Where to draw: two Axes (a_max, t_max), or one Axes
+        (the a_max panel only); default a new figure of both.
 
     Returns
     -------
-    pair of Axes
+    pair of Axes (one Axes when one was given)
     """
+    from chute.core.results import panel_axes
     from chute.core.scaling import EQ11_A_MAX, EQ12_T_MAX
 
-    axs = _axes(axes, 2, figsize=(10.0, 4.2))
+    axs, drawn = panel_axes(axes, FIG9_PANELS, figsize=(10.0, 4.2))
     r_p = np.asarray(r_p, dtype=float)
     xs = np.geomspace(r_p.min(), r_p.max(), 100)
     panels = (
@@ -51,6 +57,8 @@ def plot_fig9(r_p, a_max_g, tau_max, fits=None, published=True, axes=None):
         (axs[1], tau_max, "$t_{max}\\,g/v_0$", EQ12_T_MAX, None if fits is None else fits.t_max),
     )
     for ax, y, label, law, fit in panels:
+        if ax is None:
+            continue
         ax.loglog(
             r_p, y, ".", ms=2.5, color="0.45", alpha=0.6, label=f"IPM designs (n = {r_p.size})"
         )
@@ -77,8 +85,9 @@ def plot_fig9(r_p, a_max_g, tau_max, fits=None, published=True, axes=None):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8, loc="best")
     axs[0].set_title("Maximum deceleration (Eq. 11)")
-    axs[1].set_title("Time of maximum deceleration (Eq. 12)")
-    return axs
+    if axs[1] is not None:
+        axs[1].set_title("Time of maximum deceleration (Eq. 12)")
+    return drawn
 
 
 def plot_fig10(points, large_sigma=None, ax=None, quantity: str = "a_max_ratio"):

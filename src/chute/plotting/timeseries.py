@@ -29,11 +29,11 @@ def plot_deceleration(solution, ax=None, t_offset: float = 0.0, label: str = "IP
     s = solution
     ax.plot(s.t + t_offset, s.a_g, label=label, **kw)
     ax.plot(
-        [s.t_max + t_offset],
+        [s.t_max_s + t_offset],
         [s.a_max_g],
         "o",
         color=ax.lines[-1].get_color(),
-        label=f"a_max {s.a_max_g:.2f} g at {s.t_max:.3f} s",
+        label=f"a_max {s.a_max_g:.2f} g at {s.t_max_s:.3f} s",
     )
     ax.set_xlabel("time since start of slider descent [s]" if t_offset == 0 else "time [s]")
     ax.set_ylabel("payload deceleration [g]")
@@ -64,11 +64,10 @@ def _history(ax, solution, name: str, kind: str, unit: str, ylabel: str, **kw):
     return ax
 
 
-def save_solution_figure(
-    solution, path: str | os.PathLike, title: str = "", field: str = "plot"
-) -> None:
-    """Three stacked panels, a(t) in g, v(t), Sigma(t), written atomically as PNG."""
-    from chute.plotting.figure import stacked_panels, write_figure
+def solution_figure(solution, title: str = ""):
+    """Three stacked panels, a(t) in g, v(t), Sigma(t), the inputs in a footer: the Figure of
+    ``chute simulate --plot``."""
+    from chute.plotting.figure import add_footer, stacked_panels
 
     panels = (plot_deceleration, plot_speed, plot_drag_area)
     fig, axes = stacked_panels(solution, panels, figsize=(7, 8))
@@ -79,4 +78,13 @@ def save_solution_figure(
         f"K {p.k:.4g}, Sigma0 {p.sigma0:.3g} m^2, Sigma_f {p.sigma_f:.3g} m^2, "
         f"R_p {solution.r_p:.4g}"
     )
-    write_figure(fig, path, field, footer=(footer, 0.02))
+    return add_footer(fig, (footer, 0.02))
+
+
+def save_solution_figure(
+    solution, path: str | os.PathLike, title: str = "", field: str = "plot"
+) -> None:
+    """:func:`solution_figure`, written atomically as PNG."""
+    from chute.plotting.figure import write_figure
+
+    write_figure(solution_figure(solution, title), path, field)

@@ -78,11 +78,11 @@ def two_stage_deceleration(
     ep = t_rel < t_ep
     v_ep = early_pressurization_speed(np.maximum(t_rel[ep], 0.0), cfg.v_ff, sigma0, w, rho, m)
     a[ep] = (0.5 * rho * sigma0 * v_ep**2 - w) / m
-    sd = (t_rel >= t_ep) & (t_rel <= t_ep + sol.t_f)
+    sd = (t_rel >= t_ep) & (t_rel <= t_ep + sol.t_f_s)
     a[sd] = np.interp(t_rel[sd] - t_ep, sol.t, sol.a)
-    after = t_rel > t_ep + sol.t_f
+    after = t_rel > t_ep + sol.t_f_s
     v_af = early_pressurization_speed(
-        t_rel[after] - t_ep - sol.t_f, sol.v_f, cfg.sigma_f, w, rho, m
+        t_rel[after] - t_ep - sol.t_f_s, sol.v_f, cfg.sigma_f, w, rho, m
     )
     a[after] = (0.5 * rho * cfg.sigma_f * v_af**2 - w) / m
     return a, sol, v0

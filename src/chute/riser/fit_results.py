@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
+from chute.core.results import Result, axes_list, one_axes
 from chute.core.solve import IPMSolution
 from chute.riser.match import MatchMetrics
 from chute.riser.stages import Stages
@@ -87,7 +89,7 @@ class JumpComparison:
             "match_notes": list(m.notes),
             "t_snatch_s": self.t_snatch_s,
             "t_sd_start_s": self.t_sd_start_s,
-            "t_f_s_model": self.solution.t_f,
+            "t_f_s_model": self.solution.t_f_s,
             "t_end_s_measured": self.stages.t_end - self.t_sd_start_s,
             "stage_source": self.stages.source,
         }
@@ -160,7 +162,7 @@ def _scalars(d: dict) -> dict:
 
 
 @dataclass(frozen=True)
-class RiserFit:
+class RiserFit(Result):
     """``chute fit`` with the IPM model: K fitted on the reference, the other jumps predicted.
 
     Attributes
@@ -200,23 +202,33 @@ class RiserFit:
         rows += [dict(role="prediction", **_scalars(c.to_dict())) for c in self.predictions]
         return pd.DataFrame(rows)
 
+    SAVE_DPI: ClassVar[int] = 110
+
     def plot(self, ax=None):
         """Model vs measured deceleration (:func:`chute.plotting.jump.plot_jump`).
 
-        ``ax``: one Axes (the reference jump), or a sequence of Axes (one a jump, reference
-        first); None: a new Figure with one panel a jump, which is returned.
+        ``ax``: one Axes (the reference jump, the main panel), or a sequence of up to one Axes
+        a jump (reference first); None: a new Figure with one panel a jump, which is returned.
+        Anything else: ``InputError("ax", ...)``.
         """
         from chute.plotting.jump import jump_figure, plot_jump
 
         if ax is None:
             return jump_figure(self.comparisons)
-        if hasattr(ax, "plot"):
-            return plot_jump(self.reference.comparison, ax)
-        return [plot_jump(c, a) for c, a in zip(self.comparisons, ax, strict=False)]
+        axes = axes_list(ax, len(self.comparisons), "the reference jump", "one a jump")
+        if len(axes) == 1 and not isinstance(ax, list | tuple):
+            return plot_jump(self.reference.comparison, axes[0])
+        return [plot_jump(c, a) for c, a in zip(self.comparisons, axes, strict=False)]
+
+    def figure(self):
+        """The figure of :meth:`save` and ``chute fit --plot``: one panel a jump."""
+        from chute.plotting.jump import jump_figure
+
+        return jump_figure(self.comparisons)
 
 
 @dataclass(frozen=True)
-class SequenceFitResult:
+class SequenceFitResult(Result):
     """``chute fit --model sequence``: the whole-opening model fitted to the reference record.
 
     Attributes
@@ -237,7 +249,14 @@ class SequenceFitResult:
         return pd.DataFrame([_scalars(self.fit.to_dict())])
 
     def plot(self, ax=None):
-        """Measured and fitted riser force (:func:`chute.plotting.opening.plot_sequence_fit`)."""
+        """Measured and fitted riser force (:func:`chute.plotting.opening.plot_sequence_fit`)
+        on ``ax`` (one Axes; new if None); returns the Axes."""
         from chute.plotting.opening import plot_sequence_fit
 
-        return plot_sequence_fit(self.fit, ax)
+        return plot_sequence_fit(self.fit, one_axes(ax, figsize=(8.0, 4.5)))
+
+    def figure(self):
+        """The figure of :meth:`save` and ``chute fit --model sequence --plot``, titled."""
+        from chute.plotting.opening import sequence_fit_figure
+
+        return sequence_fit_figure(self.fit)

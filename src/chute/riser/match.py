@@ -118,7 +118,7 @@ def match_metrics(
         a_max_g_model=sol.a_max_g,
         a_max_g_model_lp=a_lp,
         t_max_s_measured=float(tw[i_data] - t_sd),
-        t_max_s_model=sol.t_max,
+        t_max_s_model=sol.t_max_s,
         t_max_s_model_lp=float(tw[i_model] - t_sd),
         a_max_error=float(da),
         t_max_error_s=dt,

@@ -37,6 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
+from chute.core.results import Result, one_axes
 from chute.core.two_stage import ReferenceDeployment, early_pressurization_speed, opening_history
 from chute.errors import InputError
 from chute.riser.stages import RiserMasses
@@ -200,11 +201,11 @@ def model_force_history(cfg: SynthConfig, t_rel: np.ndarray) -> tuple[np.ndarray
     ep = (t_rel >= 0.0) & (t_rel < cfg.t_ep)
     v_ep = early_pressurization_speed(t_rel[ep], cfg.v_ff, cfg.sigma0, w, cfg.density, m)
     a[ep] = (0.5 * cfg.density * cfg.sigma0 * v_ep**2 - w) / m
-    in_sd = (t_rel >= cfg.t_ep) & (t_rel <= cfg.t_ep + sd.t_f)
+    in_sd = (t_rel >= cfg.t_ep) & (t_rel <= cfg.t_ep + sd.t_f_s)
     a[in_sd] = np.interp(t_rel[in_sd] - cfg.t_ep, sd.t, sd.a)
-    after = t_rel > cfg.t_ep + sd.t_f
+    after = t_rel > cfg.t_ep + sd.t_f_s
     v_after = early_pressurization_speed(
-        t_rel[after] - cfg.t_ep - sd.t_f, sd.v_f, cfg.sigma_f, w, cfg.density, m
+        t_rel[after] - cfg.t_ep - sd.t_f_s, sd.v_f, cfg.sigma_f, w, cfg.density, m
     )
     a[after] = (0.5 * cfg.density * cfg.sigma_f * v_after**2 - w) / m
     force = cfg.m_p * (g + a)
@@ -218,8 +219,8 @@ def model_force_history(cfg: SynthConfig, t_rel: np.ndarray) -> tuple[np.ndarray
         "v_ff_m_s": cfg.v_ff,
         "t_ep_s": cfg.t_ep,
         "a_max_g": sd.a_max_g,
-        "t_max_s": sd.t_max,
-        "t_f_s": sd.t_f,
+        "t_max_s": sd.t_max_s,
+        "t_f_s": sd.t_f_s,
         "v_f_m_s": sd.v_f,
         "a_max_location": sd.a_max_location,
         "r_p": sd.r_p,
@@ -351,7 +352,7 @@ _KEYWORDS = {"drag_fluctuation": "fluctuation", "snatch_amplitude": "snatch"}
 
 
 @dataclass(frozen=True)
-class SynthResult:
+class SynthResult(Result):
     """``chute synth OUT.csv``: the synthetic record written, and its truth.
 
     Attributes
@@ -387,6 +388,25 @@ class SynthResult:
         if self.jump.switch is not None:
             cols["switch"] = self.jump.switch
         return pd.DataFrame(cols)
+
+    def plot(self, ax=None):
+        """The synthetic record: riser force and the noise-free model force [N] vs time, the
+        snatch, start and end of slider descent marked, on ``ax`` (one Axes; new if None);
+        returns the Axes."""
+        j = self.jump
+        ax = one_axes(ax, figsize=(8.0, 4.5))
+        ax.plot(j.t, j.force, lw=0.5, color="0.5", label="riser force (synthetic record)")
+        ax.plot(j.t, j.model_force, color="C3", lw=1.4, label="model force m_p (g + a)")
+        for t, text in ((j.t_snatch, "snatch"), (j.t_sd, "slider descent"), (j.t_end, "Sigma_f")):
+            ax.axvline(t, color="0.3", lw=0.8, ls="--")
+            ax.text(t, 1.0, text, transform=ax.get_xaxis_transform(), fontsize="x-small",
+                    ha="center", va="bottom")  # fmt: skip
+        ax.set_xlabel("record time [s]")
+        ax.set_ylabel("riser force [N]")
+        ax.set_title(f"synthetic jump {self.file.name}", fontsize="medium", pad=12)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="x-small", loc="upper right")
+        return ax
 
 
 def synth_record(

@@ -31,6 +31,7 @@ import numpy as np
 
 from chute.core.constants import G0
 from chute.core.records import JsonRecord
+from chute.core.results import Result, one_axes
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import InputError, check_positive
 from chute.methods.human import ONSET_FILTER_HZ, HumanMetrics, model_opening_human
@@ -107,7 +108,7 @@ class EquivalentConstants(JsonRecord):
 
 
 @dataclass(frozen=True)
-class Comparison:
+class Comparison(Result):
     """Result of :func:`compare`.
 
     Attributes
@@ -161,11 +162,18 @@ class Comparison:
 
     def plot(self, ax=None):
         """a(t) [g] of the IPM and the power law, the Pflanz and Knacke peaks and the measured
-        opening on ``ax`` (new axes if None); returns the axes
+        opening on ``ax`` (one Axes; new if None); returns the Axes
         (:func:`chute.plotting.compare.plot_comparison`)."""
         from chute.plotting.compare import plot_comparison
 
-        return plot_comparison(self, ax=ax)
+        return plot_comparison(self, ax=one_axes(ax, figsize=(8.0, 5.0)))
+
+    def figure(self):
+        """The figure of :meth:`save` and ``chute compare --plot``: :meth:`plot` with the IPM's
+        human-factors metrics in a footer."""
+        from chute.plotting.compare import comparison_figure
+
+        return comparison_figure(self)
 
 
 def history_human(inputs: ResolvedInputs, t, v, a, sigma, **kwargs) -> HumanMetrics:
@@ -185,7 +193,7 @@ def equivalent_j(inputs: ResolvedInputs, t_f: float, t_max: float) -> float:
         s = solve_power_law(
             p.weight, p.density, p.v0, p.sigma0, p.sigma_f, t_f, j, p.mass, rtol=1e-10, n_samples=2
         )
-        return s.t_max / t_f - t_max / t_f
+        return s.t_max_s / t_f - t_max / t_f
 
     lo, hi = 0.2, 20.0
     g_lo, g_hi = gap(lo), gap(hi)
@@ -318,8 +326,8 @@ def _ipm_method(inputs: ResolvedInputs, sol: IPMSolution, human: HumanMetrics) -
     return MethodResult(
         "ipm",
         sol.a_max_g,
-        sol.t_max,
-        sol.t_f,
+        sol.t_max_s,
+        sol.t_f_s,
         p.total_mass * (sol.a_max + p.g),
         (
             "Potvin's IPM slider-descent stage (Eqs. 1 and 6), vertical descent, no added mass",
@@ -382,8 +390,8 @@ def _power_law_method(
     row = MethodResult(
         "power_law",
         pl.a_max_g,
-        pl.t_max,
-        pl.t_f,
+        pl.t_max_s,
+        pl.t_f_s,
         p.total_mass * (pl.a_max + p.g),
         (
             f"Sigma(t) = Sigma0 + (Sigma_f - Sigma0)(t/t_f)^j, j = {cl.j:g}, solved with gravity",
@@ -462,21 +470,21 @@ def _equivalent(inputs: ResolvedInputs, sol: IPMSolution, d0: float) -> Equivale
     p = inputs.params
     m = p.total_mass
     notes = []
-    n_eq = sol.t_f * p.v0 / d0
-    j_eq = equivalent_j(inputs, sol.t_f, sol.t_max)
+    n_eq = sol.t_f_s * p.v0 / d0
+    j_eq = equivalent_j(inputs, sol.t_f_s, sol.t_max_s)
     if math.isnan(j_eq):
         notes.append(
             f"no j in [0.2, 20] puts the power-law peak at the IPM's t_max/t_f = "
-            f"{sol.t_max / sol.t_f:.4g} (peak at the {sol.a_max_location})"
+            f"{sol.t_max_s / sol.t_f_s:.4g} (peak at the {sol.a_max_location})"
         )
         return EquivalentConstants(
             n_eq, math.nan, math.nan, math.nan, math.nan, math.nan, tuple(notes)
         )
-    a_eq = mass_ratio(m, p.density, p.sigma_f, p.v0, sol.t_f)
+    a_eq = mass_ratio(m, p.density, p.sigma_f, p.v0, sol.t_f_s)
     x1 = opening_load_factor(a_eq, j_eq)
     f_ipm = m * (sol.a_max + p.g)
     cx_eq = f_ipm / (x1 * 0.5 * p.density * p.v0**2 * p.sigma_f)
-    pl = solve_power_law(p.weight, p.density, p.v0, p.sigma0, p.sigma_f, sol.t_f, j_eq, p.mass)
+    pl = solve_power_law(p.weight, p.density, p.v0, p.sigma0, p.sigma_f, sol.t_f_s, j_eq, p.mass)
     return EquivalentConstants(n_eq, cx_eq, j_eq, a_eq, x1, pl.a_max_g, tuple(notes))
 
 

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from chute.core.results import Result, one_axes
 from chute.errors import InputError
 
 
@@ -128,7 +129,7 @@ def _solve(grid: dict[str, np.ndarray]):
 
 
 @dataclass(frozen=True, eq=False)
-class DesignMap:
+class DesignMap(Result):
     """a_max/g (or t_f) over a grid of two inputs around a design.
 
     Attributes
@@ -177,11 +178,9 @@ class DesignMap:
         )
 
     def plot(self, ax=None):
-        """The map as filled contours on ``ax`` (new axes if None), the design marked."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
+        """The map as filled contours on ``ax`` (one Axes; new if None), the design marked;
+        returns the Axes."""
+        ax = one_axes(ax, figsize=(6.5, 5.0))
         cs = ax.contourf(self.x, self.y, self.values, levels=20)
         ax.figure.colorbar(cs, ax=ax, label=self.key)
         if self.design.get(self.key) is not None:
@@ -254,7 +253,7 @@ def design_map(
 
 
 @dataclass(frozen=True, eq=False)
-class ScalingView:
+class ScalingView(Result):
     """a_max/g vs R_p at the design's Z0 and Sigma_f/Sigma0: Eq. 11 and the exact curve.
 
     Attributes
@@ -300,6 +299,21 @@ class ScalingView:
                 "a_max_g_exact": self.a_max_g_exact,
             }
         )
+
+    def plot(self, ax=None):
+        """a_max/g vs R_p (log-log) on ``ax`` (one Axes; new if None): Eq. 11 and the exact
+        curve at the design's Z0 and Sigma_f/Sigma0, the design marked; returns the Axes."""
+        ax = one_axes(ax, figsize=(6.5, 4.5))
+        d = self.design
+        ax.loglog(self.r_p, self.a_max_g_exact, color="C3", lw=1.8, label="IPM, K varied (exact)")
+        ax.loglog(self.r_p, self.a_max_g_eq11, "--", color="C0", lw=1.4, label="Eq. 11")
+        ax.loglog([d["r_p"]], [d["a_max_g"]], "k*", ms=10, label="the design")
+        ax.set_xlabel("$R_p = \\rho K v_0^6 / (2 W g^2)$")
+        ax.set_ylabel("$a_{max}/g$")
+        ax.set_title(f"Z0 {d['z0']:.3g}, Sigma_f/Sigma0 {d['sigma_ratio']:.3g}", fontsize="medium")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize="small")
+        return ax
 
 
 def scaling_view(n: int = 61, **scenario: Any) -> ScalingView:

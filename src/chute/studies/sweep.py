@@ -33,10 +33,11 @@ import math
 from collections import deque
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
+from chute.core.results import Result, one_axes
 from chute.errors import InputError
 
 #: The swept variables, in the order of the output columns; name -> (dimension, SI column).
@@ -383,7 +384,7 @@ def status_text(counts: dict[str, int]) -> str:
 
 
 @dataclass(frozen=True)
-class SweepResult:
+class SweepResult(Result):
     """A finished sweep file and its summary (``chute sweep`` prints :meth:`to_dict`).
 
     Attributes
@@ -410,6 +411,37 @@ class SweepResult:
         from chute.io.sweep_output import read_sweep
 
         return read_sweep(self.output)
+
+    #: the most designs :meth:`plot` draws (an even subsample of a larger file)
+    PLOT_POINTS: ClassVar[int] = 20000
+
+    def plot(self, ax=None):
+        """a_max/g vs R_p (log-log) of the solved designs of the file, beside Eq. 11, on ``ax``
+        (one Axes; new if None); returns the Axes."""
+        import numpy as np
+
+        from chute.core.scaling import EQ11_A_MAX
+
+        ax = one_axes(ax, figsize=(6.5, 4.5))
+        df = self.to_frame()
+        ok = df["status"].to_numpy() == 0 if "status" in df else np.ones(len(df), bool)
+        r_p = df["r_p"].to_numpy(float)[ok]
+        a_g = df["a_max_g"].to_numpy(float)[ok]
+        keep = np.isfinite(r_p) & np.isfinite(a_g) & (r_p > 0) & (a_g > 0)
+        r_p, a_g = r_p[keep], a_g[keep]
+        step = max(1, -(-r_p.size // self.PLOT_POINTS))
+        ax.loglog(
+            r_p[::step], a_g[::step], ".", ms=2, color="0.45", label=f"designs (n = {r_p.size})"
+        )
+        if r_p.size:
+            xs = np.geomspace(r_p.min(), r_p.max(), 100)
+            ax.loglog(xs, EQ11_A_MAX(xs), "--", color="C0", label="Eq. 11")
+        ax.set_xlabel("$R_p$")
+        ax.set_ylabel("$a_{max}/g$")
+        ax.set_title(f"sweep {self.output}", fontsize="small")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize="small")
+        return ax
 
 
 def output_size(n: int, fmt: str) -> float:

@@ -129,7 +129,7 @@ def api_dispersion_view(request: Request) -> Response:
 def _view(res) -> Response:
     with tempfile.TemporaryDirectory(prefix="chute-serve-") as tmp:
         image = Path(tmp) / "dispersion.png"
-        res.save_figure(image)
+        res.save(image)
         uri = "data:image/png;base64," + base64.b64encode(image.read_bytes()).decode("ascii")
     out = res.to_dict()
     return json_response(

@@ -87,8 +87,9 @@ def canopies_json() -> bytes:
     while the server runs, and its size-law checks simulate two openings a canopy (~0.4 s of
     the light lane's CPU a request, before this was cached)."""
     from chute import api
+    from chute.core.results import json_document
 
-    return json_response(api.canopies().to_dict()).body
+    return json_response(json_document(api.canopies())).body
 
 
 def api_canopies(request: Request) -> Response:

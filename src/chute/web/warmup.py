@@ -69,7 +69,7 @@ def _dispersion() -> None:
     from pathlib import Path
 
     with tempfile.TemporaryDirectory(prefix="chute-warmup-") as tmp:
-        res.save_figure(Path(tmp) / "warmup.png")
+        res.save(Path(tmp) / "warmup.png")
 
 
 def _jump() -> None:

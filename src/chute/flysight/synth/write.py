@@ -13,6 +13,7 @@ import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from chute.core.results import Result, one_axes
 from chute.errors import InputError
 from chute.flysight.synth.config import random_config
 from chute.flysight.synth.generate import generate_jump
@@ -22,7 +23,7 @@ MAX_JUMPS = 10000
 
 
 @dataclass(frozen=True)
-class FlysightSynthResult:
+class FlysightSynthResult(Result):
     """``chute synth --flysight DIR``: the synthetic FlySight 2 jumps written.
 
     Attributes
@@ -45,6 +46,27 @@ class FlysightSynthResult:
         return pd.DataFrame(
             [{k: v for k, v in t.items() if not isinstance(v, dict | list)} for t in self.jumps]
         )
+
+    def plot(self, ax=None):
+        """Each jump's true IMU main peak [g] against its free-fall speed v_ff [m/s], one marker
+        style a kind of jump, on ``ax`` (one Axes; new if None); returns the Axes."""
+        ax = one_axes(ax, figsize=(6.5, 4.5))
+        for i, kind in enumerate(sorted({str(t.get("kind")) for t in self.jumps})):
+            sel = [t for t in self.jumps if str(t.get("kind")) == kind]
+            ax.plot(
+                [t["v_ff"] for t in sel],
+                [t["imu_main_peak_g"] for t in sel],
+                "os^"[i % 3],
+                color=f"C{i}",
+                ms=5,
+                label=f"{kind.replace('_', ' ')} ({len(sel)})",
+            )
+        ax.set_xlabel("v_ff [m/s]")
+        ax.set_ylabel("true IMU main peak [g]")
+        ax.set_title(f"synthetic FlySight jumps in {self.folder}", fontsize="medium")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+        return ax
 
 
 def synth_flysight(

@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from chute.core.results import Result, one_axes
 from chute.errors import InputError
 
 #: variable -> dimension of its range
@@ -88,7 +89,7 @@ def parse_target(text: str) -> Target:
 
 
 @dataclass(frozen=True)
-class DesignResult:
+class DesignResult(Result):
     """Answer of :func:`design`.
 
     Attributes
@@ -148,6 +149,30 @@ class DesignResult:
         import pandas as pd
 
         return pd.DataFrame(list(self.scan), columns=[f"{self.variable}_si", self.target.key])
+
+    def plot(self, ax=None):
+        """The coarse scan (the target metric [g] against the varied variable [SI]) on ``ax``
+        (one Axes; new if None), the target as a horizontal line, the answer marked and the
+        side meeting the target shaded; returns the Axes."""
+        ax = one_axes(ax, figsize=(6.5, 4.5))
+        xs = [p[0] for p in self.scan]
+        ys = [p[1] for p in self.scan]
+        name = self.target.key.replace("_g", "")
+        ax.plot(xs, ys, "o-", color="C0", ms=4, label=f"{name}, coarse scan")
+        ax.axhline(self.target.value_g, color="C3", ls="--", lw=1, label=self.target.text)
+        if xs:
+            lo, hi = min(xs), max(xs)
+            span = (lo, self.value_si) if self.feasible_side == "below" else (self.value_si, hi)
+            ax.axvspan(*span, color="C2", alpha=0.1, label="target met")
+        ax.plot(
+            [self.value_si], [self.metric_g], "k*", ms=11, label=f"{self.variable} {self.value}"
+        )
+        ax.set_xlabel(f"{self.variable} [SI]")
+        ax.set_ylabel(f"{name} [g]")
+        ax.set_title(f"design: {self.variable} for {self.target.text}", fontsize="medium")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+        return ax
 
 
 def _applier(spec, variable: str, slider_mass_ref: float | None, sigma0_factor: float):

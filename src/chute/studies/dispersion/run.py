@@ -45,10 +45,11 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
+from chute.core.results import Result
 from chute.errors import InputError
 from chute.studies.dispersion.inputs import count_input
 from chute.studies.dispersion.samples import (  # noqa: F401  (re-exported)
@@ -101,7 +102,7 @@ def reduce_uniforms(spec: DispersionSpec, u: np.ndarray, parallel: bool = True):
 
 
 @dataclass(frozen=True)
-class DispersionResult:
+class DispersionResult(Result):
     """Statistics of a dispersion run.
 
     Attributes
@@ -164,14 +165,17 @@ class DispersionResult:
         ----------
         table : str
             ``"percentiles"`` (default): one row an output (``a_max_g``, ``t_max_s``, ...), one
-            column a percentile (``"50"``, ``"90"``, ...) [units in the row names];
+            column a percentile, labelled by its float value (``50.0``, ``99.9``, ...:
+            ``df.loc["a_max_g", 99]`` works) [units in the row names];
             ``"exceedance"``: one row a limit (``limit_g``, ``p``, ``ci_low``, ``ci_high``,
             ``count``, ``n``); ``"sensitivity"``: one row a dispersed input (Sobol' indices).
         """
         import pandas as pd
 
         if table == "percentiles":
-            return pd.DataFrame.from_dict(self.percentiles, orient="index")
+            frame = pd.DataFrame.from_dict(self.percentiles, orient="index")
+            frame.columns = [float(c) for c in frame.columns]
+            return frame
         if table == "exceedance":
             cols = ["limit_g", "p", "ci_low", "ci_high", "count", "n"]
             return pd.DataFrame(self.exceedance, columns=cols)
@@ -182,18 +186,26 @@ class DispersionResult:
             "table", f"expected 'percentiles', 'exceedance' or 'sensitivity', got {table!r}"
         )
 
+    #: the panels of :meth:`plot`, main first
+    PANELS: ClassVar[tuple[str, ...]] = ("a_max histogram", "exceedance", "sensitivity")
+    SAVE_DPI: ClassVar[int] = 110
+
     def plot(self, ax=None):
         """The dispersion figure (``chute dispersion --plot``): a_max histogram, exceedance with
-        the limits, Sobol' indices, on three axes ``ax`` (default a new figure); returns them."""
+        the limits, Sobol' indices. ``ax``: None (a new figure), one Axes (the histogram) or
+        three Axes (:attr:`PANELS`); returns what was drawn on."""
         from chute.plotting.dispersion import plot_dispersion
 
         return plot_dispersion(self, ax=ax)
 
     def save_figure(self, path) -> None:
-        """Write :meth:`plot`'s figure to a PNG at ``path`` (atomic write)."""
-        from chute.plotting.dispersion import save_dispersion_figure
+        """Deprecated: :meth:`save` (which takes png, pdf or svg from the suffix)."""
+        import warnings
 
-        save_dispersion_figure(self, path)
+        warnings.warn(
+            "DispersionResult.save_figure is deprecated; use .save", DeprecationWarning, 2
+        )
+        self.save(path)
 
 
 def _key(q: float) -> str:

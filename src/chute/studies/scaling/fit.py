@@ -16,10 +16,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
 from chute.core.records import json_fields
+from chute.core.results import Result
 from chute.core.scaling import EQ11_A_MAX, EQ12_T_MAX, EQ13_IPM, PowerLaw
 from chute.errors import InputError
 
@@ -346,7 +348,7 @@ def read_sweep_columns(path: str, field: str = "input") -> dict:
 
 
 @dataclass(frozen=True, eq=False)
-class ScalingResult:
+class ScalingResult(Result):
     """The scaling study: Eqs. 11-13 fitted over a sweep, beside the paper's fits.
 
     Attributes
@@ -381,8 +383,13 @@ class ScalingResult:
 
         return pd.DataFrame({"r_p": self.r_p, "a_max_g": self.a_max_g, "tau_max": self.tau_max})
 
+    #: the panels of :meth:`plot`, main first
+    PANELS: ClassVar[tuple[str, ...]] = ("a_max", "t_max")
+    SAVE_DPI: ClassVar[int] = 130
+
     def plot(self, ax=None):
-        """Fig. 9 (log-log cloud and fits) on a pair of Axes (new ones if None); returns them."""
+        """Fig. 9 (log-log cloud and fits): ``ax`` None (a new figure of both panels), one Axes
+        (the a_max panel) or two Axes (:attr:`PANELS`); returns what was drawn on."""
         from chute.plotting.scaling import plot_fig9
 
         return plot_fig9(self.r_p, self.a_max_g, self.tau_max, self.fits, axes=ax)

@@ -12,13 +12,33 @@ by its product rho K:
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import ClassVar
 
 from chute import budget
 from chute.core import scaling
 from chute.core.constants import G0
 from chute.core.records import json_fields
+from chute.core.results import Result, deprecated_alias, panel_axes
 from chute.core.solve import IPMParameters, solve_ipm
 from chute.errors import check_positive
+
+#: the legacy JSON key (kept, before its suffixed twin) of each suffixed field of this module
+_LEGACY_KEYS = {
+    "t_max_1_s": "t_max_1",
+    "t_max_2_s": "t_max_2",
+    "density1_kg_m3": "density1",
+    "density2_kg_m3": "density2",
+}
+
+
+def _with_legacy_keys(d: dict) -> dict:
+    """``d`` with each suffixed key's legacy name (:data:`_LEGACY_KEYS`) just before it."""
+    out = {}
+    for key, value in d.items():
+        if key in _LEGACY_KEYS:
+            out[_LEGACY_KEYS[key]] = value
+        out[key] = value
+    return out
 
 
 @dataclass(frozen=True)
@@ -29,23 +49,36 @@ class KScalingResult:
     ----------
     method : str  ``"power_law"`` (Eqs. 21-22) or ``"simulation"``.
     rho_k_ratio : float  (rho2 K2) / (rho1 K1) [-].
-    a_max_1_g, t_max_1 : float  Design 1's peak deceleration [g] and time of peak [s].
-    a_max_2_g, t_max_2 : float  Predicted design 2 values [g], [s].
+    a_max_1_g, t_max_1_s : float  Design 1's peak deceleration [g] and time of peak [s].
+    a_max_2_g, t_max_2_s : float  Predicted design 2 values [g], [s].
     a_max_ratio, t_max_ratio : float  Design 2 over design 1 [-].
+
+    ``t_max_1`` and ``t_max_2`` are the deprecated names of ``t_max_1_s`` and ``t_max_2_s`` (and
+    their legacy JSON keys, kept beside them).
     """
 
     method: str
     rho_k_ratio: float
     a_max_1_g: float
-    t_max_1: float
+    t_max_1_s: float
     a_max_2_g: float
-    t_max_2: float
+    t_max_2_s: float
     a_max_ratio: float
     t_max_ratio: float
 
+    @property
+    def t_max_1(self) -> float:
+        """Deprecated: :attr:`t_max_1_s`."""
+        return deprecated_alias(self, "t_max_1", "t_max_1_s")
+
+    @property
+    def t_max_2(self) -> float:
+        """Deprecated: :attr:`t_max_2_s`."""
+        return deprecated_alias(self, "t_max_2", "t_max_2_s")
+
     def to_dict(self) -> dict:
-        """Plain dictionary (for JSON)."""
-        return dict(self.__dict__)
+        """Plain dictionary (for JSON), the legacy keys ``t_max_1``, ``t_max_2`` kept."""
+        return _with_legacy_keys(dict(self.__dict__))
 
 
 def k_scaling_power_law(
@@ -65,7 +98,10 @@ def k_scaling_power_law(
     rk2 = check_positive("density2", rho_2) * check_positive("k2", k_2)
     a2 = float(scaling.a_max_k_scaled(a1, rk1, rk2))
     t2 = float(scaling.t_max_k_scaled(t1, rk1, rk2))
-    return KScalingResult("power_law", rk2 / rk1, a1, t1, a2, t2, a2 / a1, t2 / t1)
+    return KScalingResult(
+        method="power_law", rho_k_ratio=rk2 / rk1, a_max_1_g=a1, t_max_1_s=t1, a_max_2_g=a2,
+        t_max_2_s=t2, a_max_ratio=a2 / a1, t_max_ratio=t2 / t1,
+    )  # fmt: skip
 
 
 def k_scaling_simulation(
@@ -92,43 +128,84 @@ def k_scaling_simulation(
     params_2 = replace(params_1, density=rho_2, k=kk_2)
     s1 = solve_ipm(params_1, rtol=rtol, n_samples=2, deadline=budget.solve_deadline())
     s2 = solve_ipm(params_2, rtol=rtol, n_samples=2, deadline=budget.solve_deadline())
-    ar, tr = s2.a_max / s1.a_max, s2.t_max / s1.t_max
+    ar, tr = s2.a_max / s1.a_max, s2.t_max_s / s1.t_max_s
     a1 = s1.a_max / G0 if a_max_1_g is None else check_positive("a_max", a_max_1_g)
-    t1 = s1.t_max if t_max_1 is None else check_positive("t_max", t_max_1)
+    t1 = s1.t_max_s if t_max_1 is None else check_positive("t_max", t_max_1)
     rkr = (rho_2 * kk_2) / (params_1.density * params_1.k)
-    return KScalingResult("simulation", rkr, a1, t1, a1 * ar, t1 * tr, ar, tr)
+    return KScalingResult(
+        method="simulation", rho_k_ratio=rkr, a_max_1_g=a1, t_max_1_s=t1, a_max_2_g=a1 * ar,
+        t_max_2_s=t1 * tr, a_max_ratio=ar, t_max_ratio=tr,
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)
-class KScalingStudy:
+class KScalingStudy(Result):
     """Design 2's a_max and t_max from design 1's at another rho K (``chute k-scaling``).
 
     Attributes
     ----------
     design_1 : str  ``"measured"`` or ``"simulated design 1"``.
     k1, k2 : float  K of designs 1 and 2 [-].
-    density1, density2 : float  Air densities [kg/m^3].
+    density1_kg_m3, density2_kg_m3 : float  Air densities [kg/m^3] (``density1``,
+        ``density2``: their deprecated names and legacy JSON keys, kept beside them).
     results : tuple of KScalingResult  Power law, then (unless left out) simulation.
     warnings : tuple of str  Inputs outside their usual range.
     """
 
+    #: the panels of :meth:`plot`, main first
+    PANELS: ClassVar[tuple[str, ...]] = ("a_max", "t_max")
+
     design_1: str
     k1: float
     k2: float
-    density1: float
-    density2: float
+    density1_kg_m3: float
+    density2_kg_m3: float
     results: tuple[KScalingResult, ...]
     warnings: tuple[str, ...] = ()
 
+    @property
+    def density1(self) -> float:
+        """Deprecated: :attr:`density1_kg_m3`."""
+        return deprecated_alias(self, "density1", "density1_kg_m3")
+
+    @property
+    def density2(self) -> float:
+        """Deprecated: :attr:`density2_kg_m3`."""
+        return deprecated_alias(self, "density2", "density2_kg_m3")
+
     def to_dict(self) -> dict:
-        """The JSON of ``chute k-scaling --json``."""
-        return json_fields(self)
+        """The JSON of ``chute k-scaling --json`` (legacy keys ``density1``, ``density2`` kept)."""
+        return _with_legacy_keys(json_fields(self))
 
     def to_frame(self):
         """One row a method (pandas)."""
         import pandas as pd
 
         return pd.DataFrame([r.to_dict() for r in self.results])
+
+    def plot(self, ax=None):
+        """Design 1 and design 2 by each method: a_max [g] (main panel) and t_max [s], as bars.
+
+        ``ax``: None (a new figure of both panels), one Axes (the a_max panel) or two Axes
+        (:attr:`PANELS`). Returns what was drawn on.
+        """
+        axs, drawn = panel_axes(ax, self.PANELS, figsize=(9.0, 4.0))
+        labels = ["design 1"] + [f"design 2, {r.method.replace('_', ' ')}" for r in self.results]
+        r0 = self.results[0]
+        values = (
+            (axs[0], [r0.a_max_1_g] + [r.a_max_2_g for r in self.results], "a_max [g]"),
+            (axs[1], [r0.t_max_1_s] + [r.t_max_2_s for r in self.results], "t_max [s]"),
+        )
+        rk1, rk2 = self.density1_kg_m3 * self.k1, self.density2_kg_m3 * self.k2
+        for a, ys, ylabel in values:
+            if a is None:
+                continue
+            a.bar(range(len(ys)), ys, color=[f"C{i}" for i in range(len(ys))])
+            a.set_xticks(range(len(ys)), labels, fontsize="small", rotation=15)
+            a.set_ylabel(ylabel)
+            a.set_title(f"rho K {rk1:.4g} -> {rk2:.4g} kg/m^3 ({self.design_1})", fontsize=9)
+            a.grid(True, axis="y", alpha=0.3)
+        return drawn
 
 
 def k_scaling_study(
@@ -187,7 +264,7 @@ def k_scaling_study(
             raise InputError("t_max", f"must be > 0 s and <= 100 s, got {t1:g} s")
     else:
         s1 = solve_ipm(p1, n_samples=2, deadline=budget.solve_deadline())
-        a1, t1, source = s1.a_max / G0, s1.t_max, "simulated design 1"
+        a1, t1, source = s1.a_max / G0, s1.t_max_s, "simulated design 1"
         if s1.accelerating_throughout:
             raise ModelError(
                 "design 1 has no opening shock (the payload accelerates throughout slider "
@@ -196,4 +273,7 @@ def k_scaling_study(
     results = [k_scaling_power_law(a1, t1, p1.density, p1.k, rho2, kk2)]
     if not no_simulation:
         results.append(k_scaling_simulation(p1, rho2, kk2, a1, t1))
-    return KScalingStudy(source, p1.k, kk2, p1.density, rho2, tuple(results), tuple(warnings))
+    return KScalingStudy(
+        design_1=source, k1=p1.k, k2=kk2, density1_kg_m3=p1.density, density2_kg_m3=rho2,
+        results=tuple(results), warnings=tuple(warnings),
+    )  # fmt: skip

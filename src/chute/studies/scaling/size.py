@@ -17,11 +17,13 @@ sigma = 1).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from chute import budget
 from chute.core import scaling
+from chute.core.results import Result, deprecated_alias
 from chute.core.scaling import check_scale_factor
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.core.two_stage import ReferenceDeployment
@@ -60,9 +62,10 @@ class SizeScalingPoint:
     v0_ratio : float  v0 of chute 2 over chute 1 [-].
     a_max_ratio : float  Peak deceleration ratio [-].
     t_max_ratio : float  Time-of-peak ratio [-].
-    v0 : float  v0 of chute 2 [m/s].
+    v0_m_s : float  v0 of chute 2 [m/s] (``v0``: its deprecated name).
     a_max_g : float  Peak deceleration of chute 2 [g] (power law: ratio x simulated chute 1).
-    t_max : float  Time of the peak of chute 2 [s] (power law: ratio x simulated chute 1).
+    t_max_s : float  Time of the peak of chute 2 [s] (power law: ratio x simulated chute 1;
+        ``t_max``: its deprecated name).
     a_max_location : str  Where the simulated peak of chute 2 is (``""`` for the power law).
     """
 
@@ -72,14 +75,31 @@ class SizeScalingPoint:
     v0_ratio: float
     a_max_ratio: float
     t_max_ratio: float
-    v0: float
+    v0_m_s: float
     a_max_g: float
-    t_max: float
+    t_max_s: float
     a_max_location: str = ""
 
+    @property
+    def v0(self) -> float:
+        """Deprecated: :attr:`v0_m_s`."""
+        return deprecated_alias(self, "v0", "v0_m_s")
+
+    @property
+    def t_max(self) -> float:
+        """Deprecated: :attr:`t_max_s`."""
+        return deprecated_alias(self, "t_max", "t_max_s")
+
     def to_dict(self) -> dict:
-        """Plain dictionary (for JSON)."""
-        return dict(self.__dict__)
+        """Plain dictionary (for JSON): every field, the legacy keys ``v0`` [m/s] and ``t_max``
+        [s] kept before their suffixed twins ``v0_m_s`` and ``t_max_s``."""
+        legacy = {"v0_m_s": "v0", "t_max_s": "t_max"}
+        d = {}
+        for key, value in self.__dict__.items():
+            if key in legacy:
+                d[legacy[key]] = value
+            d[key] = value
+        return d
 
 
 def _solve(ref: ReferenceDeployment, opening: str, rtol: float) -> IPMSolution:
@@ -134,24 +154,32 @@ def size_scaling(
                         tr = float(scaling.t_max_size_scaled(1.0, v0_1, v0_2, s))
                     out.append(
                         SizeScalingPoint(
-                            s, o, m, v0_2 / v0_1, ar, tr, v0_2, ar * b.a_max_g, tr * b.t_max
-                        )
+                            sigma=s,
+                            opening=o,
+                            method=m,
+                            v0_ratio=v0_2 / v0_1,
+                            a_max_ratio=ar,
+                            t_max_ratio=tr,
+                            v0_m_s=v0_2,
+                            a_max_g=ar * b.a_max_g,
+                            t_max_s=tr * b.t_max_s,
+                        )  # fmt: skip
                     )
                 else:
                     sol = _solve(chute2, o, rtol)
                     out.append(
                         SizeScalingPoint(
-                            s,
-                            o,
-                            m,
-                            v0_2 / v0_1,
-                            sol.a_max / b.a_max,
-                            sol.t_max / b.t_max,
-                            v0_2,
-                            sol.a_max_g,
-                            sol.t_max,
-                            sol.a_max_location,
-                        )
+                            sigma=s,
+                            opening=o,
+                            method=m,
+                            v0_ratio=v0_2 / v0_1,
+                            a_max_ratio=sol.a_max / b.a_max,
+                            t_max_ratio=sol.t_max_s / b.t_max_s,
+                            v0_m_s=v0_2,
+                            a_max_g=sol.a_max_g,
+                            t_max_s=sol.t_max_s,
+                            a_max_location=sol.a_max_location,
+                        )  # fmt: skip
                     )
     return out
 
@@ -191,7 +219,7 @@ def parse_sigmas(value, field: str = "sigma") -> list[float]:
 
 
 @dataclass(frozen=True)
-class SizeScalingResult:
+class SizeScalingResult(Result):
     """The size-scaling study (``chute size-scaling``): chute 2 = chute 1 with lengths x sigma.
 
     Attributes
@@ -200,22 +228,28 @@ class SizeScalingResult:
     reference : ReferenceDeployment  Chute 1 [SI].
     openings : tuple of str  The openings computed (``"nominal"``, ``"instant"``).
     warnings : tuple of str  Unusual inputs, unusual scaled chutes, openings without a shock.
+
+    ``to_dict()`` is ``{"points": [...], "warnings": [...]}``; ``chute size-scaling --json``
+    prints the list of points (``JSON_LIST``, :func:`chute.core.results.json_document`).
     """
+
+    JSON_LIST: ClassVar[str | None] = "points"
+    SAVE_DPI: ClassVar[int] = 130
 
     points: tuple[SizeScalingPoint, ...]
     reference: ReferenceDeployment
     openings: tuple[str, ...]
     warnings: tuple[str, ...] = ()
 
-    def to_dict(self) -> list[dict]:
-        """The JSON list of ``chute size-scaling --json`` (one object a point)."""
-        return [p.to_dict() for p in self.points]
+    def to_dict(self) -> dict[str, list]:
+        """``{"points": [...], "warnings": [...]}``, one object a point."""
+        return {"points": [p.to_dict() for p in self.points], "warnings": list(self.warnings)}
 
     def to_frame(self):
         """One row a point (pandas)."""
         import pandas as pd
 
-        return pd.DataFrame(self.to_dict())
+        return pd.DataFrame(self.to_dict()["points"])
 
     def plot(self, ax=None):
         """Fig. 10 (a_max ratio vs sigma, 41 sizes 0.2-3 and the large-sigma limit) on ``ax``
