@@ -117,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
         )
         s = solve_ipm(p, rtol=1e-13, n_samples=2)
         refs.append(
-            (s.a_max_g, s.t_max, s.t_f, ("start", "interior", "end").index(s.a_max_location))
+            (s.a_max_g, s.t_max_s, s.t_f_s, ("start", "interior", "end").index(s.a_max_location))
         )
     ref = np.array(refs)
     t_f_ref = ref[:, 2]

@@ -40,8 +40,8 @@ def main() -> None:
         s = simulate(**kw)
         sol, p = s.solution, s.inputs.params
         print(
-            f"{name:<42}{p.v0 / 0.3048:>10.1f}{sol.a_max_g:>11.2f}{sol.t_max:>11.3f}"
-            f"{sol.t_f:>9.3f}{sol.r_p:>8.0f}"
+            f"{name:<42}{p.v0 / 0.3048:>10.1f}{sol.a_max_g:>11.2f}{sol.t_max_s:>11.3f}"
+            f"{sol.t_f_s:>9.3f}{sol.r_p:>8.0f}"
         )
 
 

@@ -85,7 +85,7 @@ def test_eq7_gives_k_sigma3_with_the_slider_mass_held():
 def test_the_issue_example_matches_size_scaling(capsys):
     sim = api.simulate(area="170 ft^2", **ISSUE)
     assert sim.solution.a_max_g == pytest.approx(5.061, abs=5e-4)
-    sized = api.size_scaling(sigma=f"{math.sqrt(170 / 150):.6f}", **ISSUE).to_dict()
+    sized = api.size_scaling(sigma=f"{math.sqrt(170 / 150):.6f}", **ISSUE).to_dict()["points"]
     rows = [r for r in sized if r["method"] == "simulation" and r["opening"] == "nominal"]
     assert rows[0]["a_max_g"] == pytest.approx(sim.solution.a_max_g, rel=1e-3)
     argv = ["simulate", "--area", "170 ft^2"]

@@ -43,8 +43,9 @@ def test_tables_plot_and_progress():
     )
     assert seen == [500] * 4
     pct = res.to_frame()
-    assert list(pct.columns) == ["50", "90", "99", "99.9"] and "a_max_g" in pct.index
-    assert pct.loc["a_max_g", "50"] == res.percentiles["a_max_g"]["50"]
+    assert list(pct.columns) == [50.0, 90.0, 99.0, 99.9] and "a_max_g" in pct.index
+    assert pct.loc["a_max_g", 50] == res.percentiles["a_max_g"]["50"]
+    assert pct.loc["a_max_g", 99.9] == res.percentiles["a_max_g"]["99.9"]
     exc = res.to_frame("exceedance")
     assert exc["limit_g"].tolist() == [5.0] and exc["n"].iloc[0] == res.counts["ok"]
     assert res.to_frame("sensitivity").index.tolist() == ["k"]

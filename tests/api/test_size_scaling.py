@@ -16,7 +16,7 @@ def test_to_dict_equals_cli_json(capsys):
     res = api.size_scaling(sigma="0.8,1.2", opening="nominal", weight="190 lbf")
     argv = ["size-scaling", "--sigma", "0.8,1.2", "--opening", "nominal", "--weight", "190 lbf"]
     assert main([*argv, "--json"]) == 0
-    assert res.to_dict() == json.loads(capsys.readouterr().out)
+    assert res.to_dict()["points"] == json.loads(capsys.readouterr().out)
     assert len(res.to_frame()) == 4  # 2 sizes x 2 methods
 
 

@@ -30,7 +30,7 @@ def test_imperial_and_si_inputs_give_identical_results():
         k=0.0786,
     )
     a, b = imp.solution, si.solution
-    for name in ("a_max_g", "t_max", "t_f", "v_f", "r_p", "z0"):
+    for name in ("a_max_g", "t_max_s", "t_f_s", "v_f_m_s", "r_p", "z0"):
         assert getattr(a, name) == pytest.approx(getattr(b, name), rel=1e-9)
 
 

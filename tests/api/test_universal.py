@@ -15,7 +15,7 @@ def test_to_dict_equals_cli_json(capsys):
     res = api.universal(r_p="1e3,1e4", z0="0.5,2", sigma_ratio=20, check=True)
     argv = ["universal", "--r-p", "1e3,1e4", "--z0", "0.5,2", "--sigma-ratio", "20"]
     assert main([*argv, "--check", "--json"]) == 0
-    assert res.to_dict() == json.loads(capsys.readouterr().out)
+    assert res.to_dict() == {"rows": json.loads(capsys.readouterr().out)}
     df = res.to_frame()
     assert list(df.r_p) == [1e3, 1e4] and "direct_a_max_g" in df
 

@@ -80,7 +80,7 @@ def test_json_matches_reference_solve(capsys, argv):
         ),
         rtol=1e-13,
     )
-    for key, attr in (("a_max_g", "a_max_g"), ("t_max_s", "t_max"), ("t_f_s", "t_f")):
+    for key, attr in (("a_max_g", "a_max_g"), ("t_max_s", "t_max_s"), ("t_f_s", "t_f_s")):
         assert d[key] == pytest.approx(getattr(ref, attr), rel=1e-6)
 
 
@@ -209,12 +209,12 @@ def test_json_matches_reference_for_any_valid_inputs(w, rho, v0, k, s0, ratio):
     d = json.loads(buf.getvalue())
     ref = solve_ipm(IPMParameters(w, rho, v0, k, s0, s0 * ratio), rtol=1e-13)
     assert d["accelerating_throughout"] == ref.accelerating_throughout
-    assert d["t_f_s"] == pytest.approx(ref.t_f, rel=1e-6)
+    assert d["t_f_s"] == pytest.approx(ref.t_f_s, rel=1e-6)
     if ref.accelerating_throughout:  # no opening shock: documented nulls (issue 13 item 3)
         assert d["a_max_g"] is None and d["a_max_location"] == "none"
         return
     assert d["a_max_location"] == ref.a_max_location
     assert d["a_max_g"] == pytest.approx(ref.a_max_g, rel=1e-6)
-    assert d["t_f_s"] == pytest.approx(ref.t_f, rel=1e-6)
+    assert d["t_f_s"] == pytest.approx(ref.t_f_s, rel=1e-6)
     # (t_max is exactly 0 when the peak is at the start: compare on the scale of t_f there)
-    assert d["t_max_s"] == pytest.approx(ref.t_max, rel=1e-6, abs=1e-6 * ref.t_f)
+    assert d["t_max_s"] == pytest.approx(ref.t_max_s, rel=1e-6, abs=1e-6 * ref.t_f_s)

@@ -40,10 +40,11 @@ def _check_against_reference(res, i, ref):
     # tolerances of issue 3: a_max <= 1e-7 relative, t_max <= 1e-6 (against rtol=1e-13 solves)
     assert res.status.flat[i] == STATUS_OK
     assert _rel(res.a_max_g.flat[i], ref.a_max_g) <= 1e-7
-    assert _rel(res.t_max_s.flat[i], ref.t_max, ref.t_f) <= 1e-6
-    assert _rel(res.t_f_s.flat[i], ref.t_f) <= 1e-6
-    assert _rel(res.v_f.flat[i], ref.v_f) <= 1e-6
-    assert LOCATIONS[res.a_max_location.flat[i]] == ref.a_max_location
+    assert _rel(res.t_max_s.flat[i], ref.t_max_s, ref.t_f_s) <= 1e-6
+    assert _rel(res.t_f_s.flat[i], ref.t_f_s) <= 1e-6
+    assert _rel(res.v_f_m_s.flat[i], ref.v_f) <= 1e-6
+    assert LOCATIONS[res.a_max_location_code.flat[i]] == ref.a_max_location
+    assert res.a_max_location.flat[i] == ref.a_max_location
     assert res.r_p.flat[i] == pytest.approx(ref.r_p, rel=1e-12)
     assert res.z0.flat[i] == pytest.approx(ref.z0, rel=1e-12)
 
@@ -107,7 +108,7 @@ def test_peak_at_end():
     assert ref.a_max_location == "end"
     _check_against_reference(res, 0, ref)
     assert res.t_max_s == res.t_f_s
-    a_end = rho * sf * float(res.v_f) ** 2 / (2 * w) - 1.0
+    a_end = rho * sf * float(res.v_f_m_s) ** 2 / (2 * w) - 1.0
     assert res.a_max_g == pytest.approx(a_end, rel=1e-13)
 
 
@@ -170,13 +171,14 @@ def test_invalid_lanes_flagged_and_isolated():
     is_bad = order >= 6
     assert np.all(res.status[is_bad] == STATUS_INVALID)
     assert np.all(res.status[~is_bad] == STATUS_OK)
-    for field in ("a_max_g", "t_max_s", "t_f_s", "v_f", "r_p", "z0"):
+    for field in ("a_max_g", "t_max_s", "t_f_s", "v_f_m_s", "r_p", "z0"):
         assert np.all(np.isnan(getattr(res, field)[is_bad]))
         # good lanes are bit-for-bit what they are without the bad ones
         np.testing.assert_array_equal(
             getattr(res, field)[~is_bad], getattr(alone, field)[order[~is_bad]]
         )
-    assert np.all(res.a_max_location[is_bad] == -1)
+    assert np.all(res.a_max_location_code[is_bad] == -1)
+    assert np.all(res.a_max_location[is_bad] == "none")
 
 
 def test_k_zero_never_reaches_sigma_f():
@@ -214,7 +216,7 @@ def test_serial_equals_parallel_and_empty():
     cols = [d[c] for c in ("weight", "density", "v0", "sigma0", "sigma_f", "k")]
     a = solve_batch(*cols)
     b = solve_batch(*cols, parallel=False)
-    for field in ("a_max_g", "t_max_s", "t_f_s", "v_f", "status", "a_max_location"):
+    for field in ("a_max_g", "t_max_s", "t_f_s", "v_f_m_s", "status", "a_max_location_code"):
         np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
     empty = solve_batch(np.empty(0), 1.0, 40.0, 1.0, 20.0, 0.1)
     assert empty.shape == (0,) and empty.a_max_g.size == 0
@@ -267,7 +269,16 @@ def test_distance_is_optional_and_leaves_the_other_outputs_bit_identical():
     with_d = solve_batch(*cols, distance=True)
     serial = solve_batch(*cols, distance=True, parallel=False)
     assert plain.distance_m is None
-    for field in ("a_max_g", "t_max_s", "t_f_s", "v_f", "r_p", "z0", "status", "a_max_location"):
+    for field in (
+        "a_max_g",
+        "t_max_s",
+        "t_f_s",
+        "v_f_m_s",
+        "r_p",
+        "z0",
+        "status",
+        "a_max_location_code",
+    ):
         np.testing.assert_array_equal(getattr(plain, field), getattr(with_d, field))
         np.testing.assert_array_equal(getattr(serial, field), getattr(with_d, field))
     np.testing.assert_array_equal(serial.distance_m, with_d.distance_m)
@@ -290,3 +301,37 @@ def test_distance_similarity_of_reduced_form():
     r1 = solve_batch(**REF, distance=True)
     r2 = solve_batch(**other, distance=True)
     assert r2.distance_m == pytest.approx(float(r1.distance_m) * c**2, rel=1e-9)
+
+
+def test_batch_result_names_the_peak_location_and_has_its_json_and_frame():
+    # the designs of test_peak_at_start, the reference deployment and test_peak_at_end (peaks at
+    # the start, inside and at the end of slider descent), and one invalid design (no result)
+    designs_ = [
+        (900.0, 1.2, 60.0, 4.0, 40.0, 0.002),
+        tuple(REF.values()),
+        (900.0, 1.2, 30.0, 1.5, 1.6, 0.05),
+        (900.0, -1.0, 30.0, 1.5, 1.6, 0.05),
+    ]
+    res = solve_batch(*(np.array(c) for c in zip(*designs_, strict=True)))
+    expected = [_reference(*d) for d in designs_[:3]]
+    names = ["start", "interior", "end", "none"]
+    assert [e.a_max_location for e in expected] == names[:3]
+    assert "a_max_location" not in res.__dict__  # not computed by the solver, only when read
+    assert res.a_max_location.tolist() == names
+    assert res.a_max_location_code.tolist() == [0, 1, 2, -1]
+    d = res.to_dict()
+    assert isinstance(d, dict) and d["a_max_location"] == names
+    assert d["v_f_m_s"][:3] == pytest.approx([e.v_f for e in expected], rel=1e-6)
+    assert math.isnan(d["v_f_m_s"][3])
+    assert d["status_name"] == ["ok", "ok", "ok", "invalid_input"]
+    frame = res.to_frame()
+    assert len(frame) == 4 and frame["a_max_location"].tolist() == names
+    assert frame["t_max_s"].iloc[:3].tolist() == pytest.approx(
+        [e.t_max_s for e in expected], rel=1e-6, abs=1e-12
+    )
+
+
+def test_batch_result_v_f_is_a_deprecated_alias():
+    res = solve_batch(911.885, 1.08745, 39.064, 1.85806, 34.8387, 0.0786)
+    with pytest.warns(DeprecationWarning, match="v_f_m_s"):
+        assert res.v_f == res.v_f_m_s

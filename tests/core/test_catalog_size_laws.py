@@ -36,7 +36,7 @@ def test_the_sabre_120_is_explained_by_its_sigma0():
 
 
 def test_canopies_json_and_table_show_both_a_max(capsys):
-    rows = api.canopies().to_dict()
+    rows = api.canopies().to_dict()["canopies"]
     assert all(
         {"a_max_reference_g", "a_max_size_laws_g", "size_laws_note"} <= r.keys() for r in rows
     )

@@ -78,8 +78,8 @@ def test_lookup_reproduces_the_reference_deployment():
     s = solve_ipm(p, rtol=1e-13)
     res = universal_lookup(p.r_p, p.z0, p.sigma_f / p.sigma0)
     assert float(res.a_max_g) * p.g / 9.80665 == pytest.approx(s.a_max_g, rel=TOL)
-    assert float(res.tau_max) * p.v0 / p.g == pytest.approx(s.t_max, rel=TOL)
-    assert float(res.tau_f) * p.v0 / p.g == pytest.approx(s.t_f, rel=TOL)
+    assert float(res.tau_max) * p.v0 / p.g == pytest.approx(s.t_max_s, rel=TOL)
+    assert float(res.tau_f) * p.v0 / p.g == pytest.approx(s.t_f_s, rel=TOL)
     assert s.a_max_g == pytest.approx(4.65, abs=0.005)
 
 

@@ -93,7 +93,7 @@ def test_two_stage_kernel_equals_solve_ipm(v_ff, t_ep, k):
         s[0], ref_s, rtol=1e-10, atol=3e-7 * np.max(abs(np.gradient(ref_s, t_rel)))
     )
     assert info[0, 0] == pytest.approx(h.v0, rel=1e-12)
-    assert info[0, 1] == pytest.approx(sd.t_f, rel=1e-10)
+    assert info[0, 1] == pytest.approx(sd.t_f_s, rel=1e-10)
     assert info[0, 2] == pytest.approx(sd.v_f, rel=1e-10)
 
 
@@ -120,7 +120,7 @@ def test_two_stage_kernel_with_a_ramp_equals_opening_history(v_ff, t_ep, k, s_ls
     assert status[0] == 0
     sd = h.slider_descent
     assert info[0, 0] == pytest.approx(h.v0, rel=1e-10)
-    assert info[0, 1] == pytest.approx(sd.t_f, rel=1e-9)
+    assert info[0, 1] == pytest.approx(sd.t_f_s, rel=1e-9)
     assert info[0, 2] == pytest.approx(sd.v_f, rel=1e-9)
     assert sd.params.dsigma0 == pytest.approx(max((s_sd - s_ls) / t_ep, 0.0))
     ref_v = np.interp(tq, h.t, h.v)

@@ -36,7 +36,7 @@ def test_truth_is_the_ipm_from_eq8(base):
     )
     assert jump.truth["v0_m_s"] == pytest.approx(v0, rel=1e-12)
     assert jump.truth["a_max_g"] == pytest.approx(sol.a_max_g, rel=1e-8)
-    assert jump.truth["t_max_s"] == pytest.approx(sol.t_max, rel=1e-7)
+    assert jump.truth["t_max_s"] == pytest.approx(sol.t_max_s, rel=1e-7)
     assert jump.t_sd - jump.t_snatch == pytest.approx(base["t_ep"])
 
 

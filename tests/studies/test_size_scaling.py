@@ -103,7 +103,7 @@ def test_k_scaling_simulation_matches_eqs21_22_in_rp_only_regime():
     # factor 2 in rho K
     p1 = IPMParameters(900.0, 1.0, 55.0, 2.0, 0.002, 300.0)
     sim = k_scaling_simulation(p1, k_2=4.0)
-    law = k_scaling_power_law(sim.a_max_1_g, sim.t_max_1, 1.0, 2.0, 1.0, 4.0)
+    law = k_scaling_power_law(sim.a_max_1_g, sim.t_max_1_s, 1.0, 2.0, 1.0, 4.0)
     assert sim.a_max_ratio == pytest.approx(law.a_max_ratio, rel=0.01)
     # t: the exact large-R_p exponent is -1/3, not Eq. 12's fitted -0.354 (2^0.021 = 1.5 %)
     assert sim.t_max_ratio == pytest.approx(2.0 ** (-1.0 / 3.0), rel=0.01)

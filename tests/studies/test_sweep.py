@@ -79,7 +79,7 @@ def test_sweep_file_identical_for_one_or_many_chunks(tmp_path):
         )
         ref = solve_ipm(p, rtol=1e-13, n_samples=2)
         assert row.a_max_g == pytest.approx(ref.a_max_g, rel=1e-7)
-        assert row.t_f_s == pytest.approx(ref.t_f, rel=1e-6)
+        assert row.t_f_s == pytest.approx(ref.t_f_s, rel=1e-6)
 
 
 def test_csv_and_parquet_hold_the_same_values(tmp_path):

@@ -105,7 +105,7 @@ def test_power_law_without_gravity_matches_closed_form():
     np.testing.assert_allclose(sol.v, v_s / (1 + tau**2 / (2 * a_ratio)), rtol=1e-9)
     x1_ode = m * sol.a_max / (0.5 * rho * v_s**2 * s_f)
     assert x1_ode == pytest.approx(opening_load_factor(a_ratio, 1.0), rel=1e-8)
-    assert sol.t_max == pytest.approx(tau_peak(a_ratio, 1.0) * t_f, rel=1e-7)
+    assert sol.t_max_s == pytest.approx(tau_peak(a_ratio, 1.0) * t_f, rel=1e-7)
 
 
 @pytest.mark.parametrize("j", [0.7, 1.0, 2.0, 3.0])
@@ -125,7 +125,7 @@ def test_power_law_with_gravity_conserves_momentum():
     m = w / G0
     drag = 0.5 * rho * sol.sigma * sol.v**2
     lhs = m * (sol.v[-1] - v_s)
-    rhs = w * sol.t_f - np.trapezoid(drag, sol.t)
+    rhs = w * sol.t_f_s - np.trapezoid(drag, sol.t)
     assert lhs == pytest.approx(rhs, rel=1e-6)
     assert sol.z[-1] == pytest.approx(np.trapezoid(sol.v, sol.t), rel=1e-8)
 
@@ -142,9 +142,9 @@ def test_equivalent_n_fill_reproduces_ipm_t_max(reference_params):
     d0 = c.classical["d0_m"]
     p = c.inputs.params
     t_f = fill_time(eq.n_fill, d0, p.v0)
-    assert t_f == pytest.approx(ipm.t_f, rel=1e-12)
+    assert t_f == pytest.approx(ipm.t_f_s, rel=1e-12)
     pl = solve_power_law(p.weight, p.density, p.v0, p.sigma0, p.sigma_f, t_f, eq.j, p.mass)
-    assert pl.t_max == pytest.approx(ipm.t_max, rel=1e-7)
+    assert pl.t_max_s == pytest.approx(ipm.t_max_s, rel=1e-7)
     # and Knacke's formula with the equivalent C_x gives the IPM's peak force
     x1 = opening_load_factor(mass_ratio(p.total_mass, p.density, p.sigma_f, p.v0, t_f), eq.j)
     f = knacke_force(eq.c_x, x1, p.density, p.v0, p.sigma_f)

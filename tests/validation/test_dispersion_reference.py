@@ -52,8 +52,8 @@ def test_percentiles_and_exceedance_match_a_plain_solve_ipm_loop():
         )
         s = solve_ipm(p)
         a.append(s.a_max_g)
-        tm.append(s.t_max)
-        tf.append(s.t_f)
+        tm.append(s.t_max_s)
+        tf.append(s.t_f_s)
     a, tm, tf = map(np.array, (a, tm, tf))
     assert res.counts["ok"] == n
     for q in (50, 90, 99, 99.9):

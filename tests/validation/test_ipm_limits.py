@@ -66,7 +66,7 @@ def test_convergence_with_tolerance(reference_params):
     prev = None
     for rtol in (1e-10, 1e-11, 1e-12, 1e-13):
         s = solve_ipm(reference_params, rtol=rtol)
-        cur = np.array([s.a_max_g, s.t_max, s.t_f, s.v_f])
+        cur = np.array([s.a_max_g, s.t_max_s, s.t_f_s, s.v_f])
         if prev is not None:
             np.testing.assert_allclose(cur, prev, rtol=1e-8)
         prev = cur
@@ -113,8 +113,8 @@ def test_against_independent_reference_solve(reference_params, scale):
     a_ref, t_ref, tf_ref = _independent_reference(q)
     assert s.a_max_location == "interior"
     assert s.a_max_g == pytest.approx(a_ref, rel=1e-6)
-    assert s.t_max == pytest.approx(t_ref, rel=1e-6)
-    assert s.t_f == pytest.approx(tf_ref, rel=1e-6)
+    assert s.t_max_s == pytest.approx(t_ref, rel=1e-6)
+    assert s.t_f_s == pytest.approx(tf_ref, rel=1e-6)
 
 
 def test_peak_at_start_and_at_end(reference_params):
@@ -128,7 +128,7 @@ def test_peak_at_start_and_at_end(reference_params):
     short = IPMParameters(p.weight, p.density, p.v0, p.k, p.sigma0, 1.05 * p.sigma0)
     s = solve_ipm(short)
     assert s.a_max_location == "end"
-    assert s.t_max == s.t_f
+    assert s.t_max_s == s.t_f_s
     assert s.a_max == pytest.approx(s.a[-1], rel=1e-12)
 
 
@@ -146,5 +146,5 @@ def test_paper_fits_are_in_the_neighbourhood(reference_params):
     s = solve_ipm(reference_params)
     assert s.a_max_g == pytest.approx(0.360 * s.r_p**0.332, rel=0.15)
     g = reference_params.g
-    assert s.t_max * g / reference_params.v0 == pytest.approx(1.532 * s.r_p**-0.354, rel=0.15)
+    assert s.t_max_s * g / reference_params.v0 == pytest.approx(1.532 * s.r_p**-0.354, rel=0.15)
     assert math.isfinite(s.t_f_estimate)

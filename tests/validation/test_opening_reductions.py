@@ -77,7 +77,7 @@ def test_rigid_massless_vertical_no_lift_is_the_two_stage_model(dep):
     assert s.v0 == pytest.approx(h.v0, rel=1e-9)
     sd = s.stage_of("slider_descent")
     assert sd.peak_g == pytest.approx(h.slider_descent.a_max_g, rel=1e-8)
-    assert sd.t_peak == pytest.approx(h.t_ep + h.slider_descent.t_max, abs=1e-4)
+    assert sd.t_peak == pytest.approx(h.t_ep + h.slider_descent.t_max_s, abs=1e-4)
     # early pressurization: its peak is at its start, (1/2 rho Sigma0 v_ff^2 - W) / W in g
     ep = s.stage_of("early_pressurization")
     w = dep["weight"]

@@ -49,7 +49,7 @@ def test_a_max_rises_and_t_max_falls_with_k(d, factor):
     # stage sooner at a lower speed, so a_max may fall: those designs are outside the claim.
     assume(lo.a_max_location == "interior" and hi.a_max_location == "interior")
     assert hi.a_max_g > lo.a_max_g
-    assert hi.t_max < lo.t_max
+    assert hi.t_max_s < lo.t_max_s
 
 
 @SETTINGS

@@ -12,7 +12,7 @@ from chute.core.solve import IPMParameters, solve_ipm
 def _dimensionless_answers(s):
     p = s.params
     g = p.g
-    return np.array([s.a_max * 1.0 / g, s.t_max * g / p.v0, s.t_f * g / p.v0, s.v_f / p.v0])
+    return np.array([s.a_max * 1.0 / g, s.t_max_s * g / p.v0, s.t_f_s * g / p.v0, s.v_f / p.v0])
 
 
 def test_dimensional_and_dimensionless_agree(reference_params):

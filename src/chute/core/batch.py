@@ -28,10 +28,12 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 
+from chute.core.results import deprecated_alias
 from chute.errors import InputError, reject_quantity
 
 STATUS_OK = 0
@@ -53,24 +55,28 @@ class BatchResult:
     a_max_g : ndarray  Peak deceleration in slider descent [g] (NaN unless status is 0).
     t_max_s : ndarray  Time of the peak since the start of slider descent [s].
     t_f_s : ndarray  End of slider descent, Sigma = Sigma_f [s].
-    v_f : ndarray  Speed at t_f, positive downward [m/s].
+    v_f_m_s : ndarray  Speed at t_f, positive downward [m/s] (``v_f``: its deprecated name).
     r_p : ndarray  R_p of Eq. (10) [-] (NaN for invalid input).
     z0 : ndarray  (v0/v_T)^2 [-] (NaN for invalid input).
     status : ndarray of int8  0 ok, 1 Sigma_f not reached, 2 invalid input, 3 failure.
-    a_max_location : ndarray of int8  0 start (t = 0), 1 interior, 2 end (t = t_f), -1 none.
+    a_max_location_code : ndarray of int8  0 start (t = 0), 1 interior, 2 end (t = t_f), -1
+        none (what the kernel writes; :attr:`a_max_location` names them).
     distance_m : ndarray or None  Distance fallen from t = 0 to t_f, the integral of the speed
         [m] (``v0^2 / g * int_0^tau_f V dtau``, carried as one more Taylor series of the solve;
         NaN unless status is 0); None unless ``solve_batch(..., distance=True)``.
+
+    ``a_max_location`` (``"start"``, ``"interior"``, ``"end"``, ``"none"`` where no result) and
+    ``status_name`` are computed from the codes when first read, not by the solver.
     """
 
     a_max_g: np.ndarray = field(repr=False)
     t_max_s: np.ndarray = field(repr=False)
     t_f_s: np.ndarray = field(repr=False)
-    v_f: np.ndarray = field(repr=False)
+    v_f_m_s: np.ndarray = field(repr=False)
     r_p: np.ndarray = field(repr=False)
     z0: np.ndarray = field(repr=False)
     status: np.ndarray = field(repr=False)
-    a_max_location: np.ndarray = field(repr=False)
+    a_max_location_code: np.ndarray = field(repr=False)
     distance_m: np.ndarray | None = field(repr=False, default=None)
 
     @property
@@ -82,6 +88,51 @@ class BatchResult:
     def ok(self) -> np.ndarray:
         """Boolean mask of the designs solved to Sigma_f (status 0)."""
         return self.status == STATUS_OK
+
+    @property
+    def v_f(self) -> np.ndarray:
+        """Deprecated: :attr:`v_f_m_s`."""
+        return deprecated_alias(self, "v_f", "v_f_m_s")
+
+    @cached_property
+    def a_max_location(self) -> np.ndarray:
+        """Where each peak is, as the other results say it: ``"start"``, ``"interior"``,
+        ``"end"``, or ``"none"`` (no result); computed from :attr:`a_max_location_code` on first
+        read."""
+        return np.asarray((*LOCATION_NAMES, "none"))[self.a_max_location_code]
+
+    @cached_property
+    def status_name(self) -> np.ndarray:
+        """Each status in words (:data:`STATUS_NAMES`)."""
+        return np.asarray(STATUS_NAMES)[self.status]
+
+    def _columns(self) -> dict[str, np.ndarray]:
+        cols = {
+            "a_max_g": self.a_max_g,
+            "t_max_s": self.t_max_s,
+            "t_f_s": self.t_f_s,
+            "v_f_m_s": self.v_f_m_s,
+            "r_p": self.r_p,
+            "z0": self.z0,
+            "status": self.status,
+            "status_name": self.status_name,
+            "a_max_location": self.a_max_location,
+            "a_max_location_code": self.a_max_location_code,
+        }
+        if self.distance_m is not None:
+            cols["distance_m"] = self.distance_m
+        return cols
+
+    def to_dict(self) -> dict[str, list]:
+        """JSON-ready: each output as a (nested, in the broadcast shape) list, SI units in the
+        key names; NaN stays NaN (:mod:`chute.io.jsonout` prints it null)."""
+        return {k: np.asarray(v).tolist() for k, v in self._columns().items()}
+
+    def to_frame(self):
+        """One row a design (the broadcast shape flattened in C order), one column an output."""
+        import pandas as pd
+
+        return pd.DataFrame({k: np.ravel(v) for k, v in self._columns().items()})
 
 
 def _user_cache_dir() -> Path:
@@ -241,10 +292,10 @@ def solve_batch(
         a_max_g=cols[0],
         t_max_s=cols[1],
         t_f_s=cols[2],
-        v_f=cols[3],
+        v_f_m_s=cols[3],
         r_p=cols[4],
         z0=cols[5],
         status=status.reshape(shape),
-        a_max_location=loc.reshape(shape),
+        a_max_location_code=loc.reshape(shape),
         distance_m=cols[6] if distance else None,
     )
