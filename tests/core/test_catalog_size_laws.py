@@ -6,8 +6,8 @@ import pytest
 
 from chute import api
 from chute.catalog import canopies
-from chute.studies.canopies import SIZE_LAW_TOLERANCE, size_law_check
 from chute.cli.main import main
+from chute.studies.canopies import SIZE_LAW_TOLERANCE, size_law_check
 
 
 @pytest.mark.parametrize("canopy", canopies(), ids=lambda c: c.name)

@@ -14,7 +14,10 @@ def _axes(ax):
         import matplotlib.pyplot as plt
 
         _, ax = plt.subplots(figsize=(7, 4))
-    return ax
+        return ax
+    from chute.core.results import one_axes
+
+    return one_axes(ax)  # one Axes, or an InputError naming ax
 
 
 def plot_jump(

@@ -21,6 +21,10 @@ def _plt():
 
 def _axes(ax, ncols: int = 1, figsize=(6.0, 4.5)):
     if ax is not None:
+        if ncols == 1:  # one Axes, or an InputError naming ax
+            from chute.core.results import one_axes
+
+            return one_axes(ax)
         return ax
     plt = _plt()
     _, axs = plt.subplots(1, ncols, figsize=figsize, constrained_layout=True)

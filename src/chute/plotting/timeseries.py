@@ -13,7 +13,10 @@ def _axes(ax):
         import matplotlib.pyplot as plt
 
         _, ax = plt.subplots()
-    return ax
+        return ax
+    from chute.core.results import one_axes
+
+    return one_axes(ax)  # one Axes, or an InputError naming ax
 
 
 def plot_deceleration(solution, ax=None, t_offset: float = 0.0, label: str = "IPM", **kw):

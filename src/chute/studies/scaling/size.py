@@ -254,8 +254,10 @@ class SizeScalingResult(Result):
     def plot(self, ax=None):
         """Fig. 10 (a_max ratio vs sigma, 41 sizes 0.2-3 and the large-sigma limit) on ``ax``
         (new axes if None); returns the axes."""
+        from chute.core.results import one_axes
         from chute.plotting.scaling import plot_fig10
 
+        ax = None if ax is None else one_axes(ax)  # refuse a wrong ax before the solves
         dense = size_scaling(np.geomspace(0.2, 3.0, 41), self.reference, self.openings)
         limit = large_sigma_limit(np.geomspace(1.5, 3.0, 20), self.reference)
         return plot_fig10(dense, limit, ax=ax)
