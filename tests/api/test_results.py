@@ -153,8 +153,11 @@ def test_the_fit_draws_one_panel_a_jump_on_a_sequence(results):
     ("command", "name", "key"),
     [
         (["canopies"], "canopies", "canopies"),
-        (["universal", "--r-p", "1e3,1e4", "--z0", "1", "--sigma-ratio", "15", "--check"],
-         "universal", "rows"),
+        (
+            ["universal", "--r-p", "1e3,1e4", "--z0", "1", "--sigma-ratio", "15", "--check"],
+            "universal",
+            "rows",
+        ),
         (["size-scaling"], "size_scaling", "points"),
     ],  # fmt: skip
 )
@@ -213,9 +216,7 @@ def test_the_solution_times_have_unit_suffixes_and_the_old_names_warn(results):
         assert s.t_f == s.t_f_s
 
 
-def test_dispersion_percentile_columns_are_numbers_and_save_figure_is_deprecated(
-    results, workdir
-):
+def test_dispersion_percentile_columns_are_numbers_and_save_figure_is_deprecated(results, workdir):
     res = results("dispersion")
     frame = res.to_frame()
     assert frame.loc["a_max_g", 99] == res.percentiles["a_max_g"]["99"]
