@@ -187,3 +187,17 @@ def test_fill_time_softens_the_snatch():
     s = solve_opening(_p(t_fill=0.1))
     i = np.searchsorted(s.t, 0.05)
     assert s.sigma_drag[i] == pytest.approx(1.86 * s.t[i] / 0.1, rel=1e-9)  # linear growth
+
+
+def test_the_solution_scalars_have_twins_with_their_unit_in_the_name():
+    # the attribute of the same name as the JSON key (simulate --model sequence --json)
+    sim = simulate_opening()
+    s, d = sim.solution, sim.to_dict()
+    assert s.t_max_s == s.t_max == d["t_max_s"]
+    assert s.v0_m_s == s.v0 == d["v0_m_s"] and s.v_f_m_s == d["v_f_m_s"]
+    assert s.t_imu_peak_s == d["t_imu_peak_s"] and s.t_full_s == s.t_full
+    assert (s.v0_canopy_m_s, s.v_end_m_s, s.w_end_m_s) == (s.v0_canopy, s.v_end, s.w_end)
+    for stage in s.stages:
+        sd = stage.to_dict()
+        for key in ("t_start_s", "t_end_s", "t_peak_s", "t_imu_peak_s", "riser_peak_n"):
+            assert getattr(stage, key) == sd[key] or math.isnan(sd[key])

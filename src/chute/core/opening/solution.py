@@ -17,6 +17,12 @@ from chute.core.constants import G0
 from chute.core.opening.model import EP, SD, STAGES, OpeningParameters, _elastic, _rigid, aero_areas
 
 
+def _unit_twin(name: str, unit: str):
+    """A read-only property returning the field ``name``: its twin with the unit in the name
+    (the attribute of the same name as the JSON key)."""
+    return property(lambda self: getattr(self, name), doc=f"``{name}`` [{unit}].")
+
+
 @dataclass(frozen=True)
 class StagePeak:
     """One stage of the opening and its peaks. Times since line stretch [s].
@@ -40,6 +46,12 @@ class StagePeak:
     imu_peak_g: float
     t_imu_peak: float
     riser_peak: float
+
+    t_start_s = _unit_twin("t_start", "s")
+    t_end_s = _unit_twin("t_end", "s")
+    t_peak_s = _unit_twin("t_peak", "s")
+    t_imu_peak_s = _unit_twin("t_imu_peak", "s")
+    riser_peak_n = _unit_twin("riser_peak", "N")
 
     def to_dict(self) -> dict:
         """JSON-ready form: name, t_start_s, t_end_s, peak_g, t_peak_s, imu_peak_g, riser_peak_n."""
@@ -96,6 +108,10 @@ class OpeningSolution:
     v_f : float  Payload speed at Sigma_f [m/s].
     v_end, w_end : float  Payload speed and vertical speed at the end of the run [m/s].
     n_rhs : int  Right-hand-side evaluations.
+
+    The scalars with a unit have a twin with the unit in its name: ``t_max_s``,
+    ``t_imu_peak_s``, ``t_full_s``, ``v0_m_s``, ``v0_canopy_m_s``, ``v_f_m_s``, ``v_end_m_s``,
+    ``w_end_m_s``.
     """
 
     params: OpeningParameters
@@ -128,6 +144,15 @@ class OpeningSolution:
     w_end: float
     n_rhs: int
     segments: tuple = field(repr=False, compare=False, default=())
+
+    t_max_s = _unit_twin("t_max", "s")
+    t_imu_peak_s = _unit_twin("t_imu_peak", "s")
+    t_full_s = _unit_twin("t_full", "s")
+    v0_m_s = _unit_twin("v0", "m/s")
+    v0_canopy_m_s = _unit_twin("v0_canopy", "m/s")
+    v_f_m_s = _unit_twin("v_f", "m/s")
+    v_end_m_s = _unit_twin("v_end", "m/s")
+    w_end_m_s = _unit_twin("w_end", "m/s")
 
     def stage_of(self, name: str) -> StagePeak:
         """The :class:`StagePeak` named ``name``."""
