@@ -260,6 +260,27 @@ def catalog(path: str | None = None, check: bool = False) -> Catalog:
     return Catalog(_canopies(path))
 
 
+#: names moved to :mod:`chute.studies.canopies` (they simulate): deprecated here, one release
+_MOVED = ("size_law_check", "SIZE_LAW_TOLERANCE")
+
+
+def __getattr__(name: str):
+    """The deprecated names :data:`_MOVED`, from :mod:`chute.studies.canopies` (transitional,
+    like ``catalog(check=True)``)."""
+    if name in _MOVED:
+        import warnings
+
+        warnings.warn(
+            f"chute.catalog.{name} is deprecated; use chute.studies.canopies.{name}",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        from chute.studies import canopies as checked
+
+        return getattr(checked, name)
+    raise AttributeError(f"module 'chute.catalog' has no attribute {name!r}")
+
+
 def get_canopy(name: str, path: str | None = None) -> Canopy:
     """The canopy called ``name`` (case, spaces and punctuation ignored).
 

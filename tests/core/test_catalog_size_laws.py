@@ -51,3 +51,25 @@ def test_canopies_help_has_a_description(capsys):
     assert main(["canopies", "--help"]) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert "reference deployment" in out and "size laws predict" in out
+
+
+def test_the_moved_names_are_deprecated_aliases_in_the_catalog():
+    import chute.catalog
+    import chute.studies.canopies
+
+    for name in ("size_law_check", "SIZE_LAW_TOLERANCE"):
+        with pytest.warns(DeprecationWarning, match=f"chute.studies.canopies.{name}"):
+            assert getattr(chute.catalog, name) is getattr(chute.studies.canopies, name)
+    with pytest.raises(AttributeError):
+        chute.catalog.no_such_name  # noqa: B018
+
+
+def test_the_plain_catalog_has_no_checks_and_the_checked_one_is_the_api_result():
+    from chute.catalog import catalog
+    from chute.studies.canopies import checked_catalog
+
+    plain = catalog()
+    assert plain.checks == () and [c.name for c in plain.canopies] == [c.name for c in canopies()]
+    checked = checked_catalog()
+    assert [c.name for c in checked.checks] == [c.name for c in canopies()]
+    assert checked.to_dict() == api.canopies().to_dict()
