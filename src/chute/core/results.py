@@ -26,6 +26,7 @@ of every layer follow it; matplotlib is imported only when a figure is drawn or 
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 import warnings
 from pathlib import Path
@@ -72,7 +73,7 @@ def figure_format(path: str | os.PathLike, field: str = "path") -> str:
 def _pyplot():
     import matplotlib
 
-    if "matplotlib.pyplot" not in __import__("sys").modules:
+    if "matplotlib.pyplot" not in sys.modules:  # a notebook's backend stays
         matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
