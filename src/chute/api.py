@@ -22,9 +22,11 @@ Conventions, the same for every function here:
 - **Errors** are :class:`chute.errors.InputError` with ``field`` the keyword's name: a bad value,
   an unknown keyword (``simulate(foo=1)`` names ``foo``), a missing required one, a positional
   argument; and :class:`chute.errors.ModelError` when the model cannot reach its end state.
-- **Results** have ``to_dict()`` (a dict: the JSON of ``chute COMMAND --json``, SI units in the
-  key names), ``to_frame()`` (pandas) and, where the command draws a figure, ``plot(ax=None)``
-  and ``save(path)``.
+- **Results** follow one protocol (:mod:`chute.core.results`): ``to_dict()`` (a dict: the JSON
+  of ``chute COMMAND --json``, SI units in the key names; the three commands whose JSON is a
+  list print the dict's one list field), ``to_frame()`` (pandas), ``plot(ax=None)`` (one Axes,
+  or the result's ``PANELS`` sequence; one Axes gets the main panel) and ``save(path)`` (png,
+  pdf or svg from the suffix, written atomically).
 - **Renamed keywords** keep their old name for one release, with a ``DeprecationWarning``:
   ``size_scaling(sigma=)`` is ``scale``, ``synth(out=)`` is ``output`` and ``synth(flysight=DIR)``
   is ``output=DIR, format="flysight"``, ``fit(k=)`` is ``k_start``.
@@ -399,12 +401,13 @@ def canopies() -> Catalog:
     -------
     chute.catalog.Catalog  The canopies, each value with its provenance, and beside each the
     a_max of its reference deployment and what the size laws predict from the Sabre 150 (with
-    the reason for a difference: :func:`chute.catalog.size_law_check`); ``to_frame()`` one row
-    a canopy.
+    the reason for a difference: :func:`chute.studies.canopies.size_law_check`); ``to_dict()``
+    holds them under ``"canopies"`` (``chute canopies --json`` prints that list),
+    ``to_frame()`` one row a canopy.
     """
-    from chute.catalog import catalog
+    from chute.studies.canopies import checked_catalog
 
-    return catalog(check=True)
+    return checked_catalog()
 
 
 # --------------------------------------------------------------------------------------------
@@ -1279,16 +1282,36 @@ def fit(
     sequence = _given(values, FIT_SEQUENCE_KEYWORDS)
     if rigid_lines is False:
         sequence.pop("rigid_lines", None)
-    from chute.riser.fit import fit_jumps, fit_whole_opening
 
     _check_fit_model(values, paths, sequence)
+    try:
+        return _fit(reference, paths, given, sequence, values)
+    except InputError as exc:
+        if exc.field == "k":  # the start value travels as the scenario's k
+            raise InputError("k_start", exc.message) from None
+        raise
+
+
+def _fit(
+    reference: PathLike,
+    paths: list[Any],
+    given: dict[str, Any],
+    sequence: dict[str, Any],
+    values: Mapping[str, Any],
+) -> RiserFit | SequenceFitResult:
+    """:func:`fit` after its checks: the IPM or the whole-opening fit."""
+    from chute.riser.fit import fit_jumps, fit_whole_opening
+
+    model, line_frequency = values["model"], values["line_frequency"]
+    fit_t_ep, fit_sigma0 = values["fit_t_ep"], values["fit_sigma0"]
+    stage_source, payload_mass = values["stage_source"], values["payload_mass"]
     if model == "sequence":
         return fit_whole_opening(
             reference,
             scenario=given,
             sequence=sequence,
-            fit_line_frequency=fit_line_frequency,
-            fit_fill_time=fit_fill_time,
+            fit_line_frequency=values["fit_line_frequency"],
+            fit_fill_time=values["fit_fill_time"],
             line_frequency=line_frequency,
             fit_t_ep=fit_t_ep,
             fit_sigma0=fit_sigma0,

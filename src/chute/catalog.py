@@ -246,39 +246,10 @@ class Catalog(Result):
         return ax
 
 
-def catalog(path: str | None = None, check: bool = False) -> Catalog:
+def catalog(path: str | None = None) -> Catalog:
     """The whole catalog as a :class:`Catalog` (no size-law checks:
-    :func:`chute.studies.canopies.checked_catalog` simulates them).
-
-    ``check=True`` is transitional: :func:`chute.api.canopies` calls it until it calls
-    ``checked_catalog()``; it then goes (it imports the studies layer, above this one).
-    """
-    if check:  # transitional, see the docstring
-        from chute.studies.canopies import checked_catalog
-
-        return checked_catalog(path)
+    :func:`chute.studies.canopies.checked_catalog` simulates them)."""
     return Catalog(_canopies(path))
-
-
-#: names moved to :mod:`chute.studies.canopies` (they simulate): deprecated here, one release
-_MOVED = ("size_law_check", "SIZE_LAW_TOLERANCE")
-
-
-def __getattr__(name: str):
-    """The deprecated names :data:`_MOVED`, from :mod:`chute.studies.canopies` (transitional,
-    like ``catalog(check=True)``)."""
-    if name in _MOVED:
-        import warnings
-
-        warnings.warn(
-            f"chute.catalog.{name} is deprecated; use chute.studies.canopies.{name}",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        from chute.studies import canopies as checked
-
-        return getattr(checked, name)
-    raise AttributeError(f"module 'chute.catalog' has no attribute {name!r}")
 
 
 def get_canopy(name: str, path: str | None = None) -> Canopy:

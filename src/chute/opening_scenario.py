@@ -119,7 +119,7 @@ class OpeningSimulation(Result):
         speeds and drag areas stacked (stages marked), the inputs in a footer."""
         from chute.plotting.opening import opening_figure
 
-        return opening_figure(self.solution, title=f"whole opening: {self.inputs.canopy}")
+        return opening_figure(self.solution, title=f"whole opening: {self.inputs.label}")
 
     def human(self, **kwargs: Any):
         """Human-factors metrics (:func:`chute.methods.human.human_metrics`) of the payload's
@@ -178,7 +178,7 @@ class OpeningSimulation(Result):
             ),
             "human": self.human().to_dict(),
             "warnings": list(self.warnings),
-            "canopy": i.canopy,
+            "canopy": i.label,
             "imu_peak_g": s.imu_peak_g,
             "t_imu_peak_s": s.t_imu_peak,
             "riser_peak_n": max(st.riser_peak for st in s.stages if math.isfinite(st.riser_peak)),

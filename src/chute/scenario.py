@@ -44,6 +44,7 @@ from chute.core import envelope
 from chute.core.atmosphere import isa_density
 from chute.core.constants import G0
 from chute.core.inputs import sigma0_from_slider, sigma_f_from_area, v0_from_early_pressurization
+from chute.core.results import Result, deprecated_alias, one_axes
 from chute.core.solve import IPMParameters
 from chute.errors import InputError, check_positive
 from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
@@ -170,29 +171,41 @@ class ResolvedInputs:
     params : IPMParameters  The slider-descent inputs.
     v_ff : float or None  Free-fall speed at deployment [m/s] (None if v0 was given directly).
     t_ep : float or None  Early-pressurization time [s] (None if v0 was given directly).
-    canopy : str  What was simulated: a catalog name (``"Sabre 150"``), or for a canopy given
+    label : str  What was simulated: a catalog name (``"Sabre 150"``), or for a canopy given
         by its size ``"custom 170 ft^2 scaled from Sabre 150"`` (never a catalog canopy whose
-        values were not used).
+        values were not used). Formerly ``canopy`` (deprecated alias; the JSON key ``canopy``
+        keeps it).
     altitude : float or None  Altitude MSL [m] when density came from the ISA.
     sources : dict  Input name -> where its value came from.
     warnings : tuple of str  Inputs outside their usual range (:mod:`chute.core.envelope`).
     area : float or None  The canopy's planform area S [m^2]: given, the catalog canopy's, or
         Sigma_f / C_D(t_f) for a custom canopy given by its drag areas.
     reference : str  The catalog canopy the values were taken or scaled from.
-    sigma : float or None  Linear scale factor sqrt(S / S_reference) [-] when the canopy was
-        sized by ``area`` (None: catalog values used as they are).
+    scale : float or None  Linear scale factor sqrt(S / S_reference) [-] when the canopy was
+        sized by ``area`` (None: catalog values used as they are). Formerly ``sigma``
+        (deprecated alias).
     """
 
     params: IPMParameters
     v_ff: float | None
     t_ep: float | None
-    canopy: str
+    label: str
     altitude: float | None
     sources: dict = field(default_factory=dict, compare=False)
     warnings: tuple[str, ...] = field(default=(), compare=False)
     area: float | None = None
     reference: str = ""
-    sigma: float | None = None
+    scale: float | None = None
+
+    @property
+    def canopy(self) -> str:
+        """Deprecated name of :attr:`label` (kept for one release)."""
+        return deprecated_alias(self, "canopy", "label")
+
+    @property
+    def sigma(self) -> float | None:
+        """Deprecated name of :attr:`scale` (kept for one release)."""
+        return deprecated_alias(self, "sigma", "scale")
 
     def values(self, *names: str) -> dict[str, Any]:
         """The SI values ``names`` by name, each from this record or, where it has no such
@@ -202,7 +215,7 @@ class ResolvedInputs:
 
 
 #: the fields of ResolvedInputs itself (the others are the IPMParameters')
-_OWN_FIELDS = frozenset(ResolvedInputs.__dataclass_fields__)
+_OWN_FIELDS = frozenset(ResolvedInputs.__dataclass_fields__) | {"canopy", "sigma"}
 
 
 @dataclass(frozen=True)
@@ -217,21 +230,27 @@ class SizeScaling:
     Attributes
     ----------
     reference : str  Catalog canopy scaled from.
-    sigma : float  Linear scale factor [-].
+    scale : float  Linear scale factor sigma of the paper [-] (``sigma``: deprecated alias; the
+        ``sources`` text keeps the paper's "sigma").
     area : float  Planform area S of the new canopy [m^2].
     label : str  What was simulated, e.g. ``"custom 170 ft^2 scaled from Sabre 150"``.
     basis : str  Where S comes from (``"area"`` or ``"Sigma_f / C_D(t_f)"``).
     """
 
     reference: str
-    sigma: float
+    scale: float
     area: float
     label: str
     basis: str = "area"
 
+    @property
+    def sigma(self) -> float:
+        """Deprecated name of :attr:`scale` (kept for one release)."""
+        return deprecated_alias(self, "sigma", "scale")
+
     def source(self, rule: str) -> str:
         """The ``sources`` entry of a value scaled by ``rule`` (e.g. ``"0.0786 x sigma^3"``)."""
-        return f"scaled from {self.reference} by sigma = {self.sigma:.5g}: {rule}"
+        return f"scaled from {self.reference} by sigma = {self.scale:.5g}: {rule}"
 
 
 #: name of the canopy given by its size or drag areas (``canopy="custom"``)
@@ -337,11 +356,20 @@ def resolve_inputs(
     params = IPMParameters(w, rho, v0_si, kk, s0, sf, mass=m, dsigma0=ds0)
     warn += envelope.check_dimensionless(params.r_p, params.z0, sf / s0)
     if size is not None:
-        label, s_area, sig = size.label, size.area, size.sigma
+        label, s_area, sig = size.label, size.area, size.scale
     else:
         label, s_area, sig = (CUSTOM if custom else cat.name), cat.area_m2, None
     return ResolvedInputs(
-        params, vff_si, tep_si, label, alt, sources, tuple(warn), s_area, cat.name, sig
+        params=params,
+        v_ff=vff_si,
+        t_ep=tep_si,
+        label=label,
+        altitude=alt,
+        sources=sources,
+        warnings=tuple(warn),
+        area=s_area,
+        reference=cat.name,
+        scale=sig,
     )
 
 
@@ -520,9 +548,9 @@ def _resolve_canopy_shape(
     size = _size_scaling(cat, custom, area, sigma_f, from_area, coeff["cd_final"])
     if size is not None:
         if from_slider is None:
-            s0_default = s0_default * size.sigma**2
+            s0_default = s0_default * size.scale**2
             s0_source = size.source(
-                f"{s0_default / size.sigma**2 / 0.3048**2:.4g} ft^2 x sigma^2 "
+                f"{s0_default / size.scale**2 / 0.3048**2:.4g} ft^2 x sigma^2 "
                 "(Size Scaling: Sigma0 ~ sigma^2)"
             )
     if from_area is not None:
@@ -532,7 +560,7 @@ def _resolve_canopy_shape(
             sf_source = size.source(f"Sigma_f = C_D(t_f) {cd:g} x area ~ sigma^2 (Final Drag Area)")
     k_default, k_source = cat.k, catalog_src
     if size is not None:
-        k_default = cat.k * size.sigma**3
+        k_default = cat.k * size.scale**3
         k_source = size.source(f"{cat.k:g} x sigma^3 (Eq. 14; Eq. 7 with the slider mass held)")
     s0 = _pick(
         sources,
@@ -640,7 +668,7 @@ def _resolve_v0(
         tep_default, tep_source = cat.t_ep_s, f"catalog {cat.name}"
     if size is not None:
         tep_source = size.source(f"{tep_default:.4g} s x sigma (Size Scaling: t_ep ~ chord)")
-        tep_default = tep_default * size.sigma
+        tep_default = tep_default * size.scale
     tep_si = _pick(
         sources,
         "t_ep",
@@ -691,29 +719,39 @@ def _warn(warn: list[str], message: str | None) -> None:
 
 
 @dataclass(frozen=True)
-class EarlyPressurization:
+class EarlyPressurization(Result):
     """Eq. 8 for one scenario (:func:`chute.api.v0`).
 
     Attributes
     ----------
     inputs : ResolvedInputs  What went in, in SI.
-    v_t : float  Terminal speed under Sigma0, sqrt(2 W / (rho Sigma0)) [m/s].
+    v_t_m_s : float  Terminal speed under Sigma0, sqrt(2 W / (rho Sigma0)) [m/s].
     """
 
     inputs: ResolvedInputs
-    v_t: float
+    v_t_m_s: float
+
+    @property
+    def v0_m_s(self) -> float:
+        """Speed at the start of slider descent [m/s] (Eq. 8)."""
+        return self.inputs.params.v0
 
     @property
     def v0(self) -> float:
-        """Speed at the start of slider descent [m/s] (Eq. 8)."""
-        return self.inputs.params.v0
+        """Deprecated name of :attr:`v0_m_s` (kept for one release)."""
+        return deprecated_alias(self, "v0", "v0_m_s")
+
+    @property
+    def v_t(self) -> float:
+        """Deprecated name of :attr:`v_t_m_s` (kept for one release)."""
+        return deprecated_alias(self, "v_t", "v_t_m_s")
 
     def to_dict(self) -> dict[str, Any]:
         """What ``chute v0 --json`` prints (SI units in the key names)."""
         i, p = self.inputs, self.inputs.params
         return {
             "v0_m_s": p.v0,
-            "v_t_m_s": self.v_t,
+            "v_t_m_s": self.v_t_m_s,
             "v_ff_m_s": i.v_ff,
             "t_ep_s": i.t_ep,
             "sigma0_m2": p.sigma0,
@@ -722,6 +760,34 @@ class EarlyPressurization:
             "density_kg_m3": p.density,
             "warnings": list(i.warnings),
         }
+
+    def to_frame(self):
+        """One row: the scalar keys of :meth:`to_dict` (pandas DataFrame)."""
+        import pandas as pd
+
+        return pd.DataFrame([{k: v for k, v in self.to_dict().items() if k != "warnings"}])
+
+    def plot(self, ax=None):
+        """v(t) [m/s] through early pressurization under a constant Sigma0 (the closed form
+        behind Eq. 8) from v_ff at line stretch to v0 at t_ep, with v_T dashed, on ``ax`` (one
+        Axes; a new figure if None). Returns the Axes."""
+        import numpy as np
+
+        from chute.core.two_stage import early_pressurization_speed
+
+        i, p = self.inputs, self.inputs.params
+        ax = one_axes(ax, figsize=(6.5, 4.0))
+        t = np.linspace(0.0, i.t_ep, 200)
+        v = early_pressurization_speed(t, i.v_ff, p.sigma0, p.weight, p.density, p.total_mass)
+        ax.plot(t, v, color="C0", label="v(t), Eq. 8 (constant Sigma0)")
+        ax.axhline(self.v_t_m_s, color="0.5", ls="--", lw=1, label=f"v_T {self.v_t_m_s:.4g} m/s")
+        ax.plot([i.t_ep], [p.v0], "ko", label=f"v0 {p.v0:.4g} m/s at t_ep {i.t_ep:.3g} s")
+        ax.set_xlabel("time since line stretch [s]")
+        ax.set_ylabel("speed [m/s]")
+        ax.set_title("early pressurization (Eq. 8)", fontsize="medium")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+        return ax
 
 
 def early_pressurization(**kwargs: Any) -> EarlyPressurization:

@@ -83,7 +83,7 @@ class Simulation(Result):
             "status": s.status,
             "message": s.message,
             "warnings": list(self.warnings),
-            "canopy": self.inputs.canopy,
+            "canopy": self.inputs.label,
             "inputs": {
                 "weight_n": p.weight,
                 "mass_kg": p.total_mass,
@@ -122,7 +122,7 @@ class Simulation(Result):
         stacked, the inputs in a footer."""
         from chute.plotting.timeseries import solution_figure
 
-        return solution_figure(self.solution, title=f"IPM slider descent: {self.inputs.canopy}")
+        return solution_figure(self.solution, title=f"IPM slider descent: {self.inputs.label}")
 
     def human(self, **kwargs: Any):
         """Human-factors metrics of this opening (:func:`chute.methods.human.model_opening_human`;

@@ -21,13 +21,13 @@ def test_area_alone_scales_the_sabre_150_by_the_size_laws():
     i = resolve_inputs(area="170 ft^2", **ISSUE)
     ref, sabre = reference_scenario(), get_canopy("Sabre 150")
     sigma = math.sqrt(170 / 150)
-    assert i.sigma == pytest.approx(sigma, rel=1e-12)
+    assert i.scale == pytest.approx(sigma, rel=1e-12)
     assert i.area == pytest.approx(170 * FT2, rel=1e-12)
     assert i.params.sigma0 == pytest.approx(ref.sigma0 * sigma**2, rel=1e-12)
     assert i.params.k == pytest.approx(sabre.k * sigma**3, rel=1e-12)
     assert i.t_ep == pytest.approx(ref.t_ep * sigma, rel=1e-12)
     assert i.params.sigma_f == pytest.approx(2.5 * 170 * FT2, rel=1e-12)
-    assert i.canopy == "custom 170 ft^2 scaled from Sabre 150"
+    assert i.label == "custom 170 ft^2 scaled from Sabre 150"
     assert i.reference == "Sabre 150"
     for name in ("sigma0", "sigma_f", "k", "t_ep"):
         assert i.sources[name].startswith("scaled from Sabre 150 by sigma = 1.0646"), name
@@ -43,7 +43,7 @@ def test_given_values_are_not_scaled():
 def test_resizing_a_canopy_to_its_own_area_changes_nothing():
     base = resolve_inputs()
     same = resolve_inputs(canopy="Sabre 150", area="150 ft^2")
-    assert same.sigma == pytest.approx(1.0)
+    assert same.scale == pytest.approx(1.0)
     assert same.params == base.params and same.t_ep == base.t_ep
 
 
@@ -53,7 +53,7 @@ def test_canopy_name_with_area_scales_from_that_canopy():
     sigma = math.sqrt(150 / 120)
     assert i.params.sigma0 == pytest.approx(s120.sigma0_m2 * sigma**2, rel=1e-12)
     assert i.params.k == pytest.approx(s120.k * sigma**3, rel=1e-12)
-    assert i.canopy == "custom 150 ft^2 scaled from Sabre 120"
+    assert i.label == "custom 150 ft^2 scaled from Sabre 120"
     assert "scaled from Sabre 120" in i.sources["k"]
 
 
@@ -65,7 +65,7 @@ def test_custom_canopy_needs_its_size_and_accepts_drag_areas():
     assert i.area == pytest.approx(170 * FT2, rel=1e-12)  # S = Sigma_f / C_D(t_f)
     assert (i.params.k, i.sources["sigma0"]) == (0.09, "option")
     assert "scaled from Sabre 150" in i.sources["t_ep"]
-    assert i.canopy.startswith("custom 170 ft^2") and "Sabre 150" in i.canopy
+    assert i.label.startswith("custom 170 ft^2") and "Sabre 150" in i.label
     j = resolve_inputs(canopy="Custom", area="170 ft^2")
     assert j.params == resolve_inputs(area="170 ft^2").params
 

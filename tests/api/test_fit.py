@@ -17,8 +17,8 @@ def jumps(tmp_path_factory):
     """Two small synthetic riser-load jumps (200 Hz)."""
     folder = tmp_path_factory.mktemp("fit")
     ref, other = folder / "ref.csv", folder / "j1.csv"
-    api.synth(out=ref, rate="200 Hz", seed=1)
-    api.synth(out=other, rate="200 Hz", seed=2, t_ep="0.9 s")
+    api.synth(output=ref, rate="200 Hz", seed=1)
+    api.synth(output=other, rate="200 Hz", seed=2, t_ep="0.9 s")
     return ref, other
 
 
@@ -59,7 +59,7 @@ def test_fit_options_translate_as_the_cli(jumps, capsys):
     want = _cli_json(
         capsys, "fit", str(ref), "--no-fit-t-ep", "--k", "0.1", "--stage-source", "peak"
     )
-    r = api.fit(reference=ref, fit_t_ep=False, k=0.1, stage_source="peak")
+    r = api.fit(reference=ref, fit_t_ep=False, k_start=0.1, stage_source="peak")
     assert as_json(r) == want
     assert want["reference"]["fit_t_ep"] is False and want["reference"]["stage_source"] == "peak"
 
@@ -92,7 +92,7 @@ def test_defaults_live_in_the_signature():
         (dict(foo=1), "foo"),
         (dict(t_ep="1 s"), "t_ep"),  # measured, not an input
         (dict(v_ff="176"), "v_ff"),
-        (dict(k=-1), "k"),
+        (dict(k_start=-1), "k_start"),
         (dict(line_frequency="-3 Hz"), "line_frequency"),
         (dict(line_frequency="x"), "line_frequency"),
         (dict(payload_mass="0 kg"), "payload_mass"),
@@ -135,3 +135,13 @@ def test_cli_keeps_the_option_spelling(jumps, capsys, tmp_path):
     assert "error: --t-ep: is not an option of fit" in capsys.readouterr().err
     assert main(["fit", str(jumps[0]), "--stage-source", "switch"]) == 2
     assert "error: --stage-source:" in capsys.readouterr().err
+
+
+def test_k_is_the_deprecated_name_of_k_start(jumps):
+    """``fit(k=)`` was the start value of the fitted K; it is ``k_start`` now (``k`` is the
+    canopy's K everywhere else), kept for one release with a DeprecationWarning."""
+    ref, _ = jumps
+    with pytest.warns(DeprecationWarning, match="use k_start="):
+        old = api.fit(reference=ref, k=0.1, fit_t_ep=False)
+    new = api.fit(reference=ref, k_start=0.1, fit_t_ep=False)
+    assert old.to_dict()["reference"]["k"] == new.to_dict()["reference"]["k"]

@@ -58,10 +58,10 @@ CALLS = {
     "scaling_view": lambda d: api.scaling_view(),
     "size_scaling": lambda d: api.size_scaling(),
     "k_scaling": lambda d: api.k_scaling(k2=0.1),
-    "synth": lambda d: api.synth(out=str(d / "ref.csv"), seed=1),
-    "synth_flysight": lambda d: api.synth(flysight=str(d / "SYN"), n=2, seed=1),
+    "synth": lambda d: api.synth(output=str(d / "ref.csv"), seed=1),
+    "synth_flysight": lambda d: api.synth(output=str(d / "SYN"), format="flysight", n=2, seed=1),
     "fit": lambda d: api.fit(
-        reference=str(api.synth(out=str(d / "fitref.csv"), seed=1).file),
+        reference=str(api.synth(output=str(d / "fitref.csv"), seed=1).file),
         weight="205 lbf",
         altitude="4000 ft",
         v_ff="176 ft/s",

@@ -153,9 +153,9 @@ def test_a_quantity_of_any_pint_registry_is_a_quantity(registry):
     assert api.v0(
         v_ff=q(176, "ft/s"), t_ep=q(1.18, "s"), sigma0=q(20, "ft^2"), weight=q(93, "kg"),
         altitude=q(4000, "ft"),
-    ).v0 == pytest.approx(api.v0(
+    ).v0_m_s == pytest.approx(api.v0(
         v_ff="176 ft/s", t_ep="1.18 s", sigma0="20 ft^2", weight="93 kg", altitude="4000 ft"
-    ).v0, rel=1e-12)  # fmt: skip
+    ).v0_m_s, rel=1e-12)  # fmt: skip
     with pytest.raises(InputError) as e:
         api.simulate(weight=q(3, "m/s"))
     assert e.value.field == "weight"

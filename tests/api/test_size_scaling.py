@@ -22,7 +22,7 @@ def test_to_dict_equals_cli_json(capsys):
 
 def test_defaults_are_the_papers_sabre_120_150():
     res = api.size_scaling()
-    assert {p.sigma for p in res.points} == {0.89}
+    assert {p.scale for p in res.points} == {0.89}
     assert {p.opening for p in res.points} == {"nominal", "instant"}
 
 

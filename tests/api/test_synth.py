@@ -44,7 +44,7 @@ def test_riser_synth_is_the_cli_json(tmp_path, capsys):
 def test_flysight_synth_is_the_cli_json(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     want = _cli_json(capsys, "synth", "--flysight", "cli", "--seed", "4", "--kind", "hop_and_pop")
-    r = api.synth(flysight="api", seed=4, kind="hop_and_pop")
+    r = api.synth(output="api", format="flysight", seed=4, kind="hop_and_pop")
     got = as_json(r)
     assert got["folder"] == "api" and want["folder"] == "cli"
     for j in got["jumps"] + want["jumps"]:
@@ -80,6 +80,7 @@ def test_defaults_live_in_the_signature():
         (dict(flysight="d", output="x.csv"), "flysight"),
     ],
 )
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")  # the flysight= case: an old name
 def test_bad_inputs_name_the_api_field(tmp_path, monkeypatch, kw, field):
     monkeypatch.chdir(tmp_path)
     with pytest.raises(InputError) as exc:
@@ -101,6 +102,6 @@ def test_renamed_keywords_still_work_with_a_deprecation_warning(tmp_path):
     new = api.synth(output=str(tmp_path / "new.csv"), seed=3)
     assert (tmp_path / "old.csv").read_bytes() == (tmp_path / "new.csv").read_bytes()
     assert old.to_dict()["a_max_g"] == new.to_dict()["a_max_g"]
-    with pytest.warns(DeprecationWarning, match='format=.flysight.'):
+    with pytest.warns(DeprecationWarning, match="format=.flysight."):
         api.synth(flysight=str(tmp_path / "fs"), seed=3)
     assert (tmp_path / "fs" / "TRACK.CSV").exists()

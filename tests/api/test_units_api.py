@@ -76,7 +76,7 @@ def test_weight_accepts_mass_via_standard_gravity():
 
 def test_catalog_canopy_fills_the_gaps():
     i = resolve_inputs(canopy="sabre 120")
-    assert i.canopy == "Sabre 120"
+    assert i.label == "Sabre 120"
     assert i.sources["k"] == "catalog Sabre 120"
     assert i.params.sigma_f == pytest.approx(2.5 * 120 * 0.3048**2)
 

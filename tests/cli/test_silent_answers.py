@@ -34,7 +34,7 @@ def _run(capsys, *argv) -> tuple[int, str]:
 def record(tmp_path_factory) -> tuple[Path, str, np.ndarray]:
     """A synthetic riser-load record (seed 1) as header text and data."""
     folder = tmp_path_factory.mktemp("riser")
-    api.synth(out=folder / "ref.csv", seed=1)
+    api.synth(output=folder / "ref.csv", seed=1)
     path = folder / "ref.csv"
     header = path.read_text().splitlines()[0]
     return folder, header, np.loadtxt(path, delimiter=",", skiprows=1)

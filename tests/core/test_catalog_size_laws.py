@@ -53,15 +53,14 @@ def test_canopies_help_has_a_description(capsys):
     assert "reference deployment" in out and "size laws predict" in out
 
 
-def test_the_moved_names_are_deprecated_aliases_in_the_catalog():
+def test_the_catalog_imports_nothing_that_simulates():
+    """The size-law checks simulate, so they live above the catalog (chute.studies.canopies);
+    the catalog keeps no alias to them (an alias would import the studies layer: issue 29's
+    layering wins over the one-release alias here)."""
     import chute.catalog
-    import chute.studies.canopies
 
     for name in ("size_law_check", "SIZE_LAW_TOLERANCE"):
-        with pytest.warns(DeprecationWarning, match=f"chute.studies.canopies.{name}"):
-            assert getattr(chute.catalog, name) is getattr(chute.studies.canopies, name)
-    with pytest.raises(AttributeError):
-        chute.catalog.no_such_name  # noqa: B018
+        assert not hasattr(chute.catalog, name)
 
 
 def test_the_plain_catalog_has_no_checks_and_the_checked_one_is_the_api_result():

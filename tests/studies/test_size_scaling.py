@@ -62,7 +62,7 @@ def test_instant_law_eqs17_18_reproduced_by_simulation_in_rp_only_regime():
         assert sim.a_max_ratio == pytest.approx(law.a_max_ratio, rel=0.01)
         # Eq. 18's sigma^-1.06 comes from the fitted -0.354 of Eq. 12; the exact gravity-free
         # similarity (tau_max ~ R_p^-1/3) gives sigma^-1: the simulation follows the latter
-        assert sim.t_max_ratio == pytest.approx(sim.sigma**-1.0, rel=0.01)
+        assert sim.t_max_ratio == pytest.approx(sim.scale**-1.0, rel=0.01)
         assert sim.t_max_ratio == pytest.approx(law.t_max_ratio, rel=0.02)
 
 

@@ -54,7 +54,7 @@ def test_every_form_has_an_area_field(server, browser):  # noqa: F811
     browser.execute_script("document.getElementById('tab-explorer').click()")
     type_into(browser, "f-area", "170")
     want = simulate(area="170 ft^2", weight="205 lbf", **PAGE_DEFAULTS)
-    assert want.inputs.canopy == "custom 170 ft^2 scaled from Sabre 150"
+    assert want.inputs.label == "custom 170 ft^2 scaled from Sabre 150"
     wait_for(lambda: shown_a_max(browser) == f"{want.solution.a_max_g:.4f}", what="resized a_max")
     assert "area=170+ft%5E2" in browser.current_url or "area=170" in browser.current_url
     assert js_errors(browser) == []

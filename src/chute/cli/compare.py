@@ -69,7 +69,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
 def table_lines(c) -> list[str]:
     """The readable table of a :class:`chute.studies.compare.Comparison`."""
     lines = [
-        f"{c.inputs.canopy}: IPM vs classical opening-load methods",
+        f"{c.inputs.label}: IPM vs classical opening-load methods",
         f"{'method':<11}{'a_max [g]':>10}{'t_max [s]':>10}{'t_open [s]':>11}{'force [N]':>11}",
     ]
     rows = list(c.methods)

@@ -45,10 +45,10 @@ def summary_lines(sim) -> list[str]:
     if s.accelerating_throughout:
         head = "no opening shock (the payload accelerates throughout)"
     lines = [
-        f"{head}; slider descent ends at t_f {s.t_f_s:.4f} s ({i.canopy}, v0 {p.v0:.2f} m/s)",
+        f"{head}; slider descent ends at t_f {s.t_f_s:.4f} s ({i.label}, v0 {p.v0:.2f} m/s)",
         "",
         "inputs",
-        f"  canopy       {i.canopy}",
+        f"  canopy       {i.label}",
         f"  weight W     {p.weight:.2f} N ({from_si(p.weight, 'force', 'lbf'):.1f} lbf), mass {p.total_mass:.3f} kg",
         f"  density rho  {p.density:.5f} kg/m^3 ({from_si(p.density, 'density', 'slug/ft^3'):.6f} slug/ft^3)"
         + (f", ISA at {i.altitude:.0f} m" if i.altitude is not None else ""),

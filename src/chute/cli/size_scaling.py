@@ -77,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
     )
     for p in res.points:
         w(
-            f"{p.sigma:6.3f} {p.opening:8s} {p.method:11s} {p.v0_ratio:9.4f} {p.a_max_ratio:12.4f} "
+            f"{p.scale:6.3f} {p.opening:8s} {p.method:11s} {p.v0_ratio:9.4f} {p.a_max_ratio:12.4f} "
             f"{p.t_max_ratio:12.4f} {p.a_max_g:10.4f} {p.t_max_s:10.4f}  {p.a_max_location}\n"
         )
     return 0

@@ -40,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
         print_json(r.to_dict())
         return 0
     print(
-        f"v0 {r.v0:.3f} m/s ({from_si(r.v0, 'speed', 'ft/s'):.1f} ft/s); v_T under Sigma0 "
-        f"{r.v_t:.3f} m/s ({from_si(r.v_t, 'speed', 'ft/s'):.1f} ft/s)"
+        f"v0 {r.v0_m_s:.3f} m/s ({from_si(r.v0_m_s, 'speed', 'ft/s'):.1f} ft/s); v_T under Sigma0 "
+        f"{r.v_t_m_s:.3f} m/s ({from_si(r.v_t_m_s, 'speed', 'ft/s'):.1f} ft/s)"
     )
     return 0

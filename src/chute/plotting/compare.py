@@ -37,7 +37,7 @@ def plot_comparison(comparison, ax=None):
         ax.axvline(0.0, color="0.7", lw=0.8)
     eq = c.equivalent
     ax.set_title(
-        f"{c.inputs.canopy}: IPM vs classical methods; IPM-equivalent n {eq.n_fill:.3g}, "
+        f"{c.inputs.label}: IPM vs classical methods; IPM-equivalent n {eq.n_fill:.3g}, "
         f"C_x {eq.c_x:.3g}, j {eq.j:.3g}",
         fontsize="small",
     )

@@ -119,7 +119,7 @@ def plot_fig10(points, large_sigma=None, ax=None, quantity: str = "a_max_ratio")
         sel = [p for p in points if p.opening == opening and p.method == method]
         if not sel:
             continue
-        s = np.array([p.sigma for p in sel])
+        s = np.array([p.scale for p in sel])
         y = np.array([getattr(p, quantity) for p in sel])
         order = np.argsort(s)
         if style in ("o", "s"):

@@ -139,7 +139,7 @@ def fit_reference(
     from scipy.optimize import least_squares
 
     if not (k0 > 0 and math.isfinite(k0)):
-        raise InputError("k", f"start value of K must be > 0, got {k0!r}")
+        raise InputError("k_start", f"start value of K must be > 0, got {k0!r}")
     st = _stages(record, cfg, source)
     t = record.t
     sel = _window(t, st) | (
@@ -338,7 +338,7 @@ def fit_jumps(
         inp, parse_mass(payload_mass, "payload_mass") if payload_mass else None
     )
     line = parse_line_frequency(line_frequency)
-    start = {"k0": parse_dimensionless(k, "k")} if k is not None else {}
+    start = {"k0": parse_dimensionless(k, "k_start")} if k is not None else {}
     ref = _on_file(
         "reference",
         reference,

@@ -139,7 +139,7 @@ class Comparison(Result):
     def to_dict(self) -> dict:
         """The ``chute compare --json`` object."""
         return {
-            "canopy": self.inputs.canopy,
+            "canopy": self.inputs.label,
             "methods": [m.to_dict() for m in self.methods],
             "equivalent": self.equivalent.to_dict(),
             "human": self.human.to_dict(),
@@ -282,7 +282,7 @@ def _classical(
     if s_area is None:
         from chute.catalog import get_canopy
 
-        s_area = get_canopy(inputs.reference or inputs.canopy).area_m2
+        s_area = get_canopy(inputs.reference or inputs.label).area_m2
     d0 = nominal_diameter(s_area)
     n_used = entry.n_fill if n_fill is None else float(n_fill)
     if n_used is None:

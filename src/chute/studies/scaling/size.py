@@ -56,7 +56,8 @@ class SizeScalingPoint:
 
     Attributes
     ----------
-    sigma : float  Length scale factor [-].
+    scale : float  Linear scale factor [-] (the paper's sigma; ``sigma``: its deprecated name,
+        and the legacy JSON key beside ``scale``).
     opening : str  ``"nominal"`` or ``"instant"``.
     method : str  ``"power_law"`` (Eqs. 15-18) or ``"simulation"`` (full IPM solves).
     v0_ratio : float  v0 of chute 2 over chute 1 [-].
@@ -69,7 +70,7 @@ class SizeScalingPoint:
     a_max_location : str  Where the simulated peak of chute 2 is (``""`` for the power law).
     """
 
-    sigma: float
+    scale: float
     opening: str
     method: str
     v0_ratio: float
@@ -79,6 +80,11 @@ class SizeScalingPoint:
     a_max_g: float
     t_max_s: float
     a_max_location: str = ""
+
+    @property
+    def sigma(self) -> float:
+        """Deprecated: :attr:`scale`."""
+        return deprecated_alias(self, "sigma", "scale")
 
     @property
     def v0(self) -> float:
@@ -91,9 +97,10 @@ class SizeScalingPoint:
         return deprecated_alias(self, "t_max", "t_max_s")
 
     def to_dict(self) -> dict:
-        """Plain dictionary (for JSON): every field, the legacy keys ``v0`` [m/s] and ``t_max``
-        [s] kept before their suffixed twins ``v0_m_s`` and ``t_max_s``."""
-        legacy = {"v0_m_s": "v0", "t_max_s": "t_max"}
+        """Plain dictionary (for JSON): every field, the legacy keys ``sigma`` (the scale
+        factor), ``v0`` [m/s] and ``t_max`` [s] kept before their twins ``scale``, ``v0_m_s``
+        and ``t_max_s``."""
+        legacy = {"scale": "sigma", "v0_m_s": "v0", "t_max_s": "t_max"}
         d = {}
         for key, value in self.__dict__.items():
             if key in legacy:
@@ -154,7 +161,7 @@ def size_scaling(
                         tr = float(scaling.t_max_size_scaled(1.0, v0_1, v0_2, s))
                     out.append(
                         SizeScalingPoint(
-                            sigma=s,
+                            scale=s,
                             opening=o,
                             method=m,
                             v0_ratio=v0_2 / v0_1,
@@ -169,7 +176,7 @@ def size_scaling(
                     sol = _solve(chute2, o, rtol)
                     out.append(
                         SizeScalingPoint(
-                            sigma=s,
+                            scale=s,
                             opening=o,
                             method=m,
                             v0_ratio=v0_2 / v0_1,
@@ -302,7 +309,7 @@ def size_scaling_study(scale="0.89", opening: str = "both", **scenario) -> SizeS
     for pt in points:
         if pt.method == "simulation" and not pt.a_max_g > 0.0:
             warnings.append(
-                f"sigma {pt.sigma:g} ({pt.opening}): no opening shock, the payload accelerates "
+                f"scale {pt.scale:g} ({pt.opening}): no opening shock, the payload accelerates "
                 "throughout slider descent (a_max <= 0)"
             )
     return SizeScalingResult(tuple(points), ref, tuple(openings), tuple(warnings))
