@@ -104,10 +104,10 @@ def test_fit_recovers_known_parameters_with_gnss_noise(rate, seed):
     track, t_ls, hist = _synthetic_track(t_ep, k, c, noise=0.4, seed=seed, rate=rate)
     op = detect_opening(track)
     fit = fit_opening(track.t, track_speed(track), op, c)
-    assert abs(fit.t_ep - t_ep) <= 3 * fit.sigma_t_ep
-    assert abs(fit.k - k) <= 3 * fit.sigma_k
-    assert abs(fit.t_ls - t_ls) <= 3 * fit.sigma_t_ls
-    assert fit.sigma_t_ep < 0.25 and fit.sigma_k < 0.5 * k
+    assert abs(fit.t_ep - t_ep) <= 3 * fit.t_ep_sd
+    assert abs(fit.k - k) <= 3 * fit.k_sd
+    assert abs(fit.t_ls - t_ls) <= 3 * fit.t_ls_sd
+    assert fit.t_ep_sd < 0.25 and fit.k_sd < 0.5 * k
     assert 0.25 < fit.rms < 0.6  # the noise level, not a misfit
 
 
@@ -116,7 +116,7 @@ def test_prediction_with_fixed_k_recovers_t_ep():
     track, t_ls, _ = _synthetic_track(0.9, 0.03, c, noise=0.3, seed=5)
     fit = fit_opening(track.t, track_speed(track), detect_opening(track), c, k=0.03)
     assert fit.k_fixed and fit.k == 0.03
-    assert abs(fit.t_ep - 0.9) <= 3 * fit.sigma_t_ep and fit.sigma_t_ep < 0.1
+    assert abs(fit.t_ep - 0.9) <= 3 * fit.t_ep_sd and fit.t_ep_sd < 0.1
 
 
 def test_no_opening_is_a_model_error():
@@ -197,7 +197,7 @@ def test_fs2_fit_is_plausible(fs2_jump):
     assert f.rms < 1.5  # about 2-3 x the GNSS speed accuracy (sAcc 0.3-0.7 m/s here)
     assert 0.0 <= f.t_ep < 2.0 and f.k > 0
     # the model's peak seen through the GNSS differentiator vs the GNSS peak: within 1 g
-    assert abs(fs2_jump.peaks.model_a_max_g_gnss - fs2_jump.peaks.gnss_a_max_g) < 1.0
+    assert abs(fs2_jump.peaks.a_max_g_model_gnss - fs2_jump.peaks.a_max_g_gnss) < 1.0
 
 
 def test_cli_json_single_jump(capsys):

@@ -34,7 +34,7 @@ def _both(monkeypatch, track, sensor, **options):
 #: Floor of the t_ls tolerance [s]. The fit's own sigma_t_ls is not a usable yardstick on
 #: jumps with an IMU: the model |f| steps at t_ls (from the free-fall level to the drag of
 #: Sigma0), so the finite-difference derivative by t_ls only sees whether an IMU sample lies
-#: within the 1e-4 s step, and sigma_t_ls comes out at 1e-5..1e-4 s while t_ls is uncertain to
+#: within the 1e-4 s step, and t_ls_sd comes out at 1e-5..1e-4 s while t_ls is uncertain to
 #: tens of ms (both implementations; see the report of issue 20).
 T_LS_FLOOR = 0.005
 
@@ -43,7 +43,7 @@ def _check(new, old, tol=0.3):
     """t_ep and K within tol x their standard error (the larger of the two fits'); t_ls within
     tol x its own or T_LS_FLOOR, whichever is larger."""
     assert new.at_bound == old.at_bound
-    for name, sig in (("t_ls", "sigma_t_ls"), ("t_ep", "sigma_t_ep"), ("k", "sigma_k")):
+    for name, sig in (("t_ls", "t_ls_sd"), ("t_ep", "t_ep_sd"), ("k", "k_sd")):
         a, b = getattr(new, name), getattr(old, name)
         s = max(getattr(new, sig), getattr(old, sig))
         if name == "t_ls":

@@ -44,13 +44,13 @@ def _measure(seed: int, population: str) -> dict:
         ti = imu.t[(imu.t >= true_w.plateau_start) & (imu.t <= true_w.plateau_end)]
         row.update(
             t_sd_error=true_w.t_slider_descent - tr.t_slider_descent,
-            t_sd_sigma=true_w.t_slider_descent_sigma,
+            t_sd_sigma=true_w.t_slider_descent_sd,
             v0_error=true_w.v0 - tr.v0,
-            v0_sigma=true_w.v0_sigma,
+            v0_sigma=true_w.v0_sd,
             sigma0_error=true_w.sigma0 - float(np.nanmedian(ep_drag_area(cfg, win))),
-            sigma0_sigma=true_w.sigma0_sigma,
+            sigma0_sigma=true_w.sigma0_sd,
             level_error=true_w.plateau_level_g - float(np.median(jump.true_specific_force_g(ti))),
-            level_sigma=true_w.plateau_level_sigma_g,
+            level_sigma=true_w.plateau_level_sd_g,
         )
     return row
 

@@ -48,17 +48,21 @@ def test_criteria_formula():
         def force_g(self, t, f_pre):
             return np.ones_like(t)
 
+    from chute.flysight.fit import FitSamples
+
     rng = np.random.default_rng(1)
-    data = {
-        "td": np.arange(10.0), "vd": rng.normal(size=10), "w_v": np.full(10, 2.0),
-        "ti": np.arange(5.0), "fi": 1 + rng.normal(size=5), "w_f": 3.0, "f_pre": 1.0,
-    }  # fmt: skip
+    samples = FitSamples(
+        td=np.arange(10.0), vd=rng.normal(size=10), w_v=np.full(10, 2.0), ti=np.arange(5.0),
+        fi=1 + rng.normal(size=5), f_pre=1.0,
+    )  # fmt: skip
+    data = selection.CommonData(samples=samples, w_f=3.0)
     c = selection.criteria(data, H(), 0.0, 3)
-    r = np.concatenate([-data["vd"] * 2.0, (1 - data["fi"]) * 3.0])
+    r = np.concatenate([-samples.vd * 2.0, (1 - samples.fi) * 3.0])
     n = 15
-    assert c["aic"] == pytest.approx(n * math.log(np.sum(r**2) / n) + 6)
-    assert c["bic"] == pytest.approx(n * math.log(np.sum(r**2) / n) + 3 * math.log(n))
-    assert c["rms_speed_m_s"] == pytest.approx(np.sqrt(np.mean(data["vd"] ** 2)))
+    assert c.aic == pytest.approx(n * math.log(np.sum(r**2) / n) + 6)
+    assert c.bic == pytest.approx(n * math.log(np.sum(r**2) / n) + 3 * math.log(n))
+    assert c.rms_speed_m_s == pytest.approx(np.sqrt(np.mean(samples.vd**2)))
+    assert c.to_dict()["n_residuals"] == n and c.to_dict()["n_params"] == 3
 
 
 def test_physical_ranges():

@@ -85,7 +85,7 @@ def test_model_peak_in_slider_descent_when_the_data_peak_is_late(real_fits):
 def test_model_peak_time_matches_the_data(real_fits):
     err = []
     for a in _late(real_fits):
-        t = a.sensor["main_peak_time_error_s"] if a.sensor else None
+        t = a.sensor.main_peak_time_error_s if a.sensor else None
         if t is not None:
             err.append(t)
     assert len(err) >= 20

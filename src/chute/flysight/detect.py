@@ -102,7 +102,7 @@ def detect_opening(
     cfg = settings or DetectionSettings()
     if half_width is not None:
         cfg = replace(cfg, half_width=half_width)
-    hw = cfg.half_width
+    half_width = cfg.half_width
     track_speed(track, speed)  # validates the name
     track, n_bad = quality_filter(track, cfg.s_acc_max, cfg.num_sv_min)
     t, vd = track.t, track.vel_d
@@ -113,8 +113,8 @@ def detect_opening(
             f"or numSV < {cfg.num_sv_min})"
         )
     # 2. exit; 3. opening and its peak
-    t_exit = _find_exit(t, moving_median(t, vd, hw), cfg)
-    f_g = gnss_specific_force_g(track, hw)
+    t_exit = _find_exit(t, moving_median(t, vd, half_width), cfg)
+    f_g = gnss_specific_force_g(track, half_width)
     i_pk = _find_opening_peak(t, vd, f_g, t_exit, cfg)
     # 4. deployment
     s = track.speed
@@ -141,7 +141,7 @@ def detect_opening(
             "v_ff is the speed at deployment, not a terminal speed"
         )
     # 6. end of the opening: the speed settles into canopy flight
-    t_end = _end_of_opening(t, v, i_pk, t_dep, v_dep, imu, hw)
+    t_end = _end_of_opening(t, v, i_pk, t_dep, v_dep, imu, half_width)
     inwin = (t >= t_dep) & (t <= t_end)
     return Opening(
         speed_kind=speed,
@@ -154,7 +154,7 @@ def detect_opening(
         free_fall_a_rms_g=ff_a,
         altitude_m=float(np.interp(t_dep, t, track.h_msl)),
         a_max_g=float(np.max(a_fit[inwin])) if np.any(inwin) else float(a_fit[i_pk]),
-        half_width=hw,
+        half_width=half_width,
         n_filtered=n_bad,
         wind_n=wind[0],
         wind_e=wind[1],
@@ -235,12 +235,12 @@ def _find_deployment(
     t_dep : float  Deployment time [s], interpolated to the threshold crossing.
     ratio : float  The jumper's own drag |f| / |V|^2 [g s^2/m^2].
     """
-    hw = cfg.half_width
+    half_width = cfg.half_width
     t_lo = max(t_exit + 0.5, t[i_pk] - 12.0)
     # the jumper's own drag, |f| = c |V|^2: c is the lowest (moving-median) ratio between exit
     # and the peak (at most 6 s before it: a speed skydiver's run is faster), i.e. before the
     # canopy adds its drag
-    f_q = moving_median(t, f_g, hw)
+    f_q = moving_median(t, f_g, half_width)
     base = (t >= max(t_lo, t[i_pk] - 6.0)) & (t <= t[i_pk] - 0.5)
     ratio = float(np.min(f_q[base] / s[base] ** 2)) if np.count_nonzero(base) >= 3 else math.nan
     if not (math.isfinite(ratio) and ratio > 0):
@@ -286,11 +286,11 @@ def _jump_kind(
     ff_a : float  Rms deceleration of the fitted speed ``v`` before deployment [g].
     a_fit : ndarray  Deceleration of ``v`` [g] at ``t``.
     """
-    hw = cfg.half_width
+    half_width = cfg.half_width
     pre = (t >= t_dep - 2.0) & (t < t_dep - 0.1)
-    a_fit = -smoothed_derivative(t, v, hw) / G0
+    a_fit = -smoothed_derivative(t, v, half_width) / G0
     ff_a = float(np.sqrt(np.mean(a_fit[pre] ** 2))) if np.count_nonzero(pre) >= 3 else math.inf
-    vd_a = -smoothed_derivative(t, vd, hw) / G0
+    vd_a = -smoothed_derivative(t, vd, half_width) / G0
     vd_rms = float(np.sqrt(np.mean(vd_a[pre] ** 2))) if np.count_nonzero(pre) >= 3 else math.inf
     steady = ff_a < cfg.steady_g and vd_rms < cfg.steady_g
     fell = t_dep - t_exit
@@ -333,7 +333,7 @@ def _end_of_opening(
     t_dep: float,
     v_dep: float,
     imu: ImuRecord | None,
-    hw: float,
+    half_width: float,
 ) -> float:
     """End of the opening [s]: the fitted speed ``v`` [m/s] settles within max(1 m/s, 10 % of
     its drop) of its floor in the 10 s after the peak; no earlier than the IMU's decay and
@@ -343,7 +343,7 @@ def _end_of_opening(
     ------
     ModelError  The log ends at the peak.
     """
-    s_sm = moving_median(t, v, hw)
+    s_sm = moving_median(t, v, half_width)
     after = (t > t[i_pk]) & (t <= t[i_pk] + 10.0)
     if not np.any(after):
         raise ModelError("no opening found: the log ends at the opening's peak")
@@ -352,7 +352,7 @@ def _end_of_opening(
     settle = np.flatnonzero(after & (s_sm <= floor + tol))
     t_end = float(t[settle[0]])
     if imu is not None:
-        t_end = max(t_end, imu_decay(imu, t_dep, t[i_pk] + 10.0, hw))
+        t_end = max(t_end, imu_decay(imu, t_dep, t[i_pk] + 10.0, half_width))
     return max(t_end, float(t[i_pk]) + 0.5)
 
 

@@ -79,6 +79,115 @@ class FixedInputs:
     sigma_sd: float | None = None
     sigma_ls: float | None = None
 
+    def to_dict(self) -> dict:
+        """JSON object (SI units in the key names)."""
+        return {
+            "weight_n": self.weight,
+            "density_kg_m3": self.density,
+            "sigma0_m2": self.sigma0,
+            "sigma_f_m2": self.sigma_f,
+            "mass_kg": self.mass,
+            "sigma_sd_m2": self.sigma_sd,
+            "sigma_ls_m2": self.sigma_ls,
+        }
+
+
+@dataclass(frozen=True)
+class Measured:
+    """A measured value and its 1-standard-deviation uncertainty (same unit)."""
+
+    value: float
+    sd: float
+
+    def to_dict(self) -> dict:
+        """``{"value", "sd"}``."""
+        return {"value": self.value, "sd": self.sd}
+
+
+@dataclass(frozen=True)
+class StagePriors:
+    """Measured stages a fit is held to within their uncertainties (None: not measured).
+
+    Attributes
+    ----------
+    t_peak : Measured or None  The data's main peak, as the model's slider-descent peak time
+        (UTC POSIX [s]).
+    t_ls : Measured or None  Line stretch (UTC POSIX [s]).
+    t_ep : Measured or None  Early-pressurization time [s].
+    v0 : Measured or None  Speed at the start of slider descent [m/s].
+    """
+
+    t_peak: Measured | None = None
+    t_ls: Measured | None = None
+    t_ep: Measured | None = None
+    v0: Measured | None = None
+
+    #: The prior names, in the order of the fit's residuals.
+    NAMES = ("t_peak", "t_ls", "t_ep", "v0")
+
+    @classmethod
+    def from_dict(cls, priors: dict | None) -> StagePriors:
+        """From the legacy ``{name: (value, sd)}`` form (unknown names refused)."""
+        priors = priors or {}
+        bad = sorted(set(priors) - set(cls.NAMES))
+        if bad:
+            raise ValueError(f"unknown prior {bad[0]!r}; known: {', '.join(cls.NAMES)}")
+        return cls(**{n: None if p is None else Measured(*p) for n, p in priors.items()})
+
+    def items(self) -> list[tuple[str, Measured]]:
+        """(name, Measured) of the measured stages, in :attr:`NAMES` order."""
+        return [(n, getattr(self, n)) for n in self.NAMES if getattr(self, n) is not None]
+
+    def names(self) -> tuple[str, ...]:
+        """The names of the measured stages, in :attr:`NAMES` order."""
+        return tuple(n for n, _ in self.items())
+
+    def usable(self) -> StagePriors:
+        """These priors without those of no (or a non-positive) uncertainty."""
+        return StagePriors(
+            **{n: p for n, p in self.items() if p.sd and p.sd > 0}  # type: ignore[arg-type]
+        )
+
+    def __contains__(self, name: str) -> bool:
+        return getattr(self, name, None) is not None
+
+    def __bool__(self) -> bool:
+        return bool(self.items())
+
+    def to_dict(self) -> dict:
+        """``{name: {"value", "sd"}}`` of the measured stages."""
+        return {n: p.to_dict() for n, p in self.items()}
+
+
+@dataclass(frozen=True)
+class FitSamples:
+    """The samples a fit uses (:func:`fit_samples`).
+
+    Attributes
+    ----------
+    td, vd, w_v : ndarray  GNSS times (UTC POSIX) [s], speeds [m/s] and weights 1 / sAcc [s/m].
+    ti, fi : ndarray  IMU times [s] and |f| [g].
+    f_pre : float  Specific force before line stretch [g].
+    """
+
+    td: np.ndarray = field(repr=False)
+    vd: np.ndarray = field(repr=False)
+    w_v: np.ndarray = field(repr=False)
+    ti: np.ndarray = field(repr=False)
+    fi: np.ndarray = field(repr=False)
+    f_pre: float
+
+    def to_dict(self) -> dict:
+        """JSON object (lists; units in the key names)."""
+        return {
+            "t_gnss_s": self.td.tolist(),
+            "speed_m_s": self.vd.tolist(),
+            "weight_s_m": self.w_v.tolist(),
+            "t_imu_s": self.ti.tolist(),
+            "imu_g": self.fi.tolist(),
+            "f_pre_g": self.f_pre,
+        }
+
 
 def model_speed(t_rel, v_ff: float, t_ep: float, k: float, c: FixedInputs, *, rtol: float = 1e-9):
     """Model speed at times ``t_rel`` since the start of early pressurization [m/s].
@@ -86,8 +195,8 @@ def model_speed(t_rel, v_ff: float, t_ep: float, k: float, c: FixedInputs, *, rt
     Returns ``(v, history)`` with the :class:`~chute.core.two_stage.OpeningHistory`.
     """
     hist = opening_history(
-        v_ff, t_ep, c.weight, c.density, k, c.sigma0, c.sigma_f, c.mass, n_ep=60, rtol=rtol,
-        n_samples=241, sigma_sd=c.sigma_sd, sigma_ls=c.sigma_ls,
+        v_ff, t_ep, c.weight, c.density, k, c.sigma0, sigma_f=c.sigma_f, mass=c.mass, n_ep=60,
+        rtol=rtol, n_samples=241, sigma_sd=c.sigma_sd, sigma_ls=c.sigma_ls,
     )  # fmt: skip
     return model_speed_at(np.asarray(t_rel, float), hist, c), hist
 
@@ -146,8 +255,8 @@ def ipm_model(c: FixedInputs):
 
     def run(v_ff: float, t_ep: float, k: float) -> IPMHistory:
         hist = opening_history(
-            v_ff, t_ep, c.weight, c.density, k, c.sigma0, c.sigma_f, c.mass, n_ep=60, rtol=1e-9,
-            n_samples=241, sigma_sd=c.sigma_sd, sigma_ls=c.sigma_ls,
+            v_ff, t_ep, c.weight, c.density, k, c.sigma0, sigma_f=c.sigma_f, mass=c.mass,
+            n_ep=60, rtol=1e-9, n_samples=241, sigma_sd=c.sigma_sd, sigma_ls=c.sigma_ls,
         )  # fmt: skip
         return IPMHistory(hist, c)
 
@@ -272,8 +381,9 @@ class OpeningFit:
     k : float  Spreading-rate constant K [-].
     v0 : float  Speed at the start of slider descent, Eq. 8 [m/s].
     v_ff : float  Speed at deployment [m/s].
-    sigma_t_ls, sigma_t_ep, sigma_k, sigma_v0 : float  1-sigma uncertainties [s, s, -, m/s]; nan
-        when held fixed, at a bound or not identifiable (see ``notes``).
+    t_ls_sd, t_ep_sd, k_sd, v0_sd : float  1-standard-deviation uncertainties [s, s, -, m/s];
+        nan when held fixed, at a bound or not identifiable (see ``notes``). (The old names
+        ``sigma_t_ls``, ``sigma_t_ep``, ``sigma_k``, ``sigma_v0`` are deprecated aliases.)
     corr_t_ep_k : float  Correlation of t_ep and K (nan when K is fixed).
     k_fixed : bool  Whether K was held (prediction from a reference).
     uses_imu : bool  Whether the IMU |f| was fitted with the GNSS speed.
@@ -295,10 +405,10 @@ class OpeningFit:
     k: float
     v0: float
     v_ff: float
-    sigma_t_ls: float
-    sigma_t_ep: float
-    sigma_k: float
-    sigma_v0: float
+    t_ls_sd: float
+    t_ep_sd: float
+    k_sd: float
+    v0_sd: float
     corr_t_ep_k: float
     k_fixed: bool
     uses_imu: bool
@@ -315,12 +425,42 @@ class OpeningFit:
     history: object = field(repr=False)
     canopy: FixedInputs = field(repr=False)
     model: str = "ipm"
-    #: The measured stages the fit was held to (keys of ``priors``: t_ls, t_ep, v0).
+    #: The measured stages the fit was held to (the names of ``priors``: t_ls, t_ep, v0).
     held_to: tuple[str, ...] = ()
 
     def specific_force_g(self, t: np.ndarray) -> np.ndarray:
         """Model |f| at UTC times ``t`` [g]."""
         return self.history.force_g(np.asarray(t) - self.t_ls, self.f_pre)
+
+    @property
+    def sigma_t_ls(self) -> float:
+        """Deprecated: :attr:`t_ls_sd`."""
+        return _deprecated(self, "sigma_t_ls", "t_ls_sd")
+
+    @property
+    def sigma_t_ep(self) -> float:
+        """Deprecated: :attr:`t_ep_sd`."""
+        return _deprecated(self, "sigma_t_ep", "t_ep_sd")
+
+    @property
+    def sigma_k(self) -> float:
+        """Deprecated: :attr:`k_sd`."""
+        return _deprecated(self, "sigma_k", "k_sd")
+
+    @property
+    def sigma_v0(self) -> float:
+        """Deprecated: :attr:`v0_sd`."""
+        return _deprecated(self, "sigma_v0", "v0_sd")
+
+
+def _deprecated(obj, old: str, new: str):
+    """``obj.<new>``, with a DeprecationWarning that ``old`` is its deprecated name."""
+    import warnings
+
+    warnings.warn(
+        f"{type(obj).__name__}.{old} is deprecated; use .{new}", DeprecationWarning, stacklevel=3
+    )
+    return getattr(obj, new)
 
 
 def fit_opening(
@@ -335,7 +475,7 @@ def fit_opening(
     k_start: float = 0.03,
     t_ep_max: float = T_EP_MAX,
     model=None,
-    priors: dict | None = None,
+    priors: StagePriors | dict | None = None,
     imu_exclude: tuple[float, float] | None = None,
     speed_end: float | None = None,
     imu_end: float | None = None,
@@ -355,11 +495,11 @@ def fit_opening(
     model : callable, optional  ``model(v_ff, t_ep, k)`` returning a history with ``speed`` and
         ``force_g`` (default :func:`ipm_model` of ``canopy``; see also
         :func:`chute.flysight.sequence.sequence_model`).
-    priors : dict, optional  Measured stages the fit is held to within their uncertainties:
-        ``{"t_ls": (UTC POSIX [s], sigma [s]), "t_ep": ([s], [s]), "v0": ([m/s], [m/s]),
-        "t_peak": (UTC POSIX [s], sigma [s])}`` (any subset;
-        :func:`chute.flysight.stages.measure_stages`). Each adds the residual
-        ``(value - measured) / sigma`` (v0: Eq. 8's under ``canopy.sigma0``; t_peak: the model's
+    priors : StagePriors, optional  Measured stages the fit is held to within their
+        uncertainties (t_ls, t_peak UTC POSIX [s]; t_ep [s]; v0 [m/s]; any subset;
+        :func:`chute.flysight.stages.measure_stages`; the legacy ``{name: (value, sd)}`` dict is
+        read too). Each adds the residual
+        ``(value - measured) / sd`` (v0: Eq. 8's under ``canopy.sigma0``; t_peak: the model's
         slider-descent peak, t_ls + t_ep + Eq. 12's t_max), and t_ls, t_ep start the search
         there.
     imu_exclude : (t0, t1), optional  IMU samples within [t0, t1] (UTC POSIX [s]) are not
@@ -372,19 +512,25 @@ def fit_opening(
     """
     run_model = model or ipm_model(canopy)
     n_par = 2 if k is not None else 3
-    td, vd, w_v, ti, fi, f_pre = fit_samples(
-        t, v, opening, s_acc, imu, imu_exclude, speed_end, n_par, imu_end
-    )
-    priors = {n: p for n, p in (priors or {}).items() if p is not None and p[1] and p[1] > 0}
+    samples = fit_samples(
+        t, v, opening, s_acc=s_acc, imu=imu, imu_exclude=imu_exclude, speed_end=speed_end,
+        n_par=n_par, imu_end=imu_end,
+    )  # fmt: skip
+    if not isinstance(priors, StagePriors):
+        priors = StagePriors.from_dict(priors)
+    priors = priors.usable()
     lo, hi = _search_bounds(k, t_ep_max)
     tg = np.empty(0)
-    if "t_peak" in priors:
+    if priors.t_peak is not None:
         # the model's own peak, on a 5 ms grid about the measured one (the t_peak prior)
-        tg = priors["t_peak"][0] + np.arange(-PEAK_GRID[0], PEAK_GRID[1], 0.005)
-    compiled = _CompiledIPM(canopy, opening.v_ff, td, ti, tg) if model is None else None
-    prob = _FitProblem(
-        td, vd, w_v, ti, fi, f_pre, opening, canopy, k, run_model, compiled, priors, lo, hi
+        tg = priors.t_peak.value + np.arange(-PEAK_GRID[0], PEAK_GRID[1], 0.005)
+    compiled = (
+        _CompiledIPM(canopy, opening.v_ff, samples.td, samples.ti, tg) if model is None else None
     )
+    prob = _FitProblem(
+        samples, opening=opening, canopy=canopy, k=k, run_model=run_model, compiled=compiled,
+        priors=priors, bounds=(lo, hi),
+    )  # fmt: skip
     best = _fit_passes(prob, opening, imu is not None, k_start, t_ep_max, n_par)
     return _opening_fit(prob, best, n_par, imu is not None)
 
@@ -393,17 +539,18 @@ def fit_samples(
     t: np.ndarray,
     v: np.ndarray,
     opening: Opening,
+    *,
     s_acc: np.ndarray | None,
     imu: ImuRecord | None,
     imu_exclude: tuple[float, float] | None,
     speed_end: float | None,
     n_par: int,
     imu_end: float | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+) -> FitSamples:
     """The GNSS and IMU samples a fit uses (:func:`_speed_window`, :func:`_imu_window`), the
     speed cut at ``speed_end`` [s] and the IMU without ``imu_exclude`` [s].
 
-    Returns ``(td [s], vd [m/s], w_v [s/m], ti [s], fi [g], f_pre [g])``.
+    Returns the :class:`FitSamples`.
 
     Raises
     ------
@@ -422,7 +569,7 @@ def fit_samples(
     if imu_exclude is not None and ti.size:
         keep = (ti < imu_exclude[0]) | (ti > imu_exclude[1])
         ti, fi = ti[keep], fi[keep]
-    return td, vd, w_v, ti, fi, f_pre
+    return FitSamples(td=td, vd=vd, w_v=w_v, ti=ti, fi=fi, f_pre=f_pre)
 
 
 def _search_bounds(k: float | None, t_ep_max: float) -> tuple[list[float], list[float]]:
@@ -443,10 +590,20 @@ class _FitProblem:
     """
 
     def __init__(
-        self, td, vd, w_v, ti, fi, f_pre, opening, canopy, k, run_model, compiled, priors, lo, hi
+        self,
+        samples: FitSamples,
+        *,
+        opening: Opening,
+        canopy: FixedInputs,
+        k: float | None,
+        run_model,
+        compiled: _CompiledIPM | None,
+        priors: StagePriors,
+        bounds: tuple[list[float], list[float]],
     ) -> None:
-        self.td, self.vd, self.w_v = td, vd, w_v
-        self.ti, self.fi, self.f_pre = ti, fi, f_pre
+        self.td, self.vd, self.w_v = samples.td, samples.vd, samples.w_v
+        self.ti, self.fi, self.f_pre = samples.ti, samples.fi, samples.f_pre
+        lo, hi = bounds
         self.t_ref, self.v_ff = opening.t_deploy, opening.v_ff
         self.canopy, self.k = canopy, k
         self.run_model, self.compiled = run_model, compiled
@@ -467,7 +624,8 @@ class _FitProblem:
         if v0s is None and ("v0" in self.priors or "t_peak" in self.priors):
             v0s = ep_v0(v_ff, teps, canopy)
         cols = []
-        for n, (mu, sg) in self.priors.items():
+        for n, p in self.priors.items():
+            mu, sg = p.value, p.sd
             if n == "t_ls":
                 cols.append((xs[:, 0] - 1.0 + t_ref - mu) / sg)
             elif n == "t_ep":
@@ -549,9 +707,9 @@ def _start_vectors(
     t_ep0 = 0.4 * min(opening.duration, t_ep_max)
     kx = [] if k is not None else [math.log(k_start)]
     starts = [[1.0, 1.0 + f * t_ep0, *kx] for f in (1.0, 0.25, 1.8)]
-    if "t_ep" in priors or "t_ls" in priors:
-        x_ls = priors["t_ls"][0] - t_ref + 1.0 if "t_ls" in priors else 1.0
-        x_ep = priors["t_ep"][0] + 1.0 if "t_ep" in priors else 1.0 + t_ep0
+    if priors.t_ep is not None or priors.t_ls is not None:
+        x_ls = priors.t_ls.value - t_ref + 1.0 if priors.t_ls is not None else 1.0
+        x_ep = priors.t_ep.value + 1.0 if priors.t_ep is not None else 1.0 + t_ep0
         starts = (
             [
                 [x_ls, x_ep, *([] if k is not None else [math.log(q)])]
@@ -611,10 +769,10 @@ def _opening_fit(prob: _FitProblem, best, n_par: int, with_imu: bool) -> Opening
         k=kk,
         v0=v0,
         v_ff=v_ff,
-        sigma_t_ls=float(sig[0]),
-        sigma_t_ep=float(sig[1]),
-        sigma_k=float(kk * sig[2]) if k is None else math.nan,
-        sigma_v0=float(abs(dv0) * sig[1]),
+        t_ls_sd=float(sig[0]),
+        t_ep_sd=float(sig[1]),
+        k_sd=float(kk * sig[2]) if k is None else math.nan,
+        v0_sd=float(abs(dv0) * sig[1]),
         corr_t_ep_k=float(corr[1, 2]) if k is None and np.isfinite(sig[1] * sig[2]) else math.nan,
         k_fixed=k is not None,
         uses_imu=with_imu and prob.ti.size > 0,
@@ -631,7 +789,7 @@ def _opening_fit(prob: _FitProblem, best, n_par: int, with_imu: bool) -> Opening
         history=hist,
         model=getattr(hist, "name", "ipm"),
         canopy=canopy,
-        held_to=tuple(prob.priors),
+        held_to=prob.priors.names(),
     )
 
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from chute.errors import InputError
 from chute.flysight.signals import gnss_specific_force_g, moving_mean, quality_filter
-from chute.flysight.types import DetectionSettings, Opening
+from chute.flysight.types import HALF_WIDTH, DetectionSettings, Opening
 from chute.io.flysight_records import GnssTrack, ImuRecord
 
 
@@ -44,7 +44,7 @@ def imu_gnss_lag(
     track: GnssTrack,
     imu: ImuRecord,
     opening: Opening,
-    half_width: float = 0.25,
+    half_width: float = HALF_WIDTH,
     max_lag: float = 1.0,
     min_corr: float = 0.5,
 ) -> float:

@@ -11,76 +11,163 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from chute.core.constants import G0
+from chute.errors import ModelError
 from chute.flysight.detect import detect_opening
 from chute.flysight.fit import (
     SPIKE_WINDOW,
     FixedInputs,
+    Measured,
     OpeningFit,
+    StagePriors,
     fit_opening,
 )
 from chute.flysight.imu import imu_gnss_lag, imu_peak_g
+from chute.flysight.selection import CanopyContext, FitWindows, ModelFailure, ModelSelection
 from chute.flysight.signals import (
     gnss_specific_force_g,
+    imu_period,
     moving_mean,
     quality_filter,
     smoothed_derivative,
     track_speed,
 )
-from chute.flysight.types import Opening
+from chute.flysight.stages import (  # noqa: F401 - PAYLOAD_DRAG_AREA_MAX re-exported
+    PAYLOAD_DRAG_AREA_MAX,
+    OpeningStages,
+    measure_stages,
+)
+from chute.flysight.stages import payload_drag_area as _payload_drag_area
+from chute.flysight.types import HALF_WIDTH, Opening
 from chute.io.flysight_records import GnssTrack, ImuRecord
+
+
+def _deprecated(obj, old: str, new: str):
+    """``obj.<new>``, with a DeprecationWarning that ``old`` is its deprecated name."""
+    import warnings
+
+    warnings.warn(
+        f"{type(obj).__name__}.{old} is deprecated; use .{new}", DeprecationWarning, stacklevel=3
+    )
+    return getattr(obj, new)
 
 
 @dataclass(frozen=True)
 class Peaks:
-    """Measured and model peaks of one opening, on like-for-like bases.
+    """Measured and model peaks of one opening, on like-for-like bases. Each attribute is named
+    as its key in the jump's JSON.
 
     Attributes
     ----------
     imu_peak_g : float  Raw IMU max |f| over the opening [g], 1 g included (nan without IMU).
-    imu_spike_g : float  Raw IMU max |f| within 0.35 s of the fitted line stretch [g].
-    imu_main_g : float  Raw IMU max |f| after that [g].
-    imu_main_g_smoothed : float  Max of the IMU |f| averaged over +/- half_width, after the spike
-        window [g]: the basis the model is compared on (a model goes through the line
+    imu_line_stretch_peak_g : float  Raw IMU max |f| within 0.35 s of the fitted line stretch
+        [g].
+    imu_main_peak_g : float  Raw IMU max |f| after that [g].
+    imu_main_peak_g_smoothed : float  Max of the IMU |f| averaged over +/- half_width, after the
+        spike window [g]: the basis the model is compared on (a model goes through the line
         oscillation at mid-amplitude).
-    model_main_g_smoothed : float  The model |f| at the IMU sample times, averaged alike, max
-        after the spike window [g].
-    model_spike_g : float  Model max |f| within the spike window (the line-stretch load) [g].
+    model_main_peak_g_smoothed : float  The model |f| at the IMU sample times, averaged alike,
+        max after the spike window [g].
+    model_line_stretch_peak_g : float  Model max |f| within the spike window (the line-stretch
+        load) [g].
     model_peak_at : str  ``"line_stretch"`` or ``"slider_descent"``: where the model's largest
         |f| is.
     t_imu_main : float  Time of the smoothed measured main peak, UTC POSIX [s].
-    gnss_a_max_g, t_gnss_peak : float  Peak of -d|V|/dt from GNSS [g] and its time [s].
-    model_a_max_g_gnss : float  Model speed differentiated like the GNSS data, peak [g].
+    a_max_g_gnss, t_gnss_peak : float  Peak of -d|V|/dt from GNSS [g] and its time [s].
+    a_max_g_model_gnss : float  Model speed differentiated like the GNSS data, peak [g].
+
+    The old names ``imu_spike_g``, ``imu_main_g``, ``imu_main_g_smoothed``,
+    ``model_main_g_smoothed``, ``model_spike_g``, ``gnss_a_max_g`` and ``model_a_max_g_gnss``
+    are deprecated aliases.
     """
 
     imu_peak_g: float
-    imu_spike_g: float
-    imu_main_g: float
-    imu_main_g_smoothed: float
-    model_main_g_smoothed: float
-    model_spike_g: float
+    imu_line_stretch_peak_g: float
+    imu_main_peak_g: float
+    imu_main_peak_g_smoothed: float
+    model_main_peak_g_smoothed: float
+    model_line_stretch_peak_g: float
     model_peak_at: str
     t_imu_main: float
-    gnss_a_max_g: float
+    a_max_g_gnss: float
     t_gnss_peak: float
-    model_a_max_g_gnss: float
+    a_max_g_model_gnss: float
+
+    def to_dict(self) -> dict:
+        """JSON object (the attribute names; times UTC POSIX [s])."""
+        return {
+            "imu_peak_g": self.imu_peak_g,
+            "imu_line_stretch_peak_g": self.imu_line_stretch_peak_g,
+            "imu_main_peak_g": self.imu_main_peak_g,
+            "imu_main_peak_g_smoothed": self.imu_main_peak_g_smoothed,
+            "model_main_peak_g_smoothed": self.model_main_peak_g_smoothed,
+            "model_line_stretch_peak_g": self.model_line_stretch_peak_g,
+            "model_peak_at": self.model_peak_at,
+            "t_imu_main_utc_s": self.t_imu_main,
+            "a_max_g_gnss": self.a_max_g_gnss,
+            "t_gnss_peak_utc_s": self.t_gnss_peak,
+            "a_max_g_model_gnss": self.a_max_g_model_gnss,
+        }
+
+    # deprecated names --------------------------------------------------------------------
+    @property
+    def imu_spike_g(self) -> float:
+        """Deprecated: :attr:`imu_line_stretch_peak_g`."""
+        return _deprecated(self, "imu_spike_g", "imu_line_stretch_peak_g")
+
+    @property
+    def imu_main_g(self) -> float:
+        """Deprecated: :attr:`imu_main_peak_g`."""
+        return _deprecated(self, "imu_main_g", "imu_main_peak_g")
+
+    @property
+    def imu_main_g_smoothed(self) -> float:
+        """Deprecated: :attr:`imu_main_peak_g_smoothed`."""
+        return _deprecated(self, "imu_main_g_smoothed", "imu_main_peak_g_smoothed")
+
+    @property
+    def model_main_g_smoothed(self) -> float:
+        """Deprecated: :attr:`model_main_peak_g_smoothed`."""
+        return _deprecated(self, "model_main_g_smoothed", "model_main_peak_g_smoothed")
+
+    @property
+    def model_spike_g(self) -> float:
+        """Deprecated: :attr:`model_line_stretch_peak_g`."""
+        return _deprecated(self, "model_spike_g", "model_line_stretch_peak_g")
+
+    @property
+    def gnss_a_max_g(self) -> float:
+        """Deprecated: :attr:`a_max_g_gnss`."""
+        return _deprecated(self, "gnss_a_max_g", "a_max_g_gnss")
+
+    @property
+    def model_a_max_g_gnss(self) -> float:
+        """Deprecated: :attr:`a_max_g_model_gnss`."""
+        return _deprecated(self, "model_a_max_g_gnss", "a_max_g_model_gnss")
 
 
 def peaks(
-    track: GnssTrack, v: np.ndarray, imu: ImuRecord | None, op: Opening, fit: OpeningFit, hw: float
+    track: GnssTrack,
+    v: np.ndarray,
+    imu: ImuRecord | None,
+    op: Opening,
+    fit: OpeningFit,
+    half_width: float = HALF_WIDTH,
 ) -> Peaks:
     """Measured and model peaks on the same bases (see :class:`Peaks`)."""
     t = track.t
     win = (t >= op.t_deploy - 0.5) & (t <= op.t_end)
-    a_gnss = -smoothed_derivative(t, v, hw) / G0
+    a_gnss = -smoothed_derivative(t, v, half_width) / G0
     i_g = int(np.argmax(np.where(win, a_gnss, -np.inf)))
     tw = t[win]
     vm = fit.history.speed(tw - fit.t_ls)
-    a_m = float(np.max(-smoothed_derivative(tw, vm, hw) / G0))
+    a_m = float(np.max(-smoothed_derivative(tw, vm, half_width) / G0))
     h = fit.history
     model_at = "line_stretch" if h.t[int(np.argmax(h.a_g))] < SPIKE_WINDOW else "slider_descent"
     nan = math.nan
-    vals = dict(imu_peak_g=nan, imu_spike_g=nan, imu_main_g=nan, imu_main_g_smoothed=nan)
-    vals.update(model_main_g_smoothed=nan, t_imu_main=nan)
+    vals = dict(
+        imu_peak_g=nan, imu_line_stretch_peak_g=nan, imu_main_peak_g=nan,
+        imu_main_peak_g_smoothed=nan, model_main_peak_g_smoothed=nan, t_imu_main=nan,
+    )  # fmt: skip
     tt = np.linspace(-0.1, SPIKE_WINDOW, 40)
     model_spike = float(np.max(fit.specific_force_g(fit.t_ls + tt)))
     if imu is not None:
@@ -88,27 +175,116 @@ def peaks(
         ti, fi = imu.t[sel], imu.specific_force_g[sel]
         spike = ti < fit.t_ls + SPIKE_WINDOW
         main = ~spike & (ti >= fit.t_ls)
-        fs = moving_mean(ti, fi, hw)
-        fm = moving_mean(ti, fit.specific_force_g(ti), hw)
+        fs = moving_mean(ti, fi, half_width)
+        fm = moving_mean(ti, fit.specific_force_g(ti), half_width)
         vals["imu_peak_g"] = imu_peak_g(imu, op)
         if np.any(spike):
-            vals["imu_spike_g"] = float(np.max(fi[spike]))
+            vals["imu_line_stretch_peak_g"] = float(np.max(fi[spike]))
         if np.any(main):
             j = int(np.argmax(np.where(main, fs, -np.inf)))
             vals.update(
-                imu_main_g=float(np.max(fi[main])),
-                imu_main_g_smoothed=float(fs[j]),
+                imu_main_peak_g=float(np.max(fi[main])),
+                imu_main_peak_g_smoothed=float(fs[j]),
                 t_imu_main=float(ti[j]),
-                model_main_g_smoothed=float(np.max(fm[main])),
+                model_main_peak_g_smoothed=float(np.max(fm[main])),
             )
     return Peaks(
         **vals,
-        model_spike_g=model_spike,
+        model_line_stretch_peak_g=model_spike,
         model_peak_at=model_at,
-        gnss_a_max_g=float(a_gnss[i_g]),
+        a_max_g_gnss=float(a_gnss[i_g]),
         t_gnss_peak=float(t[i_g]),
-        model_a_max_g_gnss=a_m,
+        a_max_g_model_gnss=a_m,
     )
+
+
+#: What the sensor basis compares (the ``basis`` of :class:`SensorBasis`).
+SENSOR_BASIS = (
+    "sensor: raw IMU samples vs the model at the IMU times averaged over one IMU period (no "
+    "+/- half-width mean)"
+)
+
+
+@dataclass(frozen=True)
+class SensorBasis:
+    """The model and the data on the sensor's basis (:func:`sensor_peaks`); None: no IMU sample
+    after the line-stretch spike window (then ``model_peak_in_slider_descent`` is None too).
+
+    Attributes
+    ----------
+    imu_main_peak_g : float or None  Largest raw IMU |f| after the spike window [g].
+    model_main_peak_g : float or None  The model's there, on the sensor basis [g].
+    main_peak_error : float or None  (model - data) / data [-].
+    model_peak_g : float or None  The model's largest |f| on the sensor basis [g].
+    model_peak_in_slider_descent : bool or None  Whether that is in slider descent.
+    model_slider_descent_peak_s, data_main_peak_s : float or None  The model's slider-descent
+        peak and the data's main peak after the fitted line stretch [s].
+    main_peak_time_error_s : float or None  Model minus data [s].
+    data_main_peak_after_spike : bool or None  The data's main peak after the spike window.
+    basis : str  What is compared.
+    """
+
+    imu_main_peak_g: float | None = None
+    model_main_peak_g: float | None = None
+    main_peak_error: float | None = None
+    model_peak_g: float | None = None
+    model_peak_in_slider_descent: bool | None = None
+    model_slider_descent_peak_s: float | None = None
+    data_main_peak_s: float | None = None
+    main_peak_time_error_s: float | None = None
+    data_main_peak_after_spike: bool | None = None
+    basis: str = SENSOR_BASIS
+
+    def to_dict(self) -> dict:
+        """The ``sensor_basis`` JSON object (only ``basis`` and a None
+        ``model_peak_in_slider_descent`` without a main peak)."""
+        if self.imu_main_peak_g is None:
+            return {"basis": self.basis, "model_peak_in_slider_descent": None}
+        return {
+            "basis": self.basis,
+            "imu_main_peak_g": self.imu_main_peak_g,
+            "model_main_peak_g": self.model_main_peak_g,
+            "main_peak_error": self.main_peak_error,
+            "model_peak_g": self.model_peak_g,
+            "model_peak_in_slider_descent": self.model_peak_in_slider_descent,
+            "model_slider_descent_peak_s": self.model_slider_descent_peak_s,
+            "data_main_peak_s": self.data_main_peak_s,
+            "main_peak_time_error_s": self.main_peak_time_error_s,
+            "data_main_peak_after_spike": self.data_main_peak_after_spike,
+        }
+
+
+@dataclass(frozen=True)
+class OpeningG:
+    """The jump's one opening g (:func:`opening_g`) and the model's on its basis.
+
+    Attributes
+    ----------
+    g : float  The opening g [g] (1 g included).
+    utc_s : float  Its time, UTC POSIX [s] (nan: none).
+    model_g : float  The model's on the same basis [g].
+    basis : str  ``"imu_raw_main_peak"`` or ``"gnss_specific_force"``.
+    gnss_g, gnss_model_g : float  The data's and the model's on the GNSS basis [g] (every jump
+        has it).
+    """
+
+    g: float
+    utc_s: float
+    model_g: float
+    basis: str
+    gnss_g: float
+    gnss_model_g: float
+
+    def to_dict(self) -> dict:
+        """JSON object (the attribute names)."""
+        return {
+            "g": self.g,
+            "utc_s": self.utc_s,
+            "model_g": self.model_g,
+            "basis": self.basis,
+            "gnss_g": self.gnss_g,
+            "gnss_model_g": self.gnss_model_g,
+        }
 
 
 @dataclass(frozen=True)
@@ -138,63 +314,128 @@ class JumpAnalysis:
     given: FixedInputs | None = None
     payload_drag_area: float = 0.0
     #: The measured stages (:func:`chute.flysight.stages.measure_stages`), None if not measured.
-    stages: object = None
+    stages: OpeningStages | None = None
     #: Whether the fit was held to the measured stages (t_ls, t_ep, v0; Sigma0 measured).
     stages_used: bool = False
     #: The model and the data on the sensor's basis (:func:`sensor_peaks`).
-    sensor: dict | None = None
+    sensor: SensorBasis | None = None
     #: The jump's one opening g (:func:`opening_g`).
-    opening_g: dict | None = None
+    opening_g: OpeningG | None = None
     #: IPM vs power law (vs sequence) on the same residuals (:mod:`chute.flysight.selection`).
-    model_selection: dict | None = None
+    model_selection: ModelSelection | None = None
     #: The model's Sigma0 and start-of-slider-descent drag area held from a reference [m^2].
     model_drag_areas: tuple[float, float, float | None] | None = None
 
     @property
     def a_max_g_measured(self) -> float:
         """Measured main-peak deceleration: smoothed IMU |f| - 1 g, else the GNSS peak [g]."""
-        if self.imu is not None and math.isfinite(self.peaks.imu_main_g_smoothed):
-            return self.peaks.imu_main_g_smoothed - 1.0
-        return self.peaks.gnss_a_max_g
+        if self.imu is not None and math.isfinite(self.peaks.imu_main_peak_g_smoothed):
+            return self.peaks.imu_main_peak_g_smoothed - 1.0
+        return self.peaks.a_max_g_gnss
 
     @property
     def a_max_g_model_same_basis(self) -> float:
         """Model main-peak deceleration on the measurement's basis [g]."""
-        if self.imu is not None and math.isfinite(self.peaks.model_main_g_smoothed):
-            return self.peaks.model_main_g_smoothed - 1.0
-        return self.peaks.model_a_max_g_gnss
+        if self.imu is not None and math.isfinite(self.peaks.model_main_peak_g_smoothed):
+            return self.peaks.model_main_peak_g_smoothed - 1.0
+        return self.peaks.a_max_g_model_gnss
 
-
-#: Largest payload drag area accepted from the free-fall measurement [m^2] (a jumper spread
-#: flat at the slowest fall rates is about 0.8 m^2).
-PAYLOAD_DRAG_AREA_MAX = 1.5
+    def series(self) -> dict:
+        """The time series its figure draws (:func:`jump_series`)."""
+        return jump_series(self)
 
 
 def payload_drag_area(
-    track: GnssTrack, imu: ImuRecord | None, op: Opening, fixed: FixedInputs, hw: float
+    track: GnssTrack,
+    imu: ImuRecord | None,
+    op: Opening,
+    fixed: FixedInputs,
+    half_width: float = HALF_WIDTH,
 ) -> float:
-    """The jumper's own drag area from the second before deployment [m^2].
+    """The jumper's own drag area from the second before deployment [m^2], with the weight and
+    density of ``fixed`` (:func:`chute.flysight.stages.payload_drag_area`, the method)."""
+    return _payload_drag_area(
+        track, imu, op, weight=fixed.weight, density=fixed.density, half_width=half_width
+    )
 
-    Eq. 1's Sigma is the whole system's drag area; the jumper's own (about 0.5 m^2 belly to
-    earth, a third of a sport canopy's Sigma0) is measured rather than assumed: the specific
-    force before deployment is that drag over the weight, ``|f| = rho CdA v^2 / (2 W)`` (1 g
-    in a steady fall), with |f| the median IMU reading over [t_deploy - 1.5, t_deploy - 0.3] s,
-    or the GNSS one without IMU. Clipped to [0, PAYLOAD_DRAG_AREA_MAX].
+
+@dataclass(frozen=True)
+class HeldStages:
+    """What a fit held to the measured stages takes from them (:func:`_stages`): drag areas of
+    the whole system, the jumper's included [m^2].
+
+    Attributes
+    ----------
+    sigma0 : float  Early pressurization's drag area (the plateau's, or Eq. 8's from the main
+        rise).
+    sigma_sd : float or None  The drag area at the start of slider descent.
+    t_slider_descent : float  The start of slider descent, UTC POSIX [s].
+    sigma_ls : float or None  The drag area at line stretch (None: a constant Sigma0).
+    source : str  ``"plateau"`` or ``"main_rise"``.
     """
-    lo, hi = op.t_deploy - 1.5, op.t_deploy - 0.3
-    f = math.nan
-    if imu is not None:
-        sel = (imu.t >= lo) & (imu.t <= hi)
-        if np.count_nonzero(sel) >= 3:
-            f = float(np.median(imu.specific_force_g[sel]))
-    if not math.isfinite(f):
-        sel = (track.t >= lo) & (track.t <= hi)
-        if np.count_nonzero(sel) >= 2:
-            f = float(np.median(gnss_specific_force_g(track, hw)[sel]))
-    if not math.isfinite(f) or op.v_ff <= 0:
-        return 0.0
-    cda = f * fixed.weight / (0.5 * fixed.density * op.v_ff**2)
-    return float(min(max(cda, 0.0), PAYLOAD_DRAG_AREA_MAX))
+
+    sigma0: float
+    sigma_sd: float | None
+    t_slider_descent: float
+    sigma_ls: float | None
+    source: str
+
+    def to_dict(self) -> dict:
+        """JSON object (units in the key names)."""
+        return {
+            "sigma0_m2": self.sigma0,
+            "sigma_sd_m2": self.sigma_sd,
+            "t_slider_descent_utc_s": self.t_slider_descent,
+            "sigma_ls_m2": self.sigma_ls,
+            "source": self.source,
+        }
+
+
+@dataclass(frozen=True)
+class MainRise:
+    """Early pressurization read from the main rise (:func:`_main_rise`).
+
+    Attributes
+    ----------
+    held : HeldStages  The drag areas and the start of slider descent.
+    t_ep : float  Early-pressurization time [s].
+    v0 : Measured  The GNSS speed at the start of slider descent [m/s].
+    """
+
+    held: HeldStages
+    t_ep: float
+    v0: Measured
+
+    def to_dict(self) -> dict:
+        """JSON object (units in the key names)."""
+        return {"held": self.held.to_dict(), "t_ep_s": self.t_ep, "v0_m_s": self.v0.to_dict()}
+
+
+@dataclass(frozen=True)
+class StageUse:
+    """The measured stages and what the fit takes from them (:func:`_stages`).
+
+    Attributes
+    ----------
+    stages : OpeningStages or None  The measurement (None: not measured).
+    priors : StagePriors  The fit's priors from them.
+    held : HeldStages or None  Early pressurization's drag areas held in the fit.
+    notes : tuple of str
+    """
+
+    stages: OpeningStages | None
+    priors: StagePriors
+    held: HeldStages | None
+    notes: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict:
+        """JSON object."""
+        return {
+            "stages": None if self.stages is None else self.stages.to_dict(),
+            "priors": self.priors.to_dict(),
+            "held": None if self.held is None else self.held.to_dict(),
+            "notes": list(self.notes),
+        }
 
 
 def analyse_jump(
@@ -204,7 +445,7 @@ def analyse_jump(
     *,
     speed: str = "total",
     k: float | None = None,
-    half_width: float = 0.25,
+    half_width: float = HALF_WIDTH,
     opening: Opening | None = None,
     fit_imu: bool = True,
     sequence=None,
@@ -244,9 +485,11 @@ def analyse_jump(
     v = track_speed(good, op.speed_kind, (op.wind_n, op.wind_e))
     cda = payload_drag_area(good, imu, op, fixed, half_width)
     model_in = replace(fixed, sigma0=fixed.sigma0 + cda, sigma_f=fixed.sigma_f + cda)
-    st, priors, held, stage_notes = _stages(track, imu, op, fixed, half_width, model_in, good, v)
-    use_stages = bool(priors) and fit_imu and sequence is None
-    model_in, priors, excl, s_end = _held_stages(use_stages, st, priors, held, model_in)
+    use = _stages(track, imu, op, fixed=fixed, half_width=half_width, model_in=model_in,
+                  good=good, v=v)  # fmt: skip
+    st = use.stages
+    use_stages = bool(use.priors) and fit_imu and sequence is None
+    model_in, priors, windows = _held_stages(use_stages, use, model_in)
     if model_drag_areas is not None:
         s0, s_sd, s_ls = model_drag_areas
         model_in = replace(model_in, sigma0=s0, sigma_sd=s_sd, sigma_ls=s_ls)
@@ -258,12 +501,13 @@ def analyse_jump(
         model = sequence_model(base)
     fit = fit_opening(
         good.t, v, op, model_in, s_acc=good.s_acc, imu=imu if fit_imu else None, k=k,
-        model=model, priors=priors, imu_exclude=excl, speed_end=s_end, imu_end=_imu_end(priors),
+        model=model, priors=priors, imu_exclude=windows.imu_exclude,
+        speed_end=windows.speed_end, imu_end=windows.imu_end,
     )  # fmt: skip
     pk = peaks(good, v, imu, op, fit, half_width)
-    notes = list(op.notes) + list(fit.notes) + stage_notes
+    notes = list(op.notes) + list(fit.notes) + list(use.notes)
     if use_stages:
-        notes.append(_held_stages_note(priors, held))
+        notes.append(_held_stages_note(priors, use.held))
     notes.extend(_peak_timing_notes(fit, pk))
     if k is None and not fit.uses_imu:
         notes.append(
@@ -280,8 +524,8 @@ def analyse_jump(
     og = opening_g(good, imu, op, fit, pk, half_width)
     if (
         sens is not None
-        and sens["model_peak_in_slider_descent"] is False
-        and sens.get("data_main_peak_after_spike")
+        and sens.model_peak_in_slider_descent is False
+        and sens.data_main_peak_after_spike
     ):
         notes.append(
             "the model's largest load (sensor basis) is not in slider descent although the "
@@ -289,43 +533,47 @@ def analyse_jump(
         )
     ms = None
     if compare_models != "none" and sequence is None and k is None and og is not None:
-        from chute.errors import ModelError
-
+        context = CanopyContext(
+            canopy_label=canopy_label, sigma_f_canopy=fixed.sigma_f, payload_drag_area=cda
+        )
         try:
             ms = _model_selection(
-                good, v, imu, op, fit, og, half_width, excl, s_end, priors, canopy_label,
-                fixed, cda, model_in, compare_models, compare_sequence,
+                good, v, imu, op, fit, og, windows=windows, priors=priors, context=context,
+                half_width=half_width, which=compare_models, seq_base=compare_sequence,
             )  # fmt: skip
         except (ModelError, ValueError, FloatingPointError, ZeroDivisionError) as exc:
             notes.append(f"model selection not done: {exc}")
     return JumpAnalysis(
-        track, imu, op, fit, pk, lag, tuple(notes), fixed, cda, st, use_stages, sens, og, ms,
-        model_drag_areas,
+        track=track, imu=imu, opening=op, fit=fit, peaks=pk, imu_lag=lag, notes=tuple(notes),
+        given=fixed, payload_drag_area=cda, stages=st, stages_used=use_stages, sensor=sens,
+        opening_g=og, model_selection=ms, model_drag_areas=model_drag_areas,
     )  # fmt: skip
 
 
-def _held_stages(use_stages: bool, st, priors: dict | None, held: dict | None, model_in):
+def _held_stages(
+    use_stages: bool, use: StageUse, model_in: FixedInputs
+) -> tuple[FixedInputs, StagePriors, FitWindows]:
     """What a fit held to the measured stages takes from them.
 
-    Returns ``(model_in, priors, imu_exclude, speed_end)``: the fixed inputs with Sigma0 and the
-    drag area at the start of slider descent as measured (``held``, :func:`_stages`), the
-    priors (None when the stages are not used), the IMU window left out of the fit (UTC POSIX
-    [s], IMU basis) and the end of the fitted GNSS speed (``SPEED_AFTER_PEAK`` after the
-    measured main peak [s]).
+    Returns ``(model_in, priors, windows)``: the fixed inputs with Sigma0 and the drag area at
+    the start of slider descent as measured (``use.held``, :func:`_stages`), the priors (none
+    when the stages are not used) and the fit's windows: the IMU window left out of the fit
+    (UTC POSIX [s], IMU basis), the end of the fitted GNSS speed (``SPEED_AFTER_PEAK`` after
+    the measured main peak [s]) and of the fitted IMU (:func:`_imu_end`).
     """
+    st, held = use.stages, use.held
     if use_stages and held is not None:
-        s_sd = held["sigma_sd"]
+        s_sd = held.sigma_sd
         if s_sd is None or not (0.0 < s_sd < model_in.sigma_f):
-            s_sd = held["sigma0"]
-        s_ls = held.get("sigma_ls")
+            s_sd = held.sigma0
+        s_ls = held.sigma_ls
         if s_ls is not None and not (0.0 < s_ls < model_in.sigma_f):
             s_ls = None
-        model_in = replace(model_in, sigma0=held["sigma0"], sigma_sd=s_sd, sigma_ls=s_ls)
-    if not use_stages:
-        priors = None
+        model_in = replace(model_in, sigma0=held.sigma0, sigma_sd=s_sd, sigma_ls=s_ls)
+    priors = use.priors if use_stages else StagePriors()
     excl = s_end = None
-    if use_stages and "t_peak" in priors:
-        s_end = priors["t_peak"][0] + SPEED_AFTER_PEAK[st.basis]
+    if use_stages and priors.t_peak is not None:
+        s_end = priors.t_peak.value + SPEED_AFTER_PEAK[st.basis]
     if use_stages and st.basis == "imu":
         # the spike, and before a held slider descent the early pressurization too: its drag
         # area grows while the model's holds Sigma0 constant, so it is measured (Sigma0, t_ep,
@@ -333,33 +581,34 @@ def _held_stages(use_stages: bool, st, priors: dict | None, held: dict | None, m
         # PLATEAU_OVERLAP before its start
         end = st.t_line_stretch + SPIKE_WINDOW
         if held is not None:
-            end = max(end, held["t_sd"] - PLATEAU_OVERLAP)
+            end = max(end, held.t_slider_descent - PLATEAU_OVERLAP)
         excl = (st.t_line_stretch - 0.1, end)
-    return model_in, priors, excl, s_end
+    windows = FitWindows(imu_exclude=excl, speed_end=s_end, imu_end=_imu_end(priors))
+    return model_in, priors, windows
 
 
-def _imu_end(priors: dict | None) -> float | None:
+def _imu_end(priors: StagePriors) -> float | None:
     """End of the fitted IMU |f| [s]: IMU_AFTER_PEAK after the measured main peak (None without
     one)."""
-    t_pk = (priors or {}).get("t_peak")
-    return None if t_pk is None else t_pk[0] + IMU_AFTER_PEAK
+    t_pk = priors.t_peak
+    return None if t_pk is None else t_pk.value + IMU_AFTER_PEAK
 
 
-def _held_stages_note(priors: dict, held: dict | None) -> str:
+def _held_stages_note(priors: StagePriors, held: HeldStages | None) -> str:
     """The note of a fit held to the measured stages: which, and where Sigma0 [m^2] came from."""
-    names = ", ".join(priors)
+    names = ", ".join(priors.names())
     if held is None:
         s0 = "; Sigma0 as given (no early-pressurization stage measured)"
     else:
         where = (
             "the plateau's drag area"
-            if held["source"] == "plateau"
+            if held.source == "plateau"
             else f"no plateau: the drag area that takes v_ff to v0 over t_ep (Eq. 8), slider "
             f"descent taken {MAIN_RISE:g} +/- {MAIN_RISE_SIGMA:g} s before the main peak"
         )
         s0 = (
-            f"; Sigma0 = {where} ({held['sigma0']:.2f} m^2 with the jumper's), slider descent "
-            f"from the drag area at its start ({held['sigma_sd'] or held['sigma0']:.2f} m^2)"
+            f"; Sigma0 = {where} ({held.sigma0:.2f} m^2 with the jumper's), slider descent "
+            f"from the drag area at its start ({held.sigma_sd or held.sigma0:.2f} m^2)"
         )
     k_to = (
         "K is fitted"
@@ -374,7 +623,7 @@ def _held_stages_note(priors: dict, held: dict | None) -> str:
     )
 
 
-def _peak_timing_notes(fit: OpeningFit, pk) -> list[str]:
+def _peak_timing_notes(fit: OpeningFit, pk: Peaks) -> list[str]:
     """Notes on where the peaks fall: the measured main peak [s] before the model's slider
     descent, or the model's largest load at line stretch."""
     notes = []
@@ -393,10 +642,23 @@ def _peak_timing_notes(fit: OpeningFit, pk) -> list[str]:
     return notes
 
 
-def _model_selection(good, v, imu, op, fit, og, hw, excl, s_end, priors, label, fixed, cda,
-                     model_in, which, seq_base):  # fmt: skip
-    """The ``model_selection`` object (:func:`chute.flysight.selection.compare`)."""
-    from chute.errors import ModelError
+def _model_selection(
+    good: GnssTrack,
+    v: np.ndarray,
+    imu: ImuRecord | None,
+    op: Opening,
+    fit: OpeningFit,
+    og: OpeningG,
+    *,
+    windows: FitWindows,
+    priors: StagePriors,
+    context: CanopyContext,
+    half_width: float,
+    which: str,
+    seq_base,
+) -> ModelSelection:
+    """The ``model_selection`` (:func:`chute.flysight.selection.compare`) on the fit's
+    ``windows``, with the whole-opening model on ``seq_base`` when ``which`` is ``"all"``."""
     from chute.flysight.selection import compare
 
     seq_fit = None
@@ -404,27 +666,32 @@ def _model_selection(good, v, imu, op, fit, og, hw, excl, s_end, priors, label, 
     if which == "all" and seq_base is not None:
         from chute.flysight.sequence import path_angle, sequence_model
 
-        base = replace(seq_base, payload_drag_area=cda, path_angle=path_angle(good, op.t_deploy))
+        base = replace(
+            seq_base,
+            payload_drag_area=context.payload_drag_area,
+            path_angle=path_angle(good, op.t_deploy),
+        )
         try:
             seq_fit = fit_opening(
                 good.t, v, op, fit.canopy, s_acc=good.s_acc, imu=imu, model=sequence_model(base),
-                priors=priors, imu_exclude=excl, speed_end=s_end, imu_end=_imu_end(priors),
+                priors=priors, imu_exclude=windows.imu_exclude, speed_end=windows.speed_end,
+                imu_end=windows.imu_end,
             )  # fmt: skip
         except ModelError as exc:
             seq_err = str(exc)
     ms = compare(
-        good=good, v=v, imu=imu, op=op, fit=fit, og=og, hw=hw, imu_exclude=excl,
-        speed_end=s_end, t_ls_prior=(priors or {}).get("t_ls"), canopy_label=label,
-        sigma_f_canopy=fixed.sigma_f, cda=cda, sequence_fit=seq_fit, imu_end=_imu_end(priors),
+        good=good, v=v, imu=imu, op=op, fit=fit, og=og, windows=windows, context=context,
+        t_ls_prior=priors.t_ls, half_width=half_width, sequence_fit=seq_fit,
     )  # fmt: skip
     if seq_err is not None:
-        ms["models"]["sequence"] = {"error": seq_err}
+        ms = ms.with_model("sequence", ModelFailure(seq_err))
     return ms
 
 
 #: Uncertainty of the data's main-peak time as the model's slider-descent peak time [s]:
 #: IMU (a sample period and the peak's width) and GNSS (receiver filter, +/- half-width slope).
-T_PEAK_SIGMA = {"imu": 0.12, "gnss": 0.3}
+T_PEAK_SD = {"imu": 0.12, "gnss": 0.3}
+T_PEAK_SIGMA = T_PEAK_SD  # deprecated name
 #: With measured stages the GNSS speed is fitted up to this long after the main peak [s]. With
 #: an IMU it ends before the peak: the IMU |f| carries the main rise, which the receiver's
 #: filtered speed lags, and after the peak the canopy flies (the IPM ends where the glide
@@ -437,28 +704,35 @@ IMU_AFTER_PEAK = 0.02
 PLATEAU_OVERLAP = 0.2
 
 
-def _stages(track, imu, op, fixed, hw, model_in, good, v):
-    """Measured stages and the fit's priors from them: (stages or None, priors, held or None,
-    notes). Priors: the main peak's time (always, when it comes after the line-stretch spike
-    window); with an IMU the spike's time (line stretch); with a plateau its t_ep and v0, and
-    ``held`` = {"sigma0": the plateau's drag area, "sigma_sd": the drag area at its end, "t_sd":
-    its end, "source": "plateau"} [m^2, s]. Without a plateau but with a main peak at least
-    :data:`LATE_PEAK` s after line stretch, the same from the main rise (:func:`_main_rise`)."""
-    from chute.errors import ModelError
-    from chute.flysight.stages import measure_stages
-
+def _stages(
+    track: GnssTrack,
+    imu: ImuRecord | None,
+    op: Opening,
+    *,
+    fixed: FixedInputs,
+    half_width: float,
+    model_in: FixedInputs,
+    good: GnssTrack,
+    v: np.ndarray,
+) -> StageUse:
+    """Measured stages and the fit's priors from them (:class:`StageUse`). Priors: the main
+    peak's time (always, when it comes after the line-stretch spike window); with an IMU the
+    spike's time (line stretch); with a plateau its t_ep and v0, and ``held`` the plateau's drag
+    area, the drag area at its end and its end (``source`` "plateau"). Without a plateau but with
+    a main peak at least :data:`LATE_PEAK` s after line stretch, the same from the main rise
+    (:func:`_main_rise`)."""
     try:
         st = measure_stages(
-            track, imu, op, weight=fixed.weight, density=fixed.density, half_width=hw
+            track, imu, op, weight=fixed.weight, density=fixed.density, half_width=half_width
         )
     except (ModelError, ValueError, IndexError) as exc:
-        return None, {}, None, [f"stages not measured: {exc}"]
-    priors: dict = {}
+        return StageUse(None, StagePriors(), None, (f"stages not measured: {exc}",))
+    pri: dict[str, Measured] = {}
     notes: list[str] = []
     if st.main_peak_after_line_stretch >= SPIKE_WINDOW:
-        priors["t_peak"] = (st.t_main_peak, T_PEAK_SIGMA[st.basis])
+        pri["t_peak"] = Measured(st.t_main_peak, T_PEAK_SD[st.basis])
     if st.basis == "imu":
-        priors["t_ls"] = (st.t_line_stretch, max(st.t_line_stretch_sigma, 0.02))
+        pri["t_ls"] = Measured(st.t_line_stretch, max(st.t_line_stretch_sd, 0.02))
     held = None
     if st.plateau_found:
         if not (0.0 < st.t_ep <= 5.0) or not (0.0 < st.sigma0_total < model_in.sigma_f):
@@ -467,34 +741,43 @@ def _stages(track, imu, op, fixed, hw, model_in, good, v):
                 "m^2 outside the model's range)"
             )
         else:
-            priors["t_ep"] = (st.t_ep, max(st.t_ep_sigma, 0.03))
-            priors["v0"] = (st.v0, max(st.v0_sigma, 0.3))
-            held = dict(
+            pri["t_ep"] = Measured(st.t_ep, max(st.t_ep_sd, 0.03))
+            pri["v0"] = Measured(st.v0, max(st.v0_sd, 0.3))
+            held = HeldStages(
                 sigma0=st.sigma0_total,
                 sigma_sd=st.sigma_sd_total,
-                t_sd=st.t_slider_descent,
+                t_slider_descent=st.t_slider_descent,
                 sigma_ls=st.sigma_ls_total,
                 source="plateau",
             )
     elif st.main_peak_after_line_stretch >= LATE_PEAK:
-        held = _main_rise(st, imu, good, v, fixed, model_in)
-        if held is not None:
-            priors["t_ep"] = (held.pop("t_ep"), MAIN_RISE_SIGMA)
-            priors["v0"] = held.pop("v0")
-    return st, priors, held, notes
+        rise = _main_rise(st, imu, good, v, fixed, model_in)
+        if rise is not None:
+            held = rise.held
+            pri["t_ep"] = Measured(rise.t_ep, MAIN_RISE_SD)
+            pri["v0"] = rise.v0
+    return StageUse(st, StagePriors(**pri), held, tuple(notes))
 
 
 #: Without a plateau, a main peak this long after line stretch still has an early-pressurization
 #: stage before it [s], whose end is taken MAIN_RISE before the peak (the real main rise lasts
-#: 0.2-0.6 s, issue 21), within MAIN_RISE_SIGMA [s].
+#: 0.2-0.6 s, issue 21), within MAIN_RISE_SD [s].
 LATE_PEAK = 1.0
 MAIN_RISE = 0.4
-MAIN_RISE_SIGMA = 0.25
+MAIN_RISE_SD = 0.25
+MAIN_RISE_SIGMA = MAIN_RISE_SD  # deprecated name
 
 
-def _main_rise(st, imu, good, v, fixed, model_in) -> dict | None:
+def _main_rise(
+    st: OpeningStages,
+    imu: ImuRecord | None,
+    good: GnssTrack,
+    v: np.ndarray,
+    fixed: FixedInputs,
+    model_in: FixedInputs,
+) -> MainRise | None:
     """Early pressurization read from the main rise when no plateau was found: slider descent
-    starts MAIN_RISE s before the main peak (within MAIN_RISE_SIGMA), v0 is the GNSS speed then
+    starts MAIN_RISE s before the main peak (within MAIN_RISE_SD), v0 is the GNSS speed then
     (its uncertainty from the speed's slope over that time, sAcc and the receiver's lag), Sigma0
     the constant drag area that takes v_ff to v0 over t_ep under Eq. 8, the ramp's end the
     median of 2 W |f| / (rho v^2) over the 0.5 s before slider descent (without an IMU:
@@ -504,14 +787,13 @@ def _main_rise(st, imu, good, v, fixed, model_in) -> dict | None:
     from scipy.optimize import brentq
 
     from chute.core.inputs import v0_from_early_pressurization
-    from chute.flysight.signals import smoothed_derivative
 
     t_sd = st.t_main_peak - MAIN_RISE
     t_ep = t_sd - st.t_line_stretch
     v0 = float(np.interp(t_sd, good.t, v))
     slope = abs(float(np.interp(t_sd, good.t, smoothed_derivative(good.t, v, 0.3))))
     s_acc = float(np.interp(t_sd, good.t, np.where(np.isfinite(good.s_acc), good.s_acc, 0.3)))
-    v0_sig = math.sqrt((MAIN_RISE_SIGMA * slope) ** 2 + (0.1 * slope) ** 2 + s_acc**2)
+    v0_sd = math.sqrt((MAIN_RISE_SD * slope) ** 2 + (0.1 * slope) ** 2 + s_acc**2)
     w, rho = fixed.weight, fixed.density
 
     def miss(s0):
@@ -533,10 +815,10 @@ def _main_rise(st, imu, good, v, fixed, model_in) -> dict | None:
         s_sd = s0 if s_sd is None else s_sd
     elif s_sd is None:
         s_sd = EP_GROWTH * s_ls
-    return dict(
-        sigma0=s0, sigma_sd=s_sd, t_sd=t_sd, t_ep=t_ep, v0=(v0, max(v0_sig, 0.3)),
-        sigma_ls=s_ls, source="main_rise",
-    )  # fmt: skip
+    held = HeldStages(
+        sigma0=s0, sigma_sd=s_sd, t_slider_descent=t_sd, sigma_ls=s_ls, source="main_rise"
+    )
+    return MainRise(held=held, t_ep=t_ep, v0=Measured(v0, max(v0_sd, 0.3)))
 
 
 #: Without an IMU, how much early pressurization's drag area grows from line stretch to slider
@@ -567,10 +849,6 @@ def _ramp_start(v_ff, t_ep, v0, s_sd, canopy) -> float | None:
         return None
 
 
-def _imu_period(t: np.ndarray) -> float:
-    return float(np.median(np.diff(t))) if t.size > 1 else 0.077
-
-
 def model_on_sensor_basis(fit: OpeningFit, t_imu: np.ndarray, period: float) -> np.ndarray:
     """The model |f| [g] as the IMU records it: sampled at the IMU times ``t_imu`` [s] and
     averaged over one sample period ``period`` [s] centred on each (5 sub-samples), the
@@ -582,18 +860,18 @@ def model_on_sensor_basis(fit: OpeningFit, t_imu: np.ndarray, period: float) -> 
     return fit.specific_force_g(tt).reshape(-1, sub.size).mean(axis=1)
 
 
-def sensor_peaks(imu: ImuRecord, op: Opening, fit: OpeningFit, st) -> dict:
+def sensor_peaks(
+    imu: ImuRecord, op: Opening, fit: OpeningFit, st: OpeningStages | None
+) -> SensorBasis:
     """Main peak of the data (raw IMU samples) and of the model on the sensor's basis
     (:func:`model_on_sensor_basis`), after the line-stretch spike window; the model's
     slider-descent peak time against the data's main peak time."""
     sel = (imu.t >= op.t_deploy - 0.5) & (imu.t <= op.t_end)
     ti, fi = imu.t[sel], imu.specific_force_g[sel]
-    fm = model_on_sensor_basis(fit, ti, _imu_period(imu.t))
+    fm = model_on_sensor_basis(fit, ti, imu_period(imu.t))
     main = ti >= fit.t_ls + SPIKE_WINDOW
-    out: dict = {"basis": "sensor: raw IMU samples vs the model at the IMU times averaged over "
-                 "one IMU period (no +/- half-width mean)"}  # fmt: skip
     if not np.any(main):
-        return out | {"model_peak_in_slider_descent": None}
+        return SensorBasis()
     i_d = int(np.argmax(np.where(main, fi, -np.inf)))
     i_m = int(np.argmax(np.where(main, fm, -np.inf)))
     h = fit.history
@@ -602,7 +880,7 @@ def sensor_peaks(imu: ImuRecord, op: Opening, fit: OpeningFit, st) -> dict:
     t_data = st.t_main_peak if st is not None else float(ti[i_d])
     spike_end = (st.t_line_stretch if st is not None else fit.t_ls) + SPIKE_WINDOW
     all_max = int(np.argmax(fm))
-    out.update(
+    return SensorBasis(
         imu_main_peak_g=float(fi[i_d]),
         model_main_peak_g=float(fm[i_m]),
         main_peak_error=float((fm[i_m] - fi[i_d]) / fi[i_d]),
@@ -614,10 +892,16 @@ def sensor_peaks(imu: ImuRecord, op: Opening, fit: OpeningFit, st) -> dict:
         main_peak_time_error_s=float(t_model_sd - t_data),
         data_main_peak_after_spike=bool(t_data >= spike_end),
     )
-    return out
 
 
-def opening_g(good: GnssTrack, imu, op: Opening, fit: OpeningFit, pk: Peaks, hw: float) -> dict:
+def opening_g(
+    good: GnssTrack,
+    imu: ImuRecord | None,
+    op: Opening,
+    fit: OpeningFit,
+    pk: Peaks,
+    half_width: float = HALF_WIDTH,
+) -> OpeningG:
     """The jump's one "opening g" (docs/flysight.md, "Opening g"), the model's on its basis.
 
     With an IMU: the largest raw |f| sample after the line-stretch spike window (0.35 s after
@@ -627,38 +911,37 @@ def opening_g(good: GnssTrack, imu, op: Opening, fit: OpeningFit, pk: Peaks, hw:
     ``gnss_model_g`` are the GNSS basis's on every jump, so that a population of jumps with and
     without an IMU can be compared on one basis.
     """
-    gnss = _gnss_opening_g(good, op, fit, hw)
-    if imu is not None and math.isfinite(pk.imu_main_g):
+    gnss = _gnss_opening_g(good, op, fit, half_width)
+    if imu is not None and math.isfinite(pk.imu_main_peak_g):
         sel = (imu.t >= fit.t_ls + SPIKE_WINDOW) & (imu.t <= op.t_end)
         ti = imu.t[sel]
-        fm = model_on_sensor_basis(fit, ti, _imu_period(imu.t)) if ti.size else np.array([nan])
+        fm = model_on_sensor_basis(fit, ti, imu_period(imu.t)) if ti.size else np.array([nan])
         i = int(np.argmax(imu.specific_force_g[sel])) if ti.size else 0
-        return {
-            "g": float(pk.imu_main_g),
-            "utc_s": float(ti[i]) if ti.size else math.nan,
-            "model_g": float(np.max(fm)),
-            "basis": "imu_raw_main_peak",
-            "gnss_g": gnss["g"],
-            "gnss_model_g": gnss["model_g"],
-        }
-    return gnss | {"gnss_g": gnss["g"], "gnss_model_g": gnss["model_g"]}
+        return OpeningG(
+            g=float(pk.imu_main_peak_g),
+            utc_s=float(ti[i]) if ti.size else math.nan,
+            model_g=float(np.max(fm)),
+            basis="imu_raw_main_peak",
+            gnss_g=gnss.g,
+            gnss_model_g=gnss.model_g,
+        )
+    return gnss
 
 
-def _gnss_opening_g(good: GnssTrack, op: Opening, fit: OpeningFit, hw: float) -> dict:
+def _gnss_opening_g(good: GnssTrack, op: Opening, fit: OpeningFit, half_width: float) -> OpeningG:
     """:func:`opening_g` on the GNSS basis, which every jump has."""
     t = good.t
     win = (t >= op.t_deploy - 0.5) & (t <= op.t_end)
-    f = gnss_specific_force_g(good, hw)
+    f = gnss_specific_force_g(good, half_width)
     i = int(np.argmax(np.where(win, f, -np.inf)))
     tw = t[win]
     vm = fit.history.speed(tw - fit.t_ls)
-    fmod = 1.0 - smoothed_derivative(tw, vm, hw) / G0
-    return {
-        "g": float(f[i]),
-        "utc_s": float(t[i]),
-        "model_g": float(np.max(fmod)) if tw.size else math.nan,
-        "basis": "gnss_specific_force",
-    }
+    fmod = 1.0 - smoothed_derivative(tw, vm, half_width) / G0
+    g, model_g = float(f[i]), float(np.max(fmod)) if tw.size else math.nan
+    return OpeningG(
+        g=g, utc_s=float(t[i]), model_g=model_g, basis="gnss_specific_force", gnss_g=g,
+        gnss_model_g=model_g,
+    )  # fmt: skip
 
 
 nan = math.nan
@@ -671,8 +954,6 @@ def jump_series(j: JumpAnalysis) -> dict:
     ``f_gnss`` |dV/dt - g| [g]), the model on 600 points over the same span (``tm`` [s],
     ``v_model`` [m/s], ``f_model`` [g]) and the IMU there (``imu_t`` [s], ``imu_f`` raw |f| and
     ``imu_f_mean`` its mean over +/- half-width [g]; empty without a SENSOR.CSV)."""
-    from chute.flysight.signals import gnss_specific_force_g, moving_mean, track_speed
-
     op, f, tr = j.opening, j.fit, j.track
     t0 = op.t_deploy
     sel = (tr.t >= t0 - 3.0) & (tr.t <= op.t_end + 4.0)

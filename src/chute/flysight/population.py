@@ -108,7 +108,7 @@ def _run_dask(jobs: list[tuple], scheduler: Any, timeout: float, done: Callable)
     """The jobs as Dask tasks (one a jump; the workers read the files by their paths)."""
     from distributed import as_completed
 
-    from chute.studies.sweep import dask_client
+    from chute.workers import dask_client
 
     with dask_client(scheduler, timeout) as client:
         futures = client.map(_one, jobs, pure=False)

@@ -132,9 +132,10 @@ class FlysightReport:
         t_sd = f.t_ls + f.t_ep
         t_meas = pk.t_imu_main if math.isfinite(pk.t_imu_main) else pk.t_gnss_peak
         main_err = (
-            (pk.model_main_g_smoothed - pk.imu_main_g_smoothed) / pk.imu_main_g_smoothed
+            (pk.model_main_peak_g_smoothed - pk.imu_main_peak_g_smoothed)
+            / pk.imu_main_peak_g_smoothed
             if j.imu is not None
-            else (pk.model_a_max_g_gnss - pk.gnss_a_max_g) / pk.gnss_a_max_g
+            else (pk.a_max_g_model_gnss - pk.a_max_g_gnss) / pk.a_max_g_gnss
         )
         return {
             "file": j.track.path,
@@ -147,24 +148,28 @@ class FlysightReport:
             "end_of_opening_utc": utc_iso(op.t_end),
             "v_ff_m_s": f.v_ff,
             "t_ep_s": f.t_ep,
-            "t_ep_sigma_s": f.sigma_t_ep,
+            "t_ep_sigma_s": f.t_ep_sd,
+            "t_ep_sd_s": f.t_ep_sd,
             "v0_m_s": f.v0,
-            "v0_sigma_m_s": f.sigma_v0,
+            "v0_sigma_m_s": f.v0_sd,
+            "v0_sd_m_s": f.v0_sd,
             "k": f.k,
-            "k_sigma": f.sigma_k,
+            "k_sigma": f.k_sd,
+            "k_sd": f.k_sd,
             "k_fixed": f.k_fixed,
             "corr_t_ep_k": f.corr_t_ep_k,
-            "t_ls_sigma_s": f.sigma_t_ls,
+            "t_ls_sigma_s": f.t_ls_sd,
+            "t_ls_sd_s": f.t_ls_sd,
             "r_p": h.slider_descent.r_p,
             "at_bound": list(f.at_bound),
             "fitted_to": "GNSS speed + IMU |f|" if f.uses_imu else "GNSS speed",
             "model": f.model,
             "imu_peak_g": pk.imu_peak_g,
-            "imu_line_stretch_peak_g": pk.imu_spike_g,
-            "imu_main_peak_g": pk.imu_main_g,
-            "imu_main_peak_g_smoothed": pk.imu_main_g_smoothed,
-            "model_main_peak_g_smoothed": pk.model_main_g_smoothed,
-            "model_line_stretch_peak_g": pk.model_spike_g,
+            "imu_line_stretch_peak_g": pk.imu_line_stretch_peak_g,
+            "imu_main_peak_g": pk.imu_main_peak_g,
+            "imu_main_peak_g_smoothed": pk.imu_main_peak_g_smoothed,
+            "model_main_peak_g_smoothed": pk.model_main_peak_g_smoothed,
+            "model_line_stretch_peak_g": pk.model_line_stretch_peak_g,
             "model_peak_at": pk.model_peak_at,
             "main_peak_error": main_err,
             "model_reproduces": _reproduces(main_err, pk),
@@ -175,8 +180,8 @@ class FlysightReport:
             "a_max_g_measured_source": "IMU |f| - 1 g, main peak, mean over +/- half-width"
             if j.imu is not None
             else "GNSS -d|V|/dt",
-            "a_max_g_gnss": pk.gnss_a_max_g,
-            "a_max_g_model_gnss": pk.model_a_max_g_gnss,
+            "a_max_g_gnss": pk.a_max_g_gnss,
+            "a_max_g_model_gnss": pk.a_max_g_model_gnss,
             "basis": "imu" if j.imu is not None else "gnss",
             "imu_gnss_lag_s": j.imu_lag,
             "t_max_s_measured": t_meas - t_sd,
@@ -230,7 +235,7 @@ class FlysightReport:
         from chute.flysight.signals import quality_filter
         from chute.io.flysight_parse import utc_iso
 
-        st, sens, og = j.stages, j.sensor or {}, j.opening_g
+        st, sens, og = j.stages, j.sensor, j.opening_g
         pl = self._plaus(j)
         try:
             gam = math.degrees(path_angle(quality_filter(j.track)[0], j.opening.t_deploy))
@@ -238,20 +243,22 @@ class FlysightReport:
             gam = None
         return {
             "path_angle_deg": gam,
-            "opening_g": og["g"],
-            "opening_g_basis": og["basis"],
-            "opening_g_utc": utc_iso(og["utc_s"]) if math.isfinite(og["utc_s"]) else None,
-            "model_opening_g": og["model_g"],
-            "opening_g_gnss": og["gnss_g"],
-            "model_opening_g_gnss": og["gnss_model_g"],
+            "opening_g": og.g,
+            "opening_g_basis": og.basis,
+            "opening_g_utc": utc_iso(og.utc_s) if math.isfinite(og.utc_s) else None,
+            "model_opening_g": og.model_g,
+            "opening_g_gnss": og.gnss_g,
+            "model_opening_g_gnss": og.gnss_model_g,
             "main_peak_error_basis": "smoothed: IMU |f| and the model at the IMU times, both "
             "averaged over +/- half-width"
             if j.imu is not None
             else "GNSS: -d|V|/dt vs the model speed differentiated alike",
-            "main_peak_error_sensor": sens.get("main_peak_error"),
-            "main_peak_time_error_s": sens.get("main_peak_time_error_s"),
-            "model_peak_in_slider_descent": sens.get("model_peak_in_slider_descent"),
-            "sensor_basis": sens or None,
+            "main_peak_error_sensor": None if sens is None else sens.main_peak_error,
+            "main_peak_time_error_s": None if sens is None else sens.main_peak_time_error_s,
+            "model_peak_in_slider_descent": None
+            if sens is None
+            else sens.model_peak_in_slider_descent,
+            "sensor_basis": None if sens is None else sens.to_dict(),
             "stages": None if st is None else st.to_dict(),
             "stages_used": j.stages_used,
             "k_measured_by": "given"
@@ -270,7 +277,7 @@ class FlysightReport:
             else "given (inputs) + the jumper's drag area",
             "plausible": pl.plausible,
             "plausibility": pl.to_dict(),
-            "model_selection": j.model_selection,
+            "model_selection": None if j.model_selection is None else j.model_selection.to_dict(),
         }
 
     def to_frame(self):
@@ -310,8 +317,11 @@ def _reproduces(main_err: float, pk) -> list[str]:
     out = []
     if math.isfinite(main_err) and abs(main_err) <= REPRODUCES_WITHIN:
         out.append("main_peak")
-    spike = pk.imu_spike_g
-    if math.isfinite(spike) and abs(pk.model_spike_g - spike) <= REPRODUCES_WITHIN * spike:
+    spike = pk.imu_line_stretch_peak_g
+    if (
+        math.isfinite(spike)
+        and abs(pk.model_line_stretch_peak_g - spike) <= REPRODUCES_WITHIN * spike
+    ):
         out.append("line_stretch_spike")
     return out
 
@@ -367,11 +377,14 @@ def jump_human(j, **limits: Any):
 
 
 def _parse_common(options: dict):
+    from chute.flysight.types import HALF_WIDTH
     from chute.units import parse_dimensionless, parse_quantity
 
-    hw = parse_quantity(options.get("half_width") or "0.25 s", "half_width", "time")
-    if not 0.05 <= hw <= 2.0:
-        raise InputError("half_width", f"must be between 0.05 s and 2 s, got {hw:g} s")
+    half_width = parse_quantity(
+        options.get("half_width") or f"{HALF_WIDTH!r} s", "half_width", "time"
+    )
+    if not 0.05 <= half_width <= 2.0:
+        raise InputError("half_width", f"must be between 0.05 s and 2 s, got {half_width:g} s")
     leap = parse_quantity(options.get("leap_seconds") or "0 s", "leap_seconds", "time")
     if not 0.0 <= leap <= 60.0:
         raise InputError("leap_seconds", f"must be between 0 s and 60 s, got {leap:g} s")
@@ -380,7 +393,7 @@ def _parse_common(options: dict):
     if k is not None and not K_RANGE[0] <= k <= K_RANGE[1]:
         raise InputError("k", f"must be between {K_RANGE[0]:g} and {K_RANGE[1]:g}, got {k:g}")
     speed = options.get("speed") or "total"
-    return hw, leap, k, speed
+    return half_width, leap, k, speed
 
 
 K_RANGE = (1e-4, 10.0)
@@ -447,7 +460,7 @@ def analyse_flysight(
     unknown = sorted(set(options) - set(OPTION_KEYS))
     if unknown:
         raise InputError(unknown[0], f"unknown option; accepted: {', '.join(OPTION_KEYS)}")
-    hw, leap, k, speed = _parse_common(options)
+    half_width, leap, k, speed = _parse_common(options)
     if speed not in SPEEDS:
         raise InputError("speed", f"must be one of {', '.join(SPEEDS)}, got {speed!r}")
     auto_note = None
@@ -462,7 +475,7 @@ def analyse_flysight(
     tr = read_track(track, "track")
     imu = read_sensor(sensor, leap, "sensor") if sensor is not None else None
     clock.append(_stage_clock())
-    op = detect_opening(tr, speed, imu=imu, half_width=hw)
+    op = detect_opening(tr, speed, imu=imu, half_width=half_width)
     clock.append(_stage_clock())
     fixed, sources, label = resolve_fixed(options, op.altitude_m, density_si)
     kk = k_fixed if k_fixed is not None else k
@@ -481,7 +494,7 @@ def analyse_flysight(
             "compare_models", f"must be one of {', '.join(COMPARE_CHOICES)}, got {cmp!r}"
         )
     j = analyse_jump(
-        tr, fixed, imu, speed=speed, k=kk, half_width=hw, opening=op, fit_imu=fit_imu,
+        tr, fixed, imu, speed=speed, k=kk, half_width=half_width, opening=op, fit_imu=fit_imu,
         sequence=sequence, compare_models=cmp, canopy_label=label,
         model_drag_areas=model_drag_areas,
         compare_sequence=_sequence_base(fixed, options) if cmp == "all" else None,

@@ -40,11 +40,21 @@ model of lowest BIC among those with physical parameters (None when none has).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import njit
 
 from chute.core.constants import G0
+from chute.flysight.fit import SPIKE_WINDOW, FitSamples, fit_samples
+from chute.flysight.signals import imu_period, smoothed_derivative
+from chute.flysight.types import HALF_WIDTH
+
+if TYPE_CHECKING:
+    from chute.flysight.fit import OpeningFit
+    from chute.flysight.types import Opening
+    from chute.io.flysight_records import GnssTrack, ImuRecord
 
 #: Physical ranges of the power law's parameters.
 N_FILL_RANGE = (2.0, 20.0)
@@ -156,15 +166,78 @@ class PowerLawHistory:
         return np.where(t_rel < 0, f_pre, f)
 
 
-def fit_power_law(data: dict, c, v_s: float, t_ls0: float, t_ls_prior=None) -> dict:
-    """Fit t_s, t_f, j of the power law to the common residuals ``data`` (:func:`common_data`).
+@dataclass(frozen=True)
+class CommonData:
+    """The residuals' data and weights every compared model is scored on (:func:`common_data`).
 
-    Returns ``{"t_s", "t_f", "j", "history"}`` (UTC POSIX [s], [s], [-], PowerLawHistory).
+    Attributes
+    ----------
+    samples : FitSamples  The GNSS speed and IMU |f| samples, the IPM fit's windows.
+    w_f : float  Weight of an IMU |f| residual, 1 / the IPM fit's RMS |f| residual [1/g].
     """
+
+    samples: FitSamples
+    w_f: float
+
+    @property
+    def td(self) -> np.ndarray:
+        return self.samples.td
+
+    @property
+    def vd(self) -> np.ndarray:
+        return self.samples.vd
+
+    @property
+    def w_v(self) -> np.ndarray:
+        return self.samples.w_v
+
+    @property
+    def ti(self) -> np.ndarray:
+        return self.samples.ti
+
+    @property
+    def fi(self) -> np.ndarray:
+        return self.samples.fi
+
+    @property
+    def f_pre(self) -> float:
+        return self.samples.f_pre
+
+    def to_dict(self) -> dict:
+        """The samples' JSON object and ``w_f_1_g``."""
+        return {**self.samples.to_dict(), "w_f_1_g": self.w_f}
+
+
+@dataclass(frozen=True)
+class PowerLawFit:
+    """A power law fitted to one opening (:func:`fit_power_law`).
+
+    Attributes
+    ----------
+    t_s : float  Start of inflation, UTC POSIX [s].
+    t_f : float  Inflation time [s].
+    j : float  Exponent [-].
+    history : PowerLawHistory  The model at the fit.
+    """
+
+    t_s: float
+    t_f: float
+    j: float
+    history: PowerLawHistory = field(repr=False)
+
+    def to_dict(self) -> dict:
+        """JSON object (units in the key names)."""
+        return {"t_s_utc_s": self.t_s, "t_f_s": self.t_f, "j": self.j}
+
+
+def fit_power_law(data: CommonData, c, v_s: float, t_ls0: float, t_ls_prior=None) -> PowerLawFit:
+    """Fit t_s, t_f, j of the power law to the common residuals ``data`` (:func:`common_data`);
+    ``t_ls_prior``: a :class:`~chute.flysight.fit.Measured` line stretch (UTC POSIX [s]), or
+    None."""
     from scipy.optimize import least_squares
 
-    td, vd, wv = data["td"], data["vd"], data["w_v"]
-    ti, fi, wf, f_pre = data["ti"], data["fi"], data["w_f"], data["f_pre"]
+    td, vd, wv = data.td, data.vd, data.w_v
+    ti, fi, wf, f_pre = data.ti, data.fi, data.w_f, data.f_pre
     m = c.weight / G0 if c.mass is None else c.mass
     tq_all = np.concatenate([td, ti])
     order = np.argsort(tq_all, kind="stable")
@@ -189,7 +262,7 @@ def fit_power_law(data: dict, c, v_s: float, t_ls0: float, t_ls_prior=None) -> d
         f = np.where(ti < t_s, f_pre, f)
         parts = [(v[:n_v] - vd) * wv, (f - fi) * wf]
         if t_ls_prior is not None:
-            parts.append(np.array([(t_s - t_ls_prior[0]) / t_ls_prior[1]]))
+            parts.append(np.array([(t_s - t_ls_prior.value) / t_ls_prior.sd]))
         return np.concatenate(parts)
 
     best = None
@@ -203,57 +276,115 @@ def fit_power_law(data: dict, c, v_s: float, t_ls0: float, t_ls_prior=None) -> d
             if best is None or r.cost < best.cost:
                 best = r
     t_s, t_f, j = best.x[0] - 1.0 + t_ls0, math.exp(best.x[1]), math.exp(best.x[2])
-    return {"t_s": t_s, "t_f": t_f, "j": j, "history": PowerLawHistory(t_f, j, v_s, c)}
+    return PowerLawFit(t_s=t_s, t_f=t_f, j=j, history=PowerLawHistory(t_f, j, v_s, c))
 
 
-def common_data(good, v, s_acc, imu, op, fit, imu_exclude, speed_end, imu_end=None) -> dict:
+@dataclass(frozen=True)
+class FitWindows:
+    """Where the IPM fit took its data, which every compared model is scored on (UTC POSIX [s]).
+
+    Attributes
+    ----------
+    imu_exclude : (float, float) or None  IMU samples left out (the line-stretch spike, and
+        before a held slider descent the early pressurization).
+    speed_end : float or None  End of the fitted GNSS speed.
+    imu_end : float or None  End of the fitted IMU |f|.
+    """
+
+    imu_exclude: tuple[float, float] | None = None
+    speed_end: float | None = None
+    imu_end: float | None = None
+
+    def to_dict(self) -> dict:
+        """JSON object (UTC POSIX seconds)."""
+        ex = self.imu_exclude
+        return {
+            "imu_exclude_utc_s": None if ex is None else list(ex),
+            "speed_end_utc_s": self.speed_end,
+            "imu_end_utc_s": self.imu_end,
+        }
+
+
+def common_data(
+    good: GnssTrack,
+    v: np.ndarray,
+    imu: ImuRecord | None,
+    op: Opening,
+    fit: OpeningFit,
+    windows: FitWindows,
+) -> CommonData:
     """The residuals' data and weights, the IPM fit's windows (module doc): the GNSS speed up to
-    ``speed_end``, the IMU up to ``imu_end`` without ``imu_exclude`` (UTC POSIX [s]), as the fit
-    takes them (:func:`chute.flysight.fit.fit_samples`)."""
-    from chute.flysight.fit import fit_samples
-
-    td, vd, wv, ti, fi, f_pre = fit_samples(
-        good.t, v, op, s_acc, imu, imu_exclude, speed_end, 0, imu_end
-    )
+    ``windows.speed_end``, the IMU up to ``windows.imu_end`` without ``windows.imu_exclude``
+    (UTC POSIX [s]), as the fit takes them (:func:`chute.flysight.fit.fit_samples`; the GNSS
+    weights from ``good.s_acc``)."""
+    samples = fit_samples(
+        good.t, v, op, s_acc=good.s_acc, imu=imu, imu_exclude=windows.imu_exclude,
+        speed_end=windows.speed_end, n_par=0, imu_end=windows.imu_end,
+    )  # fmt: skip
     rms_f = fit.rms_imu_g if math.isfinite(fit.rms_imu_g) else 0.3
-    return {"td": td, "vd": vd, "w_v": wv, "ti": ti, "fi": fi, "f_pre": f_pre,
-            "w_f": 1.0 / max(rms_f, 0.05)}  # fmt: skip
+    return CommonData(samples=samples, w_f=1.0 / max(rms_f, 0.05))
 
 
-def criteria(data: dict, history, t_ls: float, n_params: int) -> dict:
+@dataclass(frozen=True)
+class Criteria:
+    """Residual RMS and information criteria of one model on the common residuals.
+
+    Attributes
+    ----------
+    rms_speed_m_s : float  RMS GNSS speed residual [m/s].
+    rms_imu_g : float or None  RMS IMU |f| residual [g] (None without IMU samples).
+    n_params : int  Fitted parameters.
+    n_residuals : int  Weighted data residuals N.
+    aic, bic : float  AIC and BIC (module doc).
+    """
+
+    rms_speed_m_s: float
+    rms_imu_g: float | None
+    n_params: int
+    n_residuals: int
+    aic: float
+    bic: float
+
+    def to_dict(self) -> dict:
+        """JSON object (the attribute names)."""
+        return {
+            "rms_speed_m_s": self.rms_speed_m_s,
+            "rms_imu_g": self.rms_imu_g,
+            "n_params": self.n_params,
+            "n_residuals": self.n_residuals,
+            "aic": self.aic,
+            "bic": self.bic,
+        }
+
+
+def criteria(data: CommonData, history, t_ls: float, n_params: int) -> Criteria:
     """Residual RMS, AIC and BIC of one model (``history`` with speed/force_g since ``t_ls``)."""
-    rv = history.speed(data["td"] - t_ls) - data["vd"]
-    rf = (
-        history.force_g(data["ti"] - t_ls, data["f_pre"]) - data["fi"]
-        if data["ti"].size
-        else np.empty(0)
-    )
-    r = np.concatenate([rv * data["w_v"], rf * data["w_f"]])
+    rv = history.speed(data.td - t_ls) - data.vd
+    rf = history.force_g(data.ti - t_ls, data.f_pre) - data.fi if data.ti.size else np.empty(0)
+    r = np.concatenate([rv * data.w_v, rf * data.w_f])
     n = r.size
     rss = float(np.sum(r**2))
     ll = n * math.log(max(rss, 1e-300) / n)
-    return {
-        "rms_speed_m_s": float(np.sqrt(np.mean(rv**2))),
-        "rms_imu_g": float(np.sqrt(np.mean(rf**2))) if rf.size else None,
-        "n_params": n_params,
-        "n_residuals": n,
-        "aic": ll + 2.0 * n_params,
-        "bic": ll + n_params * math.log(n),
-    }
+    return Criteria(
+        rms_speed_m_s=float(np.sqrt(np.mean(rv**2))),
+        rms_imu_g=float(np.sqrt(np.mean(rf**2))) if rf.size else None,
+        n_params=n_params,
+        n_residuals=n,
+        aic=ll + 2.0 * n_params,
+        bic=ll + n_params * math.log(n),
+    )
 
 
-def model_peak(force_utc, speed_utc, good, imu, op, t_ls: float, hw: float) -> tuple:
+def model_peak(
+    force_utc, speed_utc, *, good, imu, op, t_ls: float, half_width: float = HALF_WIDTH
+) -> tuple[float, float]:
     """(opening g [g], its time UTC [s]) of a model on the jump's opening-g basis."""
-    from chute.flysight.fit import SPIKE_WINDOW
-    from chute.flysight.jump import _imu_period
-    from chute.flysight.signals import smoothed_derivative
-
     if imu is not None:
         sel = (imu.t >= t_ls + SPIKE_WINDOW) & (imu.t <= op.t_end)
         ti = imu.t[sel]
         if not ti.size:
             return math.nan, math.nan
-        per = _imu_period(imu.t)
+        per = imu_period(imu.t)
         sub = np.linspace(-0.5, 0.5, 5) * per
         fm = force_utc((ti[:, None] + sub[None, :]).ravel()).reshape(-1, sub.size).mean(axis=1)
         i = int(np.argmax(fm))
@@ -265,7 +396,7 @@ def model_peak(force_utc, speed_utc, good, imu, op, t_ls: float, hw: float) -> t
     tw = t[win]
     if tw.size < 3:
         return math.nan, math.nan
-    f = 1.0 - smoothed_derivative(tw, speed_utc(tw), hw) / G0
+    f = 1.0 - smoothed_derivative(tw, speed_utc(tw), half_width) / G0
     i = int(np.argmax(f))
     return float(f[i]), float(tw[i])
 
@@ -288,97 +419,229 @@ def physical(name: str, params: dict, sigma0_canopy: float, k_range) -> tuple[bo
     return not bad, bad
 
 
+@dataclass(frozen=True)
+class ModelScore:
+    """One model scored on the common residuals of a jump (:func:`compare`).
+
+    Attributes
+    ----------
+    criteria : Criteria  Residual RMS, AIC, BIC.
+    parameters : dict  The model's fitted parameters (``k``, ``t_ep_s``; ``t_f_s``, ``j``,
+        ``n_fill``, ``t_s_after_ipm_line_stretch_s``).
+    opening_g_model : float  The model's opening g on the jump's basis [g].
+    peak_height_error : float  Relative to the measured opening g [-].
+    peak_time_error_s : float  Model minus measured peak time [s].
+    peak_height_ok, peak_time_ok : bool  Within PEAK_HEIGHT_TOL, PEAK_TIME_TOL.
+    physical : bool  All parameters inside the physical ranges.
+    outside_physical_ranges : tuple of str  The parameters outside.
+    """
+
+    criteria: Criteria
+    parameters: dict
+    opening_g_model: float
+    peak_height_error: float
+    peak_time_error_s: float
+    peak_height_ok: bool
+    peak_time_ok: bool
+    physical: bool
+    outside_physical_ranges: tuple[str, ...]
+
+    @property
+    def reproduces_main_peak(self) -> bool:
+        """Height and time of the main peak within tolerance, with physical parameters."""
+        return self.peak_height_ok and self.peak_time_ok and self.physical
+
+    @property
+    def bic(self) -> float:
+        """The model's BIC."""
+        return self.criteria.bic
+
+    def to_dict(self) -> dict:
+        """The JSON object of one model in ``model_selection.models``."""
+        return {
+            **self.criteria.to_dict(),
+            "parameters": self.parameters,
+            "opening_g_model": self.opening_g_model,
+            "peak_height_error": self.peak_height_error,
+            "peak_time_error_s": self.peak_time_error_s,
+            "peak_height_ok": self.peak_height_ok,
+            "peak_time_ok": self.peak_time_ok,
+            "physical": self.physical,
+            "outside_physical_ranges": list(self.outside_physical_ranges),
+            "reproduces_main_peak": self.reproduces_main_peak,
+        }
+
+
+@dataclass(frozen=True)
+class ModelFailure:
+    """A model that could not be fitted to the jump: the error message."""
+
+    error: str
+    physical: bool = False
+
+    def to_dict(self) -> dict:
+        """``{"error": message}``."""
+        return {"error": self.error}
+
+
+@dataclass(frozen=True)
+class ModelSelection:
+    """The ``model_selection`` object of one jump (module doc; :func:`compare`).
+
+    Attributes
+    ----------
+    models : dict of str to ModelScore or ModelFailure  Each model compared, by name.
+    winner : str or None  Lowest BIC among the models with physical parameters.
+    delta_bic_power_law_minus_ipm : float or None  Negative: the power law is preferred.
+    data_opening_g : float  The measured opening g [g].
+    data_opening_g_basis : str  Its basis.
+    k_range : (float, float)  The physical range of K for the canopy class [-].
+    notes : tuple of str
+    """
+
+    models: dict
+    winner: str | None
+    delta_bic_power_law_minus_ipm: float | None
+    data_opening_g: float
+    data_opening_g_basis: str
+    k_range: tuple[float, float]
+    notes: tuple[str, ...] = ()
+
+    def with_model(self, name: str, model: ModelScore | ModelFailure) -> ModelSelection:
+        """The same with ``model`` added (or replaced) under ``name``."""
+        from dataclasses import replace
+
+        return replace(self, models={**self.models, name: model})
+
+    def to_dict(self) -> dict:
+        """The ``model_selection`` JSON object."""
+        from chute.flysight.plausibility import SIGMA0_FT2
+
+        return {
+            "models": {n: m.to_dict() for n, m in self.models.items()},
+            "winner": self.winner,
+            "delta_bic_power_law_minus_ipm": self.delta_bic_power_law_minus_ipm,
+            "data_opening_g": self.data_opening_g,
+            "data_opening_g_basis": self.data_opening_g_basis,
+            "residuals": "GNSS 3-D speed / sAcc and IMU |f| / the IPM fit's RMS |f|, the IPM "
+            "fit's windows (spike excluded)",
+            "criteria": "AIC = N ln(RSS/N) + 2k, BIC = N ln(RSS/N) + k ln N (Gaussian, one "
+            "unknown variance, weighted residuals)",
+            "physical_ranges": {
+                "k": list(self.k_range),
+                "sigma0_ft2": list(SIGMA0_FT2),
+                "n_fill": list(N_FILL_RANGE),
+                "j": list(J_RANGE),
+            },
+            "notes": list(self.notes),
+        }
+
+
+@dataclass(frozen=True)
+class CanopyContext:
+    """What the physical ranges of a jump's models are read from.
+
+    Attributes
+    ----------
+    canopy_label : str  Catalog canopy (the class of K's physical range), or ``"custom"``.
+    sigma_f_canopy : float  The canopy's Sigma_f, without the jumper's drag area [m^2].
+    payload_drag_area : float  The jumper's own drag area [m^2].
+    """
+
+    canopy_label: str
+    sigma_f_canopy: float
+    payload_drag_area: float
+
+    def to_dict(self) -> dict:
+        """JSON object (units in the key names)."""
+        return {
+            "canopy_label": self.canopy_label,
+            "sigma_f_canopy_m2": self.sigma_f_canopy,
+            "payload_drag_area_m2": self.payload_drag_area,
+        }
+
+
 def compare(
-    *, good, v, imu, op, fit, og: dict, hw: float, imu_exclude, speed_end, t_ls_prior,
-    canopy_label: str, sigma_f_canopy: float, cda: float, sequence_fit=None, imu_end=None,
-) -> dict:  # fmt: skip
-    """The ``model_selection`` object of one jump (module doc)."""
+    *,
+    good: GnssTrack,
+    v: np.ndarray,
+    imu: ImuRecord | None,
+    op: Opening,
+    fit: OpeningFit,
+    og,
+    windows: FitWindows,
+    context: CanopyContext,
+    t_ls_prior=None,
+    half_width: float = HALF_WIDTH,
+    sequence_fit: OpeningFit | None = None,
+) -> ModelSelection:
+    """The ``model_selection`` of one jump (module doc): ``og`` the jump's
+    :class:`~chute.flysight.jump.OpeningG`, ``t_ls_prior`` the measured line stretch
+    (:class:`~chute.flysight.fit.Measured`, or None)."""
     from chute.catalog import defaults
-    from chute.flysight.plausibility import K_FACTOR, SIGMA0_FT2, catalog_k
+    from chute.flysight.plausibility import K_FACTOR, catalog_k
 
     c = fit.canopy
-    data = common_data(good, v, good.s_acc, imu, op, fit, imu_exclude, speed_end, imu_end)
-    _, kc = catalog_k(canopy_label, sigma_f_canopy)
+    data = common_data(good, v, imu, op, fit, windows)
+    _, kc = catalog_k(context.canopy_label, context.sigma_f_canopy)
     k_range = (kc / K_FACTOR, kc * K_FACTOR)
-    s0_canopy = c.sigma0 - cda
-    area = sigma_f_canopy / defaults()["cd_final"]
+    s0_canopy = c.sigma0 - context.payload_drag_area
+    area = context.sigma_f_canopy / defaults()["cd_final"]
     d0 = math.sqrt(4.0 * area / math.pi)
     models: dict = {}
     fits = {"ipm": (fit.history, fit.t_ls, {"k": float(fit.k), "t_ep_s": float(fit.t_ep)})}
     try:
         pl = fit_power_law(data, c, fit.v_ff, fit.t_ls, t_ls_prior)
-        h = pl["history"]
         v_s = fit.v_ff
         fits["power_law"] = (
-            h, pl["t_s"],
-            {"t_f_s": float(pl["t_f"]), "j": float(pl["j"]),
-             "n_fill": float(pl["t_f"] * v_s / d0),
-             "t_s_after_ipm_line_stretch_s": float(pl["t_s"] - fit.t_ls)},
+            pl.history, pl.t_s,
+            {"t_f_s": float(pl.t_f), "j": float(pl.j),
+             "n_fill": float(pl.t_f * v_s / d0),
+             "t_s_after_ipm_line_stretch_s": float(pl.t_s - fit.t_ls)},
         )  # fmt: skip
     except (ValueError, FloatingPointError) as exc:
-        models["power_law"] = {"error": str(exc)}
+        models["power_law"] = ModelFailure(str(exc))
     if sequence_fit is not None:
         sf = sequence_fit
         fits["sequence"] = (sf.history, sf.t_ls, {"k": float(sf.k), "t_ep_s": float(sf.t_ep)})
     for name, (h, t0, params) in fits.items():
         crit = criteria(data, h, t0, 3)
         g, t_pk = model_peak(
-            lambda tt, h=h, t0=t0: h.force_g(np.asarray(tt) - t0, data["f_pre"]),
+            lambda tt, h=h, t0=t0: h.force_g(np.asarray(tt) - t0, data.f_pre),
             lambda tt, h=h, t0=t0: h.speed(np.asarray(tt) - t0),
-            good, imu, op, fit.t_ls, hw,
+            good=good, imu=imu, op=op, t_ls=fit.t_ls, half_width=half_width,
         )  # fmt: skip
-        h_err = float((g - og["g"]) / og["g"]) if og["g"] else math.nan
-        t_err = float(t_pk - og["utc_s"])
-        ok_h = bool(abs(h_err) <= PEAK_HEIGHT_TOL)
-        ok_t = bool(abs(t_err) <= PEAK_TIME_TOL)
+        h_err = float((g - og.g) / og.g) if og.g else math.nan
+        t_err = float(t_pk - og.utc_s)
         phys, bad = physical(name, params, s0_canopy, k_range)
-        models[name] = {
-            **crit,
-            "parameters": params,
-            "opening_g_model": g,
-            "peak_height_error": h_err,
-            "peak_time_error_s": t_err,
-            "peak_height_ok": ok_h,
-            "peak_time_ok": ok_t,
-            "physical": phys,
-            "outside_physical_ranges": bad,
-            "reproduces_main_peak": ok_h and ok_t and phys,
-        }
-    ranked = [n for n, m in models.items() if m.get("physical")]
-    winner = min(ranked, key=lambda n: models[n]["bic"]) if ranked else None
+        models[name] = ModelScore(
+            criteria=crit, parameters=params, opening_g_model=g, peak_height_error=h_err,
+            peak_time_error_s=t_err, peak_height_ok=bool(abs(h_err) <= PEAK_HEIGHT_TOL),
+            peak_time_ok=bool(abs(t_err) <= PEAK_TIME_TOL), physical=phys,
+            outside_physical_ranges=tuple(bad),
+        )  # fmt: skip
+    ranked = [n for n, m in models.items() if m.physical]
+    winner = min(ranked, key=lambda n: models[n].bic) if ranked else None
     notes = []
     ipm = models["ipm"]
-    if not (ipm["peak_height_ok"] and ipm["peak_time_ok"]):
+    if not (ipm.peak_height_ok and ipm.peak_time_ok):
         miss = [
-            f"height {100 * ipm['peak_height_error']:+.0f} %" if not ipm["peak_height_ok"] else "",
-            f"time {ipm['peak_time_error_s']:+.2f} s" if not ipm["peak_time_ok"] else "",
+            f"height {100 * ipm.peak_height_error:+.0f} %" if not ipm.peak_height_ok else "",
+            f"time {ipm.peak_time_error_s:+.2f} s" if not ipm.peak_time_ok else "",
         ]
         notes.append(
             "the IPM cannot match the main peak's timing and height together on this jump ("
             + ", ".join(x for x in miss if x)
-            + f" against the measured {og['g']:.2f} g; tolerances ±20 %, ±0.3 s)"
+            + f" against the measured {og.g:.2f} g; tolerances ±20 %, ±0.3 s)"
         )
     if winner is None:
         notes.append("no model has all its parameters inside the physical ranges: no winner")
-    dbic = models["power_law"]["bic"] - ipm["bic"] if "bic" in models.get("power_law", {}) else None
-    return {
-        "models": models,
-        "winner": winner,
-        "delta_bic_power_law_minus_ipm": dbic,
-        "data_opening_g": og["g"],
-        "data_opening_g_basis": og["basis"],
-        "residuals": "GNSS 3-D speed / sAcc and IMU |f| / the IPM fit's RMS |f|, the IPM fit's "
-        "windows (spike excluded)",
-        "criteria": "AIC = N ln(RSS/N) + 2k, BIC = N ln(RSS/N) + k ln N (Gaussian, one unknown "
-        "variance, weighted residuals)",
-        "physical_ranges": {
-            "k": list(k_range),
-            "sigma0_ft2": list(SIGMA0_FT2),
-            "n_fill": list(N_FILL_RANGE),
-            "j": list(J_RANGE),
-        },
-        "notes": notes,
-    }
+    pl_m = models.get("power_law")
+    dbic = pl_m.bic - ipm.bic if isinstance(pl_m, ModelScore) else None
+    return ModelSelection(
+        models=models, winner=winner, delta_bic_power_law_minus_ipm=dbic, data_opening_g=og.g,
+        data_opening_g_basis=og.basis, k_range=k_range, notes=tuple(notes),
+    )  # fmt: skip
 
 
 def summary(per_jump: list[dict]) -> dict:

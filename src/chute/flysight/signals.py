@@ -19,6 +19,12 @@ S_ACC_MAX = 2.0
 NUM_SV_MIN = 6
 
 
+def imu_period(t: np.ndarray) -> float:
+    """The IMU's sample period [s]: the median step of its times ``t`` [s] (0.077 s, the
+    FlySight 2's, with fewer than two samples)."""
+    return float(np.median(np.diff(t))) if t.size > 1 else 0.077
+
+
 def smoothed_derivative(t: np.ndarray, y: np.ndarray, half_width: float) -> np.ndarray:
     """Slope of a least-squares line through the samples within +/- half_width of each one.
 

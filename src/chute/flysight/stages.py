@@ -22,14 +22,14 @@ stages off the traces, each with an uncertainty where it has one:
    non-gravitational force, so the IMU reads ``|f| = D / W`` (in g) and, per sample,
    ``Sigma_total = 2 W |f| / (rho v^2)`` (v the GNSS 3-D speed at the IMU time): the drag area
    of the whole system ("read as drag alone", issue 21's basis). The canopy's is that minus the
-   jumper's own drag area measured in free fall (:func:`chute.flysight.jump.payload_drag_area`).
+   jumper's own drag area measured in free fall (:func:`payload_drag_area`).
    The median over the plateau is reported (robust to the line oscillation and a drag dip);
    its uncertainty combines the scatter over the plateau (standard error, inflated by the
    correlation), the GNSS speed accuracy (``2 sAcc / v``) and, for the canopy's, the
    jumper's drag area's own uncertainty (its scatter, and 15 % for standing in for the drag
    under the canopy: the body position changes at line stretch). W and rho are inputs (defaults: 190 lbf, the ISA at
    the deployment hMSL); Sigma scales as W / rho. Ground speed is used: wind is unknown.
-4. **v0** = the GNSS 3-D speed at ``t_sd``; uncertainty from ``sigma(t_sd) x |dv/dt|``, the
+4. **v0** = the GNSS 3-D speed at ``t_sd``; uncertainty from ``sd(t_sd) x |dv/dt|``, the
    receiver's lag (0.1 s x |dv/dt|) and sAcc.
 5. **Main peak**: the largest |f| averaged over +/- half_width after the spike window; its raw
    height is the largest raw sample within +/- half_width of it; its time after line stretch,
@@ -56,7 +56,7 @@ from chute.flysight.signals import (
     smoothed_derivative,
     track_speed,
 )
-from chute.flysight.types import Opening
+from chute.flysight.types import HALF_WIDTH, Opening
 from chute.io.flysight_records import GnssTrack, ImuRecord
 
 #: Issue 21's exit weight, used when none is given [N] (190 lbf).
@@ -80,6 +80,102 @@ def _r(x: float | None, nd: int = 4) -> float | None:
     return None if x is None or not math.isfinite(x) else round(float(x), nd)
 
 
+def _deprecated(obj, old: str, new: str):
+    """``obj.<new>``, with a DeprecationWarning that ``old`` is its deprecated name."""
+    import warnings
+
+    warnings.warn(
+        f"{type(obj).__name__}.{old} is deprecated; use .{new}", DeprecationWarning, stacklevel=3
+    )
+    return getattr(obj, new)
+
+
+#: Largest payload drag area accepted from the free-fall measurement [m^2] (a jumper spread
+#: flat at the slowest fall rates is about 0.8 m^2).
+PAYLOAD_DRAG_AREA_MAX = 1.5
+
+
+def payload_drag_area(
+    track: GnssTrack,
+    imu: ImuRecord | None,
+    op: Opening,
+    *,
+    weight: float,
+    density: float,
+    half_width: float = HALF_WIDTH,
+) -> float:
+    """The jumper's own drag area from the second before deployment [m^2].
+
+    Eq. 1's Sigma is the whole system's drag area; the jumper's own (about 0.5 m^2 belly to
+    earth, a third of a sport canopy's Sigma0) is measured rather than assumed: the specific
+    force before deployment is that drag over the weight, ``|f| = rho CdA v^2 / (2 W)`` (1 g
+    in a steady fall), with |f| the median IMU reading over [t_deploy - 1.5, t_deploy - 0.3] s,
+    or the GNSS one (slope over +/- ``half_width`` [s]) without IMU; ``weight`` [N] and
+    ``density`` [kg/m^3]. Clipped to [0, PAYLOAD_DRAG_AREA_MAX].
+    """
+    lo, hi = op.t_deploy - 1.5, op.t_deploy - 0.3
+    f = math.nan
+    if imu is not None:
+        sel = (imu.t >= lo) & (imu.t <= hi)
+        if np.count_nonzero(sel) >= 3:
+            f = float(np.median(imu.specific_force_g[sel]))
+    if not math.isfinite(f):
+        sel = (track.t >= lo) & (track.t <= hi)
+        if np.count_nonzero(sel) >= 2:
+            f = float(np.median(gnss_specific_force_g(track, half_width)[sel]))
+    if not math.isfinite(f) or op.v_ff <= 0:
+        return 0.0
+    cda = f * weight / (0.5 * density * op.v_ff**2)
+    return float(min(max(cda, 0.0), PAYLOAD_DRAG_AREA_MAX))
+
+
+@dataclass(frozen=True)
+class Plateau:
+    """An early-pressurization plateau found in the IMU |f| (:func:`_plateau`); times UTC POSIX.
+
+    Attributes
+    ----------
+    start : float  Its start, the end of the line-stretch spike window [s].
+    t_slider_descent, t_slider_descent_sd : float  Its end, the start of slider descent, and
+        its uncertainty [s].
+    level_g, level_sd_g, scatter_g : float  Median |f| over it, its uncertainty and the robust
+        scatter of the samples [g].
+    sigma_total, sigma_total_sd : float  Whole system's drag area over it (median) and its
+        uncertainty [m^2].
+    sigma_sd_total, sigma_sd_total_sd : float  The drag-area ramp's end (the start of slider
+        descent) and its uncertainty [m^2].
+    sigma_ls_total : float  The ramp's start at line stretch [m^2].
+    """
+
+    start: float
+    t_slider_descent: float
+    t_slider_descent_sd: float
+    level_g: float
+    level_sd_g: float
+    scatter_g: float
+    sigma_total: float
+    sigma_total_sd: float
+    sigma_sd_total: float
+    sigma_sd_total_sd: float
+    sigma_ls_total: float
+
+    def to_dict(self) -> dict:
+        """JSON object (UTC POSIX seconds; units in the key names)."""
+        return {
+            "start_utc_s": self.start,
+            "t_slider_descent_utc_s": self.t_slider_descent,
+            "t_slider_descent_sd_s": self.t_slider_descent_sd,
+            "level_g": self.level_g,
+            "level_sd_g": self.level_sd_g,
+            "scatter_g": self.scatter_g,
+            "sigma_total_m2": self.sigma_total,
+            "sigma_total_sd_m2": self.sigma_total_sd,
+            "sigma_sd_total_m2": self.sigma_sd_total,
+            "sigma_sd_total_sd_m2": self.sigma_sd_total_sd,
+            "sigma_ls_total_m2": self.sigma_ls_total,
+        }
+
+
 @dataclass(frozen=True)
 class OpeningStages:
     """The stages of one opening as measured (times UTC POSIX [s]; None: not measurable).
@@ -90,16 +186,16 @@ class OpeningStages:
     kind : str  The detection's kind of jump.
     weight, density : float  Inputs of the drag areas [N], [kg/m^3].
     v_ff : float  The detection's speed at deployment [m/s].
-    t_line_stretch, t_line_stretch_sigma : float  Line stretch and its uncertainty [s].
+    t_line_stretch, t_line_stretch_sd : float  Line stretch and its uncertainty [s].
     line_stretch_spike_g : float or None  Raw IMU spike height [g].
     plateau_found : bool  Whether an early-pressurization plateau was found.
     plateau_start, plateau_end : float or None  Plateau window [s] (end = t_slider_descent).
-    plateau_level_g, plateau_level_sigma_g, plateau_scatter_g : float or None  Median |f| over
+    plateau_level_g, plateau_level_sd_g, plateau_scatter_g : float or None  Median |f| over
         the plateau, its uncertainty and the robust scatter (1.4826 MAD) of the samples [g].
-    sigma0_total, sigma0_total_sigma : float or None  Whole system's drag area over the
+    sigma0_total, sigma0_total_sd : float or None  Whole system's drag area over the
         plateau, 2 W |f| / (rho v^2), median, and its uncertainty [m^2].
-    sigma0, sigma0_sigma : float or None  The canopy's: the same minus the jumper's [m^2].
-    sigma_sd_total, sigma_sd_total_sigma : float or None  Whole system's drag area where slider
+    sigma0, sigma0_sd : float or None  The canopy's: the same minus the jumper's [m^2].
+    sigma_sd_total, sigma_sd_total_sd : float or None  Whole system's drag area where slider
         descent starts, the end of early pressurization's linear drag-area ramp fitted to |f|
         over the plateau (``1/2 rho Sigma(t) v^2 / W``, robust least squares), and its
         uncertainty [m^2]: the paper's Sigma0 "just before slider descent". It exceeds
@@ -107,9 +203,9 @@ class OpeningStages:
         falls).
     sigma_ls_total : float or None  The same ramp's start at line stretch [m^2] (not below the
         jumper's own).
-    payload_drag_area, payload_drag_area_sigma : float  The jumper's, from free fall [m^2].
-    t_slider_descent, t_slider_descent_sigma : float or None  Start of slider descent [s].
-    v0, v0_sigma : float or None  GNSS 3-D speed at t_slider_descent [m/s].
+    payload_drag_area, payload_drag_area_sd : float  The jumper's, from free fall [m^2].
+    t_slider_descent, t_slider_descent_sd : float or None  Start of slider descent [s].
+    v0, v0_sd : float or None  GNSS 3-D speed at t_slider_descent [m/s].
     dv_dt_plateau : float or None  Mean GNSS acceleration over the plateau [m/s^2].
     imu_peak_g : float or None  Raw IMU max over the opening, spike included [g].
     main_peak_g : float  Raw height of the main peak [g] (GNSS |f| without IMU).
@@ -123,6 +219,9 @@ class OpeningStages:
     t_90 : float or None  Time from t_speed_drop to 90 % of the speed change [s].
     half_width : float  Smoothing half-width [s].
     notes : tuple of str
+
+    Uncertainties (1 standard deviation) end in ``_sd``; their old ``*_sigma*`` names are
+    deprecated aliases.
     """
 
     basis: str
@@ -131,27 +230,27 @@ class OpeningStages:
     density: float
     v_ff: float
     t_line_stretch: float
-    t_line_stretch_sigma: float
+    t_line_stretch_sd: float
     line_stretch_spike_g: float | None
     plateau_found: bool
     plateau_start: float | None
     plateau_end: float | None
     plateau_level_g: float | None
-    plateau_level_sigma_g: float | None
+    plateau_level_sd_g: float | None
     plateau_scatter_g: float | None
     sigma0_total: float | None
-    sigma0_total_sigma: float | None
+    sigma0_total_sd: float | None
     sigma0: float | None
-    sigma0_sigma: float | None
+    sigma0_sd: float | None
     sigma_sd_total: float | None
-    sigma_sd_total_sigma: float | None
+    sigma_sd_total_sd: float | None
     sigma_ls_total: float | None
     payload_drag_area: float
-    payload_drag_area_sigma: float
+    payload_drag_area_sd: float
     t_slider_descent: float | None
-    t_slider_descent_sigma: float | None
+    t_slider_descent_sd: float | None
     v0: float | None
-    v0_sigma: float | None
+    v0_sd: float | None
     dv_dt_plateau: float | None
     imu_peak_g: float | None
     main_peak_g: float
@@ -175,11 +274,57 @@ class OpeningStages:
         return self.t_slider_descent - self.t_line_stretch
 
     @property
-    def t_ep_sigma(self) -> float | None:
-        """Its uncertainty [s]."""
-        if self.t_slider_descent_sigma is None:
+    def t_ep_sd(self) -> float | None:
+        """Its uncertainty (1 standard deviation) [s]."""
+        if self.t_slider_descent_sd is None:
             return None
-        return math.hypot(self.t_slider_descent_sigma, self.t_line_stretch_sigma)
+        return math.hypot(self.t_slider_descent_sd, self.t_line_stretch_sd)
+
+    # deprecated names of the uncertainties ----------------------------------------------
+    @property
+    def t_ep_sigma(self) -> float | None:
+        """Deprecated: :attr:`t_ep_sd`."""
+        return _deprecated(self, "t_ep_sigma", "t_ep_sd")
+
+    @property
+    def t_line_stretch_sigma(self):
+        """Deprecated: :attr:`t_line_stretch_sd`."""
+        return _deprecated(self, "t_line_stretch_sigma", "t_line_stretch_sd")
+
+    @property
+    def plateau_level_sigma_g(self):
+        """Deprecated: :attr:`plateau_level_sd_g`."""
+        return _deprecated(self, "plateau_level_sigma_g", "plateau_level_sd_g")
+
+    @property
+    def sigma0_total_sigma(self):
+        """Deprecated: :attr:`sigma0_total_sd`."""
+        return _deprecated(self, "sigma0_total_sigma", "sigma0_total_sd")
+
+    @property
+    def sigma0_sigma(self):
+        """Deprecated: :attr:`sigma0_sd`."""
+        return _deprecated(self, "sigma0_sigma", "sigma0_sd")
+
+    @property
+    def sigma_sd_total_sigma(self):
+        """Deprecated: :attr:`sigma_sd_total_sd`."""
+        return _deprecated(self, "sigma_sd_total_sigma", "sigma_sd_total_sd")
+
+    @property
+    def payload_drag_area_sigma(self):
+        """Deprecated: :attr:`payload_drag_area_sd`."""
+        return _deprecated(self, "payload_drag_area_sigma", "payload_drag_area_sd")
+
+    @property
+    def t_slider_descent_sigma(self):
+        """Deprecated: :attr:`t_slider_descent_sd`."""
+        return _deprecated(self, "t_slider_descent_sigma", "t_slider_descent_sd")
+
+    @property
+    def v0_sigma(self):
+        """Deprecated: :attr:`v0_sd`."""
+        return _deprecated(self, "v0_sigma", "v0_sd")
 
     @property
     def plateau_duration(self) -> float | None:
@@ -224,35 +369,46 @@ class OpeningStages:
             "density_kg_m3": _r(self.density),
             "v_ff_m_s": _r(self.v_ff, 3),
             "line_stretch_utc": utc_iso(ls),
-            "line_stretch_sigma_s": _r(self.t_line_stretch_sigma),
+            "line_stretch_sigma_s": _r(self.t_line_stretch_sd),
+            "line_stretch_sd_s": _r(self.t_line_stretch_sd),
             "line_stretch_spike_g": _r(self.line_stretch_spike_g),
             "plateau_found": self.plateau_found,
             "plateau_start_s": rel(self.plateau_start),
             "plateau_end_s": rel(self.plateau_end),
             "plateau_duration_s": _r(self.plateau_duration),
             "plateau_level_g": _r(self.plateau_level_g),
-            "plateau_level_sigma_g": _r(self.plateau_level_sigma_g),
+            "plateau_level_sigma_g": _r(self.plateau_level_sd_g),
+            "plateau_level_sd_g": _r(self.plateau_level_sd_g),
             "plateau_scatter_g": _r(self.plateau_scatter_g),
             "sigma0_total_m2": _r(self.sigma0_total),
-            "sigma0_total_sigma_m2": _r(self.sigma0_total_sigma),
+            "sigma0_total_sigma_m2": _r(self.sigma0_total_sd),
+            "sigma0_total_sd_m2": _r(self.sigma0_total_sd),
             "sigma0_total_ft2": ft2(self.sigma0_total),
-            "sigma0_total_sigma_ft2": ft2(self.sigma0_total_sigma),
+            "sigma0_total_sigma_ft2": ft2(self.sigma0_total_sd),
+            "sigma0_total_sd_ft2": ft2(self.sigma0_total_sd),
             "sigma0_m2": _r(self.sigma0),
-            "sigma0_sigma_m2": _r(self.sigma0_sigma),
+            "sigma0_sigma_m2": _r(self.sigma0_sd),
+            "sigma0_sd_m2": _r(self.sigma0_sd),
             "sigma0_ft2": ft2(self.sigma0),
-            "sigma0_sigma_ft2": ft2(self.sigma0_sigma),
+            "sigma0_sigma_ft2": ft2(self.sigma0_sd),
+            "sigma0_sd_ft2": ft2(self.sigma0_sd),
             "sigma_sd_total_m2": _r(self.sigma_sd_total),
-            "sigma_sd_total_sigma_m2": _r(self.sigma_sd_total_sigma),
+            "sigma_sd_total_sigma_m2": _r(self.sigma_sd_total_sd),
+            "sigma_sd_total_sd_m2": _r(self.sigma_sd_total_sd),
             "sigma_sd_total_ft2": ft2(self.sigma_sd_total),
             "sigma_ls_total_m2": _r(self.sigma_ls_total),
             "payload_drag_area_m2": _r(self.payload_drag_area),
-            "payload_drag_area_sigma_m2": _r(self.payload_drag_area_sigma),
+            "payload_drag_area_sigma_m2": _r(self.payload_drag_area_sd),
+            "payload_drag_area_sd_m2": _r(self.payload_drag_area_sd),
             "slider_descent_s": rel(self.t_slider_descent),
-            "slider_descent_sigma_s": _r(self.t_slider_descent_sigma),
+            "slider_descent_sigma_s": _r(self.t_slider_descent_sd),
+            "slider_descent_sd_s": _r(self.t_slider_descent_sd),
             "t_ep_s": _r(self.t_ep),
-            "t_ep_sigma_s": _r(self.t_ep_sigma),
+            "t_ep_sigma_s": _r(self.t_ep_sd),
+            "t_ep_sd_s": _r(self.t_ep_sd),
             "v0_m_s": _r(self.v0, 3),
-            "v0_sigma_m_s": _r(self.v0_sigma, 3),
+            "v0_sigma_m_s": _r(self.v0_sd, 3),
+            "v0_sd_m_s": _r(self.v0_sd, 3),
             "dv_dt_plateau_m_s2": _r(self.dv_dt_plateau, 3),
             "imu_peak_g": _r(self.imu_peak_g),
             "main_peak_g": _r(self.main_peak_g),
@@ -278,7 +434,7 @@ def measure_stages(
     *,
     weight: float = DEFAULT_WEIGHT,
     density: float | None = None,
-    half_width: float = 0.25,
+    half_width: float = HALF_WIDTH,
 ) -> OpeningStages:
     """Measure the stages of the opening in a FlySight log (method: module docstring).
 
@@ -305,42 +461,46 @@ def measure_stages(
     v = track_speed(good, op.speed_kind, (op.wind_n, op.wind_e))
     s_acc = np.where(np.isfinite(good.s_acc), good.s_acc, 0.5)
     notes: list[str] = []
-    cda, cda_sig = _payload_drag_area(good, imu, op, weight, rho, half_width)
+    cda, cda_sd = _payload_drag_area(good, imu, op, weight=weight, density=rho,
+                                     half_width=half_width)  # fmt: skip
     t_drop = _speed_drop(t, v, op)
     v_end = float(np.median(v[(t >= op.t_end - 0.5) & (t <= op.t_end + 0.5)]))
     t_90 = _t_90(t, v, op, t_drop, v_end)
     common = dict(
         kind=op.kind, weight=float(weight), density=rho, v_ff=op.v_ff,
-        payload_drag_area=cda, payload_drag_area_sigma=cda_sig, t_speed_drop=t_drop,
+        payload_drag_area=cda, payload_drag_area_sd=cda_sd, t_speed_drop=t_drop,
         v_end=v_end, t_end=op.t_end, t_90=t_90, half_width=half_width,
     )  # fmt: skip
     if imu is None or np.count_nonzero((imu.t >= op.t_deploy) & (imu.t <= op.t_end)) < 8:
-        return _gnss_stages(good, t, v, op, half_width, notes, common)
+        return _gnss_stages(good, t, v, op, half_width=half_width, notes=notes, common=common)
     sel = (imu.t >= op.t_deploy - 1.0) & (imu.t <= op.t_end + 1.0)
     ti, fi = imu.t[sel], imu.specific_force_g[sel]
     t = _lag_corrected_times(track, imu, op, half_width, t, notes)
     period = float(np.median(np.diff(ti)))
     # 1. line stretch: the spike
-    t_ls, spike, t_ls_sig = _line_stretch(ti, fi, op, period)
+    t_ls, spike, t_ls_sd = _line_stretch(ti, fi, op, period)
     opening_win = (ti >= op.t_deploy - 0.5) & (ti <= op.t_end)
     imu_peak = float(np.max(fi[opening_win]))
     # 5. main peak (smoothed), after the spike window
     t_pk, pk_s, pk_raw = _main_peak(ti, fi, t_ls, op, half_width)
     # 2. plateau and the start of slider descent
-    plat = _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes)
+    plat = _plateau(
+        ti, fi, t_ls=t_ls, t_pk=t_pk, pk_s=pk_s, cda=cda, weight=weight, density=rho, t=t, v=v,
+        notes=notes,
+    )  # fmt: skip
     f3 = moving_mean(ti, fi, 1.5 * period)
-    base = plat["level"] if plat is not None else 1.0
+    base = plat.level_g if plat is not None else 1.0
     width = _width(ti, f3, t_pk, 0.5 * (base + float(f3[np.argmin(np.abs(ti - t_pk))])))
     vals = _no_plateau()
     if plat is not None:
-        vals.update(_plateau_values(plat, t, v, s_acc, cda, cda_sig))
+        vals.update(_plateau_values(plat, t, v, s_acc, cda, cda_sd))
         notes.append(
             "Sigma0: median of 2 W |f| / (rho v^2) over the plateau (ground speed, W "
             f"{weight:.0f} N, rho {rho:.3f} kg/m^3), the canopy's minus the jumper's free-fall "
             "drag area"
         )
     return OpeningStages(
-        basis="imu", t_line_stretch=t_ls, t_line_stretch_sigma=t_ls_sig,
+        basis="imu", t_line_stretch=t_ls, t_line_stretch_sd=t_ls_sd,
         line_stretch_spike_g=spike, imu_peak_g=imu_peak, main_peak_g=pk_raw,
         main_peak_g_smoothed=pk_s, t_main_peak=t_pk, main_peak_width_s=width,
         speed_before_main_peak=float(np.interp(t_pk - 0.5, t, v)),
@@ -352,10 +512,10 @@ def _no_plateau() -> dict:
     """The :class:`OpeningStages` fields of the plateau and slider descent when none is found."""
     return dict(
         plateau_found=False, plateau_start=None, plateau_end=None, plateau_level_g=None,
-        plateau_level_sigma_g=None, plateau_scatter_g=None, sigma0_total=None,
-        sigma0_total_sigma=None, sigma0=None, sigma0_sigma=None, sigma_sd_total=None,
-        sigma_sd_total_sigma=None, sigma_ls_total=None, t_slider_descent=None, t_slider_descent_sigma=None, v0=None,
-        v0_sigma=None, dv_dt_plateau=None,
+        plateau_level_sd_g=None, plateau_scatter_g=None, sigma0_total=None,
+        sigma0_total_sd=None, sigma0=None, sigma0_sd=None, sigma_sd_total=None,
+        sigma_sd_total_sd=None, sigma_ls_total=None, t_slider_descent=None,
+        t_slider_descent_sd=None, v0=None, v0_sd=None, dv_dt_plateau=None,
     )  # fmt: skip
 
 
@@ -364,6 +524,7 @@ def _gnss_stages(
     t: np.ndarray,
     v: np.ndarray,
     op: Opening,
+    *,
     half_width: float,
     notes: list[str],
     common: dict,
@@ -380,7 +541,7 @@ def _gnss_stages(
         f"|dV/dt - g| over +/- {half_width:g} s"
     )
     return OpeningStages(
-        basis="gnss", t_line_stretch=op.t_deploy, t_line_stretch_sigma=0.15,
+        basis="gnss", t_line_stretch=op.t_deploy, t_line_stretch_sd=0.15,
         line_stretch_spike_g=None, imu_peak_g=None, main_peak_g=float(f_g[i]),
         main_peak_g_smoothed=float(f_g[i]), t_main_peak=float(t[i]), main_peak_width_s=None,
         speed_before_main_peak=float(np.interp(t[i] - 0.5, t, v)),
@@ -409,8 +570,8 @@ def _lag_corrected_times(
 def _line_stretch(
     ti: np.ndarray, fi: np.ndarray, op: Opening, period: float
 ) -> tuple[float, float, float]:
-    """Line stretch from the IMU spike near the deployment: ``(t_ls [s], spike [g], sigma
-    [s])``, half a sample period before the spike's sample (inside the snatch)."""
+    """Line stretch from the IMU spike near the deployment: ``(t_ls [s], spike [g], its
+    uncertainty [s])``, half a sample period before the spike's sample (inside the snatch)."""
     sp = (ti >= op.t_deploy - 0.3) & (ti <= op.t_deploy + SPIKE_WINDOW)
     k = int(np.flatnonzero(sp)[np.argmax(fi[sp])])
     # the spike's sample is inside the snatch; line stretch is half a sample before it
@@ -435,30 +596,29 @@ def _main_peak(
 
 
 def _plateau_values(
-    plat: dict, t: np.ndarray, v: np.ndarray, s_acc: np.ndarray, cda: float, cda_sig: float
+    plat: Plateau, t: np.ndarray, v: np.ndarray, s_acc: np.ndarray, cda: float, cda_sd: float
 ) -> dict:
     """The :class:`OpeningStages` fields of a found plateau: its level, Sigma0 [m^2] (the
     canopy's, less the jumper's ``cda`` [m^2]), the start of slider descent [s] and v0 there
     [m/s] with its uncertainty (timing, GNSS lag and sAcc), and the plateau's mean dV/dt [m/s^2].
     """
-    t_sd, t_sd_sig = plat["t_sd"], plat["t_sd_sigma"]
+    t_sd, t_sd_sig = plat.t_slider_descent, plat.t_slider_descent_sd
     dvdt = smoothed_derivative(t, v, 0.3)
     a_sd = abs(float(np.interp(t_sd, t, dvdt)))
     sacc_sd = float(np.interp(t_sd, t, s_acc))
     v0 = float(np.interp(t_sd, t, v))
     v0_sig = math.sqrt((t_sd_sig * a_sd) ** 2 + (GNSS_LAG * a_sd) ** 2 + sacc_sd**2)
-    in_p = (t >= plat["start"]) & (t <= t_sd)
+    in_p = (t >= plat.start) & (t <= t_sd)
     dv_pl = float(np.mean(dvdt[in_p])) if np.any(in_p) else math.nan
-    s0, s0_sig = plat["sigma_total"], plat["sigma_total_sigma"]
+    s0, s0_sig = plat.sigma_total, plat.sigma_total_sd
     return dict(
-        plateau_found=True, plateau_start=plat["start"], plateau_end=t_sd,
-        plateau_level_g=plat["level"], plateau_level_sigma_g=plat["level_sigma"],
-        plateau_scatter_g=plat["scatter"], sigma0_total=s0, sigma0_total_sigma=s0_sig,
-        sigma0=s0 - cda, sigma0_sigma=math.hypot(s0_sig, cda_sig),
-        sigma_sd_total=plat["sigma_sd_total"], sigma_sd_total_sigma=plat["sigma_sd_total_sigma"],
-        sigma_ls_total=plat["sigma_ls_total"],
-        t_slider_descent=t_sd,
-        t_slider_descent_sigma=t_sd_sig, v0=v0, v0_sigma=v0_sig, dv_dt_plateau=dv_pl,
+        plateau_found=True, plateau_start=plat.start, plateau_end=t_sd,
+        plateau_level_g=plat.level_g, plateau_level_sd_g=plat.level_sd_g,
+        plateau_scatter_g=plat.scatter_g, sigma0_total=s0, sigma0_total_sd=s0_sig,
+        sigma0=s0 - cda, sigma0_sd=math.hypot(s0_sig, cda_sd),
+        sigma_sd_total=plat.sigma_sd_total, sigma_sd_total_sd=plat.sigma_sd_total_sd,
+        sigma_ls_total=plat.sigma_ls_total, t_slider_descent=t_sd,
+        t_slider_descent_sd=t_sd_sig, v0=v0, v0_sd=v0_sig, dv_dt_plateau=dv_pl,
     )  # fmt: skip
 
 
@@ -470,13 +630,18 @@ def _crop(track: GnssTrack, t0: float, t1: float) -> GnssTrack:
     return replace(track, **{n: getattr(track, n)[keep] for n in names})
 
 
-def _payload_drag_area(good, imu, op, weight, rho, hw) -> tuple[float, float]:
-    """The jumper's drag area (:func:`chute.flysight.jump.payload_drag_area`) [m^2] and its
-    uncertainty from the scatter of |f| over the same window and the speed's accuracy."""
-    from chute.flysight.fit import FixedInputs
-    from chute.flysight.jump import payload_drag_area
-
-    cda = payload_drag_area(good, imu, op, FixedInputs(weight, rho, 0.0, 0.0), hw)
+def _payload_drag_area(
+    good: GnssTrack,
+    imu: ImuRecord | None,
+    op: Opening,
+    *,
+    weight: float,
+    density: float,
+    half_width: float,
+) -> tuple[float, float]:
+    """The jumper's drag area (:func:`payload_drag_area`) [m^2] and its uncertainty from the
+    scatter of |f| over the same window and the speed's accuracy."""
+    cda = payload_drag_area(good, imu, op, weight=weight, density=density, half_width=half_width)
     lo, hi = op.t_deploy - 1.5, op.t_deploy - 0.3
     rel = 0.1
     if imu is not None:
@@ -495,8 +660,25 @@ def _mad(x: np.ndarray) -> float:
     return float(1.4826 * np.median(np.abs(x - np.median(x)))) if x.size else math.nan
 
 
-def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | None:
-    """The early-pressurization plateau and the start of slider descent, or None (+ a note)."""
+def _plateau(
+    ti: np.ndarray,
+    fi: np.ndarray,
+    *,
+    t_ls: float,
+    t_pk: float,
+    pk_s: float,
+    cda: float,
+    weight: float,
+    density: float,
+    t: np.ndarray,
+    v: np.ndarray,
+    notes: list[str],
+) -> Plateau | None:
+    """The early-pressurization plateau and the start of slider descent, or None (+ a note):
+    from the IMU samples ``ti`` [s], ``fi`` [g], line stretch ``t_ls`` and the main peak's time
+    ``t_pk`` [s] and smoothed height ``pk_s`` [g], the jumper's drag area ``cda`` [m^2], weight
+    [N] and density [kg/m^3], the GNSS speed ``v`` [m/s] at times ``t`` [s]."""
+    rho = density
     start = t_ls + SPIKE_WINDOW
     reg = (ti >= start) & (ti <= t_pk)
     if t_pk - start < MIN_PLATEAU or np.count_nonzero(reg) < 6:
@@ -582,10 +764,10 @@ def _plateau(ti, fi, t_ls, t_pk, pk_s, cda, weight, rho, t, v, notes) -> dict | 
     else:  # too few samples for a slope: a constant drag area, the plateau's median
         s_ls, s_end, s_end_sig = s_tot, s_tot, s_sig
     s_ls = max(s_ls, cda)
-    return dict(
-        start=start, t_sd=t_sd, t_sd_sigma=t_sd_sig, level=med, level_sigma=lev_sig,
-        scatter=scatter, sigma_total=s_tot, sigma_total_sigma=s_sig, sigma_sd_total=s_end,
-        sigma_sd_total_sigma=s_end_sig, sigma_ls_total=s_ls,
+    return Plateau(
+        start=start, t_slider_descent=t_sd, t_slider_descent_sd=t_sd_sig, level_g=med,
+        level_sd_g=lev_sig, scatter_g=scatter, sigma_total=s_tot, sigma_total_sd=s_sig,
+        sigma_sd_total=s_end, sigma_sd_total_sd=s_end_sig, sigma_ls_total=s_ls,
     )  # fmt: skip
 
 

@@ -9,6 +9,9 @@ from dataclasses import dataclass
 
 from chute.flysight.signals import NUM_SV_MIN, S_ACC_MAX
 
+#: Half-width of the differentiating and averaging windows of every FlySight stage, by default
+#: [s] (detection, stages, fit comparison, plots: one default, written here only).
+HALF_WIDTH = 0.25
 #: Kinds of jump told apart by the detection.
 KINDS = ("free_fall", "hop_and_pop")
 
@@ -44,7 +47,7 @@ class DetectionSettings:
     quiet: float = 0.5
     steady_g: float = 0.25
     min_free_fall: float = 8.0
-    half_width: float = 0.25
+    half_width: float = HALF_WIDTH
 
 
 @dataclass(frozen=True)

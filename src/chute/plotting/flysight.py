@@ -5,7 +5,12 @@ matplotlib is imported inside the functions (Agg backend), never when chute is i
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from chute.flysight.jump import JumpAnalysis
 
 
 def _stages(ax, j, t0: float) -> None:
@@ -32,29 +37,30 @@ OPENING_G_BASIS = {
 }
 
 
-def _mark_opening_g(ax, j, t0: float) -> None:
-    """Mark and label the jump's one opening g (``j.opening_g``) and the model's on its basis."""
+def _mark_opening_g(ax, j: JumpAnalysis, t0: float) -> None:
+    """Mark and label the jump's one opening g (``j.opening_g``, an
+    :class:`~chute.flysight.jump.OpeningG`) and the model's on its basis."""
     og = getattr(j, "opening_g", None)
-    if not og or not np.isfinite(og.get("g", np.nan)) or not np.isfinite(og.get("utc_s", np.nan)):
+    if og is None or not np.isfinite(og.g) or not np.isfinite(og.utc_s):
         return
-    what = OPENING_G_BASIS.get(og["basis"], og["basis"])
-    x = og["utc_s"] - t0
+    what = OPENING_G_BASIS.get(og.basis, og.basis)
+    x = og.utc_s - t0
     ax.plot(
-        [x], [og["g"]], marker="v", ms=9, color="tab:purple", ls="none",
-        label=f"opening g {og['g']:.2f} g ({what}; model {og['model_g']:.2f} g)",
+        [x], [og.g], marker="v", ms=9, color="tab:purple", ls="none",
+        label=f"opening g {og.g:.2f} g ({what}; model {og.model_g:.2f} g)",
     )  # fmt: skip
     ax.annotate(
-        f"opening g {og['g']:.2f} g", (x, og["g"]), xytext=(6, 6), textcoords="offset points",
+        f"opening g {og.g:.2f} g", (x, og.g), xytext=(6, 6), textcoords="offset points",
         fontsize=8, color="tab:purple",
     )  # fmt: skip
 
 
-def plot_jump(j, axes=None):
+def plot_jump(j: JumpAnalysis, axes=None):
     """Speed (top) and specific force |f| (bottom) of one jump: model vs IMU vs GNSS.
 
     Parameters
     ----------
-    j : chute.flysight.detect.JumpAnalysis  The analysed jump.
+    j : chute.flysight.jump.JumpAnalysis  The analysed jump (its curves from ``j.series()``).
     axes : sequence of 2 matplotlib Axes, optional  Where to draw; a new figure if None.
 
     Returns
@@ -67,13 +73,11 @@ def plot_jump(j, axes=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from chute.flysight.jump import jump_series
-
     if axes is None:
         fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7.5, 6.5), constrained_layout=True)
     ax_v, ax_a = axes
     op, f, tr = j.opening, j.fit, j.track
-    sr = jump_series(j)
+    sr = j.series()
     t0, sel, t, v, tm, vm = sr["t0"], sr["sel"], sr["t"], sr["v"], sr["tm"], sr["v_model"]
     ax_v.plot(t - t0, v, "o", ms=3, color="tab:blue", label=f"GNSS {op.speed_kind} speed")
     ax_v.plot(t - t0, tr.vel_d[sel], ".", ms=2, color="0.6", label="GNSS velD")
@@ -87,7 +91,7 @@ def plot_jump(j, axes=None):
     )
     ax_v.plot(tm - t0, vm, "-", color="tab:red", lw=1.5, label=f"{f.model} model (fitted)")
     _stages(ax_v, j, t0)
-    k_txt = "fixed" if f.k_fixed else f"+/- {f.sigma_k:.2g}"
+    k_txt = "fixed" if f.k_fixed else f"+/- {f.k_sd:.2g}"
     ax_v.set_title(
         f"{tr.path.split('/')[-1]}: t_ep {f.t_ep:.2f} s, v0 {f.v0:.1f} m/s, K {f.k:.3g} ({k_txt})",
         fontsize=9,

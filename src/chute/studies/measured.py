@@ -176,23 +176,23 @@ def flysight_opening(
     basis = {
         "imu_raw_main_peak": "raw IMU main peak (after the line-stretch spike)",
         "gnss_specific_force": "GNSS |dV/dt - g| peak",
-    }.get(og["basis"], og["basis"])
-    a_pk = (og["g"] - 1.0) * G0
+    }.get(og.basis, og.basis)
+    a_pk = (og.g - 1.0) * G0
     return MeasuredOpening(
         f"flysight {path}",
         t - t_sd,
         a / G0,
-        float(og["g"] - 1.0),
-        float(og["utc_s"] - t_sd),
+        float(og.g - 1.0),
+        float(og.utc_s - t_sd),
         float(op.t_end - fit.t_ls),
         m_force(p.total_mass, float(a_pk), p.g),
         h,
         (f"fitted t_ep {fit.t_ep:.3f} s, K {fit.k:.4g}, v_ff {fit.v_ff:.2f} m/s",
-         f"measured peak = opening g {og['g']:.3f} g - 1 g ({basis}); the largest deceleration "
+         f"measured peak = opening g {og.g:.3f} g - 1 g ({basis}); the largest deceleration "
          f"including the line-stretch spike is {a[i_pk] / G0:.3f} g"),
         f"opening g - 1 g ({basis})",
-        float(og["g"]),
-        og["basis"],
+        float(og.g),
+        og.basis,
         float(a[i_pk] / G0),
     )  # fmt: skip
 

@@ -27,7 +27,6 @@ Default ranges (:data:`DEFAULT_RANGES`), typical of manned sport canopies:
 
 from __future__ import annotations
 
-import contextlib
 import itertools
 import math
 from collections import deque
@@ -38,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from chute.errors import InputError
+from chute.workers import dask_client  # noqa: F401 - its home is chute.workers
 
 #: The swept variables, in the order of the output columns; name -> (dimension, SI column).
 VARIABLES: dict[str, tuple[str, str]] = {
@@ -292,39 +292,6 @@ def _iter_local(spec, bounds, task=solve_chunk) -> Iterator[Any]:
         finally:
             for fut in pending:
                 fut.cancel()
-
-
-@contextlib.contextmanager
-def dask_client(scheduler: Any, timeout: float = 30.0) -> Iterator[Any]:
-    """A ``distributed.Client`` on ``scheduler`` (an address, closed at the end) or the client
-    given (left open); an unreachable scheduler is an InputError naming ``scheduler``.
-
-    Parameters
-    ----------
-    scheduler : str or distributed.Client  Dask scheduler address [e.g. "tcp://host:8786"].
-    timeout : float  Time to connect [s].
-    """
-    try:
-        from distributed import Client
-    except ImportError:  # pragma: no cover - distributed is a dependency
-        raise InputError(
-            "scheduler", "needs the 'distributed' package (pip install distributed)"
-        ) from None
-    own = not isinstance(scheduler, Client)
-    if own:
-        try:
-            client = Client(scheduler, timeout=timeout)
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError(
-                "scheduler", f"cannot connect to Dask scheduler {scheduler!r}: {exc}"
-            ) from None
-    else:
-        client = scheduler
-    try:
-        yield client
-    finally:
-        if own:
-            client.close()
 
 
 def _iter_dask(spec, bounds, scheduler, in_flight, timeout, task=solve_chunk) -> Iterator[Any]:
