@@ -170,3 +170,39 @@ def test_cli_text_prints_model_selection(capsys):
     out = capsys.readouterr().out
     assert "  model selection: winner " in out and "power_law BIC" in out
     assert "model selection over 3 jumps: wins ipm" in out
+
+
+def _score(bic, h_ok=True, t_ok=True, phys=True):
+    crit = selection.Criteria(
+        rms_speed_m_s=0.5, rms_imu_g=0.1, n_params=3, n_residuals=100, aic=bic - 8.0, bic=bic
+    )
+    return selection.ModelScore(
+        criteria=crit, parameters={"k": 0.08}, opening_g_model=3.0, peak_height_error=0.05,
+        peak_time_error_s=0.1, peak_height_ok=h_ok, peak_time_ok=t_ok, physical=phys,
+        outside_physical_ranges=() if phys else ("k",),
+    )  # fmt: skip
+
+
+def test_model_selection_records_and_their_json():
+    # a score reproduces the main peak only with height, time and physics all right; its JSON
+    # is the criteria's keys then the comparison's; a failure is its error alone
+    assert _score(10.0).reproduces_main_peak
+    assert not _score(10.0, t_ok=False).reproduces_main_peak
+    assert not _score(10.0, phys=False).reproduces_main_peak
+    d = _score(10.0).to_dict()
+    assert list(d)[:6] == ["rms_speed_m_s", "rms_imu_g", "n_params", "n_residuals", "aic", "bic"]
+    assert d["outside_physical_ranges"] == [] and d["reproduces_main_peak"] is True
+    fail = selection.ModelFailure("no fit")
+    assert fail.to_dict() == {"error": "no fit"} and not fail.physical
+    ms = selection.ModelSelection(
+        models={"ipm": _score(10.0)}, winner="ipm", delta_bic_power_law_minus_ipm=None,
+        data_opening_g=3.1, data_opening_g_basis="imu_raw_main_peak", k_range=(0.01, 1.0),
+    )  # fmt: skip
+    ms2 = ms.with_model("sequence", fail)
+    assert list(ms2.models) == ["ipm", "sequence"] and list(ms.models) == ["ipm"]
+    j = ms2.to_dict()
+    assert j["models"]["sequence"] == {"error": "no fit"}
+    assert j["physical_ranges"]["k"] == [0.01, 1.0] and j["notes"] == []
+    assert selection.FitWindows(imu_exclude=(1.0, 2.0)).to_dict() == {
+        "imu_exclude_utc_s": [1.0, 2.0], "speed_end_utc_s": None, "imu_end_utc_s": None,
+    }  # fmt: skip

@@ -118,7 +118,7 @@ def detect_opening(
     i_pk = _find_opening_peak(t, vd, f_g, t_exit, cfg)
     # 4. deployment
     s = track.speed
-    t_dep, ratio = _find_deployment(t, s, f_g, t_exit, i_pk, cfg, notes)
+    t_dep, ratio = _find_deployment(t, s, f_g, t_exit, i_pk, cfg=cfg, notes=notes)
     wind = (0.0, 0.0)
     if speed == "air":
         ff = (t >= t_dep - 1.0) & (t < t_dep)
@@ -129,9 +129,9 @@ def detect_opening(
     v = track_speed(track, speed, wind)
     v_dep = _speed_at(t, v, t_dep)
     # 5. kind
-    kind, ff_a, a_fit = _jump_kind(t, v, vd, t_dep, t_exit, cfg, notes)
+    kind, ff_a, a_fit = _jump_kind(t, v, vd, t_dep, t_exit, cfg=cfg, notes=notes)
     if imu is not None:
-        t_imu = _imu_deployment(imu, kind, t, s, ratio, t_dep, t_exit, cfg)
+        t_imu = _imu_deployment(imu, kind, t, s, ratio=ratio, t_dep=t_dep, t_exit=t_exit, cfg=cfg)
         if t_imu != t_dep:
             t_dep = t_imu
             v_dep = _speed_at(t, v, t_dep)
@@ -141,7 +141,7 @@ def detect_opening(
             "v_ff is the speed at deployment, not a terminal speed"
         )
     # 6. end of the opening: the speed settles into canopy flight
-    t_end = _end_of_opening(t, v, i_pk, t_dep, v_dep, imu, half_width)
+    t_end = _end_of_opening(t, v, i_pk, t_dep, v_dep, imu=imu, half_width=half_width)
     inwin = (t >= t_dep) & (t <= t_end)
     return Opening(
         speed_kind=speed,
@@ -217,6 +217,7 @@ def _find_deployment(
     f_g: np.ndarray,
     t_exit: float,
     i_pk: int,
+    *,
     cfg: DetectionSettings,
     notes: list[str],
 ) -> tuple[float, float]:
@@ -274,6 +275,7 @@ def _jump_kind(
     vd: np.ndarray,
     t_dep: float,
     t_exit: float,
+    *,
     cfg: DetectionSettings,
     notes: list[str],
 ) -> tuple[str, float, np.ndarray]:
@@ -310,6 +312,7 @@ def _imu_deployment(
     kind: str,
     t: np.ndarray,
     s: np.ndarray,
+    *,
     ratio: float,
     t_dep: float,
     t_exit: float,
@@ -319,10 +322,10 @@ def _imu_deployment(
     near the GNSS onset for a free fall, up to IMU_LOOKBACK s before it for a hop-and-pop."""
     if kind == "free_fall":
         # free fall: the GNSS onset is good to ~0.1 s; the IMU step refines it nearby only
-        return imu_onset(imu, t, s, ratio, t_dep, t_dep - 0.3, cfg, t_to=t_dep + 0.4)
+        return imu_onset(imu, t, s, ratio, t_dep, t_dep - 0.3, cfg=cfg, t_to=t_dep + 0.4)
     # no steady fall: the GNSS sees a weak early pressurization late; the IMU sees its step
     return imu_onset(
-        imu, t, s, ratio, t_dep, max(t_exit + 0.3, t_dep - IMU_LOOKBACK), cfg, earliest=0.7
+        imu, t, s, ratio, t_dep, max(t_exit + 0.3, t_dep - IMU_LOOKBACK), cfg=cfg, earliest=0.7
     )
 
 
@@ -332,6 +335,7 @@ def _end_of_opening(
     i_pk: int,
     t_dep: float,
     v_dep: float,
+    *,
     imu: ImuRecord | None,
     half_width: float,
 ) -> float:

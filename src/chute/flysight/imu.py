@@ -86,6 +86,7 @@ def imu_onset(
     ratio: float,
     t_gnss: float,
     t_from: float,
+    *,
     cfg: DetectionSettings,
     t_to: float | None = None,
     earliest: float | None = None,

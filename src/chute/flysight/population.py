@@ -53,18 +53,44 @@ def _one(job: tuple) -> tuple:
         return ("error", str(track), str(exc))
 
 
+@dataclass(frozen=True)
+class RunSettings:
+    """Where and how a folder's jobs run.
+
+    Attributes
+    ----------
+    workers : int or None  Processes (None: one a core).
+    progress : bool  Show a progress bar on stderr.
+    scheduler : str or distributed.Client or None  Dask scheduler (None: this machine).
+    timeout : float  Time to connect to the scheduler [s].
+    """
+
+    workers: int | None = None
+    progress: bool = False
+    scheduler: Any = None
+    timeout: float = 30.0
+
+    def to_dict(self) -> dict:
+        """JSON object (the scheduler as its text)."""
+        sched = self.scheduler
+        return {
+            "workers": self.workers,
+            "progress": self.progress,
+            "scheduler": None if sched is None else str(sched),
+            "timeout_s": self.timeout,
+        }
+
+
 def _run(
     jobs: list[tuple],
-    workers: int | None,
-    progress: bool,
     desc: str,
-    scheduler: Any = None,
-    timeout: float = 30.0,
+    run: RunSettings,
     on_result: Callable[[int, tuple], None] | None = None,
 ) -> list[tuple]:
-    """Run ``_one`` on every job (here, in a process pool, or as Dask tasks on ``scheduler``);
-    returns the results in job order, each also passed to ``on_result(index, result)`` as soon
-    as it is done."""
+    """Run ``_one`` on every job (here, in a process pool, or as Dask tasks on
+    ``run.scheduler``); returns the results in job order, each also passed to
+    ``on_result(index, result)`` as soon as it is done."""
+    workers, progress, scheduler, timeout = run.workers, run.progress, run.scheduler, run.timeout
     out: list = [None] * len(jobs)
     if not jobs:
         return out
@@ -447,24 +473,24 @@ def analyse_flysight_folder(
         raise InputError("track", f"no FlySight CSV files in {str(folder)!r}")
     if progress is None:
         progress = sys.stderr.isatty()
-    run = (workers, progress, scheduler, timeout)
+    run = RunSettings(workers=workers, progress=progress, scheduler=scheduler, timeout=timeout)
     dicts, reports_at, group_of, order = _analyse_jumps(pairs, options, target, resume, run)
     jumps, duplicates = _reported_jumps(dicts, group_of, pairs, order)
     reports = [reports_at[rep] for rep in order if rep in reports_at]
     if reference is None:
         return PopulationReport(jumps, reports, duplicates=duplicates)
     ref_rep, ref = _reference_result(Path(reference), order, pairs, group_of, dicts, options)
-    preds = _predictions(ref, ref_rep, order, dicts, pairs, options, run)
+    preds = _predictions(ref, ref_rep, order, dicts, pairs, options=options, run=run)
     return PopulationReport(jumps, reports, ref, preds, duplicates=duplicates)
 
 
 def _analyse_jumps(
-    pairs: list, options: dict, target, resume: bool, run: tuple
+    pairs: list, options: dict, target, resume: bool, run: RunSettings
 ) -> tuple[dict[int, dict], dict[int, Any], dict[int, tuple[str, list[int]]], list[int]]:
     """Analyse the jumps of ``pairs`` (track, sensor), each content once, resuming from and
     writing to the output table ``target`` (None: no table).
 
-    ``run`` is ``(workers, progress, scheduler, timeout [s])`` of :func:`_run`. Returns
+    ``run`` is the :class:`RunSettings` of :func:`_run`. Returns
     ``(dicts, reports_at, group_of, order)``: the JSON of each representative file (by its index
     in ``pairs``), the reports of those analysed now, each representative's content hash and the
     indices of its files, and the representatives in order.
@@ -496,7 +522,7 @@ def _analyse_jumps(
             if table is not None:
                 table.add(row(rep))
 
-        _run(jobs, run[0], run[1], "jumps", run[2], run[3], on_result)
+        _run(jobs, "jumps", run, on_result)
         order = sorted(dicts)
         if table is not None:
             table.finish([row(rep) for rep in order])
@@ -630,7 +656,14 @@ def _reference_result(
 
 
 def _predictions(
-    ref: dict, ref_rep: int | None, order: list[int], dicts: dict, pairs: list, options, run
+    ref: dict,
+    ref_rep: int | None,
+    order: list[int],
+    dicts: dict,
+    pairs: list,
+    *,
+    options: dict,
+    run: RunSettings,
 ) -> list[dict]:
     """The other jumps predicted with the reference's K, scaled by the density ratio (GNSS only,
     no IMU fit): one dict each (or ``{"file", "error"}``)."""
@@ -651,7 +684,7 @@ def _predictions(
             )
         jobs.append((t, s, held, options))
     preds = []
-    for r in _run(jobs, run[0], run[1], "predictions", run[2], run[3]):
+    for r in _run(jobs, "predictions", run):
         if r[0] != "ok":
             preds.append({"file": r[1], "error": r[2]})
             continue

@@ -215,7 +215,7 @@ class FlysightReport:
                 "examples": [f"line {s.line}: {s.reason}" for s in skipped[:5]],
             },
             "human": jump_human(j).to_dict(),
-            **self._round2(j, main_err),
+            **self._stage_keys(j, main_err),
             "notes": list(j.notes) + list(self._plaus(j).notes),
         }
 
@@ -229,7 +229,7 @@ class FlysightReport:
             canopy_label=self.canopy, sigma_f=j.given.sigma_f, k_fixed=f.k_fixed,
         )  # fmt: skip
 
-    def _round2(self, j, main_err: float) -> dict:
+    def _stage_keys(self, j, main_err: float) -> dict:
         """Issue 21's keys: measured stages, the sensor basis, opening_g, plausibility."""
         from chute.flysight.sequence import path_angle
         from chute.flysight.signals import quality_filter

@@ -318,8 +318,9 @@ def real_config(
     # the cells need 0.6-1.0 s to pressurize, however fast the speed falls [s]
     t_min = rng.uniform(0.6, 1.0)
     t_ep = _release_time(
-        d, kind, weight, v_term, cda_jumper, sigma0, growth_rate, v_release, t_min, 3.4
-    )
+        d, kind, weight, v_term, cda_jumper, sigma0, growth_rate=growth_rate,
+        v_release=v_release, t_min=t_min, t_max=3.4,
+    )  # fmt: skip
     return FlysightJumpConfig(
         kind=kind,
         weight=weight,
@@ -348,6 +349,7 @@ def _release_time(
     v_term: float,
     cda_jumper: float,
     sigma0: float,
+    *,
     growth_rate: float,
     v_release: float,
     t_min: float,

@@ -240,7 +240,7 @@ def _fly(cfg: FlysightJumpConfig, t_exit: float, t_ls: float) -> _Flight:
     fx = np.concatenate([np.zeros(t_ride.size), fxs])
     fz = np.concatenate([np.full(t_ride.size, -G0), fzs])
     tt = np.concatenate([t_ride, ts])
-    return _Flight(tt, ug, wg, hh, fx, fz, ts, us, ws, t_full)
+    return _Flight(tt=tt, ug=ug, wg=wg, hh=hh, fx=fx, fz=fz, ts=ts, us=us, ws=ws, t_full=t_full)
 
 
 def _sample_gnss(cfg: FlysightJumpConfig, rng: np.random.Generator, flight: _Flight) -> dict:

@@ -1,0 +1,233 @@
+"""chute.flysight.jump: one jump analysed. The records (Peaks, OpeningG, SensorBasis,
+HeldStages, StageUse, JumpAnalysis) and the stage functions (what a fit held to the measured
+stages takes, the early pressurization read from the main rise, the sensor basis, the jumper's
+drag area) against inputs whose answer is known by hand or by a separate method."""
+
+import math
+import warnings
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from chute.core.inputs import v0_from_early_pressurization
+from chute.flysight import jump
+from chute.flysight.fit import FixedInputs, Measured, StagePriors, ep_v0
+from chute.flysight.selection import FitWindows, ModelSelection
+from chute.io.flysight_records import GnssTrack
+
+DATA = Path(__file__).parents[1] / "data" / "flysight"
+FS2 = DATA / "ssscoring-fs2"
+FS1 = DATA / "ssscoring-fs1" / "ciurana_17-46-49.CSV"
+
+C = FixedInputs(845.0, 1.06, 1.9, 28.0)
+
+
+def _track(t, v) -> GnssTrack:
+    n = t.size
+    nan = np.full(n, np.nan)
+    return GnssTrack(
+        path="synthetic", format="FlySight 2", firmware="", t=t, lat=nan, lon=nan,
+        h_msl=np.full(n, 1000.0), vel_n=np.zeros(n), vel_e=np.zeros(n), vel_d=v, h_acc=nan,
+        v_acc=nan, s_acc=np.full(n, 0.2), num_sv=np.full(n, 12.0), n_rows=n,
+    )  # fmt: skip
+
+
+# what a fit held to the measured stages takes ----------------------------------------------
+
+
+def _use(basis="imu", held=None):
+    st = SimpleNamespace(basis=basis, t_line_stretch=100.0)
+    pri = StagePriors(
+        t_peak=Measured(102.5, 0.12), t_ls=Measured(100.0, 0.04), t_ep=Measured(1.6, 0.1),
+        v0=Measured(33.0, 0.5),
+    )  # fmt: skip
+    return jump.StageUse(stages=st, priors=pri, held=held)
+
+
+def test_held_stages_windows_and_drag_areas_by_hand():
+    held = jump.HeldStages(
+        sigma0=2.2, sigma_sd=3.1, t_slider_descent=101.6, sigma_ls=1.4, source="plateau"
+    )
+    model_in, priors, win = jump._held_stages(True, _use(held=held), C)
+    assert (model_in.sigma0, model_in.sigma_sd, model_in.sigma_ls) == (2.2, 3.1, 1.4)
+    assert (model_in.weight, model_in.sigma_f) == (C.weight, C.sigma_f)
+    assert priors.names() == ("t_peak", "t_ls", "t_ep", "v0")
+    # speed to 0.2 s before the main peak (IMU), IMU to 0.02 s after it; the IMU left out from
+    # 0.1 s before line stretch to 0.2 s before slider descent (later than the spike window)
+    assert win.imu_exclude == pytest.approx((99.9, 101.4))
+    assert win.speed_end == pytest.approx(102.3) and win.imu_end == pytest.approx(102.52)
+    # a drag area at slider descent outside (0, Sigma_f) falls back to Sigma0; a bad ramp
+    # start to none
+    bad = jump.HeldStages(
+        sigma0=2.2, sigma_sd=40.0, t_slider_descent=100.2, sigma_ls=-1.0, source="main_rise"
+    )
+    model_in, _, win = jump._held_stages(True, _use(held=bad), C)
+    assert (model_in.sigma_sd, model_in.sigma_ls) == (2.2, None)
+    assert win.imu_exclude == pytest.approx((99.9, 100.35))  # the spike window ends later
+    # GNSS basis: no IMU window, the speed to 0.5 s after the peak
+    _, _, win = jump._held_stages(True, _use(basis="gnss"), C)
+    assert win.imu_exclude is None and win.speed_end == pytest.approx(103.0)
+    # not used: the inputs as given, no priors, no windows
+    model_in, priors, win = jump._held_stages(False, _use(held=held), C)
+    assert model_in == C and not priors and win == FitWindows()
+
+
+def test_held_stages_note_names_the_priors_and_the_source():
+    held = jump.HeldStages(
+        sigma0=2.25, sigma_sd=None, t_slider_descent=101.0, sigma_ls=None, source="main_rise"
+    )
+    note = jump._held_stages_note(_use().priors, held)
+    assert "t_peak, t_ls, t_ep, v0" in note and "no plateau" in note
+    assert "(2.25 m^2 with the jumper's)" in note and "(2.25 m^2)" in note
+    assert "Sigma0 as given" in jump._held_stages_note(StagePriors(t_ls=Measured(1, 1)), None)
+
+
+def test_ramp_start_inverts_the_early_pressurization_ramp():
+    # the drag area at line stretch that takes v_ff to v0 over t_ep (jump._ramp_start) is the one
+    # the ramp was built with (fit.ep_v0, the compiled kernel's integration); with the ramp's
+    # end unknown (no IMU) it grows EP_GROWTH times; an impossible v0 gives None
+    c = FixedInputs(845.0, 1.06, 1.9, 28.0, sigma_ls=1.1, sigma_sd=2.7)
+    v0 = float(ep_v0(50.0, [2.0], c)[0])
+    assert 25.0 < v0 < 45.0
+    assert jump._ramp_start(50.0, 2.0, v0, 2.7, c) == pytest.approx(1.1, rel=1e-5)
+    c2 = FixedInputs(845.0, 1.06, 1.9, 28.0, sigma_ls=1.1, sigma_sd=jump.EP_GROWTH * 1.1)
+    v2 = float(ep_v0(50.0, [2.0], c2)[0])
+    assert jump._ramp_start(50.0, 2.0, v2, None, c) == pytest.approx(1.1, rel=1e-5)
+    assert jump._ramp_start(50.0, 2.0, 60.0, 2.7, c) is None  # v0 above v_ff: none gives it
+    # a constant Sigma0 (no ramp) is Eq. 8
+    assert ep_v0(50.0, [2.0], C)[0] == pytest.approx(
+        v0_from_early_pressurization(50.0, 2.0, 1.9, 845.0, 1.06)
+    )
+
+
+def test_main_rise_sigma0_is_eq8s_for_the_measured_speed():
+    # no plateau, a main peak 2.5 s after line stretch: slider descent MAIN_RISE s before it,
+    # v0 the speed then (a linear deceleration: 50 - 6 t after line stretch at t = 0), Sigma0
+    # the one that takes v_ff to v0 over t_ep under Eq. 8 (checked by Eq. 8 itself)
+    t = np.round(np.arange(-5.0, 10.0, 0.2), 10)
+    v = np.where(t < 0.0, 50.0, np.clip(50.0 - 6.0 * t, 12.0, None))
+    st = SimpleNamespace(t_main_peak=2.5, t_line_stretch=0.0, v_ff=50.0)
+    rise = jump._main_rise(st, None, _track(t, v), v, C, C)
+    t_sd = 2.5 - jump.MAIN_RISE
+    assert rise.held.t_slider_descent == pytest.approx(t_sd)
+    assert rise.t_ep == pytest.approx(t_sd) and rise.held.source == "main_rise"
+    assert rise.v0.value == pytest.approx(50.0 - 6.0 * t_sd)
+    v0_back = v0_from_early_pressurization(50.0, t_sd, rise.held.sigma0, C.weight, C.density)
+    assert v0_back == pytest.approx(rise.v0.value, abs=1e-4)
+    # its uncertainty: the timing's (MAIN_RISE_SD x slope), the lag's (0.1 x slope), sAcc
+    assert rise.v0.sd == pytest.approx(math.sqrt((0.25 * 6) ** 2 + (0.1 * 6) ** 2 + 0.2**2))
+    d = rise.to_dict()
+    assert d["held"]["sigma0_m2"] == rise.held.sigma0 and d["v0_m_s"]["sd"] == rise.v0.sd
+    # a speed of 5 m/s after line stretch fell faster than any drag area below Sigma_f allows
+    # (the terminal speed at 0.95 Sigma_f is 7.7 m/s): none
+    fast = np.where(t < 0.0, 50.0, 5.0)
+    assert jump._main_rise(st, None, _track(t, fast), fast, C, C) is None
+
+
+# the sensor basis and the jumper's drag area ------------------------------------------------
+
+
+def test_model_on_sensor_basis_is_the_mean_over_one_period():
+    # a linear |f| is unchanged by a symmetric mean; a parabola gains the sub-samples' variance
+    lin = SimpleNamespace(specific_force_g=lambda t: 2.0 + 0.5 * np.asarray(t))
+    ti = np.array([1.0, 2.0, 3.5])
+    assert jump.model_on_sensor_basis(lin, ti, 0.08) == pytest.approx(2.0 + 0.5 * ti)
+    par = SimpleNamespace(specific_force_g=lambda t: np.asarray(t) ** 2)
+    sub = np.linspace(-0.04, 0.04, 5)
+    assert jump.model_on_sensor_basis(par, ti, 0.08) == pytest.approx(ti**2 + np.mean(sub**2))
+
+
+def test_payload_drag_area_takes_weight_and_density_from_the_fixed_inputs():
+    # |f| = 1 g at 50 m/s: W / (rho v^2 / 2) = 845 / (0.53 x 2500)
+    t = np.arange(0.0, 20.0, 0.2)
+    op = SimpleNamespace(t_deploy=10.0, v_ff=50.0)
+    got = jump.payload_drag_area(_track(t, np.full(t.size, 50.0)), None, op, C)
+    assert got == pytest.approx(845.0 / (0.5 * 1.06 * 2500.0), rel=1e-9)
+
+
+def test_sensor_basis_without_a_main_peak_is_only_its_basis():
+    assert jump.SensorBasis().to_dict() == {
+        "basis": jump.SENSOR_BASIS,
+        "model_peak_in_slider_descent": None,
+    }
+    s = jump.SensorBasis(imu_main_peak_g=3.0, model_main_peak_g=2.7, main_peak_error=-0.1)
+    assert list(s.to_dict())[:4] == ["basis", "imu_main_peak_g", "model_main_peak_g",
+                                     "main_peak_error"]  # fmt: skip
+
+
+def test_peaks_attributes_are_their_json_keys_with_deprecated_old_names():
+    pk = jump.Peaks(
+        imu_peak_g=4.0, imu_line_stretch_peak_g=3.0, imu_main_peak_g=3.5,
+        imu_main_peak_g_smoothed=2.8, model_main_peak_g_smoothed=2.6, model_line_stretch_peak_g=2.0,
+        model_peak_at="slider_descent", t_imu_main=5.0, a_max_g_gnss=1.9, t_gnss_peak=5.1,
+        a_max_g_model_gnss=1.7,
+    )  # fmt: skip
+    old = {
+        "imu_spike_g": 3.0, "imu_main_g": 3.5, "imu_main_g_smoothed": 2.8,
+        "model_main_g_smoothed": 2.6, "model_spike_g": 2.0, "gnss_a_max_g": 1.9,
+        "model_a_max_g_gnss": 1.7,
+    }  # fmt: skip
+    for name, value in old.items():
+        with pytest.warns(DeprecationWarning):
+            assert getattr(pk, name) == value
+    d = pk.to_dict()
+    assert d["imu_main_peak_g_smoothed"] == 2.8 and d["a_max_g_model_gnss"] == 1.7
+
+
+# a whole jump -------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def fs2():
+    from chute.flysight.report import analyse_flysight
+
+    return analyse_flysight(FS2 / "TRACK.CSV", FS2 / "SENSOR.CSV", weight="190 lbf")
+
+
+def test_jump_records_are_typed_and_their_json_is_the_reports(fs2):
+    j, d = fs2.jump, fs2.to_dict()
+    assert isinstance(j.opening_g, jump.OpeningG) and isinstance(j.sensor, jump.SensorBasis)
+    assert isinstance(j.model_selection, ModelSelection)
+    assert d["model_selection"] == j.model_selection.to_dict()
+    assert d["sensor_basis"] == j.sensor.to_dict()
+    og = j.opening_g
+    assert (d["opening_g"], d["model_opening_g"], d["opening_g_basis"]) == (
+        og.g,
+        og.model_g,
+        og.basis,
+    )
+    # the IMU opening g is the raw main peak (1 g included)
+    assert og.basis == "imu_raw_main_peak" and og.g == j.peaks.imu_main_peak_g
+    # every Peaks attribute that is a key of the jump's JSON has its value there
+    shared = [k for k in j.peaks.to_dict() if k in d]
+    assert len(shared) == 9
+    for k in shared:
+        assert d[k] == getattr(j.peaks, k), k
+    # the measured main peak on the IMU basis is the smoothed IMU |f| less 1 g
+    assert j.a_max_g_measured == pytest.approx(j.peaks.imu_main_peak_g_smoothed - 1.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fs2.to_dict()  # the report reads no deprecated name
+
+
+def test_series_is_jump_series(fs2):
+    j = fs2.jump
+    a, b = j.series(), jump.jump_series(j)
+    assert a.keys() == b.keys() and np.array_equal(a["f_model"], b["f_model"])
+
+
+def test_fs1_opening_g_is_on_the_gnss_basis():
+    from chute.flysight.report import analyse_flysight
+
+    j = analyse_flysight(FS1, weight="190 lbf").jump
+    og = j.opening_g
+    assert j.imu is None and j.sensor is None
+    assert og.basis == "gnss_specific_force" and (og.gnss_g, og.gnss_model_g) == (
+        og.g, og.model_g
+    )  # fmt: skip
+    assert og.to_dict() == {
+        "g": og.g, "utc_s": og.utc_s, "model_g": og.model_g, "basis": og.basis,
+        "gnss_g": og.g, "gnss_model_g": og.model_g,
+    }  # fmt: skip

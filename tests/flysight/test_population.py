@@ -1,0 +1,68 @@
+"""chute.flysight.population: a folder of jumps; the reference workflow's skill on the
+opening-g basis against its baselines, and the run settings record."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+
+def test_reference_skill_on_the_opening_g_basis():
+    # three predicted jumps on the reference's basis (one on another basis is left out): the
+    # model's errors, the mean of the others and 1 + (g_ref - 1)(v_ff / v_ff_ref)^2, by hand
+    from chute.flysight.population import _opening_g_skill
+
+    b = "imu_raw_main_peak"
+    ref = {"file": "r", "opening_g": 3.0, "model_opening_g": 3.3, "opening_g_basis": b}
+    ref["v_ff_m_s"] = 40.0
+    preds = [
+        {"file": "a", "opening_g": 2.0, "model_opening_g": 2.5, "v_ff_m_s": 40.0},
+        {"file": "b", "opening_g": 4.0, "model_opening_g": 3.5, "v_ff_m_s": 20.0},
+        {"file": "c", "opening_g": 3.0, "model_opening_g": 3.1, "v_ff_m_s": 40.0},
+        {"file": "d", "opening_g": 9.0, "model_opening_g": 1.0, "v_ff_m_s": 40.0},
+    ]
+    for p in preds[:3]:
+        p["opening_g_basis"] = b
+    preds[3]["opening_g_basis"] = "gnss_specific_force"
+    pop = [ref] + preds
+    out = _opening_g_skill(ref, preds, pop)
+    assert out["n"] == 3 and out["opening_g_basis"] == b
+    assert out["model"]["median_abs_error_g"] == pytest.approx(0.5)
+    assert out["model"]["mean_error_g"] == pytest.approx((0.5 - 0.5 + 0.1) / 3)
+    # others on the basis: a -> mean(3, 4, 3), b -> mean(3, 2, 3), c -> mean(3, 2, 4)
+    loo = np.array([10 / 3, 8 / 3, 3.0]) - np.array([2.0, 4.0, 3.0])
+    assert out["baseline_mean_of_others"]["median_abs_error_g"] == pytest.approx(
+        np.median(np.abs(loo))
+    )
+    scaled = np.array([3.0, 1.0 + 2.0 * 0.25, 3.0]) - np.array([2.0, 4.0, 3.0])
+    assert out["baseline_v_ff_squared"]["mean_abs_error_g"] == pytest.approx(
+        np.mean(np.abs(scaled))
+    )
+    assert out["reference_model_over_measured"] == pytest.approx(1.1)
+    # the model's 0.5 g against the mean of the others' 4/3 g and the v_ff^2 scaling's 1.0 g
+    assert out["beats_both_baselines"] is True
+    worse = [{**p, "model_opening_g": p["opening_g"] + 1.5} for p in preds]
+    assert _opening_g_skill(ref, worse, [ref] + worse)["beats_both_baselines"] is False
+    assert _opening_g_skill({**ref, "opening_g_basis": None}, preds, pop)["n"] == 0
+
+
+def test_run_settings_record():
+    from chute.flysight.population import RunSettings
+
+    r = RunSettings(workers=2, scheduler="tcp://h:8786")
+    assert r.to_dict() == {
+        "workers": 2, "progress": False, "scheduler": "tcp://h:8786", "timeout_s": 30.0,
+    }  # fmt: skip
+    assert RunSettings().to_dict()["scheduler"] is None
+
+
+def test_run_returns_results_in_job_order_and_reports_each(tmp_path):
+    # two jobs on missing files, run here (one worker): each an error naming its file, in order
+    from chute.flysight.population import RunSettings, _run
+
+    jobs = [(tmp_path / f"{n}.CSV", None, {}, {}) for n in ("a", "b")]
+    seen = []
+    out = _run(jobs, "jumps", RunSettings(workers=1), lambda i, r: seen.append(i))
+    assert [r[0] for r in out] == ["error", "error"]
+    assert [Path(r[1]).name for r in out] == ["a.CSV", "b.CSV"] and seen == [0, 1]
+    assert _run([], "jumps", RunSettings()) == []

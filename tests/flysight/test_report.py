@@ -1,0 +1,80 @@
+"""chute.flysight.report: the JSON of one jump (its keys, the uncertainties' legacy keys and
+their _sd twins) and of a folder's per-jump rows."""
+
+import math
+import warnings
+from pathlib import Path
+
+import pytest
+
+DATA = Path(__file__).parents[1] / "data" / "flysight"
+FS2 = DATA / "ssscoring-fs2"
+FS1 = DATA / "ssscoring-fs1"
+
+#: Legacy uncertainty keys of a jump's JSON and their _sd twins.
+TWINS = {
+    "t_ep_sigma_s": "t_ep_sd_s",
+    "v0_sigma_m_s": "v0_sd_m_s",
+    "k_sigma": "k_sd",
+    "t_ls_sigma_s": "t_ls_sd_s",
+}
+
+
+def test_fs2_json_keys():
+    from chute import api
+
+    d = api.flysight(track=str(FS2 / "TRACK.CSV"), sensor=str(FS2 / "SENSOR.CSV"), weight="190 lbf",
+                     area="120 ft^2").to_dict()  # fmt: skip
+    for key in ("opening_g", "opening_g_basis", "model_opening_g", "main_peak_time_error_s",
+                "stages", "plausible", "plausibility", "main_peak_error_sensor",
+                "main_peak_error", "imu_main_peak_g_smoothed"):  # fmt: skip
+        assert key in d
+    assert d["opening_g_basis"] == "imu_raw_main_peak"
+    assert d["opening_g"] == pytest.approx(d["imu_main_peak_g"])
+    assert d["stages"]["basis"] == "imu"
+    assert abs(d["main_peak_time_error_s"]) < 0.6
+
+
+def _same(a, b) -> bool:
+    return a == b or (isinstance(a, float) and math.isnan(a) and math.isnan(b))
+
+
+def test_uncertainty_keys_have_sd_twins_beside_them():
+    from chute.flysight.report import analyse_flysight
+
+    rep = analyse_flysight(FS2 / "TRACK.CSV", FS2 / "SENSOR.CSV", weight="190 lbf")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        d = rep.to_dict()
+    f = rep.jump.fit
+    keys = list(d)
+    for old, new in TWINS.items():
+        assert _same(d[old], d[new]) and keys.index(new) == keys.index(old) + 1
+    assert (d["k_sd"], d["t_ep_sd_s"], d["v0_sd_m_s"], d["t_ls_sd_s"]) == (
+        f.k_sd,
+        f.t_ep_sd,
+        f.v0_sd,
+        f.t_ls_sd,
+    )
+    assert d["k_sd"] > 0 and d["t_ep_sd_s"] > 0
+    assert d["stages"]["t_ep_sd_s"] == d["stages"]["t_ep_sigma_s"]
+
+
+def test_half_width_default_is_the_one_constant():
+    from chute.flysight.report import _parse_common
+    from chute.flysight.types import HALF_WIDTH, DetectionSettings
+
+    assert _parse_common({})[0] == HALF_WIDTH == DetectionSettings().half_width == 0.25
+    assert _parse_common({"half_width": "0.4 s"})[0] == pytest.approx(0.4)
+
+
+@pytest.mark.slow
+def test_folder_rows_carry_the_sd_twins():
+    from chute import api
+
+    out = api.flysight(track=str(FS1), weight="190 lbf", workers=1).to_dict()
+    rows = [j for j in out["jumps"] if not j.get("error")]
+    assert rows
+    for j in rows:
+        for old, new in TWINS.items():
+            assert _same(j[old], j[new])
