@@ -71,7 +71,9 @@ def test_fit_samples_cut_the_windows():
     )  # fmt: skip
     assert s.td.max() <= 12.0 and s.ti.max() <= 13.0
     assert not np.any((s.ti >= 10.0) & (s.ti <= 10.5))
-    assert s.to_dict()["f_pre_g"] == s.f_pre and len(s.to_dict()["t_gnss_s"]) == s.td.size
+    d = s.to_dict()
+    assert list(d) == ["td", "vd", "w_v", "ti", "fi", "f_pre"]
+    assert d["f_pre"] == s.f_pre and d["td"] == s.td.tolist()
 
 
 def test_opening_fit_uncertainties_are_sd_with_deprecated_sigma_aliases():

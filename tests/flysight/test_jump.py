@@ -119,7 +119,8 @@ def test_main_rise_sigma0_is_eq8s_for_the_measured_speed():
     # its uncertainty: the timing's (MAIN_RISE_SD x slope), the lag's (0.1 x slope), sAcc
     assert rise.v0.sd == pytest.approx(math.sqrt((0.25 * 6) ** 2 + (0.1 * 6) ** 2 + 0.2**2))
     d = rise.to_dict()
-    assert d["held"]["sigma0_m2"] == rise.held.sigma0 and d["v0_m_s"]["sd"] == rise.v0.sd
+    assert d["held"]["sigma0"] == rise.held.sigma0 and d["v0"] == {"value": rise.v0.value,
+                                                                   "sd": rise.v0.sd}  # fmt: skip
     # a speed of 5 m/s after line stretch fell faster than any drag area below Sigma_f allows
     # (the terminal speed at 0.95 Sigma_f is 7.7 m/s): none
     fast = np.where(t < 0.0, 50.0, 5.0)

@@ -204,5 +204,5 @@ def test_model_selection_records_and_their_json():
     assert j["models"]["sequence"] == {"error": "no fit"}
     assert j["physical_ranges"]["k"] == [0.01, 1.0] and j["notes"] == []
     assert selection.FitWindows(imu_exclude=(1.0, 2.0)).to_dict() == {
-        "imu_exclude_utc_s": [1.0, 2.0], "speed_end_utc_s": None, "imu_end_utc_s": None,
+        "imu_exclude": [1.0, 2.0], "speed_end": None, "imu_end": None,
     }  # fmt: skip

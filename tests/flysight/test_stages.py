@@ -190,9 +190,8 @@ def test_plateau_of_a_level_then_quadratic_rise():
     assert pl.t_slider_descent == pytest.approx(1.6, abs=0.05)
     assert pl.level_g == pytest.approx(1.8, abs=1e-9) and pl.scatter_g == pytest.approx(0.0)
     assert pl.sigma_total == pytest.approx(2 * 800.0 * 1.8 / 1600.0, rel=1e-9)
-    d = pl.to_dict()
-    assert d["t_slider_descent_utc_s"] == pl.t_slider_descent
-    assert d["sigma_total_m2"] == pl.sigma_total and d["level_sd_g"] == pl.level_sd_g
+    # its JSON by attribute name
+    assert pl.to_dict() == {n: getattr(pl, n) for n in stages.Plateau.__dataclass_fields__}
     # too soon after the spike: no plateau, and a note says why
     notes = []
     none = stages._plateau(

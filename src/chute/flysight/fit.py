@@ -37,7 +37,7 @@ from chute.core.constants import G0
 from chute.core.inputs import v0_from_early_pressurization
 from chute.core.two_stage import early_pressurization_speed, opening_history
 from chute.errors import ModelError
-from chute.flysight.types import Opening
+from chute.flysight.types import Opening, Record
 from chute.io.flysight_records import ImuRecord
 from chute.signal import integrated_autocorrelation_time
 
@@ -53,7 +53,7 @@ T_LS_RANGE = (-0.6, 1.5)
 
 
 @dataclass(frozen=True)
-class FixedInputs:
+class FixedInputs(Record):
     """The fixed inputs of a fit, in SI.
 
     Attributes
@@ -79,33 +79,17 @@ class FixedInputs:
     sigma_sd: float | None = None
     sigma_ls: float | None = None
 
-    def to_dict(self) -> dict:
-        """JSON object (SI units in the key names)."""
-        return {
-            "weight_n": self.weight,
-            "density_kg_m3": self.density,
-            "sigma0_m2": self.sigma0,
-            "sigma_f_m2": self.sigma_f,
-            "mass_kg": self.mass,
-            "sigma_sd_m2": self.sigma_sd,
-            "sigma_ls_m2": self.sigma_ls,
-        }
-
 
 @dataclass(frozen=True)
-class Measured:
+class Measured(Record):
     """A measured value and its 1-standard-deviation uncertainty (same unit)."""
 
     value: float
     sd: float
 
-    def to_dict(self) -> dict:
-        """``{"value", "sd"}``."""
-        return {"value": self.value, "sd": self.sd}
-
 
 @dataclass(frozen=True)
-class StagePriors:
+class StagePriors(Record):
     """Measured stages a fit is held to within their uncertainties (None: not measured).
 
     Attributes
@@ -159,8 +143,8 @@ class StagePriors:
         return {n: p.to_dict() for n, p in self.items()}
 
 
-@dataclass(frozen=True)
-class FitSamples:
+@dataclass(frozen=True, repr=False, eq=False)
+class FitSamples(Record):
     """The samples a fit uses (:func:`fit_samples`).
 
     Attributes
@@ -170,23 +154,16 @@ class FitSamples:
     f_pre : float  Specific force before line stretch [g].
     """
 
-    td: np.ndarray = field(repr=False)
-    vd: np.ndarray = field(repr=False)
-    w_v: np.ndarray = field(repr=False)
-    ti: np.ndarray = field(repr=False)
-    fi: np.ndarray = field(repr=False)
+    td: np.ndarray
+    vd: np.ndarray
+    w_v: np.ndarray
+    ti: np.ndarray
+    fi: np.ndarray
     f_pre: float
 
     def to_dict(self) -> dict:
-        """JSON object (lists; units in the key names)."""
-        return {
-            "t_gnss_s": self.td.tolist(),
-            "speed_m_s": self.vd.tolist(),
-            "weight_s_m": self.w_v.tolist(),
-            "t_imu_s": self.ti.tolist(),
-            "imu_g": self.fi.tolist(),
-            "f_pre_g": self.f_pre,
-        }
+        """JSON object by attribute name (the arrays as lists)."""
+        return {k: v.tolist() if isinstance(v, np.ndarray) else v for k, v in vars(self).items()}
 
 
 def model_speed(t_rel, v_ff: float, t_ep: float, k: float, c: FixedInputs, *, rtol: float = 1e-9):
@@ -371,7 +348,7 @@ def _fd_steps(x: np.ndarray, lo: np.ndarray, hi: np.ndarray, rel_step: float) ->
 
 
 @dataclass(frozen=True)
-class OpeningFit:
+class OpeningFit(Record):
     """IPM fitted to one measured opening.
 
     Attributes
@@ -428,39 +405,13 @@ class OpeningFit:
     #: The measured stages the fit was held to (the names of ``priors``: t_ls, t_ep, v0).
     held_to: tuple[str, ...] = ()
 
+    _DEPRECATED = {
+        "sigma_t_ls": "t_ls_sd", "sigma_t_ep": "t_ep_sd", "sigma_k": "k_sd", "sigma_v0": "v0_sd",
+    }  # fmt: skip
+
     def specific_force_g(self, t: np.ndarray) -> np.ndarray:
         """Model |f| at UTC times ``t`` [g]."""
         return self.history.force_g(np.asarray(t) - self.t_ls, self.f_pre)
-
-    @property
-    def sigma_t_ls(self) -> float:
-        """Deprecated: :attr:`t_ls_sd`."""
-        return _deprecated(self, "sigma_t_ls", "t_ls_sd")
-
-    @property
-    def sigma_t_ep(self) -> float:
-        """Deprecated: :attr:`t_ep_sd`."""
-        return _deprecated(self, "sigma_t_ep", "t_ep_sd")
-
-    @property
-    def sigma_k(self) -> float:
-        """Deprecated: :attr:`k_sd`."""
-        return _deprecated(self, "sigma_k", "k_sd")
-
-    @property
-    def sigma_v0(self) -> float:
-        """Deprecated: :attr:`v0_sd`."""
-        return _deprecated(self, "sigma_v0", "v0_sd")
-
-
-def _deprecated(obj, old: str, new: str):
-    """``obj.<new>``, with a DeprecationWarning that ``old`` is its deprecated name."""
-    import warnings
-
-    warnings.warn(
-        f"{type(obj).__name__}.{old} is deprecated; use .{new}", DeprecationWarning, stacklevel=3
-    )
-    return getattr(obj, new)
 
 
 def fit_opening(

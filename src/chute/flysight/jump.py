@@ -37,22 +37,12 @@ from chute.flysight.stages import (  # noqa: F401 - PAYLOAD_DRAG_AREA_MAX re-exp
     measure_stages,
 )
 from chute.flysight.stages import payload_drag_area as _payload_drag_area
-from chute.flysight.types import HALF_WIDTH, Opening
+from chute.flysight.types import HALF_WIDTH, Opening, Record
 from chute.io.flysight_records import GnssTrack, ImuRecord
 
 
-def _deprecated(obj, old: str, new: str):
-    """``obj.<new>``, with a DeprecationWarning that ``old`` is its deprecated name."""
-    import warnings
-
-    warnings.warn(
-        f"{type(obj).__name__}.{old} is deprecated; use .{new}", DeprecationWarning, stacklevel=3
-    )
-    return getattr(obj, new)
-
-
 @dataclass(frozen=True)
-class Peaks:
+class Peaks(Record):
     """Measured and model peaks of one opening, on like-for-like bases. Each attribute is named
     as its key in the jump's JSON.
 
@@ -92,57 +82,13 @@ class Peaks:
     t_gnss_peak: float
     a_max_g_model_gnss: float
 
-    def to_dict(self) -> dict:
-        """JSON object (the attribute names; times UTC POSIX [s])."""
-        return {
-            "imu_peak_g": self.imu_peak_g,
-            "imu_line_stretch_peak_g": self.imu_line_stretch_peak_g,
-            "imu_main_peak_g": self.imu_main_peak_g,
-            "imu_main_peak_g_smoothed": self.imu_main_peak_g_smoothed,
-            "model_main_peak_g_smoothed": self.model_main_peak_g_smoothed,
-            "model_line_stretch_peak_g": self.model_line_stretch_peak_g,
-            "model_peak_at": self.model_peak_at,
-            "t_imu_main_utc_s": self.t_imu_main,
-            "a_max_g_gnss": self.a_max_g_gnss,
-            "t_gnss_peak_utc_s": self.t_gnss_peak,
-            "a_max_g_model_gnss": self.a_max_g_model_gnss,
-        }
-
-    # deprecated names --------------------------------------------------------------------
-    @property
-    def imu_spike_g(self) -> float:
-        """Deprecated: :attr:`imu_line_stretch_peak_g`."""
-        return _deprecated(self, "imu_spike_g", "imu_line_stretch_peak_g")
-
-    @property
-    def imu_main_g(self) -> float:
-        """Deprecated: :attr:`imu_main_peak_g`."""
-        return _deprecated(self, "imu_main_g", "imu_main_peak_g")
-
-    @property
-    def imu_main_g_smoothed(self) -> float:
-        """Deprecated: :attr:`imu_main_peak_g_smoothed`."""
-        return _deprecated(self, "imu_main_g_smoothed", "imu_main_peak_g_smoothed")
-
-    @property
-    def model_main_g_smoothed(self) -> float:
-        """Deprecated: :attr:`model_main_peak_g_smoothed`."""
-        return _deprecated(self, "model_main_g_smoothed", "model_main_peak_g_smoothed")
-
-    @property
-    def model_spike_g(self) -> float:
-        """Deprecated: :attr:`model_line_stretch_peak_g`."""
-        return _deprecated(self, "model_spike_g", "model_line_stretch_peak_g")
-
-    @property
-    def gnss_a_max_g(self) -> float:
-        """Deprecated: :attr:`a_max_g_gnss`."""
-        return _deprecated(self, "gnss_a_max_g", "a_max_g_gnss")
-
-    @property
-    def model_a_max_g_gnss(self) -> float:
-        """Deprecated: :attr:`a_max_g_model_gnss`."""
-        return _deprecated(self, "model_a_max_g_gnss", "a_max_g_model_gnss")
+    _DEPRECATED = {
+        "imu_spike_g": "imu_line_stretch_peak_g", "imu_main_g": "imu_main_peak_g",
+        "imu_main_g_smoothed": "imu_main_peak_g_smoothed",
+        "model_main_g_smoothed": "model_main_peak_g_smoothed",
+        "model_spike_g": "model_line_stretch_peak_g", "gnss_a_max_g": "a_max_g_gnss",
+        "model_a_max_g_gnss": "a_max_g_model_gnss",
+    }  # fmt: skip
 
 
 def peaks(
@@ -206,7 +152,7 @@ SENSOR_BASIS = (
 
 
 @dataclass(frozen=True)
-class SensorBasis:
+class SensorBasis(Record):
     """The model and the data on the sensor's basis (:func:`sensor_peaks`); None: no IMU sample
     after the line-stretch spike window (then ``model_peak_in_slider_descent`` is None too).
 
@@ -255,7 +201,7 @@ class SensorBasis:
 
 
 @dataclass(frozen=True)
-class OpeningG:
+class OpeningG(Record):
     """The jump's one opening g (:func:`opening_g`) and the model's on its basis.
 
     Attributes
@@ -274,17 +220,6 @@ class OpeningG:
     basis: str
     gnss_g: float
     gnss_model_g: float
-
-    def to_dict(self) -> dict:
-        """JSON object (the attribute names)."""
-        return {
-            "g": self.g,
-            "utc_s": self.utc_s,
-            "model_g": self.model_g,
-            "basis": self.basis,
-            "gnss_g": self.gnss_g,
-            "gnss_model_g": self.gnss_model_g,
-        }
 
 
 @dataclass(frozen=True)
@@ -360,7 +295,7 @@ def payload_drag_area(
 
 
 @dataclass(frozen=True)
-class HeldStages:
+class HeldStages(Record):
     """What a fit held to the measured stages takes from them (:func:`_stages`): drag areas of
     the whole system, the jumper's included [m^2].
 
@@ -380,19 +315,9 @@ class HeldStages:
     sigma_ls: float | None
     source: str
 
-    def to_dict(self) -> dict:
-        """JSON object (units in the key names)."""
-        return {
-            "sigma0_m2": self.sigma0,
-            "sigma_sd_m2": self.sigma_sd,
-            "t_slider_descent_utc_s": self.t_slider_descent,
-            "sigma_ls_m2": self.sigma_ls,
-            "source": self.source,
-        }
-
 
 @dataclass(frozen=True)
-class MainRise:
+class MainRise(Record):
     """Early pressurization read from the main rise (:func:`_main_rise`).
 
     Attributes
@@ -406,13 +331,9 @@ class MainRise:
     t_ep: float
     v0: Measured
 
-    def to_dict(self) -> dict:
-        """JSON object (units in the key names)."""
-        return {"held": self.held.to_dict(), "t_ep_s": self.t_ep, "v0_m_s": self.v0.to_dict()}
-
 
 @dataclass(frozen=True)
-class StageUse:
+class StageUse(Record):
     """The measured stages and what the fit takes from them (:func:`_stages`).
 
     Attributes
@@ -427,15 +348,6 @@ class StageUse:
     priors: StagePriors
     held: HeldStages | None
     notes: tuple[str, ...] = ()
-
-    def to_dict(self) -> dict:
-        """JSON object."""
-        return {
-            "stages": None if self.stages is None else self.stages.to_dict(),
-            "priors": self.priors.to_dict(),
-            "held": None if self.held is None else self.held.to_dict(),
-            "notes": list(self.notes),
-        }
 
 
 def analyse_jump(

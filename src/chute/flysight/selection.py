@@ -49,7 +49,7 @@ from numba import njit
 from chute.core.constants import G0
 from chute.flysight.fit import SPIKE_WINDOW, FitSamples, fit_samples
 from chute.flysight.signals import imu_period, smoothed_derivative
-from chute.flysight.types import HALF_WIDTH
+from chute.flysight.types import HALF_WIDTH, Record
 
 if TYPE_CHECKING:
     from chute.flysight.fit import OpeningFit
@@ -167,7 +167,7 @@ class PowerLawHistory:
 
 
 @dataclass(frozen=True)
-class CommonData:
+class CommonData(Record):
     """The residuals' data and weights every compared model is scored on (:func:`common_data`).
 
     Attributes
@@ -179,37 +179,9 @@ class CommonData:
     samples: FitSamples
     w_f: float
 
-    @property
-    def td(self) -> np.ndarray:
-        return self.samples.td
-
-    @property
-    def vd(self) -> np.ndarray:
-        return self.samples.vd
-
-    @property
-    def w_v(self) -> np.ndarray:
-        return self.samples.w_v
-
-    @property
-    def ti(self) -> np.ndarray:
-        return self.samples.ti
-
-    @property
-    def fi(self) -> np.ndarray:
-        return self.samples.fi
-
-    @property
-    def f_pre(self) -> float:
-        return self.samples.f_pre
-
-    def to_dict(self) -> dict:
-        """The samples' JSON object and ``w_f_1_g``."""
-        return {**self.samples.to_dict(), "w_f_1_g": self.w_f}
-
 
 @dataclass(frozen=True)
-class PowerLawFit:
+class PowerLawFit(Record):
     """A power law fitted to one opening (:func:`fit_power_law`).
 
     Attributes
@@ -225,10 +197,6 @@ class PowerLawFit:
     j: float
     history: PowerLawHistory = field(repr=False)
 
-    def to_dict(self) -> dict:
-        """JSON object (units in the key names)."""
-        return {"t_s_utc_s": self.t_s, "t_f_s": self.t_f, "j": self.j}
-
 
 def fit_power_law(data: CommonData, c, v_s: float, t_ls0: float, t_ls_prior=None) -> PowerLawFit:
     """Fit t_s, t_f, j of the power law to the common residuals ``data`` (:func:`common_data`);
@@ -236,8 +204,9 @@ def fit_power_law(data: CommonData, c, v_s: float, t_ls0: float, t_ls_prior=None
     None."""
     from scipy.optimize import least_squares
 
-    td, vd, wv = data.td, data.vd, data.w_v
-    ti, fi, wf, f_pre = data.ti, data.fi, data.w_f, data.f_pre
+    d = data.samples
+    td, vd, wv = d.td, d.vd, d.w_v
+    ti, fi, wf, f_pre = d.ti, d.fi, data.w_f, d.f_pre
     m = c.weight / G0 if c.mass is None else c.mass
     tq_all = np.concatenate([td, ti])
     order = np.argsort(tq_all, kind="stable")
@@ -280,7 +249,7 @@ def fit_power_law(data: CommonData, c, v_s: float, t_ls0: float, t_ls_prior=None
 
 
 @dataclass(frozen=True)
-class FitWindows:
+class FitWindows(Record):
     """Where the IPM fit took its data, which every compared model is scored on (UTC POSIX [s]).
 
     Attributes
@@ -294,15 +263,6 @@ class FitWindows:
     imu_exclude: tuple[float, float] | None = None
     speed_end: float | None = None
     imu_end: float | None = None
-
-    def to_dict(self) -> dict:
-        """JSON object (UTC POSIX seconds)."""
-        ex = self.imu_exclude
-        return {
-            "imu_exclude_utc_s": None if ex is None else list(ex),
-            "speed_end_utc_s": self.speed_end,
-            "imu_end_utc_s": self.imu_end,
-        }
 
 
 def common_data(
@@ -326,7 +286,7 @@ def common_data(
 
 
 @dataclass(frozen=True)
-class Criteria:
+class Criteria(Record):
     """Residual RMS and information criteria of one model on the common residuals.
 
     Attributes
@@ -345,23 +305,13 @@ class Criteria:
     aic: float
     bic: float
 
-    def to_dict(self) -> dict:
-        """JSON object (the attribute names)."""
-        return {
-            "rms_speed_m_s": self.rms_speed_m_s,
-            "rms_imu_g": self.rms_imu_g,
-            "n_params": self.n_params,
-            "n_residuals": self.n_residuals,
-            "aic": self.aic,
-            "bic": self.bic,
-        }
-
 
 def criteria(data: CommonData, history, t_ls: float, n_params: int) -> Criteria:
     """Residual RMS, AIC and BIC of one model (``history`` with speed/force_g since ``t_ls``)."""
-    rv = history.speed(data.td - t_ls) - data.vd
-    rf = history.force_g(data.ti - t_ls, data.f_pre) - data.fi if data.ti.size else np.empty(0)
-    r = np.concatenate([rv * data.w_v, rf * data.w_f])
+    d = data.samples
+    rv = history.speed(d.td - t_ls) - d.vd
+    rf = history.force_g(d.ti - t_ls, d.f_pre) - d.fi if d.ti.size else np.empty(0)
+    r = np.concatenate([rv * d.w_v, rf * data.w_f])
     n = r.size
     rss = float(np.sum(r**2))
     ll = n * math.log(max(rss, 1e-300) / n)
@@ -420,7 +370,7 @@ def physical(name: str, params: dict, sigma0_canopy: float, k_range) -> tuple[bo
 
 
 @dataclass(frozen=True)
-class ModelScore:
+class ModelScore(Record):
     """One model scored on the common residuals of a jump (:func:`compare`).
 
     Attributes
@@ -473,7 +423,7 @@ class ModelScore:
 
 
 @dataclass(frozen=True)
-class ModelFailure:
+class ModelFailure(Record):
     """A model that could not be fitted to the jump: the error message."""
 
     error: str
@@ -485,7 +435,7 @@ class ModelFailure:
 
 
 @dataclass(frozen=True)
-class ModelSelection:
+class ModelSelection(Record):
     """The ``model_selection`` object of one jump (module doc; :func:`compare`).
 
     Attributes
@@ -538,7 +488,7 @@ class ModelSelection:
 
 
 @dataclass(frozen=True)
-class CanopyContext:
+class CanopyContext(Record):
     """What the physical ranges of a jump's models are read from.
 
     Attributes
@@ -551,14 +501,6 @@ class CanopyContext:
     canopy_label: str
     sigma_f_canopy: float
     payload_drag_area: float
-
-    def to_dict(self) -> dict:
-        """JSON object (units in the key names)."""
-        return {
-            "canopy_label": self.canopy_label,
-            "sigma_f_canopy_m2": self.sigma_f_canopy,
-            "payload_drag_area_m2": self.payload_drag_area,
-        }
 
 
 def compare(
@@ -607,7 +549,7 @@ def compare(
     for name, (h, t0, params) in fits.items():
         crit = criteria(data, h, t0, 3)
         g, t_pk = model_peak(
-            lambda tt, h=h, t0=t0: h.force_g(np.asarray(tt) - t0, data.f_pre),
+            lambda tt, h=h, t0=t0: h.force_g(np.asarray(tt) - t0, data.samples.f_pre),
             lambda tt, h=h, t0=t0: h.speed(np.asarray(tt) - t0),
             good=good, imu=imu, op=op, t_ls=fit.t_ls, half_width=half_width,
         )  # fmt: skip

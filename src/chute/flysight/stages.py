@@ -56,7 +56,7 @@ from chute.flysight.signals import (
     smoothed_derivative,
     track_speed,
 )
-from chute.flysight.types import HALF_WIDTH, Opening
+from chute.flysight.types import HALF_WIDTH, Opening, Record
 from chute.io.flysight_records import GnssTrack, ImuRecord
 
 #: Issue 21's exit weight, used when none is given [N] (190 lbf).
@@ -78,16 +78,6 @@ PAYLOAD_CDA_REL = 0.15
 
 def _r(x: float | None, nd: int = 4) -> float | None:
     return None if x is None or not math.isfinite(x) else round(float(x), nd)
-
-
-def _deprecated(obj, old: str, new: str):
-    """``obj.<new>``, with a DeprecationWarning that ``old`` is its deprecated name."""
-    import warnings
-
-    warnings.warn(
-        f"{type(obj).__name__}.{old} is deprecated; use .{new}", DeprecationWarning, stacklevel=3
-    )
-    return getattr(obj, new)
 
 
 #: Largest payload drag area accepted from the free-fall measurement [m^2] (a jumper spread
@@ -130,7 +120,7 @@ def payload_drag_area(
 
 
 @dataclass(frozen=True)
-class Plateau:
+class Plateau(Record):
     """An early-pressurization plateau found in the IMU |f| (:func:`_plateau`); times UTC POSIX.
 
     Attributes
@@ -159,25 +149,9 @@ class Plateau:
     sigma_sd_total_sd: float
     sigma_ls_total: float
 
-    def to_dict(self) -> dict:
-        """JSON object (UTC POSIX seconds; units in the key names)."""
-        return {
-            "start_utc_s": self.start,
-            "t_slider_descent_utc_s": self.t_slider_descent,
-            "t_slider_descent_sd_s": self.t_slider_descent_sd,
-            "level_g": self.level_g,
-            "level_sd_g": self.level_sd_g,
-            "scatter_g": self.scatter_g,
-            "sigma_total_m2": self.sigma_total,
-            "sigma_total_sd_m2": self.sigma_total_sd,
-            "sigma_sd_total_m2": self.sigma_sd_total,
-            "sigma_sd_total_sd_m2": self.sigma_sd_total_sd,
-            "sigma_ls_total_m2": self.sigma_ls_total,
-        }
-
 
 @dataclass(frozen=True)
-class OpeningStages:
+class OpeningStages(Record):
     """The stages of one opening as measured (times UTC POSIX [s]; None: not measurable).
 
     Attributes
@@ -280,51 +254,13 @@ class OpeningStages:
             return None
         return math.hypot(self.t_slider_descent_sd, self.t_line_stretch_sd)
 
-    # deprecated names of the uncertainties ----------------------------------------------
-    @property
-    def t_ep_sigma(self) -> float | None:
-        """Deprecated: :attr:`t_ep_sd`."""
-        return _deprecated(self, "t_ep_sigma", "t_ep_sd")
-
-    @property
-    def t_line_stretch_sigma(self):
-        """Deprecated: :attr:`t_line_stretch_sd`."""
-        return _deprecated(self, "t_line_stretch_sigma", "t_line_stretch_sd")
-
-    @property
-    def plateau_level_sigma_g(self):
-        """Deprecated: :attr:`plateau_level_sd_g`."""
-        return _deprecated(self, "plateau_level_sigma_g", "plateau_level_sd_g")
-
-    @property
-    def sigma0_total_sigma(self):
-        """Deprecated: :attr:`sigma0_total_sd`."""
-        return _deprecated(self, "sigma0_total_sigma", "sigma0_total_sd")
-
-    @property
-    def sigma0_sigma(self):
-        """Deprecated: :attr:`sigma0_sd`."""
-        return _deprecated(self, "sigma0_sigma", "sigma0_sd")
-
-    @property
-    def sigma_sd_total_sigma(self):
-        """Deprecated: :attr:`sigma_sd_total_sd`."""
-        return _deprecated(self, "sigma_sd_total_sigma", "sigma_sd_total_sd")
-
-    @property
-    def payload_drag_area_sigma(self):
-        """Deprecated: :attr:`payload_drag_area_sd`."""
-        return _deprecated(self, "payload_drag_area_sigma", "payload_drag_area_sd")
-
-    @property
-    def t_slider_descent_sigma(self):
-        """Deprecated: :attr:`t_slider_descent_sd`."""
-        return _deprecated(self, "t_slider_descent_sigma", "t_slider_descent_sd")
-
-    @property
-    def v0_sigma(self):
-        """Deprecated: :attr:`v0_sd`."""
-        return _deprecated(self, "v0_sigma", "v0_sd")
+    _DEPRECATED = {
+        "t_ep_sigma": "t_ep_sd", "t_line_stretch_sigma": "t_line_stretch_sd",
+        "plateau_level_sigma_g": "plateau_level_sd_g", "sigma0_total_sigma": "sigma0_total_sd",
+        "sigma0_sigma": "sigma0_sd", "sigma_sd_total_sigma": "sigma_sd_total_sd",
+        "payload_drag_area_sigma": "payload_drag_area_sd",
+        "t_slider_descent_sigma": "t_slider_descent_sd", "v0_sigma": "v0_sd",
+    }  # fmt: skip
 
     @property
     def plateau_duration(self) -> float | None:

@@ -5,13 +5,50 @@ The thresholds and why each has its value are in :mod:`chute.flysight.detect` (t
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, fields
+from typing import ClassVar
 
 from chute.flysight.signals import NUM_SV_MIN, S_ACC_MAX
 
 #: Half-width of the differentiating and averaging windows of every FlySight stage, by default
 #: [s] (detection, stages, fit comparison, plots: one default, written here only).
 HALF_WIDTH = 0.25
+
+
+class Record:
+    """Base of the FlySight pipeline's frozen dataclass records.
+
+    :meth:`to_dict` is the JSON object by attribute name (JSON key = attribute name): nested
+    records by their own ``to_dict``, tuples as lists; fields declared ``repr=False`` (arrays,
+    models) are left out. ``_DEPRECATED`` maps an old attribute name to its new one: reading the
+    old name returns the new one's value with a :class:`DeprecationWarning`.
+    """
+
+    _DEPRECATED: ClassVar[dict[str, str]] = {}
+
+    def to_dict(self) -> dict:
+        """JSON object, by attribute name."""
+        out = {}
+        for f in fields(self):  # type: ignore[arg-type]
+            if not f.repr:
+                continue
+            v = getattr(self, f.name)
+            out[f.name] = v.to_dict() if isinstance(v, Record) else (
+                list(v) if isinstance(v, tuple) else v
+            )  # fmt: skip
+        return out
+
+    def __getattr__(self, name: str):
+        new = type(self)._DEPRECATED.get(name)
+        if new is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        warnings.warn(
+            f"{type(self).__name__}.{name} is deprecated; use .{new}", DeprecationWarning, 2
+        )
+        return getattr(self, new)
+
+
 #: Kinds of jump told apart by the detection.
 KINDS = ("free_fall", "hop_and_pop")
 
