@@ -516,7 +516,7 @@ def _held_stages_note(priors: StagePriors, held: HeldStages | None) -> str:
             "the plateau's drag area"
             if held.source == "plateau"
             else f"no plateau: the drag area that takes v_ff to v0 over t_ep (Eq. 8), slider "
-            f"descent taken {MAIN_RISE:g} +/- {MAIN_RISE_SIGMA:g} s before the main peak"
+            f"descent taken {MAIN_RISE:g} +/- {MAIN_RISE_SD:g} s before the main peak"
         )
         s0 = (
             f"; Sigma0 = {where} ({held.sigma0:.2f} m^2 with the jumper's), slider descent "
