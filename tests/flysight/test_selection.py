@@ -48,17 +48,21 @@ def test_criteria_formula():
         def force_g(self, t, f_pre):
             return np.ones_like(t)
 
+    from chute.flysight.fit import FitSamples
+
     rng = np.random.default_rng(1)
-    data = {
-        "td": np.arange(10.0), "vd": rng.normal(size=10), "w_v": np.full(10, 2.0),
-        "ti": np.arange(5.0), "fi": 1 + rng.normal(size=5), "w_f": 3.0, "f_pre": 1.0,
-    }  # fmt: skip
+    samples = FitSamples(
+        td=np.arange(10.0), vd=rng.normal(size=10), w_v=np.full(10, 2.0), ti=np.arange(5.0),
+        fi=1 + rng.normal(size=5), f_pre=1.0,
+    )  # fmt: skip
+    data = selection.CommonData(samples=samples, w_f=3.0)
     c = selection.criteria(data, H(), 0.0, 3)
-    r = np.concatenate([-data["vd"] * 2.0, (1 - data["fi"]) * 3.0])
+    r = np.concatenate([-samples.vd * 2.0, (1 - samples.fi) * 3.0])
     n = 15
-    assert c["aic"] == pytest.approx(n * math.log(np.sum(r**2) / n) + 6)
-    assert c["bic"] == pytest.approx(n * math.log(np.sum(r**2) / n) + 3 * math.log(n))
-    assert c["rms_speed_m_s"] == pytest.approx(np.sqrt(np.mean(data["vd"] ** 2)))
+    assert c.aic == pytest.approx(n * math.log(np.sum(r**2) / n) + 6)
+    assert c.bic == pytest.approx(n * math.log(np.sum(r**2) / n) + 3 * math.log(n))
+    assert c.rms_speed_m_s == pytest.approx(np.sqrt(np.mean(samples.vd**2)))
+    assert c.to_dict()["n_residuals"] == n and c.to_dict()["n_params"] == 3
 
 
 def test_physical_ranges():
@@ -166,3 +170,39 @@ def test_cli_text_prints_model_selection(capsys):
     out = capsys.readouterr().out
     assert "  model selection: winner " in out and "power_law BIC" in out
     assert "model selection over 3 jumps: wins ipm" in out
+
+
+def _score(bic, h_ok=True, t_ok=True, phys=True):
+    crit = selection.Criteria(
+        rms_speed_m_s=0.5, rms_imu_g=0.1, n_params=3, n_residuals=100, aic=bic - 8.0, bic=bic
+    )
+    return selection.ModelScore(
+        criteria=crit, parameters={"k": 0.08}, opening_g_model=3.0, peak_height_error=0.05,
+        peak_time_error_s=0.1, peak_height_ok=h_ok, peak_time_ok=t_ok, physical=phys,
+        outside_physical_ranges=() if phys else ("k",),
+    )  # fmt: skip
+
+
+def test_model_selection_records_and_their_json():
+    # a score reproduces the main peak only with height, time and physics all right; its JSON
+    # is the criteria's keys then the comparison's; a failure is its error alone
+    assert _score(10.0).reproduces_main_peak
+    assert not _score(10.0, t_ok=False).reproduces_main_peak
+    assert not _score(10.0, phys=False).reproduces_main_peak
+    d = _score(10.0).to_dict()
+    assert list(d)[:6] == ["rms_speed_m_s", "rms_imu_g", "n_params", "n_residuals", "aic", "bic"]
+    assert d["outside_physical_ranges"] == [] and d["reproduces_main_peak"] is True
+    fail = selection.ModelFailure("no fit")
+    assert fail.to_dict() == {"error": "no fit"} and not fail.physical
+    ms = selection.ModelSelection(
+        models={"ipm": _score(10.0)}, winner="ipm", delta_bic_power_law_minus_ipm=None,
+        data_opening_g=3.1, data_opening_g_basis="imu_raw_main_peak", k_range=(0.01, 1.0),
+    )  # fmt: skip
+    ms2 = ms.with_model("sequence", fail)
+    assert list(ms2.models) == ["ipm", "sequence"] and list(ms.models) == ["ipm"]
+    j = ms2.to_dict()
+    assert j["models"]["sequence"] == {"error": "no fit"}
+    assert j["physical_ranges"]["k"] == [0.01, 1.0] and j["notes"] == []
+    assert selection.FitWindows(imu_exclude=(1.0, 2.0)).to_dict() == {
+        "imu_exclude": [1.0, 2.0], "speed_end": None, "imu_end": None,
+    }  # fmt: skip
