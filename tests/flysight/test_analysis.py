@@ -256,7 +256,7 @@ def test_cli_folder_with_reference_and_plot(tmp_path, capsys):
 def test_cli_errors(tmp_path, capsys):
     assert main(["flysight", str(tmp_path / "nope.csv")]) == 2
     assert "does not exist" in capsys.readouterr().err
-    assert main(["flysight", str(FS2_TRACK), "--area", "150 ft^2", "--sigma0", "2 m^2"]) == 2
+    assert main(["flysight", str(FS2_TRACK), "--area", "150 ft^2", "--sigma-f", "2 m^2"]) == 2
     assert main(["flysight", str(FS2_TRACK), "--weight", "90"]) == 2  # bare number refused
     err = capsys.readouterr().err
     assert "weight" in err and "Traceback" not in err

@@ -50,7 +50,7 @@ def _comparable(rows: list[dict]) -> list[dict]:
 @pytest.fixture(scope="module")
 def folder(tmp_path_factory):
     root = tmp_path_factory.mktemp("season")
-    api.synth(flysight=root / "jumps", n=N_JUMPS, seed=20)
+    api.synth(output=root / "jumps", format="flysight", n=N_JUMPS, seed=20)
     return root / "jumps"
 
 

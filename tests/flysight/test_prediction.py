@@ -21,7 +21,7 @@ def test_crps_and_interval():
 def test_prediction_calibrated_on_real_like_population(tmp_path):
     from chute import api
 
-    api.synth(flysight=str(tmp_path), n=40, population="real", seed=2100)
+    api.synth(output=str(tmp_path), format="flysight", n=40, population="real", seed=2100)
     out = api.flysight(track=str(tmp_path), weight="190 lbf", area="150 ft^2", workers=2)
     d = json.loads(json.dumps(out.to_dict()))
     p = d["prediction"]
@@ -107,7 +107,7 @@ def test_prediction_calibrated_when_pooled_over_independent_populations(tmp_path
     in50, in90, crps_m, crps_c, ns = [], [], [], [], []
     for seed in range(10000, 10800, 100):
         folder = tmp_path / str(seed)
-        api.synth(flysight=str(folder), n=30, population="real", seed=seed)
+        api.synth(output=str(folder), format="flysight", n=30, population="real", seed=seed)
         d = api.flysight(track=str(folder), weight="190 lbf", area="150 ft^2", workers=2)
         p = d.to_dict()["prediction"]
         s = p["scores"]

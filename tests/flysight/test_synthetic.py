@@ -139,7 +139,10 @@ def test_single_jump_json_keys_and_labels(tmp_path, capsys):
     assert main([*argv, "--area", "150 ft^2"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["inputs"]["sigma_f_m2"] == pytest.approx(2.5 * 150 * 0.09290304)
-    assert d["sources"]["sigma0"].startswith("area")  # the JSON names API fields
+    # --area is the planform area S: the Sabre 150 resized by the size laws (the same resolver
+    # and sources text as every command; Sigma0 = 20 ft^2 x 150/150)
+    assert d["sources"]["sigma0"].startswith("scaled from Sabre 150 by sigma = 1:")
+    assert d["inputs"]["sigma0_m2"] == pytest.approx(20 * 0.09290304)
     # without SENSOR.CSV (a track alone in its folder: none beside it to pick up): no IMU peak
     # (null), GNSS basis
     alone = tmp_path / "alone"
@@ -179,7 +182,7 @@ def test_bad_inputs_are_one_line_errors(tmp_path, capsys):
         (["--k", "-1"], "--k"),
         (["--half-width", "5 s"], "--half-width"),
         (["--workers", "0"], "--workers"),
-        (["--area", "150 ft^2", "--sigma0", "2 m^2"], "--area"),
+        (["--area", "150 ft^2", "--sigma-f", "2 m^2"], "--area"),
         (["--cd0", "0.1"], "--cd0"),
         (["--plot", str(tmp_path / "x.xyz")], "--plot"),
     ):
