@@ -196,3 +196,13 @@ def test_every_seeded_command_defaults_to_seed_0():
         p = inspect.signature(getattr(api, name)).parameters.get("seed")
         if p is not None and p.default is not None:
             assert p.default == 0, name
+
+
+def test_the_half_width_default_is_the_flysight_constant():
+    """One default (issue 29: the 0.25 s was written in five places): the api's signature shows
+    it with its unit, and equals the constant the FlySight pipeline uses."""
+    from chute.flysight.types import HALF_WIDTH
+    from chute.units import parse_quantity
+
+    default = api.defaults(api.flysight)["half_width"]
+    assert parse_quantity(default, "half_width", "time") == HALF_WIDTH

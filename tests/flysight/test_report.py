@@ -78,3 +78,34 @@ def test_folder_rows_carry_the_sd_twins():
     for j in rows:
         for old, new in TWINS.items():
             assert _same(j[old], j[new])
+
+
+def test_report_follows_the_result_protocol(tmp_path):
+    """plot(ax) takes one Axes (the speed panel) or the (speed, specific force) pair, and save()
+    writes the --plot figure in the suffix's format (file signatures) and refuses another."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from chute import api
+    from chute.errors import InputError
+
+    here = Path(__file__).resolve().parents[1] / "data" / "flysight" / "ssscoring-fs2"
+    rep = api.flysight(track=str(here / "TRACK.CSV"))
+    _, one = plt.subplots()
+    assert rep.plot(ax=one) is one and one.get_ylabel() == "speed [m/s]"
+    _, pair = plt.subplots(1, 2)
+    rep.plot(ax=pair)
+    assert pair[1].get_ylabel() == "specific force |f| [g]"
+    with pytest.raises(InputError) as e:
+        rep.plot(ax="x")
+    assert e.value.field == "ax"
+    rep.save(tmp_path / "j.png")
+    rep.save(tmp_path / "j.svg")
+    assert (tmp_path / "j.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert b"<svg" in (tmp_path / "j.svg").read_bytes()[:400]
+    with pytest.raises(InputError):
+        rep.save(tmp_path / "j.txt")
+    assert not (tmp_path / "j.txt").exists()
+    plt.close("all")

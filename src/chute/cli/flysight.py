@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import sys
 from functools import partial
-from pathlib import Path
 
 from chute.cli.common import (
     add_flag,
@@ -27,6 +26,7 @@ from chute.cli.common import (
     api_kwargs,
     check_outputs,
     print_json,
+    save_plot,
 )
 from chute.errors import InputError
 
@@ -148,23 +148,14 @@ def run(args: argparse.Namespace) -> int:
         reports = [result]
         _say_defaults(out)
     if args.plot:
-        _plot([r.jump for r in reports], args.plot)
+        if not reports:
+            raise InputError("plot", "no jump was analysed: nothing to plot")
+        save_plot(result, args.plot)
     if args.json:
         print_json(out)
     else:
         _print_text(out)
     return 0
-
-
-def _plot(jumps, target: str) -> None:
-    from chute.io.atomic import atomic_path
-    from chute.plotting.flysight import plot_jumps
-
-    if not jumps:
-        raise InputError("plot", "no jump was analysed: nothing to plot")
-    fig = plot_jumps(jumps)
-    with atomic_path(target, "--plot") as tmp:
-        fig.savefig(tmp, format=Path(target).suffix.lower().lstrip("."), dpi=120)
 
 
 def _row(d: dict) -> str:

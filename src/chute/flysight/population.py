@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from chute.core.results import Result
 from chute.errors import ChuteError, InputError
 
 
@@ -321,7 +322,7 @@ def _opening_g_skill(reference: dict, ok: list[dict], pop: list[dict]) -> dict:
 
 
 @dataclass(frozen=True)
-class PopulationReport:
+class PopulationReport(Result):
     """A folder of jumps analysed.
 
     Attributes
@@ -375,15 +376,37 @@ class PopulationReport:
 
     def plot(self, ax=None):
         """Speed and specific force of every analysed jump, one row each
-        (:func:`chute.plotting.flysight.plot_jumps`); returns the Figure, or with ``ax`` (rows of
-        two Axes) the Axes."""
-        from chute.plotting.flysight import plot_jump, plot_jumps
+        (:func:`chute.plotting.flysight.plot_jumps`). ``ax``: None (a new figure; returns its
+        Axes, one row of two a jump), one Axes (the first jump's speed panel), or a sequence of
+        rows of two Axes (speed, specific force), one a jump."""
+        from matplotlib.axes import Axes
+
+        from chute.core.results import panel_axes
+        from chute.plotting.flysight import plot_jump
 
         if not self.reports:
             raise InputError("track", "no jump was analysed: nothing to plot")
         if ax is None:
-            return plot_jumps([r.jump for r in self.reports])
-        return [plot_jump(r.jump, row) for r, row in zip(self.reports, ax, strict=False)]
+            return self.figure().axes
+        if isinstance(ax, Axes):
+            axes, out = panel_axes(ax, ("speed", "specific force"), figsize=(7.5, 6.5))
+            plot_jump(self.reports[0].jump, axes)
+            return out
+        rows = list(ax)
+        if len(rows) > len(self.reports):
+            raise InputError("ax", f"{len(rows)} rows of Axes for {len(self.reports)} jumps")
+        return [
+            plot_jump(r.jump, panel_axes(row, ("speed", "specific force"), (7.5, 6.5))[0])
+            for r, row in zip(self.reports, rows, strict=False)
+        ]
+
+    def figure(self):
+        """What ``chute flysight DIR --plot`` writes: one row (speed, specific force) a jump."""
+        from chute.plotting.flysight import plot_jumps
+
+        if not self.reports:
+            raise InputError("track", "no jump was analysed: nothing to plot")
+        return plot_jumps([r.jump for r in self.reports])
 
 
 def _stat_key(path: Path) -> str:

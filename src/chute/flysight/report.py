@@ -16,10 +16,11 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
+from chute.core.results import Result
 from chute.errors import InputError, check_positive
 
 #: Sigma0 / S of the paper's Sabre 150 reference set (20 ft^2 / 150 ft^2): what the size laws give
@@ -93,7 +94,7 @@ def defaults_used(sources: dict) -> list[str]:
 
 
 @dataclass(frozen=True)
-class FlysightReport:
+class FlysightReport(Result):
     """One analysed jump with the inputs used.
 
     Attributes
@@ -102,6 +103,9 @@ class FlysightReport:
     sources : dict  Where each fixed input came from.
     canopy : str  Catalog canopy used, or ``"custom"``.
     """
+
+    #: the panels of :meth:`plot`, main first
+    PANELS: ClassVar[tuple[str, ...]] = ("speed", "specific force")
 
     jump: Any = field(repr=False)
     sources: dict
@@ -285,11 +289,21 @@ class FlysightReport:
     def plot(self, ax=None):
         """Speed and specific force, model vs data (:func:`chute.plotting.flysight.plot_jump`).
 
-        ``ax``: a pair of Axes (speed, specific force), or None for a new figure; returns them.
+        ``ax``: None (a new figure), one Axes (the speed panel only), or the pair of
+        :attr:`PANELS` (speed, specific force). Returns what was drawn on.
         """
+        from chute.core.results import panel_axes
         from chute.plotting.flysight import plot_jump
 
-        return plot_jump(self.jump, ax)
+        axes, out = panel_axes(ax, self.PANELS, figsize=(7.5, 6.5), rows=2)
+        plot_jump(self.jump, axes)
+        return out
+
+    def figure(self):
+        """What ``chute flysight --plot`` writes (:func:`chute.plotting.flysight.plot_jumps`)."""
+        from chute.plotting.flysight import plot_jumps
+
+        return plot_jumps([self.jump])
 
 
 def scalar_items(d: dict) -> dict:

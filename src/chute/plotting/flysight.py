@@ -76,8 +76,17 @@ def plot_jump(j: JumpAnalysis, axes=None):
     if axes is None:
         fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7.5, 6.5), constrained_layout=True)
     ax_v, ax_a = axes
-    op, f, tr = j.opening, j.fit, j.track
     sr = j.series()
+    if ax_v is not None:
+        _speed_panel(ax_v, j, sr)
+    if ax_a is not None:
+        _force_panel(ax_a, j, sr)
+    return ax_v, ax_a
+
+
+def _speed_panel(ax_v, j: JumpAnalysis, sr: dict) -> None:
+    """The GNSS speeds and the fitted model's [m/s] of one jump, since deployment."""
+    op, f, tr = j.opening, j.fit, j.track
     t0, sel, t, v, tm, vm = sr["t0"], sr["sel"], sr["t"], sr["v"], sr["tm"], sr["v_model"]
     ax_v.plot(t - t0, v, "o", ms=3, color="tab:blue", label=f"GNSS {op.speed_kind} speed")
     ax_v.plot(t - t0, tr.vel_d[sel], ".", ms=2, color="0.6", label="GNSS velD")
@@ -98,6 +107,12 @@ def plot_jump(j: JumpAnalysis, axes=None):
     )
     ax_v.set_ylabel("speed [m/s]")
     ax_v.legend(fontsize=7, loc="upper right")
+
+
+def _force_panel(ax_a, j: JumpAnalysis, sr: dict) -> None:
+    """The specific force |f| [g] of one jump: GNSS, IMU and the model, since deployment."""
+    op, f = j.opening, j.fit
+    t0, t, tm = sr["t0"], sr["t"], sr["tm"]
     f_gnss = sr["f_gnss"]
     ax_a.plot(t - t0, f_gnss, "o-", ms=3, lw=0.8, color="tab:blue", label="GNSS |dV/dt - g|")
     if j.imu is not None:
@@ -114,7 +129,6 @@ def plot_jump(j: JumpAnalysis, axes=None):
     ax_a.set_xlabel("time since deployment [s]")
     ax_a.set_ylabel("specific force |f| [g]")
     ax_a.legend(fontsize=7, loc="upper right")
-    return ax_v, ax_a
 
 
 def plot_jumps(jumps):
