@@ -179,6 +179,7 @@ class OpeningSimulation(Result):
             "human": self.human().to_dict(),
             "warnings": list(self.warnings),
             "canopy": i.label,
+            "label": i.label,
             "imu_peak_g": s.imu_peak_g,
             "t_imu_peak_s": s.t_imu_peak,
             "riser_peak_n": max(st.riser_peak for st in s.stages if math.isfinite(st.riser_peak)),

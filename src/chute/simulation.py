@@ -84,6 +84,7 @@ class Simulation(Result):
             "message": s.message,
             "warnings": list(self.warnings),
             "canopy": self.inputs.label,
+            "label": self.inputs.label,
             "inputs": {
                 "weight_n": p.weight,
                 "mass_kg": p.total_mass,

@@ -140,6 +140,7 @@ class Comparison(Result):
         """The ``chute compare --json`` object."""
         return {
             "canopy": self.inputs.label,
+            "label": self.inputs.label,
             "methods": [m.to_dict() for m in self.methods],
             "equivalent": self.equivalent.to_dict(),
             "human": self.human.to_dict(),
