@@ -44,7 +44,7 @@ from chute.core import envelope
 from chute.core.atmosphere import isa_density
 from chute.core.constants import G0
 from chute.core.inputs import sigma0_from_slider, sigma_f_from_area, v0_from_early_pressurization
-from chute.core.results import Result, deprecated_alias, one_axes
+from chute.core.results import Renamed, Result, one_axes
 from chute.core.solve import IPMParameters
 from chute.errors import InputError, check_positive
 from chute.units import parse_dimensionless, parse_mass, parse_quantity, parse_weight
@@ -197,15 +197,9 @@ class ResolvedInputs:
     reference: str = ""
     scale: float | None = None
 
-    @property
-    def canopy(self) -> str:
-        """Deprecated name of :attr:`label` (kept for one release)."""
-        return deprecated_alias(self, "canopy", "label")
+    canopy = Renamed("label")  # the deprecated name, one release
 
-    @property
-    def sigma(self) -> float | None:
-        """Deprecated name of :attr:`scale` (kept for one release)."""
-        return deprecated_alias(self, "sigma", "scale")
+    sigma = Renamed("scale")  # the deprecated name, one release
 
     def values(self, *names: str) -> dict[str, Any]:
         """The SI values ``names`` by name, each from this record or, where it has no such
@@ -243,10 +237,7 @@ class SizeScaling:
     label: str
     basis: str = "area"
 
-    @property
-    def sigma(self) -> float:
-        """Deprecated name of :attr:`scale` (kept for one release)."""
-        return deprecated_alias(self, "sigma", "scale")
+    sigma = Renamed("scale")  # the deprecated name, one release
 
     def source(self, rule: str) -> str:
         """The ``sources`` entry of a value scaled by ``rule`` (e.g. ``"0.0786 x sigma^3"``)."""
@@ -736,15 +727,9 @@ class EarlyPressurization(Result):
         """Speed at the start of slider descent [m/s] (Eq. 8)."""
         return self.inputs.params.v0
 
-    @property
-    def v0(self) -> float:
-        """Deprecated name of :attr:`v0_m_s` (kept for one release)."""
-        return deprecated_alias(self, "v0", "v0_m_s")
+    v0 = Renamed("v0_m_s")  # the deprecated name, one release
 
-    @property
-    def v_t(self) -> float:
-        """Deprecated name of :attr:`v_t_m_s` (kept for one release)."""
-        return deprecated_alias(self, "v_t", "v_t_m_s")
+    v_t = Renamed("v_t_m_s")  # the deprecated name, one release
 
     def to_dict(self) -> dict[str, Any]:
         """What ``chute v0 --json`` prints (SI units in the key names)."""

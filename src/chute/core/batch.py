@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from chute.core.results import deprecated_alias
+from chute.core.results import Renamed
 from chute.errors import InputError, reject_quantity
 
 STATUS_OK = 0
@@ -89,10 +89,7 @@ class BatchResult:
         """Boolean mask of the designs solved to Sigma_f (status 0)."""
         return self.status == STATUS_OK
 
-    @property
-    def v_f(self) -> np.ndarray:
-        """Deprecated: :attr:`v_f_m_s`."""
-        return deprecated_alias(self, "v_f", "v_f_m_s")
+    v_f = Renamed("v_f_m_s")  # the deprecated name, one release
 
     @cached_property
     def a_max_location(self) -> np.ndarray:

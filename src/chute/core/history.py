@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from chute.core.results import deprecated_alias
+from chute.core.results import Renamed
 
 
 @dataclass(frozen=True)
@@ -57,15 +57,9 @@ class StageHistory(SpeedHistory):
     t_f_s: float
     v_f: float
 
-    @property
-    def t_max(self) -> float:
-        """Deprecated: :attr:`t_max_s` [s]."""
-        return deprecated_alias(self, "t_max", "t_max_s")
+    t_max = Renamed("t_max_s")  # the deprecated name, one release
 
-    @property
-    def t_f(self) -> float:
-        """Deprecated: :attr:`t_f_s` [s]."""
-        return deprecated_alias(self, "t_f", "t_f_s")
+    t_f = Renamed("t_f_s")  # the deprecated name, one release
 
     @property
     def a_max_m_s2(self) -> float:

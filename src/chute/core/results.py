@@ -49,6 +49,23 @@ def deprecated_alias(record: Any, old: str, new: str) -> Any:
     return getattr(record, new)
 
 
+class Renamed:
+    """A deprecated attribute name, kept for one release: ``old = Renamed("new")`` in a class
+    body makes ``obj.old`` warn (:func:`deprecated_alias`) and give ``obj.new``."""
+
+    def __init__(self, new: str) -> None:
+        self.new = new
+        self.old = ""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.old = name
+
+    def __get__(self, obj: Any, objtype: type | None = None) -> Any:
+        if obj is None:
+            return self
+        return deprecated_alias(obj, self.old, self.new)
+
+
 def json_document(result: Any) -> Any:
     """The JSON document of a result as ``chute COMMAND --json`` prints it: ``to_dict()``, or,
     for a result that declares ``JSON_LIST``, the list under that key of its ``to_dict()``."""

@@ -5,10 +5,10 @@ The thresholds and why each has its value are in :mod:`chute.flysight.detect` (t
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, fields
 from typing import ClassVar
 
+from chute.core.results import deprecated_alias
 from chute.flysight.signals import NUM_SV_MIN, S_ACC_MAX
 
 #: Half-width of the differentiating and averaging windows of every FlySight stage, by default
@@ -43,10 +43,7 @@ class Record:
         new = type(self)._DEPRECATED.get(name)
         if new is None:
             raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        warnings.warn(
-            f"{type(self).__name__}.{name} is deprecated; use .{new}", DeprecationWarning, 2
-        )
-        return getattr(self, new)
+        return deprecated_alias(self, name, new)
 
 
 #: Kinds of jump told apart by the detection.

@@ -18,7 +18,7 @@ from chute import budget
 from chute.core import scaling
 from chute.core.constants import G0
 from chute.core.records import json_fields
-from chute.core.results import Result, deprecated_alias, panel_axes
+from chute.core.results import Renamed, Result, panel_axes
 from chute.core.solve import IPMParameters, solve_ipm
 from chute.errors import check_positive
 
@@ -66,15 +66,9 @@ class KScalingResult:
     a_max_ratio: float
     t_max_ratio: float
 
-    @property
-    def t_max_1(self) -> float:
-        """Deprecated: :attr:`t_max_1_s`."""
-        return deprecated_alias(self, "t_max_1", "t_max_1_s")
+    t_max_1 = Renamed("t_max_1_s")  # the deprecated name, one release
 
-    @property
-    def t_max_2(self) -> float:
-        """Deprecated: :attr:`t_max_2_s`."""
-        return deprecated_alias(self, "t_max_2", "t_max_2_s")
+    t_max_2 = Renamed("t_max_2_s")  # the deprecated name, one release
 
     def to_dict(self) -> dict:
         """Plain dictionary (for JSON), the legacy keys ``t_max_1``, ``t_max_2`` kept."""
@@ -163,15 +157,9 @@ class KScalingStudy(Result):
     results: tuple[KScalingResult, ...]
     warnings: tuple[str, ...] = ()
 
-    @property
-    def density1(self) -> float:
-        """Deprecated: :attr:`density1_kg_m3`."""
-        return deprecated_alias(self, "density1", "density1_kg_m3")
+    density1 = Renamed("density1_kg_m3")  # the deprecated name, one release
 
-    @property
-    def density2(self) -> float:
-        """Deprecated: :attr:`density2_kg_m3`."""
-        return deprecated_alias(self, "density2", "density2_kg_m3")
+    density2 = Renamed("density2_kg_m3")  # the deprecated name, one release
 
     def to_dict(self) -> dict:
         """The JSON of ``chute k-scaling --json`` (legacy keys ``density1``, ``density2`` kept)."""

@@ -23,7 +23,7 @@ import numpy as np
 
 from chute import budget
 from chute.core import scaling
-from chute.core.results import Result, deprecated_alias
+from chute.core.results import Renamed, Result
 from chute.core.scaling import check_scale_factor
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.core.two_stage import ReferenceDeployment
@@ -81,20 +81,11 @@ class SizeScalingPoint:
     t_max_s: float
     a_max_location: str = ""
 
-    @property
-    def sigma(self) -> float:
-        """Deprecated: :attr:`scale`."""
-        return deprecated_alias(self, "sigma", "scale")
+    sigma = Renamed("scale")  # the deprecated name, one release
 
-    @property
-    def v0(self) -> float:
-        """Deprecated: :attr:`v0_m_s`."""
-        return deprecated_alias(self, "v0", "v0_m_s")
+    v0 = Renamed("v0_m_s")  # the deprecated name, one release
 
-    @property
-    def t_max(self) -> float:
-        """Deprecated: :attr:`t_max_s`."""
-        return deprecated_alias(self, "t_max", "t_max_s")
+    t_max = Renamed("t_max_s")  # the deprecated name, one release
 
     def to_dict(self) -> dict:
         """Plain dictionary (for JSON): every field, the legacy keys ``sigma`` (the scale
