@@ -569,3 +569,34 @@ def test_dispersion_bad_input_and_cap(client):
     assert r.status_code == 400 and r.json()["error"]["field"] == "weight"
     r = client.get("/api/dispersion", params={"n": "10000000"})
     assert r.status_code == 400 and r.json()["error"]["field"] == "n"
+
+
+@pytest.mark.parametrize("form", ["empirical({path}, k)", "flysight({path})"])
+def test_dispersion_reads_no_file_a_request_names(client, tmp_path, form):
+    path = tmp_path / "ks.csv"
+    path.write_bytes(b"k\n0.07\n0.08\n")  # readable on the server's disk: refused all the same
+    value = form.format(path=path)
+    r = client.get("/api/dispersion", params={"n": "100", "k": value})
+    assert r.status_code == 400 and r.json()["error"]["field"] == "k"
+    assert "reads no files named in a request" in r.json()["error"]["message"]
+    # an upload of the same base name does not open the path either
+    files = {"file": ("ks.csv", b"k\n0.07\n0.08\n")}
+    r = client.post("/api/dispersion", files=files, data={"n": "100", "k": value})
+    assert r.status_code == 400 and r.json()["error"]["field"] == "k"
+    r = client.get("/api/dispersion", params={"n": "100", "config": str(path)})
+    assert r.status_code == 400 and r.json()["error"]["field"] == "config"
+
+
+def test_dispersion_with_an_upload_is_the_cli_json_of_that_file(client, capsys, tmp_path):
+    data = b"k\n0.06\n0.07\n0.09\n0.11\n"
+    (tmp_path / "ks.csv").write_bytes(data)
+    form = {"k": "empirical(ks.csv, k)", "n": "500", "seed": "3", "sensitivity_n": "0"}
+    r = client.post("/api/dispersion", files={"file": ("dir/ks.csv", data)}, data=form)
+    assert r.status_code == 200, r.text
+    argv = ["--k", f"empirical({tmp_path / 'ks.csv'}, k)", "--n", "500", "--seed", "3"]
+    rc, out, _ = cli(capsys, "dispersion", *argv, "--sensitivity-n", "0", "--json")
+    assert rc == 0
+    got, want = r.json(), json.loads(out)
+    for d in (got, want):
+        d.pop("seconds"), d.pop("inputs")  # wall time; the file's name as written
+    assert got == want  # the same samples from the upload as from the file on disk

@@ -23,6 +23,7 @@ from __future__ import annotations
 import base64
 import re
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
 
 from starlette.requests import Request
@@ -31,6 +32,7 @@ from starlette.routing import Route
 
 from chute import api
 from chute.errors import InputError
+from chute.io.files import Uploads
 from chute.io.jsonout import dumps
 from chute.web.http import check_known, json_response
 
@@ -64,9 +66,10 @@ def dispersion(request: Request):
     return dispersion_of(request.query_params)
 
 
-def dispersion_of(q, uploads: dict[str, bytes] | None = None):
+def dispersion_of(q, uploads: Mapping[str, bytes] | None = None):
     """:func:`chute.api.dispersion` of query or form fields ``q`` (``get``, ``getlist``); the
-    distribution forms that name a file read only ``uploads`` (never the server's disk)."""
+    distribution forms that name a file read only ``uploads`` (the file source
+    :class:`chute.io.files.Uploads`: never the server's disk)."""
     check_known(q, SCENARIO_FIELDS + DISPERSION_FIELDS)
     kwargs: dict = {k: q[k] for k in SCENARIO_FIELDS if k in q and q[k].strip()}
     for name in ("n", "seed", "sensitivity_n", "human_n"):
@@ -85,7 +88,7 @@ def dispersion_of(q, uploads: dict[str, bytes] | None = None):
         kwargs["altitude_loss"] = False
     # chunks of 2^15 samples: the request deadline (chute.budget) is checked between them
     return api.dispersion(
-        **kwargs, progress=False, chunk_size=1 << 15, _allow_files=False, _uploads=uploads or {}
+        **kwargs, progress=False, chunk_size=1 << 15, files=Uploads(uploads or {})
     )
 
 

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -35,6 +34,7 @@ import numpy as np
 from scipy.special import ndtr
 
 from chute.errors import InputError
+from chute.io.files import FileSource, file_source
 
 #: distribution name -> number of positional arguments
 KINDS = {
@@ -152,8 +152,7 @@ def parse_distribution(
     field: str,
     parse_value,
     *,
-    allow_files: bool = True,
-    uploads: Mapping[str, bytes] | None = None,
+    files: FileSource | None = None,
 ) -> Distribution:
     """Parse a distribution string into SI (see the module docstring).
 
@@ -163,11 +162,10 @@ def parse_distribution(
     field : str  The input it came from (``weight``), named in every error.
     parse_value : callable  ``(value, field) -> float [SI]``: the option's own quantity parser
         (refuses a missing unit or a wrong dimension).
-    allow_files : bool  Whether ``empirical(FILE, ...)`` and ``flysight(FILE)`` may read FILE
-        from the filesystem (the CLI and the library: True; ``chute serve``: False, a request
-        must not reach the server's files).
-    uploads : mapping of str to bytes, optional  Files sent with the request, by name: with
-        ``allow_files=False``, FILE must be one of them (read from memory).
+    files : chute.io.files.FileSource, optional  Where ``empirical(FILE, ...)`` and
+        ``flysight(FILE)`` read FILE: None is the file system (:class:`~chute.io.files.LocalFiles`,
+        the CLI and the library); ``chute serve`` passes :class:`~chute.io.files.Uploads`, the
+        files sent with the request (a request never reaches the server's files).
 
     Raises
     ------
@@ -224,11 +222,11 @@ def parse_distribution(
             )
     else:
         params = ()
+        name = positional[0].strip("'\"")
+        source = file_source(files).read(name, field)
         if kind == "flysight":
-            source = _source(positional[0], field, allow_files, uploads)
-            raw = _flysight_k(positional[0], field, source)
+            raw = _flysight_k(name, field, source)
         else:
-            source = _source(positional[0], field, allow_files, uploads)
             raw = _column(positional, field, parse_value, source)
         raw = raw[(raw >= lo) & (raw <= hi)]
         if raw.size < 2:
@@ -287,29 +285,14 @@ def _dimensionless(text: str, field: str) -> float:
     return parse_dimensionless(text, field)
 
 
-def _source(name: str, field: str, allow_files: bool, uploads) -> bytes | None:
-    """None: read the file ``name`` from disk; bytes: the uploaded file of that name."""
-    if allow_files:
-        return None
-    key = name.strip("'\"")
-    if uploads and key in uploads:
-        return uploads[key]
-    raise InputError(
-        field,
-        "this server reads no files named in a request: send the file with the form (POST "
-        "multipart/form-data, the uploaded file's name in empirical(NAME, COLUMN) or "
-        "flysight(NAME)), or use the CLI",
-    )
-
-
-def _column(positional: list[str], field: str, parse_value, source=None) -> np.ndarray:
+def _column(positional: list[str], field: str, parse_value, source: bytes) -> np.ndarray:
+    """The column ``positional[1]`` of the CSV or Parquet file ``positional[0]`` (its bytes:
+    ``source``), in SI."""
     import io
 
     path, column = positional[0].strip("'\""), positional[1].strip("'\"")
     p = Path(path)
-    if source is None and not p.is_file():
-        raise InputError(field, f"empirical sample file {path!r} not found")
-    where = p if source is None else io.BytesIO(source)
+    where = io.BytesIO(source)
     try:
         if p.suffix.lower() in (".parquet", ".pq"):
             import pyarrow.parquet as pq
@@ -346,15 +329,14 @@ def _column(positional: list[str], field: str, parse_value, source=None) -> np.n
     return values * scale
 
 
-def _flysight_k(path: str, field: str, source: bytes | None = None) -> np.ndarray:
+def _flysight_k(path: str, field: str, source: bytes) -> np.ndarray:
+    """The fitted K of a ``chute flysight --json`` output ``path`` (its bytes: ``source``)."""
     import json
 
     p = Path(path.strip("'\""))
     try:
-        data = json.loads(p.read_text() if source is None else source.decode("utf-8"))
-    except FileNotFoundError:
-        raise InputError(field, f"flysight JSON {str(p)!r} not found") from None
-    except (OSError, ValueError) as exc:
+        data = json.loads(source.decode("utf-8"))
+    except ValueError as exc:
         raise InputError(field, f"cannot read {str(p)!r} as JSON: {exc}") from None
     entries: list = []
     if isinstance(data, dict):

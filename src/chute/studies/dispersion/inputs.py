@@ -18,6 +18,7 @@ from typing import Any
 
 from chute.core.constants import G0
 from chute.errors import InputError
+from chute.io.files import FileSource, file_source
 from chute.studies.dispersion.distributions import looks_like_distribution, parse_distribution
 from chute.studies.dispersion.spec import INPUTS, Nominal, make_spec
 
@@ -83,11 +84,12 @@ def parse_acceleration_g(value: Any, field: str) -> float:
     return g
 
 
-def split_scenario(scenario: dict[str, Any], allow_files: bool = True, uploads=None):
+def split_scenario(scenario: dict[str, Any], *, files: FileSource | None = None):
     """(fixed keywords for resolve_inputs with medians substituted, {name: Distribution}).
 
-    ``allow_files``, ``uploads``: as for
-    :func:`~chute.studies.dispersion.distributions.parse_distribution`."""
+    ``files``: where the distributions that name a file read it, as for
+    :func:`~chute.studies.dispersion.distributions.parse_distribution` (None: the file
+    system)."""
     fixed, dists = {}, {}
     for name, value in scenario.items():
         if value is None:
@@ -95,9 +97,7 @@ def split_scenario(scenario: dict[str, Any], allow_files: bool = True, uploads=N
         if looks_like_distribution(value):
             if name not in INPUTS:
                 raise InputError(name, "cannot hold a distribution")
-            d = parse_distribution(
-                value, name, value_parser(name), allow_files=allow_files, uploads=uploads
-            )
+            d = parse_distribution(value, name, value_parser(name), files=files)
             dists[name] = d
             fixed[name] = si_text(name, d.median())
         else:
@@ -186,8 +186,7 @@ def spec_from_scenario(
     rank_correlation=None,
     percentiles=None,
     altitude_loss: bool = True,
-    allow_files: bool = True,
-    uploads=None,
+    files: FileSource | None = None,
 ):
     """A :class:`~chute.studies.dispersion.run.DispersionSpec` from scenario strings.
 
@@ -200,15 +199,15 @@ def spec_from_scenario(
         correlations.
     percentiles : tuple of float, optional  Percentiles reported (default 50, 90, 99, 99.9).
     altitude_loss : bool  Compute the altitude lost during the opening (default True).
-    allow_files, uploads : as for
-        :func:`~chute.studies.dispersion.distributions.parse_distribution` (the server: no
-        files from disk, only the uploaded ones).
+    files : chute.io.files.FileSource, optional  Where ``empirical(FILE, ...)`` and
+        ``flysight(FILE)`` read FILE (None: the file system; the server: only the uploaded
+        files, :class:`~chute.io.files.Uploads`).
     """
     n, seed = count_input(n, "n"), count_input(seed, "seed")
     limits = [limits] if isinstance(limits, str) else list(limits or ())
     if isinstance(rank_correlation, str):
         rank_correlation = [rank_correlation]
-    fixed, dists = split_scenario(scenario, allow_files, uploads)
+    fixed, dists = split_scenario(scenario, files=files)
     nominal = resolve_nominal(fixed)
     kw = {} if percentiles is None else {"percentiles": tuple(percentiles)}
     kw["altitude_loss"] = altitude_loss
@@ -236,13 +235,23 @@ CONFIG_KEYS: dict[str, str] = {
 }
 
 
-def load_config(path: str) -> dict[str, Any]:
+def load_config(path: str, files: FileSource | None = None) -> dict[str, Any]:
     """Read a dispersion TOML file: ``[scenario]`` name = "quantity or distribution", ``n``,
     ``seed``, ``limits = ["5 g", ...]``, ``chunk_size``, ``sensitivity_n``, ``human_n``,
-    ``[rank_correlation]`` "a,b" = rho."""
-    from chute.studies.sweep_config import read_toml
+    ``[rank_correlation]`` "a,b" = rho.
 
-    data = read_toml(path)
+    ``files``: where to read ``path`` (None: the file system); errors name ``config``."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+
+    raw = file_source(files).read(str(path), "config")
+    try:
+        data = tomllib.loads(raw.decode("utf-8"))
+    except ValueError as exc:  # TOMLDecodeError, UnicodeDecodeError are ValueErrors
+        text = " ".join(str(exc).split())[:120]
+        raise InputError("config", f"cannot read {str(path)!r} as TOML: {text}") from None
     unknown = sorted(set(data) - set(CONFIG_KEYS))
     if unknown:
         raise InputError(
@@ -251,11 +260,14 @@ def load_config(path: str) -> dict[str, Any]:
     return data
 
 
-def config_keywords(path: str, scenario_names) -> dict[str, Any]:
+def config_keywords(path: str, scenario_names, files: FileSource | None = None) -> dict[str, Any]:
     """The keywords of ``chute.api.dispersion``/``design`` a TOML file gives (see
     :func:`load_config`): the ``[scenario]`` entries as scenario keywords (strings), ``limits``
-    as ``limit``, the counts as integers. Keywords given to the call take precedence."""
-    cfg = load_config(path)
+    as ``limit``, the counts as integers. Keywords given to the call take precedence.
+
+    ``files``: where to read ``path``, a :class:`~chute.io.files.FileSource` (None: the file
+    system; ``chute serve``: only the request's files)."""
+    cfg = load_config(path, files)
     out: dict[str, Any] = {}
     for key, value in cfg.items():
         name = CONFIG_KEYS[key]

@@ -50,6 +50,7 @@ from typing import Any
 import numpy as np
 
 from chute.errors import InputError
+from chute.io.files import FileSource
 from chute.studies.dispersion.inputs import count_input
 from chute.studies.dispersion.samples import (  # noqa: F401  (re-exported)
     isa_density_many,
@@ -372,8 +373,7 @@ def dispersion_study(
     scheduler: Any = None,
     scheduler_timeout: Any = "30 s",
     progress: bool | Callable[[int], None] | None = None,
-    allow_files: bool = True,
-    uploads=None,
+    files: FileSource | None = None,
 ) -> DispersionResult:
     """A dispersion study from quantities with units and distribution strings (the inputs of
     ``chute.api.dispersion``; errors name those keywords).
@@ -391,11 +391,13 @@ def dispersion_study(
     human_n : int, optional  Human-factors metrics over the first min(n, human_n) samples.
     scheduler : str, optional  Dask scheduler address.
     scheduler_timeout : quantity  Time to connect to the scheduler [e.g. "30 s"].
-    progress : bool or callable, optional  A progress bar on stderr (None: when it is a
-        terminal), or a function called with the samples of each finished chunk.
-    allow_files : bool  Whether ``empirical(FILE, ...)`` / ``flysight(FILE)`` may read files.
-    uploads : mapping of str to bytes, optional  Uploaded files by name (with ``allow_files``
-        False, the only sources those forms may name).
+    progress : bool or callable, optional  True: a progress bar on stderr; False: none; None:
+        a bar only when stderr is a terminal; a callable: no bar, and ``progress(samples)`` is
+        called as things happen (with the samples of each finished chunk).
+    files : chute.io.files.FileSource, optional  Where ``empirical(FILE, ...)`` and
+        ``flysight(FILE)`` read FILE: None is the file system
+        (:class:`~chute.io.files.LocalFiles`); ``chute serve`` passes
+        :class:`~chute.io.files.Uploads` (only the request's files, by name).
     """
     import sys
 
@@ -409,8 +411,7 @@ def dispersion_study(
         limits=limit,
         rank_correlation=rank_correlation,
         altitude_loss=bool(altitude_loss),
-        allow_files=allow_files,
-        uploads=uploads,
+        files=files,
     )
     chunk = count_input(chunk_size, "chunk_size") or DEFAULT_CHUNK  # 0: the default, as ever
     if chunk < 1:
