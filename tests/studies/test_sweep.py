@@ -238,3 +238,50 @@ def test_config_grid_log_linear_and_altitude(tmp_path):
     # one density: the middle of the ISA densities at 10000 ft and sea level
     rho = 0.5 * (isa_density(0.0) + isa_density(3048.0))
     assert np.allclose(df.density_kg_m3, rho, rtol=1e-12)
+
+
+def test_a_callable_progress_hears_what_happens_and_no_bar_is_drawn(tmp_path, capsys):
+    # the parts folder of a dead --resume run (no owner.pid) beside the target: removed
+    (tmp_path / ".s.csv.abc123.parts").mkdir()
+    # overlapping sigma ranges: some designs are invalid (sigma_f <= sigma0), a warning at the end
+    spec = sw.make_spec({"sigma0": sw.Range(3.0, 4.0), "sigma_f": sw.Range(1.0, 5.0)}, n=2500)
+    events = []
+    res = sw.sweep_file(
+        spec,
+        str(tmp_path / "s.csv"),
+        chunk_size=1000,
+        warnings=["weight is heavy"],
+        progress=lambda kind, text: events.append((kind, text)),
+    )
+    bad = res.to_dict()["designs"] - res.to_dict()["ok"]
+    assert 0 < bad < 2500
+    assert events[:5] == [
+        ("warning", "weight is heavy"),
+        ("removed", ".s.csv.abc123.parts"),
+        ("total", "2500"),
+        ("designs", "1000"),
+        ("designs", "1000"),
+    ]
+    assert events[5] == ("designs", "500") and len(events) == 7
+    assert events[6][0] == "warning" and events[6][1].startswith(f"{bad} of 2500 designs")
+    assert set(sw.PROGRESS_KINDS) == {kind for kind, _ in events}
+    assert capsys.readouterr().err == ""  # no bar
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]
+
+
+def test_a_callable_progress_counts_the_resumed_designs(tmp_path, monkeypatch):
+    real, spec, out = sw.solve_chunk, sw.make_spec(n=2000, seed=4), str(tmp_path / "r.csv")
+
+    def stop_at_the_third(spec, start, stop, parallel=True):
+        if start >= 1000:
+            raise KeyboardInterrupt
+        return real(spec, start, stop, parallel)
+
+    with monkeypatch.context() as m:
+        m.setattr(sw, "solve_chunk", stop_at_the_third)
+        with pytest.raises(KeyboardInterrupt):
+            sw.sweep_file(spec, out, chunk_size=500, resume=True, progress=False)
+    events = []
+    sw.sweep_file(spec, out, chunk_size=500, resume=True, progress=lambda *e: events.append(e))
+    counts = [("designs", "1000"), ("designs", "500"), ("designs", "500")]
+    assert events == [("total", "2000"), *counts]  # 2 chunks resumed, 2 solved

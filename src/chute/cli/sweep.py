@@ -94,17 +94,50 @@ def _print(kind: str, text: str) -> None:
     print(f"chute sweep: {text}", file=sys.stderr)
 
 
+class _Report:
+    """The sweep's ``progress(kind, text)`` events on stderr: warnings and notes printed
+    (:func:`_print`), the designs counted on a bar when ``show`` (``--progress``; by default
+    only on a terminal)."""
+
+    def __init__(self, show: bool) -> None:
+        self.show = show
+        self.bar = None
+
+    def __call__(self, kind: str, text: str) -> None:
+        if kind == "total":
+            if self.show:
+                from tqdm import tqdm
+
+                self.bar = tqdm(total=int(text), unit="design", unit_scale=True, file=sys.stderr)
+        elif kind == "designs":
+            if self.bar is not None:
+                self.bar.update(int(text))
+        else:
+            self.close()  # a note after the designs: below the finished bar
+            _print(kind, text)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``chute sweep``: argparse -> :func:`chute.api.sweep` -> a JSON summary on stdout."""
     from chute import api
     from chute.cli.common import api_kwargs, respelled
     from chute.errors import InputError
 
+    kwargs = api_kwargs(args, api.sweep, skip=("progress",))
+    show = sys.stderr.isatty() if args.progress is None else args.progress
+    report = _Report(show)
     try:
-        result = api.sweep(**api_kwargs(args, api.sweep), _notify=_print)
+        result = api.sweep(**kwargs, progress=report)
     except InputError as exc:
         if exc.message.startswith("give "):  # names other inputs: spell them as options
             raise respelled(exc, ("n", "grid", "config", "density", "altitude"), "sweep") from None
         raise
+    finally:
+        report.close()
     print(json.dumps(result.to_dict()))
     return 0

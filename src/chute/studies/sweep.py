@@ -417,6 +417,19 @@ def output_size(n: int, fmt: str) -> float:
     return float(n) * BYTES_PER_ROW.get(fmt, BYTES_PER_ROW["csv"])
 
 
+#: the kinds of ``progress(kind, text)`` events of :func:`sweep_file` (a callable ``progress``)
+PROGRESS_KINDS: dict[str, str] = {
+    "warning": "a warning's text (of the inputs, the output's size, the designs not solved)",
+    "removed": "the name of the folder of an interrupted --resume run that was removed",
+    "total": "the number of designs of the sweep (once, before the first chunk)",
+    "designs": "the number of designs just finished (a chunk; at the start, those resumed)",
+}
+
+
+def _quiet(kind: str, text: str) -> None:
+    """The ``progress`` events nobody listens to."""
+
+
 def sweep_file(
     spec: SweepSpec,
     output: str,
@@ -426,8 +439,7 @@ def sweep_file(
     resume: bool = False,
     scheduler: Any = None,
     timeout: float = 30.0,
-    progress: bool | None = None,
-    notify: Callable[[str, str], None] | None = None,
+    progress: bool | Callable[[str, str], None] | None = None,
 ) -> SweepResult:
     """Solve a sweep into ``output`` (streamed to a temporary file renamed when complete).
 
@@ -440,10 +452,11 @@ def sweep_file(
     resume : bool  Keep complete chunks of an interrupted run beside the file and continue.
     scheduler : str or distributed.Client, optional  Dask scheduler (None: local threads).
     timeout : float  Time to connect to the scheduler [s].
-    progress : bool, optional  A progress bar on stderr (None: only on a terminal).
-    notify : callable, optional  ``notify(kind, text)`` is called as things happen: kind
-        ``"warning"`` with a warning's text, ``"removed"`` with the name of the folder of an
-        interrupted resume run that was removed (the CLI prints them on stderr).
+    progress : bool or callable, optional  True: a progress bar on stderr; False: none; None:
+        a bar only when stderr is a terminal; a callable: no bar, and ``progress(kind, text)``
+        is called as things happen (:data:`PROGRESS_KINDS`: a warning's text, the folder of an
+        interrupted resume run that was removed, the designs to solve, those of each finished
+        chunk). The CLI prints the warnings on stderr and draws its own bar from the counts.
     """
     import sys
     import time
@@ -464,10 +477,12 @@ def sweep_file(
             f"output {output} will take about {size / 1e9:.3g} GB ({spec.n:.4g} designs x "
             f"~{BYTES_PER_ROW.get(fmt, 210)} bytes a row in {fmt}): check the free disk space"
         )
-    say = notify or (lambda kind, text: None)
+    if callable(progress):
+        say, show = progress, False
+    else:
+        say, show = _quiet, sys.stderr.isatty() if progress is None else bool(progress)
     for text in warnings:
         say("warning", text)
-    show = sys.stderr.isatty() if progress is None else progress
     bar = None
     t0 = time.perf_counter()
     if resume:
@@ -479,17 +494,28 @@ def sweep_file(
     try:
         with opened as writer:
             start = getattr(writer, "done", 0)
+            done = min(spec.n, start * chunk_size)
+            update: Callable[[int], None] | None = None
             if show:
                 from tqdm import tqdm
 
                 bar = tqdm(total=spec.n, unit="design", unit_scale=True, file=sys.stderr)
-                bar.update(min(spec.n, start * chunk_size))
+                bar.update(done)
+                update = bar.update
+            elif say is not _quiet:
+                say("total", str(spec.n))
+                if done:
+                    say("designs", str(done))
+
+                def update(k: int) -> None:
+                    say("designs", str(k))
+
             counts = run_sweep(
                 spec,
                 writer,
                 chunk_size=chunk_size,
                 scheduler=scheduler,
-                progress=bar.update if bar is not None else None,
+                progress=update,
                 timeout=timeout,
                 start_chunk=start,
             )
