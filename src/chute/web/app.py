@@ -26,6 +26,7 @@ from starlette.staticfiles import StaticFiles
 from chute.errors import ChuteError, InputError
 from chute.web.guard import HostAndQueryGuard, Settings, WorkPool, guarded
 from chute.web.http import error_response, json_response
+from chute.web.limits import limit_blas_threads
 
 log = logging.getLogger("chute.serve")
 
@@ -55,16 +56,6 @@ async def _input_error(request: Request, exc: InputError):
 
 async def _model_error(request: Request, exc: ChuteError):
     return json_response({"error": {"field": None, "message": str(exc)}}, 422)
-
-
-def limit_blas_threads() -> None:
-    """One BLAS thread for this process: the server's work is many small solves, and OpenBLAS's
-    thread pool makes e.g. the 4x4 ``expm`` of the human-factors DRI ~200x slower (2.3 ms instead
-    of 11 us measured on the project's 2-core machine under load), which dominated an explorer
-    update."""
-    from threadpoolctl import threadpool_limits
-
-    threadpool_limits(limits=1, user_api="blas")
 
 
 def _log_line(text: str) -> None:

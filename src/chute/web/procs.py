@@ -1,12 +1,12 @@
 """The lanes of ``chute serve`` in worker processes, the heavy lane's at a lower CPU priority.
 
 Every route's work runs in a :class:`ProcessLane`'s worker processes instead of threads of
-the server (:attr:`Settings.processes <chute.web.guard.Settings.processes>`): the server's
+the server (:attr:`Settings.processes <chute.web.limits.Settings.processes>`): the server's
 event loop then shares its GIL with no solve (with the solves in its threads, each socket
 ``send``/``recv`` of the loop waited up to the GIL's switch interval for a solving thread,
 which made the loop late by 50-300 ms under load), and the heavy lane's workers
 (comparisons, maps, dispersions with their numba threads, uploads) run at ``nice``
-:attr:`Settings.heavy_nice <chute.web.guard.Settings.heavy_nice>` (default 2: 64 % of the
+:attr:`Settings.heavy_nice <chute.web.limits.Settings.heavy_nice>` (default 2: 64 % of the
 CPU weight of the event loop and of the light lane, the explorer's every change, which win
 ties for the CPU while a long study runs; 10 starved the studies on the loaded project
 machine, no dispersion ending within the 30 s of the load test; figures in docs/serve.md).
@@ -246,7 +246,7 @@ def worker_main(conn, nice: int, warm: tuple[str, ...]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if nice:
         os.nice(nice)  # first: the threads started below (numba's, the watchdog) inherit it
-    from chute.web.app import limit_blas_threads
+    from chute.web.limits import limit_blas_threads
     from chute.web.warmup import run_steps
     from chute.workers import die_with_parent
 
@@ -269,7 +269,7 @@ def _answer(
     the error it raised as a picklable tuple (see :func:`reraise`)."""
     from starlette.requests import Request
 
-    from chute.web.guard import run_async_endpoint
+    from chute.web.limits import run_async_endpoint
 
     try:
         with budget.limit(max(deadline - time.monotonic(), 0.0)):
