@@ -1,15 +1,31 @@
 """The package's layers, read from the source with ``ast`` (imports inside functions included):
 
+- the layer order (:data:`LAYERS`, lowest first): a module imports its own layer or a lower one,
+  never a higher one, at module level or inside a function; only an import under
+  ``if TYPE_CHECKING:`` (which never runs) may name a higher layer, for a type;
+- no import cycles among modules, counting imports inside functions too (an import inside a
+  function still runs before the function can finish) and those between the modules of one
+  package; only ``if TYPE_CHECKING:`` imports do not count;
 - the shells: nothing outside ``chute.cli`` and ``chute.web`` imports them; ``chute.web`` never
   imports ``chute.cli``; ``chute.cli`` imports ``chute.web`` only in ``chute/cli/serve.py``;
 - the core imports nothing of chute but ``chute.core.*`` and ``chute.errors``;
 - ``chute.methods`` (the classical methods) does not import ``chute.riser`` or ``chute.flysight``;
-- no import cycles among modules, counting module-level imports (those run at import time);
 - argparse stays in the CLI: no ``parse_args``/``build_parser`` and no ``InputError("--...")``
   (an option spelling as the error field) outside ``chute/cli/``;
 
 and, at run time, the core loads no units or plotting library and ``chute simulate --json`` loads
 no plotting or dataframe stack (poliastro-style import contract).
+
+Outside the order: the root package ``chute`` (``chute/__init__.py``: the version and the lazy
+re-exports of PEP 562, loaded by ``importlib`` when a name is first used) imports nothing of chute
+by an import statement, and any module may import it (``from chute import __version__``);
+``chute/data/`` holds data files (the catalog's TOML, the universal map), no module. Two
+modules the order does not name sit in its lowest layer with ``core`` and ``errors``, since they
+import nothing of chute but ``chute.errors``: ``chute.budget`` (wall-clock limits, checked by the
+core's solves) and ``chute.signal`` (the filters shared by riser, FlySight and human factors).
+
+Every rule's failure lists every offending import as ``path:line: importer -> imported``, and a
+cycle as its modules in order with the import that makes each step.
 """
 
 from __future__ import annotations
@@ -25,16 +41,33 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 PKG = SRC / "chute"
 
 
+#: where an import statement stands
+MODULE, FUNCTION, TYPE_ONLY = "module", "function", "type-checking"
+
+
 @dataclass(frozen=True)
 class Import:
     importer: str  # dotted module name
     imported: str  # dotted module name (a submodule where ``from pkg import sub`` names one)
     line: int
-    top_level: bool  # runs at import time (not inside a function, not under TYPE_CHECKING)
+    where: str  # MODULE (runs at import time), FUNCTION (when called), TYPE_ONLY (never runs)
+
+    @property
+    def top_level(self) -> bool:
+        """Runs at import time (not inside a function, not under TYPE_CHECKING)."""
+        return self.where == MODULE
+
+    @property
+    def runs(self) -> bool:
+        """Runs at all (at import time or inside a function; not under TYPE_CHECKING)."""
+        return self.where != TYPE_ONLY
 
     def __str__(self) -> str:
-        where = "" if self.top_level else " (not at module level)"
-        return f"{_path(self.importer)}:{self.line}: {self.importer} -> {self.imported}{where}"
+        where = {MODULE: "", FUNCTION: " (inside a function)", TYPE_ONLY: " (TYPE_CHECKING)"}
+        return (
+            f"{_path(self.importer)}:{self.line}: {self.importer} -> {self.imported}"
+            f"{where[self.where]}"
+        )
 
 
 def _module_name(path: Path) -> str:
@@ -67,21 +100,23 @@ def _is_type_checking(test: ast.expr) -> bool:
     )
 
 
-def _walk(node: ast.AST, top_level: bool):
-    """(node, top_level) for every node; top_level turns False inside functions and under
-    ``if TYPE_CHECKING:`` (neither runs when the module is imported)."""
+def _walk(node: ast.AST, where: str = MODULE):
+    """(node, where) for every node: ``where`` turns FUNCTION inside functions and TYPE_ONLY
+    under ``if TYPE_CHECKING:`` (neither runs when the module is imported; the second never)."""
     for child in ast.iter_child_nodes(node):
-        inner = top_level
-        if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda):
-            inner = False
-        yield child, top_level
+        inner = where
+        if where == MODULE and isinstance(
+            child, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda
+        ):
+            inner = FUNCTION
+        yield child, where
         if isinstance(child, ast.If) and _is_type_checking(child.test):
             for grandchild in child.body:
-                yield grandchild, False
-                yield from _walk(grandchild, False)
+                yield grandchild, TYPE_ONLY
+                yield from _walk(grandchild, TYPE_ONLY)
             for grandchild in child.orelse:
-                yield grandchild, top_level
-                yield from _walk(grandchild, top_level)
+                yield grandchild, where
+                yield from _walk(grandchild, where)
         else:
             yield from _walk(child, inner)
 
@@ -102,7 +137,7 @@ def _imports() -> tuple[Import, ...]:
     found = []
     modules = _modules()
     for module in modules:
-        for node, top in _walk(_tree(module), True):
+        for node, where in _walk(_tree(module)):
             targets = []
             if isinstance(node, ast.Import):
                 targets = [alias.name for alias in node.names]
@@ -113,8 +148,8 @@ def _imports() -> tuple[Import, ...]:
                     targets.append(sub if sub in modules else base)
             for target in targets:
                 if target == "chute" or target.startswith("chute."):
-                    found.append(Import(module, target, node.lineno, top))
-    return tuple(found)
+                    found.append(Import(module, target, node.lineno, where))
+    return tuple(dict.fromkeys(found))  # one per statement (``from m import a, b``: one)
 
 
 def _within(module: str, package: str) -> bool:
@@ -137,7 +172,7 @@ def _library(module: str) -> bool:
 def _argparse_names(tree: ast.AST) -> list[tuple[int, str]]:
     """(line, name) of every use or definition of parse_args/build_parser."""
     found = []
-    for node, _ in _walk(tree, True):
+    for node, _ in _walk(tree):
         if isinstance(node, ast.Name):
             name = node.id
         elif isinstance(node, ast.Attribute):
@@ -160,7 +195,7 @@ ARGPARSE_NAMES = {"parse_args", "build_parser"}
 def _option_fields(tree: ast.AST) -> list[tuple[int, str]]:
     """(line, field) of every InputError("--...", ...) (plain or f-string field)."""
     found = []
-    for node, _ in _walk(tree, True):
+    for node, _ in _walk(tree):
         if not (isinstance(node, ast.Call) and node.args):
             continue
         func = node.func
@@ -192,8 +227,19 @@ def test_the_scan_sees_imports_in_functions_and_relative_ones():
     imports = _imports()
     assert any(i.importer == "chute.cli.serve" and i.imported == "chute.web.app" for i in imports)
     assert any(not i.top_level for i in imports) and any(i.top_level for i in imports)
-    tree = ast.parse("from . import x\nif TYPE_CHECKING:\n    import chute.cli\n")
-    assert [top for node, top in _walk(tree, True) if isinstance(node, ast.Import)] == [False]
+    tree = ast.parse(
+        "from . import x\nif TYPE_CHECKING:\n    import chute.cli\nelse:\n    import chute.api\n"
+        "def f():\n    import chute.web\n    if TYPE_CHECKING:\n        import chute.io\n"
+        "class C:\n    def m(self):\n        import chute.core\n"
+    )
+    got = [(n.names[0].name, w) for n, w in _walk(tree) if isinstance(n, ast.Import)]
+    assert got == [
+        ("chute.cli", TYPE_ONLY),
+        ("chute.api", MODULE),
+        ("chute.web", FUNCTION),
+        ("chute.io", TYPE_ONLY),
+        ("chute.core", FUNCTION),
+    ]
 
 
 def test_the_scan_sees_argparse_names_and_option_fields():
@@ -241,47 +287,191 @@ def test_methods_import_no_riser_or_flysight():
     assert not bad, _fail("chute.methods imports chute.riser/chute.flysight", bad)
 
 
-def _find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
-    """One cycle of the directed graph as [a, b, ..., a], or None (iterative DFS)."""
-    white, grey = 0, 1
-    colour = dict.fromkeys(graph, white)
-    for start in sorted(graph):
-        if colour[start] != white:
+def _components(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one node of the directed graph (each a
+    group of modules that import each other, directly or through others), each sorted, in
+    order (Tarjan's algorithm, iterative)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    found = []
+
+    def visit(node: str) -> None:
+        index[node] = low[node] = len(index)
+        stack.append(node)
+        on_stack.add(node)
+
+    for root in sorted(graph):
+        if root in index:
             continue
-        colour[start] = grey
-        stack = [(start, iter(sorted(graph[start])))]
-        while stack:
-            node, children = stack[-1]
+        visit(root)
+        work = [(root, iter(sorted(graph[root])))]
+        while work:
+            node, children = work[-1]
             child = next(children, None)
-            if child is None:
-                colour[node] = 2
-                stack.pop()
-            elif colour.get(child) == grey:
-                path = [n for n, _ in stack]
-                return path[path.index(child) :] + [child]
-            elif colour.get(child) == white:
-                colour[child] = grey
-                stack.append((child, iter(sorted(graph[child]))))
-    return None
+            if child is not None:
+                if child not in index:
+                    visit(child)
+                    work.append((child, iter(sorted(graph[child]))))
+                elif child in on_stack:
+                    low[node] = min(low[node], index[child])
+                continue
+            work.pop()
+            if work:
+                parent = work[-1][0]
+                low[parent] = min(low[parent], low[node])
+            if low[node] == index[node]:
+                group = []
+                while True:
+                    member = stack.pop()
+                    on_stack.discard(member)
+                    group.append(member)
+                    if member == node:
+                        break
+                if len(group) > 1:
+                    found.append(sorted(group))
+    return sorted(found)
 
 
-def test_find_cycle_finds_one_and_only_one():
-    assert _find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == ["a", "b", "c", "a"]
-    assert _find_cycle({"a": {"b"}, "b": set(), "c": {"a", "b"}}) is None
+def _shortest_cycle(graph: dict[str, set[str]], start: str) -> list[str]:
+    """The shortest cycle through ``start`` as [start, ..., start] ([] if none; breadth first)."""
+    came_from: dict[str, str] = {}
+    frontier = [start]
+    while frontier:
+        following = []
+        for node in frontier:
+            for child in sorted(graph[node]):
+                if child == start:
+                    path = [node]
+                    while path[-1] != start:
+                        path.append(came_from[path[-1]])
+                    return [start, *reversed(path[:-1]), start] if node != start else [start] * 2
+                if child not in came_from:
+                    came_from[child] = node
+                    following.append(child)
+        frontier = following
+    return []
 
 
-def test_no_import_cycles_at_module_level():
+def test_components_and_cycles_of_a_graph():
+    graph = {
+        "a": {"b"},
+        "b": {"c", "d"},
+        "c": {"a"},
+        "d": {"e"},
+        "e": {"d"},
+        "f": {"a"},
+        "g": set(),
+    }
+    assert _components(graph) == [["a", "b", "c"], ["d", "e"]]
+    assert _shortest_cycle(graph, "a") == ["a", "b", "c", "a"]
+    assert _shortest_cycle(graph, "e") == ["e", "d", "e"]
+    assert _shortest_cycle(graph, "f") == []
+    assert _components({"a": {"b"}, "b": set(), "c": {"a", "b"}}) == []
+    assert _components({"a": {"b"}, "b": {"c"}, "c": {"d"}, "d": {"b"}}) == [["b", "c", "d"]]
+
+
+def _import_graph() -> tuple[dict[str, set[str]], dict[tuple[str, str], list[Import]]]:
+    """The modules and the imports among them that run (at module level or inside a function;
+    not those under TYPE_CHECKING), with the import statements of each edge."""
     graph: dict[str, set[str]] = {m: set() for m in _modules()}
-    lines: dict[tuple[str, str], int] = {}
+    edges: dict[tuple[str, str], list[Import]] = {}
     for imp in _imports():
-        if imp.top_level and imp.imported in graph and imp.imported != imp.importer:
+        if imp.runs and imp.imported in graph and imp.imported != imp.importer:
             graph[imp.importer].add(imp.imported)
-            lines.setdefault((imp.importer, imp.imported), imp.line)
-    cycle = _find_cycle(graph)
-    assert cycle is None, _fail(
-        "import cycle among module-level imports",
-        [f"{_path(a)}:{lines[a, b]}: {a} -> {b}" for a, b in zip(cycle, cycle[1:])],  # noqa: B905
+            edges.setdefault((imp.importer, imp.imported), []).append(imp)
+    return graph, edges
+
+
+def _cycle_report(graph, edges) -> list[str]:
+    """Each group of modules in a cycle: its members, its shortest cycle, and every import
+    among its members (the statements to cut)."""
+    lines = []
+    for n, group in enumerate(_components(graph), 1):
+        members = set(group)
+        cycle = _shortest_cycle({m: graph[m] & members for m in group}, group[0])
+        lines.append(f"group {n}: {', '.join(group)}")
+        lines.append("  cycle: " + " -> ".join(cycle))
+        inside = [i for (a, b), imps in sorted(edges.items()) if {a, b} <= members for i in imps]
+        lines += [f"  {i}" for i in inside]
+    return lines
+
+
+def test_no_import_cycles():
+    """No module imports, directly or through others, a module that imports it back: imports
+    inside functions count, and so do those between the modules of one package."""
+    graph, edges = _import_graph()
+    report = _cycle_report(graph, edges)
+    groups = sum(1 for line in report if line.startswith("group"))
+    assert not report, (
+        f"{groups} groups of modules import each other (imports inside functions count, "
+        "TYPE_CHECKING ones do not):\n  " + "\n  ".join(report)
     )
+
+
+#: the layers, lowest first: a module may import its own layer or a lower one (the name is the
+#: part after ``chute.``: a module or a package; see the module docstring for budget and signal)
+LAYERS: tuple[tuple[str, ...], ...] = (
+    ("core", "errors", "budget", "signal"),
+    ("units", "workers", "io"),
+    ("catalog",),
+    ("plotting",),
+    ("scenario", "simulation", "opening_scenario"),
+    ("methods",),
+    ("riser",),
+    ("flysight",),
+    ("studies",),
+    ("api",),
+    ("cli", "web"),
+)
+
+
+def _layer(module: str) -> int | None:
+    """The layer of a chute module (its index in :data:`LAYERS`), None outside the order (the
+    root package ``chute``, ``chute.data``)."""
+    top = module.split(".")[1] if "." in module else None
+    return next((n for n, names in enumerate(LAYERS) if top in names), None)
+
+
+def _layer_name(module: str) -> str:
+    layer = _layer(module)
+    return "/".join(LAYERS[layer]) if layer is not None else "none"
+
+
+def test_layer_of_a_module():
+    assert _layer("chute.core.opening.solve") == 0 == _layer("chute.errors")
+    assert _layer("chute.io.files") == 1 and _layer("chute.studies.dispersion.run") == 8
+    assert _layer("chute.web.app") == _layer("chute.cli.main") == len(LAYERS) - 1
+    assert _layer("chute") is None and _layer("chute.data") is None
+
+
+def test_every_module_has_a_layer():
+    """A new top-level module or package of chute is placed in :data:`LAYERS`."""
+    bare = [m for m in _modules() if m != "chute" and _layer(m) is None]
+    assert not bare, "modules in no layer of LAYERS (place them):\n  " + "\n  ".join(bare)
+
+
+def test_no_import_from_a_higher_layer():
+    """Every import that runs (at module level or inside a function) names the importer's own
+    layer or a lower one; only a ``TYPE_CHECKING`` import may name a higher layer."""
+    bad = []
+    for imp in _imports():
+        low, high = _layer(imp.importer), _layer(imp.imported)
+        if imp.runs and low is not None and high is not None and high > low:
+            bad.append(f"{imp} [{_layer_name(imp.importer)} imports {_layer_name(imp.imported)}]")
+    assert not bad, _fail(
+        f"{len(bad)} imports from a higher layer (lowest first: "
+        + " < ".join("/".join(names) for names in LAYERS)
+        + ")",
+        bad,
+    )
+
+
+def test_the_root_package_imports_nothing_of_chute():
+    """``chute/__init__.py`` stays outside the order: its public names load lazily (PEP 562)."""
+    bad = [i for i in _imports() if i.importer == "chute" and i.runs]
+    assert not bad, _fail("chute/__init__.py imports chute modules", bad)
 
 
 def test_no_argparse_outside_cli():
