@@ -415,10 +415,10 @@ def test_no_import_cycles():
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("core", "errors", "budget", "signal"),
     ("units", "workers", "io"),
+    ("methods",),  # the classical methods and human factors: pure functions on the core's
     ("catalog",),
     ("plotting",),
     ("scenario", "simulation", "opening_scenario"),
-    ("methods",),
     ("riser",),
     ("flysight",),
     ("studies",),
