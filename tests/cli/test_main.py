@@ -106,3 +106,31 @@ def test_bare_chute_prints_usage_to_stderr_with_exit_2(capsys):
     assert main([]) == 2
     out, err = capsys.readouterr()
     assert out == "" and "usage: chute" in err
+
+
+def test_every_option_reaches_the_api_function():
+    """No option is dropped on the way to chute.api: each dest of a command's parser is a keyword
+    of its api function, an output of the shell (--json, --plot, --csv, --quiet), or one of the
+    few the shell maps by name (listed here). ``chute synth --dsigma0`` and ``chute fit
+    --dsigma0`` were accepted and ignored before."""
+    import inspect
+
+    from chute import api
+    from chute.cli.main import build_parser
+
+    shell = {"help", "json", "plot", "quiet", "csv", "func", "version"}
+    mapped = {
+        "synth": {"out", "flysight"},
+        "fit": {"k", "t_ep"},
+    }  # -> output/format, k_start, refused
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    checked = 0
+    for name, command in sub.choices.items():
+        if name not in api.COMMANDS:
+            continue
+        params = inspect.signature(getattr(api, api.COMMANDS[name])).parameters
+        dests = {a.dest for a in command._actions} - shell - mapped.get(name, set())
+        assert dests <= set(params), (name, sorted(dests - set(params)))
+        checked += 1
+    assert checked >= 14

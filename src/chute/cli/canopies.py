@@ -1,4 +1,13 @@
-"""``chute canopies``: argparse -> :func:`chute.api.canopies` -> print."""
+"""List the canopy catalog (the paper's Table 1).
+
+List the canopy catalog: the paper's Table 1 with Sigma0, Sigma_f, K and t_ep, and beside each
+canopy the a_max of its reference deployment (the paper's: W 205 lbf, rho 0.00211 slug/ft^3,
+v_ff 176 ft/s) and the a_max the size laws predict by resizing the Sabre 150 to its area (Sigma0
+x sigma^2, K x sigma^3, t_ep x sigma), with the reason for any difference. Resize any of them
+with --canopy NAME --area Q.
+
+``chute canopies``: argparse -> :func:`chute.api.canopies` -> print.
+"""
 
 from __future__ import annotations
 
@@ -6,15 +15,6 @@ import argparse
 
 from chute.cli.common import print_json
 from chute.units import from_si
-
-HELP = "list the canopy catalog (the paper's Table 1)"
-DESCRIPTION = (
-    "List the canopy catalog: the paper's Table 1 with Sigma0, Sigma_f, K and "
-    "t_ep, and beside each canopy the a_max of its reference deployment (the paper's: W 205 "
-    "lbf, rho 0.00211 slug/ft^3, v_ff 176 ft/s) and the a_max the size laws predict by "
-    "resizing the Sabre 150 to its area (Sigma0 x sigma^2, K x sigma^3, t_ep x sigma), with "
-    "the reason for any difference. Resize any of them with --canopy NAME --area Q."
-)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:

@@ -176,13 +176,17 @@ def add_scenario_options(
     include_v0: bool = True,
     *,
     only: tuple[str, ...] | None = None,
+    without: tuple[str, ...] = (),
     title: str = SCENARIO_TITLE,
     help_for: dict[str, str] | None = None,
 ):
     """Add the scenario options (strings with units, parsed by :func:`chute.scenario.resolve_inputs`):
     all of :data:`SCENARIO_HELP` (less ``--v0`` without ``include_v0``), or those in ``only``,
-    with the help texts of ``help_for`` where a command says more. Returns the option group."""
+    less those in ``without`` (the command's api function does not take them: argparse then
+    refuses them instead of their being dropped), with the help texts of ``help_for`` where a
+    command says more. Returns the option group."""
     names = only or tuple(n for n in SCENARIO_OPTIONS if include_v0 or n != "v0")
+    names = tuple(n for n in names if n not in without)
     g = parser.add_argument_group(title)
     air = g.add_mutually_exclusive_group()  # --density or --altitude
     for name in names:

@@ -1,37 +1,29 @@
-"""``chute compare``: the IPM beside Pflanz, Knacke and the power-law inflation, with the IPM's
-equivalent classical constants and the human-factors metrics (issue 11)."""
+"""IPM vs Pflanz, Knacke and power-law inflation; human-factors metrics.
+
+Solve one scenario (the options of 'chute simulate') with the IPM and the classical methods
+(Pflanz's X1, Knacke's C_x X1, the power-law drag-area growth with gravity), print a table, the
+IPM's equivalent n_fill, C_x and j, and the human-factors metrics (peak g, time above 3/5 g,
+onset rate, DRI, opening time, altitude loss). Sources and assumptions: docs/methods.md.
+
+``chute compare``: the IPM beside Pflanz, Knacke and the power-law inflation, with the IPM's
+equivalent classical constants and the human-factors metrics (issue 11).
+"""
 
 from __future__ import annotations
 
 import argparse
 from functools import partial
 
-from chute.cli.common import (
-    add_scenario_options,
-    api_default,
-    api_kwargs,
-    print_json,
-    print_warnings,
-    save_plot,
-)
-
-HELP = "IPM vs Pflanz, Knacke and power-law inflation; human-factors metrics"
-DESCRIPTION = (
-    "Solve one scenario (the options of 'chute simulate') with the IPM and the "
-    "classical methods (Pflanz's X1, Knacke's C_x X1, the power-law drag-area growth with "
-    "gravity), print a table, the IPM's equivalent n_fill, C_x and j, and the human-factors "
-    "metrics (peak g, time above 3/5 g, onset rate, DRI, opening time, altitude loss). "
-    "Sources and assumptions: docs/methods.md."
-)
+from chute.cli import common
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
     """The options of ``chute compare``."""
     from chute import api
 
-    default = partial(api_default, api.compare)  # the library's default of a keyword
+    default = partial(common.api_default, api.compare)  # the library's default of a keyword
 
-    add_scenario_options(p)
+    common.add_scenario_options(p)
     c = p.add_argument_group("classical methods")
     c.add_argument("--n-fill", metavar="X", help="canopy fill constant n (t_f = n D_0 / v_s)")
     c.add_argument("--j", metavar="X", help="drag-area growth exponent j (default 2 for ram-air)")
@@ -95,7 +87,6 @@ def table_lines(c) -> list[str]:
         f"(A {eq.mass_ratio:.4g}, X1 {eq.x1:.4g}; power law with them: a_max "
         f"{eq.power_law_a_max_g:.3f} g)",
     ]
-    from chute.cli import common
 
     if not common.QUIET:
         lines += [f"note: {common.cli_text(n, 'compare')}" for n in eq.notes]
@@ -120,12 +111,12 @@ def run(args: argparse.Namespace) -> int:
     """Run ``chute compare``: argparse -> :func:`chute.api.compare` -> print/write."""
     from chute import api
 
-    c = api.compare(**api_kwargs(args, api.compare))
-    print_warnings(c.inputs.warnings, "compare")
+    c = api.compare(**common.api_kwargs(args, api.compare))
+    common.print_warnings(c.inputs.warnings, "compare")
     if args.plot:
-        save_plot(c, args.plot)
+        common.save_plot(c, args.plot)
     if args.json:
-        print_json(c.to_dict())
+        common.print_json(c.to_dict())
     else:
         print("\n".join(table_lines(c)))
     return 0

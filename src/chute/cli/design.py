@@ -1,5 +1,11 @@
-"""``chute design``: the value of one design variable at which a target on a_max is just met
-(:func:`chute.api.design`)."""
+"""The value of one design variable at which a target on a_max is just met.
+
+Vary one variable over a range and find, by a monotonicity-checked scan and brentq, where a_max
+(single scenario) or a percentile of it (under distributions) meets the target.
+
+``chute design``: the value of one design variable at which a target on a_max is just met
+(:func:`chute.api.design`).
+"""
 
 from __future__ import annotations
 
@@ -8,13 +14,6 @@ import argparse
 from chute import api
 from chute.cli.common import api_kwargs, print_json
 from chute.cli.dispersion import add_study_options
-
-HELP = "the value of one design variable at which a target on a_max is just met"
-DESCRIPTION = (
-    "Vary one variable over a range and find, by a monotonicity-checked scan and "
-    "brentq, where a_max (single scenario) or a percentile of it (under distributions) meets "
-    "the target."
-)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:

@@ -1,4 +1,12 @@
-"""``chute dispersion``: a Monte Carlo of a scenario (:func:`chute.api.dispersion`).
+"""Monte Carlo of a scenario whose options hold distributions.
+
+Percentiles of a_max, t_max, t_f, opening time and altitude loss, P(a_max > limit) with 95%
+Wilson intervals, the share of early-pressurization peaks and Sobol' indices of a_max, over N
+samples of a scenario whose options may hold distributions: normal(mean, sd), uniform(lo, hi),
+lognormal(median, log_sd), triangular(lo, mode, hi), empirical(FILE, COLUMN[, UNIT]),
+flysight(FILE.json); truncate with lo=Q, hi=Q.
+
+``chute dispersion``: a Monte Carlo of a scenario (:func:`chute.api.dispersion`).
 
 Any scenario option may hold a distribution instead of a quantity, e.g.
 ``--weight "normal(205 lbf, 15 lbf)"``, ``--v-ff "uniform(150 ft/s, 190 ft/s)"``,
@@ -10,23 +18,17 @@ from __future__ import annotations
 import argparse
 
 from chute import api
-from chute.cli.common import (
-    add_scenario_options,
-    add_scheduler_options,
-    api_default,
-    api_kwargs,
-    check_outputs,
-    print_json,
-    save_plot,
-)
+from chute.cli import common
 
 
 def add_study_options(p: argparse.ArgumentParser, func) -> None:
     """The options ``chute dispersion`` and ``chute design`` share (defaults from ``func``)."""
-    add_scenario_options(p)
-    p.add_argument("--n", type=int, metavar="N", help=f"samples (default {api_default(func, 'n')})")
+    common.add_scenario_options(p)
     p.add_argument(
-        "--seed", type=int, metavar="S", help=f"seed (default {api_default(func, 'seed')})"
+        "--n", type=int, metavar="N", help=f"samples (default {common.api_default(func, 'n')})"
+    )
+    p.add_argument(
+        "--seed", type=int, metavar="S", help=f"seed (default {common.api_default(func, 'seed')})"
     )
     p.add_argument(
         "--rank-correlation",
@@ -39,20 +41,9 @@ def add_study_options(p: argparse.ArgumentParser, func) -> None:
         "--chunk-size",
         type=int,
         metavar="N",
-        help=f"samples per chunk (default {api_default(func, 'chunk_size')})",
+        help=f"samples per chunk (default {common.api_default(func, 'chunk_size')})",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
-
-
-HELP = "Monte Carlo of a scenario whose options hold distributions"
-DESCRIPTION = (
-    "Percentiles of a_max, t_max, t_f, opening time and altitude loss, "
-    "P(a_max > limit) with 95% Wilson intervals, the share of early-pressurization peaks and "
-    "Sobol' indices of a_max, over N samples of a scenario whose options may hold "
-    "distributions: normal(mean, sd), uniform(lo, hi), lognormal(median, log_sd), "
-    "triangular(lo, mode, hi), empirical(FILE, COLUMN[, UNIT]), flysight(FILE.json); "
-    "truncate with lo=Q, hi=Q."
-)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
@@ -65,7 +56,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
         "--sensitivity-n",
         type=int,
         metavar="N",
-        help=f"base sample of the Sobol' indices (default {api_default(func, 'sensitivity_n')}; "
+        help=f"base sample of the Sobol' indices (default {common.api_default(func, 'sensitivity_n')}; "
         "N (d+2) solves; 0 skips)",
     )
     p.add_argument(
@@ -73,7 +64,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
         type=int,
         metavar="N",
         help="human-factors metrics over the first min(N, this) samples (default "
-        f"{api_default(func, 'human_n')}; ~10 ms each; 0 skips)",
+        f"{common.api_default(func, 'human_n')}; ~10 ms each; 0 skips)",
     )
     p.add_argument(
         "--no-altitude-loss",
@@ -82,17 +73,17 @@ def add_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="skip the altitude loss (the distance series of the solve, ~10 %% of its time)",
     )
-    add_scheduler_options(p, func)
+    common.add_scheduler_options(p, func)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``chute dispersion``."""
-    check_outputs(args, plot="plot")  # refuse an unwritable folder before the run
-    res = api.dispersion(**api_kwargs(args, api.dispersion))
+    common.check_outputs(args, plot="plot")  # refuse an unwritable folder before the run
+    res = api.dispersion(**common.api_kwargs(args, api.dispersion))
     if args.plot:
-        save_plot(res, args.plot)
+        common.save_plot(res, args.plot)
     if args.json:
-        print_json(res)
+        common.print_json(res)
     else:
         print("\n".join(summary_lines(res)))
     return 0

@@ -1,4 +1,11 @@
-"""``chute fit``: argparse -> :func:`chute.api.fit` -> print, plot.
+"""Fit K on a reference riser-load jump, predict other jumps by their v0 alone.
+
+Detect the snatch and slider-descent peaks, take v0 from Eq. 8 with the measured t_ep and the
+given v_ff, fit K (and t_ep, optionally Sigma0) to the slider-descent part of REF.csv, then
+predict each --predict jump with the same K, Sigma0, Sigma_f, W, rho and its own v0. --t-ep and
+--v0 are not options: t_ep is measured.
+
+``chute fit``: argparse -> :func:`chute.api.fit` -> print, plot.
 
 K fitted on a reference riser-load jump, the other jumps predicted by their v0 alone; with
 ``--model sequence`` the whole-opening model fitted to the reference.
@@ -10,26 +17,8 @@ import argparse
 import math
 import sys
 
-from chute.cli.common import (
-    add_flag,
-    add_scenario_options,
-    add_sequence_options,
-    api_default,
-    api_kwargs,
-    check_outputs,
-    print_json,
-    print_warnings,
-    save_plot,
-)
+from chute.cli import common
 from chute.errors import InputError
-
-HELP = "fit K on a reference riser-load jump, predict other jumps by their v0 alone"
-DESCRIPTION = (
-    "Detect the snatch and slider-descent peaks, take v0 from Eq. 8 with the "
-    "measured t_ep and the given v_ff, fit K (and t_ep, optionally Sigma0) to the slider-"
-    "descent part of REF.csv, then predict each --predict jump with the same K, Sigma0, "
-    "Sigma_f, W, rho and its own v0. --t-ep and --v0 are not options: t_ep is measured."
-)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
@@ -43,13 +32,13 @@ def add_options(p: argparse.ArgumentParser) -> None:
         metavar="JUMP.csv",
         help="other jumps of the same configuration",
     )
-    add_scenario_options(p, include_v0=False)
+    common.add_scenario_options(p, include_v0=False, without=("dsigma0",))
     p.add_argument(
         "--payload-mass",
         metavar="Q",
         help="mass on the risers m_p for a = F/m_p - g (default: total mass)",
     )
-    add_flag(p, "--fit-sigma0", "fit Sigma0 as well")
+    common.add_flag(p, "--fit-sigma0", "fit Sigma0 as well")
     p.add_argument(
         "--no-fit-t-ep",
         dest="fit_t_ep",
@@ -67,19 +56,19 @@ def add_options(p: argparse.ArgumentParser) -> None:
         "--line-frequency",
         metavar="Q",
         help="line natural frequency in the fit: auto, none or e.g. '6 Hz' (default "
-        f"{api_default(api.fit, 'line_frequency')})",
+        f"{common.api_default(api.fit, 'line_frequency')})",
     )
-    add_flag(
+    common.add_flag(
         p,
         "--fit-line-frequency",
         "--model sequence: fit the line frequency as well (start: --line-frequency)",
     )
-    add_flag(
+    common.add_flag(
         p,
         "--fit-fill-time",
         "--model sequence: fit the drag area's growth time to Sigma0 (start: --fill-time)",
     )
-    add_sequence_options(p, skip=("line_frequency",))
+    common.add_sequence_options(p, skip=("line_frequency",))
     p.add_argument("--plot", metavar="FILE", help="write model-vs-data plots (PNG)")
     p.add_argument(
         "--json",
@@ -92,25 +81,24 @@ def run(args: argparse.Namespace) -> int:
     """Run ``chute fit``: argparse -> :func:`chute.api.fit` -> print and plot."""
     from chute import api
 
-    check_outputs(args, plot="plot")
+    common.check_outputs(args, plot="plot")
     if args.t_ep is not None:
         suffix = " --model sequence" if args.model == "sequence" else ""
         raise InputError("t_ep", f"is not an option of fit{suffix}")
-    kw = api_kwargs(args, api.fit)
+    kw = common.api_kwargs(args, api.fit)
     if args.k is not None:  # --k: the start value of the fitted K
         kw["k_start"] = args.k
     result = api.fit(**kw)
     if args.model == "sequence":
         return _print_sequence(args, result)
-    print_warnings(result.warnings, "fit")
-    from chute.cli import common
+    common.print_warnings(result.warnings, "fit")
 
     for note in [] if common.QUIET else result.notes:
         print(f"chute fit: warning: {common.cli_text(note, 'fit')}", file=sys.stderr)
     if args.plot:
-        save_plot(result, args.plot)
+        common.save_plot(result, args.plot)
     if args.json:
-        print_json(result.to_dict())
+        common.print_json(result.to_dict())
         return 0
     _print_fit(result.reference, result.predictions)
     return 0
@@ -146,9 +134,9 @@ def _print_sequence(args: argparse.Namespace, result) -> int:
     """Plot and print a ``--model sequence`` fit."""
     fit = result.fit
     if args.plot:
-        save_plot(result, args.plot)
+        common.save_plot(result, args.plot)
     if args.json:
-        print_json(result.to_dict())
+        common.print_json(result.to_dict())
         return 0
     lines = [
         f"reference {fit.file}: K = {fit.k:.4g} +/- {fit.k_stderr:.2g} (1 sigma, "

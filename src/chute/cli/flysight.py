@@ -1,4 +1,11 @@
-"""``chute flysight``: find the opening in FlySight logs and fit the IPM to it.
+"""Find the opening in FlySight logs and fit t_ep, v0 and K.
+
+Find the opening in FlySight logs and fit the IPM to it: one jump (TRACK a track CSV, with its
+SENSOR.CSV for the IMU peak), or a folder of jumps whose reference jump's fitted K predicts the
+others. --area is the canopy's planform area S, as in every chute command: the canopy is resized
+by the size laws (Sigma0 x sigma^2, Sigma_f = cd_final S; --cd0 sets Sigma0 = cd0 S instead).
+
+``chute flysight``: find the opening in FlySight logs and fit the IPM to it.
 
 One jump::
 
@@ -18,26 +25,8 @@ import argparse
 import sys
 from functools import partial
 
-from chute.cli.common import (
-    add_flag,
-    add_scenario_options,
-    add_scheduler_options,
-    api_default,
-    api_kwargs,
-    check_outputs,
-    print_json,
-    save_plot,
-)
+from chute.cli import common
 from chute.errors import InputError
-
-HELP = "find the opening in FlySight logs and fit t_ep, v0 and K"
-DESCRIPTION = (
-    "Find the opening in FlySight logs and fit the IPM to it: one jump (TRACK a "
-    "track CSV, with its SENSOR.CSV for the IMU peak), or a folder of jumps whose reference "
-    "jump's fitted K predicts the others. --area is the canopy's planform area S, as in every "
-    "chute command: the canopy is resized by the size laws (Sigma0 x sigma^2, Sigma_f = "
-    "cd_final S; --cd0 sets Sigma0 = cd0 S instead)."
-)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
@@ -45,7 +34,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     from chute import api
     from chute.flysight.report import DEFAULT_CD0
 
-    default = partial(api_default, api.flysight)  # the library's default of a keyword
+    default = partial(common.api_default, api.flysight)  # the library's default of a keyword
 
     p.add_argument("track", metavar="TRACK", help="FlySight 1/2 track CSV, or a folder of them")
     p.add_argument("--sensor", metavar="FILE", help="FlySight 2 SENSOR.CSV (IMU peak)")
@@ -69,7 +58,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
         help="GPS-UTC offset removed from the SENSOR $TIME clock (default "
         f"'{default('leap_seconds')}')",
     )
-    g = add_scenario_options(
+    g = common.add_scenario_options(
         p,
         only=(
             "canopy", "weight", "mass", "density", "altitude", "temperature_offset", "k",
@@ -107,7 +96,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     )
     f = p.add_argument_group("folder mode")
     f.add_argument("--workers", type=int, metavar="N", help="processes (default: all cores)")
-    add_scheduler_options(
+    common.add_scheduler_options(
         f,
         api.flysight,
         scheduler="run the jumps as Dask tasks on this cluster, e.g. tcp://h:8786 (its workers "
@@ -118,7 +107,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
         metavar="FILE",
         help="per-jump table, .csv or .parquet (one row a jump; renamed into place at the end)",
     )
-    add_flag(
+    common.add_flag(
         f, "--resume", "with --output: skip the jumps it (or an interrupted run's journal) holds"
     )
     p.add_argument("--json", action="store_true", help="print the results as JSON on stdout")
@@ -136,8 +125,8 @@ def run(args: argparse.Namespace) -> int:
     """Run ``chute flysight``: argparse -> :func:`chute.api.flysight` -> print and plot."""
     from chute import api
 
-    check_outputs(args, plot="plot")
-    result = api.flysight(**api_kwargs(args, api.flysight))
+    common.check_outputs(args, plot="plot")
+    result = api.flysight(**common.api_kwargs(args, api.flysight))
     out = result.to_dict()
     if "jumps" in out:
         reports = result.reports
@@ -150,9 +139,9 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         if not reports:
             raise InputError("plot", "no jump was analysed: nothing to plot")
-        save_plot(result, args.plot)
+        common.save_plot(result, args.plot)
     if args.json:
-        print_json(out)
+        common.print_json(out)
     else:
         _print_text(out)
     return 0

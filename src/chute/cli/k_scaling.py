@@ -1,25 +1,18 @@
-"""``chute k-scaling``: argparse -> :func:`chute.api.k_scaling` -> print."""
+"""Predict a_max, t_max at another rho K (Eqs. 21-22), by power law and simulation.
+
+Given a_max and t_max of design 1 (measured: --a-max-g, --t-max; else simulated from the
+scenario options), predict design 2 with another K and/or density at the same W and v0: by Eqs.
+21-22, and exactly by solving both designs.
+
+``chute k-scaling``: argparse -> :func:`chute.api.k_scaling` -> print.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from chute.cli.common import (
-    add_flag,
-    add_scenario_options,
-    api_kwargs,
-    print_json,
-    print_warnings,
-    respelled,
-)
-
-HELP = "predict a_max, t_max at another rho K (Eqs. 21-22), by power law and simulation"
-DESCRIPTION = (
-    "Given a_max and t_max of design 1 (measured: --a-max-g, --t-max; else "
-    "simulated from the scenario options), predict design 2 with another K and/or density at "
-    "the same W and v0: by Eqs. 21-22, and exactly by solving both designs."
-)
+from chute.cli import common
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
@@ -32,9 +25,9 @@ def add_options(p: argparse.ArgumentParser) -> None:
     air = p.add_mutually_exclusive_group()
     air.add_argument("--density2", metavar="Q", help="air density of design 2")
     air.add_argument("--altitude2", metavar="Q", help="altitude of design 2 (ISA)")
-    add_flag(p, "--no-simulation", "power law only")
+    common.add_flag(p, "--no-simulation", "power law only")
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
-    add_scenario_options(p)
+    common.add_scenario_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -43,14 +36,14 @@ def run(args: argparse.Namespace) -> int:
     from chute.errors import InputError
 
     try:
-        res = api.k_scaling(**api_kwargs(args, api.k_scaling))
+        res = api.k_scaling(**common.api_kwargs(args, api.k_scaling))
     except InputError as exc:
         names = ("a_max_g", "t_max", "density2", "altitude2")
-        raise respelled(exc, names, "k-scaling") from None
-    print_warnings(res.warnings, "k-scaling", fields=("k2", "density2", "altitude2"))
+        raise common.respelled(exc, names, "k-scaling") from None
+    common.print_warnings(res.warnings, "k-scaling", fields=("k2", "density2", "altitude2"))
     d = res.to_dict()
     if args.json:
-        print_json(d)
+        common.print_json(d)
         return 0
     r0 = res.results[0]
     a1, t1 = r0.a_max_1_g, r0.t_max_1_s

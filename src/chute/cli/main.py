@@ -54,6 +54,15 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+def command_texts(doc: str) -> tuple[str, str]:
+    """A command module's docstring as ``(help line, description)``: its first paragraph, the
+    line of ``chute --help`` (first letter lower case, no full stop), and its second, the text of
+    ``chute COMMAND --help``; the paragraphs after are notes for developers."""
+    paragraphs = [" ".join(p.split()) for p in doc.strip().split("\n\n")]
+    first = paragraphs[0].removesuffix(".")
+    return first[:1].lower() + first[1:], paragraphs[1] if len(paragraphs) > 1 else ""
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """Build the parser; with ``only``, import just the module of that subcommand."""
     parser = OneLineParser(
@@ -70,7 +79,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
             if exc.name != name:
                 raise
             continue
-        p = sub.add_parser(command, help=mod.HELP, description=mod.DESCRIPTION)
+        help_line, description = command_texts(mod.__doc__ or "")
+        p = sub.add_parser(command, help=help_line, description=description)
         mod.add_options(p)
         p.set_defaults(func=mod.run)
     for cmd in sub.choices.values():  # every command: --quiet (warnings and notes hidden)

@@ -1,31 +1,31 @@
-"""``chute scaling``: argparse -> :func:`chute.api.scaling` -> print/plot."""
+"""Fit Eqs. 11-13 (a_max, t_max vs R_p) over a sweep; compare with the paper.
+
+Fit a_max/g = c R_p^e and t_max g/v0 = c' R_p^e' (log-log least squares) over a sweep of IPM
+designs, derive v0 = c'' R_p^e'' a_max t_max (Eq. 13), and print the paper's published fits
+beside them.
+
+``chute scaling``: argparse -> :func:`chute.api.scaling` -> print/plot.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from chute.cli.common import add_flag, api_default, api_kwargs, check_outputs, print_json, save_plot
-
-HELP = "fit Eqs. 11-13 (a_max, t_max vs R_p) over a sweep; compare with the paper"
-DESCRIPTION = (
-    "Fit a_max/g = c R_p^e and t_max g/v0 = c' R_p^e' (log-log least squares) over "
-    "a sweep of IPM designs, derive v0 = c'' R_p^e'' a_max t_max (Eq. 13), and print the "
-    "paper's published fits beside them."
-)
+from chute.cli import common
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
     """The options of ``chute scaling``."""
     from chute import api
 
-    n, seed = api_default(api.scaling, "n"), api_default(api.scaling, "seed")
+    n, seed = common.api_default(api.scaling, "n"), common.api_default(api.scaling, "seed")
     p.add_argument(
         "--input", metavar="SWEEP", help="sweep file (.csv or .parquet from chute sweep)"
     )
     p.add_argument("--n", type=int, help=f"designs of the own sweep (default {n})")
     p.add_argument("--seed", type=int, help=f"seed of the own sweep (default {seed})")
-    add_flag(
+    common.add_flag(
         p, "--all-peaks", "also use lanes whose peak is at the start or the end of slider descent"
     )
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
@@ -45,12 +45,12 @@ def run(args: argparse.Namespace) -> int:
 
     from chute import api
 
-    check_outputs(args, plot="plot")
-    res = api.scaling(**api_kwargs(args, api.scaling))
+    common.check_outputs(args, plot="plot")
+    res = api.scaling(**common.api_kwargs(args, api.scaling))
     if args.plot:
-        save_plot(res, args.plot)
+        common.save_plot(res, args.plot)
     if args.json:
-        print_json(res.to_dict())
+        common.print_json(res.to_dict())
         return 0
     fits, pub, source = res.fits, res.published, res.source
     w = sys.stdout.write

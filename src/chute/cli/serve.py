@@ -1,4 +1,14 @@
-"""``chute serve``: the local web explorer (opening explorer, design map, jump analysis)."""
+"""Start the local web explorer (http://127.0.0.1:8765/).
+
+Serve chute's web page, five tabs over the same library and JSON as the CLI: Opening explorer
+(chute simulate), Design map & scaling law (the universal map, chute scaling), Classical methods
+(chute compare), Dispersion (chute dispersion) and Jump analysis (FlySight, riser loads: chute
+flysight, chute fit). Binds to 127.0.0.1 (this machine only) unless --host says otherwise;
+answers only requests whose Host header names the bound host or a loopback name (see
+docs/serve.md for the threat model).
+
+``chute serve``: the local web explorer (opening explorer, design map, jump analysis).
+"""
 
 from __future__ import annotations
 
@@ -6,17 +16,6 @@ import argparse
 import socket
 
 from chute.errors import InputError
-
-HELP = "start the local web explorer (http://127.0.0.1:8765/)"
-DESCRIPTION = (
-    "Serve chute's web page, five tabs over the same library and JSON as the "
-    "CLI: Opening explorer (chute simulate), Design map & scaling law (the universal map, "
-    "chute scaling), Classical methods (chute compare), Dispersion (chute dispersion) and "
-    "Jump analysis (FlySight, riser loads: chute flysight, chute fit). Binds to 127.0.0.1 "
-    "(this machine only) unless --host says otherwise; answers only requests whose Host "
-    "header names the bound host or a loopback name (see docs/serve.md for the threat "
-    "model)."
-)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:

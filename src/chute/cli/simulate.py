@@ -1,36 +1,27 @@
-"""``chute simulate``, ``chute v0`` and ``chute canopies``."""
+"""Solve the IPM slider-descent stage for one scenario.
+
+Solve Potvin's IPM (Eqs. 1 and 6) from Sigma0 to Sigma_f. With no options: the paper's Sabre 150
+reference deployment (v_ff 176 ft/s, t_ep 1.18 s, Sigma0 20 ft^2, W 205 lbf, rho 0.00211
+slug/ft^3).
+
+``chute simulate``, ``chute v0`` and ``chute canopies``.
+"""
 
 from __future__ import annotations
 
 import argparse
 
-from chute.cli.common import (
-    add_scenario_options,
-    add_sequence_options,
-    api_kwargs,
-    check_outputs,
-    print_json,
-    print_notes,
-    print_warnings,
-    save_plot,
-)
+from chute.cli import common
 from chute.units import from_si
-
-HELP = "solve the IPM slider-descent stage for one scenario"
-DESCRIPTION = (
-    "Solve Potvin's IPM (Eqs. 1 and 6) from Sigma0 to Sigma_f. With no options: the "
-    "paper's Sabre 150 reference deployment (v_ff 176 ft/s, t_ep 1.18 s, Sigma0 20 ft^2, "
-    "W 205 lbf, rho 0.00211 slug/ft^3)."
-)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
     """The options of ``chute simulate``."""
-    add_scenario_options(p)
+    common.add_scenario_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.add_argument("--csv", metavar="FILE", help="write the time series to a CSV file")
     p.add_argument("--plot", metavar="FILE", help="write a PNG of a(t) [g], v(t), Sigma(t)")
-    add_sequence_options(p)
+    common.add_sequence_options(p)
 
 
 def summary_lines(sim) -> list[str]:
@@ -93,9 +84,9 @@ def run(args: argparse.Namespace) -> int:
     """Run ``chute simulate``: argparse -> :func:`chute.api.simulate` -> print/write."""
     from chute import api
 
-    check_outputs(args, csv="csv", plot="plot")
-    sim = api.simulate(**api_kwargs(args, api.simulate))
-    print_warnings(sim.inputs.warnings, "simulate")
+    common.check_outputs(args, csv="csv", plot="plot")
+    sim = api.simulate(**common.api_kwargs(args, api.simulate))
+    common.print_warnings(sim.inputs.warnings, "simulate")
     if args.model == "sequence":
         return print_sequence(args, sim)
     if args.csv:
@@ -103,14 +94,14 @@ def run(args: argparse.Namespace) -> int:
 
         write_timeseries_csv(sim.solution, args.csv)
     if args.plot:
-        save_plot(sim, args.plot)
+        common.save_plot(sim, args.plot)
     if args.json:
-        print_json(sim.to_dict())
+        common.print_json(sim.to_dict())
     else:
         lines = summary_lines(sim)
         body = [ln for ln in lines if not ln.startswith("note: ")]
         print("\n".join(body))
-        print_notes(notes(sim), "simulate")
+        common.print_notes(notes(sim), "simulate")
     return 0
 
 
@@ -121,10 +112,10 @@ def print_sequence(args: argparse.Namespace, sim) -> int:
 
         write_opening_csv(sim.solution, args.csv)
     if args.plot:
-        save_plot(sim, args.plot)
+        common.save_plot(sim, args.plot)
     d = sim.to_dict()
     if args.json:
-        print_json(d)
+        common.print_json(d)
         return 0
     print(
         f"a_max {d['a_max_g']:.3f} g at {d['t_max_s']:.3f} s ({d['a_max_location']}); IMU peak "
@@ -142,5 +133,5 @@ def print_sequence(args: argparse.Namespace, sim) -> int:
         f"{d['v0_eq8_m_s']:.2f} m/s); end of run: speed {d['v_end_m_s']:.2f} m/s, vertical "
         f"{d['vertical_speed_end_m_s']:.2f} m/s"
     )
-    print_notes([w for w in d["warnings"] if w not in set(sim.inputs.warnings)], "simulate")
+    common.print_notes([w for w in d["warnings"] if w not in set(sim.inputs.warnings)], "simulate")
     return 0

@@ -1,34 +1,26 @@
-"""``chute size-scaling``: argparse -> :func:`chute.api.size_scaling` -> print/plot."""
+"""Size scaling of a_max, t_max (Eqs. 14-20, Fig. 10): power laws and simulation.
+
+Chute 2 = chute 1 with all lengths x sigma (Sigma0, Sigma_f ~ sigma^2, t_ep ~ sigma, K ~
+sigma^3; v0 from Eq. 8, or v0 = v_ff for instant openings), by the paper's power laws (Eqs.
+15-18) and by full IPM simulation. Chute 1 defaults to the catalog's Sabre 150 reference
+deployment.
+
+``chute size-scaling``: argparse -> :func:`chute.api.size_scaling` -> print/plot.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from chute.cli.common import (
-    add_scenario_options,
-    api_default,
-    api_kwargs,
-    check_outputs,
-    print_json,
-    print_warnings,
-    save_plot,
-)
-
-HELP = "size scaling of a_max, t_max (Eqs. 14-20, Fig. 10): power laws and simulation"
-DESCRIPTION = (
-    "Chute 2 = chute 1 with all lengths x sigma (Sigma0, Sigma_f ~ sigma^2, "
-    "t_ep ~ sigma, K ~ sigma^3; v0 from Eq. 8, or v0 = v_ff for instant openings), by the "
-    "paper's power laws (Eqs. 15-18) and by full IPM simulation. Chute 1 defaults to the "
-    "catalog's Sabre 150 reference deployment."
-)
+from chute.cli import common
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
     """The options of ``chute size-scaling``."""
     from chute import api
 
-    sigma = api_default(api.size_scaling, "scale")
+    sigma = common.api_default(api.size_scaling, "scale")
     p.add_argument(
         "--sigma",
         dest="scale",
@@ -38,7 +30,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--opening", choices=("nominal", "instant", "both"))
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
     p.add_argument("--plot", metavar="FILE", help="draw Fig. 10 (a_max ratio vs sigma) to FILE")
-    add_scenario_options(p, include_v0=False)
+    common.add_scenario_options(p, include_v0=False)
 
 
 def _print_warnings(warnings) -> None:
@@ -50,20 +42,20 @@ def _print_warnings(warnings) -> None:
         head, sep, rest = text.partition(": scale ")
         if sep:
             text = f"{head}: --sigma {rest}"
-        print_warnings([text], "size-scaling")
+        common.print_warnings([text], "size-scaling")
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``chute size-scaling``."""
     from chute import api
 
-    check_outputs(args, plot="plot")
-    res = api.size_scaling(**api_kwargs(args, api.size_scaling))
+    common.check_outputs(args, plot="plot")
+    res = api.size_scaling(**common.api_kwargs(args, api.size_scaling))
     _print_warnings(res.warnings)
     if args.plot:
-        save_plot(res, args.plot)
+        common.save_plot(res, args.plot)
     if args.json:
-        print_json(res)
+        common.print_json(res)
         return 0
     ref = res.reference
     w = sys.stdout.write

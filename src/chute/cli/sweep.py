@@ -1,4 +1,10 @@
-"""``chute sweep``: solve N designs (random, seeded, or on a grid) into a CSV or Parquet file.
+"""Solve many designs (random or grid) into a CSV/Parquet file.
+
+Solve N designs (random, seeded, or on a grid) into a CSV or Parquet file, in chunks, locally or
+on a Dask cluster. Ranges are 'MIN,MAX' quantities with units (or one value to fix a variable);
+defaults are typical of manned sport canopies.
+
+``chute sweep``: solve N designs (random, seeded, or on a grid) into a CSV or Parquet file.
 
 Ranges are min,max pairs of quantities with units (``--weight "110 lbf,315 lbf"``,
 ``--v0 "20 m/s,60 m/s"``, ``--k "0.01,0.5"``), or one value for a fixed variable, from options
@@ -25,14 +31,6 @@ _EXAMPLES = {
     "sigma_f": "'20 m^2,80 m^2'",
     "k": "'0.01,0.5'",
 }
-
-
-HELP = "solve many designs (random or grid) into a CSV/Parquet file"
-DESCRIPTION = (
-    "Solve N designs (random, seeded, or on a grid) into a CSV or Parquet file, in "
-    "chunks, locally or on a Dask cluster. Ranges are 'MIN,MAX' quantities with units "
-    "(or one value to fix a variable); defaults are typical of manned sport canopies."
-)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:

@@ -1,4 +1,11 @@
-"""``chute synth``: argparse -> :func:`chute.api.synth` -> write and print.
+"""Write a synthetic riser-load CSV of one opening, and its truth JSON.
+
+Generate a riser-load record from known parameters: snatch pulse, early pressurization at
+Sigma0, the IPM slider descent, a line/riser spring-damper (natural frequency f_n, damping zeta)
+driven by the model drag with a stochastic fluctuation, and Gaussian sensor noise. Writes
+OUT.csv and OUT.truth.json.
+
+``chute synth``: argparse -> :func:`chute.api.synth` -> write and print.
 
 A synthetic riser-load jump (``OUT.csv`` and ``OUT.truth.json``), or with ``--flysight DIR``
 synthetic FlySight 2 jumps.
@@ -9,28 +16,14 @@ from __future__ import annotations
 import argparse
 from functools import partial
 
-from chute.cli.common import (
-    add_scenario_options,
-    api_default,
-    api_kwargs,
-    print_json,
-    print_warnings,
-)
-
-HELP = "write a synthetic riser-load CSV of one opening, and its truth JSON"
-DESCRIPTION = (
-    "Generate a riser-load record from known parameters: snatch pulse, early "
-    "pressurization at Sigma0, the IPM slider descent, a line/riser spring-damper "
-    "(natural frequency f_n, damping zeta) driven by the model drag with a stochastic "
-    "fluctuation, and Gaussian sensor noise. Writes OUT.csv and OUT.truth.json."
-)
+from chute.cli import common
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
     """The options of ``chute synth``."""
     from chute import api
 
-    default = partial(api_default, api.synth)  # the library's default of a keyword
+    default = partial(common.api_default, api.synth)  # the library's default of a keyword
 
     p.add_argument("out", metavar="OUT.csv", nargs="?", help="output CSV (riser loads)")
     p.add_argument(
@@ -58,7 +51,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
         help="with --flysight: which population of jumps; 'real' is built to issue 21's "
         f"statistics of real openings (default {default('population')})",
     )
-    add_scenario_options(p, include_v0=False)
+    common.add_scenario_options(p, include_v0=False, without=("dsigma0",))
     p.add_argument("--rate", metavar="Q", help=f"sample rate (default {default('rate')})")
     p.add_argument("--noise", metavar="Q", help=f"sensor noise sigma (default {default('noise')})")
     p.add_argument("--f-n", metavar="Q", help=f"line natural frequency (default {default('f_n')})")
@@ -91,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``chute synth``: argparse -> :func:`chute.api.synth` -> print."""
     from chute import api
 
-    kw = api_kwargs(args, api.synth)
+    kw = common.api_kwargs(args, api.synth)
     if args.flysight is not None:
         if args.out is not None:
             from chute.errors import InputError
@@ -103,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     r = api.synth(**kw)
     if args.flysight is not None:
         if args.json:
-            print_json(r.to_dict())
+            common.print_json(r.to_dict())
         else:
             for t in r.jumps:
                 print(
@@ -111,9 +104,9 @@ def run(args: argparse.Namespace) -> int:
                     f"{t['imu_peak_g']:.2f} g (seed {t['seed']})"
                 )
         return 0
-    print_warnings(r.warnings, "synth")
+    common.print_warnings(r.warnings, "synth")
     if args.json:
-        print_json(r.to_dict())
+        common.print_json(r.to_dict())
     else:
         t = r.jump.truth
         print(

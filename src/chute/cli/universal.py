@@ -1,18 +1,17 @@
-"""``chute universal``: argparse -> :func:`chute.api.universal` -> print."""
+"""Universal map lookup: A_max, tau_max, tau_f from (R_p, Z0, Sigma_f/Sigma0).
+
+Interpolate the packaged universal map of the dimensionless IPM (new relative to the paper):
+a_max/g, t_max g/v0 and t_f g/v0 as functions of R_p, Z0 = (v0/v_T)^2 and Sigma_f/Sigma0.
+
+``chute universal``: argparse -> :func:`chute.api.universal` -> print.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from chute.cli.common import add_flag, api_kwargs, print_json, respelled
-
-HELP = "universal map lookup: A_max, tau_max, tau_f from (R_p, Z0, Sigma_f/Sigma0)"
-DESCRIPTION = (
-    "Interpolate the packaged universal map of the dimensionless IPM "
-    "(new relative to the paper): a_max/g, t_max g/v0 and t_f g/v0 as functions of R_p, "
-    "Z0 = (v0/v_T)^2 and Sigma_f/Sigma0."
-)
+from chute.cli import common
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
@@ -20,7 +19,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--r-p", required=True, help="R_p (one value or a comma list)")
     p.add_argument("--z0", required=True, help="Z0 (one value or a comma list)")
     p.add_argument("--sigma-ratio", required=True, help="Sigma_f/Sigma0 (value or comma list)")
-    add_flag(p, "--check", "also solve directly and report the error")
+    common.add_flag(p, "--check", "also solve directly and report the error")
     p.add_argument("--json", action="store_true", help="print JSON to stdout")
 
 
@@ -30,11 +29,11 @@ def run(args: argparse.Namespace) -> int:
     from chute.errors import InputError
 
     try:
-        table = api.universal(**api_kwargs(args, api.universal))
+        table = api.universal(**common.api_kwargs(args, api.universal))
     except InputError as exc:  # a message naming the other inputs names their options
-        raise respelled(exc, ("r_p", "z0", "sigma_ratio"), "universal") from None
+        raise common.respelled(exc, ("r_p", "z0", "sigma_ratio"), "universal") from None
     if args.json:
-        print_json(table)
+        common.print_json(table)
         return 0
     for row in table.to_dict()["rows"]:
         sys.stdout.write(

@@ -1,4 +1,10 @@
-"""``chute v0``: argparse -> :func:`chute.api.v0` -> print."""
+"""Speed at the start of slider descent from early pressurization (Eq. 8).
+
+v0 from the free-fall speed v_ff and the early-pressurization time t_ep under a constant drag
+area Sigma0 (Eq. 8); prints v0 and the terminal speed v_T under Sigma0.
+
+``chute v0``: argparse -> :func:`chute.api.v0` -> print.
+"""
 
 from __future__ import annotations
 
@@ -6,12 +12,6 @@ import argparse
 
 from chute.cli.common import api_kwargs, print_json, print_warnings
 from chute.units import from_si
-
-HELP = "speed at the start of slider descent from early pressurization (Eq. 8)"
-DESCRIPTION = (
-    "v0 from the free-fall speed v_ff and the early-pressurization time t_ep under a "
-    "constant drag area Sigma0 (Eq. 8); prints v0 and the terminal speed v_T under Sigma0."
-)
 
 
 def add_options(p: argparse.ArgumentParser) -> None:
