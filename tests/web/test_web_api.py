@@ -453,6 +453,23 @@ def test_fit_is_the_cli_json(client, capsys, riser_files):
     assert bad.status_code == 400 and bad.json()["error"]["field"] == "units"
 
 
+def test_the_fit_form_s_k_is_the_start_value(client, capsys, riser_files):
+    """The form's K field is ``chute fit --k`` (api.fit's k_start): the same answer as the CLI,
+    no deprecated name on the way, and a bad value named as the form names it."""
+    import warnings
+
+    ref, _ = riser_files
+    files = [("reference", ("ref.csv", ref.read_bytes(), "text/csv"))]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        r = client.post("/api/fit", files=files, data={"k": "0.1"})
+    assert r.status_code == 200, r.text
+    rc, out, _ = cli(capsys, "fit", str(ref), "--k", "0.1", "--json")
+    assert rc == 0 and r.text == out
+    bad = client.post("/api/fit", files=files, data={"k": "-1"})
+    assert bad.status_code == 400 and bad.json()["error"]["field"] == "k"
+
+
 def test_fit_figure_gives_v0_in_the_unit_asked(riser_files):
     import matplotlib.pyplot as plt
 

@@ -181,7 +181,8 @@ def flysight_from_form(files, fields, with_plot: bool = False) -> dict:
             msg = exc.message.replace(str(track), track_name)
             if sensor is not None:
                 msg = msg.replace(str(sensor), _safe_name(files["sensor"][0][0]))
-            raise InputError(exc.field, msg.replace(tmp, "")) from None
+            field = "k" if exc.field == "k_start" else exc.field  # as the form names it
+            raise InputError(field, msg.replace(tmp, "")) from None
         out["file"] = track_name
         if not with_plot:
             return out
@@ -215,6 +216,8 @@ def fit_from_form(files, fields, with_plot: bool = False) -> dict:
     if len(files.get("reference", ())) != 1:
         raise InputError("reference", "upload one riser-load CSV as 'reference'")
     options = {k: v for k, v in fields.items() if v != ""}
+    if "k" in options:  # the form's K field is the fit's start value, api.fit's k_start
+        options["k_start"] = options.pop("k")
     with tempfile.TemporaryDirectory(prefix="chute-serve-") as tmp:
         paths = []
         for i, (name, data) in enumerate(files["reference"] + files.get("predict", [])):
@@ -228,7 +231,8 @@ def fit_from_form(files, fields, with_plot: bool = False) -> dict:
             msg = exc.message
             for path in paths:
                 msg = msg.replace(f"{str(path)!r}: ", "")
-            raise InputError(exc.field, msg.replace(tmp, "")) from None
+            field = "k" if exc.field == "k_start" else exc.field  # as the form names it
+            raise InputError(field, msg.replace(tmp, "")) from None
         out = result.to_dict()
         if not with_plot:
             return out
