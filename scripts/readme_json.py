@@ -3,8 +3,8 @@
     python scripts/readme_json.py OUT_DIR      # one NAME.json a command; timings removed
 
 Run it on two checkouts and ``diff -r`` the folders: a refactoring must leave every file
-identical (new keys aside). Timing keys (``*_time*``, ``elapsed*``, ``*_seconds``) are dropped
-because they differ from run to run.
+identical (new keys aside). Timing keys (``stage_times_s``, ``elapsed*``, ``*_per_s`` ...) are dropped
+because they differ from run to run (:data:`TIMING`).
 """
 
 from __future__ import annotations
@@ -58,7 +58,9 @@ COMMANDS = {
     "sweep": "sweep --n 200 --seed 1 --output s.csv",
 }
 
-TIMING = re.compile(r"(time|elapsed|seconds|wall|cpu)", re.I)
+#: the keys that hold a run's timing (dropped): stage_times_s, stage_wall_times_s, elapsed_s,
+#: designs_per_s, ... (not time_above_3g_s or main_peak_time_error_s, which are results)
+TIMING = re.compile(r"^(stage_times|stage_wall_times|stage_cpu|elapsed|wall|cpu)|_per_s$|seconds$")
 
 
 def _strip(value):

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import numbers
 import re
+from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any, TypeAlias
 
@@ -32,8 +33,19 @@ from chute.errors import InputError
 if TYPE_CHECKING:
     import pint
 
-#: a dimensional input: a string with a unit (``"205 lbf"``) or a pint Quantity (any registry)
-QuantityLike: TypeAlias = "str | pint.Quantity"
+
+@dataclass(frozen=True)
+class SI:
+    """A value already in SI units, handed from one part of chute to another (e.g. the FlySight
+    workflow's measured air density): read as it is [the dimension's SI unit], with neither text
+    nor pint in between."""
+
+    value: float
+
+
+#: a dimensional input: a string with a unit (``"205 lbf"``), a pint Quantity (any registry),
+#: or chute's own :class:`SI` value
+QuantityLike: TypeAlias = "str | pint.Quantity | SI"
 #: a dimensionless input: a number (numpy scalars included) or a string such as ``"0.0786"``
 NumberLike: TypeAlias = "float | int | str"
 
@@ -212,6 +224,8 @@ def parse_quantity(value: Any, field: str, dimension: str) -> float:
     ------
     InputError  For a bare number, an unreadable string, a wrong dimension or a non-finite value.
     """
+    if type(value) is SI:
+        return _finite(value.value, value, field, "value")
     fast = _fast_si(value, dimension)
     if fast is not None:
         return fast
@@ -249,7 +263,10 @@ def _finite(mag: Any, value: Any, field: str, what: str) -> float:
 
 
 def parse_weight(value: Any, field: str = "weight", gravity: float = G0) -> float:
-    """Parse a weight [N]: a force, or a mass converted with ``gravity`` [m/s^2] (default G0)."""
+    """Parse a weight [N]: a force, or a mass converted with ``gravity`` [m/s^2] (default G0);
+    an :class:`SI` value is a force [N]."""
+    if type(value) is SI:
+        return parse_quantity(value, field, "force")
     fast = _fast_si(value, "force")
     if fast is not None:
         return fast
@@ -262,7 +279,10 @@ def parse_weight(value: Any, field: str = "weight", gravity: float = G0) -> floa
 
 
 def parse_mass(value: Any, field: str = "mass", gravity: float = G0) -> float:
-    """Parse a mass [kg]: a mass, or a force converted with ``gravity`` [m/s^2] (default G0)."""
+    """Parse a mass [kg]: a mass, or a force converted with ``gravity`` [m/s^2] (default G0);
+    an :class:`SI` value is a mass [kg]."""
+    if type(value) is SI:
+        return parse_quantity(value, field, "mass")
     if _to_quantity(value, field, "mass").check("[force]"):
         return parse_quantity(value, field, "force") / gravity
     return parse_quantity(value, field, "mass")

@@ -53,7 +53,7 @@ def resolve_fixed(options: dict, altitude_m: float, density: float | None = None
     """
     from chute.flysight.fit import FixedInputs
     from chute.scenario import SCENARIO_FIELDS, Scenario
-    from chute.units import parse_dimensionless, parse_quantity, quantity
+    from chute.units import SI, parse_dimensionless, parse_quantity
 
     o = {k: v for k, v in options.items() if v is not None}
     if "cd0" in o and "area" not in o:
@@ -64,13 +64,13 @@ def resolve_fixed(options: dict, altitude_m: float, density: float | None = None
         if "sigma0" in o:
             raise InputError("cd0", "give sigma0 or cd0 (Sigma0 = cd0 x area), not both")
         cd0 = check_positive("cd0", parse_dimensionless(o["cd0"], "cd0"))
-        fields["sigma0"] = quantity(cd0 * parse_quantity(o["area"], "area", "area"), "m^2")
+        fields["sigma0"] = SI(cd0 * parse_quantity(o["area"], "area", "area"))
         src_extra["sigma0"] = f"area x cd0 {cd0:.4g}"
     if density is not None:
         fields.pop("altitude", None)
-        fields["density"] = quantity(density, "kg/m^3")
+        fields["density"] = SI(density)
     elif "density" not in fields and "altitude" not in fields:
-        fields["altitude"] = quantity(altitude_m, "m")
+        fields["altitude"] = SI(altitude_m)
     res = Scenario(**fields).resolve()
     sources = {k: v for k, v in res.sources.items() if k in FIXED_KEYS}
     sources.update(src_extra)
