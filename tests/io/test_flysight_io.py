@@ -299,3 +299,27 @@ def test_whole_array_parse_of_a_time_going_back(tmp_path, monkeypatch):
     fast, slow = _read_both(path, monkeypatch, read_sensor)
     _assert_same(fast, slow)
     assert any("does not increase" in r.reason for r in fast.skipped)
+
+
+def test_track_and_imu_records_show_their_scalars_not_their_arrays():
+    import dataclasses
+
+    from chute.io.flysight_records import GnssTrack, ImuRecord
+
+    a = np.arange(2.0)
+    arrays = ("t", "lat", "lon", "h_msl", "vel_n", "vel_e", "vel_d", "h_acc", "v_acc", "s_acc")
+    track = GnssTrack("x.csv", "FlySight 2", "v1", **dict.fromkeys(arrays + ("num_sv",), a),
+                      n_rows=2)  # fmt: skip
+    assert repr(track) == (
+        "GnssTrack(path='x.csv', format='FlySight 2', firmware='v1', n_rows=2, skipped=())"
+    )
+    assert [f.name for f in dataclasses.fields(track) if not f.repr] == [*arrays, "num_sv"]
+    assert np.array_equal(track.horizontal_speed, np.hypot(a, a))
+    imu = ImuRecord("s.csv", a, a, a, a, a, clock_offset=1.0, clock_drift_ppm=2.0,
+                    clock_residual_max=0.0, n_time_rows=3, leap_seconds=18.0, n_rows=2)  # fmt: skip
+    assert repr(imu) == (
+        "ImuRecord(path='s.csv', clock_offset=1.0, clock_drift_ppm=2.0, clock_residual_max=0.0, "
+        "n_time_rows=3, leap_seconds=18.0, n_rows=2, skipped=())"
+    )
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        imu.n_rows = 3  # type: ignore[misc]

@@ -4,13 +4,16 @@ A result is a frozen dataclass whose scalar fields are its JSON keys (SI units i
 whose arrays are left out of its repr (``field(repr=False)``); :func:`json_fields` turns the
 fields named, or all those in the repr, into a dict: tuples and lists as lists, nested records
 as their ``to_dict()``. A record whose JSON is all of those fields inherits its ``to_dict()``
-from :class:`JsonRecord`.
+from :class:`JsonRecord`. :func:`frozen_record` declares such a dataclass, its arrays out of the
+repr without a ``field(repr=False)`` on each.
 """
 
 from __future__ import annotations
 
-from dataclasses import fields
-from typing import Any
+from dataclasses import dataclass, field, fields
+from typing import Any, TypeVar, dataclass_transform
+
+_T = TypeVar("_T")
 
 
 def json_value(value: Any) -> Any:
@@ -37,3 +40,24 @@ class JsonRecord:
     def to_dict(self) -> dict:
         """JSON-ready: every field in the repr, in declaration order (:func:`json_fields`)."""
         return json_fields(self)
+
+
+#: How an array field is annotated (the text of the annotation, or the class's name).
+ARRAY_ANNOTATIONS = ("np.ndarray", "numpy.ndarray", "ndarray")
+
+
+def _is_array(annotation: Any) -> bool:
+    text = annotation if isinstance(annotation, str) else getattr(annotation, "__name__", "")
+    return text in ARRAY_ANNOTATIONS
+
+
+@dataclass_transform(frozen_default=True, field_specifiers=(field,))
+def frozen_record(cls: type[_T]) -> type[_T]:
+    """``@dataclass(frozen=True)`` whose arrays are left out of the repr, and so of the JSON
+    (:func:`json_fields`, ``to_dict``): a field annotated ``np.ndarray`` with nothing assigned
+    to it is declared ``field(repr=False)`` here, the rule written once instead of on each
+    array. A field given its own ``field(...)`` keeps it."""
+    for name, annotation in cls.__dict__.get("__annotations__", {}).items():
+        if name not in cls.__dict__ and _is_array(annotation):
+            setattr(cls, name, field(repr=False))
+    return dataclass(frozen=True)(cls)

@@ -186,18 +186,8 @@ class SensorBasis(Record):
         ``model_peak_in_slider_descent`` without a main peak)."""
         if self.imu_main_peak_g is None:
             return {"basis": self.basis, "model_peak_in_slider_descent": None}
-        return {
-            "basis": self.basis,
-            "imu_main_peak_g": self.imu_main_peak_g,
-            "model_main_peak_g": self.model_main_peak_g,
-            "main_peak_error": self.main_peak_error,
-            "model_peak_g": self.model_peak_g,
-            "model_peak_in_slider_descent": self.model_peak_in_slider_descent,
-            "model_slider_descent_peak_s": self.model_slider_descent_peak_s,
-            "data_main_peak_s": self.data_main_peak_s,
-            "main_peak_time_error_s": self.main_peak_time_error_s,
-            "data_main_peak_after_spike": self.data_main_peak_after_spike,
-        }
+        out = super().to_dict()
+        return {"basis": out.pop("basis"), **out}
 
 
 @dataclass(frozen=True)

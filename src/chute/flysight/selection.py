@@ -408,18 +408,9 @@ class ModelScore(Record):
 
     def to_dict(self) -> dict:
         """The JSON object of one model in ``model_selection.models``."""
-        return {
-            **self.criteria.to_dict(),
-            "parameters": self.parameters,
-            "opening_g_model": self.opening_g_model,
-            "peak_height_error": self.peak_height_error,
-            "peak_time_error_s": self.peak_time_error_s,
-            "peak_height_ok": self.peak_height_ok,
-            "peak_time_ok": self.peak_time_ok,
-            "physical": self.physical,
-            "outside_physical_ranges": list(self.outside_physical_ranges),
-            "reproduces_main_peak": self.reproduces_main_peak,
-        }
+        out = super().to_dict()
+        criteria = out.pop("criteria")
+        return {**criteria, **out, "reproduces_main_peak": self.reproduces_main_peak}
 
 
 @dataclass(frozen=True)

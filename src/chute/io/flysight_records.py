@@ -1,14 +1,17 @@
 """Record types of the FlySight readers: GnssTrack, ImuRecord and SkippedRow.
 
 Times are UTC POSIX seconds, velocities NED [m/s], specific force in g; see
-:mod:`chute.io.flysight` for how the files are read.
+:mod:`chute.io.flysight` for how the files are read. The arrays are left out of the repr
+(:func:`chute.core.records.frozen_record`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
+
+from chute.core.records import frozen_record
 
 
 @dataclass(frozen=True)
@@ -27,7 +30,7 @@ class SkippedRow:
     text: str
 
 
-@dataclass(frozen=True)
+@frozen_record
 class GnssTrack:
     """A FlySight GNSS track. Velocities are NED: ``vel_d`` positive downward.
 
@@ -50,17 +53,17 @@ class GnssTrack:
     path: str
     format: str
     firmware: str
-    t: np.ndarray = field(repr=False)
-    lat: np.ndarray = field(repr=False)
-    lon: np.ndarray = field(repr=False)
-    h_msl: np.ndarray = field(repr=False)
-    vel_n: np.ndarray = field(repr=False)
-    vel_e: np.ndarray = field(repr=False)
-    vel_d: np.ndarray = field(repr=False)
-    h_acc: np.ndarray = field(repr=False)
-    v_acc: np.ndarray = field(repr=False)
-    s_acc: np.ndarray = field(repr=False)
-    num_sv: np.ndarray = field(repr=False)
+    t: np.ndarray
+    lat: np.ndarray
+    lon: np.ndarray
+    h_msl: np.ndarray
+    vel_n: np.ndarray
+    vel_e: np.ndarray
+    vel_d: np.ndarray
+    h_acc: np.ndarray
+    v_acc: np.ndarray
+    s_acc: np.ndarray
+    num_sv: np.ndarray
     n_rows: int
     skipped: tuple[SkippedRow, ...] = ()
 
@@ -75,7 +78,7 @@ class GnssTrack:
         return np.hypot(self.vel_n, self.vel_e)
 
 
-@dataclass(frozen=True)
+@frozen_record
 class ImuRecord:
     """FlySight 2 IMU samples on the GNSS (UTC) clock.
 
@@ -95,11 +98,11 @@ class ImuRecord:
     """
 
     path: str
-    t: np.ndarray = field(repr=False)
-    t_sensor: np.ndarray = field(repr=False)
-    ax: np.ndarray = field(repr=False)
-    ay: np.ndarray = field(repr=False)
-    az: np.ndarray = field(repr=False)
+    t: np.ndarray
+    t_sensor: np.ndarray
+    ax: np.ndarray
+    ay: np.ndarray
+    az: np.ndarray
     clock_offset: float
     clock_drift_ppm: float
     clock_residual_max: float

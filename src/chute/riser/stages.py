@@ -31,11 +31,11 @@ Rules (see ``docs/riser_loads.md``):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from chute.core.constants import G0
+from chute.core.records import frozen_record
 from chute.errors import InputError
 from chute.signal import lowpass, noise_sigma
 
@@ -131,7 +131,7 @@ def _check_durations(t_ep: float, t_open: float, field_name: str) -> None:
         )
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Stages:
     """Detected stages of one record (times in the file's time base) [s].
 
@@ -167,8 +167,8 @@ class Stages:
     peak_force: float
     noise: float
     cutoff_hz: float
-    trend: np.ndarray = field(repr=False)
-    light: np.ndarray = field(repr=False)
+    trend: np.ndarray
+    light: np.ndarray
 
 
 def detect_stages(

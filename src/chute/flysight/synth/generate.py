@@ -357,12 +357,8 @@ def _sample_sensor(
     gyro = rng.normal(0.0, 2.0, (3, j.size))
     imu = dict(
         t_sensor=t_sensor,
-        ax=f_s[0],
-        ay=f_s[1],
-        az=f_s[2],
-        wx=gyro[0],
-        wy=gyro[1],
-        wz=gyro[2],
+        **dict(zip(("ax", "ay", "az"), f_s, strict=True)),
+        **dict(zip(("wx", "wy", "wz"), gyro, strict=True)),
         temperature=np.full(j.size, 25.0),
     )
     return imu, dict(t_sensor=t_sensor_time, tow=tow, week=week), t_imu_utc, f_s
