@@ -11,7 +11,7 @@ repr without a ``field(repr=False)`` on each.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
-from typing import Any, TypeVar, dataclass_transform
+from typing import Any, TypeVar, dataclass_transform, get_args
 
 _T = TypeVar("_T")
 
@@ -47,14 +47,18 @@ ARRAY_ANNOTATIONS = ("np.ndarray", "numpy.ndarray", "ndarray")
 
 
 def _is_array(annotation: Any) -> bool:
-    text = annotation if isinstance(annotation, str) else getattr(annotation, "__name__", "")
-    return text in ARRAY_ANNOTATIONS
+    """Whether ``annotation`` (its text, or the type) is an array, or an array or None."""
+    if isinstance(annotation, str):
+        return annotation.removesuffix(" | None") in ARRAY_ANNOTATIONS
+    named = [a for a in get_args(annotation) if a is not type(None)] or [annotation]
+    return len(named) == 1 and getattr(named[0], "__name__", "") in ARRAY_ANNOTATIONS
 
 
 @dataclass_transform(frozen_default=True, field_specifiers=(field,))
 def frozen_record(cls: type[_T]) -> type[_T]:
     """``@dataclass(frozen=True)`` whose arrays are left out of the repr, and so of the JSON
-    (:func:`json_fields`, ``to_dict``): a field annotated ``np.ndarray`` with nothing assigned
+    (:func:`json_fields`, ``to_dict``): a field annotated ``np.ndarray`` (or ``np.ndarray | None``)
+    with nothing assigned
     to it is declared ``field(repr=False)`` here, the rule written once instead of on each
     array. A field given its own ``field(...)`` keeps it."""
     for name, annotation in cls.__dict__.get("__annotations__", {}).items():

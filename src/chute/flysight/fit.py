@@ -35,6 +35,7 @@ import numpy as np
 
 from chute.core.constants import G0
 from chute.core.inputs import v0_from_early_pressurization
+from chute.core.records import frozen_record
 from chute.core.two_stage import early_pressurization_speed, opening_history
 from chute.errors import ModelError
 from chute.flysight.types import Opening, Record
@@ -347,7 +348,7 @@ def _fd_steps(x: np.ndarray, lo: np.ndarray, hi: np.ndarray, rel_step: float) ->
     return h
 
 
-@dataclass(frozen=True)
+@frozen_record
 class OpeningFit(Record):
     """IPM fitted to one measured opening.
 
@@ -396,9 +397,9 @@ class OpeningFit(Record):
     at_bound: tuple[str, ...]
     notes: tuple[str, ...]
     f_pre: float
-    t_data: np.ndarray = field(repr=False)
-    v_data: np.ndarray = field(repr=False)
-    v_model: np.ndarray = field(repr=False)
+    t_data: np.ndarray
+    v_data: np.ndarray
+    v_model: np.ndarray
     history: object = field(repr=False)
     canopy: FixedInputs = field(repr=False)
     model: str = "ipm"

@@ -32,12 +32,13 @@ import csv
 import math
 import os
 import re
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 
 import numpy as np
 
 from chute.core.constants import G0
+from chute.core.records import frozen_record
 from chute.errors import InputError
 from chute.units import from_si
 
@@ -48,7 +49,7 @@ SWITCH_UNITS = {"1", "-", "bool", ""}
 _HEADER = re.compile(r"^\s*(?P<name>[^\[\]]*?)\s*\[(?P<unit>[^\[\]]*)\]\s*$")
 
 
-@dataclass(frozen=True)
+@frozen_record
 class RiserLoad:
     """One riser-load record, in SI.
 
@@ -65,11 +66,11 @@ class RiserLoad:
     ignored : tuple of str  Columns of another dimension that were skipped.
     """
 
-    t: np.ndarray = field(repr=False)
-    force: np.ndarray = field(repr=False)
+    t: np.ndarray
+    force: np.ndarray
     channels: tuple[str, ...]
-    channel_forces: np.ndarray = field(repr=False)
-    switch: np.ndarray | None = field(repr=False)
+    channel_forces: np.ndarray
+    switch: np.ndarray | None
     source: str = "<memory>"
     units: dict = field(default_factory=dict)
     interpolated: tuple = ()

@@ -11,13 +11,14 @@ from typing import ClassVar
 
 import numpy as np
 
+from chute.core.records import frozen_record
 from chute.core.results import Result, axes_list, one_axes
 from chute.core.solve import IPMSolution
 from chute.riser.match import MatchMetrics
 from chute.riser.stages import Stages
 
 
-@dataclass(frozen=True)
+@frozen_record
 class JumpComparison:
     """Model vs data on one jump. Times in the file's time base unless stated.
 
@@ -49,10 +50,10 @@ class JumpComparison:
     metrics: MatchMetrics
     solution: IPMSolution = field(repr=False)
     stages: Stages = field(repr=False)
-    t: np.ndarray = field(repr=False)
-    a_g_data: np.ndarray = field(repr=False)
-    a_g_trend: np.ndarray = field(repr=False)
-    a_g_model: np.ndarray = field(repr=False)
+    t: np.ndarray
+    a_g_data: np.ndarray
+    a_g_trend: np.ndarray
+    a_g_model: np.ndarray
     interpolated: tuple = ()
 
     @property

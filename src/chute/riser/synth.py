@@ -37,6 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
+from chute.core.records import frozen_record
 from chute.core.results import Result, one_axes
 from chute.core.two_stage import ReferenceDeployment, early_pressurization_speed, opening_history
 from chute.errors import InputError
@@ -129,7 +130,7 @@ class SynthConfig(ReferenceDeployment, RiserMasses):
         return self.weight if self.snatch_amplitude is None else float(self.snatch_amplitude)
 
 
-@dataclass(frozen=True)
+@frozen_record
 class SyntheticJump:
     """A synthetic riser-load record and its truth.
 
@@ -147,10 +148,10 @@ class SyntheticJump:
     """
 
     config: SynthConfig
-    t: np.ndarray = field(repr=False)
-    force: np.ndarray = field(repr=False)
-    switch: np.ndarray | None = field(repr=False)
-    model_force: np.ndarray = field(repr=False)
+    t: np.ndarray
+    force: np.ndarray
+    switch: np.ndarray | None
+    model_force: np.ndarray
     t_snatch: float
     t_sd: float
     t_end: float
