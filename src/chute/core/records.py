@@ -57,10 +57,9 @@ def _is_array(annotation: Any) -> bool:
 @dataclass_transform(frozen_default=True, field_specifiers=(field,))
 def frozen_record(cls: type[_T]) -> type[_T]:
     """``@dataclass(frozen=True)`` whose arrays are left out of the repr, and so of the JSON
-    (:func:`json_fields`, ``to_dict``): a field annotated ``np.ndarray`` (or ``np.ndarray | None``)
-    with nothing assigned
-    to it is declared ``field(repr=False)`` here, the rule written once instead of on each
-    array. A field given its own ``field(...)`` keeps it."""
+    (:func:`json_fields`, ``to_dict``): a field annotated ``np.ndarray`` (or ``np.ndarray |
+    None``) with nothing assigned to it is declared ``field(repr=False)`` here, the rule
+    written once instead of on each array. A field given its own ``field(...)`` keeps it."""
     for name, annotation in cls.__dict__.get("__annotations__", {}).items():
         if name not in cls.__dict__ and _is_array(annotation):
             setattr(cls, name, field(repr=False))
