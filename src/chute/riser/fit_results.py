@@ -11,7 +11,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from chute.core.records import frozen_record
+from chute.core.records import frozen_record, json_fields
 from chute.core.results import Result, axes_list, one_axes
 from chute.core.solve import IPMSolution
 from chute.riser.match import MatchMetrics
@@ -136,25 +136,14 @@ class ReferenceFit:
 
     def to_dict(self) -> dict:
         """JSON-ready summary: the comparison keys plus k, k_stderr, ..."""
-        d = self.comparison.to_dict()
-        d.update(
-            {
-                "k": self.k,
-                "k_stderr": self.k_stderr,
-                "k_stderr_naive": self.k_stderr_naive,
-                "sigma0_m2": self.sigma0_m2,
-                "sigma0_stderr_m2": self.sigma0_stderr_m2,
-                "t_ep_stderr_s": self.t_ep_stderr_s,
-                "t_ep_offset_s": self.t_ep_offset_s,
-                "n_residuals": self.n_residuals,
-                "n_eff": self.n_eff,
-                "rms_residual_g": self.rms_residual_g,
-                "fit_t_ep": self.fit_t_ep,
-                "fit_sigma0": self.fit_sigma0,
-                "line_frequency_hz": self.line_frequency_hz,
-            }
-        )
-        return d
+        return {
+            **self.comparison.to_dict(),
+            **json_fields(
+                self, "k", "k_stderr", "k_stderr_naive", "sigma0_m2", "sigma0_stderr_m2",
+                "t_ep_stderr_s", "t_ep_offset_s", "n_residuals", "n_eff", "rms_residual_g",
+                "fit_t_ep", "fit_sigma0", "line_frequency_hz",
+            ),
+        }  # fmt: skip
 
 
 def _scalars(d: dict) -> dict:

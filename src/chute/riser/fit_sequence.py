@@ -30,6 +30,7 @@ from chute.core.constants import G0
 from chute.core.opening.model import OpeningParameters, stiffness_from_frequency
 from chute.core.opening.solution import OpeningSolution
 from chute.core.opening.solve import solve_opening
+from chute.core.records import json_fields
 from chute.errors import InputError, ModelError
 from chute.riser.fit_model import LINE_FREQUENCY_DEFAULT_HZ, T_EP_RANGE_S
 from chute.riser.stages import Stages, detect_stages
@@ -119,34 +120,22 @@ class SequenceFit:
         t0 = self.t_line_stretch
         return {
             "model": "sequence",
-            "file": self.file,
-            "k": self.k,
-            "k_stderr": self.k_stderr,
-            "t_ep_s": self.t_ep_s,
-            "t_ep_stderr_s": self.t_ep_stderr_s,
-            "sigma0_m2": self.sigma0_m2,
-            "sigma0_stderr_m2": self.sigma0_stderr_m2,
-            "line_frequency_hz": self.line_frequency_hz,
-            "line_frequency_stderr_hz": self.line_frequency_stderr_hz,
-            "fill_time_s": self.fill_time_s,
-            "fill_time_stderr_s": self.fill_time_stderr_s,
+            **json_fields(
+                self, "file", "k", "k_stderr", "t_ep_s", "t_ep_stderr_s", "sigma0_m2",
+                "sigma0_stderr_m2", "line_frequency_hz", "line_frequency_stderr_hz",
+                "fill_time_s", "fill_time_stderr_s",
+            ),
             "t_line_stretch_s": t0,
-            "peak_measured_g": self.peak_measured_g,
-            "t_peak_measured_s": self.t_peak_measured_s,
-            "peak_measured_stage": self.peak_measured_stage,
-            "peak_model_g": self.peak_model_g,
-            "t_peak_model_s": self.t_peak_model_s,
-            "peak_model_stage": self.peak_model_stage,
-            "rms_residual_g": self.rms_residual_g,
-            "n_residuals": self.n_residuals,
-            "n_eff": self.n_eff,
-            "nfev": self.nfev,
-            "at_bound": list(self.at_bound),
+            **json_fields(
+                self, "peak_measured_g", "t_peak_measured_s", "peak_measured_stage",
+                "peak_model_g", "t_peak_model_s", "peak_model_stage", "rms_residual_g",
+                "n_residuals", "n_eff", "nfev", "at_bound",
+            ),
             "stages": [
                 dict(st.to_dict(), t_start_s=st.t_start + t0, t_end_s=st.t_end + t0)
                 for st in self.solution.stages
             ],
-        }
+        }  # fmt: skip
 
 
 def _stage_name(sol: OpeningSolution, t_model: float) -> str:
