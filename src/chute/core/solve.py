@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -313,6 +314,31 @@ def _sample(run: _StageRun, n_samples: int) -> tuple[np.ndarray, np.ndarray]:
     return t, y
 
 
+_H = TypeVar("_H", bound=StageHistory)
+
+
+def _stage_history(
+    cls: type[_H], run: _StageRun, series: tuple[np.ndarray, np.ndarray, np.ndarray], **own: Any
+) -> _H:
+    """A :class:`StageHistory` record ``cls`` of a stage run: its ``series`` (t, v, a [m/s^2]),
+    the peak and the end of ``run``, and the record's ``own`` fields (by keyword). The drag area
+    ``sigma`` is one of them (each stage computes it its own way)."""
+    t, v, a = series
+    return cls(
+        t=t,
+        v=v,
+        a=a,
+        a_g=a / G0,
+        a_max=run.a_max,
+        a_max_g=run.a_max / G0,
+        t_max_s=run.t_max,
+        a_max_location=run.where,
+        t_f_s=run.t_f,
+        v_f=float(run.y_f[0]),
+        **own,
+    )
+
+
 def solve_ipm(
     params: IPMParameters,
     *,
@@ -391,7 +417,6 @@ def solve_ipm(
             f"Sigma_f = {p.sigma_f:.6g} m^2 after {t_bound:.6g} s (4 x the time a lower bound on "
             "the spreading takes, from R_p, Z0 and Sigma_f/Sigma0)"
         )
-    a_max, t_max, where = run.a_max, run.t_max, run.where
     t, y = _sample(run, n_samples)
     v, sigma, dsigma = y
     a = ipm.deceleration(v, sigma, p.weight, mass, p.density)
@@ -400,22 +425,15 @@ def solve_ipm(
     rhs3 = (p.v0**2 - v_f**2) / v_f**2
     eq3 = lhs / rhs3 if rhs3 > 0 else math.inf
     tfe = t_f_estimate(p.v0, p.k, p.sigma0, p.sigma_f, p.g) if p.k > 0 else math.nan
-    return IPMSolution(
+    return _stage_history(
+        IPMSolution,
+        run,
+        (t, v, a),
+        sigma=sigma,
         params=p,
         status=status,
         message=message,
-        t=t,
-        v=v,
-        a=a,
-        a_g=a / G0,
-        sigma=sigma,
         dsigma=dsigma,
-        a_max=a_max,
-        a_max_g=a_max / G0,
-        t_max_s=t_max,
-        a_max_location=where,
-        t_f_s=t_f,
-        v_f=v_f,
         t_f_estimate=tfe,
         r_p=p.r_p,
         z0=p.z0,

@@ -25,7 +25,7 @@ import numpy as np
 
 from chute.core.constants import G0
 from chute.core.history import StageHistory
-from chute.core.solve import DEFAULT_N_SAMPLES, DEFAULT_RTOL, _run_stage, _sample
+from chute.core.solve import DEFAULT_N_SAMPLES, DEFAULT_RTOL, _run_stage, _sample, _stage_history
 from chute.errors import InputError, check_positive
 
 
@@ -118,19 +118,11 @@ def solve_power_law(
     t, y = _sample(run, n_samples)
     v, tt, z = y
     sigma = drag_area(tt, sigma_s, sigma_f, t_f, j)
-    a = 0.5 * density * sigma * v * v / m - g
-    return PowerLawSolution(
-        t=t,
-        v=v,
-        a=a,
-        a_g=a / G0,
+    return _stage_history(
+        PowerLawSolution,
+        run,
+        (t, v, 0.5 * density * sigma * v * v / m - g),
         sigma=sigma,
         z=z,
-        a_max=run.a_max,
-        a_max_g=run.a_max / G0,
-        t_max_s=run.t_max,
-        a_max_location=run.where,
-        t_f_s=run.t_f,
-        v_f=float(run.y_f[0]),
         j=j,
     )

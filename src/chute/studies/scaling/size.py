@@ -150,35 +150,25 @@ def size_scaling(
                     else:  # Eqs. 15-16
                         ar = float(scaling.a_max_size_scaled(1.0, v0_1, v0_2, s))
                         tr = float(scaling.t_max_size_scaled(1.0, v0_1, v0_2, s))
-                    out.append(
-                        SizeScalingPoint(
-                            scale=s,
-                            opening=o,
-                            method=m,
-                            v0_ratio=v0_2 / v0_1,
-                            a_max_ratio=ar,
-                            t_max_ratio=tr,
-                            v0_m_s=v0_2,
-                            a_max_g=ar * b.a_max_g,
-                            t_max_s=tr * b.t_max_s,
-                        )  # fmt: skip
-                    )
+                    peak = (ar * b.a_max_g, tr * b.t_max_s, "")
                 else:
                     sol = _solve(chute2, o, rtol)
-                    out.append(
-                        SizeScalingPoint(
-                            scale=s,
-                            opening=o,
-                            method=m,
-                            v0_ratio=v0_2 / v0_1,
-                            a_max_ratio=sol.a_max / b.a_max,
-                            t_max_ratio=sol.t_max_s / b.t_max_s,
-                            v0_m_s=v0_2,
-                            a_max_g=sol.a_max_g,
-                            t_max_s=sol.t_max_s,
-                            a_max_location=sol.a_max_location,
-                        )  # fmt: skip
+                    ar, tr = sol.a_max / b.a_max, sol.t_max_s / b.t_max_s
+                    peak = (sol.a_max_g, sol.t_max_s, sol.a_max_location)
+                out.append(
+                    SizeScalingPoint(
+                        scale=s,
+                        opening=o,
+                        method=m,
+                        v0_ratio=v0_2 / v0_1,
+                        a_max_ratio=ar,
+                        t_max_ratio=tr,
+                        v0_m_s=v0_2,
+                        a_max_g=peak[0],
+                        t_max_s=peak[1],
+                        a_max_location=peak[2],
                     )
+                )
     return out
 
 
