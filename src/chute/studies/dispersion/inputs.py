@@ -13,10 +13,8 @@ this context ``g`` is g0 = 9.80665 m/s^2, not the gram) or in any acceleration u
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
-from chute.core.constants import G0
 from chute.errors import InputError
 from chute.io.files import FileSource, file_source
 from chute.studies.dispersion.distributions import looks_like_distribution, parse_distribution
@@ -56,29 +54,11 @@ def si_text(name: str, value: float) -> Any:
 
 
 def parse_acceleration_g(value: Any, field: str) -> float:
-    """An acceleration in g (``"5 g"`` is 5 g0; ``"49 m/s^2"``) [g]."""
-    from chute.units import ureg
+    """A limit on a_max in g (``"5 g"`` is 5 g0; ``"49 m/s^2"``; read by
+    :func:`chute.units.parse_g`), > 0 [g]."""
+    from chute.units import parse_g
 
-    text = str(value).strip()
-    parts = text.split()
-    if len(parts) == 2 and parts[1] in ("g", "G", "g0", "g_0"):
-        text = f"{parts[0]} g_0"
-    reg = ureg()
-    try:
-        q = reg.Quantity(text)
-    except Exception:
-        raise InputError(
-            field, f"cannot read {value!r}: expected e.g. '5 g' or '49 m/s^2'"
-        ) from None
-    if not isinstance(q, reg.Quantity) or q.dimensionless:
-        raise InputError(field, f"needs a unit, e.g. '5 g' or '49 m/s^2'; got {value!r}")
-    if not q.check("[acceleration]"):
-        raise InputError(
-            field, f"{value!r} is not an acceleration; expected e.g. '5 g' or '49 m/s^2'"
-        )
-    g = float(q.to("m/s^2").magnitude) / G0
-    if not math.isfinite(g):
-        raise InputError(field, f"must be finite, got {value!r}")
+    g = parse_g(value, field)
     if not g > 0.0:
         raise InputError(field, f"a limit on a_max must be > 0 g, got {value!r}")
     return g
