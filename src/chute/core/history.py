@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from chute.core.records import unit_twin
 from chute.core.results import Renamed
 
 
@@ -61,12 +62,5 @@ class StageHistory(SpeedHistory):
 
     t_f = Renamed("t_f_s")  # the deprecated name, one release
 
-    @property
-    def a_max_m_s2(self) -> float:
-        """Peak deceleration [m/s^2] (:attr:`a_max`, its unit in the name)."""
-        return self.a_max
-
-    @property
-    def v_f_m_s(self) -> float:
-        """Speed at the end of the run [m/s] (:attr:`v_f`, its unit in the name)."""
-        return self.v_f
+    a_max_m_s2 = unit_twin("a_max", "m/s^2", "Peak deceleration")
+    v_f_m_s = unit_twin("v_f", "m/s", "Speed at the end of the run")

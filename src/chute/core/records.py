@@ -30,6 +30,18 @@ def json_fields(record: Any, *names: str) -> dict[str, Any]:
     return {name: json_value(getattr(record, name)) for name in names}
 
 
+def unit_twin(name: str, unit: str, what: str = "") -> Any:
+    """A read-only property returning the field ``name``: its twin with the unit in the name
+    (the attribute of the same name as the JSON key), e.g. ``t_max_s = unit_twin("t_max", "s")``.
+    ``what`` opens its docstring (default: the field's name)."""
+    doc = (
+        f"{what} [{unit}] (:attr:`{name}`, its unit in the name)."
+        if what
+        else f"``{name}`` [{unit}]."
+    )
+    return property(lambda self: getattr(self, name), doc=doc)
+
+
 class JsonRecord:
     """Mixin of a result dataclass whose ``to_dict()`` is :func:`json_fields` of all its fields
     in the repr."""

@@ -20,6 +20,7 @@ from chute.core import ipm
 from chute.core.constants import G0
 from chute.core.history import StageHistory
 from chute.core.inputs import t_f_estimate
+from chute.core.records import unit_twin
 from chute.errors import InputError, ModelError, check_positive
 
 DEFAULT_RTOL = 1e-11
@@ -131,15 +132,8 @@ class IPMSolution(StageHistory):
         ``a_max`` (then <= 0) is the least acceleration, not a peak load."""
         return not self.a_max > 0.0
 
-    @property
-    def t_f_estimate_s(self) -> float:
-        """Closed-form t_f of the erratum note [s] (:attr:`t_f_estimate`, unit in the name)."""
-        return self.t_f_estimate
-
-    @property
-    def v_t_m_s(self) -> float:
-        """Terminal speed under Sigma0 [m/s] (:attr:`v_t`, its unit in the name)."""
-        return self.v_t
+    t_f_estimate_s = unit_twin("t_f_estimate", "s", "Closed-form t_f of the erratum note")
+    v_t_m_s = unit_twin("v_t", "m/s", "Terminal speed under Sigma0")
 
     @property
     def reached_sigma_f(self) -> bool:

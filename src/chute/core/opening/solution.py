@@ -15,12 +15,7 @@ import numpy as np
 
 from chute.core.constants import G0
 from chute.core.opening.model import EP, SD, STAGES, OpeningParameters, _elastic, _rigid, aero_areas
-
-
-def _unit_twin(name: str, unit: str):
-    """A read-only property returning the field ``name``: its twin with the unit in the name
-    (the attribute of the same name as the JSON key)."""
-    return property(lambda self: getattr(self, name), doc=f"``{name}`` [{unit}].")
+from chute.core.records import json_fields, unit_twin
 
 
 @dataclass(frozen=True)
@@ -47,24 +42,18 @@ class StagePeak:
     t_imu_peak: float
     riser_peak: float
 
-    t_start_s = _unit_twin("t_start", "s")
-    t_end_s = _unit_twin("t_end", "s")
-    t_peak_s = _unit_twin("t_peak", "s")
-    t_imu_peak_s = _unit_twin("t_imu_peak", "s")
-    riser_peak_n = _unit_twin("riser_peak", "N")
+    t_start_s = unit_twin("t_start", "s")
+    t_end_s = unit_twin("t_end", "s")
+    t_peak_s = unit_twin("t_peak", "s")
+    t_imu_peak_s = unit_twin("t_imu_peak", "s")
+    riser_peak_n = unit_twin("riser_peak", "N")
 
     def to_dict(self) -> dict:
         """JSON-ready form: name, t_start_s, t_end_s, peak_g, t_peak_s, imu_peak_g, riser_peak_n."""
-        return {
-            "name": self.name,
-            "t_start_s": self.t_start,
-            "t_end_s": self.t_end,
-            "peak_g": self.peak_g,
-            "t_peak_s": self.t_peak,
-            "imu_peak_g": self.imu_peak_g,
-            "t_imu_peak_s": self.t_imu_peak,
-            "riser_peak_n": self.riser_peak,
-        }
+        return json_fields(
+            self, "name", "t_start_s", "t_end_s", "peak_g", "t_peak_s", "imu_peak_g",
+            "t_imu_peak_s", "riser_peak_n",
+        )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -145,14 +134,14 @@ class OpeningSolution:
     n_rhs: int
     segments: tuple = field(repr=False, compare=False, default=())
 
-    t_max_s = _unit_twin("t_max", "s")
-    t_imu_peak_s = _unit_twin("t_imu_peak", "s")
-    t_full_s = _unit_twin("t_full", "s")
-    v0_m_s = _unit_twin("v0", "m/s")
-    v0_canopy_m_s = _unit_twin("v0_canopy", "m/s")
-    v_f_m_s = _unit_twin("v_f", "m/s")
-    v_end_m_s = _unit_twin("v_end", "m/s")
-    w_end_m_s = _unit_twin("w_end", "m/s")
+    t_max_s = unit_twin("t_max", "s")
+    t_imu_peak_s = unit_twin("t_imu_peak", "s")
+    t_full_s = unit_twin("t_full", "s")
+    v0_m_s = unit_twin("v0", "m/s")
+    v0_canopy_m_s = unit_twin("v0_canopy", "m/s")
+    v_f_m_s = unit_twin("v_f", "m/s")
+    v_end_m_s = unit_twin("v_end", "m/s")
+    w_end_m_s = unit_twin("w_end", "m/s")
 
     def stage_of(self, name: str) -> StagePeak:
         """The :class:`StagePeak` named ``name``."""

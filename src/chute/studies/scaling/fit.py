@@ -72,19 +72,11 @@ class PowerLawFit:
 
     def to_dict(self) -> dict:
         """Plain-float dictionary (for JSON)."""
-        return {
-            "coefficient": self.coefficient,
-            "exponent": self.exponent,
-            "coefficient_se": self.coefficient_se,
-            "exponent_se": self.exponent_se,
-            "coefficient_ci95": list(self.coefficient_ci95),
-            "exponent_ci95": list(self.exponent_ci95),
-            "r_squared": self.r_squared,
-            "rms_log10": self.rms_log10,
-            "max_abs_log10": self.max_abs_log10,
-            "n": self.n,
-            "equation": self.equation,
-        }
+        return json_fields(
+            self, "coefficient", "exponent", "coefficient_se", "exponent_se",
+            "coefficient_ci95", "exponent_ci95", "r_squared", "rms_log10", "max_abs_log10", "n",
+            "equation",
+        )  # fmt: skip
 
 
 def _t95(dof: int) -> float:
