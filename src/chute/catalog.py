@@ -171,11 +171,9 @@ class SizeLawCheck:
 
     def to_dict(self) -> dict:
         """The keys added to the canopy's record in ``chute canopies --json``."""
-        return {
-            "a_max_reference_g": self.a_max_reference_g,
-            "a_max_size_laws_g": self.a_max_size_laws_g,
-            "size_laws_note": self.note,
-        }
+        d = json_fields(self, "a_max_reference_g", "a_max_size_laws_g")
+        d["size_laws_note"] = self.note
+        return d
 
 
 @dataclass(frozen=True)

@@ -122,6 +122,19 @@ def one_axes(ax: Any = None, figsize: tuple[float, float] = (7.0, 4.5)):
     raise InputError("ax", f"expected one matplotlib Axes (or None), got {_describe(ax)}")
 
 
+def finish_log_axes(
+    ax: Any, xlabel: str, ylabel: str, title: tuple[str, str], legend_size: str = "small"
+) -> Any:
+    """The end of a log-log ``plot``: the axis labels, ``title`` (the text, its font size), a
+    grid on the major and minor ticks and the legend; returns ``ax``."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title[0], fontsize=title[1])
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=legend_size)
+    return ax
+
+
 def _sequence(ax: Any) -> list | None:
     if isinstance(ax, str | bytes | dict):
         return None

@@ -30,7 +30,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from chute.core.results import Result, one_axes
+from chute.core.results import Result, finish_log_axes, one_axes
 from chute.errors import InputError, reject_quantity
 
 LAYOUT_VERSION = 2
@@ -368,12 +368,8 @@ class UniversalTable(Result):
                 ax.plot(x, direct, "x", color=color, ms=7, label="direct solve")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("$R_p$")
-        ax.set_ylabel("$a_{max}/g$")
-        ax.set_title("universal map lookups", fontsize="medium")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="x-small")
-        return ax
+        title = ("universal map lookups", "medium")
+        return finish_log_axes(ax, "$R_p$", "$a_{max}/g$", title, legend_size="x-small")
 
 
 def universal_table(r_p, z0, sigma_ratio, check: bool = False) -> UniversalTable:

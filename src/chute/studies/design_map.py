@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from chute.core.results import Result, one_axes
+from chute.core.results import Result, finish_log_axes, one_axes
 from chute.errors import InputError
 
 
@@ -308,12 +308,10 @@ class ScalingView(Result):
         ax.loglog(self.r_p, self.a_max_g_exact, color="C3", lw=1.8, label="IPM, K varied (exact)")
         ax.loglog(self.r_p, self.a_max_g_eq11, "--", color="C0", lw=1.4, label="Eq. 11")
         ax.loglog([d["r_p"]], [d["a_max_g"]], "k*", ms=10, label="the design")
-        ax.set_xlabel("$R_p = \\rho K v_0^6 / (2 W g^2)$")
-        ax.set_ylabel("$a_{max}/g$")
-        ax.set_title(f"Z0 {d['z0']:.3g}, Sigma_f/Sigma0 {d['sigma_ratio']:.3g}", fontsize="medium")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="small")
-        return ax
+        title = f"Z0 {d['z0']:.3g}, Sigma_f/Sigma0 {d['sigma_ratio']:.3g}"
+        return finish_log_axes(
+            ax, "$R_p = \\rho K v_0^6 / (2 W g^2)$", "$a_{max}/g$", (title, "medium")
+        )
 
 
 def scaling_view(n: int = 61, **scenario: Any) -> ScalingView:

@@ -36,7 +36,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from chute.core.results import Result, one_axes
+from chute.core.results import Result, finish_log_axes, one_axes
 from chute.errors import InputError
 from chute.workers import dask_client  # noqa: F401 - its home is chute.workers
 
@@ -403,12 +403,7 @@ class SweepResult(Result):
         if r_p.size:
             xs = np.geomspace(r_p.min(), r_p.max(), 100)
             ax.loglog(xs, EQ11_A_MAX(xs), "--", color="C0", label="Eq. 11")
-        ax.set_xlabel("$R_p$")
-        ax.set_ylabel("$a_{max}/g$")
-        ax.set_title(f"sweep {self.output}", fontsize="small")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="small")
-        return ax
+        return finish_log_axes(ax, "$R_p$", "$a_{max}/g$", (f"sweep {self.output}", "small"))
 
 
 def output_size(n: int, fmt: str) -> float:
