@@ -21,6 +21,17 @@ def stacked_panels(solution, panels, figsize: tuple[float, float]):
     return fig, axes
 
 
+def titled_panels(
+    solution, panels, *, figsize: tuple[float, float], title: str, footer: str, pad=None
+):
+    """:func:`stacked_panels` with ``title`` over the top panel (``pad``: its distance in points,
+    None for matplotlib's) and the inputs in a ``footer`` line (:func:`add_footer`). Returns the
+    figure."""
+    fig, axes = stacked_panels(solution, panels, figsize=figsize)
+    axes[0].set_title(title, fontsize="medium", pad=pad)
+    return add_footer(fig, (footer, 0.02))
+
+
 def add_footer(fig, footer: tuple[str, float]):
     """A line of small print along the bottom of ``fig``: ``footer`` is (the text, the height
     kept free for it as a fraction of the figure), the figure laid out tightly above it.

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 
-from chute.plotting.figure import add_footer, stacked_panels, write_figure
+from chute.plotting.figure import titled_panels, write_figure
 from chute.plotting.timeseries import _axes
 
 _COLORS = ("#f2d7d5", "#d6eaf8", "#d5f5e3", "#fcf3cf")
@@ -101,8 +101,6 @@ def opening_figure(solution, title: str = ""):
     """Loads, speeds and drag areas on one figure (stages marked), the inputs in a footer: the
     Figure of ``chute simulate --model sequence --plot``."""
     panels = (plot_opening_loads, plot_opening_speeds, plot_opening_areas)
-    fig, axes = stacked_panels(solution, panels, figsize=(8, 9))
-    axes[0].set_title(title or "whole opening", fontsize="medium", pad=14)
     p = solution.params
     lines = "rigid lines" if solution.rigid else f"k_l {p.line_stiffness:.4g} N/m"
     footer = (
@@ -110,7 +108,8 @@ def opening_figure(solution, title: str = ""):
         f"m/s, t_ep {p.t_ep:.3g} s, K {p.k:.4g}, Sigma0 {p.sigma0:.3g}, Sigma_f {p.sigma_f:.3g} "
         f"m^2, {lines}, zeta {p.line_damping:.3g}"
     )
-    return add_footer(fig, (footer, 0.02))
+    title = title or "whole opening"
+    return titled_panels(solution, panels, figsize=(8, 9), title=title, footer=footer, pad=14)
 
 
 def save_opening_figure(

@@ -70,18 +70,17 @@ def _history(ax, solution, name: str, kind: str, unit: str, ylabel: str, **kw):
 def solution_figure(solution, title: str = ""):
     """Three stacked panels, a(t) in g, v(t), Sigma(t), the inputs in a footer: the Figure of
     ``chute simulate --plot``."""
-    from chute.plotting.figure import add_footer, stacked_panels
+    from chute.plotting.figure import titled_panels
 
     panels = (plot_deceleration, plot_speed, plot_drag_area)
-    fig, axes = stacked_panels(solution, panels, figsize=(7, 8))
     p = solution.params
-    axes[0].set_title(title or "IPM slider descent", fontsize="medium")
     footer = (
         f"W {p.weight:.0f} N, rho {p.density:.4f} kg/m^3, v0 {p.v0:.2f} m/s, "
         f"K {p.k:.4g}, Sigma0 {p.sigma0:.3g} m^2, Sigma_f {p.sigma_f:.3g} m^2, "
         f"R_p {solution.r_p:.4g}"
     )
-    return add_footer(fig, (footer, 0.02))
+    title = title or "IPM slider descent"
+    return titled_panels(solution, panels, figsize=(7, 8), title=title, footer=footer)
 
 
 def save_solution_figure(
