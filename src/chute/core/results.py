@@ -27,11 +27,11 @@ from __future__ import annotations
 
 import os
 import sys
-import tempfile
 import warnings
 from pathlib import Path
 from typing import Any, ClassVar
 
+from chute.core.atomic import atomic_path
 from chute.errors import InputError
 
 #: the figure formats :meth:`Result.save` writes (the suffix of the path, case ignored)
@@ -207,31 +207,14 @@ def first_axes(drawn: Any):
 
 def write_figure(fig, path: str | os.PathLike, field: str = "path", dpi: int = 120) -> Path:
     """Write ``fig`` to ``path`` in the format of its suffix (:func:`figure_format`), atomically:
-    a temporary ``.NAME.PID.XXXX.part`` beside it (the pattern :mod:`chute.io.atomic` cleans up),
+    a temporary ``.NAME.PID.XXXX.part`` beside it (:func:`chute.core.atomic.atomic_path`),
     renamed onto ``path`` once complete; then close the figure. Returns the path."""
     fmt = figure_format(path, field)
     target = Path(os.fspath(path))
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise InputError(field, f"folder {str(folder)!r} does not exist")
-    if target.is_dir():
-        raise InputError(field, f"{str(target)!r} is a directory; give a file name")
     try:
-        fd, tmp = tempfile.mkstemp(
-            prefix=f".{target.name}.{os.getpid()}.", suffix=".part", dir=folder
-        )
-    except OSError as exc:
-        raise InputError(field, f"cannot write in {str(folder)!r}: {exc.strerror}") from None
-    os.close(fd)
-    try:
-        fig.savefig(tmp, format=fmt, dpi=dpi)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, target)
+        with atomic_path(target, field) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=dpi)
     finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
         _pyplot().close(fig)
     return target
 
