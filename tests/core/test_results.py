@@ -24,6 +24,7 @@ from chute.core.results import (  # noqa: E402
     axes_list,
     deprecated_alias,
     figure_format,
+    finish_log_axes,
     json_document,
     one_axes,
     panel_axes,
@@ -205,3 +206,13 @@ def test_deprecated_alias_warns_and_returns_the_new_attribute():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert R().t_max_s == 1.5
+
+
+def test_finish_log_axes_labels_titles_grids_and_keeps_the_legend():
+    _, ax = plt.subplots()
+    ax.loglog([1, 10], [1, 100], label="a line")
+    assert finish_log_axes(ax, "x", "y", ("the title", "small"), legend_size="x-small") is ax
+    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_title()) == ("x", "y", "the title")
+    assert ax.get_legend() is not None
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["a line"]
+    assert any(line.get_visible() for line in ax.xaxis.get_gridlines())

@@ -379,3 +379,19 @@ def test_scenario_kernel_roles_follow_the_dispersable_inputs():
         "_AREA": "area", "_CDF": "cd_final",
     }  # fmt: skip
     assert {c: sk.ROLES[getattr(sk, c)] for c in index} == index
+
+
+def test_limits_read_g_as_standard_gravity_any_registry_and_refuse_the_rest():
+    import pint
+
+    from chute.errors import InputError
+    from chute.studies.dispersion.inputs import parse_acceleration_g
+
+    assert parse_acceleration_g("5 g", "limit") == pytest.approx(5.0)  # g0, never gram
+    assert parse_acceleration_g("49.03325 m/s^2", "limit") == pytest.approx(5.0)
+    user = pint.UnitRegistry().Quantity(9.80665 * 4, "m/s^2")  # a user's own registry
+    assert parse_acceleration_g(user, "limit") == pytest.approx(4.0)
+    for bad, words in (("5 m", "not an acceleration"), ("0 g", "> 0 g"), (5, "needs a unit")):
+        with pytest.raises(InputError, match=words) as exc:
+            parse_acceleration_g(bad, "limit")
+        assert exc.value.field == "limit"
