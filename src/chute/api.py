@@ -494,7 +494,9 @@ def compare(
     return comparison(scenario=_scenario(values), **options)
 
 
-_COMPARE_OPTIONS = (
+#: :func:`compare`'s classical-method and human-factors keywords (the web's methods tab's
+#: fields besides the scenario); with the measured opening's, all it passes on
+COMPARE_METHOD_OPTIONS: tuple[str, ...] = (
     "n_fill",
     "j",
     "c_x",
@@ -503,11 +505,8 @@ _COMPARE_OPTIONS = (
     "onset_filter",
     "limit_opening_time",
     "limit_altitude_loss",
-    "riser",
-    "flysight",
-    "sensor",
-    "payload_mass",
 )
+_COMPARE_OPTIONS = COMPARE_METHOD_OPTIONS + ("riser", "flysight", "sensor", "payload_mass")
 
 
 # --------------------------------------------------------------------------------------------

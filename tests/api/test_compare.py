@@ -113,3 +113,17 @@ def test_bad_value_names_the_api_field(kwargs, field):
         api.compare(**kwargs)
     assert exc.value.field == field
     assert not exc.value.message.startswith("--")
+
+
+def test_compare_method_options_are_compare_keywords_besides_scenario_and_measured():
+    import inspect
+
+    from chute import api
+
+    params = inspect.signature(api.compare).parameters
+    assert set(api.COMPARE_METHOD_OPTIONS) <= set(params)
+    measured = {"riser", "flysight", "sensor", "payload_mass"}
+    assert not measured & set(api.COMPARE_METHOD_OPTIONS)
+    assert {"n_fill", "j", "c_x", "onset_filter", "limit_altitude_loss"} <= set(
+        api.COMPARE_METHOD_OPTIONS
+    )
