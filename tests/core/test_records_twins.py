@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import pytest
 
 from chute.core.opening.solution import StagePeak
-from chute.core.records import unit_twin
+from chute.core.records import unit_twin, with_legacy_keys
 from chute.core.solve import IPMParameters, solve_ipm
 
 
@@ -54,3 +54,13 @@ def test_ipm_solution_twins():
     assert s.a_max_m_s2 == s.a_max and s.v_f_m_s == s.v_f
     assert s.t_f_estimate_s == s.t_f_estimate and s.v_t_m_s == s.v_t
     assert s.a_g[0] == pytest.approx(s.a[0] / 9.80665)
+
+
+def test_with_legacy_keys_puts_each_old_key_just_before_its_twin():
+    d = {"method": "m", "t_max_s": 1.5, "a_max_g": 3.0, "v0_m_s": 40.0}
+    out = with_legacy_keys(d, {"t_max_s": "t_max", "v0_m_s": "v0"})
+    assert list(out.items()) == [
+        ("method", "m"), ("t_max", 1.5), ("t_max_s", 1.5), ("a_max_g", 3.0), ("v0", 40.0),
+        ("v0_m_s", 40.0),
+    ]  # fmt: skip
+    assert d == {"method": "m", "t_max_s": 1.5, "a_max_g": 3.0, "v0_m_s": 40.0}  # not changed

@@ -42,6 +42,17 @@ def unit_twin(name: str, unit: str, what: str = "") -> Any:
     return property(lambda self: getattr(self, name), doc=doc)
 
 
+def with_legacy_keys(d: dict[str, Any], legacy: dict[str, str]) -> dict[str, Any]:
+    """``d`` (a record's JSON) with the legacy key ``legacy[key]`` of each suffixed ``key`` just
+    before it, of the same value: the JSON keeps the old key beside its renamed twin."""
+    out: dict[str, Any] = {}
+    for key, value in d.items():
+        if key in legacy:
+            out[legacy[key]] = value
+        out[key] = value
+    return out
+
+
 class JsonRecord:
     """Mixin of a result dataclass whose ``to_dict()`` is :func:`json_fields` of all its fields
     in the repr."""

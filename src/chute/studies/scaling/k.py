@@ -17,7 +17,7 @@ from typing import ClassVar
 from chute import budget
 from chute.core import scaling
 from chute.core.constants import G0
-from chute.core.records import json_fields
+from chute.core.records import json_fields, with_legacy_keys
 from chute.core.results import Renamed, Result, panel_axes
 from chute.core.solve import IPMParameters, solve_ipm
 from chute.errors import check_positive
@@ -29,16 +29,6 @@ _LEGACY_KEYS = {
     "density1_kg_m3": "density1",
     "density2_kg_m3": "density2",
 }
-
-
-def _with_legacy_keys(d: dict) -> dict:
-    """``d`` with each suffixed key's legacy name (:data:`_LEGACY_KEYS`) just before it."""
-    out = {}
-    for key, value in d.items():
-        if key in _LEGACY_KEYS:
-            out[_LEGACY_KEYS[key]] = value
-        out[key] = value
-    return out
 
 
 @dataclass(frozen=True)
@@ -72,7 +62,7 @@ class KScalingResult:
 
     def to_dict(self) -> dict:
         """Plain dictionary (for JSON), the legacy keys ``t_max_1``, ``t_max_2`` kept."""
-        return _with_legacy_keys(dict(self.__dict__))
+        return with_legacy_keys(dict(self.__dict__), _LEGACY_KEYS)
 
 
 def k_scaling_power_law(
@@ -163,7 +153,7 @@ class KScalingStudy(Result):
 
     def to_dict(self) -> dict:
         """The JSON of ``chute k-scaling --json`` (legacy keys ``density1``, ``density2`` kept)."""
-        return _with_legacy_keys(json_fields(self))
+        return with_legacy_keys(json_fields(self), _LEGACY_KEYS)
 
     def to_frame(self):
         """One row a method (pandas)."""

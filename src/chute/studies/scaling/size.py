@@ -23,6 +23,7 @@ import numpy as np
 
 from chute import budget
 from chute.core import scaling
+from chute.core.records import with_legacy_keys
 from chute.core.results import Renamed, Result
 from chute.core.scaling import check_scale_factor
 from chute.core.solve import IPMSolution, solve_ipm
@@ -92,12 +93,7 @@ class SizeScalingPoint:
         factor), ``v0`` [m/s] and ``t_max`` [s] kept before their twins ``scale``, ``v0_m_s``
         and ``t_max_s``."""
         legacy = {"scale": "sigma", "v0_m_s": "v0", "t_max_s": "t_max"}
-        d = {}
-        for key, value in self.__dict__.items():
-            if key in legacy:
-                d[legacy[key]] = value
-            d[key] = value
-        return d
+        return with_legacy_keys(dict(self.__dict__), legacy)
 
 
 def _solve(ref: ReferenceDeployment, opening: str, rtol: float) -> IPMSolution:
