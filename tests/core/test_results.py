@@ -216,3 +216,17 @@ def test_finish_log_axes_labels_titles_grids_and_keeps_the_legend():
     assert ax.get_legend() is not None
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["a line"]
     assert any(line.get_visible() for line in ax.xaxis.get_gridlines())
+
+
+def test_renamed_names_are_the_new_and_deprecated_names_of_a_class_and_its_bases():
+    from chute.core.results import Renamed
+
+    class Base:
+        t_max = Renamed("t_max_s")
+
+    class Point(Base):
+        v0 = Renamed("v0_m_s")
+        other = property(lambda self: 1)
+
+    assert Renamed.names(Point) == {"t_max_s": "t_max", "v0_m_s": "v0"}
+    assert Renamed.names(Base) == {"t_max_s": "t_max"}

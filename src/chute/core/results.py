@@ -65,6 +65,18 @@ class Renamed:
             return self
         return deprecated_alias(obj, self.old, self.new)
 
+    @staticmethod
+    def names(cls: type) -> dict[str, str]:
+        """``{new name: deprecated name}`` of the :class:`Renamed` attributes of ``cls`` and its
+        bases: where the JSON keeps a legacy key beside its renamed twin, these are the two
+        (:func:`chute.core.records.with_legacy_keys`)."""
+        return {
+            value.new: name
+            for klass in reversed(cls.__mro__)
+            for name, value in vars(klass).items()
+            if isinstance(value, Renamed)
+        }
+
 
 def json_document(result: Any) -> Any:
     """The JSON document of a result as ``chute COMMAND --json`` prints it: ``to_dict()``, or,

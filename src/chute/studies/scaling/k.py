@@ -22,14 +22,6 @@ from chute.core.results import Renamed, Result, panel_axes
 from chute.core.solve import IPMParameters, solve_ipm
 from chute.errors import check_positive
 
-#: the legacy JSON key (kept, before its suffixed twin) of each suffixed field of this module
-_LEGACY_KEYS = {
-    "t_max_1_s": "t_max_1",
-    "t_max_2_s": "t_max_2",
-    "density1_kg_m3": "density1",
-    "density2_kg_m3": "density2",
-}
-
 
 @dataclass(frozen=True)
 class KScalingResult:
@@ -62,7 +54,7 @@ class KScalingResult:
 
     def to_dict(self) -> dict:
         """Plain dictionary (for JSON), the legacy keys ``t_max_1``, ``t_max_2`` kept."""
-        return with_legacy_keys(dict(self.__dict__), _LEGACY_KEYS)
+        return with_legacy_keys(dict(self.__dict__), Renamed.names(type(self)))
 
 
 def k_scaling_power_law(
@@ -153,7 +145,7 @@ class KScalingStudy(Result):
 
     def to_dict(self) -> dict:
         """The JSON of ``chute k-scaling --json`` (legacy keys ``density1``, ``density2`` kept)."""
-        return with_legacy_keys(json_fields(self), _LEGACY_KEYS)
+        return with_legacy_keys(json_fields(self), Renamed.names(type(self)))
 
     def to_frame(self):
         """One row a method (pandas)."""

@@ -92,8 +92,7 @@ class SizeScalingPoint:
         """Plain dictionary (for JSON): every field, the legacy keys ``sigma`` (the scale
         factor), ``v0`` [m/s] and ``t_max`` [s] kept before their twins ``scale``, ``v0_m_s``
         and ``t_max_s``."""
-        legacy = {"scale": "sigma", "v0_m_s": "v0", "t_max_s": "t_max"}
-        return with_legacy_keys(dict(self.__dict__), legacy)
+        return with_legacy_keys(dict(self.__dict__), Renamed.names(type(self)))
 
 
 def _solve(ref: ReferenceDeployment, opening: str, rtol: float) -> IPMSolution:
