@@ -24,6 +24,7 @@ from chute.core.results import (  # noqa: E402
     axes_list,
     deprecated_alias,
     figure_format,
+    finish_log_axes,
     json_document,
     one_axes,
     panel_axes,
@@ -205,3 +206,27 @@ def test_deprecated_alias_warns_and_returns_the_new_attribute():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert R().t_max_s == 1.5
+
+
+def test_finish_log_axes_labels_titles_grids_and_keeps_the_legend():
+    _, ax = plt.subplots()
+    ax.loglog([1, 10], [1, 100], label="a line")
+    assert finish_log_axes(ax, "x", "y", ("the title", "small"), legend_size="x-small") is ax
+    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_title()) == ("x", "y", "the title")
+    assert ax.get_legend() is not None
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["a line"]
+    assert any(line.get_visible() for line in ax.xaxis.get_gridlines())
+
+
+def test_renamed_names_are_the_new_and_deprecated_names_of_a_class_and_its_bases():
+    from chute.core.results import Renamed
+
+    class Base:
+        t_max = Renamed("t_max_s")
+
+    class Point(Base):
+        v0 = Renamed("v0_m_s")
+        other = property(lambda self: 1)
+
+    assert Renamed.names(Point) == {"t_max_s": "t_max", "v0_m_s": "v0"}
+    assert Renamed.names(Base) == {"t_max_s": "t_max"}

@@ -27,11 +27,11 @@ from __future__ import annotations
 
 import os
 import sys
-import tempfile
 import warnings
 from pathlib import Path
 from typing import Any, ClassVar
 
+from chute.core.atomic import atomic_path
 from chute.errors import InputError
 
 #: the figure formats :meth:`Result.save` writes (the suffix of the path, case ignored)
@@ -64,6 +64,18 @@ class Renamed:
         if obj is None:
             return self
         return deprecated_alias(obj, self.old, self.new)
+
+    @staticmethod
+    def names(cls: type) -> dict[str, str]:
+        """``{new name: deprecated name}`` of the :class:`Renamed` attributes of ``cls`` and its
+        bases: where the JSON keeps a legacy key beside its renamed twin, these are the two
+        (:func:`chute.core.records.with_legacy_keys`)."""
+        return {
+            value.new: name
+            for klass in reversed(cls.__mro__)
+            for name, value in vars(klass).items()
+            if isinstance(value, Renamed)
+        }
 
 
 def json_document(result: Any) -> Any:
@@ -120,6 +132,19 @@ def one_axes(ax: Any = None, figsize: tuple[float, float] = (7.0, 4.5)):
     if items is not None and len(items) == 1 and _is_axes(items[0]):
         return items[0]
     raise InputError("ax", f"expected one matplotlib Axes (or None), got {_describe(ax)}")
+
+
+def finish_log_axes(
+    ax: Any, xlabel: str, ylabel: str, title: tuple[str, str], legend_size: str = "small"
+) -> Any:
+    """The end of a log-log ``plot``: the axis labels, ``title`` (the text, its font size), a
+    grid on the major and minor ticks and the legend; returns ``ax``."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title[0], fontsize=title[1])
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=legend_size)
+    return ax
 
 
 def _sequence(ax: Any) -> list | None:
@@ -194,31 +219,14 @@ def first_axes(drawn: Any):
 
 def write_figure(fig, path: str | os.PathLike, field: str = "path", dpi: int = 120) -> Path:
     """Write ``fig`` to ``path`` in the format of its suffix (:func:`figure_format`), atomically:
-    a temporary ``.NAME.PID.XXXX.part`` beside it (the pattern :mod:`chute.io.atomic` cleans up),
+    a temporary ``.NAME.PID.XXXX.part`` beside it (:func:`chute.core.atomic.atomic_path`),
     renamed onto ``path`` once complete; then close the figure. Returns the path."""
     fmt = figure_format(path, field)
     target = Path(os.fspath(path))
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise InputError(field, f"folder {str(folder)!r} does not exist")
-    if target.is_dir():
-        raise InputError(field, f"{str(target)!r} is a directory; give a file name")
     try:
-        fd, tmp = tempfile.mkstemp(
-            prefix=f".{target.name}.{os.getpid()}.", suffix=".part", dir=folder
-        )
-    except OSError as exc:
-        raise InputError(field, f"cannot write in {str(folder)!r}: {exc.strerror}") from None
-    os.close(fd)
-    try:
-        fig.savefig(tmp, format=fmt, dpi=dpi)
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, target)
+        with atomic_path(target, field) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=dpi)
     finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
         _pyplot().close(fig)
     return target
 

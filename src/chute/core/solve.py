@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -19,6 +20,7 @@ from chute.core import ipm
 from chute.core.constants import G0
 from chute.core.history import StageHistory
 from chute.core.inputs import t_f_estimate
+from chute.core.records import unit_twin
 from chute.errors import InputError, ModelError, check_positive
 
 DEFAULT_RTOL = 1e-11
@@ -130,15 +132,8 @@ class IPMSolution(StageHistory):
         ``a_max`` (then <= 0) is the least acceleration, not a peak load."""
         return not self.a_max > 0.0
 
-    @property
-    def t_f_estimate_s(self) -> float:
-        """Closed-form t_f of the erratum note [s] (:attr:`t_f_estimate`, unit in the name)."""
-        return self.t_f_estimate
-
-    @property
-    def v_t_m_s(self) -> float:
-        """Terminal speed under Sigma0 [m/s] (:attr:`v_t`, its unit in the name)."""
-        return self.v_t
+    t_f_estimate_s = unit_twin("t_f_estimate", "s", "Closed-form t_f of the erratum note")
+    v_t_m_s = unit_twin("v_t", "m/s", "Terminal speed under Sigma0")
 
     @property
     def reached_sigma_f(self) -> bool:
@@ -313,6 +308,31 @@ def _sample(run: _StageRun, n_samples: int) -> tuple[np.ndarray, np.ndarray]:
     return t, y
 
 
+_H = TypeVar("_H", bound=StageHistory)
+
+
+def _stage_history(
+    cls: type[_H], run: _StageRun, series: tuple[np.ndarray, np.ndarray, np.ndarray], **own: Any
+) -> _H:
+    """A :class:`StageHistory` record ``cls`` of a stage run: its ``series`` (t, v, a [m/s^2]),
+    the peak and the end of ``run``, and the record's ``own`` fields (by keyword). The drag area
+    ``sigma`` is one of them (each stage computes it its own way)."""
+    t, v, a = series
+    return cls(
+        t=t,
+        v=v,
+        a=a,
+        a_g=a / G0,
+        a_max=run.a_max,
+        a_max_g=run.a_max / G0,
+        t_max_s=run.t_max,
+        a_max_location=run.where,
+        t_f_s=run.t_f,
+        v_f=float(run.y_f[0]),
+        **own,
+    )
+
+
 def solve_ipm(
     params: IPMParameters,
     *,
@@ -391,7 +411,6 @@ def solve_ipm(
             f"Sigma_f = {p.sigma_f:.6g} m^2 after {t_bound:.6g} s (4 x the time a lower bound on "
             "the spreading takes, from R_p, Z0 and Sigma_f/Sigma0)"
         )
-    a_max, t_max, where = run.a_max, run.t_max, run.where
     t, y = _sample(run, n_samples)
     v, sigma, dsigma = y
     a = ipm.deceleration(v, sigma, p.weight, mass, p.density)
@@ -400,22 +419,15 @@ def solve_ipm(
     rhs3 = (p.v0**2 - v_f**2) / v_f**2
     eq3 = lhs / rhs3 if rhs3 > 0 else math.inf
     tfe = t_f_estimate(p.v0, p.k, p.sigma0, p.sigma_f, p.g) if p.k > 0 else math.nan
-    return IPMSolution(
+    return _stage_history(
+        IPMSolution,
+        run,
+        (t, v, a),
+        sigma=sigma,
         params=p,
         status=status,
         message=message,
-        t=t,
-        v=v,
-        a=a,
-        a_g=a / G0,
-        sigma=sigma,
         dsigma=dsigma,
-        a_max=a_max,
-        a_max_g=a_max / G0,
-        t_max_s=t_max,
-        a_max_location=where,
-        t_f_s=t_f,
-        v_f=v_f,
         t_f_estimate=tfe,
         r_p=p.r_p,
         z0=p.z0,
