@@ -217,11 +217,15 @@ def first_axes(drawn: Any):
     return next(a for a in items if a is not None)
 
 
-def write_figure(fig, path: str | os.PathLike, field: str = "path", dpi: int = 120) -> Path:
-    """Write ``fig`` to ``path`` in the format of its suffix (:func:`figure_format`), atomically:
-    a temporary ``.NAME.PID.XXXX.part`` beside it (:func:`chute.core.atomic.atomic_path`),
-    renamed onto ``path`` once complete; then close the figure. Returns the path."""
-    fmt = figure_format(path, field)
+def write_figure(
+    fig, path: str | os.PathLike, field: str = "path", dpi: int = 120, fmt: str | None = None
+) -> Path:
+    """Write ``fig`` to ``path`` in ``fmt``, or else the format of its suffix
+    (:func:`figure_format`), atomically: a temporary ``.NAME.PID.XXXX.part`` beside it
+    (:func:`chute.core.atomic.atomic_path`), renamed onto ``path`` once complete; then close the
+    figure. Returns the path. Every figure chute writes goes through here."""
+    if fmt is None:
+        fmt = figure_format(path, field)
     target = Path(os.fspath(path))
     try:
         with atomic_path(target, field) as tmp:

@@ -54,14 +54,10 @@ def write_figure(
     ``fmt=None``: the format of the path's suffix (PNG without one). ``footer``: (a line of
     small print along the bottom, the height kept free for it as a fraction of the figure), the
     figure then laid out tightly above it."""
-    import matplotlib.pyplot as plt
-
-    from chute.io.atomic import atomic_path
+    from chute.core.results import write_figure as write_atomically
 
     if footer is not None:
         add_footer(fig, footer)
     if fmt is None:
         fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
-    with atomic_path(path, field) as tmp:
-        fig.savefig(tmp, format=fmt, dpi=dpi)
-    plt.close(fig)
+    write_atomically(fig, path, field, dpi=dpi, fmt=fmt)

@@ -15,24 +15,16 @@ from starlette.requests import Request
 from starlette.responses import Response
 from starlette.routing import Route
 
+from chute import api
 from chute.web.http import SCENARIO_FIELDS, check_known, json_response
 
 #: query fields besides the scenario: ``chute compare``'s classical and human-factors options
-COMPARE_FIELDS: tuple[str, ...] = (
-    "n_fill",
-    "j",
-    "c_x",
-    "canopy_type",
-    "fill_fraction",
-    "onset_filter",
-    "limit_opening_time",
-    "limit_altitude_loss",
-)
+#: (no measured opening here: that is the jump tab's)
+COMPARE_FIELDS: tuple[str, ...] = api.COMPARE_METHOD_OPTIONS
 
 
 def comparison(params):
     """:func:`chute.api.compare` of a query (no measured opening: that is the jump tab's)."""
-    from chute import api
 
     check_known(params, SCENARIO_FIELDS + COMPARE_FIELDS)
     return api.compare(**{k: v for k, v in params.items() if v.strip() != ""})
