@@ -10,24 +10,28 @@ export const id = "jump";
 export const title = "Jump analysis (FlySight, riser loads)";
 export const usesScenario = false;
 
+// the jumper and canopy fields both forms share, one description each (the same scenario
+// keywords as every chute command: area is the planform area S, which resizes the canopy)
+const FIELD = {
+  weight: ["weight", "exit weight", "e.g. 190 lbf (default: the reference 205 lbf)"],
+  canopy: ["canopy", "canopy", "catalog name, e.g. Sabre 150"],
+  sigma0: ["sigma0", "Σ0", "e.g. 20 ft^2"],
+  sigma_f: ["sigma_f", "Σ_f", "e.g. 375 ft^2"],
+  area: ["area", "canopy area S", "e.g. 170 ft^2 (resizes the canopy)"],
+};
+
 const OPTIONS = [
-  ["weight", "exit weight", "e.g. 190 lbf (default: the reference 205 lbf)"],
-  ["canopy", "canopy", "catalog name, e.g. Sabre 150"],
-  ["sigma0", "Σ0", "e.g. 20 ft^2"],
-  ["sigma_f", "Σ_f", "e.g. 375 ft^2"],
-  ["area", "canopy area S", "e.g. 150 ft^2 (Σ0, Σ_f from it)"],
+  FIELD.weight, FIELD.canopy, FIELD.sigma0, FIELD.sigma_f, FIELD.area,
   ["k", "hold K at", "fit t_ep only"],
   ["altitude", "altitude", "default: the deployment hMSL"],
 ];
 
 const RL_OPTIONS = [
-  ["weight", "exit weight", "default: the reference 205 lbf"],
+  FIELD.weight,
   ["v_ff", "free-fall speed v_ff", "default: 176 ft/s"],
-  ["canopy", "canopy", "catalog name, e.g. Sabre 150"],
+  FIELD.canopy,
   ["altitude", "altitude", "e.g. 4000 ft"],
-  ["sigma0", "Σ0", "e.g. 20 ft^2"],
-  ["sigma_f", "Σ_f", "e.g. 375 ft^2"],
-  ["area", "canopy area S", "e.g. 170 ft^2 (resizes the canopy)"],
+  FIELD.sigma0, FIELD.sigma_f, FIELD.area,
 ];
 
 export function mount(panel) {
