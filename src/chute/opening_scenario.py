@@ -26,6 +26,7 @@ from chute.core.opening.solution import OpeningSolution
 from chute.core.opening.solve import solve_opening
 from chute.core.results import Result, one_axes
 from chute.errors import InputError, check_positive
+from chute.methods.human import HumanMetrics, HumanSettings, human_metrics
 from chute.units import parse_angle, parse_dimensionless, parse_mass, parse_quantity
 
 #: Defaults of the sequence-only inputs: (value in SI, source). docs/sequence.md explains each.
@@ -121,18 +122,23 @@ class OpeningSimulation(Result):
 
         return opening_figure(self.solution, title=f"whole opening: {self.inputs.label}")
 
-    def human(self, **kwargs: Any):
+    def human(
+        self,
+        *,
+        fill_fraction: float = 1.0,
+        human_settings: HumanSettings | None = None,
+        **deprecated: float | None,
+    ) -> HumanMetrics:
         """Human-factors metrics (:func:`chute.methods.human.human_metrics`) of the payload's
         deceleration along its path, from line stretch; the opening ends when Sigma reaches
-        Sigma_f. ``kwargs``: fill_fraction, onset_filter_hz, limit_opening_time,
-        limit_altitude_loss."""
-        from chute.methods.human import human_metrics
-
+        Sigma_f (``fill_fraction`` of it). ``deprecated``: the former keywords of
+        ``human_settings``, with a DeprecationWarning."""
+        hs = HumanSettings.with_legacy(human_settings, deprecated, "OpeningSimulation.human")
         s = self.solution
         return human_metrics(
             s.t, s.decel_g * G0, v=s.w_p, sigma=s.sigma, sigma_f=self.params.sigma_f,
-            t_line_stretch=0.0, notes=("sequence model: payload deceleration along its path",),
-            **kwargs,
+            fill_fraction=fill_fraction, t_line_stretch=0.0, human_settings=hs,
+            notes=("sequence model: payload deceleration along its path",),
         )  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:

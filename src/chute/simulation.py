@@ -24,6 +24,7 @@ from chute.core.constants import G0
 from chute.core.results import Result, one_axes
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import ModelError
+from chute.methods.human import HumanMetrics, HumanSettings, model_opening_human
 from chute.scenario import ResolvedInputs, resolve_inputs
 
 #: Eq. 3 ratio below which the slow-opening, quick-deceleration approximation is taken to hold.
@@ -125,13 +126,21 @@ class Simulation(Result):
 
         return solution_figure(self.solution, title=f"IPM slider descent: {self.inputs.label}")
 
-    def human(self, **kwargs: Any):
+    def human(
+        self,
+        *,
+        fill_fraction: float = 1.0,
+        human_settings: HumanSettings | None = None,
+        **deprecated: float | None,
+    ) -> HumanMetrics:
         """Human-factors metrics of this opening (:func:`chute.methods.human.model_opening_human`;
-        ``kwargs``: fill_fraction, onset_filter_hz, limit_opening_time, limit_altitude_loss)."""
-        from chute.methods.human import model_opening_human
-
+        ``deprecated``: the former keywords of ``human_settings``, with a DeprecationWarning)."""
+        hs = HumanSettings.with_legacy(human_settings, deprecated, "Simulation.human")
         s, i = self.solution, self.inputs
-        return model_opening_human(i.params, i.v_ff, i.t_ep, s.t, s.v, s.a, s.sigma, **kwargs)
+        return model_opening_human(
+            i.params, i.v_ff, i.t_ep, t=s.t, v=s.v, a=s.a, sigma=s.sigma,
+            fill_fraction=fill_fraction, human_settings=hs,
+        )  # fmt: skip
 
 
 def diagnose(inputs: ResolvedInputs, solution: IPMSolution) -> Simulation:

@@ -17,6 +17,7 @@ from chute.core.constants import G0
 from chute.methods.human import (
     DRI_OMEGA_N,
     DRI_ZETA,
+    HumanSettings,
     dri,
     human_metrics,
     onset_rates,
@@ -115,7 +116,9 @@ def test_opening_time_and_altitude_loss_constant_speed():
     h = human_metrics(t, a, v=v, sigma=sigma, sigma_f=10.0, fill_fraction=0.5)
     assert h.opening_time_s == pytest.approx(1.0, rel=1e-9)
     assert h.altitude_loss_m == pytest.approx(50.0, rel=1e-9)
-    h2 = human_metrics(t, a, v=v, sigma=sigma, sigma_f=10.0, limit_opening_time=1.5)
+    h2 = human_metrics(
+        t, a, v=v, sigma=sigma, sigma_f=10.0, human_settings=HumanSettings(limit_opening_time_s=1.5)
+    )
     assert h2.opening_time_s == pytest.approx(2.0, rel=1e-9)
     assert h2.limits_dict()["opening_time_s"]["within"] is False
 

@@ -22,6 +22,7 @@ import numpy as np
 
 from chute.core.results import Result
 from chute.errors import InputError, check_positive
+from chute.methods.human import HumanMetrics, HumanSettings, human_metrics
 
 #: Sigma0 / S of the paper's Sabre 150 reference set (20 ft^2 / 150 ft^2): what the size laws give
 #: with ``area`` and the default canopy (``cd0`` replaces it).
@@ -361,16 +362,17 @@ def measured_deceleration(j) -> tuple[np.ndarray, np.ndarray, str]:
     return t_all[sel], a_all[sel], kind
 
 
-def jump_human(j, **limits: Any):
+def jump_human(
+    j, *, human_settings: HumanSettings | None = None, **deprecated: float | None
+) -> HumanMetrics:
     """Human-factors metrics (:func:`chute.methods.human.human_metrics`) of a measured jump.
 
     Line stretch is the fitted ``t_ls``, the end of the opening the detected one; the altitude
-    lost between them comes from the GNSS hMSL. ``limits``: ``onset_filter_hz``,
-    ``limit_opening_time`` [s], ``limit_altitude_loss`` [m].
+    lost between them comes from the GNSS hMSL. ``human_settings``: the onset filter and the
+    user's limits (``deprecated``: its former keywords ``onset_filter_hz``,
+    ``limit_opening_time`` [s], ``limit_altitude_loss`` [m], with a DeprecationWarning).
     """
-    from dataclasses import replace
-
-    from chute.methods.human import human_metrics
+    hs = HumanSettings.with_legacy(human_settings, deprecated, "jump_human")
 
     op, fit = j.opening, j.fit
     t, a, kind = measured_deceleration(j)
@@ -380,8 +382,8 @@ def jump_human(j, **limits: Any):
         a,
         t_line_stretch=fit.t_ls,
         t_open=op.t_end,
+        human_settings=hs,
         notes=(f"FlySight: {kind}; line stretch = fitted t_ls; end = detected end of opening",),
-        **limits,
     )
     return replace(h, altitude_loss_m=float(h_ls - h_end))
 

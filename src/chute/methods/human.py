@@ -31,8 +31,8 @@ Metrics
 - **opening time** and **altitude lost** from line stretch to the instant the drag area reaches
   ``fill_fraction`` of its final value (or an explicit end time), vertical descent assumed.
 
-Certification-style limits are the user's (``limit_opening_time``, ``limit_altitude_loss``). The
-formula of the current technical standard (FAA TSO-C23f, functional tests) could **not** be
+Certification-style limits are the user's (:class:`HumanSettings`: ``limit_opening_time_s``,
+``limit_altitude_loss_m``). The formula of the current technical standard (FAA TSO-C23f, functional tests) could **not** be
 confirmed from its own text in this session and is not implemented. A secondary source (a
 dropzone.com forum post, "300 ft openings", quoting TSO-C23f) gives, for a maximum operating
 weight below 250 lb, ``max opening time = (MPOS/150)^2 x 3.00 s`` and ``max altitude loss =
@@ -44,7 +44,8 @@ docs/methods.md for the user to apply through the limits, not applied by chute.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -69,6 +70,56 @@ HUMAN_KEYS = (
     "opening_time_s",
     "altitude_loss_m",
 )
+
+
+@dataclass(frozen=True)
+class HumanSettings:
+    """The user's settings of the human-factors metrics, SI (what travels with a history to
+    :func:`human_metrics`).
+
+    Attributes
+    ----------
+    onset_filter_hz : float  Low-pass cutoff of the filtered onset rate [Hz].
+    limit_opening_time_s : float or None  The user's limit on the opening time [s].
+    limit_altitude_loss_m : float or None  The user's limit on the altitude lost [m].
+    """
+
+    onset_filter_hz: float = ONSET_FILTER_HZ
+    limit_opening_time_s: float | None = None
+    limit_altitude_loss_m: float | None = None
+
+    def to_dict(self) -> dict:
+        """JSON-ready: the three fields."""
+        return json_fields(self)
+
+    @classmethod
+    def with_legacy(cls, settings: HumanSettings | None, legacy: dict, where: str) -> HumanSettings:
+        """``settings`` (default: the defaults) with the deprecated keywords of ``where``
+        applied over it (``onset_filter_hz``, ``limit_opening_time``, ``limit_altitude_loss``;
+        a DeprecationWarning names them); another keyword is a TypeError as Python's."""
+        out = cls() if settings is None else settings
+        unknown = sorted(set(legacy) - set(_LEGACY_HUMAN_KEYWORDS))
+        if unknown:
+            raise TypeError(f"{where}() got an unexpected keyword argument {unknown[0]!r}")
+        given = {k: v for k, v in legacy.items() if v is not None}
+        if not given:
+            return out
+        new = ", ".join(f"{_LEGACY_HUMAN_KEYWORDS[k]}=..." for k in sorted(given))
+        warnings.warn(
+            f"{where}: the keywords {', '.join(sorted(given))} are deprecated; pass "
+            f"human_settings=HumanSettings({new})",
+            DeprecationWarning,
+            stacklevel=3,
+        )
+        return replace(out, **{_LEGACY_HUMAN_KEYWORDS[k]: v for k, v in given.items()})
+
+
+#: The deprecated keywords of the human-factors settings -> the :class:`HumanSettings` field.
+_LEGACY_HUMAN_KEYWORDS = {
+    "onset_filter_hz": "onset_filter_hz",
+    "limit_opening_time": "limit_opening_time_s",
+    "limit_altitude_loss": "limit_altitude_loss_m",
+}
 
 
 @dataclass(frozen=True)
@@ -273,10 +324,9 @@ def human_metrics(
     fill_fraction: float = 1.0,
     t_line_stretch: float | None = None,
     t_open: float | None = None,
-    onset_filter_hz: float = ONSET_FILTER_HZ,
-    limit_opening_time: float | None = None,
-    limit_altitude_loss: float | None = None,
+    human_settings: HumanSettings | None = None,
     notes: tuple[str, ...] = (),
+    **deprecated: float | None,
 ) -> HumanMetrics:
     """Human-factors metrics of a deceleration history.
 
@@ -290,10 +340,13 @@ def human_metrics(
     fill_fraction : float  The opening ends when sigma first reaches this fraction of sigma_f [-].
     t_line_stretch : float, optional  Line stretch on the time axis [s] (default t[0]).
     t_open : float, optional  End of opening [s], instead of sigma.
-    onset_filter_hz : float  Low-pass cutoff of the filtered onset rate [Hz].
-    limit_opening_time, limit_altitude_loss : float, optional  User limits [s], [m].
+    human_settings : HumanSettings, optional  The onset filter and the user's limits (default
+        :class:`HumanSettings`: 3 Hz, no limits).
     notes : tuple of str  Notes to carry (assumptions of the history).
+    deprecated : ``onset_filter_hz``, ``limit_opening_time``, ``limit_altitude_loss``, the
+        former keywords of ``human_settings`` (DeprecationWarning; one release).
     """
+    hs = HumanSettings.with_legacy(human_settings, deprecated, "human_metrics")
     t = np.asarray(t, dtype=float)
     a = np.asarray(a, dtype=float)
     if t.ndim != 1 or t.size < 2 or a.shape != t.shape:
@@ -306,7 +359,7 @@ def human_metrics(
         raise InputError("fill_fraction", f"must be in (0, 1], got {fill_fraction:g}")
     a_g = a / G0
     i_pk = int(np.argmax(a_g))
-    raw, filt = onset_rates(t, a_g, onset_filter_hz)
+    raw, filt = onset_rates(t, a_g, hs.onset_filter_hz)
     d, d_max = dri(t, a)
     t_ls = float(t[0]) if t_line_stretch is None else float(t_line_stretch)
     end = t_open
@@ -328,13 +381,13 @@ def human_metrics(
         time_above_5g_s=time_above(t, a_g, G_LEVELS[1]),
         onset_rate_g_s=filt,
         onset_rate_raw_g_s=raw,
-        onset_filter_hz=float(onset_filter_hz),
+        onset_filter_hz=float(hs.onset_filter_hz),
         dri=float(d),
         delta_max_m=d_max,
         opening_time_s=None if opening is None else float(opening),
         altitude_loss_m=loss,
-        limit_opening_time_s=limit_opening_time,
-        limit_altitude_loss_m=limit_altitude_loss,
+        limit_opening_time_s=hs.limit_opening_time_s,
+        limit_altitude_loss_m=hs.limit_altitude_loss_m,
         notes=tuple(notes),
     )
 
@@ -365,11 +418,25 @@ def with_early_pressurization(p, v_ff, t_ep, t, v, a, sigma, n_ep: int = 200):
     )
 
 
-def model_opening_human(p, v_ff, t_ep, t, v, a, sigma, **kwargs) -> HumanMetrics:
+def model_opening_human(
+    p,
+    v_ff,
+    t_ep,
+    t,
+    v,
+    a,
+    sigma,
+    *,
+    fill_fraction: float = 1.0,
+    human_settings: HumanSettings | None = None,
+    **deprecated: float | None,
+) -> HumanMetrics:
     """Human metrics of a modelled slider-descent history (IPM or power law), from line stretch
     when v_ff and t_ep are known (early pressurization prepended), else from the start of slider
-    descent. ``kwargs`` go to :func:`human_metrics` (fill_fraction, onset_filter_hz, limits)."""
-    tt, vv, aa, ss, t_ls = with_early_pressurization(p, v_ff, t_ep, t, v, a, sigma)
+    descent. ``fill_fraction`` and ``human_settings`` as :func:`human_metrics` (``deprecated``:
+    its former keywords, with a DeprecationWarning)."""
+    hs = HumanSettings.with_legacy(human_settings, deprecated, "model_opening_human")
+    tt, vv, aa, ss, t_ls = with_early_pressurization(p, v_ff, t_ep, t=t, v=v, a=a, sigma=sigma)
     if v_ff is not None and t_ep is not None:
         note = (
             "from line stretch: early pressurization at constant Sigma0 for t_ep (Eq. 8), then "
@@ -378,5 +445,13 @@ def model_opening_human(p, v_ff, t_ep, t, v, a, sigma, **kwargs) -> HumanMetrics
     else:
         note = "v0 given directly: opening time and altitude loss from the start of slider descent"
     return human_metrics(
-        tt, aa, v=vv, sigma=ss, sigma_f=p.sigma_f, t_line_stretch=t_ls, notes=(note,), **kwargs
+        tt,
+        aa,
+        v=vv,
+        sigma=ss,
+        sigma_f=p.sigma_f,
+        fill_fraction=fill_fraction,
+        t_line_stretch=t_ls,
+        human_settings=hs,
+        notes=(note,),
     )

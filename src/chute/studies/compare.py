@@ -34,7 +34,7 @@ from chute.core.records import JsonRecord
 from chute.core.results import Result, one_axes
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import InputError, check_positive
-from chute.methods.human import ONSET_FILTER_HZ, HumanMetrics, model_opening_human
+from chute.methods.human import HumanMetrics, HumanSettings, model_opening_human
 from chute.methods.knacke import (
     RAM_AIR_ENTRY,
     RAM_AIR_J,
@@ -177,10 +177,25 @@ class Comparison(Result):
         return comparison_figure(self)
 
 
-def history_human(inputs: ResolvedInputs, t, v, a, sigma, **kwargs) -> HumanMetrics:
+def history_human(
+    inputs: ResolvedInputs,
+    t,
+    v,
+    a,
+    sigma,
+    *,
+    fill_fraction: float = 1.0,
+    human_settings: HumanSettings | None = None,
+    **deprecated: float | None,
+) -> HumanMetrics:
     """Human metrics of a modelled slider-descent history of this scenario (see
-    :func:`chute.methods.human.model_opening_human`)."""
-    return model_opening_human(inputs.params, inputs.v_ff, inputs.t_ep, t, v, a, sigma, **kwargs)
+    :func:`chute.methods.human.model_opening_human`; ``deprecated``: the former keywords of
+    ``human_settings``, with a DeprecationWarning)."""
+    hs = HumanSettings.with_legacy(human_settings, deprecated, "history_human")
+    return model_opening_human(
+        inputs.params, inputs.v_ff, inputs.t_ep, t=t, v=v, a=a, sigma=sigma,
+        fill_fraction=fill_fraction, human_settings=hs,
+    )  # fmt: skip
 
 
 def equivalent_j(inputs: ResolvedInputs, t_f: float, t_max: float) -> float:
@@ -382,12 +397,15 @@ def _knacke_method(inputs: ResolvedInputs, cl: _Classical) -> MethodResult:
 
 
 def _power_law_method(
-    inputs: ResolvedInputs, cl: _Classical, human_options: dict
+    inputs: ResolvedInputs, cl: _Classical, *, fill_fraction: float, human_settings: HumanSettings
 ) -> tuple[MethodResult, PowerLawSolution]:
     """The power-law drag-area growth solved with gravity: its row and its solve."""
     p = inputs.params
     pl = solve_power_law(p.weight, p.density, cl.v_s, p.sigma0, p.sigma_f, cl.t_f, cl.j, p.mass)
-    human = history_human(inputs, pl.t, pl.v, pl.a, pl.sigma, **human_options)
+    human = history_human(
+        inputs, pl.t, pl.v, pl.a, pl.sigma, fill_fraction=fill_fraction,
+        human_settings=human_settings,
+    )  # fmt: skip
     row = MethodResult(
         "power_law",
         pl.a_max_g,
@@ -415,10 +433,9 @@ def compare(
     j: float | None = None,
     c_x: float | None = None,
     fill_fraction: float = 1.0,
-    onset_filter_hz: float = ONSET_FILTER_HZ,
-    limit_opening_time: float | None = None,
-    limit_altitude_loss: float | None = None,
+    human_settings: HumanSettings | None = None,
     measured: MeasuredOpening | None = None,
+    **deprecated: float | None,
 ) -> Comparison:
     """Solve the scenario with every method, find the IPM's equivalent constants (SI inputs).
 
@@ -431,29 +448,28 @@ def compare(
     j : float, optional  Growth exponent [-] (default: the table's; 2 for ram-air).
     c_x : float, optional  Opening-force coefficient [-] (default: the table's).
     fill_fraction : float  End of opening for the human metrics: Sigma = fraction x Sigma_f [-].
-    onset_filter_hz : float  Cutoff of the filtered onset rate [Hz].
-    limit_opening_time, limit_altitude_loss : float, optional  User limits [s], [m].
+    human_settings : HumanSettings, optional  The onset filter's cutoff and the user's limits
+        (default 3 Hz, no limits).
     measured : MeasuredOpening, optional  A measured opening to put beside the models.
+    deprecated : ``onset_filter_hz``, ``limit_opening_time``, ``limit_altitude_loss``, the
+        former keywords of ``human_settings`` (DeprecationWarning; one release).
 
     Returns
     -------
     Comparison  The four methods, the equivalent constants and the human-factors metrics.
     """
+    hs = HumanSettings.with_legacy(human_settings, deprecated, "compare")
     cl = _classical(inputs, area, canopy_type, n_fill, j, c_x)
-    human_options = dict(
-        fill_fraction=fill_fraction,
-        onset_filter_hz=onset_filter_hz,
-        limit_opening_time=limit_opening_time,
-        limit_altitude_loss=limit_altitude_loss,
-    )
     from chute import budget
 
     sol = solve_ipm(inputs.params, deadline=budget.solve_deadline())
-    ipm_h = history_human(inputs, sol.t, sol.v, sol.a, sol.sigma, **human_options)
+    ipm_h = history_human(
+        inputs, sol.t, sol.v, sol.a, sol.sigma, fill_fraction=fill_fraction, human_settings=hs
+    )
     ipm = _ipm_method(inputs, sol, ipm_h)
     pflanz = _pflanz_method(inputs, cl)
     knacke = _knacke_method(inputs, cl)
-    power, pl = _power_law_method(inputs, cl, human_options)
+    power, pl = _power_law_method(inputs, cl, fill_fraction=fill_fraction, human_settings=hs)
     equivalent = _equivalent(inputs, sol, cl.d0)
     return Comparison(
         inputs,
@@ -515,46 +531,70 @@ def comparison(
     from chute.scenario import resolve_inputs
 
     inputs = resolve_inputs(**scenario)
-    opts = _options(
-        n_fill, j, c_x, fill_fraction, onset_filter, limit_opening_time, limit_altitude_loss
-    )
+    ff = _fill_fraction(fill_fraction)
+    opts = _options(n_fill, j, c_x)
+    hs = _human_settings(onset_filter, limit_opening_time, limit_altitude_loss)
     area = scenario.get("area")
     s_area = parse_quantity(area, "area", "area") if area is not None else None
     if not isinstance(canopy_type, str):
         raise InputError(
             "canopy_type", f"expected a name such as 'ram-air', got {canopy_type!r:.60}"
         )
-    measured = _measured(inputs, riser, flysight, sensor, payload_mass, opts)
-    return compare(inputs, area=s_area, canopy_type=canopy_type, measured=measured, **opts)
+    measured = _measured(inputs, riser, flysight, sensor, payload_mass, hs)
+    return compare(
+        inputs,
+        area=s_area,
+        canopy_type=canopy_type,
+        n_fill=opts["n_fill"],
+        j=opts["j"],
+        c_x=opts["c_x"],
+        fill_fraction=ff,
+        human_settings=hs,
+        measured=measured,
+    )
 
 
-def _options(
-    n_fill, j, c_x, fill_fraction, onset_filter, limit_opening_time, limit_altitude_loss
-) -> dict[str, float | None]:
-    """The classical and human-factors options in SI, checked (keywords of :func:`compare`)."""
+def _qty(value: Any, name: str, dim: str) -> float | None:
+    """A positive quantity of dimension ``dim`` in SI, or None."""
+    return None if value is None else check_positive(name, parse_quantity(value, name, dim))
 
-    def num(value, name):
-        return None if value is None else check_positive(name, parse_dimensionless(value, name))
 
-    def qty(value, name, dim):
-        return None if value is None else check_positive(name, parse_quantity(value, name, dim))
+def _human_settings(
+    onset_filter: Any, limit_opening_time: Any, limit_altitude_loss: Any
+) -> HumanSettings:
+    """The human-factors settings of :func:`chute.api.compare`'s keywords (quantities), in SI,
+    checked (errors name the keyword)."""
+    onset = _qty(onset_filter, "onset_filter", "frequency")
+    if onset is None:
+        raise InputError("onset_filter", "must be a frequency, e.g. '3 Hz', got None")
+    return HumanSettings(
+        onset_filter_hz=onset,
+        limit_opening_time_s=_qty(limit_opening_time, "limit_opening_time", "time"),
+        limit_altitude_loss_m=_qty(limit_altitude_loss, "limit_altitude_loss", "length"),
+    )
 
-    ff = num(fill_fraction, "fill_fraction")
+
+def _num(value: Any, name: str) -> float | None:
+    """A positive number, or None."""
+    return None if value is None else check_positive(name, parse_dimensionless(value, name))
+
+
+def _fill_fraction(value: Any) -> float:
+    """The fill fraction, a number in (0, 1], checked."""
+    ff = _num(value, "fill_fraction")
     if ff is None:
         raise InputError("fill_fraction", "must be a number in (0, 1], got None")
     if ff > 1.0:
         raise InputError("fill_fraction", f"must be in (0, 1], got {ff:g}")
-    onset = qty(onset_filter, "onset_filter", "frequency")
-    if onset is None:
-        raise InputError("onset_filter", "must be a frequency, e.g. '3 Hz', got None")
+    return ff
+
+
+def _options(n_fill, j, c_x) -> dict[str, float | None]:
+    """The classical options in SI, checked (keywords of :func:`compare`)."""
     return dict(
-        n_fill=_at_most(num(n_fill, "n_fill"), "n_fill", 1e3, "Knacke's n are ~4-15"),
-        j=_at_most(num(j, "j"), "j", 100.0, "j is 1-6 (ram-air 2)"),
-        c_x=_at_most(num(c_x, "c_x"), "c_x", 100.0, "Knacke's C_x are ~0.5-2"),
-        fill_fraction=ff,
-        onset_filter_hz=onset,
-        limit_opening_time=qty(limit_opening_time, "limit_opening_time", "time"),
-        limit_altitude_loss=qty(limit_altitude_loss, "limit_altitude_loss", "length"),
+        n_fill=_at_most(_num(n_fill, "n_fill"), "n_fill", 1e3, "Knacke's n are ~4-15"),
+        j=_at_most(_num(j, "j"), "j", 100.0, "j is 1-6 (ram-air 2)"),
+        c_x=_at_most(_num(c_x, "c_x"), "c_x", 100.0, "Knacke's C_x are ~0.5-2"),
     )
 
 
@@ -566,18 +606,17 @@ def _at_most(value: float | None, name: str, high: float, why: str) -> float | N
     return value
 
 
-def _measured(inputs, riser, flysight, sensor, payload_mass, opts) -> MeasuredOpening | None:
+def _measured(
+    inputs, riser, flysight, sensor, payload_mass, hs: HumanSettings
+) -> MeasuredOpening | None:
     """The measured opening of a riser-load record or a FlySight log, if one was given."""
     from chute.studies.measured import flysight_opening, riser_opening
 
-    human_opts = {
-        k: opts[k] for k in ("onset_filter_hz", "limit_opening_time", "limit_altitude_loss")
-    }
     if riser is not None and flysight is not None:
         raise InputError("flysight", "give a riser record or a FlySight log, not both")
     if riser is not None:
         pm = parse_mass(payload_mass, "payload_mass") if payload_mass is not None else None
-        return riser_opening(riser, inputs, payload_mass=pm, **human_opts)
+        return riser_opening(riser, inputs, payload_mass=pm, human_settings=hs)
     if flysight is not None:
-        return flysight_opening(flysight, inputs, sensor=sensor, **human_opts)
+        return flysight_opening(flysight, inputs, sensor=sensor, human_settings=hs)
     return None

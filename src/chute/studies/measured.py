@@ -10,7 +10,7 @@ import numpy as np
 from chute.core.constants import G0
 from chute.core.records import json_fields
 from chute.errors import InputError
-from chute.methods.human import ONSET_FILTER_HZ, HumanMetrics, human_metrics
+from chute.methods.human import HumanMetrics, HumanSettings, human_metrics
 from chute.scenario import ResolvedInputs
 
 
@@ -65,9 +65,8 @@ def riser_opening(
     inputs: ResolvedInputs,
     *,
     payload_mass: float | None = None,
-    onset_filter_hz: float = ONSET_FILTER_HZ,
-    limit_opening_time: float | None = None,
-    limit_altitude_loss: float | None = None,
+    human_settings: HumanSettings | None = None,
+    **deprecated: float | None,
 ) -> MeasuredOpening:
     """A riser-load record (:func:`chute.io.riser.read_riser_csv`) as a measured opening.
 
@@ -75,7 +74,10 @@ def riser_opening(
     time zero at the detected start of slider descent; the opening runs from the snatch peak
     (taken as line stretch, as in chute.core.two_stage) to the detected end of inflation; the
     speed for the altitude loss is v_ff minus the integrated deceleration (vertical descent).
+    ``human_settings``: the onset filter and the user's limits (``deprecated``: its former
+    keywords, with a DeprecationWarning).
     """
+    hs = HumanSettings.with_legacy(human_settings, deprecated, "riser_opening")
     from chute.io.riser import read_riser_csv
     from chute.riser.fit_model import Configuration
     from chute.riser.stages import detect_stages, force_to_deceleration
@@ -102,9 +104,7 @@ def riser_opening(
         v=v,
         t_line_stretch=st.t_snatch,
         t_open=st.t_end,
-        onset_filter_hz=onset_filter_hz,
-        limit_opening_time=limit_opening_time,
-        limit_altitude_loss=limit_altitude_loss,
+        human_settings=hs,
         notes=(
             "riser loads: a = F/m_p - g; line stretch = snatch peak; end = "
             "detected end of inflation; v = v_ff - integral of a",
@@ -137,9 +137,8 @@ def flysight_opening(
     inputs: ResolvedInputs,
     *,
     sensor: str | None = None,
-    onset_filter_hz: float = ONSET_FILTER_HZ,
-    limit_opening_time: float | None = None,
-    limit_altitude_loss: float | None = None,
+    human_settings: HumanSettings | None = None,
+    **deprecated: float | None,
 ) -> MeasuredOpening:
     """A FlySight log as a measured opening: the one adapter onto chute's FlySight analysis
     (:func:`chute.flysight.fit.analyse_jump`; re-point here when that API changes).
@@ -151,7 +150,9 @@ def flysight_opening(
     one opening g minus 1 g, on its basis (:func:`chute.flysight.jump.opening_g`: the raw IMU
     main peak after the line-stretch spike, or the GNSS |dV/dt - g| peak without an IMU); the
     largest deceleration including the spike is kept as ``a_max_g_incl_line_stretch_spike``.
+    ``human_settings`` as :func:`riser_opening`.
     """
+    hs = HumanSettings.with_legacy(human_settings, deprecated, "flysight_opening")
     from chute.flysight.fit import FixedInputs
     from chute.flysight.jump import analyse_jump
     from chute.flysight.report import jump_human, measured_deceleration
@@ -165,12 +166,7 @@ def flysight_opening(
     op, fit = j.opening, j.fit
     t_sd = fit.t_ls + fit.t_ep
     t, a, _ = measured_deceleration(j)
-    h = jump_human(
-        j,
-        onset_filter_hz=onset_filter_hz,
-        limit_opening_time=limit_opening_time,
-        limit_altitude_loss=limit_altitude_loss,
-    )
+    h = jump_human(j, human_settings=hs)
     i_pk = int(np.argmax(a))
     og = j.opening_g
     basis = {
