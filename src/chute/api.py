@@ -1299,34 +1299,31 @@ def _fit(
     values: Mapping[str, Any],
 ) -> RiserFit | SequenceFitResult:
     """:func:`fit` after its checks: the IPM or the whole-opening fit."""
-    from chute.riser.fit import fit_jumps, fit_whole_opening
+    from chute.riser.fit import FitSettings, fit_jumps, fit_whole_opening
 
-    model, line_frequency = values["model"], values["line_frequency"]
-    fit_t_ep, fit_sigma0 = values["fit_t_ep"], values["fit_sigma0"]
-    stage_source, payload_mass = values["stage_source"], values["payload_mass"]
-    if model == "sequence":
+    settings = FitSettings.parse(
+        fit_t_ep=values["fit_t_ep"],
+        fit_sigma0=values["fit_sigma0"],
+        stage_source=values["stage_source"],
+        line_frequency=values["line_frequency"],
+    )
+    if values["model"] == "sequence":
         return fit_whole_opening(
             reference,
             scenario=given,
             sequence=sequence,
+            fit_settings=settings,
             fit_line_frequency=values["fit_line_frequency"],
             fit_fill_time=values["fit_fill_time"],
-            line_frequency=line_frequency,
-            fit_t_ep=fit_t_ep,
-            fit_sigma0=fit_sigma0,
-            stage_source=stage_source,
         )
     k = given.pop("k", None)
     return fit_jumps(
         reference,
         paths,
         scenario=given,
-        payload_mass=payload_mass,
+        payload_mass=values["payload_mass"],
         k=k,
-        line_frequency=line_frequency,
-        fit_t_ep=fit_t_ep,
-        fit_sigma0=fit_sigma0,
-        stage_source=stage_source,
+        fit_settings=settings,
     )
 
 

@@ -239,3 +239,58 @@ def test_cli_errors(tmp_path, capsys):
     assert main(["fit", str(bad), "--t-ep", "1 s"]) == 2
     assert main(["synth", str(tmp_path / "x.csv"), "--rate", "1000"]) == 2
     assert main(["synth", str(tmp_path / "x.csv"), "--weight", "200"]) == 2
+
+
+def test_fit_settings_record():
+    """FitSettings: fields and defaults, to_dict, parse of the api's keywords (units read)."""
+    from chute.riser.fit import FitSettings
+
+    s = FitSettings()
+    assert (s.fit_t_ep, s.fit_sigma0, s.stage_source, s.line_frequency_hz) == (
+        True,
+        False,
+        "auto",
+        "auto",
+    )
+    assert FitSettings(False, True, "peak", 6.0).to_dict() == {
+        "fit_t_ep": False,
+        "fit_sigma0": True,
+        "stage_source": "peak",
+        "line_frequency_hz": 6.0,
+    }
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        s.fit_t_ep = False  # type: ignore[misc]
+    assert FitSettings.parse(line_frequency="0.006 kHz").line_frequency_hz == pytest.approx(6.0)
+    assert FitSettings.parse(line_frequency="none").line_frequency_hz is None
+    assert FitSettings.parse(line_frequency="auto", stage_source="switch") == FitSettings(
+        stage_source="switch"
+    )
+
+
+def test_fit_jumps_takes_the_record_and_the_old_keywords(base, tmp_path):
+    from chute.riser.fit import FitSettings, fit_jumps
+    from chute.riser.synth import write_synthetic
+
+    path, _ = write_synthetic(
+        synthesize(SynthConfig(**base, k=0.0786, t_ep=1.18, seed=100)), tmp_path / "ref.csv"
+    )
+    settings = FitSettings(fit_t_ep=False, line_frequency_hz=None)
+    new = fit_jumps(str(path), scenario={}, fit_settings=settings)
+    # t_ep not fitted: the detected one is kept, no offset to carry to the predictions
+    assert new.reference.t_ep_offset_s == 0.0
+    with pytest.warns(DeprecationWarning, match="fit_t_ep, line_frequency") as rec:
+        old = fit_jumps(str(path), scenario={}, fit_t_ep=False, line_frequency="none")
+    assert rec[0].filename == __file__
+    assert old.to_dict() == new.to_dict()
+    with pytest.raises(TypeError, match="fit_tep"):
+        fit_jumps(str(path), scenario={}, fit_tep=False)
+
+
+def test_fit_settings_old_keywords_over_a_record():
+    from chute.riser.fit import FitSettings
+
+    with pytest.warns(DeprecationWarning, match="stage_source"):
+        s = FitSettings.with_legacy(
+            FitSettings(fit_sigma0=True), {"stage_source": "peak", "line_frequency": "5 Hz"}, "f"
+        )
+    assert s == FitSettings(fit_sigma0=True, stage_source="peak", line_frequency_hz=5.0)

@@ -29,11 +29,14 @@ they are re-exported here.
 from __future__ import annotations
 
 import math
+import warnings
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from chute.core.constants import G0
+from chute.core.records import json_fields
 from chute.errors import InputError, ModelError
 from chute.riser.fit_model import (
     LINE_FREQUENCY_DEFAULT_HZ,
@@ -297,6 +300,77 @@ def parse_line_frequency(value: Any, field: str = "line_frequency") -> float | s
     return parse_quantity(value, field, "frequency")
 
 
+@dataclass(frozen=True)
+class FitSettings:
+    """What the riser fit fits and how it reads the record (``chute fit``'s own options).
+
+    Attributes
+    ----------
+    fit_t_ep : bool  Fit t_ep besides K (default).
+    fit_sigma0 : bool  Fit Sigma0 besides K.
+    stage_source : str  Start of slider descent: ``"auto"``, ``"peak"`` or ``"switch"``
+        (:func:`chute.riser.stages.detect_stages`).
+    line_frequency_hz : "auto", float or None  Line natural frequency in the fit [Hz]
+        (``"auto"``: the record's spectral peak; None: no line dynamics, rigid lines with the
+        whole-opening model; with ``fit_line_frequency``, the start value).
+    """
+
+    fit_t_ep: bool = True
+    fit_sigma0: bool = False
+    stage_source: str = "auto"
+    line_frequency_hz: float | str | None = "auto"
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: the four fields."""
+        return json_fields(self)
+
+    @classmethod
+    def parse(
+        cls,
+        *,
+        fit_t_ep: bool = True,
+        fit_sigma0: bool = False,
+        stage_source: str = "auto",
+        line_frequency: Any = "auto",
+    ) -> FitSettings:
+        """The settings of :func:`chute.api.fit`'s keywords (``line_frequency``: ``"auto"``,
+        ``"none"`` or a quantity, :func:`parse_line_frequency`)."""
+        return cls(fit_t_ep, fit_sigma0, stage_source, parse_line_frequency(line_frequency))
+
+    @classmethod
+    def with_legacy(
+        cls, settings: FitSettings | None, legacy: dict[str, Any], where: str
+    ) -> FitSettings:
+        """``settings`` (default: the defaults) with the deprecated keywords of ``where``
+        (``fit_t_ep``, ``fit_sigma0``, ``stage_source``, ``line_frequency`` as a quantity)
+        applied over it, with a DeprecationWarning; another keyword is a TypeError."""
+        out = cls() if settings is None else settings
+        unknown = sorted(set(legacy) - set(_LEGACY_FIT_KEYWORDS))
+        if unknown:
+            raise TypeError(f"{where}() got an unexpected keyword argument {unknown[0]!r}")
+        if not legacy:
+            return out
+        warnings.warn(
+            f"{where}: the keywords {', '.join(sorted(legacy))} are deprecated; pass "
+            "fit_settings=FitSettings(...) (FitSettings.parse reads a quantity)",
+            DeprecationWarning,
+            stacklevel=3,
+        )
+        new = {_LEGACY_FIT_KEYWORDS[k]: v for k, v in legacy.items()}
+        if "line_frequency" in legacy:
+            new["line_frequency_hz"] = parse_line_frequency(legacy["line_frequency"])
+        return replace(out, **new)
+
+
+#: The deprecated keywords of the riser fit's settings -> the :class:`FitSettings` field.
+_LEGACY_FIT_KEYWORDS = {
+    "fit_t_ep": "fit_t_ep",
+    "fit_sigma0": "fit_sigma0",
+    "stage_source": "stage_source",
+    "line_frequency": "line_frequency_hz",
+}
+
+
 def fit_jumps(
     reference,
     predict=(),
@@ -304,10 +378,8 @@ def fit_jumps(
     scenario: dict[str, Any],
     payload_mass: Any = None,
     k: Any = None,
-    fit_t_ep: bool = True,
-    fit_sigma0: bool = False,
-    stage_source: str = "auto",
-    line_frequency: Any = "auto",
+    fit_settings: FitSettings | None = None,
+    **deprecated: Any,
 ) -> RiserFit:
     """IPM model: fit K on the reference jump's record, predict the others (``chute fit``).
 
@@ -319,10 +391,12 @@ def fit_jumps(
         ``v_ff`` needed, ``t_ep`` refused: it is measured).
     payload_mass : quantity, optional  Mass on the risers m_p (default the total mass).
     k : number, optional  Start value of K (default that of :func:`fit_reference`).
-    fit_t_ep, fit_sigma0 : bool  Fit t_ep (default) and Sigma0 besides K.
-    stage_source : str  ``"auto"``, ``"peak"`` or ``"switch"``.
-    line_frequency : "auto", "none" or quantity  Line natural frequency in the fit.
+    fit_settings : FitSettings, optional  What is fitted besides K, the stage source and the
+        line frequency (default :class:`FitSettings`).
+    deprecated : ``fit_t_ep``, ``fit_sigma0``, ``stage_source``, ``line_frequency``, the former
+        keywords of ``fit_settings`` (DeprecationWarning; one release).
     """
+    fs = FitSettings.with_legacy(fit_settings, deprecated, "fit_jumps")
     from chute.riser.fit_model import Configuration
     from chute.scenario import resolve_inputs
     from chute.units import parse_dimensionless, parse_mass
@@ -337,7 +411,6 @@ def fit_jumps(
     cfg = Configuration.from_inputs(
         inp, parse_mass(payload_mass, "payload_mass") if payload_mass else None
     )
-    line = parse_line_frequency(line_frequency)
     start = {"k0": parse_dimensionless(k, "k_start")} if k is not None else {}
     ref = _on_file(
         "reference",
@@ -345,10 +418,10 @@ def fit_jumps(
         lambda: fit_reference(
             _record(reference, "reference"),
             cfg,
-            fit_t_ep=fit_t_ep,
-            fit_sigma0=fit_sigma0,
-            source=stage_source,
-            line_frequency=line,
+            fit_t_ep=fs.fit_t_ep,
+            fit_sigma0=fs.fit_sigma0,
+            source=fs.stage_source,
+            line_frequency=fs.line_frequency_hz,
             **start,
         ),
     )
@@ -356,7 +429,9 @@ def fit_jumps(
         _on_file(
             "predict",
             path,
-            lambda path=path: predict_jump(_record(path, "predict"), cfg, ref, source=stage_source),
+            lambda path=path: predict_jump(
+                _record(path, "predict"), cfg, ref, source=fs.stage_source
+            ),
         )
         for path in predict
     ]
@@ -368,25 +443,24 @@ def fit_whole_opening(
     *,
     scenario: dict[str, Any],
     sequence: dict[str, Any],
-    fit_t_ep: bool = True,
-    fit_sigma0: bool = False,
+    fit_settings: FitSettings | None = None,
     fit_line_frequency: bool = False,
     fit_fill_time: bool = False,
-    stage_source: str = "auto",
-    line_frequency: Any = "auto",
+    **deprecated: Any,
 ) -> SequenceFitResult:
     """The whole-opening model fitted to a riser-load record (``chute fit --model sequence``).
 
     ``scenario`` and ``sequence``: keywords of :func:`chute.opening_scenario.resolve_opening`
-    (``line_frequency`` apart: ``"auto"``, ``"none"`` for rigid lines, or a frequency, the start
-    value when ``fit_line_frequency``). The other inputs as :func:`fit_jumps` and
-    :func:`chute.riser.fit_sequence.fit_sequence`.
+    (the line frequency apart: ``fit_settings.line_frequency_hz``, None for rigid lines, the
+    start value when ``fit_line_frequency``). The other inputs as :func:`fit_jumps` (and its
+    deprecated keywords) and :func:`chute.riser.fit_sequence.fit_sequence`.
     """
+    fs = FitSettings.with_legacy(fit_settings, deprecated, "fit_whole_opening")
     from chute.opening_scenario import resolve_opening
     from chute.riser.fit_sequence import fit_sequence
 
     kw = {**scenario, **sequence}
-    line = parse_line_frequency(line_frequency)
+    line = fs.line_frequency_hz
     if line is None:
         kw["rigid_lines"] = True
     _, base, _, _ = resolve_opening(**kw)
@@ -396,12 +470,12 @@ def fit_whole_opening(
         lambda: fit_sequence(
             _record(reference, "reference"),
             base,
-            fit_t_ep=fit_t_ep,
-            fit_sigma0=fit_sigma0,
+            fit_t_ep=fs.fit_t_ep,
+            fit_sigma0=fs.fit_sigma0,
             fit_line_frequency=fit_line_frequency,
             fit_fill_time=fit_fill_time,
             line_frequency=line,
-            source=stage_source,
+            source=fs.stage_source,
         ),
     )
     return SequenceFitResult(fit)
