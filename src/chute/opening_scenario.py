@@ -26,7 +26,7 @@ from chute.core.opening.solution import OpeningSolution
 from chute.core.opening.solve import solve_opening
 from chute.core.results import Result, one_axes
 from chute.errors import InputError, check_positive
-from chute.methods.human import HumanMetrics, HumanSettings, human_metrics
+from chute.methods.human import HumanMetrics, HumanSettings, human_metrics, legacy_human_keywords
 from chute.units import parse_angle, parse_dimensionless, parse_mass, parse_quantity
 
 #: Defaults of the sequence-only inputs: (value in SI, source). docs/sequence.md explains each.
@@ -122,22 +122,17 @@ class OpeningSimulation(Result):
 
         return opening_figure(self.solution, title=f"whole opening: {self.inputs.label}")
 
+    @legacy_human_keywords
     def human(
-        self,
-        *,
-        fill_fraction: float = 1.0,
-        human_settings: HumanSettings | None = None,
-        **deprecated: float | None,
+        self, *, fill_fraction: float = 1.0, human_settings: HumanSettings | None = None
     ) -> HumanMetrics:
-        """Human-factors metrics (:func:`chute.methods.human.human_metrics`) of the payload's
-        deceleration along its path, from line stretch; the opening ends when Sigma reaches
-        Sigma_f (``fill_fraction`` of it). ``deprecated``: the former keywords of
-        ``human_settings``, with a DeprecationWarning."""
-        hs = HumanSettings.with_legacy(human_settings, deprecated, "OpeningSimulation.human")
+        """Human-factors metrics (:func:`chute.methods.human.human_metrics`, whose deprecated
+        keywords work here too) of the payload's deceleration along its path, from line
+        stretch; the opening ends when Sigma reaches Sigma_f (``fill_fraction`` of it)."""
         s = self.solution
         return human_metrics(
             s.t, s.decel_g * G0, v=s.w_p, sigma=s.sigma, sigma_f=self.params.sigma_f,
-            fill_fraction=fill_fraction, t_line_stretch=0.0, human_settings=hs,
+            fill_fraction=fill_fraction, t_line_stretch=0.0, human_settings=human_settings,
             notes=("sequence model: payload deceleration along its path",),
         )  # fmt: skip
 

@@ -24,7 +24,12 @@ from chute.core.constants import G0
 from chute.core.results import Result, one_axes
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import ModelError
-from chute.methods.human import HumanMetrics, HumanSettings, model_opening_human
+from chute.methods.human import (
+    HumanMetrics,
+    HumanSettings,
+    legacy_human_keywords,
+    model_opening_human,
+)
 from chute.scenario import ResolvedInputs, resolve_inputs
 
 #: Eq. 3 ratio below which the slow-opening, quick-deceleration approximation is taken to hold.
@@ -126,20 +131,16 @@ class Simulation(Result):
 
         return solution_figure(self.solution, title=f"IPM slider descent: {self.inputs.label}")
 
+    @legacy_human_keywords
     def human(
-        self,
-        *,
-        fill_fraction: float = 1.0,
-        human_settings: HumanSettings | None = None,
-        **deprecated: float | None,
+        self, *, fill_fraction: float = 1.0, human_settings: HumanSettings | None = None
     ) -> HumanMetrics:
         """Human-factors metrics of this opening (:func:`chute.methods.human.model_opening_human`;
-        ``deprecated``: the former keywords of ``human_settings``, with a DeprecationWarning)."""
-        hs = HumanSettings.with_legacy(human_settings, deprecated, "Simulation.human")
+        its former keywords of ``human_settings`` still work, deprecated)."""
         s, i = self.solution, self.inputs
         return model_opening_human(
             i.params, i.v_ff, i.t_ep, t=s.t, v=s.v, a=s.a, sigma=s.sigma,
-            fill_fraction=fill_fraction, human_settings=hs,
+            fill_fraction=fill_fraction, human_settings=human_settings,
         )  # fmt: skip
 
 

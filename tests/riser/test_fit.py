@@ -286,11 +286,33 @@ def test_fit_jumps_takes_the_record_and_the_old_keywords(base, tmp_path):
         fit_jumps(str(path), scenario={}, fit_tep=False)
 
 
-def test_fit_settings_old_keywords_over_a_record():
-    from chute.riser.fit import FitSettings
+def test_fit_settings_old_keywords_over_a_record(base, tmp_path, monkeypatch):
+    """The deprecated keywords of fit_whole_opening reach the fit, read (a quantity in Hz) and
+    applied over the record given."""
+    import chute.riser.fit_sequence as fs_mod
+    from chute.riser.fit import FitSettings, fit_whole_opening
+    from chute.riser.synth import write_synthetic
 
-    with pytest.warns(DeprecationWarning, match="stage_source"):
-        s = FitSettings.with_legacy(
-            FitSettings(fit_sigma0=True), {"stage_source": "peak", "line_frequency": "5 Hz"}, "f"
-        )
-    assert s == FitSettings(fit_sigma0=True, stage_source="peak", line_frequency_hz=5.0)
+    seen = {}
+
+    def fake_fit_sequence(record, base, **kw):
+        seen.update(kw)
+        raise RuntimeError("stop")
+
+    monkeypatch.setattr(fs_mod, "fit_sequence", fake_fit_sequence)
+    path, _ = write_synthetic(
+        synthesize(SynthConfig(**base, k=0.0786, t_ep=1.18, seed=100)), tmp_path / "ref.csv"
+    )
+    with pytest.warns(DeprecationWarning, match="line_frequency, stage_source"):
+        with pytest.raises(RuntimeError, match="stop"):
+            fit_whole_opening(
+                str(path),
+                scenario={},
+                sequence={},
+                fit_settings=FitSettings(fit_sigma0=True),
+                stage_source="peak",
+                line_frequency="0.005 kHz",
+            )
+    assert seen["fit_t_ep"] is True and seen["fit_sigma0"] is True
+    assert seen["source"] == "peak"
+    assert seen["line_frequency"] == pytest.approx(5.0)

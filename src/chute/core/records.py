@@ -10,10 +10,14 @@ repr without a ``field(repr=False)`` on each.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
-from typing import Any, TypeVar, dataclass_transform, get_args
+import functools
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields, replace
+from typing import Any, ParamSpec, TypeVar, dataclass_transform, get_args
 
 _T = TypeVar("_T")
+_P = ParamSpec("_P")
 
 
 def json_value(value: Any) -> Any:
@@ -63,6 +67,47 @@ class JsonRecord:
     def to_dict(self) -> dict:
         """JSON-ready: every field in the repr, in declaration order (:func:`json_fields`)."""
         return json_fields(self)
+
+
+def legacy_keywords(
+    param: str,
+    record: Callable[[], Any],
+    renamed: Mapping[str, str],
+    read: Mapping[str, Callable[[Any], Any]] | None = None,
+) -> Callable[[Callable[_P, _T]], Callable[_P, _T]]:
+    """A decorator: the function, which takes the record ``param`` (a keyword), accepts for one
+    release the keywords that record replaced, with a :class:`DeprecationWarning` at its caller.
+
+    ``renamed``: each old keyword -> the record's field it sets; ``read``: an old keyword ->
+    how its value becomes the field's (default: as it is). The old keywords are applied over
+    the record given, or ``record()`` (its defaults). The signature shown is the function's.
+    """
+    convert = dict(read or {})
+
+    def decorate(func: Callable[_P, _T]) -> Callable[_P, _T]:
+        @functools.wraps(func)
+        def wrapper(*args: _P.args, **kwargs: _P.kwargs) -> _T:
+            old = {k: kwargs.pop(k) for k in renamed if k in kwargs}
+            if old:
+                warnings.warn(
+                    f"{func.__qualname__}: the keywords {', '.join(sorted(old))} are "
+                    f"deprecated; pass {param}={getattr(record, '__name__', 'the record')}(...)",
+                    DeprecationWarning,
+                    stacklevel=2,
+                )
+                base: Any = kwargs.get(param)
+                base = record() if base is None else base
+                new = {renamed[k]: convert.get(k, _same)(v) for k, v in old.items()}
+                kwargs[param] = replace(base, **new)
+            return func(*args, **kwargs)
+
+        return wrapper
+
+    return decorate
+
+
+def _same(value: Any) -> Any:
+    return value
 
 
 #: How an array field is annotated (the text of the annotation, or the class's name).

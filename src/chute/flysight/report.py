@@ -22,7 +22,7 @@ import numpy as np
 
 from chute.core.results import Result
 from chute.errors import InputError, check_positive
-from chute.methods.human import HumanMetrics, HumanSettings, human_metrics
+from chute.methods.human import HumanMetrics, HumanSettings, human_metrics, legacy_human_keywords
 
 #: Sigma0 / S of the paper's Sabre 150 reference set (20 ft^2 / 150 ft^2): what the size laws give
 #: with ``area`` and the default canopy (``cd0`` replaces it).
@@ -362,17 +362,15 @@ def measured_deceleration(j) -> tuple[np.ndarray, np.ndarray, str]:
     return t_all[sel], a_all[sel], kind
 
 
-def jump_human(
-    j, *, human_settings: HumanSettings | None = None, **deprecated: float | None
-) -> HumanMetrics:
+@legacy_human_keywords
+def jump_human(j, *, human_settings: HumanSettings | None = None) -> HumanMetrics:
     """Human-factors metrics (:func:`chute.methods.human.human_metrics`) of a measured jump.
 
     Line stretch is the fitted ``t_ls``, the end of the opening the detected one; the altitude
     lost between them comes from the GNSS hMSL. ``human_settings``: the onset filter and the
-    user's limits (``deprecated``: its former keywords ``onset_filter_hz``,
-    ``limit_opening_time`` [s], ``limit_altitude_loss`` [m], with a DeprecationWarning).
+    user's limits (its former keywords ``onset_filter_hz``, ``limit_opening_time`` [s] and
+    ``limit_altitude_loss`` [m] still work, deprecated).
     """
-    hs = HumanSettings.with_legacy(human_settings, deprecated, "jump_human")
 
     op, fit = j.opening, j.fit
     t, a, kind = measured_deceleration(j)
@@ -382,7 +380,7 @@ def jump_human(
         a,
         t_line_stretch=fit.t_ls,
         t_open=op.t_end,
-        human_settings=hs,
+        human_settings=human_settings,
         notes=(f"FlySight: {kind}; line stretch = fitted t_ls; end = detected end of opening",),
     )
     return replace(h, altitude_loss_m=float(h_ls - h_end))

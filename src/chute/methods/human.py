@@ -44,13 +44,12 @@ docs/methods.md for the user to apply through the limits, not applied by chute.
 from __future__ import annotations
 
 import math
-import warnings
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from chute.core.constants import G0
-from chute.core.records import json_fields
+from chute.core.records import JsonRecord, json_fields, legacy_keywords
 from chute.errors import InputError
 
 #: Lumbar-spine SDOF model of the DRI (Stech and Payne 1969; MIL-S-9479).
@@ -73,9 +72,9 @@ HUMAN_KEYS = (
 
 
 @dataclass(frozen=True)
-class HumanSettings:
+class HumanSettings(JsonRecord):
     """The user's settings of the human-factors metrics, SI (what travels with a history to
-    :func:`human_metrics`).
+    :func:`human_metrics`); ``to_dict()``: the three fields.
 
     Attributes
     ----------
@@ -87,39 +86,6 @@ class HumanSettings:
     onset_filter_hz: float = ONSET_FILTER_HZ
     limit_opening_time_s: float | None = None
     limit_altitude_loss_m: float | None = None
-
-    def to_dict(self) -> dict:
-        """JSON-ready: the three fields."""
-        return json_fields(self)
-
-    @classmethod
-    def with_legacy(cls, settings: HumanSettings | None, legacy: dict, where: str) -> HumanSettings:
-        """``settings`` (default: the defaults) with the deprecated keywords of ``where``
-        applied over it (``onset_filter_hz``, ``limit_opening_time``, ``limit_altitude_loss``;
-        a DeprecationWarning names them); another keyword is a TypeError as Python's."""
-        out = cls() if settings is None else settings
-        unknown = sorted(set(legacy) - set(_LEGACY_HUMAN_KEYWORDS))
-        if unknown:
-            raise TypeError(f"{where}() got an unexpected keyword argument {unknown[0]!r}")
-        given = {k: v for k, v in legacy.items() if v is not None}
-        if not given:
-            return out
-        new = ", ".join(f"{_LEGACY_HUMAN_KEYWORDS[k]}=..." for k in sorted(given))
-        warnings.warn(
-            f"{where}: the keywords {', '.join(sorted(given))} are deprecated; pass "
-            f"human_settings=HumanSettings({new})",
-            DeprecationWarning,
-            stacklevel=3,
-        )
-        return replace(out, **{_LEGACY_HUMAN_KEYWORDS[k]: v for k, v in given.items()})
-
-
-#: The deprecated keywords of the human-factors settings -> the :class:`HumanSettings` field.
-_LEGACY_HUMAN_KEYWORDS = {
-    "onset_filter_hz": "onset_filter_hz",
-    "limit_opening_time": "limit_opening_time_s",
-    "limit_altitude_loss": "limit_altitude_loss_m",
-}
 
 
 @dataclass(frozen=True)
@@ -185,6 +151,19 @@ class HumanMetrics:
             notes=list(self.notes),
         )
         return d
+
+
+#: Lets a function taking ``human_settings`` accept its former keywords ``onset_filter_hz``,
+#: ``limit_opening_time`` [s] and ``limit_altitude_loss`` [m] for one release (deprecated).
+legacy_human_keywords = legacy_keywords(
+    "human_settings",
+    HumanSettings,
+    {
+        "onset_filter_hz": "onset_filter_hz",
+        "limit_opening_time": "limit_opening_time_s",
+        "limit_altitude_loss": "limit_altitude_loss_m",
+    },
+)
 
 
 def _foh_matrices(h: float, omega: float, zeta: float):
@@ -314,6 +293,7 @@ def _first_crossing(t, y, level):
     return float(t[i - 1] + f * (t[i] - t[i - 1]))
 
 
+@legacy_human_keywords
 def human_metrics(
     t,
     a,
@@ -326,7 +306,6 @@ def human_metrics(
     t_open: float | None = None,
     human_settings: HumanSettings | None = None,
     notes: tuple[str, ...] = (),
-    **deprecated: float | None,
 ) -> HumanMetrics:
     """Human-factors metrics of a deceleration history.
 
@@ -343,10 +322,11 @@ def human_metrics(
     human_settings : HumanSettings, optional  The onset filter and the user's limits (default
         :class:`HumanSettings`: 3 Hz, no limits).
     notes : tuple of str  Notes to carry (assumptions of the history).
-    deprecated : ``onset_filter_hz``, ``limit_opening_time``, ``limit_altitude_loss``, the
-        former keywords of ``human_settings`` (DeprecationWarning; one release).
+
+    The former keywords ``onset_filter_hz``, ``limit_opening_time`` and ``limit_altitude_loss``
+    still work for one release, with a DeprecationWarning (:data:`legacy_human_keywords`).
     """
-    hs = HumanSettings.with_legacy(human_settings, deprecated, "human_metrics")
+    hs = HumanSettings() if human_settings is None else human_settings
     t = np.asarray(t, dtype=float)
     a = np.asarray(a, dtype=float)
     if t.ndim != 1 or t.size < 2 or a.shape != t.shape:
@@ -418,6 +398,7 @@ def with_early_pressurization(p, v_ff, t_ep, t, v, a, sigma, n_ep: int = 200):
     )
 
 
+@legacy_human_keywords
 def model_opening_human(
     p,
     v_ff,
@@ -429,13 +410,11 @@ def model_opening_human(
     *,
     fill_fraction: float = 1.0,
     human_settings: HumanSettings | None = None,
-    **deprecated: float | None,
 ) -> HumanMetrics:
     """Human metrics of a modelled slider-descent history (IPM or power law), from line stretch
     when v_ff and t_ep are known (early pressurization prepended), else from the start of slider
-    descent. ``fill_fraction`` and ``human_settings`` as :func:`human_metrics` (``deprecated``:
-    its former keywords, with a DeprecationWarning)."""
-    hs = HumanSettings.with_legacy(human_settings, deprecated, "model_opening_human")
+    descent. ``fill_fraction`` and ``human_settings`` (and its deprecated keywords) as
+    :func:`human_metrics`."""
     tt, vv, aa, ss, t_ls = with_early_pressurization(p, v_ff, t_ep, t=t, v=v, a=a, sigma=sigma)
     if v_ff is not None and t_ep is not None:
         note = (
@@ -452,6 +431,6 @@ def model_opening_human(
         sigma_f=p.sigma_f,
         fill_fraction=fill_fraction,
         t_line_stretch=t_ls,
-        human_settings=hs,
+        human_settings=human_settings,
         notes=(note,),
     )

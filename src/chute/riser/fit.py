@@ -29,14 +29,13 @@ they are re-exported here.
 from __future__ import annotations
 
 import math
-import warnings
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from chute.core.constants import G0
-from chute.core.records import json_fields
+from chute.core.records import JsonRecord, legacy_keywords
 from chute.errors import InputError, ModelError
 from chute.riser.fit_model import (
     LINE_FREQUENCY_DEFAULT_HZ,
@@ -301,7 +300,7 @@ def parse_line_frequency(value: Any, field: str = "line_frequency") -> float | s
 
 
 @dataclass(frozen=True)
-class FitSettings:
+class FitSettings(JsonRecord):
     """What the riser fit fits and how it reads the record (``chute fit``'s own options).
 
     Attributes
@@ -320,10 +319,6 @@ class FitSettings:
     stage_source: str = "auto"
     line_frequency_hz: float | str | None = "auto"
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready: the four fields."""
-        return json_fields(self)
-
     @classmethod
     def parse(
         cls,
@@ -337,40 +332,34 @@ class FitSettings:
         ``"none"`` or a quantity, :func:`parse_line_frequency`)."""
         return cls(fit_t_ep, fit_sigma0, stage_source, parse_line_frequency(line_frequency))
 
-    @classmethod
-    def with_legacy(
-        cls, settings: FitSettings | None, legacy: dict[str, Any], where: str
-    ) -> FitSettings:
-        """``settings`` (default: the defaults) with the deprecated keywords of ``where``
-        (``fit_t_ep``, ``fit_sigma0``, ``stage_source``, ``line_frequency`` as a quantity)
-        applied over it, with a DeprecationWarning; another keyword is a TypeError."""
-        out = cls() if settings is None else settings
-        unknown = sorted(set(legacy) - set(_LEGACY_FIT_KEYWORDS))
-        if unknown:
-            raise TypeError(f"{where}() got an unexpected keyword argument {unknown[0]!r}")
-        if not legacy:
-            return out
-        warnings.warn(
-            f"{where}: the keywords {', '.join(sorted(legacy))} are deprecated; pass "
-            "fit_settings=FitSettings(...) (FitSettings.parse reads a quantity)",
-            DeprecationWarning,
-            stacklevel=3,
-        )
-        new = {_LEGACY_FIT_KEYWORDS[k]: v for k, v in legacy.items()}
-        if "line_frequency" in legacy:
-            new["line_frequency_hz"] = parse_line_frequency(legacy["line_frequency"])
-        return replace(out, **new)
+    def fit_keywords(self) -> dict[str, Any]:
+        """The keywords of :func:`fit_reference` and
+        :func:`chute.riser.fit_sequence.fit_sequence` that these settings give."""
+        return {
+            "fit_t_ep": self.fit_t_ep,
+            "fit_sigma0": self.fit_sigma0,
+            "source": self.stage_source,
+            "line_frequency": self.line_frequency_hz,
+        }
 
 
-#: The deprecated keywords of the riser fit's settings -> the :class:`FitSettings` field.
-_LEGACY_FIT_KEYWORDS = {
-    "fit_t_ep": "fit_t_ep",
-    "fit_sigma0": "fit_sigma0",
-    "stage_source": "stage_source",
-    "line_frequency": "line_frequency_hz",
-}
+#: Lets a function taking ``fit_settings`` accept its former keywords ``fit_t_ep``,
+#: ``fit_sigma0``, ``stage_source`` and ``line_frequency`` (a quantity, "auto" or "none") for
+#: one release (deprecated).
+legacy_fit_keywords = legacy_keywords(
+    "fit_settings",
+    FitSettings,
+    {
+        "fit_t_ep": "fit_t_ep",
+        "fit_sigma0": "fit_sigma0",
+        "stage_source": "stage_source",
+        "line_frequency": "line_frequency_hz",
+    },
+    read={"line_frequency": parse_line_frequency},
+)
 
 
+@legacy_fit_keywords
 def fit_jumps(
     reference,
     predict=(),
@@ -379,7 +368,6 @@ def fit_jumps(
     payload_mass: Any = None,
     k: Any = None,
     fit_settings: FitSettings | None = None,
-    **deprecated: Any,
 ) -> RiserFit:
     """IPM model: fit K on the reference jump's record, predict the others (``chute fit``).
 
@@ -392,11 +380,10 @@ def fit_jumps(
     payload_mass : quantity, optional  Mass on the risers m_p (default the total mass).
     k : number, optional  Start value of K (default that of :func:`fit_reference`).
     fit_settings : FitSettings, optional  What is fitted besides K, the stage source and the
-        line frequency (default :class:`FitSettings`).
-    deprecated : ``fit_t_ep``, ``fit_sigma0``, ``stage_source``, ``line_frequency``, the former
-        keywords of ``fit_settings`` (DeprecationWarning; one release).
+        line frequency (default :class:`FitSettings`; its former keywords ``fit_t_ep``,
+        ``fit_sigma0``, ``stage_source`` and ``line_frequency`` still work, deprecated).
     """
-    fs = FitSettings.with_legacy(fit_settings, deprecated, "fit_jumps")
+    fs = FitSettings() if fit_settings is None else fit_settings
     from chute.riser.fit_model import Configuration
     from chute.scenario import resolve_inputs
     from chute.units import parse_dimensionless, parse_mass
@@ -411,17 +398,14 @@ def fit_jumps(
     cfg = Configuration.from_inputs(
         inp, parse_mass(payload_mass, "payload_mass") if payload_mass else None
     )
-    start = {"k0": parse_dimensionless(k, "k_start")} if k is not None else {}
+    start: dict[str, Any] = {"k0": parse_dimensionless(k, "k_start")} if k is not None else {}
     ref = _on_file(
         "reference",
         reference,
         lambda: fit_reference(
             _record(reference, "reference"),
             cfg,
-            fit_t_ep=fs.fit_t_ep,
-            fit_sigma0=fs.fit_sigma0,
-            source=fs.stage_source,
-            line_frequency=fs.line_frequency_hz,
+            **fs.fit_keywords(),
             **start,
         ),
     )
@@ -438,6 +422,7 @@ def fit_jumps(
     return RiserFit(ref, tuple(preds), tuple(inp.warnings))
 
 
+@legacy_fit_keywords
 def fit_whole_opening(
     reference,
     *,
@@ -446,7 +431,6 @@ def fit_whole_opening(
     fit_settings: FitSettings | None = None,
     fit_line_frequency: bool = False,
     fit_fill_time: bool = False,
-    **deprecated: Any,
 ) -> SequenceFitResult:
     """The whole-opening model fitted to a riser-load record (``chute fit --model sequence``).
 
@@ -455,13 +439,12 @@ def fit_whole_opening(
     start value when ``fit_line_frequency``). The other inputs as :func:`fit_jumps` (and its
     deprecated keywords) and :func:`chute.riser.fit_sequence.fit_sequence`.
     """
-    fs = FitSettings.with_legacy(fit_settings, deprecated, "fit_whole_opening")
+    fs = FitSettings() if fit_settings is None else fit_settings
     from chute.opening_scenario import resolve_opening
     from chute.riser.fit_sequence import fit_sequence
 
     kw = {**scenario, **sequence}
-    line = fs.line_frequency_hz
-    if line is None:
+    if fs.line_frequency_hz is None:
         kw["rigid_lines"] = True
     _, base, _, _ = resolve_opening(**kw)
     fit = _on_file(
@@ -470,12 +453,9 @@ def fit_whole_opening(
         lambda: fit_sequence(
             _record(reference, "reference"),
             base,
-            fit_t_ep=fs.fit_t_ep,
-            fit_sigma0=fs.fit_sigma0,
+            **fs.fit_keywords(),
             fit_line_frequency=fit_line_frequency,
             fit_fill_time=fit_fill_time,
-            line_frequency=line,
-            source=fs.stage_source,
         ),
     )
     return SequenceFitResult(fit)

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -34,7 +34,12 @@ from chute.core.records import JsonRecord
 from chute.core.results import Result, one_axes
 from chute.core.solve import IPMSolution, solve_ipm
 from chute.errors import InputError, check_positive
-from chute.methods.human import HumanMetrics, HumanSettings, model_opening_human
+from chute.methods.human import (
+    HumanMetrics,
+    HumanSettings,
+    legacy_human_keywords,
+    model_opening_human,
+)
 from chute.methods.knacke import (
     RAM_AIR_ENTRY,
     RAM_AIR_J,
@@ -177,6 +182,7 @@ class Comparison(Result):
         return comparison_figure(self)
 
 
+@legacy_human_keywords
 def history_human(
     inputs: ResolvedInputs,
     t,
@@ -186,15 +192,12 @@ def history_human(
     *,
     fill_fraction: float = 1.0,
     human_settings: HumanSettings | None = None,
-    **deprecated: float | None,
 ) -> HumanMetrics:
     """Human metrics of a modelled slider-descent history of this scenario (see
-    :func:`chute.methods.human.model_opening_human`; ``deprecated``: the former keywords of
-    ``human_settings``, with a DeprecationWarning)."""
-    hs = HumanSettings.with_legacy(human_settings, deprecated, "history_human")
+    :func:`chute.methods.human.model_opening_human`, whose deprecated keywords work here too)."""
     return model_opening_human(
         inputs.params, inputs.v_ff, inputs.t_ep, t=t, v=v, a=a, sigma=sigma,
-        fill_fraction=fill_fraction, human_settings=hs,
+        fill_fraction=fill_fraction, human_settings=human_settings,
     )  # fmt: skip
 
 
@@ -424,6 +427,7 @@ def _power_law_method(
     return row, pl
 
 
+@legacy_human_keywords
 def compare(
     inputs: ResolvedInputs,
     *,
@@ -435,7 +439,6 @@ def compare(
     fill_fraction: float = 1.0,
     human_settings: HumanSettings | None = None,
     measured: MeasuredOpening | None = None,
-    **deprecated: float | None,
 ) -> Comparison:
     """Solve the scenario with every method, find the IPM's equivalent constants (SI inputs).
 
@@ -451,14 +454,14 @@ def compare(
     human_settings : HumanSettings, optional  The onset filter's cutoff and the user's limits
         (default 3 Hz, no limits).
     measured : MeasuredOpening, optional  A measured opening to put beside the models.
-    deprecated : ``onset_filter_hz``, ``limit_opening_time``, ``limit_altitude_loss``, the
-        former keywords of ``human_settings`` (DeprecationWarning; one release).
+    The former keywords ``onset_filter_hz``, ``limit_opening_time``, ``limit_altitude_loss``
+    still work for one release (DeprecationWarning; :data:`chute.methods.human.legacy_human_keywords`).
 
     Returns
     -------
     Comparison  The four methods, the equivalent constants and the human-factors metrics.
     """
-    hs = HumanSettings.with_legacy(human_settings, deprecated, "compare")
+    hs = HumanSettings() if human_settings is None else human_settings
     cl = _classical(inputs, area, canopy_type, n_fill, j, c_x)
     from chute import budget
 
@@ -531,8 +534,7 @@ def comparison(
     from chute.scenario import resolve_inputs
 
     inputs = resolve_inputs(**scenario)
-    ff = _fill_fraction(fill_fraction)
-    opts = _options(n_fill, j, c_x)
+    opts = _options(n_fill, j, c_x, fill_fraction)
     hs = _human_settings(onset_filter, limit_opening_time, limit_altitude_loss)
     area = scenario.get("area")
     s_area = parse_quantity(area, "area", "area") if area is not None else None
@@ -542,15 +544,7 @@ def comparison(
         )
     measured = _measured(inputs, riser, flysight, sensor, payload_mass, hs)
     return compare(
-        inputs,
-        area=s_area,
-        canopy_type=canopy_type,
-        n_fill=opts["n_fill"],
-        j=opts["j"],
-        c_x=opts["c_x"],
-        fill_fraction=ff,
-        human_settings=hs,
-        measured=measured,
+        inputs, area=s_area, canopy_type=canopy_type, human_settings=hs, measured=measured, **opts
     )
 
 
@@ -579,22 +573,27 @@ def _num(value: Any, name: str) -> float | None:
     return None if value is None else check_positive(name, parse_dimensionless(value, name))
 
 
-def _fill_fraction(value: Any) -> float:
-    """The fill fraction, a number in (0, 1], checked."""
-    ff = _num(value, "fill_fraction")
+class _Options(TypedDict):
+    """The classical options and the fill fraction of :func:`compare`, in SI."""
+
+    n_fill: float | None
+    j: float | None
+    c_x: float | None
+    fill_fraction: float
+
+
+def _options(n_fill, j, c_x, fill_fraction) -> _Options:
+    """The classical options and the fill fraction in SI, checked (keywords of :func:`compare`)."""
+    ff = _num(fill_fraction, "fill_fraction")
     if ff is None:
         raise InputError("fill_fraction", "must be a number in (0, 1], got None")
     if ff > 1.0:
         raise InputError("fill_fraction", f"must be in (0, 1], got {ff:g}")
-    return ff
-
-
-def _options(n_fill, j, c_x) -> dict[str, float | None]:
-    """The classical options in SI, checked (keywords of :func:`compare`)."""
-    return dict(
+    return _Options(
         n_fill=_at_most(_num(n_fill, "n_fill"), "n_fill", 1e3, "Knacke's n are ~4-15"),
         j=_at_most(_num(j, "j"), "j", 100.0, "j is 1-6 (ram-air 2)"),
         c_x=_at_most(_num(c_x, "c_x"), "c_x", 100.0, "Knacke's C_x are ~0.5-2"),
+        fill_fraction=ff,
     )
 
 

@@ -4,13 +4,14 @@ human-factors metrics, for ``chute compare`` (``riser=`` / ``flysight=`` of :fun
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from chute.core.constants import G0
 from chute.core.records import json_fields
 from chute.errors import InputError
-from chute.methods.human import HumanMetrics, HumanSettings, human_metrics
+from chute.methods.human import HumanMetrics, HumanSettings, human_metrics, legacy_human_keywords
 from chute.scenario import ResolvedInputs
 
 
@@ -60,13 +61,13 @@ class MeasuredOpening:
         }
 
 
+@legacy_human_keywords
 def riser_opening(
     path: str,
     inputs: ResolvedInputs,
     *,
     payload_mass: float | None = None,
     human_settings: HumanSettings | None = None,
-    **deprecated: float | None,
 ) -> MeasuredOpening:
     """A riser-load record (:func:`chute.io.riser.read_riser_csv`) as a measured opening.
 
@@ -74,10 +75,9 @@ def riser_opening(
     time zero at the detected start of slider descent; the opening runs from the snatch peak
     (taken as line stretch, as in chute.core.two_stage) to the detected end of inflation; the
     speed for the altitude loss is v_ff minus the integrated deceleration (vertical descent).
-    ``human_settings``: the onset filter and the user's limits (``deprecated``: its former
-    keywords, with a DeprecationWarning).
+    ``human_settings``: the onset filter and the user's limits (its former keywords still
+    work, deprecated).
     """
-    hs = HumanSettings.with_legacy(human_settings, deprecated, "riser_opening")
     from chute.io.riser import read_riser_csv
     from chute.riser.fit_model import Configuration
     from chute.riser.stages import detect_stages, force_to_deceleration
@@ -104,7 +104,7 @@ def riser_opening(
         v=v,
         t_line_stretch=st.t_snatch,
         t_open=st.t_end,
-        human_settings=hs,
+        human_settings=human_settings,
         notes=(
             "riser loads: a = F/m_p - g; line stretch = snatch peak; end = "
             "detected end of inflation; v = v_ff - integral of a",
@@ -132,13 +132,13 @@ def m_force(mass: float, a: float, g: float) -> float:
     return mass * (a + g)
 
 
+@legacy_human_keywords
 def flysight_opening(
     path: str,
     inputs: ResolvedInputs,
     *,
-    sensor: str | None = None,
+    sensor: str | Path | None = None,
     human_settings: HumanSettings | None = None,
-    **deprecated: float | None,
 ) -> MeasuredOpening:
     """A FlySight log as a measured opening: the one adapter onto chute's FlySight analysis
     (:func:`chute.flysight.fit.analyse_jump`; re-point here when that API changes).
@@ -152,7 +152,6 @@ def flysight_opening(
     largest deceleration including the spike is kept as ``a_max_g_incl_line_stretch_spike``.
     ``human_settings`` as :func:`riser_opening`.
     """
-    hs = HumanSettings.with_legacy(human_settings, deprecated, "flysight_opening")
     from chute.flysight.fit import FixedInputs
     from chute.flysight.jump import analyse_jump
     from chute.flysight.report import jump_human, measured_deceleration
@@ -166,7 +165,7 @@ def flysight_opening(
     op, fit = j.opening, j.fit
     t_sd = fit.t_ls + fit.t_ep
     t, a, _ = measured_deceleration(j)
-    h = jump_human(j, human_settings=hs)
+    h = jump_human(j, human_settings=human_settings)
     i_pk = int(np.argmax(a))
     og = j.opening_g
     basis = {
