@@ -371,7 +371,6 @@ def jump_human(j, *, human_settings: HumanSettings | None = None) -> HumanMetric
     user's limits (its former keywords ``onset_filter_hz``, ``limit_opening_time`` [s] and
     ``limit_altitude_loss`` [m] still work, deprecated).
     """
-
     op, fit = j.opening, j.fit
     t, a, kind = measured_deceleration(j)
     h_ls, h_end = np.interp([fit.t_ls, op.t_end], j.track.t, j.track.h_msl)

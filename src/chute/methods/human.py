@@ -32,8 +32,9 @@ Metrics
   ``fill_fraction`` of its final value (or an explicit end time), vertical descent assumed.
 
 Certification-style limits are the user's (:class:`HumanSettings`: ``limit_opening_time_s``,
-``limit_altitude_loss_m``). The formula of the current technical standard (FAA TSO-C23f, functional tests) could **not** be
-confirmed from its own text in this session and is not implemented. A secondary source (a
+``limit_altitude_loss_m``). The formula of the current technical standard (FAA TSO-C23f,
+functional tests) could **not** be confirmed from its own text in this session and is not
+implemented. A secondary source (a
 dropzone.com forum post, "300 ft openings", quoting TSO-C23f) gives, for a maximum operating
 weight below 250 lb, ``max opening time = (MPOS/150)^2 x 3.00 s`` and ``max altitude loss =
 (MPOS/150)^2 x 300 ft`` (MPOS the maximum permitted operating speed), timed from pack opening,

@@ -454,12 +454,14 @@ def compare(
     human_settings : HumanSettings, optional  The onset filter's cutoff and the user's limits
         (default 3 Hz, no limits).
     measured : MeasuredOpening, optional  A measured opening to put beside the models.
-    The former keywords ``onset_filter_hz``, ``limit_opening_time``, ``limit_altitude_loss``
-    still work for one release (DeprecationWarning; :data:`chute.methods.human.legacy_human_keywords`).
 
     Returns
     -------
     Comparison  The four methods, the equivalent constants and the human-factors metrics.
+
+    The former keywords ``onset_filter_hz``, ``limit_opening_time`` and ``limit_altitude_loss``
+    still work for one release, with a DeprecationWarning
+    (:data:`chute.methods.human.legacy_human_keywords`).
     """
     hs = HumanSettings() if human_settings is None else human_settings
     cl = _classical(inputs, area, canopy_type, n_fill, j, c_x)
