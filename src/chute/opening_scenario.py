@@ -26,6 +26,7 @@ from chute.core.opening.solution import OpeningSolution
 from chute.core.opening.solve import solve_opening
 from chute.core.results import Result, one_axes
 from chute.errors import InputError, check_positive
+from chute.methods.human import HumanMetrics, HumanSettings, human_metrics, legacy_human_keywords
 from chute.units import parse_angle, parse_dimensionless, parse_mass, parse_quantity
 
 #: Defaults of the sequence-only inputs: (value in SI, source). docs/sequence.md explains each.
@@ -121,18 +122,18 @@ class OpeningSimulation(Result):
 
         return opening_figure(self.solution, title=f"whole opening: {self.inputs.label}")
 
-    def human(self, **kwargs: Any):
-        """Human-factors metrics (:func:`chute.methods.human.human_metrics`) of the payload's
-        deceleration along its path, from line stretch; the opening ends when Sigma reaches
-        Sigma_f. ``kwargs``: fill_fraction, onset_filter_hz, limit_opening_time,
-        limit_altitude_loss."""
-        from chute.methods.human import human_metrics
-
+    @legacy_human_keywords
+    def human(
+        self, *, fill_fraction: float = 1.0, human_settings: HumanSettings | None = None
+    ) -> HumanMetrics:
+        """Human-factors metrics (:func:`chute.methods.human.human_metrics`, whose deprecated
+        keywords work here too) of the payload's deceleration along its path, from line
+        stretch; the opening ends when Sigma reaches Sigma_f (``fill_fraction`` of it)."""
         s = self.solution
         return human_metrics(
             s.t, s.decel_g * G0, v=s.w_p, sigma=s.sigma, sigma_f=self.params.sigma_f,
-            t_line_stretch=0.0, notes=("sequence model: payload deceleration along its path",),
-            **kwargs,
+            fill_fraction=fill_fraction, t_line_stretch=0.0, human_settings=human_settings,
+            notes=("sequence model: payload deceleration along its path",),
         )  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:

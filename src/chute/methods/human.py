@@ -31,9 +31,10 @@ Metrics
 - **opening time** and **altitude lost** from line stretch to the instant the drag area reaches
   ``fill_fraction`` of its final value (or an explicit end time), vertical descent assumed.
 
-Certification-style limits are the user's (``limit_opening_time``, ``limit_altitude_loss``). The
-formula of the current technical standard (FAA TSO-C23f, functional tests) could **not** be
-confirmed from its own text in this session and is not implemented. A secondary source (a
+Certification-style limits are the user's (:class:`HumanSettings`: ``limit_opening_time_s``,
+``limit_altitude_loss_m``). The formula of the current technical standard (FAA TSO-C23f,
+functional tests) could **not** be confirmed from its own text in this session and is not
+implemented. A secondary source (a
 dropzone.com forum post, "300 ft openings", quoting TSO-C23f) gives, for a maximum operating
 weight below 250 lb, ``max opening time = (MPOS/150)^2 x 3.00 s`` and ``max altitude loss =
 (MPOS/150)^2 x 300 ft`` (MPOS the maximum permitted operating speed), timed from pack opening,
@@ -49,7 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from chute.core.constants import G0
-from chute.core.records import json_fields
+from chute.core.records import JsonRecord, json_fields, legacy_keywords
 from chute.errors import InputError
 
 #: Lumbar-spine SDOF model of the DRI (Stech and Payne 1969; MIL-S-9479).
@@ -69,6 +70,23 @@ HUMAN_KEYS = (
     "opening_time_s",
     "altitude_loss_m",
 )
+
+
+@dataclass(frozen=True)
+class HumanSettings(JsonRecord):
+    """The user's settings of the human-factors metrics, SI (what travels with a history to
+    :func:`human_metrics`); ``to_dict()``: the three fields.
+
+    Attributes
+    ----------
+    onset_filter_hz : float  Low-pass cutoff of the filtered onset rate [Hz].
+    limit_opening_time_s : float or None  The user's limit on the opening time [s].
+    limit_altitude_loss_m : float or None  The user's limit on the altitude lost [m].
+    """
+
+    onset_filter_hz: float = ONSET_FILTER_HZ
+    limit_opening_time_s: float | None = None
+    limit_altitude_loss_m: float | None = None
 
 
 @dataclass(frozen=True)
@@ -134,6 +152,19 @@ class HumanMetrics:
             notes=list(self.notes),
         )
         return d
+
+
+#: Lets a function taking ``human_settings`` accept its former keywords ``onset_filter_hz``,
+#: ``limit_opening_time`` [s] and ``limit_altitude_loss`` [m] for one release (deprecated).
+legacy_human_keywords = legacy_keywords(
+    "human_settings",
+    HumanSettings,
+    {
+        "onset_filter_hz": "onset_filter_hz",
+        "limit_opening_time": "limit_opening_time_s",
+        "limit_altitude_loss": "limit_altitude_loss_m",
+    },
+)
 
 
 def _foh_matrices(h: float, omega: float, zeta: float):
@@ -263,6 +294,7 @@ def _first_crossing(t, y, level):
     return float(t[i - 1] + f * (t[i] - t[i - 1]))
 
 
+@legacy_human_keywords
 def human_metrics(
     t,
     a,
@@ -273,9 +305,7 @@ def human_metrics(
     fill_fraction: float = 1.0,
     t_line_stretch: float | None = None,
     t_open: float | None = None,
-    onset_filter_hz: float = ONSET_FILTER_HZ,
-    limit_opening_time: float | None = None,
-    limit_altitude_loss: float | None = None,
+    human_settings: HumanSettings | None = None,
     notes: tuple[str, ...] = (),
 ) -> HumanMetrics:
     """Human-factors metrics of a deceleration history.
@@ -290,10 +320,14 @@ def human_metrics(
     fill_fraction : float  The opening ends when sigma first reaches this fraction of sigma_f [-].
     t_line_stretch : float, optional  Line stretch on the time axis [s] (default t[0]).
     t_open : float, optional  End of opening [s], instead of sigma.
-    onset_filter_hz : float  Low-pass cutoff of the filtered onset rate [Hz].
-    limit_opening_time, limit_altitude_loss : float, optional  User limits [s], [m].
+    human_settings : HumanSettings, optional  The onset filter and the user's limits (default
+        :class:`HumanSettings`: 3 Hz, no limits).
     notes : tuple of str  Notes to carry (assumptions of the history).
+
+    The former keywords ``onset_filter_hz``, ``limit_opening_time`` and ``limit_altitude_loss``
+    still work for one release, with a DeprecationWarning (:data:`legacy_human_keywords`).
     """
+    hs = HumanSettings() if human_settings is None else human_settings
     t = np.asarray(t, dtype=float)
     a = np.asarray(a, dtype=float)
     if t.ndim != 1 or t.size < 2 or a.shape != t.shape:
@@ -306,7 +340,7 @@ def human_metrics(
         raise InputError("fill_fraction", f"must be in (0, 1], got {fill_fraction:g}")
     a_g = a / G0
     i_pk = int(np.argmax(a_g))
-    raw, filt = onset_rates(t, a_g, onset_filter_hz)
+    raw, filt = onset_rates(t, a_g, hs.onset_filter_hz)
     d, d_max = dri(t, a)
     t_ls = float(t[0]) if t_line_stretch is None else float(t_line_stretch)
     end = t_open
@@ -328,13 +362,13 @@ def human_metrics(
         time_above_5g_s=time_above(t, a_g, G_LEVELS[1]),
         onset_rate_g_s=filt,
         onset_rate_raw_g_s=raw,
-        onset_filter_hz=float(onset_filter_hz),
+        onset_filter_hz=float(hs.onset_filter_hz),
         dri=float(d),
         delta_max_m=d_max,
         opening_time_s=None if opening is None else float(opening),
         altitude_loss_m=loss,
-        limit_opening_time_s=limit_opening_time,
-        limit_altitude_loss_m=limit_altitude_loss,
+        limit_opening_time_s=hs.limit_opening_time_s,
+        limit_altitude_loss_m=hs.limit_altitude_loss_m,
         notes=tuple(notes),
     )
 
@@ -365,11 +399,24 @@ def with_early_pressurization(p, v_ff, t_ep, t, v, a, sigma, n_ep: int = 200):
     )
 
 
-def model_opening_human(p, v_ff, t_ep, t, v, a, sigma, **kwargs) -> HumanMetrics:
+@legacy_human_keywords
+def model_opening_human(
+    p,
+    v_ff,
+    t_ep,
+    t,
+    v,
+    a,
+    sigma,
+    *,
+    fill_fraction: float = 1.0,
+    human_settings: HumanSettings | None = None,
+) -> HumanMetrics:
     """Human metrics of a modelled slider-descent history (IPM or power law), from line stretch
     when v_ff and t_ep are known (early pressurization prepended), else from the start of slider
-    descent. ``kwargs`` go to :func:`human_metrics` (fill_fraction, onset_filter_hz, limits)."""
-    tt, vv, aa, ss, t_ls = with_early_pressurization(p, v_ff, t_ep, t, v, a, sigma)
+    descent. ``fill_fraction`` and ``human_settings`` (and its deprecated keywords) as
+    :func:`human_metrics`."""
+    tt, vv, aa, ss, t_ls = with_early_pressurization(p, v_ff, t_ep, t=t, v=v, a=a, sigma=sigma)
     if v_ff is not None and t_ep is not None:
         note = (
             "from line stretch: early pressurization at constant Sigma0 for t_ep (Eq. 8), then "
@@ -378,5 +425,13 @@ def model_opening_human(p, v_ff, t_ep, t, v, a, sigma, **kwargs) -> HumanMetrics
     else:
         note = "v0 given directly: opening time and altitude loss from the start of slider descent"
     return human_metrics(
-        tt, aa, v=vv, sigma=ss, sigma_f=p.sigma_f, t_line_stretch=t_ls, notes=(note,), **kwargs
+        tt,
+        aa,
+        v=vv,
+        sigma=ss,
+        sigma_f=p.sigma_f,
+        fill_fraction=fill_fraction,
+        t_line_stretch=t_ls,
+        human_settings=human_settings,
+        notes=(note,),
     )

@@ -29,11 +29,13 @@ they are re-exported here.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from chute.core.constants import G0
+from chute.core.records import JsonRecord, legacy_keywords
 from chute.errors import InputError, ModelError
 from chute.riser.fit_model import (
     LINE_FREQUENCY_DEFAULT_HZ,
@@ -297,6 +299,67 @@ def parse_line_frequency(value: Any, field: str = "line_frequency") -> float | s
     return parse_quantity(value, field, "frequency")
 
 
+@dataclass(frozen=True)
+class FitSettings(JsonRecord):
+    """What the riser fit fits and how it reads the record (``chute fit``'s own options).
+
+    Attributes
+    ----------
+    fit_t_ep : bool  Fit t_ep besides K (default).
+    fit_sigma0 : bool  Fit Sigma0 besides K.
+    stage_source : str  Start of slider descent: ``"auto"``, ``"peak"`` or ``"switch"``
+        (:func:`chute.riser.stages.detect_stages`).
+    line_frequency_hz : "auto", float or None  Line natural frequency in the fit [Hz]
+        (``"auto"``: the record's spectral peak; None: no line dynamics, rigid lines with the
+        whole-opening model; with ``fit_line_frequency``, the start value).
+    """
+
+    fit_t_ep: bool = True
+    fit_sigma0: bool = False
+    stage_source: str = "auto"
+    line_frequency_hz: float | str | None = "auto"
+
+    @classmethod
+    def parse(
+        cls,
+        *,
+        fit_t_ep: bool = True,
+        fit_sigma0: bool = False,
+        stage_source: str = "auto",
+        line_frequency: Any = "auto",
+    ) -> FitSettings:
+        """The settings of :func:`chute.api.fit`'s keywords (``line_frequency``: ``"auto"``,
+        ``"none"`` or a quantity, :func:`parse_line_frequency`)."""
+        return cls(fit_t_ep, fit_sigma0, stage_source, parse_line_frequency(line_frequency))
+
+    def fit_keywords(self) -> dict[str, Any]:
+        """The keywords of :func:`fit_reference` and
+        :func:`chute.riser.fit_sequence.fit_sequence` that these settings give."""
+        return {
+            "fit_t_ep": self.fit_t_ep,
+            "fit_sigma0": self.fit_sigma0,
+            "source": self.stage_source,
+            "line_frequency": self.line_frequency_hz,
+        }
+
+
+#: Lets a function taking ``fit_settings`` accept its former keywords ``fit_t_ep``,
+#: ``fit_sigma0``, ``stage_source`` and ``line_frequency`` (a quantity, "auto" or "none") for
+#: one release (deprecated).
+legacy_fit_keywords = legacy_keywords(
+    "fit_settings",
+    FitSettings,
+    {
+        "fit_t_ep": "fit_t_ep",
+        "fit_sigma0": "fit_sigma0",
+        "stage_source": "stage_source",
+        "line_frequency": "line_frequency_hz",
+    },
+    read={"line_frequency": parse_line_frequency},
+)
+
+
+@legacy_fit_keywords
 def fit_jumps(
     reference,
     predict=(),
@@ -304,10 +367,7 @@ def fit_jumps(
     scenario: dict[str, Any],
     payload_mass: Any = None,
     k: Any = None,
-    fit_t_ep: bool = True,
-    fit_sigma0: bool = False,
-    stage_source: str = "auto",
-    line_frequency: Any = "auto",
+    fit_settings: FitSettings | None = None,
 ) -> RiserFit:
     """IPM model: fit K on the reference jump's record, predict the others (``chute fit``).
 
@@ -319,10 +379,11 @@ def fit_jumps(
         ``v_ff`` needed, ``t_ep`` refused: it is measured).
     payload_mass : quantity, optional  Mass on the risers m_p (default the total mass).
     k : number, optional  Start value of K (default that of :func:`fit_reference`).
-    fit_t_ep, fit_sigma0 : bool  Fit t_ep (default) and Sigma0 besides K.
-    stage_source : str  ``"auto"``, ``"peak"`` or ``"switch"``.
-    line_frequency : "auto", "none" or quantity  Line natural frequency in the fit.
+    fit_settings : FitSettings, optional  What is fitted besides K, the stage source and the
+        line frequency (default :class:`FitSettings`; its former keywords ``fit_t_ep``,
+        ``fit_sigma0``, ``stage_source`` and ``line_frequency`` still work, deprecated).
     """
+    fs = FitSettings() if fit_settings is None else fit_settings
     from chute.riser.fit_model import Configuration
     from chute.scenario import resolve_inputs
     from chute.units import parse_dimensionless, parse_mass
@@ -337,18 +398,14 @@ def fit_jumps(
     cfg = Configuration.from_inputs(
         inp, parse_mass(payload_mass, "payload_mass") if payload_mass else None
     )
-    line = parse_line_frequency(line_frequency)
-    start = {"k0": parse_dimensionless(k, "k_start")} if k is not None else {}
+    start: dict[str, Any] = {"k0": parse_dimensionless(k, "k_start")} if k is not None else {}
     ref = _on_file(
         "reference",
         reference,
         lambda: fit_reference(
             _record(reference, "reference"),
             cfg,
-            fit_t_ep=fit_t_ep,
-            fit_sigma0=fit_sigma0,
-            source=stage_source,
-            line_frequency=line,
+            **fs.fit_keywords(),
             **start,
         ),
     )
@@ -356,38 +413,38 @@ def fit_jumps(
         _on_file(
             "predict",
             path,
-            lambda path=path: predict_jump(_record(path, "predict"), cfg, ref, source=stage_source),
+            lambda path=path: predict_jump(
+                _record(path, "predict"), cfg, ref, source=fs.stage_source
+            ),
         )
         for path in predict
     ]
     return RiserFit(ref, tuple(preds), tuple(inp.warnings))
 
 
+@legacy_fit_keywords
 def fit_whole_opening(
     reference,
     *,
     scenario: dict[str, Any],
     sequence: dict[str, Any],
-    fit_t_ep: bool = True,
-    fit_sigma0: bool = False,
+    fit_settings: FitSettings | None = None,
     fit_line_frequency: bool = False,
     fit_fill_time: bool = False,
-    stage_source: str = "auto",
-    line_frequency: Any = "auto",
 ) -> SequenceFitResult:
     """The whole-opening model fitted to a riser-load record (``chute fit --model sequence``).
 
     ``scenario`` and ``sequence``: keywords of :func:`chute.opening_scenario.resolve_opening`
-    (``line_frequency`` apart: ``"auto"``, ``"none"`` for rigid lines, or a frequency, the start
-    value when ``fit_line_frequency``). The other inputs as :func:`fit_jumps` and
-    :func:`chute.riser.fit_sequence.fit_sequence`.
+    (the line frequency apart: ``fit_settings.line_frequency_hz``, None for rigid lines, the
+    start value when ``fit_line_frequency``). The other inputs as :func:`fit_jumps` (and its
+    deprecated keywords) and :func:`chute.riser.fit_sequence.fit_sequence`.
     """
+    fs = FitSettings() if fit_settings is None else fit_settings
     from chute.opening_scenario import resolve_opening
     from chute.riser.fit_sequence import fit_sequence
 
     kw = {**scenario, **sequence}
-    line = parse_line_frequency(line_frequency)
-    if line is None:
+    if fs.line_frequency_hz is None:
         kw["rigid_lines"] = True
     _, base, _, _ = resolve_opening(**kw)
     fit = _on_file(
@@ -396,12 +453,9 @@ def fit_whole_opening(
         lambda: fit_sequence(
             _record(reference, "reference"),
             base,
-            fit_t_ep=fit_t_ep,
-            fit_sigma0=fit_sigma0,
+            **fs.fit_keywords(),
             fit_line_frequency=fit_line_frequency,
             fit_fill_time=fit_fill_time,
-            line_frequency=line,
-            source=stage_source,
         ),
     )
     return SequenceFitResult(fit)
