@@ -172,7 +172,7 @@ def _parse_text(value: str):
 
 #: Plain "NUMBER UNIT" texts read without pint (its import is ~0.25 s of a command's start-up):
 #: (dimension, unit) -> pint's own factor to the SI unit, so that ``x * factor`` is pint's
-#: conversion bit for bit (tests/core/test_units_fast_path.py checks every entry against pint).
+#: conversion bit for bit (tests/test_units.py checks every entry against pint).
 _FAST_UNITS: dict[tuple[str, str], float] = {
     ("speed", "m/s"): 1.0,
     ("speed", "ft/s"): 0.30479999999999996,

@@ -221,7 +221,7 @@ def test_item8_nan_and_inf_riser_samples_are_reported(capsys, tmp_path):
     assert "2 missing or non-finite force samples interpolated" in err
 
 
-# item 10's config values (n = 10.7, n = true) are cases of tests/test_hardening.py::
+# item 10's config values (n = 10.7, n = true) are cases of tests/cli/test_main_bounds.py::
 # test_config_schema, with the rest of the schema
 
 

@@ -205,7 +205,7 @@ def test_cli_scaling_reads_a_sweep_file_and_plots(tmp_path, capsys):
 
 def test_select_lanes_skips_unusable_lanes_without_dividing_by_them():
     # reference: a sweep row of inf (what a mutated sweep file can hold, found by
-    # tests/test_fuzz.py) or an ok lane with v0 = 0 gives no t_max g/v0 (nan), is not used and is
+    # tests/cli/test_main_fuzz.py) or an ok lane with v0 = 0 gives no t_max g/v0 (nan), is not used and is
     # counted; the usable lane's tau is t_max G0 / v0 exactly
     import warnings
 

@@ -171,7 +171,7 @@ def test_chunks_bounded_and_progress(tmp_path):
 
 def test_invalid_designs_are_flagged_in_the_file(tmp_path, capsys):
     # overlapping ranges: the designs with sigma_f <= sigma0 get status 2 and NaN results, the
-    # others are solved; stderr says how many were not (an all-invalid sweep: tests/test_defects)
+    # others are solved; stderr says how many were not (an all-invalid sweep: tests/cli/test_main_errors.py)
     out = _sweep(
         tmp_path, "inv.csv", "--n", "200", "--sigma0", "3 m^2,4 m^2", "--sigma-f", "1 m^2,5 m^2"
     )

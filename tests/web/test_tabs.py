@@ -1,4 +1,4 @@
-"""The web page items of issue 18 in a real browser (headless Chromium, as test_web_browser.py):
+"""The web page items of issue 18 in a real browser (headless Chromium, as test_static.py):
 an area field on every form, results in the chosen units, the dispersion tab without a dispersed
 input, legible plots at 1400 px, no label collisions. With ``CHUTE_DOCS_SCREENSHOTS=1`` the
 tests also remake the screenshots in docs/ (serve_*.png)."""
@@ -10,7 +10,7 @@ import os
 import pytest
 
 from chute.simulation import simulate
-from tests.web.test_web_browser import (  # noqa: F401 - fixtures
+from tests.web.test_static import (  # noqa: F401 - fixtures
     ARTIFACTS,
     FS2,
     PAGE_DEFAULTS,
