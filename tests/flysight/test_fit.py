@@ -1,6 +1,6 @@
 """chute.flysight.fit: the records of a fit (Measured, StagePriors, FitSamples, OpeningFit's
 uncertainties) and the priors' residuals, by hand. The fit's recovery of known parameters is in
-test_analysis.py, the compiled fit against the reference one in test_fit_compiled.py."""
+test_detect.py, the compiled fit against the reference one in test_fit_compiled.py."""
 
 import warnings
 from types import SimpleNamespace

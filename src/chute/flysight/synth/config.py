@@ -237,7 +237,7 @@ def real_config(
     jump, and by how much, and three parts of the forward model that only this population
     switches on, so that the jumps measured by the detection and
     :func:`chute.flysight.stages.measure_stages` reproduce the issue's distributions (median,
-    p10-p90; tests/flysight/test_real_population.py):
+    p10-p90; tests/flysight/test_synth_real_population.py):
 
     - **early pressurization ends at a speed, not after a time**: the slider, held up at the
       canopy by the relative wind on it, starts down once the airspeed has fallen to a release

@@ -2,7 +2,7 @@
 SENSOR files (truncation, byte flips, wrong headers, duplicated and non-monotonic rows, NaN rows,
 binary junk) through the readers and through ``chute flysight``, and hostile option strings.
 
-Same invariants as tests/cli/test_fuzz.py (whose strategies and ``check_run`` are reused): every run
+Same invariants as tests/cli/test_main_fuzz.py (whose strategies and ``check_run`` are reused): every run
 ends within the time bound with exit 0, 1 or 2, no traceback, valid JSON (no NaN/Infinity) where
 ``--json`` was given, one-line errors. The reader tests are cheap and run many examples; a CLI run
 detects and fits an opening (~0.5-2 s), so those run fewer.
@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from chute.errors import InputError
 from chute.io.flysight import read_sensor, read_track
-from tests.cli.test_fuzz import COUNT, FUZZ, NUMBER, UNIT, check_run, mutated
+from tests.cli.test_main_fuzz import COUNT, FUZZ, NUMBER, UNIT, check_run, mutated
 
 DATA = Path(__file__).parents[1] / "data" / "flysight"
 FS2_TRACK = DATA / "ssscoring-fs2" / "TRACK.CSV"
