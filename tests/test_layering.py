@@ -513,3 +513,36 @@ def test_simulate_json_imports_no_plotting_or_dataframes():
     assert not {
         m for m in mods if m.split(".")[0] in {"matplotlib", "pandas", "numba", "distributed"}
     }
+
+
+def _numba_function_names() -> set[str]:
+    """Names of the functions defined under a numba ``@njit``/``@jit`` decorator in chute."""
+    names = set()
+    for module in _modules():
+        for node, _ in _walk(_tree(module), True):
+            if isinstance(node, ast.FunctionDef) and any(
+                "jit" in ast.unparse(d).split("(")[0] for d in node.decorator_list
+            ):
+                names.add(node.name)
+    return names
+
+
+def test_flysight_calls_take_at_most_6_positional_arguments():
+    """Issue 29: the FlySight pipeline passes records and keywords, not runs of positional
+    arguments. Calls into its numba kernels are exempt: a compiled kernel takes arrays and floats
+    positionally (no records in nopython code); ``kernels().NAME`` reaches a compiled one."""
+    compiled = _numba_function_names()
+    assert {"_rk4", "_two_stage_many", "accel", "integrate"} <= compiled  # the scan sees them
+    bad = []
+    for module in _modules():
+        if not _within(module, "chute.flysight"):
+            continue
+        for node, _ in _walk(_tree(module), True):
+            if not (isinstance(node, ast.Call) and len(node.args) > 6):
+                continue
+            name = ast.unparse(node.func).rsplit(".", 1)[-1]
+            if name not in compiled:
+                bad.append(
+                    f"{_path(module)}:{node.lineno}: {ast.unparse(node.func)} ({len(node.args)})"
+                )
+    assert not bad, _fail("calls with more than 6 positional arguments", bad)

@@ -293,8 +293,9 @@ class _CompiledIPM:
         speed at the end of early pressurization [m/s])."""
         c = self.c
         v, sg, info, status = self.kernels.two_stage_many(
-            self.tq, t_ls, t_ep, k, self.v_ff, c.weight, self.mass, c.density, c.sigma0,
-            c.sigma_f, c.sigma_sd, c.sigma_ls,
+            self.tq, t_ls, t_ep, k, v_ff=self.v_ff, weight=c.weight, mass=self.mass,
+            rho=c.density, sigma0=c.sigma0, sigma_f=c.sigma_f, sigma_sd=c.sigma_sd,
+            sigma_ls=c.sigma_ls,
         )  # fmt: skip
         if np.any(status != 0):
             raise ModelError("the model did not reach Sigma_f (two-stage kernel)")
@@ -891,7 +892,8 @@ def ep_v0(v_ff: float, t_ep: np.ndarray, canopy: FixedInputs) -> np.ndarray:
 
     mass = c.weight / G0 if c.mass is None else c.mass
     _, _, info, _ = kernels().two_stage_many(
-        np.empty(0), np.zeros(t_ep.size), t_ep, 0.0, v_ff, c.weight, mass, c.density, c.sigma0,
-        c.sigma_f, c.sigma_sd, c.sigma_ls,
+        np.empty(0), np.zeros(t_ep.size), t_ep, 0.0, v_ff=v_ff, weight=c.weight, mass=mass,
+        rho=c.density, sigma0=c.sigma0, sigma_f=c.sigma_f, sigma_sd=c.sigma_sd,
+        sigma_ls=c.sigma_ls,
     )  # fmt: skip
     return info[:, 0]
