@@ -206,3 +206,11 @@ def test_the_half_width_default_is_the_flysight_constant():
 
     default = api.defaults(api.flysight)["half_width"]
     assert parse_quantity(default, "half_width", "time") == HALF_WIDTH
+
+
+def test_reference_defaults_only_where_the_keyword_is_the_scenario_s():
+    """``sweep``'s ``weight`` is a range (default: the sweep's own ranges) and ``v0`` needs a
+    density or an altitude: neither defaults to the reference deployment's value."""
+    assert api.defaults(api.sweep)["weight"] is None
+    assert api.defaults(api.v0)["density"] is None
+    assert api.defaults(api.dispersion)["weight"] == "205 lbf"

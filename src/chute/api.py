@@ -180,19 +180,20 @@ def _with_config(kwargs: dict[str, Any], names: Mapping[str, Any]) -> dict[str, 
 def defaults(func: Callable[..., Any]) -> dict[str, Any]:
     """The default of every keyword of a ``chute.api`` function, as ``--help`` shows it.
 
-    A scenario keyword whose signature default is None (filled from the catalog) has here the
-    value used when it is not given with the default canopy, the paper's Sabre 150 reference
-    deployment (:func:`chute.scenario.reference_defaults`: ``weight`` "205 lbf", ``k`` 0.0786,
-    ...); the others their signature default.
+    In a command that takes a scenario (its ``scenario`` keyword), a scenario keyword whose
+    signature default is None (filled from the catalog) has here the value used when it is not
+    given with the default canopy, the paper's Sabre 150 reference deployment
+    (:func:`chute.scenario.reference_defaults`: ``weight`` "205 lbf", ``k`` 0.0786, ...); every
+    other keyword its signature default (``sweep``'s ``weight`` is a range, ``v0``'s ``density``
+    has no default: they stay None).
     """
-    from chute.scenario import reference_defaults
+    params = inspect.signature(func).parameters
+    out = {n: p.default for n, p in params.items() if p.default is not inspect.Parameter.empty}
+    if "scenario" in params:
+        from chute.scenario import reference_defaults
 
-    ref = reference_defaults()
-    out = {}
-    for n, p in inspect.signature(func).parameters.items():
-        if p.default is inspect.Parameter.empty:
-            continue
-        out[n] = ref[n] if p.default is None and n in ref else p.default
+        ref = reference_defaults()
+        out.update({n: ref[n] for n, v in out.items() if v is None and n in ref})
     return out
 
 
