@@ -36,6 +36,7 @@ import numpy as np
 from chute.core.constants import G0
 from chute.core.inputs import v0_from_early_pressurization
 from chute.core.records import frozen_record
+from chute.core.results import Renamed
 from chute.core.two_stage import early_pressurization_speed, opening_history
 from chute.errors import ModelError
 from chute.flysight.types import Opening, Record
@@ -407,9 +408,10 @@ class OpeningFit(Record):
     #: The measured stages the fit was held to (the names of ``priors``: t_ls, t_ep, v0).
     held_to: tuple[str, ...] = ()
 
-    _DEPRECATED = {
-        "sigma_t_ls": "t_ls_sd", "sigma_t_ep": "t_ep_sd", "sigma_k": "k_sd", "sigma_v0": "v0_sd",
-    }  # fmt: skip
+    sigma_t_ls = Renamed("t_ls_sd")  # the deprecated name, one release
+    sigma_t_ep = Renamed("t_ep_sd")  # the deprecated name, one release
+    sigma_k = Renamed("k_sd")  # the deprecated name, one release
+    sigma_v0 = Renamed("v0_sd")  # the deprecated name, one release
 
     def specific_force_g(self, t: np.ndarray) -> np.ndarray:
         """Model |f| at UTC times ``t`` [g]."""

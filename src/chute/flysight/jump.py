@@ -11,6 +11,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from chute.core.constants import G0
+from chute.core.results import Renamed
 from chute.errors import ModelError
 from chute.flysight.detect import detect_opening
 from chute.flysight.fit import (
@@ -82,13 +83,15 @@ class Peaks(Record):
     t_gnss_peak: float
     a_max_g_model_gnss: float
 
-    _DEPRECATED = {
-        "imu_spike_g": "imu_line_stretch_peak_g", "imu_main_g": "imu_main_peak_g",
-        "imu_main_g_smoothed": "imu_main_peak_g_smoothed",
-        "model_main_g_smoothed": "model_main_peak_g_smoothed",
-        "model_spike_g": "model_line_stretch_peak_g", "gnss_a_max_g": "a_max_g_gnss",
-        "model_a_max_g_gnss": "a_max_g_model_gnss",
-    }  # fmt: skip
+    imu_spike_g = Renamed("imu_line_stretch_peak_g")  # the deprecated name, one release
+    imu_main_g = Renamed("imu_main_peak_g")  # the deprecated name, one release
+    imu_main_g_smoothed = Renamed("imu_main_peak_g_smoothed")  # the deprecated name, one release
+    model_main_g_smoothed = Renamed(
+        "model_main_peak_g_smoothed"
+    )  # the deprecated name, one release
+    model_spike_g = Renamed("model_line_stretch_peak_g")  # the deprecated name, one release
+    gnss_a_max_g = Renamed("a_max_g_gnss")  # the deprecated name, one release
+    model_a_max_g_gnss = Renamed("a_max_g_model_gnss")  # the deprecated name, one release
 
 
 def peaks(

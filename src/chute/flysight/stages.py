@@ -47,6 +47,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from chute.core.results import Renamed
 from chute.flysight.imu import imu_gnss_lag
 from chute.flysight.signals import (
     gnss_specific_force_g,
@@ -254,13 +255,15 @@ class OpeningStages(Record):
             return None
         return math.hypot(self.t_slider_descent_sd, self.t_line_stretch_sd)
 
-    _DEPRECATED = {
-        "t_ep_sigma": "t_ep_sd", "t_line_stretch_sigma": "t_line_stretch_sd",
-        "plateau_level_sigma_g": "plateau_level_sd_g", "sigma0_total_sigma": "sigma0_total_sd",
-        "sigma0_sigma": "sigma0_sd", "sigma_sd_total_sigma": "sigma_sd_total_sd",
-        "payload_drag_area_sigma": "payload_drag_area_sd",
-        "t_slider_descent_sigma": "t_slider_descent_sd", "v0_sigma": "v0_sd",
-    }  # fmt: skip
+    t_ep_sigma = Renamed("t_ep_sd")  # the deprecated name, one release
+    t_line_stretch_sigma = Renamed("t_line_stretch_sd")  # the deprecated name, one release
+    plateau_level_sigma_g = Renamed("plateau_level_sd_g")  # the deprecated name, one release
+    sigma0_total_sigma = Renamed("sigma0_total_sd")  # the deprecated name, one release
+    sigma0_sigma = Renamed("sigma0_sd")  # the deprecated name, one release
+    sigma_sd_total_sigma = Renamed("sigma_sd_total_sd")  # the deprecated name, one release
+    payload_drag_area_sigma = Renamed("payload_drag_area_sd")  # the deprecated name, one release
+    t_slider_descent_sigma = Renamed("t_slider_descent_sd")  # the deprecated name, one release
+    v0_sigma = Renamed("v0_sd")  # the deprecated name, one release
 
     @property
     def plateau_duration(self) -> float | None:

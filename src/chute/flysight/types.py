@@ -6,9 +6,7 @@ The thresholds and why each has its value are in :mod:`chute.flysight.detect` (t
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import ClassVar
 
-from chute.core.results import deprecated_alias
 from chute.flysight.signals import NUM_SV_MIN, S_ACC_MAX
 
 #: Half-width of the differentiating and averaging windows of every FlySight stage, by default
@@ -21,11 +19,9 @@ class Record:
 
     :meth:`to_dict` is the JSON object by attribute name (JSON key = attribute name): nested
     records by their own ``to_dict``, tuples as lists; fields declared ``repr=False`` (arrays,
-    models) are left out. ``_DEPRECATED`` maps an old attribute name to its new one: reading the
-    old name returns the new one's value with a :class:`DeprecationWarning`.
+    models) are left out. A renamed attribute keeps its old name for one release as a
+    :class:`chute.core.results.Renamed` line in the class body.
     """
-
-    _DEPRECATED: ClassVar[dict[str, str]] = {}
 
     def to_dict(self) -> dict:
         """JSON object, by attribute name."""
@@ -38,12 +34,6 @@ class Record:
                 list(v) if isinstance(v, tuple) else v
             )  # fmt: skip
         return out
-
-    def __getattr__(self, name: str):
-        new = type(self)._DEPRECATED.get(name)
-        if new is None:
-            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        return deprecated_alias(self, name, new)
 
 
 #: Kinds of jump told apart by the detection.
