@@ -249,7 +249,7 @@ def test_a_worker_past_its_deadline_is_killed_and_replaced():
 
     from chute import budget
     from chute.web import procs
-    from chute.web.guard import Settings
+    from chute.web.limits import Settings
 
     lane = procs.ProcessLane(1, 0, ())
     try:

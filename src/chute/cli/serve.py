@@ -77,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
     import uvicorn
 
     from chute.web.app import create_app
-    from chute.web.guard import Settings, seconds
+    from chute.web.guard import seconds
+    from chute.web.limits import Settings
 
     timeout = seconds(args.request_timeout, "--request-timeout")
     for name in args.allow_host:

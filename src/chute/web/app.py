@@ -24,9 +24,9 @@ from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
 
 from chute.errors import ChuteError, InputError
-from chute.web.guard import HostAndQueryGuard, Settings, WorkPool, guarded
+from chute.web.guard import HostAndQueryGuard, WorkPool, guarded
 from chute.web.http import error_response, json_response
-from chute.web.limits import limit_blas_threads
+from chute.web.limits import Settings, limit_blas_threads
 
 log = logging.getLogger("chute.serve")
 
@@ -67,7 +67,7 @@ def create_app(settings: Settings | None = None, warm_up: bool = False) -> Starl
 
     Parameters
     ----------
-    settings : chute.web.guard.Settings, optional  Limits (default: loopback, 30 s deadline).
+    settings : chute.web.limits.Settings, optional  Limits (default: loopback, 30 s deadline).
     warm_up : bool  Do each tab's work once at start in a background thread (or in the
         worker processes of its lane, with ``settings.processes``; :mod:`chute.web.warmup`;
         ``chute serve`` does), logging when ready.

@@ -41,14 +41,7 @@ from starlette.responses import Response
 from chute import budget
 from chute.errors import ChuteError, InputError
 from chute.web.http import json_response
-from chute.web.limits import (  # noqa: F401  (importable from here too)
-    BAD_CHARS,
-    LOOPBACK_NAMES,
-    Settings,
-    check_multipart,
-    check_text,
-    run_async_endpoint,
-)
+from chute.web.limits import BAD_CHARS, Settings, check_text, run_async_endpoint
 
 log = logging.getLogger("chute.serve")
 
