@@ -55,6 +55,11 @@ def test_stale_parts_of_dead_runs_are_removed_those_of_live_ones_kept(tmp_path):
     assert sorted(os.listdir(tmp_path)) == sorted(["f.png", mine.name, other.name])
 
 
-def test_io_atomic_is_the_same_writer():
+def test_io_atomic_is_the_same_writer(tmp_path):
     assert io_atomic.atomic_path is atomic.atomic_path
-    assert io_atomic.remove_stale_parts is atomic.remove_stale_parts
+    # and so cleans up as it does: io's atomic_open removes a dead run's part beside its target
+    dead = tmp_path / f".t.txt.{DEAD_PID}.abc.part"
+    dead.write_bytes(b"x")
+    with io_atomic.atomic_open(tmp_path / "t.txt") as fh:
+        fh.write("new")
+    assert sorted(os.listdir(tmp_path)) == ["t.txt"]

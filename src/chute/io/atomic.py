@@ -13,14 +13,7 @@ import contextlib
 import os
 from pathlib import Path
 
-# their home is chute.core.atomic (the core writes figures with them): imported from here too
-from chute.core.atomic import (  # noqa: F401
-    _alive,
-    _umask,
-    atomic_path,
-    glob_escape,
-    remove_stale_parts,
-)
+from chute.core.atomic import atomic_path
 from chute.errors import InputError
 
 #: file extensions matplotlib can write (checked before any work: no plot is lost at the end)

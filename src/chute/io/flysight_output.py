@@ -10,7 +10,7 @@ While the folder is analysed each finished row is appended to a journal in a par
 the target, ``.NAME.parts/rows.jsonl`` (one JSON line a jump, flushed and fsynced before the
 next): a run killed at any moment (SIGKILL included) loses at most the jump in progress. At the
 end the table is written to a temporary file renamed onto the target
-(:func:`chute.io.atomic.atomic_path`) and the parts folder is removed. ``resume`` reuses the rows
+(:func:`chute.core.atomic.atomic_path`) and the parts folder is removed. ``resume`` reuses the rows
 of the journal and of an existing target.
 """
 
@@ -23,8 +23,9 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
+from chute.core.atomic import atomic_path
 from chute.errors import InputError
-from chute.io.atomic import atomic_path, check_output
+from chute.io.atomic import check_output
 from chute.io.sweep_output import FORMATS, _owner_alive, _rmtree, output_format
 
 #: Columns added to the JSON's scalars, in file order after them.

@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-from chute.io.atomic import atomic_path
+from chute.core.atomic import atomic_path
 
 COLUMNS = (
     "t [s]",

@@ -2,7 +2,7 @@
 
 A writer is a context manager: chunks (dicts of equal-length column arrays) are appended as
 they come, to a temporary file beside the target, which replaces the target only when the block
-ends without error (:func:`chute.io.atomic.atomic_path`). An interrupted sweep leaves no
+ends without error (:func:`chute.core.atomic.atomic_path`). An interrupted sweep leaves no
 partial output. Both formats are written with pyarrow's streaming writers: CSV floats in the
 shortest repr that round-trips (so CSV and Parquet hold the same numbers), Parquet with one
 row group per chunk.
@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from chute.core.atomic import _umask, atomic_path
 from chute.errors import InputError
-from chute.io.atomic import _umask, atomic_path
 
 FORMATS = {".csv": "csv", ".parquet": "parquet", ".pq": "parquet"}
 
@@ -109,7 +109,7 @@ def read_sweep(path: str | os.PathLike):
 
 def _owner_alive(folder: Path) -> int | None:
     """The pid of the live process that owns a parts folder, or None."""
-    from chute.io.atomic import _alive
+    from chute.core.atomic import _alive
 
     try:
         pid = int((folder / "owner.pid").read_text().strip())
