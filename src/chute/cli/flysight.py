@@ -203,6 +203,22 @@ def _selection_line(ms: dict | None) -> str:
     return f"\n  model selection: winner {ms['winner'] or 'none'}; " + "; ".join(parts)
 
 
+def _print_prediction(p: dict) -> None:
+    """The leave-one-out prediction's lines (scores against the jumper's own climatology)."""
+    if not p.get("scores"):
+        return
+    m, c = p["scores"]["model"], p["scores"]["climatology"]
+    sh, v0 = p["shrinkage"], p["v0_model"]
+    print(
+        f"prediction (leave-one-out, {p['n']} jumps): CRPS {m['crps_g']:.3f} g against "
+        f"{c['crps_g']:.3f} g for the average of the other jumps (skill "
+        f"{100 * p['crps_skill_vs_climatology']:+.1f} %); coverage of the 50 % and 90 % "
+        f"intervals {m['coverage_50']:.2f} and {m['coverage_90']:.2f}; physics carried with "
+        f"exponent {sh['beta_median']:.1f} (0: none, 1: all)"
+    )
+    print(f"  v0 model: {v0['chosen']}: {v0['supported']}")
+
+
 def _print_text(out: dict) -> None:
     if "deployment_utc" in out:
         rows = [out]
@@ -240,6 +256,13 @@ def _print_text(out: dict) -> None:
             )
         for n in s.get("notes", []):
             print(f"  note: {n}")
+    _print_prediction(out.get("prediction") or {})
+    rc = out.get("reference_check")
+    if rc:
+        how = f" (chosen: {rc['why']})" if rc["mode"] == "auto" else ""
+        print(f"reference: {rc['file']}{how}, opening g at the {rc['percentile']:.0f}th percentile")
+        for w in rc["warnings"]:
+            print(f"  warning: {w}; the intervals are widened to the population's")
     if "skill" in out:
         sk = out["skill"]
         print("  skill on the smoothed main peak (|f| - 1 g, mean over +/- half-width):")

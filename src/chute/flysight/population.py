@@ -321,6 +321,213 @@ def _opening_g_skill(reference: dict, ok: list[dict], pop: list[dict]) -> dict:
     return res
 
 
+#: ``reference="auto"``: choose the reference jump (:func:`choose_reference`).
+AUTO = "auto"
+#: The population's central range a typical reference's opening g lies in [percentiles].
+TYPICAL_RANGE = (10.0, 90.0)
+
+
+@dataclass(frozen=True)
+class ReferenceCheck:
+    """How typical a reference jump is of its population (issue 30, item 3).
+
+    Attributes
+    ----------
+    file : str  The reference's file.
+    mode : str  ``"given"`` or ``"auto"`` (:func:`choose_reference`).
+    opening_g : float  Its opening g [g].
+    percentile : float  Its mid-rank percentile among the population's opening g [%].
+    typical_range_g : (float, float)  The population's opening g at :data:`TYPICAL_RANGE` [g].
+    plausible, described : bool  Its fit's.
+    warnings : tuple of str  One sentence per reason not to trust it (empty: none).
+    why : str  With ``"auto"``: why it was chosen.
+    basis : str or None  Its opening-g basis (the intervals are on it).
+    """
+
+    file: str
+    mode: str
+    opening_g: float
+    percentile: float
+    typical_range_g: tuple[float, float]
+    plausible: bool
+    described: bool
+    warnings: tuple[str, ...] = ()
+    why: str = ""
+    basis: str | None = None
+
+    @property
+    def warned(self) -> bool:
+        """Whether any warning was given (the intervals are then widened)."""
+        return bool(self.warnings)
+
+    def to_dict(self) -> dict:
+        """JSON object."""
+        return {
+            "file": self.file, "mode": self.mode, "opening_g": self.opening_g,
+            "percentile": self.percentile, "typical_range_g": list(self.typical_range_g),
+            "typical_range_percentiles": list(TYPICAL_RANGE), "plausible": self.plausible,
+            "described": self.described, "warnings": list(self.warnings),
+            "intervals_widened": self.warned, "why": self.why,
+        }  # fmt: skip
+
+
+def _population_g(jumps: list[dict], basis: str | None) -> np.ndarray:
+    """The opening g of the jumps on ``basis`` [g]."""
+    return np.array(
+        [
+            j["opening_g"]
+            for j in jumps
+            if "error" not in j
+            and j.get("opening_g_basis") == basis
+            and j.get("opening_g") is not None
+            and math.isfinite(j["opening_g"])
+        ],
+        float,
+    )
+
+
+def percentile_of(value: float, values: np.ndarray) -> float:
+    """Mid-rank percentile of ``value`` among ``values``: 100 (below + equal / 2) / n [%]."""
+    if values.size == 0:
+        return math.nan
+    below = float(np.sum(values < value))
+    equal = float(np.sum(values == value))
+    return 100.0 * (below + 0.5 * equal) / values.size
+
+
+def check_reference(
+    ref: dict, jumps: list[dict], choice: ReferenceCheck | None = None
+) -> ReferenceCheck:
+    """Warnings on a reference jump: its fit not plausible or not described, its opening g
+    outside the population's 10-90 % (:data:`TYPICAL_RANGE`)."""
+    basis = ref.get("opening_g_basis")
+    pop = _population_g(jumps, basis)
+    g = float(ref.get("opening_g") or math.nan)
+    lo, hi = (float(x) for x in np.percentile(pop, TYPICAL_RANGE)) if pop.size else (math.nan,) * 2
+    pct = percentile_of(g, pop)
+    warnings = []
+    plausible = bool(ref.get("plausible", True))
+    described = bool(ref.get("described", True))
+    if not plausible:
+        warnings.append(
+            "the reference's own fit is not plausible ("
+            + "; ".join(ref.get("plausibility", {}).get("notes", []) or ["see its notes"])
+            + "): its K carries that to every prediction"
+        )
+    if not described:
+        warnings.append("the model does not describe the reference's opening (described: false)")
+    if pop.size >= 5 and math.isfinite(g) and not lo <= g <= hi:
+        warnings.append(
+            f"the reference's opening g {g:.2f} g is outside the population's "
+            f"{TYPICAL_RANGE[0]:g}-{TYPICAL_RANGE[1]:g} % ({lo:.2f}-{hi:.2f} g; its percentile "
+            f"{pct:.0f}): an atypical opening makes a biased reference"
+        )
+    return ReferenceCheck(
+        file=ref["file"],
+        mode="auto" if choice is not None else "given",
+        opening_g=g,
+        percentile=pct,
+        typical_range_g=(lo, hi),
+        plausible=plausible,
+        described=described,
+        warnings=tuple(warnings),
+        why=choice.why if choice is not None else "",
+        basis=basis,
+    )
+
+
+def choose_reference(jumps: list[dict]) -> ReferenceCheck:
+    """``--reference auto``: the most typical usable jump (plausible, described, K not at a
+    bound, on the population's most common opening-g basis), the one nearest the population's
+    medians of opening g, v_ff and log K in robust units (each deviation over its median
+    absolute deviation, squared and summed).
+
+    Raises
+    ------
+    InputError  (``reference``) No usable jump.
+    """
+    from chute.flysight.prediction import usable_for_prediction
+
+    ok = [j for j in jumps if "error" not in j and j.get("opening_g") is not None]
+    bases = [j.get("opening_g_basis") for j in ok]
+    basis = max(set(bases), key=bases.count) if bases else None
+    use = [
+        j for j in ok if usable_for_prediction(j) and j.get("opening_g_basis") == basis
+        and j.get("k", 0) > 0
+    ]  # fmt: skip
+    if not use:
+        raise InputError(
+            "reference", "auto: no plausible, described jump with K determined to choose from"
+        )
+    cols = np.array([[j["opening_g"], j["v_ff_m_s"], math.log(j["k"])] for j in use], float)
+    med = np.median(cols, axis=0)
+    mad = np.median(np.abs(cols - med), axis=0)
+    mad = np.where(mad > 0, mad, 1.0)
+    d2 = np.sum(((cols - med) / mad) ** 2, axis=1)
+    best = use[int(np.argmin(d2))]
+    why = (
+        f"the most typical of {len(use)} usable jumps (plausible, described, K determined): "
+        f"opening g {best['opening_g']:.2f} g, v_ff {best['v_ff_m_s']:.1f} m/s, K "
+        f"{best['k']:.3g} against the medians {med[0]:.2f} g, {med[1]:.1f} m/s, "
+        f"{math.exp(med[2]):.3g}"
+    )
+    return ReferenceCheck(
+        file=best["file"], mode="auto", opening_g=float(best["opening_g"]),
+        percentile=math.nan, typical_range_g=(math.nan, math.nan), plausible=True,
+        described=True, why=why,
+    )  # fmt: skip
+
+
+def with_intervals(preds: list[dict], jumps: list[dict], check: ReferenceCheck) -> list[dict]:
+    """The reference predictions with 50 % and 90 % intervals of the opening g [g].
+
+    Each prediction's interval is its model opening g times the quantiles of the other
+    predictions' measured / model ratios (leave-one-out: the reference's bias on this
+    population is in them). A warned reference (:class:`ReferenceCheck`) widens them to the
+    hull of that interval and the population's own (climatology: the other jumps' opening g),
+    so that a biased reference cannot give a narrow wrong answer."""
+    from chute.flysight.prediction import interval
+
+    ok = [
+        (i, p) for i, p in enumerate(preds) if "error" not in p and p.get("model_opening_g")
+        and p.get("opening_g") and p.get("opening_g_basis") == check.basis
+    ]  # fmt: skip
+    ratio = {i: math.log(p["opening_g"] / p["model_opening_g"]) for i, p in ok}
+    pop = {j["file"]: j["opening_g"] for j in jumps if "error" not in j and j.get("opening_g")}
+    out = list(preds)
+    for i, p in ok:
+        others = np.array([r for k, r in ratio.items() if k != i])
+        if others.size < 4:
+            continue
+        clim = np.array([g for f, g in pop.items() if f != p["file"]], float)
+        entry = dict(p)
+        for level, key in ((0.5, "interval_50_g"), (0.9, "interval_90_g")):
+            lo, hi = (p["model_opening_g"] * math.exp(q) for q in interval(others, level))
+            if check.warned and clim.size >= 4:
+                c_lo, c_hi = interval(clim, level)
+                lo, hi = min(lo, c_lo), max(hi, c_hi)
+            entry[key] = [lo, hi]
+        entry["interval_widened"] = check.warned
+        out[i] = entry
+    return out
+
+
+def interval_coverage(preds: list[dict]) -> dict:
+    """Coverage of the reference predictions' intervals (:func:`with_intervals`)."""
+    rows = [p for p in preds if "interval_90_g" in p]
+    if not rows:
+        return {"n": 0}
+
+    def cov(key: str) -> float:
+        return float(np.mean([p[key][0] <= p["opening_g"] <= p[key][1] for p in rows]))
+
+    return {
+        "n": len(rows),
+        "coverage_50": cov("interval_50_g"),
+        "coverage_90": cov("interval_90_g"),
+    }
+
+
 @dataclass(frozen=True)
 class PopulationReport(Result):
     """A folder of jumps analysed.
@@ -333,6 +540,7 @@ class PopulationReport(Result):
     predictions : list of dict  Per-jump predictions with the reference's K.
     duplicates : list of list of str  Files of the same content, each group's reported file
         first (the others are not in ``jumps``).
+    reference_check : ReferenceCheck or None  How typical the reference is, its warnings.
     """
 
     jumps: list
@@ -340,6 +548,7 @@ class PopulationReport(Result):
     reference: dict | None = None
     predictions: list = field(default_factory=list)
     duplicates: list = field(default_factory=list)
+    reference_check: ReferenceCheck | None = None
 
     def to_dict(self) -> dict:
         """The ``chute flysight DIR --json`` object."""
@@ -363,6 +572,9 @@ class PopulationReport(Result):
             out["reference"] = self.reference
             out["predictions"] = self.predictions
             out["skill"] = skill(self.reference, self.predictions, self.jumps)
+            if self.reference_check is not None:
+                out["reference_check"] = self.reference_check.to_dict()
+                out["skill"]["opening_g"]["interval_coverage"] = interval_coverage(self.predictions)
         return out
 
     def to_frame(self):
@@ -475,7 +687,8 @@ def analyse_flysight_folder(
     Parameters
     ----------
     folder : path  Folder of FlySight logs (nested TRACK.CSV + SENSOR.CSV folders, or FS1 CSVs).
-    reference : path, optional  The jump whose K predicts the others.
+    reference : path or "auto", optional  The jump whose K predicts the others; ``"auto"``:
+        the most typical usable jump (:func:`choose_reference`).
     workers : int, optional  Processes (default: all cores); unused with ``scheduler``.
     progress : bool, optional  Show a progress bar on stderr (None: when it is a terminal).
     scheduler : str or distributed.Client, optional  Run the jumps as Dask tasks on this
@@ -502,9 +715,17 @@ def analyse_flysight_folder(
     reports = [reports_at[rep] for rep in order if rep in reports_at]
     if reference is None:
         return PopulationReport(jumps, reports, duplicates=duplicates)
+    choice = None
+    if str(reference) == AUTO:
+        choice = choose_reference(jumps)
+        reference = choice.file
     ref_rep, ref = _reference_result(Path(reference), order, pairs, group_of, dicts, options)
     preds = _predictions(ref, ref_rep, order, dicts, pairs, options=options, run=run)
-    return PopulationReport(jumps, reports, ref, preds, duplicates=duplicates)
+    check = check_reference(ref, jumps, choice)
+    preds = with_intervals(preds, jumps, check)
+    return PopulationReport(
+        jumps, reports, ref, preds, duplicates=duplicates, reference_check=check
+    )
 
 
 def _analyse_jumps(

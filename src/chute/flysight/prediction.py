@@ -1,44 +1,63 @@
-"""Calibrated prediction of a jump's opening g from a population of jumps (issue 21, item 5).
+"""Calibrated prediction of a jump's opening g from a population of jumps (issues 21 and 30).
 
 Each jump's JSON (:class:`chute.flysight.report.FlysightReport`) gives its measured
-``opening_g`` and the model's inputs and parameters: v_ff, air density, t_ep (the measured one
-when the stages were measured), the fitted K, the model's Sigma0 and the weight.
+``opening_g`` (and its sampling uncertainty ``opening_g_sd``, where known) and the model's
+inputs and parameters: v_ff, air density, weight, t_ep and v0 at the start of slider descent
+(measured when the stages were measured), the fitted K and the model's Sigma0.
 
-**Predictive distribution** of jump *i*'s opening g, from the other jumps *j* (an ensemble of
-n - 1 members): each other jump's measured opening g, carried to jump *i*'s conditions by the
-IPM's peak law (Eq. 11, ``a_max / g = 0.360 R_p^0.332``, Eq. 10's R_p with Eq. 8's v0)::
+**The prediction (``scores.model``): the physics carry, shrunk by what the other jumps say it
+carries** (issue 30, item 2). Jump *i* is predicted from what is known before it opens (its
+v_ff, air density and weight) and what the *other* jumps measured:
 
-    g_ij = g_j x (1 + a(v0(v_ff_i, t_ep_i, Sigma0_j, rho_i), K_j rho_i / rho_j))
-               / (1 + a(v0(v_ff_j, t_ep_j, Sigma0_j, rho_j), K_j))
+1. **v0 model, chosen by the data** (:func:`fit_v0_model`). The speed at the start of slider
+   descent is predicted from v_ff by one of three models, each fitted to the other jumps whose
+   v0 was measured (a plateau): ``"canopy_release"``, the slider starts down at a speed of the
+   canopy's own (the median measured v0; v_ff does not matter), ``"eq8"``, the paper's Eq. 8
+   from v_ff over the median measured t_ep under the median model Sigma0, and
+   ``"linear_v_ff"``, a least-squares line v0 = a + b v_ff (between the two). The one with the
+   smallest leave-one-out error on the measured v0 is used and reported (``v0_model``).
+2. **Physics covariate** ``x_i = log(1 + 0.360 R_p^0.332)`` (Eq. 11 with Eq. 10's R_p) at that
+   v0, jump *i*'s density and weight, and K pooled over the other plausible jumps (the
+   geometric mean of K / rho, times rho_i: Eq. 7). A single jump's fitted K is not used for
+   its own prediction (it is fitted to the peak being predicted), and K scatters from jump to
+   jump by x/÷ 2 on real openings: pooled, that scatter stays in the residuals.
+3. **Members**: every other jump's measured opening g carried to jump *i*'s covariate with a
+   shrunk exponent, ``g_ij = g_j exp(beta (x_i - x_j))``. ``beta = 1`` is the full physics
+   carry, ``beta = 0`` the jumper's own climatology (the other jumps' opening g as measured).
+4. **beta is learned from the other jumps** by nested leave-one-out: on the n - 1 jumps other
+   than *i*, each is predicted from the rest for every beta of :data:`BETA_GRID`, and the beta
+   of the smallest mean CRPS is kept, unless a beta nearer 0 scores within one standard error
+   of it (the one-standard-error rule: a weak signal is not taken). Jump *i*'s own opening g
+   never enters its own prediction (``beta`` per jump in ``jumps``).
 
-with t_ep_i jump *i*'s measured t_ep when it has one, else t_ep_j. When both jumps have a
-measured start of slider descent (a plateau), their measured v0 (the GNSS speed there) stand in
-for Eq. 8's: ``g_ij = g_j x (1 + a(v0_i, K_j rho_i / rho_j)) / (1 + a(v0_j, K_j))``; on real
-openings v0 varies much less than v_ff (the issue's speed before the main peak: 29-35 m/s for
-v_ff 36-52), so Eq. 8's v0 from v_ff would carry a dependence the jumps do not show. At i = j
-the member is the jump's own measurement: when the model carries the conditions right, the members are
-exchangeable draws of jump *i*'s opening g, and the ensemble's quantiles are calibrated
-intervals. K is proportional to rho (Eq. 7).
+When the members are exchangeable (the model carries the conditions right, or beta = 0), their
+quantiles are calibrated intervals (:func:`interval`).
 
-**Baselines** (ensembles of the same size): climatology, the other jumps' opening g as measured;
-the v_ff^2 scaling, ``1 + (g_j - 1) (v_ff_i / v_ff_j)^2``.
+**Left out of what is fitted**: a jump that is not plausible, not described, or whose K is at
+a bound of its search (``usable_for_prediction`` false) gives no K and no v0 to the pooled
+models; its opening g is a measurement and stays a member.
+
+**Baselines** (ensembles of the same size): ``climatology``, the other jumps' opening g as
+measured; ``v_ff_squared``, ``1 + (g_j - 1) (v_ff_i / v_ff_j)^2``; ``physics_carry``, the
+unshrunk carry of issue 21 (each other jump's own K, Sigma0 and W, :func:`ensembles`).
 
 **One basis**: the jumps are compared on their opening-g basis when they all share one; a
 population that mixes jumps with and without an IMU is compared on the GNSS basis, which every
-jump has (``opening_g_gnss``): an IMU's raw peak is a different quantity from a GNSS peak
-smoothed over +/- half-width, and predicting one from the other would widen the ensemble by
-the difference between the bases (``opening_g_basis_used``).
+jump has (``opening_g_gnss``) (``opening_g_basis_used``).
 
 **Scores, leave-one-out**: coverage of the central 50 % and 90 % intervals (order statistics
-of the ensemble, :func:`interval`),
-CRPS (ensemble form ``E|X - y| - E|X - X'| / 2``, [g]) of each, and the point skill of each
-ensemble's median (median and mean |error|, correlation). ``signal`` gives the correlation of
-the opening g with v_ff, t_ep, density, Sigma0 and the path angle.
+of the ensemble, :func:`interval`), CRPS (ensemble form ``E|X - y| - E|X - X'| / 2``, [g]) of
+each, the same with each observation's sampling uncertainty (``crps_g_with_observation_sd``:
+``E|X - Y| - E|X - X'| / 2 - E|Y - Y'| / 2`` with ``Y ~ N(y, opening_g_sd^2)``, the integrated
+squared distance between the forecast's and the observation's distributions), and the point
+skill of each ensemble's median (median and mean |error|, correlation). ``signal`` gives the
+correlation of the opening g with v_ff, t_ep, density, Sigma0 and the path angle.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -48,6 +67,68 @@ from chute.core.ipm import r_p
 
 #: the opening-g basis every jump has (docs/flysight.md, "Opening g")
 GNSS_BASIS = "gnss_specific_force"
+#: The shrinkage exponents tried (0: climatology; 1: the full physics carry) [-].
+BETA_GRID = tuple(round(0.1 * i, 1) for i in range(16))
+#: A beta nearer 0 is kept when its mean CRPS is within this many standard errors (of the
+#: paired differences) of the best one's: half the one-standard-error rule (on four real-like
+#: populations the full rule kept beta near 0 where the carry helped by 8 %; with none, noise
+#: chose beta up to 1 where it hurt by 5 %).
+SE_RULE = 0.5
+#: The v0 models compared (module docstring, step 1).
+V0_MODELS = ("canopy_release", "eq8", "linear_v_ff")
+#: Fewest measured v0 to choose a v0 model from (fewer: Eq. 8, the paper's).
+MIN_V0_MEASURED = 5
+
+
+@dataclass(frozen=True)
+class JumpInputs:
+    """What the prediction reads from one jump's JSON [SI].
+
+    Attributes
+    ----------
+    file : str  The jump's file.
+    g : float  Opening g on the basis compared [g].
+    g_sd : float  Its sampling uncertainty (0 when not given) [g].
+    basis : str or None  The basis.
+    v_ff : float  Free-fall speed at deployment [m/s].
+    rho : float  Air density [kg/m^3].
+    weight : float  Weight [N].
+    t_ep : float  The fit's t_ep [s].
+    t_ep_measured, v0_measured : float or None  Measured at the start of slider descent (a
+        plateau) [s], [m/s].
+    k : float  Fitted K [-].
+    sigma0 : float  The model's Sigma0 (jumper included) [m^2].
+    sigma0_canopy : float or None  The canopy's measured Sigma0 [m^2].
+    path_angle : float or None  Path angle at deployment [deg].
+    usable : bool  Its fitted K and measured stages may enter the pooled models (plausible,
+        described, K not at a bound).
+    """
+
+    file: str
+    g: float
+    g_sd: float
+    basis: str | None
+    v_ff: float
+    rho: float
+    weight: float
+    t_ep: float
+    t_ep_measured: float | None
+    v0_measured: float | None
+    k: float
+    sigma0: float
+    sigma0_canopy: float | None
+    path_angle: float | None
+    usable: bool
+
+    def to_dict(self) -> dict:
+        """JSON object (SI, unit-suffixed keys)."""
+        return {
+            "file": self.file, "opening_g": self.g, "opening_g_sd": self.g_sd,
+            "basis": self.basis, "v_ff_m_s": self.v_ff, "density_kg_m3": self.rho,
+            "weight_n": self.weight, "t_ep_s": self.t_ep,
+            "t_ep_measured_s": self.t_ep_measured, "v0_measured_m_s": self.v0_measured,
+            "k": self.k, "sigma0_m2": self.sigma0, "usable_for_prediction": self.usable,
+        }  # fmt: skip
 
 
 def common_basis(jumps: list[dict]) -> str | None:
@@ -57,34 +138,53 @@ def common_basis(jumps: list[dict]) -> str | None:
     return bases.pop() if len(bases) == 1 else GNSS_BASIS
 
 
-def _opening_g(d: dict, basis: str | None) -> float | None:
+def _opening_g(d: dict, basis: str | None) -> tuple[float | None, float]:
+    """(opening g, its sd) of a jump's JSON on ``basis`` [g] (None: not on it)."""
     if d.get("opening_g_basis") == basis:
-        return d.get("opening_g")
-    return d.get("opening_g_gnss") if basis == GNSS_BASIS else None
+        return d.get("opening_g"), float(d.get("opening_g_sd") or 0.0)
+    if basis == GNSS_BASIS:
+        return d.get("opening_g_gnss"), float(d.get("opening_g_gnss_sd") or 0.0)
+    return None, 0.0
 
 
-def _inputs(d: dict, basis: str | None) -> dict | None:
+def usable_for_prediction(d: dict) -> bool:
+    """Whether a jump's fitted K and measured stages may enter the pooled models: plausible,
+    described (``described``, when the JSON has it), K not at a bound."""
+    if "usable_for_prediction" in d:
+        return bool(d["usable_for_prediction"])
+    return (
+        bool(d.get("plausible", True))
+        and bool(d.get("described", True))
+        and "k" not in (d.get("at_bound") or [])
+    )
+
+
+def _inputs(d: dict, basis: str | None) -> JumpInputs | None:
     """The prediction inputs of one jump's JSON on ``basis``, or None when it cannot take part."""
-    g = None if "error" in d else _opening_g(d, basis)
+    if "error" in d:
+        return None
+    g, g_sd = _opening_g(d, basis)
     if g is None or not math.isfinite(g):
         return None
     st = d.get("stages") or {}
     t_ep_meas = st.get("t_ep_s") if d.get("stages_used") and st.get("plateau_found") else None
-    return {
-        "file": d["file"],
-        "g": float(g),
-        "basis": basis,
-        "v_ff": float(d["v_ff_m_s"]),
-        "rho": float(d["inputs"]["density_kg_m3"]),
-        "weight": float(d["inputs"]["weight_n"]),
-        "t_ep": float(d["t_ep_s"]),
-        "t_ep_measured": t_ep_meas,
-        "v0_measured": (st.get("v0_m_s") if t_ep_meas is not None else None),
-        "k": float(d["k"]),
-        "sigma0": float(d.get("sigma0_model_m2") or d["inputs"]["sigma0_m2"]),
-        "sigma0_canopy": (st.get("sigma0_m2") if t_ep_meas is not None else None),
-        "path_angle": d.get("path_angle_deg"),
-    }
+    return JumpInputs(
+        file=d["file"],
+        g=float(g),
+        g_sd=g_sd if math.isfinite(g_sd) else 0.0,
+        basis=basis,
+        v_ff=float(d["v_ff_m_s"]),
+        rho=float(d["inputs"]["density_kg_m3"]),
+        weight=float(d["inputs"]["weight_n"]),
+        t_ep=float(d["t_ep_s"]),
+        t_ep_measured=t_ep_meas,
+        v0_measured=(st.get("v0_m_s") if t_ep_meas is not None else None),
+        k=float(d["k"]),
+        sigma0=float(d.get("sigma0_model_m2") or d["inputs"]["sigma0_m2"]),
+        sigma0_canopy=(st.get("sigma0_m2") if t_ep_meas is not None else None),
+        path_angle=d.get("path_angle_deg"),
+        usable=usable_for_prediction(d),
+    )
 
 
 def _peak_law(v0, weight, rho, k) -> float:
@@ -98,34 +198,230 @@ def _peak_g(v_ff, t_ep, sigma0, weight, rho, k) -> float:
     return _peak_law(v0, weight, rho, k)
 
 
-def ensembles(jumps: list[dict]) -> tuple[list[dict], dict[str, np.ndarray]]:
-    """(inputs of the jumps used, {"model", "climatology", "v_ff_squared"}: n x (n-1) arrays)."""
+def ensembles(jumps: list[dict]) -> tuple[list[JumpInputs], dict[str, np.ndarray]]:
+    """Issue 21's unshrunk physics carry and the baselines: (inputs of the jumps used,
+    {"model", "climatology", "v_ff_squared"}: n x (n-1) arrays, and "carry": the n x n log
+    carries ``log(g_ij / g_j)``), ``model`` being the carry of each other jump's opening g by
+    Eq. 11 with its own K, Sigma0 and W (``physics_carry`` in the scores)."""
     basis = common_basis(jumps)
     xs = [x for x in (_inputs(d, basis) for d in jumps) if x is not None]
     n = len(xs)
-    own = np.array(
-        [_peak_g(x["v_ff"], x["t_ep"], x["sigma0"], x["weight"], x["rho"], x["k"]) for x in xs]
-    )
+    own = np.array([_peak_g(x.v_ff, x.t_ep, x.sigma0, x.weight, x.rho, x.k) for x in xs])
     out = {k: np.full((n, max(n - 1, 0)), np.nan) for k in ("model", "climatology", "v_ff_squared")}
+    carry = np.zeros((n, n))
     for i, xi in enumerate(xs):
         col = 0
         for j, xj in enumerate(xs):
             if i == j:
                 continue
-            k_i = xj["k"] * xi["rho"] / xj["rho"]
-            if xi["v0_measured"] is not None and xj["v0_measured"] is not None:
+            k_i = xj.k * xi.rho / xj.rho
+            if xi.v0_measured is not None and xj.v0_measured is not None:
                 # both jumps' v0 measured at the start of slider descent: Eq. 11 between them
-                g_ij = _peak_law(xi["v0_measured"], xj["weight"], xi["rho"], k_i)
-                g_jj = _peak_law(xj["v0_measured"], xj["weight"], xj["rho"], xj["k"])
+                g_ij = _peak_law(xi.v0_measured, xj.weight, xi.rho, k_i)
+                g_jj = _peak_law(xj.v0_measured, xj.weight, xj.rho, xj.k)
             else:
-                t_ep = xi["t_ep_measured"] if xi["t_ep_measured"] is not None else xj["t_ep"]
-                g_ij = _peak_g(xi["v_ff"], t_ep, xj["sigma0"], xj["weight"], xi["rho"], k_i)
+                t_ep = xi.t_ep_measured if xi.t_ep_measured is not None else xj.t_ep
+                g_ij = _peak_g(xi.v_ff, t_ep, xj.sigma0, xj.weight, xi.rho, k_i)
                 g_jj = own[j]
-            out["model"][i, col] = xj["g"] * g_ij / g_jj
-            out["climatology"][i, col] = xj["g"]
-            out["v_ff_squared"][i, col] = 1.0 + (xj["g"] - 1.0) * (xi["v_ff"] / xj["v_ff"]) ** 2
+            carry[i, j] = math.log(g_ij / g_jj)
+            out["model"][i, col] = xj.g * g_ij / g_jj
+            out["climatology"][i, col] = xj.g
+            out["v_ff_squared"][i, col] = 1.0 + (xj.g - 1.0) * (xi.v_ff / xj.v_ff) ** 2
             col += 1
+    out["carry"] = carry
     return xs, out
+
+
+@dataclass(frozen=True)
+class V0Model:
+    """A fitted v0 model (module docstring, step 1).
+
+    Attributes
+    ----------
+    name : str  One of :data:`V0_MODELS`.
+    v0_release : float  ``canopy_release``'s speed: the median measured v0 [m/s].
+    t_ep : float  ``eq8``'s median measured t_ep [s].
+    sigma0 : float  ``eq8``'s median model Sigma0 [m^2].
+    intercept, slope : float  ``linear_v_ff``'s line [m/s], [-].
+    loo_rmse : dict  Leave-one-out RMS error of each model on the measured v0 [m/s].
+    n_measured : int  Jumps with a measured v0 it was fitted to.
+    """
+
+    name: str
+    v0_release: float
+    t_ep: float
+    sigma0: float
+    intercept: float
+    slope: float
+    loo_rmse: tuple[tuple[str, float], ...] = ()
+    n_measured: int = 0
+
+    def v0(self, x: JumpInputs, name: str | None = None) -> float:
+        """Predicted v0 of jump ``x`` [m/s] (by model ``name``, default the chosen one)."""
+        name = name or self.name
+        # a slider released at a speed of its own is released at once below it: the canopy
+        # never speeds the jumper up during early pressurization (v0 <= v_ff)
+        if name == "canopy_release":
+            return min(self.v0_release, x.v_ff)
+        if name == "linear_v_ff":
+            return min(self.intercept + self.slope * x.v_ff, x.v_ff)
+        return v0_from_early_pressurization(x.v_ff, self.t_ep, self.sigma0, x.weight, x.rho, None)
+
+    def to_dict(self) -> dict:
+        """JSON object: the chosen model, the candidates' errors, their parameters."""
+        rmse = dict(self.loo_rmse)
+        return {
+            "chosen": self.name,
+            "n_measured": self.n_measured,
+            "loo_rmse_m_s": rmse,
+            "canopy_release_v0_m_s": self.v0_release,
+            "eq8_t_ep_s": self.t_ep,
+            "eq8_sigma0_m2": self.sigma0,
+            "linear_v_ff_intercept_m_s": self.intercept,
+            "linear_v_ff_slope": self.slope,
+            "supported": _v0_sentence(self.name, rmse, self.n_measured),
+        }
+
+
+def _v0_sentence(name: str, rmse: dict, n: int) -> str:
+    if n < MIN_V0_MEASURED:
+        return (
+            f"{n} jumps with a measured v0 (fewer than {MIN_V0_MEASURED}): Eq. 8 from v_ff, "
+            "the paper's, is used untested"
+        )
+    words = {
+        "canopy_release": "the slider's release speed is a property of the canopy (v0 does "
+        "not follow v_ff)",
+        "eq8": "Eq. 8: v0 follows from v_ff over t_ep",
+        "linear_v_ff": "v0 follows v_ff partly (a line between a fixed release speed and Eq. 8)",
+    }
+    errs = ", ".join(f"{k} {v:.2f}" for k, v in rmse.items())
+    return f"the data support {words[name]}: leave-one-out RMS error [m/s] {errs} on {n} jumps"
+
+
+def _line(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    if x.size < 2 or np.ptp(x) == 0:
+        return float(np.mean(y)), 0.0
+    b, a = np.polyfit(x, y, 1)
+    return float(a), float(b)
+
+
+def _fit_v0(train: list[JumpInputs]) -> V0Model:
+    """The three v0 models' parameters fitted to ``train`` (name left to choose)."""
+    meas = [x for x in train if x.v0_measured is not None]
+    sig = [x.sigma0 for x in train if x.usable] or [x.sigma0 for x in train]
+    t_eps = [x.t_ep_measured for x in meas if x.t_ep_measured is not None]
+    t_ep = float(np.median(t_eps)) if t_eps else float(np.median([x.t_ep for x in train]))
+    if meas:
+        v = np.array([x.v0_measured for x in meas], float)
+        a, b = _line(np.array([x.v_ff for x in meas], float), v)
+        release = float(np.median(v))
+    else:
+        a, b, release = math.nan, math.nan, math.nan
+    return V0Model(
+        name="eq8", v0_release=release, t_ep=t_ep, sigma0=float(np.median(sig)),
+        intercept=a, slope=b, n_measured=len(meas),
+    )  # fmt: skip
+
+
+def fit_v0_model(train: list[JumpInputs]) -> V0Model:
+    """The v0 model the data support (module docstring, step 1): each candidate's
+    leave-one-out RMS error over ``train``'s usable jumps with a measured v0, the smallest
+    chosen (Eq. 8 with fewer than :data:`MIN_V0_MEASURED` of them)."""
+    use = [x for x in train if x.usable]
+    base = _fit_v0(use or train)
+    meas = [x for x in use if x.v0_measured is not None]
+    if len(meas) < MIN_V0_MEASURED:
+        return base
+    err: dict[str, list[float]] = {m: [] for m in V0_MODELS}
+    for x in meas:
+        fit = _fit_v0([y for y in use if y is not x])
+        for m in V0_MODELS:
+            err[m].append(fit.v0(x, m) - float(x.v0_measured))  # type: ignore[arg-type]
+    rmse = {m: float(np.sqrt(np.mean(np.square(e)))) for m, e in err.items()}
+    best = min(V0_MODELS, key=lambda m: rmse[m] if math.isfinite(rmse[m]) else math.inf)
+    return replace(base, name=best, loo_rmse=tuple(rmse.items()), n_measured=len(meas))
+
+
+def _k_per_rho(train: list[JumpInputs]) -> float:
+    """Pooled K / rho: the geometric mean over the usable jumps (all when none is) [m^3/kg]."""
+    ks = [x.k / x.rho for x in train if x.usable and x.k > 0] or [
+        x.k / x.rho for x in train if x.k > 0
+    ]
+    return float(np.exp(np.mean(np.log(ks)))) if ks else 0.0786 / 1.06
+
+
+def carries(xs: list[JumpInputs], train: list[JumpInputs]) -> tuple[np.ndarray, V0Model]:
+    """The log physics carries ``D[i, j] = log P(i; j) - log P(j; j)`` (module docstring,
+    step 2): ``P(i; j)`` is 1 + Eq. 11's a_max/g at jump *i*'s v0, density and weight with jump
+    *j*'s K / rho (the pooled one when *j* is not usable), the v0 model and pooled K fitted to
+    ``train``."""
+    v0m = fit_v0_model(train)
+    kr = _k_per_rho(train)
+    v0 = np.array([max(_v0_of(x, v0m), 1.0) for x in xs])
+    rho = np.array([x.rho for x in xs])
+    w = np.array([x.weight for x in xs])
+    k_rho = np.array([x.k / x.rho if x.usable and x.k > 0 else kr for x in xs])
+    # P[i, j]: jump i's conditions, jump j's K / rho
+    rp = (
+        rho[:, None]
+        * (k_rho[None, :] * rho[:, None])
+        * v0[:, None] ** 6
+        / (2.0 * w[:, None] * G0 * G0)
+    )
+    logp = np.log1p(0.360 * rp**0.332)
+    return logp - np.diag(logp)[None, :], v0m
+
+
+def _v0_of(x: JumpInputs, v0m: V0Model) -> float:
+    """The v0 of a jump's carry [m/s]: its own measured v0 (the GNSS speed at the start of its
+    slider descent, measured before its main peak) when it has one, else the v0 model's."""
+    return float(x.v0_measured) if x.v0_measured is not None else v0m.v0(x)
+
+
+def _crps_rows(members: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """CRPS of each row's ensemble (last axis) for the outcomes ``y``."""
+    m = np.sort(members, axis=-1)
+    n = m.shape[-1]
+    w = (2 * np.arange(1, n + 1) - n - 1) / (n * n)
+    e_xx = 2.0 * np.sum(w * m, axis=-1)
+    return np.mean(np.abs(m - y[..., None]), axis=-1) - 0.5 * e_xx
+
+
+def choose_beta(logg: np.ndarray, carry: np.ndarray) -> tuple[float, np.ndarray]:
+    """The shrinkage exponent learned from these jumps (module docstring, step 4): each jump
+    predicted from the others, ``g_j exp(beta carry[i, j])``, for every beta of
+    :data:`BETA_GRID`; returns (beta, mean CRPS of each beta [g])."""
+    n = logg.size
+    off = ~np.eye(n, dtype=bool)
+    d = carry[off].reshape(n, n - 1)
+    lg = np.broadcast_to(logg[None, :], (n, n))[off].reshape(n, n - 1)
+    g = np.exp(logg)
+    betas = np.array(BETA_GRID)
+    members = np.exp(lg[None, :, :] + betas[:, None, None] * d[None, :, :])  # beta x n x n-1
+    crps = _crps_rows(members, np.broadcast_to(g, (betas.size, n)))
+    mean = crps.mean(axis=1)
+    best = int(np.argmin(mean))
+    # one-standard-error rule, on the paired differences to the best beta
+    diff = crps - crps[best]
+    se = diff.std(axis=1, ddof=1) / math.sqrt(n) if n > 1 else np.zeros(betas.size)
+    ok = [b for b in range(best + 1) if mean[b] - mean[best] <= SE_RULE * se[b]]
+    return float(betas[ok[0] if ok else best]), mean
+
+
+def shrunk_ensembles(xs: list[JumpInputs]) -> tuple[np.ndarray, np.ndarray, V0Model]:
+    """The prediction's ensembles (module docstring): (n x (n-1) members [g], beta of each
+    jump, the v0 model fitted to all the jumps)."""
+    n = len(xs)
+    logg = np.log(np.array([x.g for x in xs]))
+    out = np.full((n, max(n - 1, 0)), np.nan)
+    beta = np.zeros(n)
+    for i in range(n):
+        keep = np.arange(n) != i
+        carry, _ = carries(xs, [x for j, x in enumerate(xs) if j != i])
+        beta[i], _ = choose_beta(logg[keep], carry[np.ix_(keep, keep)])
+        out[i] = np.exp(logg[keep] + beta[i] * carry[i, keep])
+    return out, beta, fit_v0_model(xs)
 
 
 def crps_ensemble(members: np.ndarray, y: float) -> float:
@@ -138,6 +434,23 @@ def crps_ensemble(members: np.ndarray, y: float) -> float:
     # E|X - X'| via the sorted members: 2 / n^2 sum (2i - n - 1) x_i
     e_xx = 2.0 * np.sum((2 * np.arange(1, n + 1) - n - 1) * m) / (n * n)
     return float(np.mean(np.abs(m - y)) - 0.5 * e_xx)
+
+
+def crps_with_observation_sd(members: np.ndarray, y: float, sd: float) -> float:
+    """``E|X - Y| - E|X - X'| / 2 - E|Y - Y'| / 2`` for the ensemble ``members`` and an
+    observation ``Y ~ N(y, sd^2)`` [same unit as y]: :func:`crps_ensemble` when ``sd`` is 0."""
+    if not sd > 0:
+        return crps_ensemble(members, y)
+    from scipy.stats import norm
+
+    m = np.asarray(members, float)
+    m = m[np.isfinite(m)]
+    if m.size == 0:
+        return math.nan
+    z = (m - y) / sd
+    e_xy = float(np.mean(sd * (2.0 * norm.pdf(z) + z * (2.0 * norm.cdf(z) - 1.0))))
+    half_e_xx = float(np.mean(np.abs(m - y))) - crps_ensemble(m, y)
+    return e_xy - half_e_xx - sd / math.sqrt(math.pi)
 
 
 def interval(members: np.ndarray, level: float) -> tuple[float, float]:
@@ -161,58 +474,93 @@ def _corr(a, b) -> float | None:
     return float(np.corrcoef(a[ok], b[ok])[0, 1])
 
 
+def _scores(e: np.ndarray, y: np.ndarray, sd: np.ndarray, *, correlation: bool) -> dict:
+    """Leave-one-out scores of the ensembles ``e`` (one row a jump) for the outcomes ``y``."""
+    n = y.size
+    lo50, hi50 = np.array([interval(r, 0.5) for r in e]).T
+    lo90, hi90 = np.array([interval(r, 0.9) for r in e]).T
+    med = np.nanmedian(e, axis=1)
+    crps = np.array([crps_ensemble(e[i], y[i]) for i in range(n)])
+    crps_sd = np.array([crps_with_observation_sd(e[i], y[i], sd[i]) for i in range(n)])
+    err = med - y
+    return {
+        "coverage_50": float(np.mean((y >= lo50) & (y <= hi50))),
+        "coverage_90": float(np.mean((y >= lo90) & (y <= hi90))),
+        "crps_g": float(np.mean(crps)),
+        "crps_g_with_observation_sd": float(np.mean(crps_sd)),
+        "median_abs_error_g": float(np.median(np.abs(err))),
+        "mean_abs_error_g": float(np.mean(np.abs(err))),
+        "correlation": _corr(med, y) if correlation else None,
+        "mean_interval_90_width_g": float(np.mean(hi90 - lo90)),
+    }
+
+
 def prediction(jumps: list[dict]) -> dict:
     """The population JSON's ``prediction`` object (method: module docstring)."""
     xs, ens = ensembles(jumps)
     n = len(xs)
     if n < 5:
         return {"n": n, "note": "fewer than 5 jumps with an opening g: no prediction"}
-    y = np.array([x["g"] for x in xs])
-    scores = {}
-    for name, e in ens.items():
-        lo50, hi50 = np.array([interval(r, 0.5) for r in e]).T
-        lo90, hi90 = np.array([interval(r, 0.9) for r in e]).T
-        med = np.nanmedian(e, axis=1)
-        crps = np.array([crps_ensemble(e[i], y[i]) for i in range(n)])
-        err = med - y
-        scores[name] = {
-            "coverage_50": float(np.mean((y >= lo50) & (y <= hi50))),
-            "coverage_90": float(np.mean((y >= lo90) & (y <= hi90))),
-            "crps_g": float(np.mean(crps)),
-            "median_abs_error_g": float(np.median(np.abs(err))),
-            "mean_abs_error_g": float(np.mean(np.abs(err))),
-            "correlation": _corr(med, y) if name != "climatology" else None,
-            "mean_interval_90_width_g": float(np.mean(hi90 - lo90)),
-        }
+    y = np.array([x.g for x in xs])
+    sd = np.array([x.g_sd for x in xs])
+    ens.pop("carry")
+    model, beta, v0m = shrunk_ensembles(xs)
+    named = {
+        "model": model,
+        "climatology": ens["climatology"],
+        "v_ff_squared": ens["v_ff_squared"],
+        "physics_carry": ens["model"],
+    }
+    scores = {
+        name: _scores(e, y, sd, correlation=name != "climatology") for name, e in named.items()
+    }
     c_m, c_c = scores["model"]["crps_g"], scores["climatology"]["crps_g"]
     bases = sorted({d["opening_g_basis"] for d in jumps if d.get("opening_g_basis")})
+    n_unusable = sum(not x.usable for x in xs)
     return {
         "n": n,
-        "opening_g_basis_used": xs[0]["basis"],
-        "method": "leave-one-out; each other jump's opening g carried to this jump's v_ff, "
-        "density (and measured t_ep) by Eq. 11 with its own K, Sigma0, W (K scaled with rho)",
+        "opening_g_basis_used": xs[0].basis,
+        "method": "leave-one-out; every other jump's opening g carried to this jump's "
+        "conditions by Eq. 11 (v0 from the data-chosen v0 model, K pooled over the other "
+        "plausible jumps, scaled with rho) with the exponent beta learned from the other "
+        "jumps by nested leave-one-out (beta 0: the jumper's own climatology)",
         "opening_g_bases": bases,
         "scores": scores,
         "crps_skill_vs_climatology": float(1.0 - c_m / c_c) if c_c > 0 else None,
         "beats_climatology": bool(c_m < c_c),
+        "shrinkage": {
+            "beta_grid": list(BETA_GRID),
+            "beta_median": float(np.median(beta)),
+            "beta_min": float(beta.min()),
+            "beta_max": float(beta.max()),
+            "n_left_out_of_fits": n_unusable,
+            "note": "beta 1: the full physics carry; 0: the other jumps' opening g as measured",
+        },
+        "v0_model": v0m.to_dict(),
         "signal": {
-            "correlation_with_v_ff": _corr([x["v_ff"] for x in xs], y),
-            "correlation_with_t_ep": _corr([x["t_ep"] for x in xs], y),
-            "correlation_with_density": _corr([x["rho"] for x in xs], y),
+            "correlation_with_v_ff": _corr([x.v_ff for x in xs], y),
+            "correlation_with_t_ep": _corr([x.t_ep for x in xs], y),
+            "correlation_with_density": _corr([x.rho for x in xs], y),
             "correlation_with_sigma0": _corr(
-                [np.nan if x["sigma0_canopy"] is None else x["sigma0_canopy"] for x in xs], y
+                [np.nan if x.sigma0_canopy is None else x.sigma0_canopy for x in xs], y
             ),
             "correlation_with_path_angle": _corr(
-                [np.nan if x["path_angle"] is None else x["path_angle"] for x in xs], y
+                [np.nan if x.path_angle is None else x.path_angle for x in xs], y
+            ),
+            "correlation_with_v0_measured": _corr(
+                [np.nan if x.v0_measured is None else x.v0_measured for x in xs], y
             ),
         },
         "jumps": [
             {
-                "file": x["file"],
+                "file": x.file,
                 "opening_g": float(y[i]),
-                "predicted_median_g": float(np.nanmedian(ens["model"][i])),
-                "interval_50_g": list(interval(ens["model"][i], 0.5)),
-                "interval_90_g": list(interval(ens["model"][i], 0.9)),
+                "opening_g_sd": float(sd[i]),
+                "predicted_median_g": float(np.nanmedian(model[i])),
+                "interval_50_g": list(interval(model[i], 0.5)),
+                "interval_90_g": list(interval(model[i], 0.9)),
+                "beta": float(beta[i]),
+                "usable_for_prediction": x.usable,
             }
             for i, x in enumerate(xs)
         ],
