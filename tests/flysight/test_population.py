@@ -6,6 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from chute.errors import InputError
+
 
 def test_reference_skill_on_the_opening_g_basis():
     # three predicted jumps on the reference's basis (one on another basis is left out): the
@@ -66,3 +68,66 @@ def test_run_returns_results_in_job_order_and_reports_each(tmp_path):
     assert [r[0] for r in out] == ["error", "error"]
     assert [Path(r[1]).name for r in out] == ["a.CSV", "b.CSV"] and seen == [0, 1]
     assert _run([], "jumps", RunSettings()) == []
+
+
+def _pop_rows(n=20):
+    # minimal jump rows: opening g spread 3.0-4.9 g, v_ff 40-59 m/s, K about 0.08
+    return [
+        {
+            "file": f"j{i}", "opening_g": 3.0 + 0.1 * i, "opening_g_basis": "imu_lowpass",
+            "v_ff_m_s": 40.0 + i, "k": 0.08 * (1.0 + 0.02 * (i - n / 2)), "plausible": True,
+            "described": True, "at_bound": [],
+        }
+        for i in range(n)
+    ]  # fmt: skip
+
+
+def test_reference_outside_the_population_range_or_implausible_is_warned():
+    # The population's 10-90 % of opening g is 3.19-4.71 g (numpy's percentiles of 3.0-4.9):
+    # the hardest jump (4.9 g, 97.5th mid-rank percentile) and an implausible fit are warned;
+    # a middle one is not.
+    from chute.flysight.population import check_reference
+
+    rows = _pop_rows()
+    hard = check_reference(rows[-1], rows)
+    assert hard.warned and "outside the population's 10-90 %" in hard.warnings[0]
+    assert hard.percentile == pytest.approx(97.5)
+    assert hard.typical_range_g == pytest.approx((3.19, 4.71))
+    assert not check_reference(rows[10], rows).warned
+    bad = {**rows[10], "plausible": False, "plausibility": {"notes": ["K 7.7 is 98 x"]}}
+    assert check_reference(bad, rows).warned
+
+
+def test_reference_auto_picks_the_most_typical_usable_jump():
+    # The medians are 3.95 g, 49.5 m/s and K 0.08: jumps 9 and 10 are nearest; an unusable
+    # jump at the very median is never chosen.
+    from chute.flysight.population import choose_reference
+
+    rows = _pop_rows()
+    assert choose_reference(rows).file in ("j9", "j10")
+    rows[9]["plausible"] = False
+    rows[10]["described"] = False
+    assert choose_reference(rows).file in ("j8", "j11")
+    with pytest.raises(InputError, match="reference"):
+        choose_reference([{**r, "plausible": False} for r in rows])
+
+
+def test_a_warned_reference_widens_the_intervals_to_the_populations():
+    # Predictions biased by a factor 1.3 (a hard reference): the leave-one-out ratio interval
+    # covers them anyway; warned, each interval is the hull with the climatology interval.
+    from chute.flysight.population import check_reference, with_intervals
+    from chute.flysight.prediction import interval
+
+    rows = _pop_rows()
+    preds = [
+        {**r, "model_opening_g": 1.3 * r["opening_g"] * (1.0 + 0.01 * (i % 3))}
+        for i, r in enumerate(rows[:-1])
+    ]
+    warned = with_intervals(preds, rows, check_reference(rows[-1], rows))
+    plain = with_intervals(preds, rows, check_reference(rows[10], rows))
+    for w, p in zip(warned, plain, strict=True):
+        clim = interval(np.array([r["opening_g"] for r in rows if r["file"] != p["file"]]), 0.9)
+        assert w["interval_90_g"][0] == pytest.approx(min(p["interval_90_g"][0], clim[0]))
+        assert w["interval_90_g"][1] == pytest.approx(max(p["interval_90_g"][1], clim[1]))
+        assert w["interval_widened"] and not p["interval_widened"]
+        assert p["interval_90_g"][0] <= p["opening_g"] <= p["interval_90_g"][1]

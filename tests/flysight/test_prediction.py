@@ -121,3 +121,87 @@ def test_prediction_calibrated_when_pooled_over_independent_populations(tmp_path
     assert 0.40 <= sum(in50) / total <= 0.60
     assert 0.84 <= sum(in90) / total <= 0.96
     assert sum(crps_m) < sum(crps_c)
+
+
+def _rows(g, v_ff, v0=None, k=0.08, rho=1.1):
+    # minimal jump rows with an opening g, a v_ff and (optionally) a measured v0
+    out = []
+    for i, (gi, vi) in enumerate(zip(g, v_ff, strict=True)):
+        d = _jump(i, "imu_lowpass", float(gi), float(gi))
+        d["v_ff_m_s"] = float(vi)
+        d["k"] = k
+        d["inputs"]["density_kg_m3"] = rho
+        if v0 is not None:
+            d["stages_used"] = True
+            d["stages"] = {"plateau_found": True, "t_ep_s": 1.5, "v0_m_s": float(v0[i])}
+        out.append(d)
+    return out
+
+
+def test_choose_beta_recovers_the_carry_and_drops_a_carry_that_is_noise():
+    # Outcomes made as exp(x_i + noise) with the log carry x_i - x_j: the learned beta is near
+    # 1; outcomes independent of x: beta near 0 (the jumper's own climatology).
+    from chute.flysight.prediction import choose_beta
+
+    rng = np.random.default_rng(7)
+    x = rng.normal(0.0, 0.3, 60)
+    carry = x[:, None] - x[None, :]
+    beta, crps = choose_beta(x + rng.normal(0.0, 0.05, 60) + 1.2, carry)
+    assert 0.8 <= beta <= 1.2
+    beta0, _ = choose_beta(rng.normal(1.2, 0.1, 60), carry)
+    assert beta0 <= 0.2
+
+
+def test_a_jumps_own_opening_g_never_enters_its_prediction():
+    # Nested leave-one-out: jump 0's predictive ensemble (members and beta) is built from the
+    # other jumps only, so changing its own opening g changes nothing of it.
+    rng = np.random.default_rng(3)
+    v_ff = rng.uniform(40.0, 55.0, 25)
+    v0 = 20.0 + 0.2 * v_ff + rng.normal(0.0, 1.0, 25)
+    g = 1.0 + 0.1 * v0 + rng.normal(0.0, 0.2, 25)
+    rows = _rows(g, v_ff, v0)
+    a = prediction(rows)["jumps"][0]
+    rows[0]["opening_g"] = 9.0
+    b = prediction(rows)["jumps"][0]
+    for key in ("predicted_median_g", "interval_50_g", "interval_90_g", "beta"):
+        assert a[key] == b[key]
+
+
+@pytest.mark.parametrize("truth", ["canopy_release", "eq8", "linear_v_ff"])
+def test_v0_model_chosen_by_the_data(truth):
+    # v0 made by each model (plus 0.3 m/s scatter) over v_ff 35-55 m/s: the leave-one-out
+    # error chooses that model (Eq. 8 from chute.core.inputs, t_ep 1.5 s, Sigma0 2 m^2).
+    from chute.core.inputs import v0_from_early_pressurization
+    from chute.flysight.prediction import _inputs, fit_v0_model
+
+    rng = np.random.default_rng(11)
+    v_ff = rng.uniform(35.0, 55.0, 40)
+    model = {
+        "canopy_release": np.full(40, 31.0),
+        "eq8": np.array([v0_from_early_pressurization(v, 1.5, 2.0, 845.0, 1.1) for v in v_ff]),
+        "linear_v_ff": 15.0 + 0.35 * v_ff,
+    }[truth]
+    rows = _rows(np.full(40, 3.5), v_ff, model + rng.normal(0.0, 0.3, 40))
+    fit = fit_v0_model([_inputs(d, "imu_lowpass") for d in rows])
+    assert fit.name == truth
+    assert truth in fit.to_dict()["supported"] or fit.to_dict()["chosen"] == truth
+
+
+def test_crps_with_observation_sd_is_the_integrated_squared_distance():
+    # E|X-Y| - E|X-X'|/2 - E|Y-Y'|/2 equals the integral of (F - G)^2 for an ensemble F and a
+    # normal observation G (Cramer's identity), computed here by quadrature; sd 0 gives the CRPS.
+    from scipy.stats import norm
+
+    from chute.flysight.prediction import crps_with_observation_sd
+
+    m = np.array([2.8, 3.1, 3.3, 3.9, 4.4])
+    y, sd = 3.5, 0.25
+    from scipy.integrate import quad
+
+    edges = [-np.inf, *np.sort(m), np.inf]  # F is constant between the members
+    ref = sum(
+        quad(lambda t, k=k: (k / m.size - norm.cdf(t, y, sd)) ** 2, a, b, epsabs=1e-12)[0]
+        for k, (a, b) in enumerate(zip(edges[:-1], edges[1:], strict=True))
+    )
+    assert crps_with_observation_sd(m, y, sd) == pytest.approx(ref, abs=1e-9)
+    assert crps_with_observation_sd(m, y, 0.0) == pytest.approx(crps_ensemble(m, y))
