@@ -113,8 +113,8 @@ def test_reference_auto_picks_the_most_typical_usable_jump():
 
 
 def test_a_warned_reference_widens_the_intervals_to_the_populations():
-    # Predictions biased by a factor 1.3 (a hard reference): the leave-one-out ratio interval
-    # covers them anyway; warned, each interval is the hull with the climatology interval.
+    # Predictions biased by a factor 1.3-1.326 (a hard reference): the leave-one-out ratio
+    # interval takes the bias out; warned, each interval is the hull with the climatology's.
     from chute.flysight.population import check_reference, with_intervals
     from chute.flysight.prediction import interval
 
@@ -130,4 +130,7 @@ def test_a_warned_reference_widens_the_intervals_to_the_populations():
         assert w["interval_90_g"][0] == pytest.approx(min(p["interval_90_g"][0], clim[0]))
         assert w["interval_90_g"][1] == pytest.approx(max(p["interval_90_g"][1], clim[1]))
         assert w["interval_widened"] and not p["interval_widened"]
-        assert p["interval_90_g"][0] <= p["opening_g"] <= p["interval_90_g"][1]
+        # the plain interval carries the reference's bias: model / 1.326 to model / 1.3
+        m = p["model_opening_g"]
+        assert m / 1.3 / 1.0201 - 1e-9 <= p["interval_90_g"][0] <= p["interval_90_g"][1]
+        assert p["interval_90_g"][1] <= m / 1.3 + 1e-9
