@@ -6,8 +6,9 @@ inputs and parameters: v_ff, air density, weight, t_ep and v0 at the start of sl
 (measured when the stages were measured), the fitted K and the model's Sigma0.
 
 **The prediction (``scores.model``): the physics carry, shrunk by what the other jumps say it
-carries** (issue 30, item 2). Jump *i* is predicted from what is known before it opens (its
-v_ff, air density and weight) and what the *other* jumps measured:
+carries** (issue 30, item 2). Jump *i* is predicted from its conditions (v_ff, air density,
+weight and, where measured, its speed at the start of slider descent, all measured before the
+main peak) and what the *other* jumps measured:
 
 1. **v0 model, chosen by the data** (:func:`fit_v0_model`). The speed at the start of slider
    descent is predicted from v_ff by one of three models, each fitted to the other jumps whose
@@ -16,14 +17,17 @@ v_ff, air density and weight) and what the *other* jumps measured:
    from v_ff over the median measured t_ep under the median model Sigma0, and
    ``"linear_v_ff"``, a least-squares line v0 = a + b v_ff (between the two). The one with the
    smallest leave-one-out error on the measured v0 is used and reported (``v0_model``).
-2. **Physics covariate** ``x_i = log(1 + 0.360 R_p^0.332)`` (Eq. 11 with Eq. 10's R_p) at that
-   v0, jump *i*'s density and weight, and K pooled over the other plausible jumps (the
-   geometric mean of K / rho, times rho_i: Eq. 7). A single jump's fitted K is not used for
-   its own prediction (it is fitted to the peak being predicted), and K scatters from jump to
-   jump by x/÷ 2 on real openings: pooled, that scatter stays in the residuals.
-3. **Members**: every other jump's measured opening g carried to jump *i*'s covariate with a
-   shrunk exponent, ``g_ij = g_j exp(beta (x_i - x_j))``. ``beta = 1`` is the full physics
-   carry, ``beta = 0`` the jumper's own climatology (the other jumps' opening g as measured).
+2. **Physics carry** ``D_ij = log P(i; j) - log P(j; j)``, with ``P(i; j) = 1 + 0.360
+   R_p^0.332`` (Eq. 11 with Eq. 10's R_p) at jump *i*'s v0, density and weight and jump *j*'s
+   K / rho (Eq. 7: K is proportional to rho). Jump *i*'s v0 is its own measured one when it
+   has one (the GNSS speed at the start of its slider descent, measured before its main peak,
+   as the paper's workflow takes each jump's own t_ep), else the v0 model's from its v_ff. A
+   jump that is not usable (below) carries with K pooled over the usable ones (the geometric
+   mean of K / rho). Jump *i*'s own fitted K is never used for its own prediction: it is
+   fitted to the peak being predicted.
+3. **Members**: every other jump's measured opening g carried to jump *i* with a shrunk
+   exponent, ``g_ij = g_j exp(beta D_ij)``. ``beta = 1`` is the full physics carry, ``beta =
+   0`` the jumper's own climatology (the other jumps' opening g as measured).
 4. **beta is learned from the other jumps** by nested leave-one-out: on the n - 1 jumps other
    than *i*, each is predicted from the rest for every beta of :data:`BETA_GRID`, and the beta
    of the smallest mean CRPS is kept, unless a beta nearer 0 scores within one standard error
