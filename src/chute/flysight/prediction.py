@@ -202,37 +202,64 @@ def _peak_g(v_ff, t_ep, sigma0, weight, rho, k) -> float:
     return _peak_law(v0, weight, rho, k)
 
 
+def _v0_eq8(v_ff, t_ep, sigma0, weight, rho) -> np.ndarray:
+    """Eq. 8 on arrays (:func:`chute.core.inputs.v0_from_early_pressurization`, mass W / g0)
+    [m/s]."""
+    v_t = np.sqrt(2.0 * weight / (rho * sigma0))
+    d = weight / G0 / (rho * sigma0)
+    a = (v_ff - v_t) / (v_ff + v_t)
+    e = np.exp(-v_t * np.maximum(t_ep, 0.0) / d)
+    return v_t * (1.0 + a * e) / (1.0 - a * e)
+
+
+def _peak_law_array(v0, weight, rho, k) -> np.ndarray:
+    """:func:`_peak_law` on arrays [g]."""
+    return 1.0 + 0.360 * (rho * k * v0**6 / (2.0 * weight * G0 * G0)) ** 0.332
+
+
 def ensembles(jumps: list[dict]) -> tuple[list[JumpInputs], dict[str, np.ndarray]]:
     """Issue 21's unshrunk physics carry and the baselines: (inputs of the jumps used,
     {"model", "climatology", "v_ff_squared"}: n x (n-1) arrays, and "carry": the n x n log
     carries ``log(g_ij / g_j)``), ``model`` being the carry of each other jump's opening g by
-    Eq. 11 with its own K, Sigma0 and W (``physics_carry`` in the scores)."""
+    Eq. 11 with its own K, Sigma0 and W (``physics_carry`` in the scores): with both jumps'
+    v0 measured, Eq. 11 between them; else Eq. 8's v0 from jump *i*'s v_ff over its measured
+    t_ep (else jump *j*'s t_ep) under jump *j*'s Sigma0."""
     basis = common_basis(jumps)
     xs = [x for x in (_inputs(d, basis) for d in jumps) if x is not None]
     n = len(xs)
-    own = np.array([_peak_g(x.v_ff, x.t_ep, x.sigma0, x.weight, x.rho, x.k) for x in xs])
-    out = {k: np.full((n, max(n - 1, 0)), np.nan) for k in ("model", "climatology", "v_ff_squared")}
-    carry = np.zeros((n, n))
-    for i, xi in enumerate(xs):
-        col = 0
-        for j, xj in enumerate(xs):
-            if i == j:
-                continue
-            k_i = xj.k * xi.rho / xj.rho
-            if xi.v0_measured is not None and xj.v0_measured is not None:
-                # both jumps' v0 measured at the start of slider descent: Eq. 11 between them
-                g_ij = _peak_law(xi.v0_measured, xj.weight, xi.rho, k_i)
-                g_jj = _peak_law(xj.v0_measured, xj.weight, xj.rho, xj.k)
-            else:
-                t_ep = xi.t_ep_measured if xi.t_ep_measured is not None else xj.t_ep
-                g_ij = _peak_g(xi.v_ff, t_ep, xj.sigma0, xj.weight, xi.rho, k_i)
-                g_jj = own[j]
-            carry[i, j] = math.log(g_ij / g_jj)
-            out["model"][i, col] = xj.g * g_ij / g_jj
-            out["climatology"][i, col] = xj.g
-            out["v_ff_squared"][i, col] = 1.0 + (xj.g - 1.0) * (xi.v_ff / xj.v_ff) ** 2
-            col += 1
-    out["carry"] = carry
+
+    def col(name):
+        return np.array([getattr(x, name) for x in xs], float)
+
+    g, v_ff, rho, w, k, t_ep, s0 = (
+        col(c) for c in ("g", "v_ff", "rho", "weight", "k", "t_ep", "sigma0")
+    )
+    v0m = np.array([np.nan if x.v0_measured is None else x.v0_measured for x in xs], float)
+    t_m = np.array([np.nan if x.t_ep_measured is None else x.t_ep_measured for x in xs], float)
+    own = _peak_law_array(_v0_eq8(v_ff, t_ep, s0, w, rho), w, rho, k)
+    # [i, j]: jump i's conditions, jump j's parameters
+    k_i = k[None, :] * rho[:, None] / rho[None, :]
+    rho_i = np.broadcast_to(rho[:, None], (n, n))
+    t_ij = np.where(np.isfinite(t_m)[:, None], t_m[:, None], t_ep[None, :])
+    g_eq8 = _peak_law_array(_v0_eq8(v_ff[:, None], t_ij, s0[None, :], w[None, :], rho_i),
+                            w[None, :], rho_i, k_i) / own[None, :]  # fmt: skip
+    both = np.isfinite(v0m)[:, None] & np.isfinite(v0m)[None, :]
+    with np.errstate(invalid="ignore"):
+        g_meas = _peak_law_array(v0m[:, None], w[None, :], rho_i, k_i) / _peak_law_array(
+            v0m[None, :], w[None, :], rho[None, :], k[None, :]
+        )
+    ratio = np.where(both, g_meas, g_eq8)
+    carry = np.log(ratio)
+    np.fill_diagonal(carry, 0.0)
+    off = ~np.eye(n, dtype=bool)
+    out = {
+        "model": (g[None, :] * ratio)[off].reshape(n, max(n - 1, 0)),
+        "climatology": np.broadcast_to(g[None, :], (n, n))[off].reshape(n, max(n - 1, 0)),
+        "v_ff_squared": (1.0 + (g[None, :] - 1.0) * (v_ff[:, None] / v_ff[None, :]) ** 2)[
+            off
+        ].reshape(n, max(n - 1, 0)),
+        "carry": carry,
+    }
     return xs, out
 
 
@@ -328,23 +355,55 @@ def _fit_v0(train: list[JumpInputs]) -> V0Model:
     )  # fmt: skip
 
 
+def _loo_medians(x: np.ndarray) -> np.ndarray:
+    """The median of ``x`` without each of its elements, in turn."""
+    n = x.size
+    order = np.sort(x)
+    rank = np.argsort(np.argsort(x, kind="stable"), kind="stable")
+    out = np.empty(n)
+    for i in range(n):
+        rest = np.delete(order, rank[i])
+        out[i] = np.median(rest)
+    return out
+
+
 def fit_v0_model(train: list[JumpInputs]) -> V0Model:
     """The v0 model the data support (module docstring, step 1): each candidate's
     leave-one-out RMS error over ``train``'s usable jumps with a measured v0, the smallest
-    chosen (Eq. 8 with fewer than :data:`MIN_V0_MEASURED` of them)."""
+    chosen (Eq. 8 with fewer than :data:`MIN_V0_MEASURED` of them). In each leave-one-out
+    step every parameter (median v0; median t_ep and Sigma0; the line) is refitted without
+    the jump (the median Sigma0 over the usable jumps is kept: one jump moves it by at most
+    one rank)."""
     use = [x for x in train if x.usable]
     base = _fit_v0(use or train)
     meas = [x for x in use if x.v0_measured is not None]
-    if len(meas) < MIN_V0_MEASURED:
+    n = len(meas)
+    if n < MIN_V0_MEASURED:
         return base
-    err: dict[str, list[float]] = {m: [] for m in V0_MODELS}
-    for x in meas:
-        fit = _fit_v0([y for y in use if y is not x])
-        for m in V0_MODELS:
-            err[m].append(fit.v0(x, m) - float(x.v0_measured))  # type: ignore[arg-type]
-    rmse = {m: float(np.sqrt(np.mean(np.square(e)))) for m, e in err.items()}
+    v = np.array([x.v0_measured for x in meas], float)
+    v_ff = np.array([x.v_ff for x in meas], float)
+    w = np.array([x.weight for x in meas], float)
+    rho = np.array([x.rho for x in meas], float)
+    t_m = np.array([x.t_ep_measured for x in meas], float)
+    release = np.minimum(_loo_medians(v), v_ff)
+    eq8 = _v0_eq8(v_ff, _loo_medians(t_m), base.sigma0, w, rho)
+    # the line's leave-one-out residuals: r_i / (1 - h_ii)
+    x_c = v_ff - v_ff.mean()
+    sxx = float(np.sum(x_c**2))
+    if sxx > 0:
+        slope = float(np.sum(x_c * (v - v.mean())) / sxx)
+        fit = v.mean() + slope * x_c
+        h = 1.0 / n + x_c**2 / sxx
+        line = v - (v - fit) / (1.0 - h)
+    else:
+        line = release
+    line = np.minimum(line, v_ff)
+    rmse = {
+        name: float(np.sqrt(np.mean((pred - v) ** 2)))
+        for name, pred in (("canopy_release", release), ("eq8", eq8), ("linear_v_ff", line))
+    }
     best = min(V0_MODELS, key=lambda m: rmse[m] if math.isfinite(rmse[m]) else math.inf)
-    return replace(base, name=best, loo_rmse=tuple(rmse.items()), n_measured=len(meas))
+    return replace(base, name=best, loo_rmse=tuple(rmse.items()), n_measured=n)
 
 
 def _k_per_rho(train: list[JumpInputs]) -> float:
@@ -413,18 +472,38 @@ def choose_beta(logg: np.ndarray, carry: np.ndarray) -> tuple[float, np.ndarray]
     return float(betas[ok[0] if ok else best]), mean
 
 
+#: Up to this many jumps beta is learned for each jump on all the others (exact nested
+#: leave-one-out, O(n^3)); above, on folds (:data:`FOLDS`) with the inner leave-one-out on at
+#: most this many of the other folds' jumps (a seeded draw).
+NESTED_MAX = 120
+FOLDS = 10
+
+
 def shrunk_ensembles(xs: list[JumpInputs]) -> tuple[np.ndarray, np.ndarray, V0Model]:
     """The prediction's ensembles (module docstring): (n x (n-1) members [g], beta of each
-    jump, the v0 model fitted to all the jumps)."""
+    jump, the v0 model fitted to all the jumps). Above :data:`NESTED_MAX` jumps, beta and the
+    pooled models are learned per fold of :data:`FOLDS` on the other folds."""
     n = len(xs)
     logg = np.log(np.array([x.g for x in xs]))
     out = np.full((n, max(n - 1, 0)), np.nan)
     beta = np.zeros(n)
-    for i in range(n):
-        keep = np.arange(n) != i
-        carry, _ = carries(xs, [x for j, x in enumerate(xs) if j != i])
-        beta[i], _ = choose_beta(logg[keep], carry[np.ix_(keep, keep)])
-        out[i] = np.exp(logg[keep] + beta[i] * carry[i, keep])
+    if n <= NESTED_MAX:
+        groups = [np.array([i]) for i in range(n)]
+    else:
+        order = np.random.default_rng(0).permutation(n)
+        groups = [np.sort(g) for g in np.array_split(order, FOLDS)]
+    rng = np.random.default_rng(1)
+    for group in groups:
+        train_idx = np.setdiff1d(np.arange(n), group)
+        carry, _ = carries(xs, [xs[j] for j in train_idx])
+        inner = train_idx
+        if inner.size > NESTED_MAX:
+            inner = np.sort(rng.choice(train_idx, NESTED_MAX, replace=False))
+        b, _ = choose_beta(logg[inner], carry[np.ix_(inner, inner)])
+        for i in group:
+            keep = np.arange(n) != i
+            beta[i] = b
+            out[i] = np.exp(logg[keep] + b * carry[i, keep])
     return out, beta, fit_v0_model(xs)
 
 
