@@ -75,6 +75,14 @@ from chute.io.flysight_records import GnssTrack, ImuRecord
 JUMPER_TERMINAL_SPEED = 52.0
 #: How far before the GNSS estimate the IMU onset of a hop-and-pop is searched [s].
 IMU_LOOKBACK = 2.5
+#: For this long after leaving the aircraft the jumper turns from the aircraft's frame into the
+#: relative wind (|f| falls from 1 g to the drag of the aircraft's 35-45 m/s airspeed, and
+#: swings): no quiet free fall, and no jumper's own drag, is read there [s].
+EXIT_SETTLE = 1.0
+#: No line stretch comes sooner after leaving the aircraft [s] (the pilot chute is thrown,
+#: inflates and lifts the bag to line stretch in 0.4-1 s, after the jumper has let go of the
+#: aircraft): exit blips are not searched for the IMU onset.
+IMU_AFTER_EXIT = 0.8
 
 
 def detect_opening(
@@ -128,18 +136,16 @@ def detect_opening(
         )
     v = track_speed(track, speed, wind)
     v_dep = _speed_at(t, v, t_dep)
-    # 5. kind
-    kind, ff_a, a_fit = _jump_kind(t, v, vd, t_dep, t_exit, cfg=cfg, notes=notes)
+    # the steadiness of the fall before the GNSS onset says how far the IMU may refine it
+    steady, ff_a, a_fit = _steady_fall(t, v, vd, t_dep, t_exit, cfg=cfg)
     if imu is not None:
-        t_imu = _imu_deployment(imu, kind, t, s, ratio=ratio, t_dep=t_dep, t_exit=t_exit, cfg=cfg)
+        t_imu = _imu_deployment(imu, steady, t, s, ratio=ratio, t_dep=t_dep, t_exit=t_exit,
+                                cfg=cfg)  # fmt: skip
         if t_imu != t_dep:
             t_dep = t_imu
             v_dep = _speed_at(t, v, t_dep)
-    if kind == "hop_and_pop":
-        notes.append(
-            f"hop-and-pop (deployment {t_dep - t_exit:.1f} s after exit, no steady free fall): "
-            "v_ff is the speed at deployment, not a terminal speed"
-        )
+    # 5. kind, from the free-fall time
+    kind = _jump_kind(t_dep - t_exit, ff_a, steady, cfg=cfg, notes=notes)
     # 6. end of the opening: the speed settles into canopy flight
     t_end = _end_of_opening(t, v, i_pk, t_dep, v_dep, imu=imu, half_width=half_width)
     inwin = (t >= t_dep) & (t <= t_end)
@@ -182,7 +188,25 @@ def _find_exit(t: np.ndarray, vd_s: np.ndarray, cfg: DetectionSettings) -> float
             f"no exit found: velD never stays above {cfg.v_exit:g} m/s for 1 s "
             "(no jump in this log?)"
         )
-    return t_exit
+    return _leaving_time(t, vd_s, t_exit)
+
+
+def _leaving_time(t: np.ndarray, vd_s: np.ndarray, t_cross: float) -> float:
+    """When the jumper left the aircraft [s], from the time ``t_cross`` [s] the smoothed velD
+    ``vd_s`` [m/s] passed ``v_exit``.
+
+    In the first second out the jumper's vertical drag is small (his speed is the aircraft's
+    horizontal airspeed): velD grows from the aircraft's own (the median over the 3 s ending
+    2 s before ``t_cross``, 0 when the log starts later) at nearly g. The exit is the last time
+    before ``t_cross`` that velD was within 1 m/s of the aircraft's, less the 0.1 s that 1 m/s
+    takes at g; ``t_cross`` itself, about 1.3 s later, when velD was never that low.
+    """
+    pre = (t >= t_cross - 5.0) & (t <= t_cross - 2.0)
+    vd_ac = float(np.median(vd_s[pre])) if np.count_nonzero(pre) >= 3 else 0.0
+    low = np.flatnonzero((t < t_cross) & (t >= t_cross - 4.0) & (vd_s <= vd_ac + 1.0))
+    if low.size == 0:
+        return t_cross
+    return max(float(t[low[-1]]) - 1.0 / G0, float(t[0]))
 
 
 def _find_opening_peak(
@@ -237,7 +261,7 @@ def _find_deployment(
     ratio : float  The jumper's own drag |f| / |V|^2 [g s^2/m^2].
     """
     half_width = cfg.half_width
-    t_lo = max(t_exit + 0.5, t[i_pk] - 12.0)
+    t_lo = max(t_exit + EXIT_SETTLE, t[i_pk] - 12.0)
     # the jumper's own drag, |f| = c |V|^2: c is the lowest (moving-median) ratio between exit
     # and the peak (at most 6 s before it: a speed skydiver's run is faster), i.e. before the
     # canopy adds its drag
@@ -269,7 +293,14 @@ def _find_deployment(
     return float(t[i_d] + frac * (t[j] - t[i_d])), ratio
 
 
-def _jump_kind(
+#: A fall is steady enough for the GNSS onset (good to ~0.1 s) after this long, when the
+#: speed's RMS slope over the 2 s before it is under ``steady_g`` [s] ...
+STEADY_AFTER = 8.0
+#: ... and after this long in any case (about the time to approach terminal speed) [s].
+STEADY_ANYWAY = 12.0
+
+
+def _steady_fall(
     t: np.ndarray,
     v: np.ndarray,
     vd: np.ndarray,
@@ -277,14 +308,14 @@ def _jump_kind(
     t_exit: float,
     *,
     cfg: DetectionSettings,
-    notes: list[str],
-) -> tuple[str, float, np.ndarray]:
-    """Free fall or hop-and-pop, from the time fallen and how steady the 2 s before deployment
-    were.
+) -> tuple[bool, float, np.ndarray]:
+    """Whether the fall before the deployment ``t_dep`` [s] was steady: fallen STEADY_AFTER
+    s with an RMS slope of the speed ``v`` and of velD ``vd`` [m/s] over the 2 s before under
+    ``steady_g``, or STEADY_ANYWAY s.
 
     Returns
     -------
-    kind : str  ``"free_fall"`` or ``"hop_and_pop"``.
+    steady : bool
     ff_a : float  Rms deceleration of the fitted speed ``v`` before deployment [g].
     a_fit : ndarray  Deceleration of ``v`` [g] at ``t``.
     """
@@ -294,22 +325,37 @@ def _jump_kind(
     ff_a = float(np.sqrt(np.mean(a_fit[pre] ** 2))) if np.count_nonzero(pre) >= 3 else math.inf
     vd_a = -smoothed_derivative(t, vd, half_width) / G0
     vd_rms = float(np.sqrt(np.mean(vd_a[pre] ** 2))) if np.count_nonzero(pre) >= 3 else math.inf
-    steady = ff_a < cfg.steady_g and vd_rms < cfg.steady_g
+    slope_ok = ff_a < cfg.steady_g and vd_rms < cfg.steady_g
     fell = t_dep - t_exit
-    kind = (
-        "hop_and_pop" if fell < cfg.min_free_fall or (not steady and fell < 12.0) else "free_fall"
-    )
-    if kind == "free_fall" and not steady:
+    return fell >= STEADY_ANYWAY or (slope_ok and fell >= STEADY_AFTER), ff_a, a_fit
+
+
+def _jump_kind(
+    free_fall_s: float, ff_a: float, steady: bool, *, cfg: DetectionSettings, notes: list[str]
+) -> str:
+    """``"hop_and_pop"`` when the deployment came less than ``min_free_fall`` [s] after exit
+    (before the vertical speed could reach 80 % of terminal), else ``"free_fall"``; a note
+    says when v_ff is not a terminal speed (a hop-and-pop, or a free fall that was not
+    steady: a flare, a track, a short delay). ``ff_a``: the RMS slope of the speed before
+    deployment [g]."""
+    if free_fall_s < cfg.min_free_fall:
         notes.append(
-            f"no steady free fall before deployment (RMS slope {ff_a:.2f} g; a flare or a track?): "
-            "v_ff is the speed at deployment"
+            f"hop-and-pop (deployment {free_fall_s:.1f} s after exit, under "
+            f"{cfg.min_free_fall:.1f} s): v_ff is the speed at deployment, not a terminal speed"
         )
-    return kind, ff_a, a_fit
+        return "hop_and_pop"
+    if not steady:
+        notes.append(
+            f"no steady free fall before deployment ({free_fall_s:.1f} s after exit, RMS "
+            f"slope {ff_a:.2f} g; a flare, a track or a short delay?): v_ff is the speed at "
+            "deployment"
+        )
+    return "free_fall"
 
 
 def _imu_deployment(
     imu: ImuRecord,
-    kind: str,
+    steady: bool,
     t: np.ndarray,
     s: np.ndarray,
     *,
@@ -319,14 +365,15 @@ def _imu_deployment(
     cfg: DetectionSettings,
 ) -> float:
     """The deployment time [s] refined by the IMU's step (:func:`chute.flysight.imu.imu_onset`):
-    near the GNSS onset for a free fall, up to IMU_LOOKBACK s before it for a hop-and-pop."""
-    if kind == "free_fall":
+    near the GNSS onset after a steady fall, up to IMU_LOOKBACK s before it (not before
+    IMU_AFTER_EXIT after exit) otherwise."""
+    if steady:
         # free fall: the GNSS onset is good to ~0.1 s; the IMU step refines it nearby only
-        return imu_onset(imu, t, s, ratio, t_dep, t_dep - 0.3, cfg=cfg, t_to=t_dep + 0.4)
-    # no steady fall: the GNSS sees a weak early pressurization late; the IMU sees its step
-    return imu_onset(
-        imu, t, s, ratio, t_dep, max(t_exit + 0.3, t_dep - IMU_LOOKBACK), cfg=cfg, earliest=0.7
-    )
+        lo, hi, earliest = t_dep - 0.3, t_dep + 0.4, None
+    else:
+        # no steady fall: the GNSS sees a weak early pressurization late; the IMU sees its step
+        lo, hi, earliest = max(t_exit + IMU_AFTER_EXIT, t_dep - IMU_LOOKBACK), t_dep + 0.8, 0.7
+    return imu_onset(imu, t, s, ratio, t_dep, lo, cfg=cfg, t_to=hi, earliest=earliest)
 
 
 def _end_of_opening(

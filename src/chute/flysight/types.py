@@ -5,8 +5,10 @@ The thresholds and why each has its value are in :mod:`chute.flysight.detect` (t
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
+from chute.core.constants import G0
 from chute.flysight.signals import NUM_SV_MIN, S_ACC_MAX
 
 #: Half-width of the differentiating and averaging windows of every FlySight stage, by default
@@ -38,6 +40,11 @@ class Record:
 
 #: Kinds of jump told apart by the detection.
 KINDS = ("free_fall", "hop_and_pop")
+#: A hop-and-pop deploys before the vertical speed has reached 80 % of terminal: from rest,
+#: v_z = v_t tanh(g t / v_t), so within (v_t / g) atanh(0.8) of exit, 5.8 s for a belly-to-earth
+#: terminal speed of 52 m/s (``chute.flysight.detect.JUMPER_TERMINAL_SPEED``) [s]. (A longer delay without a steady fall, a track or a flare, is a
+#: free fall that was not steady.)
+HOP_AND_POP_MAX_S = 52.0 / G0 * math.atanh(0.8)
 
 
 @dataclass(frozen=True)
@@ -57,7 +64,9 @@ class DetectionSettings:
     deploy_g : float  The rise is at least this [g] (about 2x the GNSS noise of |f|).
     quiet : float  Shortest quiet stretch before the deployment [s].
     steady_g : float  Largest RMS slope of a steady free fall [g].
-    min_free_fall : float  Shortest exit-to-deployment time of a free fall [s].
+    min_free_fall : float  Shortest exit-to-deployment time of a free fall [s]; a deployment
+        sooner is a hop-and-pop (HOP_AND_POP_MAX_S: before the vertical speed reaches 80 % of
+        terminal).
     half_width : float  Half-width of the differentiating window [s].
     """
 
@@ -70,7 +79,7 @@ class DetectionSettings:
     deploy_g: float = 0.25
     quiet: float = 0.5
     steady_g: float = 0.25
-    min_free_fall: float = 8.0
+    min_free_fall: float = HOP_AND_POP_MAX_S
     half_width: float = HALF_WIDTH
 
 
@@ -82,7 +91,7 @@ class Opening:
     ----------
     speed_kind : str  Which speed was used (``"total"``, ``"vertical"`` or ``"air"``).
     kind : str  ``"free_fall"`` or ``"hop_and_pop"``.
-    t_exit : float  Exit from the aircraft [s].
+    t_exit : float  Exit: when the jumper left the aircraft [s].
     t_deploy : float  Deployment: start of the canopy's drag (~ line stretch) [s].
     t_peak : float  Time of the largest GNSS specific force of the opening [s].
     t_end : float  End of the opening: speed settled into canopy flight [s].
@@ -111,6 +120,11 @@ class Opening:
     wind_n: float = 0.0
     wind_e: float = 0.0
     notes: tuple[str, ...] = ()
+
+    @property
+    def free_fall_s(self) -> float:
+        """Free-fall time, exit to deployment [s]."""
+        return self.t_deploy - self.t_exit
 
     @property
     def duration(self) -> float:
