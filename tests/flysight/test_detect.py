@@ -17,6 +17,7 @@ from chute.flysight.detect import detect_opening
 from chute.flysight.fit import FixedInputs, fit_opening, model_speed
 from chute.flysight.jump import analyse_jump
 from chute.flysight.signals import smoothed_derivative, track_speed
+from chute.flysight.types import HOP_AND_POP_MAX_S
 from chute.io.flysight import read_sensor, read_track
 from chute.io.flysight_parse import parse_utc
 from chute.io.flysight_records import GnssTrack
@@ -228,6 +229,11 @@ def test_cli_json_single_jump(capsys):
     ):
         assert d[key] is not None, key
     assert d["deployment_utc"].startswith("2024-09-17T19:26:0")
+    # the free-fall time is exit to deployment, on the jump and in its stages
+    dep, ext = parse_utc(d["deployment_utc"]), parse_utc(d["exit_utc"])
+    assert d["free_fall_s"] == pytest.approx(dep - ext, abs=2e-3)
+    assert d["stages"]["free_fall_s"] == pytest.approx(d["free_fall_s"], abs=2e-3)
+    assert d["kind"] == "free_fall" and d["free_fall_s"] > HOP_AND_POP_MAX_S
     assert d["a_max_g_measured_source"].startswith("IMU")
     assert d["inputs"]["weight_n"] == pytest.approx(90 * 9.80665)
     assert d["sources"]["weight"] == "option"
@@ -260,3 +266,75 @@ def test_cli_errors(tmp_path, capsys):
     assert main(["flysight", str(FS2_TRACK), "--weight", "90"]) == 2  # bare number refused
     err = capsys.readouterr().err
     assert "weight" in err and "Traceback" not in err
+
+
+# --- exit, free-fall time and kind (issue 30, item 6) ----------------------------------------
+
+
+def _synthetic_jump(seed: int, kind: str, population: str):
+    from chute.flysight.synth.config import random_config
+    from chute.flysight.synth.generate import generate_jump
+    from chute.flysight.synth.records import jump_records
+
+    cfg = random_config(seed, kind, population=population)
+    jump = generate_jump(cfg)
+    track, imu = jump_records(jump)
+    return cfg, jump.truth, track, imu
+
+
+@pytest.mark.parametrize(
+    "seed,population", [(12, "default"), (174, "default"), (77, "real"), (152, "real")]
+)
+def test_short_delay_line_stretch_is_the_snatch_not_slider_descent(seed, population):
+    # Synthetic hop-and-pops with 1.5-1.9 s delays, made with a known line stretch. Before
+    # round 3 the exit was taken where velD passed 10 m/s, ~1.3 s after leaving the aircraft,
+    # i.e. at line stretch itself on these delays: the IMU search, which starts after exit,
+    # missed the snatch and put line stretch 1.3-2.5 s late, on slider descent's rise. Half an
+    # IMU period (0.04 s) is the spike's own resolution; 0.15 s leaves room for the jitter.
+    from chute.flysight.stages import measure_stages
+
+    cfg, truth, track, imu = _synthetic_jump(seed, "hop_and_pop", population)
+    op = detect_opening(track, imu=imu)
+    st = measure_stages(track, imu, op, weight=cfg.weight)
+    assert abs(op.t_exit - truth.t_exit) < 0.3
+    assert abs(st.t_line_stretch - truth.t_line_stretch) < 0.15
+
+
+@pytest.mark.parametrize(
+    "seed,kind,population",
+    [(3, "hop_and_pop", "real"), (21, "hop_and_pop", "default"), (5, "free_fall", "real")],
+)
+def test_free_fall_time_is_the_delay_and_sets_the_kind(seed, kind, population):
+    # free_fall_s recovers the generator's delay (exit to line stretch): the exit estimate is
+    # within ~0.2 s of leaving the aircraft (velD grows at ~g from the aircraft's, sampled at
+    # 5-10 Hz) and the deployment within ~0.1 s of line stretch; 0.3 s is both.
+    cfg, truth, track, imu = _synthetic_jump(seed, kind, population)
+    op = detect_opening(track, imu=imu)
+    assert op.free_fall_s == pytest.approx(op.t_deploy - op.t_exit)
+    assert abs(op.free_fall_s - cfg.delay) < 0.3
+    assert op.kind == kind
+    assert (op.free_fall_s < HOP_AND_POP_MAX_S) == (kind == "hop_and_pop")
+
+
+def test_hop_and_pop_limit_is_80_percent_of_terminal_vertical_speed():
+    # From rest, v_z = v_t tanh(g t / v_t): the limit is where v_z reaches 0.8 v_t for the
+    # detection's belly-to-earth terminal speed.
+    from chute.core.constants import G0
+    from chute.flysight.detect import JUMPER_TERMINAL_SPEED as VT
+
+    assert VT * np.tanh(G0 * HOP_AND_POP_MAX_S / VT) == pytest.approx(0.8 * VT, rel=1e-12)
+    assert 5.0 < HOP_AND_POP_MAX_S < 6.0  # what jumpers call a hop-and-pop: a few seconds
+
+
+def test_an_unsteady_longer_delay_is_a_free_fall_with_a_note():
+    # 8 s out, a track or a flare (RMS slope 0.4 g > steady_g): the old rule called it a
+    # hop-and-pop (under 12 s without a steady fall); it is a free fall that was not steady.
+    from chute.flysight.detect import _jump_kind
+    from chute.flysight.types import DetectionSettings
+
+    notes: list[str] = []
+    assert _jump_kind(8.0, 0.4, False, cfg=DetectionSettings(), notes=notes) == "free_fall"
+    assert any("no steady free fall" in n for n in notes)
+    notes = []
+    assert _jump_kind(3.0, 0.4, False, cfg=DetectionSettings(), notes=notes) == "hop_and_pop"
+    assert any("hop-and-pop" in n for n in notes)

@@ -14,8 +14,13 @@ Detection (every threshold is a physical statement, not tuned to a file)
 1. **Quality filter.** Rows whose own accuracy fields say they are poor are dropped before any
    search: ``sAcc > s_acc_max`` (2 m/s) or ``numSV < num_sv_min`` (6), where the fields exist.
    FlySight start-up rows (a few satellites, sAcc of 3-40 m/s, wild velocities) go this way.
-2. **Exit**: the first time velD stays above ``v_exit`` (10 m/s) for 1 s; an aircraft climbing or
-   descending stays below it, a jumper passes it about 1 s after leaving the door.
+2. **Exit**: when the jumper left the aircraft. The jump is found where velD stays above
+   ``v_exit`` (10 m/s) for 1 s (an aircraft climbing or descending stays below it); the exit
+   is the last time before that the smoothed velD was within 1 m/s of the aircraft's own, less
+   the 0.1 s 1 m/s takes at g (in the first second out the jumper's vertical drag is small:
+   velD grows at nearly g). The crossing itself comes ~1.3 s after leaving, at line stretch on
+   a short hop-and-pop. The quiet free fall of 4. is looked for from EXIT_SETTLE (1 s) after
+   exit, the IMU onset from IMU_AFTER_EXIT (0.8 s): exit blips are not taken.
 3. **Opening**: the first time after exit where the GNSS specific force ``|dV/dt - g|`` (slope of
    a line over +/- half_width) exceeds ``f_open`` (1.5 g; steady fall and flight are 1 g, an
    aircraft turn at 45 deg bank 1.4 g) *and* the jumper then flies a canopy: the median velD over
@@ -29,15 +34,18 @@ Detection (every threshold is a physical statement, not tuned to a file)
    mid-opening is not quiet: the canopy's drag keeps |f| far above the jumper's own. With an
    IMU the onset is refined by the IMU's step (:func:`.flysight_imu.imu_onset`: the largest
    rise of |f|, 3 samples after minus 3 before): within -0.3/+0.4 s of the GNSS onset for a
-   free fall, and from up to 2.5 s before it for a hop-and-pop, whose weak early
-   pressurization the GNSS sees late (there the earliest rise of at least 70 % of the largest:
+   steady fall (STEADY_AFTER 8 s with an RMS slope of the speed and velD under ``steady_g``
+   0.25 g over the 2 s before, or STEADY_ANYWAY 12 s), and from up to 2.5 s before it
+   otherwise, after a fall whose weak early pressurization the GNSS sees late (there the
+   earliest rise of at least 70 % of the largest:
    slider descent's rise after a short t_ep is often larger than line stretch's). ``v_ff`` is
    the speed of a line through the 0.6 s before the deployment.
-5. **Kind**: ``"hop_and_pop"`` when the deployment comes less than ``min_free_fall`` (8 s)
-   after exit, or less than 12 s (about the time to approach terminal speed) without a steady
-   fall (RMS slope of the speed or velD above ``steady_g``, 0.25 g, over the 2 s before);
-   otherwise ``"free_fall"``. v_ff is then the speed at deployment, not a terminal speed, and a
-   note says so (also for a free fall that was not steady: a flare, a track).
+5. **Kind**, from the free-fall time ``free_fall_s`` (exit to deployment): ``"hop_and_pop"``
+   when it is under ``min_free_fall`` (5.8 s: deployed before the vertical speed could reach
+   80 % of terminal, ``(v_t / g) atanh(0.8)`` at v_t = 52 m/s), otherwise ``"free_fall"``.
+   v_ff of a hop-and-pop is the speed at deployment, not a terminal speed, and a note says so;
+   a free fall that was not steady (a flare, a track, a 6-12 s delay) keeps its kind and gets
+   a note.
 6. **End of the opening** = the speed settling into canopy flight: the first time after the peak
    that the speed is within ``max(1 m/s, 10 %)`` of the opening's drop above its floor (its
    lowest value in the 10 s after the peak); with an IMU, not before the smoothed specific
@@ -137,7 +145,7 @@ def detect_opening(
     v = track_speed(track, speed, wind)
     v_dep = _speed_at(t, v, t_dep)
     # the steadiness of the fall before the GNSS onset says how far the IMU may refine it
-    steady, ff_a, a_fit = _steady_fall(t, v, vd, t_dep, t_exit, cfg=cfg)
+    steady, slope_ok, ff_a, a_fit = _steady_fall(t, v, vd, t_dep, t_exit, cfg=cfg)
     if imu is not None:
         t_imu = _imu_deployment(imu, steady, t, s, ratio=ratio, t_dep=t_dep, t_exit=t_exit,
                                 cfg=cfg)  # fmt: skip
@@ -145,7 +153,7 @@ def detect_opening(
             t_dep = t_imu
             v_dep = _speed_at(t, v, t_dep)
     # 5. kind, from the free-fall time
-    kind = _jump_kind(t_dep - t_exit, ff_a, steady, cfg=cfg, notes=notes)
+    kind = _jump_kind(t_dep - t_exit, ff_a, slope_ok, cfg=cfg, notes=notes)
     # 6. end of the opening: the speed settles into canopy flight
     t_end = _end_of_opening(t, v, i_pk, t_dep, v_dep, imu=imu, half_width=half_width)
     inwin = (t >= t_dep) & (t <= t_end)
@@ -308,7 +316,7 @@ def _steady_fall(
     t_exit: float,
     *,
     cfg: DetectionSettings,
-) -> tuple[bool, float, np.ndarray]:
+) -> tuple[bool, bool, float, np.ndarray]:
     """Whether the fall before the deployment ``t_dep`` [s] was steady: fallen STEADY_AFTER
     s with an RMS slope of the speed ``v`` and of velD ``vd`` [m/s] over the 2 s before under
     ``steady_g``, or STEADY_ANYWAY s.
@@ -316,6 +324,7 @@ def _steady_fall(
     Returns
     -------
     steady : bool
+    slope_ok : bool  The RMS slopes were under ``steady_g``.
     ff_a : float  Rms deceleration of the fitted speed ``v`` before deployment [g].
     a_fit : ndarray  Deceleration of ``v`` [g] at ``t``.
     """
@@ -327,28 +336,28 @@ def _steady_fall(
     vd_rms = float(np.sqrt(np.mean(vd_a[pre] ** 2))) if np.count_nonzero(pre) >= 3 else math.inf
     slope_ok = ff_a < cfg.steady_g and vd_rms < cfg.steady_g
     fell = t_dep - t_exit
-    return fell >= STEADY_ANYWAY or (slope_ok and fell >= STEADY_AFTER), ff_a, a_fit
+    steady = fell >= STEADY_ANYWAY or (slope_ok and fell >= STEADY_AFTER)
+    return steady, slope_ok, ff_a, a_fit
 
 
 def _jump_kind(
-    free_fall_s: float, ff_a: float, steady: bool, *, cfg: DetectionSettings, notes: list[str]
+    free_fall_s: float, ff_a: float, slope_ok: bool, *, cfg: DetectionSettings, notes: list[str]
 ) -> str:
     """``"hop_and_pop"`` when the deployment came less than ``min_free_fall`` [s] after exit
     (before the vertical speed could reach 80 % of terminal), else ``"free_fall"``; a note
     says when v_ff is not a terminal speed (a hop-and-pop, or a free fall that was not
     steady: a flare, a track, a short delay). ``ff_a``: the RMS slope of the speed before
-    deployment [g]."""
+    deployment [g]; ``slope_ok``: it and velD's were under ``steady_g``."""
     if free_fall_s < cfg.min_free_fall:
         notes.append(
             f"hop-and-pop (deployment {free_fall_s:.1f} s after exit, under "
             f"{cfg.min_free_fall:.1f} s): v_ff is the speed at deployment, not a terminal speed"
         )
         return "hop_and_pop"
-    if not steady:
+    if not slope_ok:
         notes.append(
-            f"no steady free fall before deployment ({free_fall_s:.1f} s after exit, RMS "
-            f"slope {ff_a:.2f} g; a flare, a track or a short delay?): v_ff is the speed at "
-            "deployment"
+            f"no steady free fall before deployment (RMS slope {ff_a:.2f} g; a flare or a "
+            f"track?): v_ff is the speed at deployment"
         )
     return "free_fall"
 

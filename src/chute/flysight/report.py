@@ -143,6 +143,7 @@ class FlysightReport(Result):
             "format": j.track.format,
             "firmware": j.track.firmware,
             "kind": op.kind,
+            "free_fall_s": op.free_fall_s,
             "exit_utc": utc_iso(op.t_exit),
             "deployment_utc": utc_iso(op.t_deploy),
             "line_stretch_utc": utc_iso(f.t_ls),

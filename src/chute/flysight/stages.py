@@ -159,6 +159,7 @@ class OpeningStages(Record):
     ----------
     basis : str  ``"imu"`` (FlySight 2 with SENSOR.CSV) or ``"gnss"``.
     kind : str  The detection's kind of jump.
+    free_fall_s : float or None  The detection's free-fall time, exit to deployment [s].
     weight, density : float  Inputs of the drag areas [N], [kg/m^3].
     v_ff : float  The detection's speed at deployment [m/s].
     t_line_stretch, t_line_stretch_sd : float  Line stretch and its uncertainty [s].
@@ -239,6 +240,7 @@ class OpeningStages(Record):
     t_90: float | None
     half_width: float
     notes: tuple[str, ...] = field(default=())
+    free_fall_s: float | None = None
 
     # derived times ----------------------------------------------------------------------
     @property
@@ -304,6 +306,7 @@ class OpeningStages(Record):
         return {
             "basis": self.basis,
             "kind": self.kind,
+            "free_fall_s": _r(self.free_fall_s, 3),
             "weight_n": _r(self.weight, 2),
             "density_kg_m3": _r(self.density),
             "v_ff_m_s": _r(self.v_ff, 3),
@@ -406,7 +409,7 @@ def measure_stages(
     v_end = float(np.median(v[(t >= op.t_end - 0.5) & (t <= op.t_end + 0.5)]))
     t_90 = _t_90(t, v, op, t_drop, v_end)
     common = dict(
-        kind=op.kind, weight=float(weight), density=rho, v_ff=op.v_ff,
+        kind=op.kind, free_fall_s=op.free_fall_s, weight=float(weight), density=rho, v_ff=op.v_ff,
         payload_drag_area=cda, payload_drag_area_sd=cda_sd, t_speed_drop=t_drop,
         v_end=v_end, t_end=op.t_end, t_90=t_90, half_width=half_width,
     )  # fmt: skip
