@@ -29,7 +29,7 @@ bound, or an ill-conditioned fit (condition number of ``J^T J`` above 1e10 or a 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -434,6 +434,7 @@ def fit_opening(
     imu_exclude: tuple[float, float] | None = None,
     speed_end: float | None = None,
     imu_end: float | None = None,
+    k_bounds: tuple[float, float] | None = None,
 ) -> OpeningFit:
     """Fit t_ls, t_ep and K (t_ls and t_ep with ``k`` given) to the GNSS speed and the IMU |f|.
 
@@ -464,6 +465,8 @@ def fit_opening(
     imu_end : float, optional  Fit the IMU |f| only up to this time (UTC POSIX [s]): the
         canopy's drag falls as it begins to fly, right after the main peak, while the model's
         holds Sigma_f.
+    k_bounds : (float, float), optional  K's search range [-] (default :data:`K_BOUNDS`; the
+        physical range of the canopy class, :func:`chute.flysight.plausibility.k_range`).
     """
     run_model = model or ipm_model(canopy)
     n_par = 2 if k is not None else 3
@@ -474,7 +477,7 @@ def fit_opening(
     if not isinstance(priors, StagePriors):
         priors = StagePriors.from_dict(priors)
     priors = priors.usable()
-    lo, hi = _search_bounds(k, t_ep_max)
+    lo, hi = _search_bounds(k, t_ep_max, k_bounds)
     tg = np.empty(0)
     if priors.t_peak is not None:
         # the model's own peak, on a 5 ms grid about the measured one (the t_peak prior)
@@ -527,11 +530,14 @@ def fit_samples(
     return FitSamples(td=td, vd=vd, w_v=w_v, ti=ti, fi=fi, f_pre=f_pre)
 
 
-def _search_bounds(k: float | None, t_ep_max: float) -> tuple[list[float], list[float]]:
+def _search_bounds(
+    k: float | None, t_ep_max: float, k_bounds: tuple[float, float] | None = None
+) -> tuple[list[float], list[float]]:
     """Bounds of the fit's variables ``(1 + t_ls - t_deploy [s], 1 + t_ep [s], log K)`` (no log K
-    with ``k`` held): ``(lo, hi)``."""
-    lo = [1.0 + T_LS_RANGE[0], 1.0] + ([] if k is not None else [math.log(K_BOUNDS[0])])
-    hi = [1.0 + T_LS_RANGE[1], 1.0 + t_ep_max] + ([] if k is not None else [math.log(K_BOUNDS[1])])
+    with ``k`` held; K within ``k_bounds``, default :data:`K_BOUNDS`): ``(lo, hi)``."""
+    kb = K_BOUNDS if k_bounds is None else k_bounds
+    lo = [1.0 + T_LS_RANGE[0], 1.0] + ([] if k is not None else [math.log(kb[0])])
+    hi = [1.0 + T_LS_RANGE[1], 1.0 + t_ep_max] + ([] if k is not None else [math.log(kb[1])])
     return lo, hi
 
 
@@ -899,3 +905,62 @@ def ep_v0(v_ff: float, t_ep: np.ndarray, canopy: FixedInputs) -> np.ndarray:
         sigma_ls=c.sigma_ls,
     )  # fmt: skip
     return info[:, 0]
+
+
+class StageHeldIPM:
+    """The two-stage IPM with line stretch and early pressurization held at the measured stages,
+    K the only parameter: the fit of K to the main peak alone (:meth:`at`), when the full fit's
+    K and t_ep trade off against the measured timings and K runs away (issue 30).
+
+    Parameters
+    ----------
+    fit : OpeningFit  The full fit (its canopy inputs, f_pre and the samples it used).
+    samples : FitSamples  The GNSS and IMU samples of the fit's windows (residuals reported).
+    t_ls, t_ep : float  The held line stretch (UTC POSIX [s]) and early-pressurization time [s].
+    t_ls_sd, t_ep_sd : float  Their measured uncertainties [s] (nan: not measured).
+    """
+
+    def __init__(
+        self,
+        fit: OpeningFit,
+        samples: FitSamples,
+        *,
+        t_ls: float,
+        t_ep: float,
+        t_ls_sd: float,
+        t_ep_sd: float,
+    ) -> None:
+        self.fit, self.samples = fit, samples
+        self.t_ls, self.t_ep, self.t_ls_sd, self.t_ep_sd = t_ls, t_ep, t_ls_sd, t_ep_sd
+        self.run = ipm_model(fit.canopy)
+
+    def at(self, k: float, notes: tuple[str, ...] = ()) -> OpeningFit:
+        """The :class:`OpeningFit` at K = ``k`` [-] (t_ls, t_ep held; K's uncertainty not
+        determined: nan; ``notes`` replace the full fit's at-bound and conditioning notes)."""
+        f, s = self.fit, self.samples
+        hist = self.run(f.v_ff, self.t_ep, k)
+        rv = hist.speed(s.td - self.t_ls) - s.vd
+        rf = hist.force_g(s.ti - self.t_ls, s.f_pre) - s.fi if s.ti.size else np.empty(0)
+        kept = tuple(n for n in f.notes if "bound of its search range" not in n and "ill-cond" not in n)
+        dv0 = _dv0_dt_ep(f.v_ff, self.t_ep, f.canopy)
+        return replace(
+            f,
+            t_ls=self.t_ls,
+            t_ep=self.t_ep,
+            k=float(k),
+            v0=hist.v0,
+            t_ls_sd=self.t_ls_sd,
+            t_ep_sd=self.t_ep_sd,
+            k_sd=math.nan,
+            v0_sd=float(abs(dv0) * self.t_ep_sd),
+            corr_t_ep_k=math.nan,
+            rms=float(np.sqrt(np.mean(rv**2))),
+            rms_imu_g=float(np.sqrt(np.mean(rf**2))) if rf.size else math.nan,
+            at_bound=(),
+            notes=kept + tuple(notes),
+            v_model=rv + s.vd,
+            t_data=s.td,
+            v_data=s.vd,
+            history=hist,
+            model="ipm",
+        )

@@ -19,8 +19,10 @@ from chute.flysight.fit import (
     FixedInputs,
     Measured,
     OpeningFit,
+    StageHeldIPM,
     StagePriors,
     fit_opening,
+    fit_samples,
 )
 from chute.flysight.imu import imu_gnss_lag, imu_peak_g
 from chute.flysight.selection import CanopyContext, FitWindows, ModelFailure, ModelSelection
@@ -253,6 +255,8 @@ class JumpAnalysis:
     model_selection: ModelSelection | None = None
     #: The model's Sigma0 and start-of-slider-descent drag area held from a reference [m^2].
     model_drag_areas: tuple[float, float, float | None] | None = None
+    #: Whether the model describes the main peak, and why not (:func:`describe`).
+    description: Description | None = None
 
     @property
     def a_max_g_measured(self) -> float:
@@ -404,12 +408,22 @@ def analyse_jump(
 
         base = replace(sequence, payload_drag_area=cda, path_angle=path_angle(good, op.t_deploy))
         model = sequence_model(base)
+    from chute.flysight.plausibility import k_range
+
+    k_phys = k_range(canopy_label, fixed.sigma_f)
     fit = fit_opening(
         good.t, v, op, model_in, s_acc=good.s_acc, imu=imu if fit_imu else None, k=k,
         model=model, priors=priors, imu_exclude=windows.imu_exclude,
-        speed_end=windows.speed_end, imu_end=windows.imu_end,
+        speed_end=windows.speed_end, imu_end=windows.imu_end, k_bounds=k_phys,
     )  # fmt: skip
     pk = peaks(good, v, imu, op, fit, half_width)
+    og = opening_g(good, imu, op, fit, pk, half_width)
+    desc = None
+    if og is not None:
+        fit, pk, og, desc = describe(
+            good, v, imu if fit_imu else None, op, fit, pk, og, windows=windows, priors=priors,
+            k_range=k_phys, half_width=half_width, imu_peaks=imu,
+        )  # fmt: skip
     notes = list(op.notes) + list(fit.notes) + list(use.notes)
     if use_stages:
         notes.append(_held_stages_note(priors, use.held))
@@ -426,7 +440,6 @@ def analyse_jump(
         if not math.isfinite(lag):
             notes.append("IMU-GNSS lag not determined (no clear correlation peak within 1 s)")
     sens = sensor_peaks(imu, op, fit, st) if imu is not None else None
-    og = opening_g(good, imu, op, fit, pk, half_width)
     if (
         sens is not None
         and sens.model_peak_in_slider_descent is False
@@ -452,7 +465,177 @@ def analyse_jump(
         track=track, imu=imu, opening=op, fit=fit, peaks=pk, imu_lag=lag, notes=tuple(notes),
         given=fixed, payload_drag_area=cda, stages=st, stages_used=use_stages, sensor=sens,
         opening_g=og, model_selection=ms, model_drag_areas=model_drag_areas,
+        description=desc,
     )  # fmt: skip
+
+
+#: The model's opening g within this fraction of the measured one, on the same basis, describes
+#: the jump's main peak [-] (issue 30: "reproduce the main peak within +/- 20 %"; the tolerance
+#: of model_selection's ``PEAK_HEIGHT_TOL`` and report's ``REPRODUCES_WITHIN``).
+DESCRIBED_WITHIN = 0.2
+#: Relative tolerance of the stage-held K on the main peak's height (Brent's method in log K).
+K_XTOL = 1e-3
+
+
+@dataclass(frozen=True)
+class Description(Record):
+    """Whether the model describes the jump's main peak (:func:`describe`).
+
+    Attributes
+    ----------
+    described : bool  The reported fit's opening g (``model_opening_g``) within
+        :data:`DESCRIBED_WITHIN` of the measured ``opening_g`` on the same basis, with K inside
+        its physical range and not at a bound of it.
+    not_described : str or None  Which stage the model misses and why, in a sentence (None when
+        described).
+    method : str  ``"fit"`` (the full fit describes it), ``"stage_held_k_to_main_peak"`` (line
+        stretch and early pressurization held at the measured stages, K fitted to the main
+        peak's height alone), ``"k_given"`` (K held: not refitted) or ``"none"`` (neither
+        describes it; the full fit is reported).
+    k_range : (float, float)  K's physical range [-] (the catalog's x/÷ 10), the search range.
+    opening_g_error : float  ``model_opening_g / opening_g - 1`` of the reported fit [-].
+    k_full_fit : float  The full fit's K [-] (the reported K unless refitted).
+    """
+
+    described: bool
+    not_described: str | None
+    method: str
+    k_range: tuple[float, float]
+    opening_g_error: float
+    k_full_fit: float
+
+
+def _describes(fit: OpeningFit, og: OpeningG, k_rng: tuple[float, float]) -> tuple[bool, float]:
+    """(described, model_opening_g / opening_g - 1) of a fit (:class:`Description`)."""
+    err = og.model_g / og.g - 1.0 if og.g and math.isfinite(og.g) else math.nan
+    inside = k_rng[0] * (1 - 1e-6) <= fit.k <= k_rng[1] * (1 + 1e-6)
+    ok = math.isfinite(err) and abs(err) <= DESCRIBED_WITHIN and "k" not in fit.at_bound
+    return bool(ok and inside), err
+
+
+def describe(
+    good: GnssTrack,
+    v: np.ndarray,
+    imu: ImuRecord | None,
+    op: Opening,
+    fit: OpeningFit,
+    pk: Peaks,
+    og: OpeningG,
+    *,
+    windows: FitWindows,
+    priors: StagePriors,
+    k_range: tuple[float, float],
+    half_width: float = HALF_WIDTH,
+    imu_peaks: ImuRecord | None = None,
+) -> tuple[OpeningFit, Peaks, OpeningG, Description]:
+    """A description of the main peak, or an honest "not described" (issue 30, item 1).
+
+    The full fit describes the jump when its opening g is within :data:`DESCRIBED_WITHIN` of the
+    measured one (same basis, :func:`opening_g`) with K inside ``k_range`` and not at a bound.
+    Otherwise K and t_ep have traded off against the measured timings (the main peak's time
+    pulls the model's slider-descent peak, and only a larger K makes it come sooner): K is
+    refitted to the main peak's height alone, line stretch and early pressurization held at the
+    measured stages (:class:`chute.flysight.fit.StageHeldIPM`; t_ep and so v0 as measured,
+    Sigma0 and the drag-area ramp as held in the fit), by Brent's method in log K over
+    ``k_range``. Where no K in the range reproduces the height, the jump is not described, and
+    the full fit is reported.
+
+    ``imu`` is the IMU the fit used (None: GNSS only), ``imu_peaks`` the one the peaks are
+    measured on. Returns ``(fit, peaks, opening_g, description)`` of the reported fit.
+    """
+    from scipy.optimize import brentq
+
+    ok, err = _describes(fit, og, k_range)
+    if fit.k_fixed:
+        why = None
+        if not ok:
+            why = (
+                f"K held at {fit.k:.3g} (given, not fitted): the model's opening g "
+                f"{og.model_g:.2f} g against the measured {og.g:.2f} g ({100 * err:+.0f} %)"
+            )
+        return fit, pk, og, Description(ok, why, "k_given", k_range, err, fit.k)
+    if ok or fit.model != "ipm":
+        why = None if ok else _miss_sentence(fit, og, err, k_range)
+        return fit, pk, og, Description(ok, why, "fit" if ok else "none", k_range, err, fit.k)
+    samples = fit_samples(
+        good.t, v, op, s_acc=good.s_acc, imu=imu, imu_exclude=windows.imu_exclude,
+        speed_end=windows.speed_end, n_par=1, imu_end=windows.imu_end,
+    )  # fmt: skip
+    t_ls, t_ls_sd = (
+        (priors.t_ls.value, priors.t_ls.sd) if priors.t_ls is not None else (fit.t_ls, fit.t_ls_sd)
+    )
+    t_ep, t_ep_sd = (
+        (priors.t_ep.value, priors.t_ep.sd) if priors.t_ep is not None else (fit.t_ep, fit.t_ep_sd)
+    )
+    held = StageHeldIPM(fit, samples, t_ls=t_ls, t_ep=t_ep, t_ls_sd=t_ls_sd, t_ep_sd=t_ep_sd)
+    lo, hi = math.log(k_range[0]), math.log(k_range[1])
+    pk_h = peaks(good, v, imu_peaks, op, held.at(math.exp(0.5 * (lo + hi))), half_width)
+
+    def og_at(log_k: float) -> OpeningG:
+        return opening_g(good, imu_peaks, op, held.at(math.exp(log_k)), pk_h, half_width)
+
+    try:
+        g_lo, g_hi = og_at(lo), og_at(hi)
+    except ModelError:
+        g_lo = g_hi = None
+    target = g_lo.g if g_lo is not None else math.nan
+    if g_lo is None or not (g_lo.model_g <= target <= g_hi.model_g):
+        why = _held_miss_sentence(held, g_lo, g_hi, target, k_range, fit, og, err)
+        return fit, pk, og, Description(False, why, "none", k_range, err, fit.k)
+    log_k = brentq(lambda x: og_at(x).model_g - target, lo, hi, xtol=K_XTOL)
+    k_new = math.exp(log_k)
+    note = (
+        f"K fitted to the main peak's height alone ({k_new:.3g}; the full fit's {fit.k:.3g} "
+        f"gave a model opening g {og.model_g:.2f} g against the measured {og.g:.2f} g, K and "
+        f"t_ep trading off against the measured timings): line stretch and early "
+        f"pressurization held at the measured stages (t_ep {t_ep:.2f} s); K's uncertainty is "
+        "not determined"
+    )
+    new = held.at(k_new, (note,))
+    pk_new = peaks(good, v, imu_peaks, op, new, half_width)
+    og_new = opening_g(good, imu_peaks, op, new, pk_new, half_width)
+    ok, err_new = _describes(new, og_new, k_range)
+    why = None if ok else _miss_sentence(new, og_new, err_new, k_range)
+    return new, pk_new, og_new, Description(
+        ok, why, "stage_held_k_to_main_peak" if ok else "none", k_range, err_new, fit.k
+    )
+
+
+def _miss_sentence(
+    fit: OpeningFit, og: OpeningG, err: float, k_rng: tuple[float, float]
+) -> str:
+    """Why a fit does not describe the main peak (height, or K outside its range)."""
+    where = "at a bound of" if "k" in fit.at_bound else "inside"
+    if not (k_rng[0] <= fit.k <= k_rng[1]):
+        where = "outside"
+    return (
+        f"slider descent: the model's opening g {og.model_g:.2f} g against the measured "
+        f"{og.g:.2f} g ({100 * err:+.0f} %, outside +/- {100 * DESCRIBED_WITHIN:g} %), K "
+        f"{fit.k:.3g} {where} its physical range {k_rng[0]:.3g}-{k_rng[1]:.3g}"
+    )
+
+
+def _held_miss_sentence(held, g_lo, g_hi, target, k_rng, fit, og, err) -> str:
+    """Why neither the full fit nor the stage-held K reproduces the main peak."""
+    if g_lo is None:
+        return _miss_sentence(fit, og, err, k_rng) + (
+            "; the IPM with the measured stages did not reach Sigma_f"
+        )
+    v0 = held.at(k_rng[0]).v0
+    stages = f"the measured stages (t_ep {held.t_ep:.2f} s, v0 {v0:.1f} m/s)"
+    if target > g_hi.model_g:
+        return (
+            f"slider descent: with {stages} the IPM's main peak reaches at most "
+            f"{g_hi.model_g:.2f} g, at K's physical upper bound {k_rng[1]:.3g}, against the "
+            f"measured {target:.2f} g: the main load is harder than the IPM's slider descent "
+            f"from this v0 gives (the full fit: {100 * err:+.0f} %, K {fit.k:.3g})"
+        )
+    return (
+        f"slider descent: with {stages} the IPM's main peak is at least {g_lo.model_g:.2f} g, "
+        f"at K's physical lower bound {k_rng[0]:.3g}, against the measured {target:.2f} g: the "
+        f"main load is softer than the IPM's slider descent from this v0 gives (the full fit: "
+        f"{100 * err:+.0f} %, K {fit.k:.3g})"
+    )
 
 
 def _held_stages(

@@ -85,6 +85,13 @@ def catalog_k(canopy_label: str, sigma_f: float) -> tuple[str, float]:
     return best.name, best.k
 
 
+def k_range(canopy_label: str, sigma_f: float) -> tuple[float, float]:
+    """K's physical range for the canopy class [-]: the catalog's K (:func:`catalog_k`) x/÷
+    :data:`K_FACTOR` (the fit's search range, and the range :func:`check` states)."""
+    kc = catalog_k(canopy_label, sigma_f)[1]
+    return kc / K_FACTOR, kc * K_FACTOR
+
+
 def check(
     *,
     k: float,

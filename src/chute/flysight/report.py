@@ -278,6 +278,7 @@ class FlysightReport(Result):
             else "given (inputs) + the jumper's drag area",
             "plausible": pl.plausible,
             "plausibility": pl.to_dict(),
+            **_description_keys(j, pl.plausible),
             "model_selection": None if j.model_selection is None else j.model_selection.to_dict(),
         }
 
@@ -305,6 +306,23 @@ class FlysightReport(Result):
         from chute.plotting.flysight import plot_jumps
 
         return plot_jumps([self.jump])
+
+
+def _description_keys(j, plausible: bool) -> dict:
+    """Issue 30's keys: whether the model describes the main peak, why not, and whether the jump
+    is usable for prediction (plausible and described)."""
+    desc = j.description
+    if desc is None:
+        described, why, method = False, "no opening g measured: nothing to describe", "none"
+    else:
+        described, why, method = desc.described, desc.not_described, desc.method
+    return {
+        "described": described,
+        "not_described": why,
+        "described_by": method,
+        "k_full_fit": None if desc is None else desc.k_full_fit,
+        "usable_for_prediction": bool(described and plausible),
+    }
 
 
 def scalar_items(d: dict) -> dict:
