@@ -176,10 +176,23 @@ def _row(d: dict) -> str:
         )
         if d.get("plausible") is False:
             imu += f"; NOT PLAUSIBLE ({', '.join(d['plausibility']['failed'])})"
-    return (
+    head = (
         f"{d['file']} [{d['kind']}]\n  deployment {d['deployment_utc']}, opening "
         f"{d['opening_duration_s']:.2f} s, v_ff {d['v_ff_m_s']:.1f} m/s\n"
-        f"  t_ep {d['t_ep_s']:.2f} s, v0 {d['v0_m_s']:.1f} m/s, K {d['k']:.3g}{kf}, R_p "
+    )
+    if d.get("described") is False:
+        # issue 30: a fit that does not describe the main peak is no result: no K, no model peak
+        what = (
+            "raw IMU main peak" if d.get("opening_g_basis") == "imu_raw_main_peak" else "GNSS |f|"
+        )
+        og = d.get("opening_g")
+        measured = f"opening g {og:.2f} g ({what}); " if og is not None else ""
+        return (
+            head + f"  {measured}NOT DESCRIBED by the model: {d.get('not_described')}\n"
+            "  (no K or model peak reported for this jump; left out of predictions)"
+        )
+    return (
+        head + f"  t_ep {d['t_ep_s']:.2f} s, v0 {d['v0_m_s']:.1f} m/s, K {d['k']:.3g}{kf}, R_p "
         f"{d['r_p']:.3g}, fit to {d['fitted_to']}\n  {imu}; model peak at {d['model_peak_at']}"
         + _selection_line(d.get("model_selection"))
     )
@@ -219,6 +232,11 @@ def _print_text(out: dict) -> None:
             f"summary: {s['n_analysed']} of {s['n_files']} analysed ({s['kinds']['free_fall']} "
             f"free fall, {s['kinds']['hop_and_pop']} hop-and-pop, {s['n_errors']} errors)"
         )
+        if "n_described" in s:
+            print(
+                f"  described by the model {s['n_described']}, plausible {s['n_plausible']}, "
+                f"usable for prediction {s['n_usable_for_prediction']} of {s['n_analysed']}"
+            )
         if k.get("n"):
             print(
                 f"  K median {k['median']:.3g} (IQR {k['p25']:.3g}-{k['p75']:.3g}, geometric sd "

@@ -941,7 +941,9 @@ class StageHeldIPM:
         hist = self.run(f.v_ff, self.t_ep, k)
         rv = hist.speed(s.td - self.t_ls) - s.vd
         rf = hist.force_g(s.ti - self.t_ls, s.f_pre) - s.fi if s.ti.size else np.empty(0)
-        kept = tuple(n for n in f.notes if "bound of its search range" not in n and "ill-cond" not in n)
+        kept = tuple(
+            n for n in f.notes if "bound of its search range" not in n and "ill-cond" not in n
+        )
         dv0 = _dv0_dt_ep(f.v_ff, self.t_ep, f.canopy)
         return replace(
             f,

@@ -421,8 +421,8 @@ def analyse_jump(
     desc = None
     if og is not None:
         fit, pk, og, desc = describe(
-            good, v, imu if fit_imu else None, op, fit, pk, og, windows=windows, priors=priors,
-            k_range=k_phys, half_width=half_width, imu_peaks=imu,
+            good, v, op, fit, pk, og, imu=imu if fit_imu else None, imu_peaks=imu,
+            windows=windows, priors=priors, k_range=k_phys, half_width=half_width,
         )  # fmt: skip
     notes = list(op.notes) + list(fit.notes) + list(use.notes)
     if use_stages:
@@ -516,12 +516,12 @@ def _describes(fit: OpeningFit, og: OpeningG, k_rng: tuple[float, float]) -> tup
 def describe(
     good: GnssTrack,
     v: np.ndarray,
-    imu: ImuRecord | None,
     op: Opening,
     fit: OpeningFit,
     pk: Peaks,
     og: OpeningG,
     *,
+    imu: ImuRecord | None,
     windows: FitWindows,
     priors: StagePriors,
     k_range: tuple[float, float],
@@ -580,30 +580,33 @@ def describe(
         g_lo = g_hi = None
     target = g_lo.g if g_lo is not None else math.nan
     if g_lo is None or not (g_lo.model_g <= target <= g_hi.model_g):
-        why = _held_miss_sentence(held, g_lo, g_hi, target, k_range, fit, og, err)
+        why = _held_miss_sentence(held, (g_lo, g_hi), target, k_range, fit=fit, og=og, err=err)
         return fit, pk, og, Description(False, why, "none", k_range, err, fit.k)
     log_k = brentq(lambda x: og_at(x).model_g - target, lo, hi, xtol=K_XTOL)
     k_new = math.exp(log_k)
+    at = " (at a bound of its physical range)" if "k" in fit.at_bound else ""
     note = (
-        f"K fitted to the main peak's height alone ({k_new:.3g}; the full fit's {fit.k:.3g} "
-        f"gave a model opening g {og.model_g:.2f} g against the measured {og.g:.2f} g, K and "
-        f"t_ep trading off against the measured timings): line stretch and early "
-        f"pressurization held at the measured stages (t_ep {t_ep:.2f} s); K's uncertainty is "
-        "not determined"
+        f"K fitted to the main peak's height alone ({k_new:.3g}; the full fit's {fit.k:.3g}"
+        f"{at} gave a model opening g {og.model_g:.2f} g against the measured {og.g:.2f} g): "
+        f"line stretch and early pressurization held at the measured stages (t_ep "
+        f"{t_ep:.2f} s); K's uncertainty is not determined"
     )
     new = held.at(k_new, (note,))
     pk_new = peaks(good, v, imu_peaks, op, new, half_width)
     og_new = opening_g(good, imu_peaks, op, new, pk_new, half_width)
     ok, err_new = _describes(new, og_new, k_range)
     why = None if ok else _miss_sentence(new, og_new, err_new, k_range)
-    return new, pk_new, og_new, Description(
-        ok, why, "stage_held_k_to_main_peak" if ok else "none", k_range, err_new, fit.k
+    return (
+        new,
+        pk_new,
+        og_new,
+        Description(
+            ok, why, "stage_held_k_to_main_peak" if ok else "none", k_range, err_new, fit.k
+        ),
     )
 
 
-def _miss_sentence(
-    fit: OpeningFit, og: OpeningG, err: float, k_rng: tuple[float, float]
-) -> str:
+def _miss_sentence(fit: OpeningFit, og: OpeningG, err: float, k_rng: tuple[float, float]) -> str:
     """Why a fit does not describe the main peak (height, or K outside its range)."""
     where = "at a bound of" if "k" in fit.at_bound else "inside"
     if not (k_rng[0] <= fit.k <= k_rng[1]):
@@ -615,14 +618,24 @@ def _miss_sentence(
     )
 
 
-def _held_miss_sentence(held, g_lo, g_hi, target, k_rng, fit, og, err) -> str:
-    """Why neither the full fit nor the stage-held K reproduces the main peak."""
+def _held_miss_sentence(held, ends, target, k_rng, *, fit, og, err) -> str:
+    """Why neither the full fit nor the stage-held K reproduces the main peak: ``ends`` the
+    stage-held model's opening g at K's physical bounds (None: the model failed)."""
+    g_lo, g_hi = ends
     if g_lo is None:
         return _miss_sentence(fit, og, err, k_rng) + (
             "; the IPM with the measured stages did not reach Sigma_f"
         )
     v0 = held.at(k_rng[0]).v0
     stages = f"the measured stages (t_ep {held.t_ep:.2f} s, v0 {v0:.1f} m/s)"
+    t_main = og.utc_s - held.t_ls if math.isfinite(og.utc_s) else math.nan
+    if t_main < held.t_ep:
+        return (
+            f"early pressurization: the measured main peak ({og.g:.2f} g, {t_main:.2f} s after "
+            f"line stretch) comes before slider descent starts ({held.t_ep:.2f} s), where the "
+            f"IPM puts its main load: no K in its physical range {k_rng[0]:.3g}-{k_rng[1]:.3g} "
+            f"reproduces it (the full fit: {100 * err:+.0f} %, K {fit.k:.3g})"
+        )
     if target > g_hi.model_g:
         return (
             f"slider descent: with {stages} the IPM's main peak reaches at most "

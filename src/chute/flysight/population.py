@@ -176,6 +176,9 @@ def summary(jumps: list[dict]) -> dict:
         "n_files": len(jumps),
         "n_analysed": len(ok),
         "n_errors": len(jumps) - len(ok),
+        "n_described": sum(1 for j in ok if j.get("described")),
+        "n_plausible": sum(1 for j in ok if j.get("plausible")),
+        "n_usable_for_prediction": sum(1 for j in ok if j.get("usable_for_prediction")),
         "kinds": kinds,
         "k": {
             **_stats(ks),

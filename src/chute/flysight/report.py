@@ -217,7 +217,7 @@ class FlysightReport(Result):
             },
             "human": jump_human(j).to_dict(),
             **self._stage_keys(j, main_err),
-            "notes": list(j.notes) + list(self._plaus(j).notes),
+            "notes": list(j.notes) + list(self._plaus(j).notes) + _model_peak_notes(j),
         }
 
     def _plaus(self, j):
@@ -306,6 +306,32 @@ class FlysightReport(Result):
         from chute.plotting.flysight import plot_jumps
 
         return plot_jumps([self.jump])
+
+
+#: ``a_max_g_model`` this many times the model's opening g (1 g off) gets a note [-].
+MODEL_PEAK_RATIO_NOTE = 1.5
+
+
+def _model_peak_notes(j) -> list[str]:
+    """A note when ``a_max_g_model`` (instantaneous a/g of the fitted history) exceeds
+    MODEL_PEAK_RATIO_NOTE x (``model_opening_g`` - 1 g): two model peaks on different bases."""
+    og = j.opening_g
+    a_max = float(np.max(j.fit.history.a_g))
+    if og is None or not math.isfinite(og.model_g) or og.model_g <= 1.0:
+        return []
+    if a_max <= MODEL_PEAK_RATIO_NOTE * (og.model_g - 1.0):
+        return []
+    basis = (
+        "the IMU's sampling"
+        if og.basis == "imu_raw_main_peak"
+        else f"the GNSS slope over +/- {j.opening.half_width:g} s"
+    )
+    return [
+        f"a_max_g_model {a_max:.2f} g is the model's instantaneous peak a/g; model_opening_g "
+        f"{og.model_g:.2f} g is its |f| (1 g included) on the opening g's basis ({basis}), "
+        "which flattens a model peak narrower than it: compare the measured opening g with "
+        "model_opening_g"
+    ]
 
 
 def _description_keys(j, plausible: bool) -> dict:
