@@ -232,3 +232,71 @@ def test_fs1_opening_g_is_on_the_gnss_basis():
         "g": og.g, "utc_s": og.utc_s, "model_g": og.model_g, "basis": og.basis,
         "gnss_g": og.g, "gnss_model_g": og.model_g,
     }  # fmt: skip
+
+
+# issue 30: a description of the main peak, or an honest "not described" ---------------------
+
+
+def _write_synthetic(tmp_path: Path, seed: int, canopy_seed: int, main_peak_factor: float = 1.0):
+    """Write the real-like synthetic jump ``seed`` (canopy of ``canopy_seed``, as ``chute synth
+    --population real --same-canopy --seed canopy_seed``) to ``tmp_path``; its IMU |f| from the
+    true start of slider descent to 0.8 s after it times ``main_peak_factor``. Returns its
+    config (the truth)."""
+    from chute.flysight.synth.config import random_config
+    from chute.flysight.synth.generate import generate_jump
+    from chute.io.flysight_write import write_fs2_sensor, write_fs2_track
+
+    cfg = random_config(seed, None, canopy_seed, "real")
+    jmp = generate_jump(cfg)
+    imu = dict(jmp.imu)
+    c = jmp.truth.config
+    t_utc = imu["t_sensor"] * (1.0 + c["clock_drift_ppm"] * 1e-6) + c["clock_offset"]
+    t_sd = jmp.truth.t_slider_descent
+    main = (t_utc >= t_sd) & (t_utc <= t_sd + 0.8)
+    for ax in ("ax", "ay", "az"):
+        imu[ax] = np.where(main, imu[ax] * main_peak_factor, imu[ax])
+    write_fs2_track(tmp_path / "TRACK.CSV", jmp.gnss, "flysight")
+    write_fs2_sensor(tmp_path / "SENSOR.CSV", imu, jmp.time_rows, "flysight")
+    return cfg
+
+
+def test_a_fit_run_to_k_bound_is_refitted_to_the_main_peak_and_recovers_the_true_k(tmp_path):
+    from chute.flysight.report import analyse_flysight
+
+    # jump_002 of `chute synth --flysight DIR --n 60 --seed 100 --population real
+    # --same-canopy`: before issue 30 its fit ended at K's bound (10, model opening g 10.3 g
+    # against 3.50 g measured), K and t_ep trading off against the measured timings
+    cfg = _write_synthetic(tmp_path, 102, 100)
+    rep = analyse_flysight(tmp_path / "TRACK.CSV", tmp_path / "SENSOR.CSV")
+    d, desc = rep.to_dict(), rep.jump.description
+    lo, hi = desc.k_range
+    assert desc.k_full_fit == pytest.approx(hi, rel=1e-3)  # the full fit still runs to the bound
+    assert d["described"] and d["described_by"] == "stage_held_k_to_main_peak"
+    assert d["not_described"] is None and d["usable_for_prediction"] == d["plausible"]
+    assert d["at_bound"] == [] and lo < d["k"] < hi and d["k_sd"] > 0
+    # recovery of the known K within x/÷ 2: on issue 30's three real-like populations (3 x 60
+    # jumps) the stage-held K was within x/÷ 2 of the truth on 60-70 % of the jumps
+    assert 0.5 < d["k"] / cfg.k < 2.0
+    # the main peak reproduced within +/- 20 % on the opening g's basis (the description's test)
+    assert abs(d["model_opening_g"] / d["opening_g"] - 1.0) <= jump.DESCRIBED_WITHIN
+    # the model's instantaneous peak is the same peak (1 g off), not one 2-3x apart
+    assert d["a_max_g_model"] == pytest.approx(d["model_opening_g"] - 1.0, rel=0.3)
+
+
+def test_a_main_peak_no_physical_k_reproduces_is_not_described(tmp_path):
+    from chute.cli.flysight import _row
+    from chute.flysight.report import analyse_flysight
+
+    # the same jump with its main peak raised 4x (~14 g, from 3.5 g): the IPM's slider descent
+    # from the measured v0 reaches ~7 g at K's physical upper bound (the catalog's x 10)
+    _write_synthetic(tmp_path, 102, 100, main_peak_factor=4.0)
+    rep = analyse_flysight(tmp_path / "TRACK.CSV", tmp_path / "SENSOR.CSV")
+    d = rep.to_dict()
+    assert d["opening_g"] > 10.0
+    assert d["described"] is False and d["described_by"] == "none"
+    assert d["usable_for_prediction"] is False
+    assert d["not_described"].startswith("slider descent") and "harder" in d["not_described"]
+    assert abs(d["model_opening_g"] / d["opening_g"] - 1.0) > jump.DESCRIBED_WITHIN
+    text = _row(d)
+    # the text says so and prints no fitted K (its "t_ep, v0, K, R_p" line) nor model peak
+    assert "NOT DESCRIBED" in text and "R_p" not in text and "(model " not in text

@@ -934,9 +934,10 @@ class StageHeldIPM:
         self.t_ls, self.t_ep, self.t_ls_sd, self.t_ep_sd = t_ls, t_ep, t_ls_sd, t_ep_sd
         self.run = ipm_model(fit.canopy)
 
-    def at(self, k: float, notes: tuple[str, ...] = ()) -> OpeningFit:
-        """The :class:`OpeningFit` at K = ``k`` [-] (t_ls, t_ep held; K's uncertainty not
-        determined: nan; ``notes`` replace the full fit's at-bound and conditioning notes)."""
+    def at(self, k: float, notes: tuple[str, ...] = (), k_sd: float = math.nan) -> OpeningFit:
+        """The :class:`OpeningFit` at K = ``k`` [-] (t_ls, t_ep held; ``k_sd`` K's uncertainty
+        [-], nan: not determined; ``notes`` replace the full fit's at-bound and conditioning
+        notes)."""
         f, s = self.fit, self.samples
         hist = self.run(f.v_ff, self.t_ep, k)
         rv = hist.speed(s.td - self.t_ls) - s.vd
@@ -953,7 +954,7 @@ class StageHeldIPM:
             v0=hist.v0,
             t_ls_sd=self.t_ls_sd,
             t_ep_sd=self.t_ep_sd,
-            k_sd=math.nan,
+            k_sd=float(k_sd),
             v0_sd=float(abs(dv0) * self.t_ep_sd),
             corr_t_ep_k=math.nan,
             rms=float(np.sqrt(np.mean(rv**2))),

@@ -584,14 +584,16 @@ def describe(
         return fit, pk, og, Description(False, why, "none", k_range, err, fit.k)
     log_k = brentq(lambda x: og_at(x).model_g - target, lo, hi, xtol=K_XTOL)
     k_new = math.exp(log_k)
+    k_sd = _held_k_sd(held, log_k, target, og_at, lambda hh, k: opening_g(
+        good, imu_peaks, op, hh.at(k), pk_h, half_width).model_g)  # fmt: skip
     at = " (at a bound of its physical range)" if "k" in fit.at_bound else ""
     note = (
         f"K fitted to the main peak's height alone ({k_new:.3g}; the full fit's {fit.k:.3g}"
         f"{at} gave a model opening g {og.model_g:.2f} g against the measured {og.g:.2f} g): "
         f"line stretch and early pressurization held at the measured stages (t_ep "
-        f"{t_ep:.2f} s); K's uncertainty is not determined"
+        f"{t_ep:.2f} s); K's uncertainty {k_sd:.2g} from t_ep's"
     )
-    new = held.at(k_new, (note,))
+    new = held.at(k_new, (note,), k_sd)
     pk_new = peaks(good, v, imu_peaks, op, new, half_width)
     og_new = opening_g(good, imu_peaks, op, new, pk_new, half_width)
     ok, err_new = _describes(new, og_new, k_range)
@@ -604,6 +606,34 @@ def describe(
             ok, why, "stage_held_k_to_main_peak" if ok else "none", k_range, err_new, fit.k
         ),
     )
+
+
+#: Finite-difference steps of the stage-held K's uncertainty: log K [-] and t_ep [s].
+K_SD_STEPS = (0.02, 0.02)
+
+
+def _held_k_sd(held: StageHeldIPM, log_k: float, target: float, og_at, g_held) -> float:
+    """K's uncertainty [-] when fitted to the main peak's height with t_ep held: the measured
+    t_ep's uncertainty carried through the model's peak (linearised: ``sd(log K) = |dg/dt_ep|
+    sd(t_ep) / |dg/dlog K|``, forward differences of :data:`K_SD_STEPS`); nan without a measured
+    t_ep uncertainty. ``og_at(log_k)`` is the opening g of ``held``, ``g_held(model, k)`` the
+    model's opening g [g] of another stage-held model."""
+    h_k, h_t = K_SD_STEPS
+    if not (math.isfinite(held.t_ep_sd) and held.t_ep_sd > 0):
+        return math.nan
+    k = math.exp(log_k)
+    dg_dk = (og_at(log_k + h_k).model_g - target) / h_k
+    shifted = StageHeldIPM(
+        held.fit, held.samples, t_ls=held.t_ls, t_ep=held.t_ep + h_t, t_ls_sd=held.t_ls_sd,
+        t_ep_sd=held.t_ep_sd,
+    )  # fmt: skip
+    try:
+        dg_dt = (g_held(shifted, k) - target) / h_t
+    except ModelError:
+        return math.nan
+    if dg_dk == 0.0:
+        return math.nan
+    return k * abs(dg_dt) * held.t_ep_sd / abs(dg_dk)
 
 
 def _miss_sentence(fit: OpeningFit, og: OpeningG, err: float, k_rng: tuple[float, float]) -> str:
