@@ -1,5 +1,7 @@
 """chute.flysight.plausibility: the physical-range checks of a fitted jump."""
 
+import pytest
+
 from chute.flysight.plausibility import check
 
 
