@@ -932,14 +932,22 @@ class StageHeldIPM:
     ) -> None:
         self.fit, self.samples = fit, samples
         self.t_ls, self.t_ep, self.t_ls_sd, self.t_ep_sd = t_ls, t_ep, t_ls_sd, t_ep_sd
-        self.run = ipm_model(fit.canopy)
 
-    def at(self, k: float, notes: tuple[str, ...] = (), k_sd: float = math.nan) -> OpeningFit:
+    def at(
+        self, k: float, notes: tuple[str, ...] = (), k_sd: float = math.nan, rtol: float = 1e-9
+    ) -> OpeningFit:
         """The :class:`OpeningFit` at K = ``k`` [-] (t_ls, t_ep held; ``k_sd`` K's uncertainty
         [-], nan: not determined; ``notes`` replace the full fit's at-bound and conditioning
-        notes)."""
-        f, s = self.fit, self.samples
-        hist = self.run(f.v_ff, self.t_ep, k)
+        notes; ``rtol`` the integration's relative tolerance, :func:`ipm_model`'s by default)."""
+        f, s, c = self.fit, self.samples, self.fit.canopy
+        hist = IPMHistory(
+            opening_history(
+                f.v_ff, self.t_ep, c.weight, c.density, k, c.sigma0, sigma_f=c.sigma_f,
+                mass=c.mass, n_ep=60, rtol=rtol, n_samples=241, sigma_sd=c.sigma_sd,
+                sigma_ls=c.sigma_ls,
+            ),
+            c,
+        )  # fmt: skip
         rv = hist.speed(s.td - self.t_ls) - s.vd
         rf = hist.force_g(s.ti - self.t_ls, s.f_pre) - s.fi if s.ti.size else np.empty(0)
         kept = tuple(

@@ -410,11 +410,14 @@ def analyse_jump(
         model = sequence_model(base)
     from chute.flysight.plausibility import k_range
 
+    # the IPM fit searches K over its physical range (the catalog's x/÷ 10, issue 30); the
+    # whole-opening model keeps the wide K_BOUNDS (its K acts on the canopy's airspeed)
     k_phys = k_range(canopy_label, fixed.sigma_f)
     fit = fit_opening(
         good.t, v, op, model_in, s_acc=good.s_acc, imu=imu if fit_imu else None, k=k,
         model=model, priors=priors, imu_exclude=windows.imu_exclude,
-        speed_end=windows.speed_end, imu_end=windows.imu_end, k_bounds=k_phys,
+        speed_end=windows.speed_end, imu_end=windows.imu_end,
+        k_bounds=k_phys if model is None else None,
     )  # fmt: skip
     pk = peaks(good, v, imu, op, fit, half_width)
     og = opening_g(good, imu, op, fit, pk, half_width)
@@ -473,8 +476,10 @@ def analyse_jump(
 #: the jump's main peak [-] (issue 30: "reproduce the main peak within +/- 20 %"; the tolerance
 #: of model_selection's ``PEAK_HEIGHT_TOL`` and report's ``REPRODUCES_WITHIN``).
 DESCRIBED_WITHIN = 0.2
-#: Relative tolerance of the stage-held K on the main peak's height (Brent's method in log K).
-K_XTOL = 1e-3
+#: Tolerance of the stage-held K on the main peak's height (Brent's method in log K [-]: 0.5 %
+#: in K, far below its uncertainty) and the integration's relative tolerance in that search.
+K_XTOL = 5e-3
+SEARCH_RTOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -572,7 +577,8 @@ def describe(
     pk_h = peaks(good, v, imu_peaks, op, held.at(math.exp(0.5 * (lo + hi))), half_width)
 
     def og_at(log_k: float) -> OpeningG:
-        return opening_g(good, imu_peaks, op, held.at(math.exp(log_k)), pk_h, half_width)
+        model = held.at(math.exp(log_k), rtol=SEARCH_RTOL)
+        return opening_g(good, imu_peaks, op, model, pk_h, half_width)
 
     try:
         g_lo, g_hi = og_at(lo), og_at(hi)
@@ -582,10 +588,11 @@ def describe(
     if g_lo is None or not (g_lo.model_g <= target <= g_hi.model_g):
         why = _held_miss_sentence(held, (g_lo, g_hi), target, k_range, fit=fit, og=og, err=err)
         return fit, pk, og, Description(False, why, "none", k_range, err, fit.k)
-    log_k = brentq(lambda x: og_at(x).model_g - target, lo, hi, xtol=K_XTOL)
+    # the peak grows about as a power of K: its log is near linear in log K (few iterations)
+    log_k = brentq(lambda x: math.log(og_at(x).model_g / target), lo, hi, xtol=K_XTOL)
     k_new = math.exp(log_k)
     k_sd = _held_k_sd(held, log_k, target, og_at, lambda hh, k: opening_g(
-        good, imu_peaks, op, hh.at(k), pk_h, half_width).model_g)  # fmt: skip
+        good, imu_peaks, op, hh.at(k, rtol=SEARCH_RTOL), pk_h, half_width).model_g)  # fmt: skip
     at = " (at a bound of its physical range)" if "k" in fit.at_bound else ""
     note = (
         f"K fitted to the main peak's height alone ({k_new:.3g}; the full fit's {fit.k:.3g}"
