@@ -12,9 +12,11 @@ from chute.flysight.fit import (
     FitSamples,
     FixedInputs,
     Measured,
+    StageHeldIPM,
     StagePriors,
     _FitProblem,
     fit_samples,
+    ipm_model,
 )
 
 
@@ -90,3 +92,29 @@ def test_opening_fit_uncertainties_are_sd_with_deprecated_sigma_aliases():
         assert f.k_sd > 0
     # held to the measured stages, named in the residuals' order
     assert f.held_to and list(f.held_to) == [n for n in StagePriors.NAMES if n in f.held_to]
+
+
+def test_stage_held_ipm_is_the_ipm_at_the_held_stages():
+    from chute.flysight.report import analyse_flysight
+    from tests.flysight.test_report import FS2
+
+    f = analyse_flysight(FS2 / "TRACK.CSV", FS2 / "SENSOR.CSV").jump.fit
+    s = FitSamples(
+        td=f.t_data, vd=f.v_data, w_v=np.ones(f.t_data.size), ti=np.empty(0), fi=np.empty(0),
+        f_pre=f.f_pre,
+    )  # fmt: skip
+    held = StageHeldIPM(f, s, t_ls=f.t_ls + 0.05, t_ep=f.t_ep + 0.1, t_ls_sd=0.02, t_ep_sd=0.1)
+    g = held.at(0.05, ("a note",), k_sd=0.01)
+    # the history is ipm_model's at the held t_ep and the given K; the residuals are its own
+    ref = ipm_model(f.canopy)(f.v_ff, f.t_ep + 0.1, 0.05)
+    assert np.allclose(g.history.speed(s.td - g.t_ls), ref.speed(s.td - (f.t_ls + 0.05)))
+    assert (g.t_ls, g.t_ep, g.k, g.k_sd, g.t_ep_sd) == (
+        f.t_ls + 0.05,
+        f.t_ep + 0.1,
+        0.05,
+        0.01,
+        0.1,
+    )
+    assert g.v0 == pytest.approx(ref.v0) and g.at_bound == () and g.notes[-1] == "a note"
+    assert g.rms == pytest.approx(np.sqrt(np.mean((g.v_model - s.vd) ** 2)))
+    assert not any("bound of its search range" in n for n in g.notes)

@@ -109,3 +109,28 @@ def test_report_follows_the_result_protocol(tmp_path):
         rep.save(tmp_path / "j.txt")
     assert not (tmp_path / "j.txt").exists()
     plt.close("all")
+
+
+def test_description_keys_and_the_summary_counts():
+    from chute.flysight.population import summary
+    from chute.flysight.report import analyse_flysight
+
+    rep = analyse_flysight(FS2 / "TRACK.CSV", FS2 / "SENSOR.CSV", weight="190 lbf")
+    d = rep.to_dict()
+    desc = rep.jump.description
+    assert (d["described"], d["not_described"], d["described_by"], d["k_full_fit"]) == (
+        desc.described, desc.not_described, desc.method, desc.k_full_fit
+    )  # fmt: skip
+    assert d["usable_for_prediction"] == (d["described"] and d["plausible"])
+    # a described jump's model opening g is within +/- 20 % of the measured one, K inside its
+    # physical range (the plausibility's stated one) and not at a bound
+    if d["described"]:
+        assert abs(d["model_opening_g"] / d["opening_g"] - 1.0) <= 0.2 and d["at_bound"] == []
+        lo, hi = d["plausibility"]["ranges"]["k"]
+        assert lo <= d["k"] <= hi
+    # the summary counts what each jump says: this one, and a copy that is not described
+    other = {**d, "described": False, "not_described": "x", "usable_for_prediction": False}
+    s = summary([d, other, {"file": "bad", "error": "no opening"}])
+    assert s["n_described"] == int(d["described"])
+    assert s["n_plausible"] == 2 * int(d["plausible"])
+    assert s["n_usable_for_prediction"] == int(d["usable_for_prediction"])

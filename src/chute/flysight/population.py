@@ -167,7 +167,8 @@ def _stats(x: list[float]) -> dict:
 def summary(jumps: list[dict]) -> dict:
     """Population summary of the per-jump JSON objects (errors counted, not used)."""
     ok = [j for j in jumps if "error" not in j]
-    ks = [j["k"] for j in ok if not j["at_bound"]]
+    # K of the fits that describe their jump (issue 30: a not-described fit's K is no result)
+    ks = [j["k"] for j in ok if not j["at_bound"] and j.get("described", True)]
     logk = np.log(np.asarray(ks, float)) if ks else np.empty(0)
     kinds = {"free_fall": 0, "hop_and_pop": 0}
     for j in ok:
@@ -187,7 +188,13 @@ def summary(jumps: list[dict]) -> dict:
             "n_at_bound": sum(1 for j in ok if j["at_bound"]),
         },
         "k_by_basis": {
-            basis: _stats([j["k"] for j in ok if not j["at_bound"] and _k_basis(j) == basis])
+            basis: _stats(
+                [
+                    j["k"]
+                    for j in ok
+                    if not j["at_bound"] and j.get("described", True) and _k_basis(j) == basis
+                ]
+            )
             for basis in ("imu", "gnss_only")
         },
         "r_p": _stats([j["r_p"] for j in ok]),
