@@ -300,3 +300,35 @@ def test_a_main_peak_no_physical_k_reproduces_is_not_described(tmp_path):
     text = _row(d)
     # the text says so and prints no fitted K (its "t_ep, v0, K, R_p" line) nor model peak
     assert "NOT DESCRIBED" in text and "R_p" not in text and "(model " not in text
+
+
+@pytest.mark.slow  # 30 jumps generated and fitted: ~15 s
+def test_real_like_jumps_are_described_with_k_inside_its_range():
+    from chute.flysight.fit import FixedInputs
+    from chute.flysight.synth.config import random_config
+    from chute.flysight.synth.generate import generate_jump
+    from chute.flysight.synth.records import jump_records
+
+    # issue 30's done-when on real-like jumps with an IMU: described or plausible on >= 90 %, no
+    # reported K at a bound, median |model_opening_g / opening_g - 1| <= 15 %. Seeds 4000-4029
+    # (free falls and hop-and-pops) were not used to build the refit; the fit is given the true
+    # weight and density and the catalog's Sigma0, Sigma_f (20, 300 ft^2), as a jumper would
+    ft2 = 0.09290304
+    rows = []
+    for seed in range(4000, 4030):
+        cfg = random_config(seed, population="real")
+        jmp = generate_jump(cfg)
+        track, imu = jump_records(jmp, before=20.0)
+        fixed = FixedInputs(cfg.weight, jmp.truth.density, 20 * ft2, 300 * ft2)
+        a = jump.analyse_jump(track, fixed, imu, compare_models="none", canopy_label="Sabre 150")
+        rows.append((cfg, a))
+    desc = [a.description for _, a in rows]
+    assert np.mean([d.described for d in desc]) >= 0.9
+    assert not any("k" in a.fit.at_bound for _, a in rows if a.description.described)
+    err = [a.opening_g.model_g / a.opening_g.g - 1.0 for _, a in rows]
+    assert np.median(np.abs(err)) <= 0.15
+    # K recovered within x/÷ 3 on most jumps (the real-like generator's slider descent is not
+    # exactly the IPM's: on issue 30's three populations of 60, 82-95 % were within x/÷ 3; on
+    # these 30 seeds 23, 77 %: a regression guard, set from that measurement)
+    ratio = np.array([a.fit.k / cfg.k for cfg, a in rows])
+    assert np.mean(np.abs(np.log(ratio)) < np.log(3.0)) >= 0.75, np.sort(ratio)
