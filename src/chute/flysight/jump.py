@@ -589,7 +589,11 @@ def describe(
         why = _held_miss_sentence(held, (g_lo, g_hi), target, k_range, fit=fit, og=og, err=err)
         return fit, pk, og, Description(False, why, "none", k_range, err, fit.k)
     # the peak grows about as a power of K: its log is near linear in log K (few iterations)
-    log_k = brentq(lambda x: math.log(og_at(x).model_g / target), lo, hi, xtol=K_XTOL)
+    try:
+        log_k = brentq(lambda x: math.log(og_at(x).model_g / target), lo, hi, xtol=K_XTOL)
+    except ModelError as exc:
+        why = _miss_sentence(fit, og, err, k_range) + f"; the stage-held refit failed: {exc}"
+        return fit, pk, og, Description(False, why, "none", k_range, err, fit.k)
     k_new = math.exp(log_k)
     k_sd = _held_k_sd(held, log_k, target, og_at, lambda hh, k: opening_g(
         good, imu_peaks, op, hh.at(k, rtol=SEARCH_RTOL), pk_h, half_width).model_g)  # fmt: skip
