@@ -197,6 +197,22 @@ def test_empirical_csv_parquet_and_flysight_samples(tmp_path, capsys):
     assert code == 2 and "needs a unit" in err
 
 
+def test_flysight_samples_leave_out_implausible_and_undescribed_fits(tmp_path):
+    # issue 30: a fit the model does not describe gives no K to draw from, as an implausible one
+    rows = [
+        {"k": 0.07}, {"k": 5.0, "plausible": False}, {"k": 0.6, "described": False},
+        {"k": 0.09, "plausible": True, "described": True},
+    ]  # fmt: skip
+    (tmp_path / "fly.json").write_text(json.dumps({"jumps": rows}))
+    with pytest.warns(RuntimeWarning, match="2 of 4 fitted K"):
+        spec = spec_from_scenario({"k": f"flysight({tmp_path / 'fly.json'})"}, n=200, seed=0)
+    x = dp.scenario_arrays(spec, dp.uniforms(spec, 0, 200))
+    assert set(x["k"]) == {0.07, 0.09}
+    (tmp_path / "bad.json").write_text(json.dumps({"jumps": rows[1:3]}))
+    with pytest.raises(InputError, match="described: false"):
+        spec_from_scenario({"k": f"flysight({tmp_path / 'bad.json'})"}, n=200, seed=0)
+
+
 def test_config_file(tmp_path):
     cfg = tmp_path / "d.toml"
     cfg.write_text(

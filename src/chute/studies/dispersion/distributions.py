@@ -345,21 +345,26 @@ def _flysight_k(path: str, field: str, source: bytes) -> np.ndarray:
             entries.append(data["reference"])
         entries += list(data.get("predictions", []))
     good = [e for e in entries if isinstance(e, dict) and "error" not in e]
-    bad = [e for e in good if e.get("plausible") is False]
-    good = [e for e in good if e.get("plausible") is not False]
+
+    def unusable(e: dict) -> bool:
+        return e.get("plausible") is False or e.get("described") is False
+
+    bad = [e for e in good if unusable(e)]
+    good = [e for e in good if not unusable(e)]
     if bad and not good:
         raise InputError(
             field,
-            f"every K in {str(p)!r} comes from a fit flagged plausible: false ({len(bad)} "
-            "jumps: K, R_p, Sigma0 or t_ep outside their physical ranges, see each jump's "
-            "'plausibility'): refusing to draw openings from them",
+            f"every K in {str(p)!r} comes from a fit flagged plausible: false or described: "
+            f"false ({len(bad)} jumps: K, R_p, Sigma0 or t_ep outside their physical ranges, "
+            "or a main peak the model does not reproduce; see each jump's 'plausibility' and "
+            "'not_described'): refusing to draw openings from them",
         )
     if bad:
         import warnings
 
         warnings.warn(
             f"flysight({p}): {len(bad)} of {len(bad) + len(good)} fitted K come from fits "
-            "flagged plausible: false and are left out",
+            "flagged plausible: false or described: false and are left out",
             RuntimeWarning,
             stacklevel=2,
         )
