@@ -9,6 +9,7 @@ import pytest
 
 from chute import api
 from chute.cli.main import main
+from chute.errors import InputError
 from chute.simulation import simulate
 from chute.studies.dispersion import run as dp
 from chute.studies.dispersion.inputs import spec_from_scenario
