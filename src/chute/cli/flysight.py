@@ -181,8 +181,14 @@ def _row(d: dict) -> str:
         f"{d['opening_duration_s']:.2f} s, v_ff {d['v_ff_m_s']:.1f} m/s\n"
         f"  t_ep {d['t_ep_s']:.2f} s, v0 {d['v0_m_s']:.1f} m/s, K {d['k']:.3g}{kf}, R_p "
         f"{d['r_p']:.3g}, fit to {d['fitted_to']}\n  {imu}; model peak at {d['model_peak_at']}"
+        + _attribution_line(d.get("attribution"))
         + _selection_line(d.get("model_selection"))
     )
+
+
+def _attribution_line(att: dict | None) -> str:
+    """The text line of a jump's attribution (why its opening g; empty without one)."""
+    return f"\n  why this opening g: {att['text']}" if att else ""
 
 
 def _selection_line(ms: dict | None) -> str:
@@ -240,6 +246,12 @@ def _print_text(out: dict) -> None:
             )
         for n in s.get("notes", []):
             print(f"  note: {n}")
+    att = (out.get("attribution") or {}).get("reference")
+    if att:
+        who = (
+            f"your {att['n']} usable jumps" if att["compared_with"] == "own" else att["description"]
+        )
+        print(f"  why each opening g: against {who} (their medians; Shapley values of the IPM)")
     if "skill" in out:
         sk = out["skill"]
         print("  skill on the smoothed main peak (|f| - 1 g, mean over +/- half-width):")

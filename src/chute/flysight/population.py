@@ -355,7 +355,15 @@ class PopulationReport(Result):
             if self.duplicates
             else []
         )
-        out: dict[str, Any] = {"jumps": self.jumps, "summary": s}
+        from chute.flysight.attribution import population_attribution
+
+        # why each opening g (issue 30, item 4): against the folder's own usable jumps
+        head, recs = population_attribution(self.jumps)
+        jumps = [
+            j if "error" in j else {**j, "attribution": None if r is None else r.to_dict()}
+            for j, r in zip(self.jumps, recs, strict=True)
+        ]
+        out: dict[str, Any] = {"jumps": jumps, "summary": s, "attribution": head}
         from chute.flysight.prediction import prediction
 
         out["prediction"] = prediction(self.jumps)
@@ -395,10 +403,24 @@ class PopulationReport(Result):
         rows = list(ax)
         if len(rows) > len(self.reports):
             raise InputError("ax", f"{len(rows)} rows of Axes for {len(self.reports)} jumps")
+        texts = self.attribution_texts()
         return [
-            plot_jump(r.jump, panel_axes(row, ("speed", "specific force"), (7.5, 6.5))[0])
-            for r, row in zip(self.reports, rows, strict=False)
+            plot_jump(r.jump, panel_axes(row, ("speed", "specific force"), (7.5, 6.5))[0], text)
+            for r, row, text in zip(self.reports, rows, texts, strict=False)
         ]
+
+    def attribution_texts(self) -> list[str | None]:
+        """Why each plotted jump's opening g (one of :attr:`reports` each), against the
+        folder's population (:func:`chute.flysight.attribution.population_attribution`)."""
+        from chute.flysight.attribution import population_attribution
+
+        _, recs = population_attribution(self.jumps)
+        by_file = {j["file"]: r for j, r in zip(self.jumps, recs, strict=True)}
+        out = []
+        for rep in self.reports:
+            r = by_file.get(rep.jump.track.path)
+            out.append(None if r is None else r.text)
+        return out
 
     def figure(self):
         """What ``chute flysight DIR --plot`` writes: one row (speed, specific force) a jump."""
@@ -406,7 +428,7 @@ class PopulationReport(Result):
 
         if not self.reports:
             raise InputError("track", "no jump was analysed: nothing to plot")
-        return plot_jumps([r.jump for r in self.reports])
+        return plot_jumps([r.jump for r in self.reports], self.attribution_texts())
 
 
 def _stat_key(path: Path) -> str:

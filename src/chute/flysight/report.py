@@ -118,6 +118,12 @@ class FlysightReport(Result):
         """The ``chute flysight --json`` object of one jump (SI units in the key names)."""
         t0 = _stage_clock()
         d = self._to_dict()
+        from chute.flysight.attribution import jump_attribution
+
+        # why this opening g (issue 30, item 4): against the packaged reference population (a
+        # folder's own population replaces it, chute.flysight.population)
+        att = jump_attribution(d)
+        d["attribution"] = None if att is None else att.to_dict()
         # per-stage times (issue 20): read, detect, fit (with the peaks), report (this method)
         t1 = _stage_clock()
         d["stage_times_s"] = {**self.stage_times.get("cpu", {}), "report": t1[0] - t0[0]}
@@ -297,14 +303,22 @@ class FlysightReport(Result):
         from chute.plotting.flysight import plot_jump
 
         axes, out = panel_axes(ax, self.PANELS, figsize=(7.5, 6.5), rows=2)
-        plot_jump(self.jump, axes)
+        plot_jump(self.jump, axes, self.attribution_text())
         return out
+
+    def attribution_text(self) -> str | None:
+        """Why this opening g, in words, against the packaged reference population
+        (:func:`chute.flysight.attribution.jump_attribution`; None without one)."""
+        from chute.flysight.attribution import jump_attribution
+
+        att = jump_attribution(self._to_dict())
+        return None if att is None else att.text
 
     def figure(self):
         """What ``chute flysight --plot`` writes (:func:`chute.plotting.flysight.plot_jumps`)."""
         from chute.plotting.flysight import plot_jumps
 
-        return plot_jumps([self.jump])
+        return plot_jumps([self.jump], [self.attribution_text()])
 
 
 def scalar_items(d: dict) -> dict:

@@ -55,13 +55,16 @@ def _mark_opening_g(ax, j: JumpAnalysis, t0: float) -> None:
     )  # fmt: skip
 
 
-def plot_jump(j: JumpAnalysis, axes=None):
+def plot_jump(j: JumpAnalysis, axes=None, attribution: str | None = None):
     """Speed (top) and specific force |f| (bottom) of one jump: model vs IMU vs GNSS.
 
     Parameters
     ----------
     j : chute.flysight.jump.JumpAnalysis  The analysed jump (its curves from ``j.series()``).
     axes : sequence of 2 matplotlib Axes, optional  Where to draw; a new figure if None.
+    attribution : str, optional  Why this opening g, in words
+        (:class:`chute.flysight.attribution.Attribution`'s ``text``): the specific-force
+        panel's title, above the data.
 
     Returns
     -------
@@ -81,7 +84,16 @@ def plot_jump(j: JumpAnalysis, axes=None):
         _speed_panel(ax_v, j, sr)
     if ax_a is not None:
         _force_panel(ax_a, j, sr)
+        if attribution:
+            _attribution_title(ax_a, attribution)
     return ax_v, ax_a
+
+
+def _attribution_title(ax, text: str) -> None:
+    """The attribution's line as the panel's title (wrapped; outside the data)."""
+    import textwrap
+
+    ax.set_title("\n".join(textwrap.wrap(f"why this opening g: {text}", 110)), fontsize=7.5)
 
 
 def _speed_panel(ax_v, j: JumpAnalysis, sr: dict) -> None:
@@ -131,8 +143,9 @@ def _force_panel(ax_a, j: JumpAnalysis, sr: dict) -> None:
     ax_a.legend(fontsize=7, loc="upper right")
 
 
-def plot_jumps(jumps):
-    """One row of (speed, deceleration) per jump; returns the Figure."""
+def plot_jumps(jumps, attributions=None):
+    """One row of (speed, deceleration) per jump; returns the Figure. ``attributions``: one
+    text (or None) a jump, as :func:`plot_jump`'s ``attribution``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -140,7 +153,8 @@ def plot_jumps(jumps):
 
     n = len(jumps)
     fig, axes = plt.subplots(n, 2, figsize=(13, 3.6 * n), squeeze=False, constrained_layout=True)
-    for j, row in zip(jumps, axes, strict=True):
-        plot_jump(j, row)
+    texts = list(attributions) if attributions is not None else [None] * n
+    for j, row, text in zip(jumps, axes, texts, strict=True):
+        plot_jump(j, row, text)
         row[1].set_xlabel("time since deployment [s]")
     return fig

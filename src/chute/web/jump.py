@@ -51,13 +51,14 @@ def analyse_upload(track_path: Path, sensor_path: Path | None, options: dict[str
     return rep.to_dict(), [rep.jump]
 
 
-def plot_png(jumps) -> str:
-    """The CLI's ``--plot`` figure as a PNG data URI."""
+def plot_png(jumps, attributions=None) -> str:
+    """The CLI's ``--plot`` figure as a PNG data URI (``attributions``: each jump's
+    ``attribution`` text or None, as :func:`chute.plotting.flysight.plot_jumps` takes)."""
     import matplotlib.pyplot as plt
 
     from chute.plotting.flysight import plot_jumps
 
-    fig = plot_jumps(jumps)
+    fig = plot_jumps(jumps, attributions)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=90)
     plt.close(fig)
@@ -189,7 +190,7 @@ def flysight_from_form(files, fields, with_plot: bool = False) -> dict:
         return {
             "result": out,
             "result_json": dumps(out),
-            "plot_png": plot_png(jumps),
+            "plot_png": plot_png(jumps, [(out.get("attribution") or {}).get("text")]),
             "series": jump_series(jumps[0]),
         }
 

@@ -130,6 +130,20 @@ function show(d, png, text, series) {
     rows.splice(6, 0, ["opening g", `${fmt(d.opening_g, 3)} g (${basis}; model `
       + `${fmt(d.model_opening_g, 3)} g on the same basis)`]);
   }
+  const att = d.attribution;
+  if (att) {
+    // why this opening g (issue 30, item 4): its percentile and what the model attributes it to
+    const idx = rows.findIndex(([k]) => k === "opening g");
+    rows.splice(idx < 0 ? rows.length : idx + 1, 0, ["why this opening g", att.text]);
+    if (att.contributions && att.contributions.length) {
+      rows.splice(idx < 0 ? rows.length : idx + 2, 0, ["attribution (model sensitivities)",
+        att.contributions.map((c) => `${c.name} ${fmt(c.value, 3)} ${c.unit} (median `
+          + `${fmt(c.population_median, 3)}) ${c.delta_g >= 0 ? "+" : ""}${fmt(c.delta_g, 2)} g`)
+          .join("; ")
+        + (att.unexplained_g === null ? "" : `; unexplained ${att.unexplained_g >= 0 ? "+" : ""}`
+          + `${fmt(att.unexplained_g, 2)} g`)]);
+    }
+  }
   if (d.imu_peak_g !== undefined && d.imu_peak_g !== null && Number.isFinite(d.imu_peak_g)) {
     rows.push(["raw IMU max incl. line-stretch spike", `${fmt(d.imu_peak_g, 3)} g (spike `
       + `${fmt(d.imu_line_stretch_peak_g, 3)} g)`]);

@@ -1,0 +1,94 @@
+"""Regenerate src/chute/flysight/reference_population.json: the reference population of the
+opening-g attribution of a single jump (chute.flysight.attribution).
+
+One command, from the repository root::
+
+    PYTHONPATH=src python scripts/build_reference_population.py [--n 200] [--seed 30000] [--workers 2]
+
+It writes ``--n`` real-like synthetic jumps (one jumper, one canopy) as ``chute synth --flysight
+DIR --n N --seed S --population real --same-canopy`` does, analyses the folder as ``chute
+flysight DIR --json`` does, and keeps the summary of its usable jumps
+(:func:`chute.flysight.attribution.usable`): the medians of the six factors, the percentiles
+0-100 of opening g on each basis (the IMU's ``opening_g``, and the GNSS ``opening_g_gnss`` of the
+same jumps for jumps without a SENSOR.CSV), with n, seed, generator, date and chute's commit.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "src" / "chute" / "flysight" / "reference_population.json"
+
+
+def _commit() -> str:
+    try:
+        return subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, check=True
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def build(n: int, seed: int, workers: int | None) -> dict:
+    """The reference population's summary (module docstring)."""
+    from chute import __version__
+    from chute.flysight.attribution import NAMES, own_reference, usable
+    from chute.flysight.population import analyse_flysight_folder
+    from chute.flysight.synth.write import synth_flysight
+
+    with tempfile.TemporaryDirectory(prefix="chute-refpop-") as tmp:
+        synth_flysight(tmp, seed=seed, n=n, same_canopy=True, population="real")
+        jumps = analyse_flysight_folder(tmp, workers=workers, progress=False).to_dict()["jumps"]
+    ref = own_reference(jumps)
+    use = [j for j in jumps if usable(j)]
+    q = np.linspace(0.0, 100.0, 101)
+    by_basis = {b: np.percentile(v, q).tolist() for b, v in ref.opening_g.items()}
+    n_by_basis = {b: len(v) for b, v in ref.opening_g.items()}
+    gnss = [j["opening_g_gnss"] for j in use if j.get("opening_g_gnss") is not None]
+    if "gnss_specific_force" not in by_basis and gnss:  # the IMU jumps' GNSS basis
+        by_basis["gnss_specific_force"] = np.percentile(gnss, q).tolist()
+        n_by_basis["gnss_specific_force"] = len(gnss)
+    generator = f"chute synth --flysight DIR --n {n} --seed {seed} --population real --same-canopy"
+    return {
+        "text": f"reference population ({ref.n} real-like synthetic jumps, seed {seed}; not "
+        "your own)",
+        "generator": generator,
+        "analysis": "chute flysight DIR --json (default options: the Sabre 150 reference "
+        "deployment, 190 lbf)",
+        "n_jumps": n,
+        "n_used": ref.n,
+        "n_by_basis": n_by_basis,
+        "seed": seed,
+        "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d"),
+        "chute_version": __version__,
+        "chute_commit": _commit(),
+        "used": "analysed, plausible, usable_for_prediction not false, K not at a bound",
+        "medians": {k: ref.medians[k] for k in NAMES},
+        "medians_units": {"v0": "m/s", "k": "-", "sigma0": "m^2", "t_ep": "s",
+                          "density": "kg/m^3", "weight": "N"},
+        "opening_g_percentiles": by_basis,
+    }  # fmt: skip
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--n", type=int, default=200)
+    p.add_argument("--seed", type=int, default=30000)
+    p.add_argument("--workers", type=int, default=None)
+    p.add_argument("--out", type=Path, default=OUT)
+    a = p.parse_args()
+    d = build(a.n, a.seed, a.workers)
+    a.out.write_text(json.dumps(d, indent=1) + "\n", encoding="utf-8")
+    print(f"wrote {a.out}: {d['n_used']} of {d['n_jumps']} jumps used")
+
+
+if __name__ == "__main__":
+    main()

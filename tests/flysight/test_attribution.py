@@ -1,0 +1,193 @@
+"""chute.flysight.attribution: why an opening g was what it was (issue 30, item 4).
+
+(a) The Shapley contributions of the IPM peak sum to the model's difference and give a factor at
+the reference's value nothing (exact properties of Shapley values). (b) On synthetic jumps whose
+cause is known (a same-canopy real-like population plus one jump with K x3, one with a raised
+v0), the attribution names that cause first. (c) The text is one line with the percentile.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from chute.core.batch import solve_batch
+from chute.flysight.attribution import (
+    NAMES,
+    Reference,
+    attribute,
+    jump_attribution,
+    own_reference,
+    population_attribution,
+    reference_population,
+    shapley,
+)
+
+
+def _jump(**kw) -> dict:
+    """A jump's JSON with the keys the attribution reads (a Sabre-150-like opening)."""
+    d = {
+        "file": kw.pop("file", "j.CSV"),
+        "v0_m_s": 31.0,
+        "k": 0.08,
+        "sigma0_model_m2": 2.3,
+        "sigma_sd_model_m2": 2.8,
+        "t_ep_s": 1.8,
+        "inputs": {"density_kg_m3": 1.06, "weight_n": 845.0, "sigma_f_m2": 25.0},
+        "opening_g": 3.6,
+        "opening_g_basis": "imu_raw_main_peak",
+        "model_opening_g": 3.5,
+        "plausible": True,
+        "at_bound": [],
+    }
+    inputs = {k: kw.pop(k) for k in ("density_kg_m3", "weight_n", "sigma_f_m2") if k in kw}
+    d["inputs"].update(inputs)
+    d.update(kw)
+    return d
+
+
+def _population(n: int = 11) -> list[dict]:
+    rng = np.random.default_rng(3)
+    return [
+        _jump(
+            file=f"p{i}.CSV",
+            v0_m_s=rng.normal(31.0, 3.0),
+            k=0.08 * np.exp(rng.normal(0.0, 0.5)),
+            sigma0_model_m2=rng.uniform(2.0, 2.6),
+            t_ep_s=rng.uniform(1.2, 2.4),
+            density_kg_m3=rng.uniform(1.0, 1.1),
+            opening_g=rng.normal(3.6, 0.5),
+        )
+        for i in range(n)
+    ]
+
+
+def test_shapley_values_sum_to_the_model_difference_and_skip_a_factor_at_the_reference():
+    # the jump differs from its reference in every factor but the density (held equal)
+    ref_x = np.array([[30.0, 0.08, 2.3, 1.8, 1.06, 845.0]])
+    jump_x = np.array([[36.0, 0.2, 2.0, 1.1, 1.06, 900.0]])
+    held = np.array([[25.0, 1.2, 1.1]])
+    phi, g_j, g_r = shapley(jump_x, ref_x, held)
+    assert np.sum(phi) == pytest.approx(g_j[0] - g_r[0], abs=1e-9)
+    assert phi[0, NAMES.index("density")] == 0.0
+    # g at the reference's factors: the IPM at Sigma_sd = 2.3 x 1.2^(1.8/1.1)
+    direct = 1.0 + solve_batch(845.0, 1.06, 30.0, 2.3 * 1.2 ** (1.8 / 1.1), 25.0, 0.08).a_max_g
+    assert g_r[0] == pytest.approx(float(direct), rel=1e-12)
+    # one factor alone: its contribution is the whole difference
+    only_k = ref_x.copy()
+    only_k[0, 1] = 0.24
+    phi_k, gj, gr = shapley(only_k, ref_x, held)
+    assert phi_k[0, 1] == pytest.approx(gj[0] - gr[0], abs=1e-12)
+    assert np.count_nonzero(phi_k) == 1 and phi_k[0, 1] > 0  # a larger K: a harder opening
+
+
+def test_attribution_record_adds_up_and_scales_to_the_opening_g_basis():
+    pop = _population()
+    ref = own_reference(pop)
+    assert ref.kind == "own" and ref.n == len(pop)
+    jump = _jump(v0_m_s=38.0, k=0.08 * 2, opening_g=5.1, model_opening_g=4.4)
+    a = attribute([jump], ref)[0]
+    total = sum(c.delta_g for c in a.contributions)
+    # contributions on the opening-g basis: the IPM's difference x (model_opening_g - 1)/(g - 1)
+    assert a.model_basis_ratio == pytest.approx((4.4 - 1.0) / (a.ipm_peak_g - 1.0))
+    assert total == pytest.approx(a.model_basis_ratio * (a.ipm_peak_g - a.ipm_reference_peak_g))
+    assert a.unexplained_g == pytest.approx(5.1 - a.population_median_g - total)
+    assert a.population_median_g == pytest.approx(np.median([j["opening_g"] for j in pop]))
+    assert [c.name for c in a.contributions[:2]] == ["v0", "k"]
+    assert all(c.delta_g > 0 for c in a.contributions[:2])
+    # the reference's K is the median of log K, the others the medians
+    ks = np.array([j["k"] for j in pop])
+    assert ref.medians["k"] == pytest.approx(np.exp(np.median(np.log(ks))))
+    assert ref.medians["v0"] == pytest.approx(np.median([j["v0_m_s"] for j in pop]))
+    d = a.to_dict()
+    assert json.loads(json.dumps(d))["contributions"][0]["name"] == "v0"
+    assert set(d["contributions"][0]) == {"name", "value", "population_median", "unit", "delta_g"}
+
+
+def test_percentile_is_the_mid_rank():
+    r = Reference("own", 4, {}, {"b": [2.0, 3.0, 3.0, 5.0]}, "your")
+    assert r.percentile(3.0, "b") == pytest.approx(100 * (1 + 0.5 * 2) / 4)
+    assert r.percentile(6.0, "b") == 100.0 and r.percentile(1.0, "b") == 0.0
+    assert r.percentile(3.0, "other") is None and r.median_g("b") == 3.0
+
+
+def test_text_is_one_line_naming_the_percentile():
+    pop = _population()
+    head, recs = population_attribution(pop + [_jump(file="hard.CSV", v0_m_s=40.0, opening_g=6.0)])
+    assert head["reference"]["compared_with"] == "own" and head["reference"]["n"] == len(pop) + 1
+    text = recs[-1].text
+    assert "\n" not in text
+    assert text.startswith("6.0 g, 96th percentile of your 12: v0 40 m/s (your median ")
+    assert "unexplained" in text
+    # a jump whose K is at a bound is placed but not attributed
+    bound = attribute([_jump(k=10.0, at_bound=["k"])], own_reference(pop))[0]
+    assert bound.contributions == () and "not attributed" in bound.text
+
+
+def test_single_jump_against_the_packaged_reference_population():
+    ref = reference_population()
+    assert ref is not None and ref.kind == "reference" and ref.n >= 100
+    assert set(ref.medians) == set(NAMES)
+    q = np.asarray(ref.opening_g["imu_raw_main_peak"])
+    assert q.size == 101 and np.all(np.diff(q) >= 0)
+    a = jump_attribution(_jump(opening_g=float(q[50])))
+    assert a.percentile == pytest.approx(50.0)
+    assert "of the reference population (" in a.text and "synthetic" in a.text
+    # a small folder (under MIN_POPULATION usable jumps) is compared with it too
+    _, recs = population_attribution(_population(3))
+    assert recs[0].compared_with == "reference"
+
+
+# ---------------------------------------------------------------------------------------------
+# (b) synthetic jumps whose cause is known
+# ---------------------------------------------------------------------------------------------
+
+
+def _write(folder, cfgs) -> None:
+    """Write the configs' jumps as FlySight 2 logs, one sub-folder each (as chute synth)."""
+    from chute.flysight.synth.generate import generate_jump
+    from chute.io.flysight_write import write_fs2_sensor, write_fs2_track
+
+    for name, cfg in cfgs.items():
+        sub = folder / name
+        sub.mkdir()
+        jump = generate_jump(cfg)
+        write_fs2_track(sub / "TRACK.CSV", jump.gnss, "flysight")
+        write_fs2_sensor(sub / "SENSOR.CSV", jump.imu, jump.time_rows, "flysight")
+
+
+def known_cause_case(
+    folder, canopy_seed: int, n: int = 16, population: str = "real", k_factor: float = 3.0
+) -> dict:
+    """A same-canopy free-fall population of ``n`` jumps (``population`` of
+    :func:`random_config`) plus ``k_x3`` (K x ``k_factor``) and ``v0_up`` (t_ep cut to 40 %: the
+    slider released at a higher speed); returns the JSON of the two by name."""
+    from chute.flysight.population import analyse_flysight_folder
+    from chute.flysight.synth.config import random_config
+
+    def cfg(seed):
+        return random_config(seed, "free_fall", canopy_seed=canopy_seed, population=population)
+
+    base = canopy_seed * 100
+    cfgs = {f"p{i:02d}": cfg(base + i) for i in range(n)}
+    c = cfg(base + 90)
+    cfgs["k_x3"] = dataclasses.replace(c, k=k_factor * c.k)
+    c = cfg(base + 91)
+    t_ep = 0.4 * c.t_ep  # the drag area grows at the same rate for the shorter time
+    cfgs["v0_up"] = dataclasses.replace(c, t_ep=t_ep, ep_growth=c.ep_growth * t_ep / c.t_ep)
+    _write(folder, cfgs)
+    jumps = analyse_flysight_folder(folder, workers=1, progress=False).to_dict()["jumps"]
+    return {name: j for j in jumps for name in ("k_x3", "v0_up") if f"/{name}/" in j["file"]}
+
+
+@pytest.mark.slow  # 18 jumps generated and analysed: ~15 s
+def test_a_raised_k_or_v0_is_named_as_the_cause(tmp_path):
+    out = known_cause_case(tmp_path, canopy_seed=7)
+    for name, cause in (("k_x3", "k"), ("v0_up", "v0")):
+        a = out[name].get("attribution")
+        assert a is not None and a["compared_with"] == "own" and a["contributions"], (name, a)
+        top = a["contributions"][0]
+        assert top["name"] == cause and top["delta_g"] > 0, (name, a["text"])
