@@ -61,8 +61,8 @@ def build(n: int, seed: int, workers: int | None) -> dict:
         "text": f"reference population ({ref.n} real-like synthetic jumps, seed {seed}; not "
         "your own)",
         "generator": generator,
-        "analysis": "chute flysight DIR --json (default options: the Sabre 150 reference "
-        "deployment, 190 lbf)",
+        "analysis": "chute flysight DIR --json (default options: the reference deployment's "
+        "weight, the Sabre 150 canopy)",
         "n_jumps": n,
         "n_used": ref.n,
         "n_by_basis": n_by_basis,

@@ -42,8 +42,9 @@ percentiles 0-100.
 
 Population: the analysed jumps that are plausible, not flagged ``usable_for_prediction`` false,
 K not at a bound, with the six factors and an opening g. With fewer than
-:data:`MIN_POPULATION`, or for a single jump, the reference population is the packaged one (200
-real-like synthetic jumps, ``scripts/build_reference_population.py``), and the text says so.
+:data:`MIN_POPULATION`, or for a single jump, the reference population is the packaged one (the
+usable ones of 200 real-like synthetic jumps of one jumper and canopy,
+``scripts/build_reference_population.py``), and the text says so.
 """
 
 from __future__ import annotations
