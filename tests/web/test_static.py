@@ -279,6 +279,9 @@ def test_flysight_upload_shows_the_fit(server, browser):
     assert float(k_shown) == pytest.approx(api.json()["k"], rel=1e-12)
     table = browser.find_element(By.ID, "fs-table").text
     assert "t_ep" in table and "K" in table and "a_max measured" in table
+    # why this opening g (issue 30, item 4): the API's attribution line, as the page shows it
+    assert "why this opening g" in table and api.json()["attribution"]["text"] in table
+    assert "percentile of the reference population" in table
     wait_for(
         lambda: browser.execute_script(
             "return ['fs-speed', 'fs-force'].every(i => "
