@@ -8,9 +8,10 @@ One command, from the repository root::
 It writes ``--n`` real-like synthetic jumps (one jumper, one canopy) as ``chute synth --flysight
 DIR --n N --seed S --population real --same-canopy`` does, analyses the folder as ``chute
 flysight DIR --json`` does, and keeps the summary of its usable jumps
-(:func:`chute.flysight.attribution.usable`): the medians of the six factors, the percentiles
-0-100 of opening g on each basis (the IMU's ``opening_g``, and the GNSS ``opening_g_gnss`` of the
-same jumps for jumps without a SENSOR.CSV), with n, seed, generator, date and chute's commit.
+(:func:`chute.flysight.attribution.usable`) on each opening-g basis: the medians of the six
+factors and the percentiles 0-100 of opening g, with the IMU (``imu_raw_main_peak``) and of the
+same tracks analysed without their SENSOR.CSV (``gnss_specific_force``: a GNSS-only jump is
+compared with GNSS-only fits), with n, seed, generator, date and chute's commit.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
+import shutil
 import subprocess
 import tempfile
 from pathlib import Path
@@ -40,41 +42,47 @@ def _commit() -> str:
 def build(n: int, seed: int, workers: int | None) -> dict:
     """The reference population's summary (module docstring)."""
     from chute import __version__
-    from chute.flysight.attribution import NAMES, own_reference, usable
+    from chute.flysight.attribution import NAMES, own_reference
     from chute.flysight.population import analyse_flysight_folder
     from chute.flysight.synth.write import synth_flysight
 
     with tempfile.TemporaryDirectory(prefix="chute-refpop-") as tmp:
-        synth_flysight(tmp, seed=seed, n=n, same_canopy=True, population="real")
-        jumps = analyse_flysight_folder(tmp, workers=workers, progress=False).to_dict()["jumps"]
-    ref = own_reference(jumps)
-    use = [j for j in jumps if usable(j)]
+        imu_dir, gnss_dir = Path(tmp) / "imu", Path(tmp) / "gnss"
+        synth_flysight(imu_dir, seed=seed, n=n, same_canopy=True, population="real")
+        gnss_dir.mkdir()
+        for track in sorted(imu_dir.glob("jump_*/TRACK.CSV")):  # the track alone: GNSS only
+            shutil.copyfile(track, gnss_dir / f"{track.parent.name}.CSV")
+        refs = [
+            own_reference(analyse_flysight_folder(d, workers=workers, progress=False).jumps)
+            for d in (imu_dir, gnss_dir)
+        ]
     q = np.linspace(0.0, 100.0, 101)
-    by_basis = {b: np.percentile(v, q).tolist() for b, v in ref.opening_g.items()}
-    n_by_basis = {b: len(v) for b, v in ref.opening_g.items()}
-    gnss = [j["opening_g_gnss"] for j in use if j.get("opening_g_gnss") is not None]
-    if "gnss_specific_force" not in by_basis and gnss:  # the IMU jumps' GNSS basis
-        by_basis["gnss_specific_force"] = np.percentile(gnss, q).tolist()
-        n_by_basis["gnss_specific_force"] = len(gnss)
+    medians, percentiles, counts = {}, {}, {}
+    for ref in refs:
+        for b, values in ref.opening_g.items():
+            medians[b] = {k: ref.medians[b][k] for k in NAMES}
+            percentiles[b] = np.percentile(values, q).tolist()
+            counts[b] = len(values)
     generator = f"chute synth --flysight DIR --n {n} --seed {seed} --population real --same-canopy"
     return {
-        "text": f"reference population ({ref.n} real-like synthetic jumps, seed {seed}; not "
-        "your own)",
+        "text": "reference population ({n} real-like synthetic jumps, seed " + str(seed)
+        + "; not your own)",
         "generator": generator,
         "analysis": "chute flysight DIR --json (default options: the reference deployment's "
-        "weight, the Sabre 150 canopy)",
+        "weight, the Sabre 150 canopy); the GNSS basis from the same tracks analysed without "
+        "their SENSOR.CSV",
         "n_jumps": n,
-        "n_used": ref.n,
-        "n_by_basis": n_by_basis,
+        "n_used": max(counts.values()),
+        "n_by_basis": counts,
         "seed": seed,
         "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d"),
         "chute_version": __version__,
         "chute_commit": _commit(),
         "used": "analysed, plausible, usable_for_prediction not false, K not at a bound",
-        "medians": {k: ref.medians[k] for k in NAMES},
+        "medians": medians,
         "medians_units": {"v0": "m/s", "k": "-", "sigma0": "m^2", "t_ep": "s",
                           "density": "kg/m^3", "weight": "N"},
-        "opening_g_percentiles": by_basis,
+        "opening_g_percentiles": percentiles,
     }  # fmt: skip
 
 

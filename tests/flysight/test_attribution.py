@@ -100,15 +100,21 @@ def test_attribution_record_adds_up_and_scales_to_the_opening_g_basis():
     assert all(c.delta_g > 0 for c in a.contributions[:2])
     # the reference's K is the median of log K, the others the medians
     ks = np.array([j["k"] for j in pop])
-    assert ref.medians["k"] == pytest.approx(np.exp(np.median(np.log(ks))))
-    assert ref.medians["v0"] == pytest.approx(np.median([j["v0_m_s"] for j in pop]))
+    med = ref.medians_for("imu_raw_main_peak")
+    assert med["k"] == pytest.approx(np.exp(np.median(np.log(ks))))
+    assert med["v0"] == pytest.approx(np.median([j["v0_m_s"] for j in pop]))
+    # medians are taken on the jump's basis: a GNSS-only jump is compared with GNSS-only fits
+    gnss = [{**j, "opening_g_basis": "gnss_specific_force", "k": 0.01} for j in pop[:3]]
+    both = own_reference(pop + gnss)
+    assert both.medians_for("gnss_specific_force")["k"] == pytest.approx(0.01)
+    assert both.medians_for("imu_raw_main_peak") == med and both.count("imu_raw_main_peak") == 11
     d = a.to_dict()
     assert json.loads(json.dumps(d))["contributions"][0]["name"] == "v0"
     assert set(d["contributions"][0]) == {"name", "value", "population_median", "unit", "delta_g"}
 
 
 def test_percentile_is_the_mid_rank():
-    r = Reference("own", 4, {}, {"b": [2.0, 3.0, 3.0, 5.0]}, "your")
+    r = Reference("own", 4, {}, {"b": [2.0, 3.0, 3.0, 5.0]}, "your {n}")
     assert r.percentile(3.0, "b") == pytest.approx(100 * (1 + 0.5 * 2) / 4)
     assert r.percentile(6.0, "b") == 100.0 and r.percentile(1.0, "b") == 0.0
     assert r.percentile(3.0, "other") is None and r.median_g("b") == 3.0
@@ -130,7 +136,8 @@ def test_text_is_one_line_naming_the_percentile():
 def test_single_jump_against_the_packaged_reference_population():
     ref = reference_population()
     assert ref is not None and ref.kind == "reference" and ref.n >= 100
-    assert set(ref.medians) == set(NAMES)
+    assert set(ref.medians) == {"imu_raw_main_peak", "gnss_specific_force"}
+    assert all(set(m) == set(NAMES) for m in ref.medians.values())
     q = np.asarray(ref.opening_g["imu_raw_main_peak"])
     assert q.size == 101 and np.all(np.diff(q) >= 0)
     a = jump_attribution(_jump(opening_g=float(q[50])))

@@ -249,7 +249,9 @@ def _print_text(out: dict) -> None:
     att = (out.get("attribution") or {}).get("reference")
     if att:
         who = (
-            f"your {att['n']} usable jumps" if att["compared_with"] == "own" else att["description"]
+            f"your {att['n']} usable jumps"
+            if att["compared_with"] == "own"
+            else "the " + att["description"].format(n=att["n"])
         )
         print(f"  why each opening g: against {who} (their medians; Shapley values of the IPM)")
     if "skill" in out:

@@ -118,10 +118,12 @@ class Reference(Record):
     ----------
     kind : str  ``"own"`` (the folder's jumps) or ``"reference"`` (the packaged one).
     n : int  Jumps in it.
-    medians : dict  Factor -> its median (K: exp of the median of log K) [SI].
+    medians : dict  Opening-g basis -> {factor: its median (K: exp of the median of log K)}
+        [SI], over the jumps on that basis (a K fitted to the GNSS alone is not an IMU one's).
     opening_g : dict  Opening-g basis -> sorted opening g values (``"own"``) or its percentiles
         0, 1, ..., 100 (``"reference"``) [g].
-    description : str  What it is, in words (the text's "of ...").
+    description : str  What it is, in words (the text's "of ..."; ``{n}``: the jumps on the
+        jump's basis).
     """
 
     kind: str
@@ -129,6 +131,7 @@ class Reference(Record):
     medians: dict
     opening_g: dict = field(repr=False)
     description: str = ""
+    counts: dict = field(default_factory=dict)
 
     def percentile(self, g: float, basis: str) -> float | None:
         """Percentile [%] of opening g ``g`` [g] on ``basis`` (module docstring; None when the
@@ -140,14 +143,20 @@ class Reference(Record):
             return float(np.interp(g, x, np.linspace(0.0, 100.0, x.size)))
         return float(100.0 * (np.sum(x < g) + 0.5 * np.sum(x == g)) / x.size)
 
+    def medians_for(self, basis: str) -> dict | None:
+        """The factors' medians on ``basis`` (None without a jump on it)."""
+        return self.medians.get(basis)
+
     def median_g(self, basis: str) -> float | None:
         """Median opening g on ``basis`` [g] (None without one)."""
         x = np.asarray(self.opening_g.get(basis, ()), float)
         return float(np.median(x)) if x.size else None
 
     def count(self, basis: str) -> int:
-        """Jumps with an opening g on ``basis`` (percentiles: the population's n)."""
-        return len(self.opening_g.get(basis, ())) if self.kind == "own" else self.n
+        """Jumps with an opening g on ``basis``."""
+        if self.kind == "own":
+            return len(self.opening_g.get(basis, ()))
+        return int(self.counts.get(basis, self.n))
 
 
 @dataclass(frozen=True)
@@ -240,20 +249,28 @@ def usable(jump: dict) -> bool:
 def own_reference(jumps: list[dict]) -> Reference:
     """The population of a folder's usable jumps (:func:`usable`)."""
     use = [j for j in jumps if usable(j)]
-    fs = [factors(j) for j in use]
+    g: dict[str, list[float]] = {}
     medians = {}
+    for j in use:
+        g.setdefault(j["opening_g_basis"], []).append(float(j["opening_g"]))
+    for basis in g:
+        medians[basis] = factor_medians([j for j in use if j["opening_g_basis"] == basis])
+    return Reference("own", len(use), medians, {b: sorted(v) for b, v in g.items()}, "your {n}")
+
+
+def factor_medians(jumps: list[dict]) -> dict:
+    """The medians of the six factors over jumps' JSON (K: exp of the median of log K) [SI]."""
+    fs = [f for f in (factors(j) for j in jumps) if f is not None]
+    out = {}
     for name in NAMES:
         x = np.array([f[name] for f in fs], float)
         if x.size == 0:
-            medians[name] = None
+            out[name] = None
         elif name == "k":
-            medians[name] = float(np.exp(np.median(np.log(x))))
+            out[name] = float(np.exp(np.median(np.log(x))))
         else:
-            medians[name] = float(np.median(x))
-    g: dict[str, list[float]] = {}
-    for j in use:
-        g.setdefault(j["opening_g_basis"], []).append(float(j["opening_g"]))
-    return Reference("own", len(use), medians, {b: sorted(v) for b, v in g.items()}, "your")
+            out[name] = float(np.median(x))
+    return out
 
 
 @lru_cache(maxsize=1)
@@ -264,14 +281,18 @@ def reference_population() -> Reference | None:
         text = resources.files("chute.flysight").joinpath(REFERENCE_FILE).read_text("utf-8")
     except (FileNotFoundError, OSError):
         return None
-    d = json.loads(text)
-    return Reference(
-        "reference",
-        int(d["n_used"]),
-        dict(d["medians"]),
-        {b: tuple(q) for b, q in d["opening_g_percentiles"].items()},
-        d["text"],
-    )
+    try:
+        d = json.loads(text)
+        return Reference(
+            "reference",
+            int(d["n_used"]),
+            {b: dict(m) for b, m in d["medians"].items()},
+            {b: tuple(q) for b, q in d["opening_g_percentiles"].items()},
+            d["text"],
+            counts=dict(d["n_by_basis"]),
+        )
+    except (ValueError, KeyError, TypeError, AttributeError):  # a file of another layout
+        return None
 
 
 def reference_summary(ref: Reference) -> dict:
@@ -279,6 +300,7 @@ def reference_summary(ref: Reference) -> dict:
     return {
         "compared_with": ref.kind,
         "n": ref.n,
+        "n_by_basis": {b: ref.count(b) for b in ref.opening_g},
         "description": ref.description,
         "medians": ref.medians,
         "median_opening_g": {b: ref.median_g(b) for b in ref.opening_g},
@@ -337,19 +359,20 @@ def attribute(
 ) -> list[Attribution | None]:
     """The attribution of each jump's JSON against ``reference`` (None: no opening g)."""
     out: list[Attribution | None] = [None] * len(jumps)
-    rows, xs, held = [], [], []
-    ref_x = [reference.medians.get(n) for n in NAMES]
-    ref_ok = all(v is not None and math.isfinite(v) for v in ref_x)
+    rows, xs, held, refs = [], [], [], []
     for i, j in enumerate(jumps):
         if "error" in j or _get(j, "opening_g") is None or not j.get("opening_g_basis"):
             continue
+        med = reference.medians_for(j["opening_g_basis"]) or {}
+        ref_x = [med.get(n) for n in NAMES]
+        ref_ok = all(v is not None and math.isfinite(v) for v in ref_x)
         f = factors(j)
         bound = "k" in (j.get("at_bound") or ())
         if f is None or bound or not ref_ok:
             why = (
                 "K at a bound of its fit"
                 if bound
-                else "no reference population"
+                else "no jump of the population on its opening-g basis"
                 if not ref_ok
                 else "a factor is missing"
             )
@@ -358,10 +381,12 @@ def attribute(
         rows.append(i)
         xs.append([f[n] for n in NAMES])
         held.append([f["sigma_f"], f["growth"], f["t_ep"]])
+        refs.append(ref_x)
     if not rows:
         return out
-    ref_rows = np.tile(np.array(ref_x, float), (len(rows), 1))
-    phi, g_j, g_r = shapley(np.array(xs, float), ref_rows, np.array(held, float), parallel)
+    phi, g_j, g_r = shapley(
+        np.array(xs, float), np.array(refs, float), np.array(held, float), parallel
+    )
     for r, i in enumerate(rows):
         ok = np.all(np.isfinite(phi[r])) and math.isfinite(g_j[r]) and math.isfinite(g_r[r])
         if not ok:
@@ -383,11 +408,11 @@ def _finish(j: dict, ref: Reference, phi, g_j, g_r, why: str | None) -> Attribut
     if phi is not None:
         m = _get(j, "model_opening_g")
         ratio = (m - 1.0) / (g_j - 1.0) if m is not None and g_j > 1.0 else 1.0
-        f = factors(j)
+        f, med_x = factors(j), ref.medians_for(basis)
         contribs = tuple(
             sorted(
                 (
-                    Contribution(n, f[n], ref.medians[n], FACTORS[n][0], float(ratio * phi[k]))
+                    Contribution(n, f[n], med_x[n], FACTORS[n][0], float(ratio * phi[k]))
                     for k, n in enumerate(NAMES)
                 ),
                 key=lambda c: -abs(c.delta_g),
@@ -419,7 +444,8 @@ def _ordinal(p: float) -> str:
 
 def _factor_text(c: Contribution, whose: str) -> str:
     if c.name == "k":
-        return f"K x{c.value / c.population_median:.2g}"
+        ratio = c.value / c.population_median
+        return f"K x{ratio:.0f}" if ratio >= 100 else f"K x{ratio:.2g}"
     label = {"v0": "v0", "sigma0": "Sigma0", "t_ep": "t_ep", "density": "density",
              "weight": "W"}[c.name]  # fmt: skip
     digits = {"v0": 0, "sigma0": 2, "t_ep": 1, "density": 3, "weight": 0}[c.name]
@@ -432,10 +458,11 @@ def _with_text(a: Attribution, ref: Reference) -> Attribution:
     """The record with its one-line text."""
     from dataclasses import replace
 
+    of = ref.description.format(n=a.n)
     if ref.kind == "own":
-        of, whose = f"your {a.n}", "your"
+        whose = "your"
     else:
-        of, whose = f"the {ref.description}", "its"
+        of, whose = f"the {of}", "its"
     head = f"{a.opening_g:.1f} g"
     if a.percentile is not None:
         head += f", {_ordinal(a.percentile)} percentile of {of}"
