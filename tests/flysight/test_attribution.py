@@ -95,6 +95,10 @@ def test_attribution_record_adds_up_and_scales_to_the_opening_g_basis():
     assert a.model_basis_ratio == pytest.approx((4.4 - 1.0) / (a.ipm_peak_g - 1.0))
     assert total == pytest.approx(a.model_basis_ratio * (a.ipm_peak_g - a.ipm_reference_peak_g))
     assert a.unexplained_g == pytest.approx(5.1 - a.population_median_g - total)
+    # split: the fit's miss of this jump (5.1 - 4.4) and the model at the reference's offset
+    assert a.model_misfit_g == pytest.approx(5.1 - 4.4)
+    offset = 1.0 + a.model_basis_ratio * (a.ipm_reference_peak_g - 1.0) - a.population_median_g
+    assert a.reference_offset_g == pytest.approx(offset)
     assert a.population_median_g == pytest.approx(np.median([j["opening_g"] for j in pop]))
     assert [c.name for c in a.contributions[:2]] == ["v0", "k"]
     assert all(c.delta_g > 0 for c in a.contributions[:2])

@@ -32,8 +32,10 @@ or the GNSS |f|), the IPM peak on the continuous one. The contributions are mult
 jump's ``(model_opening_g - 1) / (g_model(jump) - 1)`` (``model_basis_ratio``: the sampling and
 filtering of the basis scale the deceleration, not the 1 g), so that they are in g of the
 opening-g basis. ``unexplained_g`` is what is left of ``opening_g - median opening g`` (the
-population's, on the same basis): the model's misfit of this jump, its bias at the reference,
-and what the six factors do not carry.
+population's, on the same basis), split in two: ``model_misfit_g``, ``opening_g -
+model_opening_g`` (the fitted model misses this jump's peak by that much), and
+``reference_offset_g``, the model at the reference's factors (on the jump's basis) minus the
+population's median opening g (what the six factors at their medians do not carry).
 
 Percentile: mid-rank, ``100 (#{g_i < g} + #{g_i = g} / 2) / n`` over the population's opening g on
 the jump's basis (the jump itself among them when it belongs to the population); against the
@@ -175,7 +177,12 @@ class Attribution(Record):
     ipm_reference_peak_g : float or None  The same at the reference's factors [g].
     model_basis_ratio : float or None  ``(model_opening_g - 1) / (ipm_peak_g - 1)`` [-].
     contributions : tuple of Contribution  One a factor, largest |delta_g| first.
-    unexplained_g : float or None  Departure from the median not carried by the factors [g].
+    unexplained_g : float or None  Departure from the median not carried by the factors [g]:
+        ``model_misfit_g + reference_offset_g``.
+    model_misfit_g : float or None  ``opening_g - model_opening_g``: the fit's miss of this
+        jump's peak [g].
+    reference_offset_g : float or None  The model at the reference's factors, on the jump's
+        basis, minus the population's median opening g [g].
     plausible : bool or None  The jump's fit is plausible (an implausible one's attribution is
         indicative only).
     note : str or None  Why there is no attribution, or what to keep in mind.
@@ -193,6 +200,8 @@ class Attribution(Record):
     model_basis_ratio: float | None
     contributions: tuple = ()
     unexplained_g: float | None = None
+    model_misfit_g: float | None = None
+    reference_offset_g: float | None = None
     plausible: bool | None = None
     note: str | None = None
     text: str = ""
@@ -402,7 +411,7 @@ def _finish(j: dict, ref: Reference, phi, g_j, g_r, why: str | None) -> Attribut
     pct = ref.percentile(g, basis)
     med = ref.median_g(basis)
     contribs: tuple = ()
-    unexplained = ratio = None
+    unexplained = ratio = misfit = offset = None
     plausible = j.get("plausible")
     note = why
     if phi is not None:
@@ -418,15 +427,18 @@ def _finish(j: dict, ref: Reference, phi, g_j, g_r, why: str | None) -> Attribut
                 key=lambda c: -abs(c.delta_g),
             )
         )
+        misfit = g - (1.0 + ratio * (g_j - 1.0))  # = opening_g - model_opening_g
         if med is not None:
             unexplained = g - med - sum(c.delta_g for c in contribs)
+            offset = unexplained - misfit
         if plausible is not True:
             note = "the jump's fit is not plausible: the attribution is indicative only"
     rec = Attribution(
         opening_g=g, opening_g_basis=basis, percentile=pct, n=ref.count(basis),
         compared_with=ref.kind, population_median_g=med, ipm_peak_g=g_j,
         ipm_reference_peak_g=g_r, model_basis_ratio=ratio, contributions=contribs,
-        unexplained_g=unexplained, plausible=plausible, note=note,
+        unexplained_g=unexplained, model_misfit_g=misfit, reference_offset_g=offset,
+        plausible=plausible, note=note,
     )  # fmt: skip
     return _with_text(rec, ref)
 
@@ -476,7 +488,10 @@ def _with_text(a: Attribution, ref: Reference) -> Attribution:
         if abs(c.delta_g) >= TEXT_MIN_G
     ]
     if a.unexplained_g is not None:
-        parts.append(f"unexplained {_signed(a.unexplained_g)} g")
+        parts.append(
+            f"unexplained {_signed(a.unexplained_g)} g (the fit's miss of this peak "
+            f"{_signed(a.model_misfit_g)} g)"
+        )
     text = f"{head}: " + ", ".join(parts) if parts else head
     if a.plausible is not True:
         text += " (fit not plausible: indicative)"
