@@ -19,6 +19,7 @@ from chute.flysight.attribution import (
     NAMES,
     Reference,
     attribute,
+    factors,
     jump_attribution,
     own_reference,
     population_attribution,
@@ -114,7 +115,21 @@ def test_attribution_record_adds_up_and_scales_to_the_opening_g_basis():
     assert both.medians_for("imu_raw_main_peak") == med and both.count("imu_raw_main_peak") == 11
     d = a.to_dict()
     assert json.loads(json.dumps(d))["contributions"][0]["name"] == "v0"
-    assert set(d["contributions"][0]) == {"name", "value", "population_median", "unit", "delta_g"}
+    keys = {"name", "value", "population_median", "unit", "delta_g", "delta_sd_g"}
+    assert set(d["contributions"][0]) == keys
+    # no sd in the JSON: no spread; the inputs (density, weight) never have one
+    assert all(c.delta_sd_g is None for c in a.contributions)
+    with_sd = {**jump, "k_sd": 0.16 * 0.5, "v0_sd_m_s": 1.0}
+    b = {c.name: c for c in attribute([with_sd], ref)[0].contributions}
+    assert b["k"].delta_sd_g > 0 and b["v0"].delta_sd_g > 0 and b["weight"].delta_sd_g is None
+    # v0 +/- 1 m/s moves the model's peak by about its slope: (g(39) - g(37)) / 2, here by hand
+    f, r = factors(jump), 2.8 / 2.3
+    s_sd = 2.3 * r ** (f["t_ep"] / f["t_ep"])
+    g_hi, g_lo = (
+        1.0 + solve_batch(845.0, 1.06, 38.0 * np.exp(s / 38.0), s_sd, 25.0, 0.16).a_max_g
+        for s in (1.0, -1.0)
+    )
+    assert b["v0"].delta_sd_g == pytest.approx(a.model_basis_ratio * abs(g_hi - g_lo) / 2)
 
 
 def test_percentile_is_the_mid_rank():

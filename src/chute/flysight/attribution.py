@@ -103,6 +103,11 @@ class Contribution(Record):
     population_median : float  The reference's (the population's median) [unit].
     unit : str  Its unit.
     delta_g : float  Its Shapley contribution on the opening-g basis [g].
+    delta_sd_g : float or None  How much the factor's own uncertainty (1 sd ``s``, the fit's
+        or the stage's) moves the model's peak: half of ``|g_model(x e^(s/x)) - g_model(x
+        e^(-s/x))|`` (the factor alone moved, in log: a K with sd ~ K stays positive) at the
+        jump's factors, on the opening-g basis [g] (None: the factor is an input, or its sd is
+        not determined).
     """
 
     name: str
@@ -110,6 +115,7 @@ class Contribution(Record):
     population_median: float
     unit: str
     delta_g: float
+    delta_sd_g: float | None = None
 
 
 @dataclass(frozen=True)
@@ -241,6 +247,22 @@ def factors(jump: dict) -> dict | None:
     return out
 
 
+def factor_sds(jump: dict) -> dict:
+    """The 1-sd uncertainty of each factor of a jump's JSON [SI] (None: an input, or not
+    determined): the fit's for v0, K and t_ep, the stage's for a measured Sigma0."""
+    st = jump.get("stages") or {}
+    measured = str(jump.get("sigma0_source") or "").startswith("measured")
+    out = {
+        "v0": _get(jump, "v0_sd_m_s"),
+        "k": _get(jump, "k_sd"),
+        "sigma0": _get(st, "sigma0_total_sd_m2") if measured else None,
+        "t_ep": _get(jump, "t_ep_sd_s"),
+        "density": None,
+        "weight": None,
+    }
+    return {k: v if v is not None and math.isfinite(v) and v > 0 else None for k, v in out.items()}
+
+
 def usable(jump: dict) -> bool:
     """The jump belongs to a population: analysed, plausible, not flagged
     ``usable_for_prediction`` false, K not at a bound, its factors and opening g known."""
@@ -363,12 +385,23 @@ def shapley(jump_x: np.ndarray, ref_x: np.ndarray, held: np.ndarray, parallel: b
     return phi, g[:, -1], g[:, 0]
 
 
+def spread(x: np.ndarray, sd: np.ndarray, held: np.ndarray, parallel: bool = False) -> np.ndarray:
+    """Half of ``|g_model(x_i e^(s_i/x_i)) - g_model(x_i e^(-s_i/x_i))|`` [g], each factor i
+    moved alone by its 1-sd ``sd`` (J, 6) [SI; 0 where unknown] at factors ``x`` (J, 6); one
+    batch solve, NaN where a solve fails."""
+    n = x.shape[1]
+    up = np.exp(np.eye(n)[None] * (sd / x)[:, None, :])  # (J, 6, 6): factor i times e^(s/x)
+    xs = np.concatenate([x[:, None, :] * up, x[:, None, :] / up], axis=1)  # (J, 12, 6)
+    g = _model_g(xs, np.broadcast_to(held[:, None, :], (*xs.shape[:2], 3)), parallel)
+    return 0.5 * np.abs(g[:, :n] - g[:, n:])
+
+
 def attribute(
     jumps: list[dict], reference: Reference, parallel: bool = False
 ) -> list[Attribution | None]:
     """The attribution of each jump's JSON against ``reference`` (None: no opening g)."""
     out: list[Attribution | None] = [None] * len(jumps)
-    rows, xs, held, refs = [], [], [], []
+    rows, xs, held, refs, sds = [], [], [], [], []
     for i, j in enumerate(jumps):
         if "error" in j or _get(j, "opening_g") is None or not j.get("opening_g_basis"):
             continue
@@ -391,21 +424,25 @@ def attribute(
         xs.append([f[n] for n in NAMES])
         held.append([f["sigma_f"], f["growth"], f["t_ep"]])
         refs.append(ref_x)
+        sd = factor_sds(j)
+        sds.append([sd[n] or 0.0 for n in NAMES])
     if not rows:
         return out
-    phi, g_j, g_r = shapley(
-        np.array(xs, float), np.array(refs, float), np.array(held, float), parallel
-    )
+    xs_a, held_a = np.array(xs, float), np.array(held, float)
+    phi, g_j, g_r = shapley(xs_a, np.array(refs, float), held_a, parallel)
+    half = spread(xs_a, np.array(sds, float), held_a, parallel)
     for r, i in enumerate(rows):
         ok = np.all(np.isfinite(phi[r])) and math.isfinite(g_j[r]) and math.isfinite(g_r[r])
         if not ok:
             out[i] = _finish(jumps[i], reference, None, None, None, "the IPM did not solve")
             continue
-        out[i] = _finish(jumps[i], reference, phi[r], float(g_j[r]), float(g_r[r]), None)
+        out[i] = _finish(
+            jumps[i], reference, phi[r], float(g_j[r]), float(g_r[r]), None, half=half[r]
+        )
     return out
 
 
-def _finish(j: dict, ref: Reference, phi, g_j, g_r, why: str | None) -> Attribution:
+def _finish(j: dict, ref: Reference, phi, g_j, g_r, why: str | None, half=None) -> Attribution:
     """The record of one jump (``phi`` None: not attributed, ``why``)."""
     g, basis = float(j["opening_g"]), j["opening_g_basis"]
     pct = ref.percentile(g, basis)
@@ -417,11 +454,19 @@ def _finish(j: dict, ref: Reference, phi, g_j, g_r, why: str | None) -> Attribut
     if phi is not None:
         m = _get(j, "model_opening_g")
         ratio = (m - 1.0) / (g_j - 1.0) if m is not None and g_j > 1.0 else 1.0
-        f, med_x = factors(j), ref.medians_for(basis)
+        f, med_x, sds = factors(j), ref.medians_for(basis), factor_sds(j)
+
+        def sd_g(k: int, n: str) -> float | None:
+            if half is None or sds[n] is None or not math.isfinite(half[k]):
+                return None
+            return float(abs(ratio) * half[k])
+
         contribs = tuple(
             sorted(
                 (
-                    Contribution(n, f[n], med_x[n], FACTORS[n][0], float(ratio * phi[k]))
+                    Contribution(
+                        n, f[n], med_x[n], FACTORS[n][0], float(ratio * phi[k]), sd_g(k, n)
+                    )
                     for k, n in enumerate(NAMES)
                 ),
                 key=lambda c: -abs(c.delta_g),
@@ -483,7 +528,9 @@ def _with_text(a: Attribution, ref: Reference) -> Attribution:
     if not a.contributions:
         return replace(a, text=f"{head}; not attributed: {a.note}")
     parts = [
-        f"{_factor_text(c, whose)} {_signed(c.delta_g)} g"
+        f"{_factor_text(c, whose)} {_signed(c.delta_g)}"
+        + (f" +/- {c.delta_sd_g:.1f}" if c.delta_sd_g is not None else "")
+        + " g"
         for c in a.contributions[:TEXT_MAX]
         if abs(c.delta_g) >= TEXT_MIN_G
     ]

@@ -138,7 +138,9 @@ function show(d, png, text, series) {
     if (att.contributions && att.contributions.length) {
       rows.splice(idx < 0 ? rows.length : idx + 2, 0, ["attribution (model sensitivities)",
         att.contributions.map((c) => `${c.name} ${fmt(c.value, 3)} ${c.unit} (median `
-          + `${fmt(c.population_median, 3)}) ${c.delta_g >= 0 ? "+" : ""}${fmt(c.delta_g, 2)} g`)
+          + `${fmt(c.population_median, 3)}) ${c.delta_g >= 0 ? "+" : ""}${fmt(c.delta_g, 2)}`
+          + (c.delta_sd_g === null || c.delta_sd_g === undefined ? "" : ` ± ${fmt(c.delta_sd_g, 2)}`)
+          + " g")
           .join("; ")
         + (att.unexplained_g === null ? "" : `; unexplained ${att.unexplained_g >= 0 ? "+" : ""}`
           + `${fmt(att.unexplained_g, 2)} g`)]);
