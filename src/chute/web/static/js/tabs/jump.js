@@ -137,7 +137,7 @@ function show(d, png, text, series) {
     rows.splice(idx < 0 ? rows.length : idx + 1, 0, ["why this opening g", att.text]);
     if (att.contributions && att.contributions.length) {
       rows.splice(idx < 0 ? rows.length : idx + 2, 0, ["attribution (model sensitivities)",
-        att.contributions.map((c) => `${c.name} ${fmt(c.value, 3)} ${c.unit} (median `
+        att.contributions.map((c) => `${c.name} ${fmt(c.value, 3)}${c.unit === "-" ? "" : ` ${c.unit}`} (median `
           + `${fmt(c.population_median, 3)}) ${c.delta_g >= 0 ? "+" : ""}${fmt(c.delta_g, 2)}`
           + (c.delta_sd_g === null || c.delta_sd_g === undefined ? "" : ` ± ${fmt(c.delta_sd_g, 2)}`)
           + " g")
