@@ -167,6 +167,24 @@ def test_single_jump_against_the_packaged_reference_population():
     assert recs[0].compared_with == "reference"
 
 
+def test_a_jump_json_the_cli_text_and_the_plot_carry_the_attribution():
+    # the shared FlySight 2 sample, one file: compared with the packaged reference population
+    from pathlib import Path
+
+    from chute import api
+    from chute.cli.flysight import _row
+
+    fs2 = Path(__file__).resolve().parents[1] / "data" / "flysight" / "ssscoring-fs2"
+    rep = api.flysight(track=fs2 / "TRACK.CSV", sensor=fs2 / "SENSOR.CSV")
+    d = rep.to_dict()
+    a = d["attribution"]
+    assert a["compared_with"] == "reference" and a["opening_g"] == d["opening_g"]
+    assert a["contributions"] and a["text"] == rep.attribution_text()
+    assert f"\n  why this opening g: {a['text']}" in _row(d)
+    fig = rep.figure()
+    assert a["text"][:40] in fig.axes[1].get_title().replace("\n", " ")
+
+
 # ---------------------------------------------------------------------------------------------
 # (b) synthetic jumps whose cause is known
 # ---------------------------------------------------------------------------------------------
