@@ -194,8 +194,14 @@ def _row(d: dict) -> str:
     return (
         head + f"  t_ep {d['t_ep_s']:.2f} s, v0 {d['v0_m_s']:.1f} m/s, K {d['k']:.3g}{kf}, R_p "
         f"{d['r_p']:.3g}, fit to {d['fitted_to']}\n  {imu}; model peak at {d['model_peak_at']}"
+        + _attribution_line(d.get("attribution"))
         + _selection_line(d.get("model_selection"))
     )
+
+
+def _attribution_line(att: dict | None) -> str:
+    """The text line of a jump's attribution (why its opening g; empty without one)."""
+    return f"\n  why this opening g: {att['text']}" if att else ""
 
 
 def _selection_line(ms: dict | None) -> str:
@@ -274,6 +280,14 @@ def _print_text(out: dict) -> None:
             )
         for n in s.get("notes", []):
             print(f"  note: {n}")
+    att = (out.get("attribution") or {}).get("reference")
+    if att:
+        who = (
+            f"your {att['n']} usable jumps"
+            if att["compared_with"] == "own"
+            else "the " + att["description"].format(n=att["n"])
+        )
+        print(f"  why each opening g: against {who} (their medians; Shapley values of the IPM)")
     _print_prediction(out.get("prediction") or {})
     rc = out.get("reference_check")
     if rc:
