@@ -242,7 +242,10 @@ def _print_text(out: dict) -> None:
     if "deployment_utc" in out:
         rows = [out]
     else:
-        rows = out["jumps"]
+        # a folder's own population, when it has one, says why each opening g
+        own = {a["file"]: a for a in (out.get("attribution") or {}).get("jumps", [])}
+        rows = [{**d, "attribution": own[d["file"]]} if d["file"] in own else d
+                for d in out["jumps"]]  # fmt: skip
     for d in rows:
         print(_row(d))
         for n in d.get("notes", []):

@@ -576,13 +576,17 @@ class PopulationReport(Result):
         )
         from chute.flysight.attribution import population_attribution
 
-        # why each opening g (issue 30, item 4): against the folder's own usable jumps
+        # why each opening g (issue 30, item 4): against the folder's own usable jumps, in
+        # "attribution"'s "jumps" (each jump's own "attribution", computed with it and kept as
+        # the per-jump table has it, is against the packaged reference population)
         head, recs = population_attribution(self.jumps)
-        jumps = [
-            j if "error" in j else {**j, "attribution": None if r is None else r.to_dict()}
-            for j, r in zip(self.jumps, recs, strict=True)
-        ]
-        out: dict[str, Any] = {"jumps": jumps, "summary": s, "attribution": head}
+        if head["reference"].get("compared_with") == "own":
+            head["jumps"] = [
+                {"file": j["file"], **r.to_dict()}
+                for j, r in zip(self.jumps, recs, strict=True)
+                if r is not None and "error" not in j
+            ]
+        out: dict[str, Any] = {"jumps": self.jumps, "summary": s, "attribution": head}
         from chute.flysight.prediction import prediction
 
         out["prediction"] = prediction(self.jumps)
