@@ -223,12 +223,13 @@ def known_cause_case(
     t_ep = 0.4 * c.t_ep  # the drag area grows at the same rate for the shorter time
     cfgs["v0_up"] = dataclasses.replace(c, t_ep=t_ep, ep_growth=c.ep_growth * t_ep / c.t_ep)
     _write(folder, cfgs)
-    jumps = analyse_flysight_folder(folder, workers=1, progress=False).to_dict()["jumps"]
-    return {name: j for j in jumps for name in ("k_x3", "v0_up") if f"/{name}/" in j["file"]}
+    d = analyse_flysight_folder(folder, workers=1, progress=False).to_dict()
+    own = d["attribution"].get("jumps", [])  # against the folder's own usable jumps
+    return {name: a for a in own for name in ("k_x3", "v0_up") if f"/{name}/" in a["file"]}
 
 
 def _top(case: dict, name: str) -> dict:
-    a = case[name].get("attribution")
+    a = case.get(name)
     assert a is not None and a["compared_with"] == "own" and a["contributions"], (name, a)
     return a
 
