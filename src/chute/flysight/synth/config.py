@@ -15,6 +15,13 @@ import numpy as np
 #: Start of the generated log (UTC POSIX): 2025-06-01T15:00:00Z (an arbitrary date).
 LOG_START_POSIX = 1748790000.0
 
+#: FlySight 2 IMU period [s] (about 13 Hz, as on the shared SENSOR.CSV: older firmware).
+IMU_PERIOD = 0.0769
+#: The default IMU rate [Hz] (1 / IMU_PERIOD, 13.0 Hz); newer FlySight 2 firmware logs 416 Hz.
+IMU_RATE = 1.0 / IMU_PERIOD
+#: IMU rates the generator accepts [Hz].
+IMU_RATE_RANGE = (5.0, 2000.0)
+
 
 @dataclass(frozen=True)
 class FlysightJumpConfig:
@@ -77,6 +84,17 @@ class FlysightJumpConfig:
         [g, Hz, rad] (t' from the start of slider descent), the tangential and centripetal
         acceleration of a sensor ~0.5 m from the harness' pivot; the flight itself (the GNSS)
         is unchanged. 0 (the default population's): none.
+    imu_rate : float  IMU sample rate [Hz] (default :data:`IMU_RATE`, 13 Hz, the older FlySight 2
+        firmware's; newer firmware logs 416 Hz). The rate changes only how the sensor samples the
+        jump: the same configuration is the same physical jump at every rate.
+    vib_rel, vib_freq, vib_phase : float  Line and riser vibration at the sensor (an assumption:
+        no real 416 Hz log was at hand to measure it): from line stretch on, an extra specific
+        force along the canopy's pull of ``vib_rel |f| sin(2 pi vib_freq t' + vib_phase)``
+        [-, Hz, rad] (``|f|`` the canopy's load at the sensor, t' from line stretch), so it is
+        strongest at the main peak; plus the lines ringing after the snatch, ``vib_ls_g
+        exp(-t'/vib_tau) sin(2 pi vib_freq t' + vib_phase)`` [g, s]. A 13 Hz sampler sees it
+        too, aliased (no anti-alias filter is modelled). 0 (the default population's): none.
+    vib_ls_g, vib_tau : float  See ``vib_rel``.
     """
 
     kind: str
@@ -123,6 +141,12 @@ class FlysightJumpConfig:
     body_g: float = 0.0
     body_freq: float = 1.0
     body_phase: float = 0.0
+    imu_rate: float = IMU_RATE
+    vib_rel: float = 0.0
+    vib_freq: float = 20.0
+    vib_phase: float = 0.0
+    vib_ls_g: float = 0.0
+    vib_tau: float = 0.2
 
 
 #: Named populations of :func:`random_config`.
@@ -284,11 +308,11 @@ def real_config(
     rho_ref = 1.06
     slow = rng.random() < 0.25
     v_term = rng.uniform(30.0, 45.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
-    k = float(np.exp(crng.normal(np.log(0.08), 0.6)))
+    k_canopy = float(np.exp(crng.normal(np.log(0.08), 0.6)))
     sigma0 = area * rng.uniform(0.045, 0.07)
     sigma_f = area * crng.uniform(0.55, 0.8)
-    # the airspeed at which the slider starts down (slider, grommets, pack job) [m/s]
-    v_release = float(np.clip(rng.normal(RELEASE_SPEED, RELEASE_SPEED_SD), 26.0, 37.0))
+    # the pack job's part of the airspeed at which the slider starts down [-]
+    z_release = float(rng.normal(0.0, 1.0))
     cda_jumper = 2.0 * weight / (rho_ref * v_term**2)
     d = dict(
         **_exit_draws(rng, kind),
@@ -317,10 +341,38 @@ def real_config(
     )
     # the cells need 0.6-1.0 s to pressurize, however fast the speed falls [s]
     t_min = rng.uniform(0.6, 1.0)
+    # drawn last, so that every earlier draw of a seed is what it was in round 2
+    z_pack_k = float(rng.normal(0.0, 1.0))
+    z_pack_f = float(rng.normal(0.0, 1.0))
+    # line and riser vibration (an assumption, FlysightJumpConfig's vib_*): 10-40 Hz, a few
+    # percent of the load along the pull, and a ring of 0.1-0.4 g after the snatch
+    vib = dict(
+        vib_rel=rng.uniform(0.02, 0.08),
+        vib_freq=rng.uniform(10.0, 40.0),
+        vib_phase=rng.uniform(0.0, 2.0 * math.pi),
+        vib_ls_g=rng.uniform(0.1, 0.4),
+        vib_tau=rng.uniform(0.1, 0.3),
+    )
+    v_ls = _line_stretch_speed(d, kind, v_term)
+    v_release = float(
+        np.clip(
+            RELEASE_SPEED + RELEASE_SLOPE * (v_ls - RELEASE_V_REF) + RELEASE_SPEED_SD * z_release,
+            RELEASE_RANGE[0],
+            RELEASE_RANGE[1],
+        )
+    )
     t_ep = _release_time(
         d, kind, weight, v_term, cda_jumper, sigma0, growth_rate=growth_rate,
         v_release=v_release, t_min=t_min, t_max=3.4,
     )  # fmt: skip
+    # the slider regulates: released faster, it is held up harder by the wind on it and the
+    # canopy spreads more slowly for the speed it sees (Eq. 6's K falls with the release speed)
+    k = k_canopy * (v_release / RELEASE_SPEED) ** -K_RELEASE_EXPONENT
+    k = float(k * math.exp(K_PACK_SD * z_pack_k))
+    # how far this canopy spreads before it flies scatters from jump to jump (pack job)
+    sigma_f = sigma_f * (v_release / RELEASE_SPEED) ** -SIGMA_F_RELEASE_EXPONENT
+    sigma_f = sigma_f * math.exp(SIGMA_F_PACK_SD * z_pack_f - SIGMA_F_SLIDER * z_release)
+    sigma_f = float(np.clip(sigma_f, SIGMA_F_RANGE[0] * area, SIGMA_F_RANGE[1] * area))
     return FlysightJumpConfig(
         kind=kind,
         weight=weight,
@@ -332,6 +384,7 @@ def real_config(
         ep_growth=growth_rate * t_ep,
         **d,
         **late,
+        **vib,
     )
 
 
@@ -339,7 +392,37 @@ def real_config(
 #: m/s just before the main peak), and its jump-to-jump spread (slider, grommets, pack job)
 #: [m/s].
 RELEASE_SPEED = 32.0
-RELEASE_SPEED_SD = 1.8
+RELEASE_SPEED_SD = 3.6
+#: How the release speed follows the speed at line stretch [-] (1: the speed falls by a fixed
+#: fraction before release, a fixed filling distance; 0: a fixed release speed), about the
+#: line-stretch speed RELEASE_V_REF [m/s], and the range it is clipped to [m/s].
+RELEASE_SLOPE = 0.25
+RELEASE_V_REF = 48.0
+RELEASE_RANGE = (18.0, 45.0)
+#: The slider's regulation of the spreading: K ~ (v_release / RELEASE_SPEED)^-K_RELEASE_EXPONENT
+#: [-], and the pack job's jump-to-jump scatter of K about it (log-normal sd) [-].
+K_RELEASE_EXPONENT = 3.0
+K_PACK_SD = 0.3
+#: The pack job's jump-to-jump scatter of Sigma_f on one canopy (log-normal sd) [-].
+SIGMA_F_PACK_SD = 0.1
+SIGMA_F_RELEASE_EXPONENT = 2.0
+SIGMA_F_SLIDER = 0.2
+#: The range Sigma_f is clipped to, as fractions of the canopy's area S [-].
+SIGMA_F_RANGE = (0.35, 1.2)
+
+
+def _line_stretch_speed(d: dict, kind: str, v_term: float) -> float:
+    """The airspeed at line stretch that :func:`_release_time` starts from [m/s] (free fall: the
+    terminal speed ``v_term`` [m/s] at the density of the deployment altitude, estimated from
+    the exit altitude and the delay; hop-and-pop: the speed after the delay)."""
+    from chute.core.atmosphere import isa_density
+
+    g = 9.80665
+    if kind == "free_fall":
+        h_ls = d["exit_altitude"] - v_term * max(d["delay"] - 5.0, 0.0)
+        return v_term * math.sqrt(1.06 / float(isa_density(max(h_ls, 0.0))))
+    v_z = v_term * math.tanh(g * d["delay"] / v_term)
+    return math.hypot(v_z, d["airspeed_exit"] * math.exp(-d["delay"] / 3.0))
 
 
 def _release_time(

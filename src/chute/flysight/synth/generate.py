@@ -51,12 +51,12 @@ import numpy as np
 
 from chute.core.constants import G0
 from chute.flysight.synth.config import (
+    IMU_PERIOD,
+    IMU_RATE,
     LOG_START_POSIX,
     FlysightJumpConfig,
 )
 
-#: FlySight 2 IMU period [s] (about 13 Hz, as on the shared SENSOR.CSV).
-IMU_PERIOD = 0.0769
 DT = 1e-3  # integration step [s]
 
 
@@ -82,6 +82,7 @@ class FlysightTruth:
     v0_air : float  Airspeed then [m/s] (the IPM's v0).
     sigma_ep_mean : float  Mean canopy drag area over early pressurization, dip and growth
         included, line oscillation not [m^2] (:func:`ep_drag_area`).
+    imu_rate_hz : float  The IMU's sample rate [Hz] (``FlysightJumpConfig.imu_rate``).
     """
 
     kind: str
@@ -101,6 +102,7 @@ class FlysightTruth:
     v0: float = math.nan
     v0_air: float = math.nan
     sigma_ep_mean: float = math.nan
+    imu_rate_hz: float = IMU_RATE
 
 
 @dataclass(frozen=True)
@@ -313,9 +315,17 @@ def _sample_gnss(cfg: FlysightJumpConfig, rng: np.random.Generator, flight: _Fli
 def _sample_sensor(
     cfg: FlysightJumpConfig, rng: np.random.Generator, flight: _Flight
 ) -> tuple[dict, dict, np.ndarray, np.ndarray]:
-    """The SENSOR.CSV arrays: jittered ~13 Hz IMU samples of the specific force [g] in a
-    slowly turning sensor frame, on the drifting sensor clock, and the 1 Hz $TIME rows (one
-    an outlier).
+    """The SENSOR.CSV arrays: jittered IMU samples (``cfg.imu_rate``, ~13 Hz by default) of the
+    specific force [g] in a slowly turning sensor frame, on the drifting sensor clock, and the
+    1 Hz $TIME rows (one an outlier).
+
+    The draws from ``rng`` are those of the 13 Hz sampler at every rate (its jitter, the sensor
+    frame's turning, the body motion, the noise, the outlying $TIME row, the gyro), so that the
+    frame's turning, the body motion and the $TIME rows are the same jump's at every rate; at
+    another rate the turning and the motion are interpolated to its samples, and its own jitter,
+    noise [g per sample, ``imu_noise`` at every rate] and gyro come from a generator of their
+    own (seeded by ``cfg.seed`` and the rate). At the default rate the samples are the 13 Hz
+    sampler's, draw for draw.
 
     Returns
     -------
@@ -324,29 +334,19 @@ def _sample_sensor(
     t_imu_utc : ndarray  UTC POSIX time of the IMU samples [s].
     f_s : ndarray  Recorded specific force, 3 x n [g].
     """
-    tt, fx, fz = flight.tt, flight.fx, flight.fz
-    # IMU: specific force in a slowly turning sensor frame, jittered ~13 Hz samples.
-    t_imu_utc = np.cumsum(np.full(int((tt[-1] - tt[0]) / IMU_PERIOD), IMU_PERIOD))
-    t_imu_utc = tt[0] + t_imu_utc + rng.uniform(-0.003, 0.003, t_imu_utc.size)
-    t_imu_utc = t_imu_utc[t_imu_utc < tt[-1]]
-    j = np.minimum(np.searchsorted(tt, t_imu_utc), tt.size - 1)
-    f_vec = np.stack([fx[j], np.zeros(j.size), fz[j]]) / G0  # [g], in the x-y-z frame
-    if cfg.body_g != 0.0:
-        f_vec = f_vec + _body_swing_g(cfg, flight, t_imu_utc) * f_vec / np.maximum(
-            np.hypot(f_vec[0], f_vec[2]), 1e-6
-        )
-    ang = np.cumsum(rng.normal(0.0, 0.05, (3, j.size)), axis=1)
+    tt = flight.tt
     from scipy.signal import lfilter as _lf
 
+    # the 13 Hz sampler: jittered samples, the turning frame, the body motion, the noise
+    t13 = np.cumsum(np.full(int((tt[-1] - tt[0]) / IMU_PERIOD), IMU_PERIOD))
+    t13 = tt[0] + t13 + rng.uniform(-0.003, 0.003, t13.size)
+    t13 = t13[t13 < tt[-1]]
+    n13 = t13.size
+    ang = np.cumsum(rng.normal(0.0, 0.05, (3, n13)), axis=1)
     beta = IMU_PERIOD / 0.2  # body motion: first-order noise with a 0.2 s correlation time
-    motion = _lf([math.sqrt(2 * beta)], [1.0, beta - 1.0], rng.standard_normal((3, j.size)))
-    f_s = (
-        _rotate(f_vec, ang)
-        + cfg.imu_motion * motion
-        + cfg.imu_noise * rng.standard_normal((3, j.size))
-    )
+    motion = _lf([math.sqrt(2 * beta)], [1.0, beta - 1.0], rng.standard_normal((3, n13)))
+    noise = rng.standard_normal((3, n13))
     rate = 1.0 + cfg.clock_drift_ppm * 1e-6
-    t_sensor = (t_imu_utc - cfg.clock_offset) / rate
     t_time_utc = np.arange(math.ceil(tt[0]), tt[-1], 1.0)
     gps = t_time_utc - 315964800.0  # no leap seconds, as chute reads it by default
     week = np.floor(gps / 604800.0)
@@ -354,7 +354,32 @@ def _sample_sensor(
     t_sensor_time = (t_time_utc - cfg.clock_offset) / rate
     k_out = int(rng.integers(1, max(2, t_time_utc.size - 1)))
     tow[k_out] += cfg.time_outlier
-    gyro = rng.normal(0.0, 2.0, (3, j.size))
+    gyro = rng.normal(0.0, 2.0, (3, n13))
+    if cfg.imu_rate == IMU_RATE:
+        t_imu_utc = t13
+    else:
+        srng = np.random.default_rng([cfg.seed, int(round(cfg.imu_rate * 1000.0))])
+        period = 1.0 / cfg.imu_rate
+        jitter = min(0.003, 0.25 * period)
+        t_imu_utc = np.cumsum(np.full(int((tt[-1] - tt[0]) / period), period))
+        t_imu_utc = tt[0] + t_imu_utc + srng.uniform(-jitter, jitter, t_imu_utc.size)
+        t_imu_utc = t_imu_utc[t_imu_utc < tt[-1]]
+        n = t_imu_utc.size
+        ang = np.stack([np.interp(t_imu_utc, t13, a) for a in ang])
+        motion = np.stack([np.interp(t_imu_utc, t13, m) for m in motion])
+        noise = srng.standard_normal((3, n))
+        gyro = srng.normal(0.0, 2.0, (3, n))
+    j = np.minimum(np.searchsorted(tt, t_imu_utc), tt.size - 1)
+    f_vec = np.stack([flight.fx[j], np.zeros(j.size), flight.fz[j]]) / G0  # [g], x-y-z frame
+    extra = 0.0
+    if cfg.body_g != 0.0:
+        extra = extra + _body_swing_g(cfg, flight, t_imu_utc)
+    if cfg.vib_rel != 0.0 or cfg.vib_ls_g != 0.0:
+        extra = extra + _vibration_g(cfg, flight, t_imu_utc, np.hypot(f_vec[0], f_vec[2]))
+    if cfg.body_g != 0.0 or cfg.vib_rel != 0.0 or cfg.vib_ls_g != 0.0:
+        f_vec = f_vec + extra * f_vec / np.maximum(np.hypot(f_vec[0], f_vec[2]), 1e-6)
+    f_s = _rotate(f_vec, ang) + cfg.imu_motion * motion + cfg.imu_noise * noise
+    t_sensor = (t_imu_utc - cfg.clock_offset) / rate
     imu = dict(
         t_sensor=t_sensor,
         **dict(zip(("ax", "ay", "az"), f_s, strict=True)),
@@ -362,6 +387,21 @@ def _sample_sensor(
         temperature=np.full(j.size, 25.0),
     )
     return imu, dict(t_sensor=t_sensor_time, tow=tow, week=week), t_imu_utc, f_s
+
+
+def _vibration_g(
+    cfg: FlysightJumpConfig, flight: _Flight, t_utc: np.ndarray, load_g: np.ndarray
+) -> np.ndarray:
+    """Line and riser vibration at the sensor, along the canopy's pull [g]
+    (:class:`FlysightJumpConfig` ``vib_*``): ``vib_rel`` times the load ``load_g`` [g] plus
+    the snatch's ring, at ``vib_freq`` from line stretch on, 0 before."""
+    t_ls = flight.ts[0] + cfg.delay  # exit + delay
+    x = np.asarray(t_utc, float) - t_ls
+    after = x >= 0.0
+    x = np.clip(x, 0.0, None)
+    wave = np.sin(2.0 * math.pi * cfg.vib_freq * x + cfg.vib_phase)
+    amp = cfg.vib_rel * load_g + cfg.vib_ls_g * np.exp(-x / cfg.vib_tau)
+    return np.where(after, amp * wave, 0.0)
 
 
 def _truth(
@@ -403,6 +443,7 @@ def _truth(
         imu_main_peak_g=float(np.max(fmag[main])),
         spike_peak_g=float(np.max(fmag[spike])),
         config=_config_dict(cfg),
+        imu_rate_hz=float(cfg.imu_rate),
     )
 
 
@@ -410,7 +451,8 @@ def _truth(
 #: value that switches each off: left out of the truth when off, so that the default
 #: population's files stay byte for byte what they were.
 _LATE_FIELDS = {"tau_cd": 0.0, "surge_frac": 1.0, "body_g": 0.0, "body_freq": 1.0,
-                "body_phase": 0.0}  # fmt: skip
+                "body_phase": 0.0, "imu_rate": IMU_RATE, "vib_rel": 0.0, "vib_freq": 20.0,
+                "vib_phase": 0.0, "vib_ls_g": 0.0, "vib_tau": 0.2}  # fmt: skip
 
 
 def _config_dict(cfg: FlysightJumpConfig) -> dict:
