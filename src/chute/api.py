@@ -1080,6 +1080,7 @@ def synth(
     same_canopy: bool = False,
     kind: Literal["free_fall", "hop_and_pop"] | None = None,
     population: Literal["default", "real"] = "default",
+    imu_rate: QuantityLike | None = None,
     scenario: Scenario | None = None,
     canopy: str | None = None,
     weight: QuantityLike | None = None,
@@ -1128,6 +1129,10 @@ def synth(
         at random).
     population : {"default", "real"}  FlySight: ``"real"`` builds jumps to issue 21's statistics
         of 49 real free falls (:func:`chute.flysight.synth.config.real_config`).
+    imu_rate : quantity, optional  FlySight: the IMU's sample rate [frequency, e.g. "416 Hz",
+        newer FlySight 2 firmware's; 5-2000 Hz] (default: ~13 Hz, older firmware's). The same
+        seed writes the same physical jump at every rate (same GNSS track, same truth physics);
+        a faster IMU records more of the line and riser vibration in the raw maximum.
     scenario : chute.scenario.Scenario, optional  A whole scenario (the keywords below win); its
         v0 and dsigma0 must be None.
     canopy, weight, mass, density, altitude, temperature_offset, v_ff, t_ep, k, sigma0, sigma_f, area, cd_final, slider_area, sigma0_factor, gravity
@@ -1156,12 +1161,15 @@ def synth(
         raise InputError("output", "give the output (a CSV file, or a folder with flysight)")
     values = locals()
     given = _scenario(values, ("v0", "dsigma0"))
+    if format != "flysight" and imu_rate is not None:
+        raise InputError("imu_rate", "is FlySight's IMU rate: give it with format='flysight'")
     if format == "flysight":
         from chute.flysight.synth.write import synth_flysight
 
         return synth_flysight(
-            output, seed=seed, n=n, kind=kind, same_canopy=same_canopy, population=population
-        )
+            output, seed=seed, n=n, kind=kind, same_canopy=same_canopy, population=population,
+            imu_rate=imu_rate,
+        )  # fmt: skip
     from chute.riser.synth import synth_record
 
     return synth_record(

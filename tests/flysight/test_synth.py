@@ -256,3 +256,53 @@ def test_prediction_skill_on_one_synthetic_canopy(tmp_path, capsys):
     model, mean, vff2 = np.median(errs, axis=0)
     assert model < mean and model < vff2, errs
     assert sum(e[0] < e[1] for e in errs) >= 4, errs
+
+
+def test_same_seed_is_the_same_jump_at_13_and_416_hz():
+    # issue 30 item 7: the IMU rate changes only the sampling, not the physical jump
+    from dataclasses import replace
+
+    cfg = random_config(5003, "free_fall", canopy_seed=5000, population="real")
+    a, b = generate_jump(cfg), generate_jump(replace(cfg, imu_rate=416.0))
+    for key in a.gnss:
+        np.testing.assert_array_equal(a.gnss[key], b.gnss[key], err_msg=key)
+    for key in a.time_rows:
+        np.testing.assert_array_equal(a.time_rows[key], b.time_rows[key], err_msg=key)
+    for name in ("v0", "v_ff", "t_line_stretch", "t_slider_descent", "t_full", "density"):
+        assert getattr(a.truth, name) == getattr(b.truth, name), name
+    for name in ("k", "t_ep", "weight", "sigma0", "sigma_f", "vib_rel", "vib_freq"):
+        assert a.truth.config[name] == b.truth.config[name], name
+    assert a.truth.imu_rate_hz == pytest.approx(13.0, abs=0.01) and b.truth.imu_rate_hz == 416.0
+    # ~416 samples a second on the sensor clock, ~32 times the 13 Hz log's
+    t = b.imu["t_sensor"]
+    assert (t.size - 1) / (t[-1] - t[0]) == pytest.approx(416.0, rel=0.01)
+    assert np.all(np.diff(t) > 0.0)
+    assert b.imu["ax"].size / a.imu["ax"].size == pytest.approx(416.0 / 13.0, rel=0.01)
+    # the same vibrating jump: both logs read the same |f| where both sample it (the 416 Hz
+    # samples nearest the 13 Hz ones, 1.2 ms apart at most), within their noise
+    fa = np.sqrt(a.imu["ax"] ** 2 + a.imu["ay"] ** 2 + a.imu["az"] ** 2)
+    fb = np.sqrt(b.imu["ax"] ** 2 + b.imu["ay"] ** 2 + b.imu["az"] ** 2)
+    i = np.clip(np.searchsorted(b.imu["t_sensor"], a.imu["t_sensor"]), 0, fb.size - 1)
+    near = np.abs(b.imu["t_sensor"][i] - a.imu["t_sensor"]) < 0.0012
+    noise = cfg.imu_noise * math.sqrt(2.0)
+    assert near.sum() > 0.2 * fa.size
+    assert np.median(np.abs(fa[near] - fb[i[near]])) < 2.0 * noise
+
+
+def test_imu_rate_through_the_cli_and_its_limits(tmp_path, capsys):
+    out = tmp_path / "fs"
+    argv = ["synth", "--flysight", str(out), "--seed", "4", "--kind", "hop_and_pop"]
+    assert main([*argv, "--imu-rate", "104 Hz", "--json"]) == 0
+    (truth,) = json.loads(capsys.readouterr().out)["jumps"]
+    assert truth["imu_rate_hz"] == 104.0 and truth["config"]["imu_rate"] == 104.0
+    imu = read_sensor(out / "SENSOR.CSV")
+    n_per_s = (imu.t_sensor.size - 1) / (imu.t_sensor[-1] - imu.t_sensor[0])
+    assert n_per_s == pytest.approx(104.0, rel=0.01)
+    for bad in ("3 Hz", "5 kHz"):
+        assert main([*argv, "--imu-rate", bad]) == 2
+        err = capsys.readouterr().err
+        assert "imu_rate" in err.replace("-", "_") and err.count("\n") == 1, err
+    from chute import api
+
+    with pytest.raises(InputError, match="imu_rate"):
+        api.synth(output=str(tmp_path / "r.csv"), imu_rate="416 Hz")

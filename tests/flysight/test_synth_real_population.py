@@ -24,7 +24,7 @@ from chute.flysight.synth.config import random_config
 from chute.flysight.synth.generate import ep_drag_area, generate_jump
 from chute.flysight.synth.records import jump_records
 
-pytestmark = pytest.mark.slow  # ~60 jumps generated and measured: 30-60 s
+pytestmark = pytest.mark.slow  # ~60 + 240 jumps generated and measured: 1-2 min
 
 SEEDS = range(1000, 1060)
 
@@ -187,3 +187,67 @@ def test_no_plateau_on_an_instant_opening():
     st = measure_stages(track, imu)
     assert st.plateau_found is False and st.sigma0 is None and st.v0 is None
     assert any(n.startswith("no plateau") for n in st.notes)
+
+
+# Issue 30 ("Real openings, round 3", "What carries signal in this population"): one jumper on
+# one canopy (PD Katana 120), the jumps with an IMU, free falls and short delays together. The
+# synthetic population is measured the same way: one canopy_seed for all the jumps, the kind
+# at random, as `chute synth --flysight DIR --n N --same-canopy --population real` writes them;
+# opening g the stages' raw 13 Hz main-peak maximum, v0 the stages' speed at the measured start
+# of slider descent, K the generator's (the truth's) per-jump K.
+# statistic -> (issue 30's value, tolerance). Tolerances are ours: a correlation on 80 jumps
+# has a sampling sd of ~0.1, and one canopy's correlations scatter by ~0.15 from another's (on
+# the tuning canopies); the test takes the mean over three canopies (sd ~0.1) and allows 0.15.
+# v0's median and sd: 1.5 and 1.0 m/s.
+ISSUE_30 = {
+    "r(opening g, v_ff)": (0.32, 0.15),
+    "r(v0, v_ff)": (0.66, 0.15),
+    "v0 median": (30.0, 1.5),
+    "v0 sd": (4.7, 1.0),
+    "r(smoothed peak, v0)": (0.30, 0.15),
+    "r(smoothed peak, log K)": (0.03, 0.15),
+}
+
+#: The canopies measured (80 jumps each, seeds canopy .. canopy + 79): held out. The ranges of
+#: real_config's release speed, slider regulation and pack-job scatter were chosen on canopies
+#: 5000, 5100, ..., 5500 only; these were measured afterwards, unchanged.
+ONE_CANOPY_SEEDS = (7000, 7100, 7200)
+
+
+def _one_canopy_statistics(canopy: int) -> dict:
+    rows = []
+    for seed in range(canopy, canopy + 80):
+        cfg = random_config(seed, canopy_seed=canopy, population="real")
+        track, imu = jump_records(generate_jump(cfg), before=20.0)
+        op = detect_opening(track, imu=imu)
+        st = measure_stages(track, imu, op).to_dict()
+        v0 = math.nan if st["v0_m_s"] is None else st["v0_m_s"]
+        rows.append((op.v_ff, st["main_peak_g"], st["main_peak_g_smoothed"], v0, cfg.k))
+    v_ff, g, smoothed, v0, k = np.array(rows, float).T
+    has_v0 = np.isfinite(v0)
+    assert has_v0.mean() >= 0.6  # a plateau (and so v0) is found on most jumps
+
+    def r(x, y):
+        m = np.isfinite(x) & np.isfinite(y)
+        return float(np.corrcoef(x[m], y[m])[0, 1])
+
+    return {
+        "r(opening g, v_ff)": r(g, v_ff),
+        "r(v0, v_ff)": r(v0, v_ff),
+        "v0 median": float(np.median(v0[has_v0])),
+        "v0 sd": float(np.std(v0[has_v0])),
+        "r(smoothed peak, v0)": r(smoothed, v0),
+        "r(smoothed peak, log K)": r(smoothed, np.log(k)),
+    }
+
+
+@pytest.fixture(scope="module")
+def one_canopy_statistics():
+    return [_one_canopy_statistics(c) for c in ONE_CANOPY_SEEDS]
+
+
+@pytest.mark.parametrize("name", list(ISSUE_30))
+def test_one_canopy_statistic_matches_issue_30(one_canopy_statistics, name):
+    target, tol = ISSUE_30[name]
+    got = np.mean([s[name] for s in one_canopy_statistics])
+    assert abs(got - target) <= tol, (name, got, [round(s[name], 3) for s in one_canopy_statistics])

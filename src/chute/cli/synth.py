@@ -51,6 +51,12 @@ def add_options(p: argparse.ArgumentParser) -> None:
         help="with --flysight: which population of jumps; 'real' is built to issue 21's "
         f"statistics of real openings (default {default('population')})",
     )
+    p.add_argument(
+        "--imu-rate",
+        metavar="Q",
+        help="with --flysight: the IMU's sample rate, e.g. '416 Hz' (newer FlySight 2 firmware; "
+        "default ~13 Hz, older firmware); the same seed is the same jump at every rate",
+    )
     common.add_scenario_options(p, include_v0=False, without=("dsigma0",))
     p.add_argument("--rate", metavar="Q", help=f"sample rate (default {default('rate')})")
     p.add_argument("--noise", metavar="Q", help=f"sensor noise sigma (default {default('noise')})")

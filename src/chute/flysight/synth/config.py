@@ -255,47 +255,72 @@ def _log_draws(rng: np.random.Generator) -> dict:
 def real_config(
     seed: int, kind: str | None = None, canopy_seed: int | None = None
 ) -> FlysightJumpConfig:
-    """A jump of the "real-like" population: issue 21's 49 real FlySight 2 free falls.
+    """A jump of the "real-like" population: issue 21's 49 real FlySight 2 free falls, and issue
+    30's statistics of one jumper on one canopy.
 
     What differs from :func:`random_config` is which physical parameters scatter from jump to
-    jump, and by how much, and three parts of the forward model that only this population
+    jump, and by how much, and the parts of the forward model that only this population
     switches on, so that the jumps measured by the detection and
-    :func:`chute.flysight.stages.measure_stages` reproduce the issue's distributions (median,
-    p10-p90; tests/flysight/test_synth_real_population.py):
+    :func:`chute.flysight.stages.measure_stages` reproduce the issues' distributions (median,
+    p10-p90, correlations; tests/flysight/test_synth_real_population.py):
 
     - **early pressurization ends at a speed, not after a time**: the slider, held up at the
       canopy by the relative wind on it, starts down once the airspeed has fallen to a release
-      speed of ~32 m/s (sd 1.8 m/s, 26-37: slider, grommets, pack job), and not before the
-      cells have had 0.6-1.0 s to pressurize (at most 3.4 s): t_ep is computed from the draw
-      (:func:`_release_time`). The issue's speed just before the main peak, 29-35 m/s across
-      v_ff of 36-52 m/s, is what says so (a t_ep drawn on its own carries v_ff's scatter into
-      v0); it also makes the peak follow v_ff only weakly;
-    - the early-pressurization drag area *grows* as the canopy pressurizes, from 4.5-7 % of S
-      at line stretch, by 0.5-1.1 of it per second x (v_term / 49.5): the inflow that fills the
-      cells grows with the speed (a constant filling distance, as round canopies show); it
+      speed, and not before the cells have had 0.6-1.0 s to pressurize (at most 3.4 s): t_ep is
+      computed from it (:func:`_release_time`). The issue's speed just before the main peak,
+      29-35 m/s across v_ff of 36-52 m/s, is what says so (a t_ep drawn on its own carries
+      v_ff's scatter into v0); it also makes the peak follow v_ff only weakly;
+    - **the release speed follows the line-stretch speed in part** (issue 30: r(v0, v_ff) =
+      0.66, v0 30 +/- 4.7 m/s on one canopy): ``RELEASE_SPEED + RELEASE_SLOPE (v_ls -
+      RELEASE_V_REF)`` (32 m/s at 48 m/s, slope 0.25) with a pack job's scatter (sd 3.6 m/s,
+      slider position, grommets, how the cells were folded), clipped to 18-45 m/s. Physically
+      the slider starts down once the cells have filled enough to spread it, and filling takes a
+      filling distance as much as a time: over a fixed distance under a drag ~ V^2 the speed
+      falls by a fixed *fraction* (slope 1, v0/v_ff fixed), while a slider released by the wind
+      load alone would release at one speed (slope 0); the data sit in between;
+    - **the slider regulates the opening** (issue 30: r(smoothed main peak, v0) = 0.30 only,
+      r(smoothed peak, log K) = 0.03): a slider released at a higher airspeed is held up harder
+      by the wind on it, so the canopy spreads more slowly for the speed it sees, K x
+      ``(v_release / 32 m/s)^-2.5``, and the canopy starts to fly (C_D falls) at a smaller
+      spread, Sigma_f x ``(v_release / 32 m/s)^-2`` x ``exp(-0.2 z)`` (z the pack job's part
+      of the release speed, in sd): what a slider is for, an opening load that depends on
+      the speed much less than v^2 would. On top, the pack job scatters K by x/÷ 1.35 and
+      Sigma_f by x/÷ 1.1 from jump to jump on one canopy (Sigma_f kept within 0.35-1.2 S).
+      These exponents are assumptions chosen to reproduce the issue's correlations, not
+      measured on a canopy;
+    - the early-pressurization drag area *grows* as the canopy pressurizes, from 4.35-6.8 % of
+      S at line stretch, by 0.5-1.1 of it per second x (v_term / 49.5): the inflow that fills
+      the cells grows with the speed (a constant filling distance, as round canopies show); it
       holds |f| on a plateau near 1.7 g while the speed falls almost linearly (a constant
       Sigma0 would make |f| fall with v^2);
-    - **K** is the catalog's Sabre 150 value (0.08) at the median and scatters log-normally
-      (x/÷ 1.8 at one sigma: slider, fabric, pack job); the slider descent ends (the canopy
-      starts to fly) at Sigma_f = 0.55-0.8 S, the drag of a canopy spread but not yet flying
-      (C_D well under the paper's round canopies' 2-3): a short, sharp main rise (0.2-0.6 s);
+    - **K** of the canopy is the catalog's Sabre 150 value (0.08) at the median and scatters
+      log-normally across canopies (x/÷ 1.8 at one sigma: slider, fabric); the slider descent
+      ends (the canopy starts to fly) at Sigma_f = 0.55-0.8 S at the median release speed, the
+      drag of a canopy spread but not yet flying (C_D well under the paper's round canopies'
+      2-3): a short, sharp main rise (0.2-0.6 s);
     - **surge to glide** (``tau_cd``, ``surge_frac``): C_D falls within 0.25-0.5 s of full
       inflation (the canopy pitching forward to fly; the issue's main peak is ~0.5 s wide), the
       canopy surges at 15-30 % of the glide's force and settles to a braked glide (drag area
       5-7 m^2) over 8-14 s: the speed drifts down for seconds after the peak;
     - **body swing** at the sensor (``body_g`` 0-1.2 g, 1-2 Hz, random phase): the load the
       IMU's |f| sees at the narrow peak is not the canopy's alone;
+    - **line and riser vibration** at the sensor (``vib_*``, an assumption: 10-40 Hz, 2-8 % of
+      the load, a 0.1-0.4 g ring after the snatch decaying in 0.1-0.3 s): what a 416 Hz IMU
+      (``FlysightJumpConfig.imu_rate``) adds to the raw maximum; the 13 Hz IMU sees it aliased;
     - **body position**: most jumpers fall at 46-54 m/s, a quarter slower (30-45 m/s: a flatter,
       wider position, a bigger suit), the issue's left tail of v_ff;
     - the line oscillation is larger than the default population's (10-30 %): the main peak's
       raw height over its smoothed one (the issue's 3.78 g raw over 2.76 g smoothed).
 
-    Measured (these ranges were chosen on seeds 5000-5599 only; the test's seeds 1000-1059 and
-    seeds 3000-3119 were measured afterwards, unchanged): all nine of the issue's statistics
-    within the test's tolerances on 5000-5599 and on 1000-1059; on 3000-3119 all but Sigma0,
-    whose median and p10 run high there (24.3 and 20.7 ft^2 vs 21 and 18; its median is 2-3
-    ft^2 high on every sample). t_90 6.6 s (2.9-7.8; real 6.2, 3.6-8.0). Clear plateaus are found on
-    82-88 % (real 71 %).
+    Every draw of round 2 comes in its order (the release speed's scatter as a standard normal
+    where round 2 drew the release speed); the draws added since come after them.
+
+    Measured. Round 2's ranges were chosen on seeds 5000-5599; issue 30's (the release speed's
+    slope and scatter, the slider's regulation, the pack job's scatter, the vibration, Sigma0's
+    range lowered by 3 %) on the same seeds 5000-5599 for issue 21's statistics and on the
+    canopies 5000, 5100, ..., 5500 (80 jumps each, the kind at random) for issue 30's. Held
+    out, measured afterwards, unchanged: seeds 1000-1059 and 3000-3119 (issue 21's) and the
+    canopies 7000, 7100, 7200 (issue 30's); the figures are in the test module.
 
     Parameters as :func:`random_config` (``canopy_seed``: jumper and canopy shared).
     """
@@ -309,7 +334,7 @@ def real_config(
     slow = rng.random() < 0.25
     v_term = rng.uniform(30.0, 45.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
     k_canopy = float(np.exp(crng.normal(np.log(0.08), 0.6)))
-    sigma0 = area * rng.uniform(0.045, 0.07)
+    sigma0 = area * rng.uniform(0.0435, 0.068)
     sigma_f = area * crng.uniform(0.55, 0.8)
     # the pack job's part of the airspeed at which the slider starts down [-]
     z_release = float(rng.normal(0.0, 1.0))
@@ -401,7 +426,7 @@ RELEASE_V_REF = 48.0
 RELEASE_RANGE = (18.0, 45.0)
 #: The slider's regulation of the spreading: K ~ (v_release / RELEASE_SPEED)^-K_RELEASE_EXPONENT
 #: [-], and the pack job's jump-to-jump scatter of K about it (log-normal sd) [-].
-K_RELEASE_EXPONENT = 3.0
+K_RELEASE_EXPONENT = 2.5
 K_PACK_SD = 0.3
 #: The pack job's jump-to-jump scatter of Sigma_f on one canopy (log-normal sd) [-].
 SIGMA_F_PACK_SD = 0.1

@@ -29,10 +29,14 @@ The air density follows the ISA troposphere with altitude. The GNSS sees the gro
 through a first-order receiver filter (time constant ``gnss_tau``) plus white noise of
 ``s_acc / sqrt(3)`` per axis, at 5 or 10 Hz; the log starts with **poor-accuracy start-up rows**
 (large sAcc, few satellites, wild velocities, among them a fake fast-fall-then-stop excursion) and
-carries a few **malformed timestamps** (``...:20.-002Z``). The IMU (about 13 Hz, jittered) reads
-the specific force plus white noise in a slowly turning sensor frame, on a sensor clock with an
-offset and a drift, tied to GPS time by 1 Hz ``$TIME`` rows of which one is **an outlier** (about
-1 s off).
+carries a few **malformed timestamps** (``...:20.-002Z``). The IMU (about 13 Hz by default, as
+older FlySight 2 firmware logs it, or ``imu_rate``, e.g. 416 Hz as newer firmware does; jittered)
+reads the specific force plus white noise in a slowly turning sensor frame, on a sensor clock with
+an offset and a drift, tied to GPS time by 1 Hz ``$TIME`` rows of which one is **an outlier**
+(about 1 s off). The real-like population adds, at the sensor, the jumper's body swing and a
+**line and riser vibration** (10-40 Hz, along the canopy's pull; point-sampled, so a 13 Hz IMU
+sees it aliased). The IMU rate changes the sampling only: the same configuration is the same
+physical jump (GNSS, flight, vibration, the frame's turning and the body motion) at every rate.
 
 Truth (:class:`FlysightTruth`): the deployment (line stretch) time and speed, the kind of jump, the
 raw IMU peak over the opening, the parameters.

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import os
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from chute.core.results import Result, one_axes
@@ -77,9 +77,11 @@ def synth_flysight(
     kind: str | None = None,
     same_canopy: bool = False,
     population: str = "default",
+    imu_rate=None,
 ) -> FlysightSynthResult:
-    """:func:`write_synthetic_flysight` with its inputs checked (errors name the keywords)."""
-    from chute.flysight.synth.config import POPULATIONS
+    """:func:`write_synthetic_flysight` with its inputs checked (errors name the keywords);
+    ``imu_rate`` a frequency (``"416 Hz"``, or a number [Hz]; None: the default ~13 Hz)."""
+    from chute.flysight.synth.config import IMU_RATE_RANGE, POPULATIONS
 
     if population not in POPULATIONS:
         raise InputError(
@@ -91,9 +93,20 @@ def synth_flysight(
         raise InputError("seed", f"must be between 0 and 2^32 - 1, got {seed}")
     if kind not in (None, "free_fall", "hop_and_pop"):
         raise InputError("kind", f"must be 'free_fall' or 'hop_and_pop', got {kind!r}")
+    rate_hz = None
+    if imu_rate is not None:
+        from chute.units import parse_quantity
+
+        rate_hz = parse_quantity(imu_rate, "imu_rate", "frequency")
+        lo, hi = IMU_RATE_RANGE
+        if not lo <= rate_hz <= hi:
+            raise InputError(
+                "imu_rate", f"must be between {lo:g} Hz and {hi:g} Hz, got {rate_hz:g} Hz"
+            )
     truths = write_synthetic_flysight(
-        folder, seed, n=n, kind=kind, same_canopy=same_canopy, population=population
-    )
+        folder, seed, n=n, kind=kind, same_canopy=same_canopy, population=population,
+        imu_rate=rate_hz,
+    )  # fmt: skip
     return FlysightSynthResult(os.fspath(folder), tuple(truths))
 
 
@@ -105,6 +118,7 @@ def write_synthetic_flysight(
     kind: str | None = None,
     same_canopy: bool = False,
     population: str = "default",
+    imu_rate: float | None = None,
 ) -> list[dict]:
     """Write ``n`` seeded jumps as FlySight 2 files with their truth; returns the truths.
 
@@ -112,7 +126,9 @@ def write_synthetic_flysight(
     several to ``folder/jump_NNN/`` with seeds ``seed, seed + 1, ...`` (each file written
     atomically). With ``same_canopy`` all jumps share the jumper and canopy drawn from ``seed``
     (weight, S, Sigma0, Sigma_f, K). ``population``: :func:`random_config`'s (``"real"``: built
-    to issue 21's statistics of real openings). The truth's times are UTC POSIX seconds.
+    to issue 21's statistics of real openings). ``imu_rate``: the IMU's sample rate [Hz] (None:
+    the default ~13 Hz; the same seed is the same physical jump at every rate). The truth's times
+    are UTC POSIX seconds.
     """
     from chute.io.atomic import atomic_open
     from chute.io.flysight_write import write_fs2_sensor, write_fs2_track
@@ -127,6 +143,8 @@ def write_synthetic_flysight(
         sub = root if n == 1 else root / f"jump_{i:03d}"
         sub.mkdir(exist_ok=True)
         cfg = random_config(seed + i, kind, seed if same_canopy else None, population)
+        if imu_rate is not None:
+            cfg = replace(cfg, imu_rate=float(imu_rate))
         jump = generate_jump(cfg)
         write_fs2_track(sub / "TRACK.CSV", jump.gnss, "flysight")
         write_fs2_sensor(sub / "SENSOR.CSV", jump.imu, jump.time_rows, "flysight")
