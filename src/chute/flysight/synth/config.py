@@ -266,7 +266,7 @@ def real_config(
 
     - **early pressurization ends at a speed, not after a time**: the slider, held up at the
       canopy by the relative wind on it, starts down once the airspeed has fallen to a release
-      speed, and not before the cells have had 0.6-1.0 s to pressurize (at most 3.4 s): t_ep is
+      speed, and not before the cells have had 0.6-1.0 s to pressurize (at most 3.2 s): t_ep is
       computed from it (:func:`_release_time`). The issue's speed just before the main peak,
       29-35 m/s across v_ff of 36-52 m/s, is what says so (a t_ep drawn on its own carries
       v_ff's scatter into v0); it also makes the peak follow v_ff only weakly;
@@ -386,16 +386,17 @@ def real_config(
             RELEASE_RANGE[1],
         )
     )
-    t_ep = _release_time(
+    t_ep, v_sd = _release_time(
         d, kind, weight, v_term, cda_jumper, sigma0, growth_rate=growth_rate,
-        v_release=v_release, t_min=t_min, t_max=3.4,
+        v_release=v_release, t_min=t_min, t_max=T_EP_MAX,
     )  # fmt: skip
     # the slider regulates: released faster, it is held up harder by the wind on it and the
     # canopy spreads more slowly for the speed it sees (Eq. 6's K falls with the release speed)
-    k = k_canopy * (v_release / RELEASE_SPEED) ** -K_RELEASE_EXPONENT
+    # (v_sd: the speed the slider does start down at, v_release unless t_min or t_max binds)
+    k = k_canopy * (v_sd / RELEASE_SPEED) ** -K_RELEASE_EXPONENT
     k = float(k * math.exp(K_PACK_SD * z_pack_k))
     # how far this canopy spreads before it flies scatters from jump to jump (pack job)
-    sigma_f = sigma_f * (v_release / RELEASE_SPEED) ** -SIGMA_F_RELEASE_EXPONENT
+    sigma_f = sigma_f * (v_sd / RELEASE_SPEED) ** -SIGMA_F_RELEASE_EXPONENT
     sigma_f = sigma_f * math.exp(SIGMA_F_PACK_SD * z_pack_f - SIGMA_F_SLIDER * z_release)
     sigma_f = float(np.clip(sigma_f, SIGMA_F_RANGE[0] * area, SIGMA_F_RANGE[1] * area))
     return FlysightJumpConfig(
@@ -418,6 +419,9 @@ def real_config(
 #: [m/s].
 RELEASE_SPEED = 32.0
 RELEASE_SPEED_SD = 3.6
+#: The longest early pressurization of the real-like population [s] (the cells are pressurized
+#: by then, whatever the speed).
+T_EP_MAX = 3.2
 #: How the release speed follows the speed at line stretch [-] (1: the speed falls by a fixed
 #: fraction before release, a fixed filling distance; 0: a fixed release speed), about the
 #: line-stretch speed RELEASE_V_REF [m/s], and the range it is clipped to [m/s].
@@ -462,8 +466,9 @@ def _release_time(
     v_release: float,
     t_min: float,
     t_max: float,
-) -> float:
-    """The early-pressurization time of a real-like jump [s]: from line stretch until the
+) -> tuple[float, float]:
+    """The early-pressurization time of a real-like jump [s], and the airspeed then [m/s]
+    (``v_release``, or more or less when ``t_min`` or ``t_max`` binds): from line stretch until the
     airspeed has fallen to ``v_release`` [m/s] (the slider, held up by the relative wind on
     it, starts down), at least ``t_min`` and at most ``t_max`` [s].
 
@@ -489,9 +494,9 @@ def _release_time(
     dt, t = 0.005, 0.0
     while t < t_max:
         if v <= v_release and t >= t_min:
-            return t
+            return t, v
         x = (t - d["dip_at"]) / d["dip_width"]
         dip = 1.0 - d["dip_depth"] * math.exp(-0.5 * x * x)
         v += (g - q * (cda_jumper + sigma0 * (1.0 + growth_rate * t) * dip) * v * v) * dt
         t += dt
-    return t_max
+    return t_max, v
