@@ -288,7 +288,7 @@ def real_config(
       Sigma_f by x/÷ 1.1 from jump to jump on one canopy (Sigma_f kept within 0.35-1.2 S).
       These exponents are assumptions chosen to reproduce the issue's correlations, not
       measured on a canopy;
-    - the early-pressurization drag area *grows* as the canopy pressurizes, from 4.1-6.4 % of
+    - the early-pressurization drag area *grows* as the canopy pressurizes, from 3.9-6.1 % of
       S at line stretch, by 0.5-1.1 of it per second x (v_term / 49.5): the inflow that fills
       the cells grows with the speed (a constant filling distance, as round canopies show); it
       holds |f| on a plateau near 1.7 g while the speed falls almost linearly (a constant
@@ -317,7 +317,7 @@ def real_config(
 
     Measured. Round 2's ranges were chosen on seeds 5000-5599; issue 30's (the release speed's
     slope and scatter, the slider's regulation, the pack job's scatter, the vibration, Sigma0's
-    range lowered by 9 %) on the same seeds 5000-5599 for issue 21's statistics and on the
+    range lowered by 13 %) on the same seeds 5000-5599 for issue 21's statistics and on the
     canopies 5000, 5100, ..., 5500 (80 jumps each, the kind at random) for issue 30's. Held
     out, measured afterwards, unchanged: seeds 1000-1059 and 3000-3119 (issue 21's) and the
     canopies 7000, 7100, 7200 (issue 30's); the figures are in the test module.
@@ -334,7 +334,7 @@ def real_config(
     slow = rng.random() < 0.25
     v_term = rng.uniform(30.0, 45.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
     k_canopy = float(np.exp(crng.normal(np.log(0.08), 0.6)))
-    sigma0 = area * rng.uniform(0.041, 0.064)
+    sigma0 = area * rng.uniform(0.039, 0.061)
     sigma_f = area * crng.uniform(0.55, 0.8)
     # the pack job's part of the airspeed at which the slider starts down [-]
     z_release = float(rng.normal(0.0, 1.0))
