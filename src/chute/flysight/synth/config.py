@@ -281,9 +281,9 @@ def real_config(
     - **the slider regulates the opening** (issue 30: r(smoothed main peak, v0) = 0.30 only,
       r(smoothed peak, log K) = 0.03): a slider released at a higher airspeed is held up harder
       by the wind on it, so the canopy spreads more slowly for the speed it sees, K x
-      ``(v_release / 32 m/s)^-2.5``, and the canopy starts to fly (C_D falls) at a smaller
-      spread, Sigma_f x ``(v_release / 32 m/s)^-2`` x ``exp(-0.2 z)`` (z the pack job's part
-      of the release speed, in sd): what a slider is for, an opening load that depends on
+      ``(v_sd / 32 m/s)^-2.5``, and the canopy starts to fly (C_D falls) at a smaller
+      spread, Sigma_f x ``(v_sd / 32 m/s)^-2`` x ``exp(-0.2 z)`` (v_sd the speed the slider
+      does start down at; z the pack job's part of the release speed, in sd): what a slider is for, an opening load that depends on
       the speed much less than v^2 would. On top, the pack job scatters K by x/÷ 1.35 and
       Sigma_f by x/÷ 1.1 from jump to jump on one canopy (Sigma_f kept within 0.35-1.2 S).
       These exponents are assumptions chosen to reproduce the issue's correlations, not
@@ -317,10 +317,15 @@ def real_config(
 
     Measured. Round 2's ranges were chosen on seeds 5000-5599; issue 30's (the release speed's
     slope and scatter, the slider's regulation, the pack job's scatter, the vibration, Sigma0's
-    range lowered by 13 %) on the same seeds 5000-5599 for issue 21's statistics and on the
-    canopies 5000, 5100, ..., 5500 (80 jumps each, the kind at random) for issue 30's. Held
-    out, measured afterwards, unchanged: seeds 1000-1059 and 3000-3119 (issue 21's) and the
-    canopies 7000, 7100, 7200 (issue 30's); the figures are in the test module.
+    range lowered by 13 %, t_ep at most 3.2 s) on the same seeds 5000-5599 for issue 21's
+    statistics and on the canopies 5000, 5100, ..., 5500 (80 jumps each, the kind at random)
+    for issue 30's. Tuning: issue 21's nine within the test's tolerances; one canopy (mean of
+    six) r(opening g, v_ff) 0.30, r(v0, v_ff) 0.68, v0 29.8 m/s (sd 4.0), r(smoothed peak, v0)
+    0.22, r(smoothed peak, log K) -0.03. Held out, measured afterwards, unchanged: on seeds
+    1000-1059 issue 21's plateau level runs low (median 1.61 g vs 1.73), on 3000-3119 the raw
+    peak's and the peak-after-drop's p90 run high (4.97 g vs 4.54, 3.57 s vs 3.12), the rest
+    within; the canopies 7000-7200 and 8000-8200 give r(opening g, v_ff) 0.38, r(v0, v_ff) 0.71,
+    v0 29.6 m/s (sd 4.0), r(smoothed peak, v0) 0.27, r(smoothed peak, log K) -0.07.
 
     Parameters as :func:`random_config` (``canopy_seed``: jumper and canopy shared).
     """
