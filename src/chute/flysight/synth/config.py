@@ -15,6 +15,13 @@ import numpy as np
 #: Start of the generated log (UTC POSIX): 2025-06-01T15:00:00Z (an arbitrary date).
 LOG_START_POSIX = 1748790000.0
 
+#: FlySight 2 IMU period [s] (about 13 Hz, as on the shared SENSOR.CSV: older firmware).
+IMU_PERIOD = 0.0769
+#: The default IMU rate [Hz] (1 / IMU_PERIOD, 13.0 Hz); newer FlySight 2 firmware logs 416 Hz.
+IMU_RATE = 1.0 / IMU_PERIOD
+#: IMU rates the generator accepts [Hz].
+IMU_RATE_RANGE = (5.0, 2000.0)
+
 
 @dataclass(frozen=True)
 class FlysightJumpConfig:
@@ -77,6 +84,17 @@ class FlysightJumpConfig:
         [g, Hz, rad] (t' from the start of slider descent), the tangential and centripetal
         acceleration of a sensor ~0.5 m from the harness' pivot; the flight itself (the GNSS)
         is unchanged. 0 (the default population's): none.
+    imu_rate : float  IMU sample rate [Hz] (default :data:`IMU_RATE`, 13 Hz, the older FlySight 2
+        firmware's; newer firmware logs 416 Hz). The rate changes only how the sensor samples the
+        jump: the same configuration is the same physical jump at every rate.
+    vib_rel, vib_freq, vib_phase : float  Line and riser vibration at the sensor (an assumption:
+        no real 416 Hz log was at hand to measure it): from line stretch on, an extra specific
+        force along the canopy's pull of ``vib_rel |f| sin(2 pi vib_freq t' + vib_phase)``
+        [-, Hz, rad] (``|f|`` the canopy's load at the sensor, t' from line stretch), so it is
+        strongest at the main peak; plus the lines ringing after the snatch, ``vib_ls_g
+        exp(-t'/vib_tau) sin(2 pi vib_freq t' + vib_phase)`` [g, s]. A 13 Hz sampler sees it
+        too, aliased (no anti-alias filter is modelled). 0 (the default population's): none.
+    vib_ls_g, vib_tau : float  See ``vib_rel``.
     """
 
     kind: str
@@ -123,6 +141,12 @@ class FlysightJumpConfig:
     body_g: float = 0.0
     body_freq: float = 1.0
     body_phase: float = 0.0
+    imu_rate: float = IMU_RATE
+    vib_rel: float = 0.0
+    vib_freq: float = 20.0
+    vib_phase: float = 0.0
+    vib_ls_g: float = 0.0
+    vib_tau: float = 0.2
 
 
 #: Named populations of :func:`random_config`.
@@ -231,47 +255,77 @@ def _log_draws(rng: np.random.Generator) -> dict:
 def real_config(
     seed: int, kind: str | None = None, canopy_seed: int | None = None
 ) -> FlysightJumpConfig:
-    """A jump of the "real-like" population: issue 21's 49 real FlySight 2 free falls.
+    """A jump of the "real-like" population: issue 21's 49 real FlySight 2 free falls, and issue
+    30's statistics of one jumper on one canopy.
 
     What differs from :func:`random_config` is which physical parameters scatter from jump to
-    jump, and by how much, and three parts of the forward model that only this population
+    jump, and by how much, and the parts of the forward model that only this population
     switches on, so that the jumps measured by the detection and
-    :func:`chute.flysight.stages.measure_stages` reproduce the issue's distributions (median,
-    p10-p90; tests/flysight/test_synth_real_population.py):
+    :func:`chute.flysight.stages.measure_stages` reproduce the issues' distributions (median,
+    p10-p90, correlations; tests/flysight/test_synth_real_population.py):
 
     - **early pressurization ends at a speed, not after a time**: the slider, held up at the
       canopy by the relative wind on it, starts down once the airspeed has fallen to a release
-      speed of ~32 m/s (sd 1.8 m/s, 26-37: slider, grommets, pack job), and not before the
-      cells have had 0.6-1.0 s to pressurize (at most 3.4 s): t_ep is computed from the draw
-      (:func:`_release_time`). The issue's speed just before the main peak, 29-35 m/s across
-      v_ff of 36-52 m/s, is what says so (a t_ep drawn on its own carries v_ff's scatter into
-      v0); it also makes the peak follow v_ff only weakly;
-    - the early-pressurization drag area *grows* as the canopy pressurizes, from 4.5-7 % of S
-      at line stretch, by 0.5-1.1 of it per second x (v_term / 49.5): the inflow that fills the
-      cells grows with the speed (a constant filling distance, as round canopies show); it
+      speed, and not before the cells have had 0.6-1.0 s to pressurize (at most 3.2 s): t_ep is
+      computed from it (:func:`_release_time`). The issue's speed just before the main peak,
+      29-35 m/s across v_ff of 36-52 m/s, is what says so (a t_ep drawn on its own carries
+      v_ff's scatter into v0); it also makes the peak follow v_ff only weakly;
+    - **the release speed follows the line-stretch speed in part** (issue 30: r(v0, v_ff) =
+      0.66, v0 30 +/- 4.7 m/s on one canopy): ``RELEASE_SPEED + RELEASE_SLOPE (v_ls -
+      RELEASE_V_REF)`` (32 m/s at 48 m/s, slope 0.25) with a pack job's scatter (sd 3.6 m/s,
+      slider position, grommets, how the cells were folded), clipped to 18-45 m/s. Physically
+      the slider starts down once the cells have filled enough to spread it, and filling takes a
+      filling distance as much as a time: over a fixed distance under a drag ~ V^2 the speed
+      falls by a fixed *fraction* (slope 1, v0/v_ff fixed), while a slider released by the wind
+      load alone would release at one speed (slope 0); the data sit in between;
+    - **the slider regulates the opening** (issue 30: r(smoothed main peak, v0) = 0.30 only,
+      r(smoothed peak, log K) = 0.03): a slider released at a higher airspeed is held up harder
+      by the wind on it, so the canopy spreads more slowly for the speed it sees, K x
+      ``(v_sd / 32 m/s)^-2.5``, and the canopy starts to fly (C_D falls) at a smaller
+      spread, Sigma_f x ``(v_sd / 32 m/s)^-2`` x ``exp(-0.2 z)`` (v_sd the speed the slider
+      does start down at; z the pack job's part of the release speed, in sd): what a slider is for, an opening load that depends on
+      the speed much less than v^2 would. On top, the pack job scatters K by x/÷ 1.35 and
+      Sigma_f by x/÷ 1.1 from jump to jump on one canopy (Sigma_f kept within 0.35-1.2 S).
+      These exponents are assumptions chosen to reproduce the issue's correlations, not
+      measured on a canopy;
+    - the early-pressurization drag area *grows* as the canopy pressurizes, from 3.9-6.1 % of
+      S at line stretch, by 0.5-1.1 of it per second x (v_term / 49.5): the inflow that fills
+      the cells grows with the speed (a constant filling distance, as round canopies show); it
       holds |f| on a plateau near 1.7 g while the speed falls almost linearly (a constant
       Sigma0 would make |f| fall with v^2);
-    - **K** is the catalog's Sabre 150 value (0.08) at the median and scatters log-normally
-      (x/÷ 1.8 at one sigma: slider, fabric, pack job); the slider descent ends (the canopy
-      starts to fly) at Sigma_f = 0.55-0.8 S, the drag of a canopy spread but not yet flying
-      (C_D well under the paper's round canopies' 2-3): a short, sharp main rise (0.2-0.6 s);
+    - **K** of the canopy is the catalog's Sabre 150 value (0.08) at the median and scatters
+      log-normally across canopies (x/÷ 1.8 at one sigma: slider, fabric); the slider descent
+      ends (the canopy starts to fly) at Sigma_f = 0.55-0.8 S at the median release speed, the
+      drag of a canopy spread but not yet flying (C_D well under the paper's round canopies'
+      2-3): a short, sharp main rise (0.2-0.6 s);
     - **surge to glide** (``tau_cd``, ``surge_frac``): C_D falls within 0.25-0.5 s of full
       inflation (the canopy pitching forward to fly; the issue's main peak is ~0.5 s wide), the
       canopy surges at 15-30 % of the glide's force and settles to a braked glide (drag area
       5-7 m^2) over 8-14 s: the speed drifts down for seconds after the peak;
     - **body swing** at the sensor (``body_g`` 0-1.2 g, 1-2 Hz, random phase): the load the
       IMU's |f| sees at the narrow peak is not the canopy's alone;
+    - **line and riser vibration** at the sensor (``vib_*``, an assumption: 10-40 Hz, 2-8 % of
+      the load, a 0.1-0.4 g ring after the snatch decaying in 0.1-0.3 s): what a 416 Hz IMU
+      (``FlysightJumpConfig.imu_rate``) adds to the raw maximum; the 13 Hz IMU sees it aliased;
     - **body position**: most jumpers fall at 46-54 m/s, a quarter slower (30-45 m/s: a flatter,
       wider position, a bigger suit), the issue's left tail of v_ff;
     - the line oscillation is larger than the default population's (10-30 %): the main peak's
       raw height over its smoothed one (the issue's 3.78 g raw over 2.76 g smoothed).
 
-    Measured (these ranges were chosen on seeds 5000-5599 only; the test's seeds 1000-1059 and
-    seeds 3000-3119 were measured afterwards, unchanged): all nine of the issue's statistics
-    within the test's tolerances on 5000-5599 and on 1000-1059; on 3000-3119 all but Sigma0,
-    whose median and p10 run high there (24.3 and 20.7 ft^2 vs 21 and 18; its median is 2-3
-    ft^2 high on every sample). t_90 6.6 s (2.9-7.8; real 6.2, 3.6-8.0). Clear plateaus are found on
-    82-88 % (real 71 %).
+    Every draw of round 2 comes in its order (the release speed's scatter as a standard normal
+    where round 2 drew the release speed); the draws added since come after them.
+
+    Measured. Round 2's ranges were chosen on seeds 5000-5599; issue 30's (the release speed's
+    slope and scatter, the slider's regulation, the pack job's scatter, the vibration, Sigma0's
+    range lowered by 13 %, t_ep at most 3.2 s) on the same seeds 5000-5599 for issue 21's
+    statistics and on the canopies 5000, 5100, ..., 5500 (80 jumps each, the kind at random)
+    for issue 30's. Tuning: issue 21's nine within the test's tolerances; one canopy (mean of
+    six) r(opening g, v_ff) 0.30, r(v0, v_ff) 0.68, v0 29.8 m/s (sd 4.0), r(smoothed peak, v0)
+    0.22, r(smoothed peak, log K) -0.03. Held out, measured afterwards, unchanged: on seeds
+    1000-1059 issue 21's plateau level runs low (median 1.61 g vs 1.73), on 3000-3119 the raw
+    peak's and the peak-after-drop's p90 run high (4.97 g vs 4.54, 3.57 s vs 3.12), the rest
+    within; the canopies 7000-7200 and 8000-8200 give r(opening g, v_ff) 0.38, r(v0, v_ff) 0.71,
+    v0 29.6 m/s (sd 4.0), r(smoothed peak, v0) 0.27, r(smoothed peak, log K) -0.07.
 
     Parameters as :func:`random_config` (``canopy_seed``: jumper and canopy shared).
     """
@@ -284,11 +338,11 @@ def real_config(
     rho_ref = 1.06
     slow = rng.random() < 0.25
     v_term = rng.uniform(30.0, 45.0) if slow else float(np.clip(rng.normal(49.5, 2.0), 46.0, 56.0))
-    k = float(np.exp(crng.normal(np.log(0.08), 0.6)))
-    sigma0 = area * rng.uniform(0.045, 0.07)
+    k_canopy = float(np.exp(crng.normal(np.log(0.08), 0.6)))
+    sigma0 = area * rng.uniform(0.039, 0.061)
     sigma_f = area * crng.uniform(0.55, 0.8)
-    # the airspeed at which the slider starts down (slider, grommets, pack job) [m/s]
-    v_release = float(np.clip(rng.normal(RELEASE_SPEED, RELEASE_SPEED_SD), 26.0, 37.0))
+    # the pack job's part of the airspeed at which the slider starts down [-]
+    z_release = float(rng.normal(0.0, 1.0))
     cda_jumper = 2.0 * weight / (rho_ref * v_term**2)
     d = dict(
         **_exit_draws(rng, kind),
@@ -317,10 +371,39 @@ def real_config(
     )
     # the cells need 0.6-1.0 s to pressurize, however fast the speed falls [s]
     t_min = rng.uniform(0.6, 1.0)
-    t_ep = _release_time(
+    # drawn last, so that every earlier draw of a seed is what it was in round 2
+    z_pack_k = float(rng.normal(0.0, 1.0))
+    z_pack_f = float(rng.normal(0.0, 1.0))
+    # line and riser vibration (an assumption, FlysightJumpConfig's vib_*): 10-40 Hz, a few
+    # percent of the load along the pull, and a ring of 0.1-0.4 g after the snatch
+    vib = dict(
+        vib_rel=rng.uniform(0.02, 0.08),
+        vib_freq=rng.uniform(10.0, 40.0),
+        vib_phase=rng.uniform(0.0, 2.0 * math.pi),
+        vib_ls_g=rng.uniform(0.1, 0.4),
+        vib_tau=rng.uniform(0.1, 0.3),
+    )
+    v_ls = _line_stretch_speed(d, kind, v_term)
+    v_release = float(
+        np.clip(
+            RELEASE_SPEED + RELEASE_SLOPE * (v_ls - RELEASE_V_REF) + RELEASE_SPEED_SD * z_release,
+            RELEASE_RANGE[0],
+            RELEASE_RANGE[1],
+        )
+    )
+    t_ep, v_sd = _release_time(
         d, kind, weight, v_term, cda_jumper, sigma0, growth_rate=growth_rate,
-        v_release=v_release, t_min=t_min, t_max=3.4,
+        v_release=v_release, t_min=t_min, t_max=T_EP_MAX,
     )  # fmt: skip
+    # the slider regulates: released faster, it is held up harder by the wind on it and the
+    # canopy spreads more slowly for the speed it sees (Eq. 6's K falls with the release speed)
+    # (v_sd: the speed the slider does start down at, v_release unless t_min or t_max binds)
+    k = k_canopy * (v_sd / RELEASE_SPEED) ** -K_RELEASE_EXPONENT
+    k = float(k * math.exp(K_PACK_SD * z_pack_k))
+    # how far this canopy spreads before it flies scatters from jump to jump (pack job)
+    sigma_f = sigma_f * (v_sd / RELEASE_SPEED) ** -SIGMA_F_RELEASE_EXPONENT
+    sigma_f = sigma_f * math.exp(SIGMA_F_PACK_SD * z_pack_f - SIGMA_F_SLIDER * z_release)
+    sigma_f = float(np.clip(sigma_f, SIGMA_F_RANGE[0] * area, SIGMA_F_RANGE[1] * area))
     return FlysightJumpConfig(
         kind=kind,
         weight=weight,
@@ -332,6 +415,7 @@ def real_config(
         ep_growth=growth_rate * t_ep,
         **d,
         **late,
+        **vib,
     )
 
 
@@ -339,7 +423,40 @@ def real_config(
 #: m/s just before the main peak), and its jump-to-jump spread (slider, grommets, pack job)
 #: [m/s].
 RELEASE_SPEED = 32.0
-RELEASE_SPEED_SD = 1.8
+RELEASE_SPEED_SD = 3.6
+#: The longest early pressurization of the real-like population [s] (the cells are pressurized
+#: by then, whatever the speed).
+T_EP_MAX = 3.2
+#: How the release speed follows the speed at line stretch [-] (1: the speed falls by a fixed
+#: fraction before release, a fixed filling distance; 0: a fixed release speed), about the
+#: line-stretch speed RELEASE_V_REF [m/s], and the range it is clipped to [m/s].
+RELEASE_SLOPE = 0.25
+RELEASE_V_REF = 48.0
+RELEASE_RANGE = (18.0, 45.0)
+#: The slider's regulation of the spreading: K ~ (v_release / RELEASE_SPEED)^-K_RELEASE_EXPONENT
+#: [-], and the pack job's jump-to-jump scatter of K about it (log-normal sd) [-].
+K_RELEASE_EXPONENT = 2.5
+K_PACK_SD = 0.3
+#: The pack job's jump-to-jump scatter of Sigma_f on one canopy (log-normal sd) [-].
+SIGMA_F_PACK_SD = 0.1
+SIGMA_F_RELEASE_EXPONENT = 2.0
+SIGMA_F_SLIDER = 0.2
+#: The range Sigma_f is clipped to, as fractions of the canopy's area S [-].
+SIGMA_F_RANGE = (0.35, 1.2)
+
+
+def _line_stretch_speed(d: dict, kind: str, v_term: float) -> float:
+    """The airspeed at line stretch that :func:`_release_time` starts from [m/s] (free fall: the
+    terminal speed ``v_term`` [m/s] at the density of the deployment altitude, estimated from
+    the exit altitude and the delay; hop-and-pop: the speed after the delay)."""
+    from chute.core.atmosphere import isa_density
+
+    g = 9.80665
+    if kind == "free_fall":
+        h_ls = d["exit_altitude"] - v_term * max(d["delay"] - 5.0, 0.0)
+        return v_term * math.sqrt(1.06 / float(isa_density(max(h_ls, 0.0))))
+    v_z = v_term * math.tanh(g * d["delay"] / v_term)
+    return math.hypot(v_z, d["airspeed_exit"] * math.exp(-d["delay"] / 3.0))
 
 
 def _release_time(
@@ -354,8 +471,9 @@ def _release_time(
     v_release: float,
     t_min: float,
     t_max: float,
-) -> float:
-    """The early-pressurization time of a real-like jump [s]: from line stretch until the
+) -> tuple[float, float]:
+    """The early-pressurization time of a real-like jump [s], and the airspeed then [m/s]
+    (``v_release``, or more or less when ``t_min`` or ``t_max`` binds): from line stretch until the
     airspeed has fallen to ``v_release`` [m/s] (the slider, held up by the relative wind on
     it, starts down), at least ``t_min`` and at most ``t_max`` [s].
 
@@ -381,9 +499,9 @@ def _release_time(
     dt, t = 0.005, 0.0
     while t < t_max:
         if v <= v_release and t >= t_min:
-            return t
+            return t, v
         x = (t - d["dip_at"]) / d["dip_width"]
         dip = 1.0 - d["dip_depth"] * math.exp(-0.5 * x * x)
         v += (g - q * (cda_jumper + sigma0 * (1.0 + growth_rate * t) * dip) * v * v) * dt
         t += dt
-    return t_max
+    return t_max, v
