@@ -67,7 +67,7 @@ import numpy as np
 
 from chute.core.constants import G0
 from chute.errors import ModelError
-from chute.flysight.imu import imu_decay, imu_onset
+from chute.flysight.imu import imu_decay, imu_main_rise, imu_onset, imu_snatch
 from chute.flysight.signals import (
     gnss_specific_force_g,
     local_line,
@@ -91,6 +91,9 @@ EXIT_SETTLE = 1.0
 #: inflates and lifts the bag to line stretch in 0.4-1 s, after the jumper has let go of the
 #: aircraft): exit blips are not searched for the IMU onset.
 IMU_AFTER_EXIT = 0.8
+#: The snatch is searched up to this after the start of the main rise [s] (after a short
+#: early pressurization the snatch itself crosses half the main peak).
+SNATCH_AFTER_RISE = 0.1
 
 
 def detect_opening(
@@ -148,7 +151,7 @@ def detect_opening(
     steady, slope_ok, ff_a, a_fit = _steady_fall(t, v, vd, t_dep, t_exit, cfg=cfg)
     if imu is not None:
         t_imu = _imu_deployment(imu, steady, t, s, ratio=ratio, t_dep=t_dep, t_exit=t_exit,
-                                cfg=cfg)  # fmt: skip
+                                t_peak=float(t[i_pk]), cfg=cfg)  # fmt: skip
         if t_imu != t_dep:
             t_dep = t_imu
             v_dep = _speed_at(t, v, t_dep)
@@ -371,16 +374,25 @@ def _imu_deployment(
     ratio: float,
     t_dep: float,
     t_exit: float,
+    t_peak: float,
     cfg: DetectionSettings,
 ) -> float:
-    """The deployment time [s] refined by the IMU's step (:func:`chute.flysight.imu.imu_onset`):
-    near the GNSS onset after a steady fall, up to IMU_LOOKBACK s before it (not before
-    IMU_AFTER_EXIT after exit) otherwise."""
+    """The deployment time [s] refined by the IMU: after a steady fall by the IMU's step
+    (:func:`chute.flysight.imu.imu_onset`) near the GNSS onset; otherwise at the snatch spike
+    (:func:`chute.flysight.imu.imu_snatch`) between IMU_AFTER_EXIT after exit and the main rise
+    (before the GNSS peak ``t_peak`` [s] + 1 s), or, with no such spike, by the IMU's step up
+    to IMU_LOOKBACK s before the GNSS onset."""
     if steady:
         # free fall: the GNSS onset is good to ~0.1 s; the IMU step refines it nearby only
         lo, hi, earliest = t_dep - 0.3, t_dep + 0.4, None
     else:
-        # no steady fall: the GNSS sees a weak early pressurization late; the IMU sees its step
+        # no steady fall: the GNSS onset may be a second off either way (the pilot chute's drag,
+        # a weak early pressurization); the IMU sees the snatch
+        t_from = t_exit + IMU_AFTER_EXIT
+        t_rise = imu_main_rise(imu, t_from, t_peak + 1.0)
+        t_snatch = imu_snatch(imu, t, s, ratio, t_from, t_rise + SNATCH_AFTER_RISE, cfg=cfg)
+        if t_snatch is not None:
+            return t_snatch
         lo, hi, earliest = max(t_exit + IMU_AFTER_EXIT, t_dep - IMU_LOOKBACK), t_dep + 0.8, 0.7
     return imu_onset(imu, t, s, ratio, t_dep, lo, cfg=cfg, t_to=hi, earliest=earliest)
 

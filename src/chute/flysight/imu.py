@@ -4,6 +4,8 @@
 :func:`imu_decay` the end of the opening from the decay of the smoothed |f| (both used by
 :func:`chute.flysight.detect.detect_opening`); :func:`imu_peak_g` is the raw sensor peak of a
 detected opening and :func:`imu_gnss_lag` the lag of the IMU behind the GNSS over it.
+:func:`imu_snatch` finds line stretch of a short delay among the spikes between exit and the
+main rise (:func:`imu_main_rise`).
 """
 
 from __future__ import annotations
@@ -123,3 +125,69 @@ def imu_onset(
         k = int(np.flatnonzero(score >= earliest * score[k])[0])
     i = idx[k]
     return float(0.5 * (ti[i - 1] + ti[i]))
+
+
+#: Before line stretch the jumper is still in free fall: the median |f| over the 0.7 s before
+#: the snatch is within this of his own drag c |V|^2 [g] (the pilot chute and the bag add
+#: less; an early pressurization at Sigma0, 1-2 g at 30-40 m/s, adds more).
+SNATCH_BEFORE_G = 0.5
+#: Spikes of at least this fraction of the largest are line-stretch candidates; the last is
+#: taken (the pilot-chute and bag jerks come before the snatch) [-].
+SNATCH_FRACTION = 0.5
+#: The main rise is read on |f| averaged over +/- this [s]: the snatch spike (1-3 samples at
+#: 13 Hz) averages out, the main peak (0.5-1 s wide) does not.
+MAIN_RISE_HALF_WIDTH = 0.4
+
+
+def imu_main_rise(imu: ImuRecord, t_from: float, t_to: float) -> float:
+    """Start of the opening's main rise [s]: the first time after ``t_from`` that the IMU |f|
+    (mean over +/- MAIN_RISE_HALF_WIDTH) is half way from 1 g to its largest value in
+    [t_from, t_to] (``t_to`` when the IMU has too few samples there)."""
+    sel = (imu.t >= t_from) & (imu.t <= t_to)
+    if np.count_nonzero(sel) < 3:
+        return t_to
+    ti = imu.t[sel]
+    fs = moving_mean(ti, imu.specific_force_g[sel], MAIN_RISE_HALF_WIDTH)
+    half = 1.0 + 0.5 * (float(np.max(fs)) - 1.0)
+    return float(ti[np.flatnonzero(fs >= half)[0]])
+
+
+def imu_snatch(
+    imu: ImuRecord, t, s, ratio: float, t_from: float, t_to: float, *, cfg: DetectionSettings
+) -> float | None:
+    """Line stretch of a jump without a steady fall: the snatch spike of the IMU |f| [s], or None.
+
+    Between exit and the main rise the IMU sees spikes of three kinds: the pilot-chute and bag
+    jerks, the snatch at line stretch, and the line oscillation and slider's bumps of the
+    opening. A spike is a local maximum of |f| standing ``deploy_g`` above both the median of
+    the 0.7 s before it (from 0.8 s to 0.1 s before) and that of the 0.25 s after it (from
+    0.1 s to 0.35 s after): a step onto the main rise is not a spike. Line stretch is preceded
+    by free fall: the median before is within SNATCH_BEFORE_G of the jumper's own drag
+    ``ratio |V|^2`` (``t``, ``s``: GNSS time [s] and speed [m/s]), which the canopy's drag,
+    once it pulls, exceeds. Among such spikes of at least SNATCH_FRACTION of the largest, the
+    last one is the snatch (the pilot chute's jerks precede it). Searched over
+    [``t_from``, ``t_to``]; the result is half a sample before the spike's sample (inside the
+    snatch).
+    """
+    ti, fi = imu.t, imu.specific_force_g
+    cand = np.flatnonzero((ti >= t_from) & (ti <= t_to))
+    cand = cand[(cand > 0) & (cand < ti.size - 1)]
+    best: list[tuple[int, float]] = []
+    for k in cand:
+        if fi[k] < fi[k - 1] or fi[k] < fi[k + 1]:
+            continue
+        tk = ti[k]
+        before = fi[(ti >= tk - 0.8) & (ti <= tk - 0.1)]
+        after = fi[(ti >= tk + 0.1) & (ti <= tk + 0.35)]
+        if before.size < 2 or after.size < 2:
+            continue
+        b = float(np.median(before))
+        spike = float(fi[k]) - max(b, float(np.median(after)))
+        own = ratio * float(np.interp(tk, t, s)) ** 2
+        if spike >= cfg.deploy_g and b <= own + SNATCH_BEFORE_G:
+            best.append((int(k), spike))
+    if not best:
+        return None
+    top = max(sp for _, sp in best)
+    k = [k for k, sp in best if sp >= SNATCH_FRACTION * top][-1]
+    return float(0.5 * (ti[k - 1] + ti[k]))
