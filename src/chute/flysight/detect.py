@@ -390,7 +390,7 @@ def _imu_deployment(
         # a weak early pressurization); the IMU sees the snatch
         t_from = t_exit + IMU_AFTER_EXIT
         t_rise = imu_main_rise(imu, t_from, t_peak + 1.0)
-        t_snatch = imu_snatch(imu, t, s, ratio, t_from, t_rise + SNATCH_AFTER_RISE, cfg=cfg)
+        t_snatch = imu_snatch(imu, t_from, t_rise + SNATCH_AFTER_RISE, cfg=cfg)
         if t_snatch is not None:
             return t_snatch
         lo, hi, earliest = max(t_exit + IMU_AFTER_EXIT, t_dep - IMU_LOOKBACK), t_dep + 0.8, 0.7

@@ -127,10 +127,6 @@ def imu_onset(
     return float(0.5 * (ti[i - 1] + ti[i]))
 
 
-#: Before line stretch the jumper is still in free fall: the median |f| over the 0.7 s before
-#: the snatch is within this of his own drag c |V|^2 [g] (the pilot chute and the bag add
-#: less; an early pressurization at Sigma0, 1-2 g at 30-40 m/s, adds more).
-SNATCH_BEFORE_G = 0.5
 #: Spikes of at least this fraction of the largest are line-stretch candidates; the last is
 #: taken (the pilot-chute and bag jerks come before the snatch) [-].
 SNATCH_FRACTION = 0.5
@@ -153,7 +149,7 @@ def imu_main_rise(imu: ImuRecord, t_from: float, t_to: float) -> float:
 
 
 def imu_snatch(
-    imu: ImuRecord, t, s, ratio: float, t_from: float, t_to: float, *, cfg: DetectionSettings
+    imu: ImuRecord, t_from: float, t_to: float, *, cfg: DetectionSettings
 ) -> float | None:
     """Line stretch of a jump without a steady fall: the snatch spike of the IMU |f| [s], or None.
 
@@ -161,13 +157,12 @@ def imu_snatch(
     jerks, the snatch at line stretch, and the line oscillation and slider's bumps of the
     opening. A spike is a local maximum of |f| standing ``deploy_g`` above both the median of
     the 0.7 s before it (from 0.8 s to 0.1 s before) and that of the 0.25 s after it (from
-    0.1 s to 0.35 s after): a step onto the main rise is not a spike. Line stretch is preceded
-    by free fall: the median before is within SNATCH_BEFORE_G of the jumper's own drag
-    ``ratio |V|^2`` (``t``, ``s``: GNSS time [s] and speed [m/s]), which the canopy's drag,
-    once it pulls, exceeds. Among such spikes of at least SNATCH_FRACTION of the largest, the
-    last one is the snatch (the pilot chute's jerks precede it). Searched over
-    [``t_from``, ``t_to``]; the result is half a sample before the spike's sample (inside the
-    snatch).
+    0.1 s to 0.35 s after): a step onto the main rise is not a spike. Among the spikes of at
+    least SNATCH_FRACTION of the largest, the last one is the snatch: the pilot chute's jerks
+    and an exit blip precede it, and ``t_to`` is the start of the main rise (or just after:
+    after a short early pressurization the snatch itself starts it). Searched over
+    [``t_from``, ``t_to``] [s]; the result is half a sample before the spike's sample (inside
+    the snatch). None when there is no spike.
     """
     ti, fi = imu.t, imu.specific_force_g
     cand = np.flatnonzero((ti >= t_from) & (ti <= t_to))
@@ -181,10 +176,8 @@ def imu_snatch(
         after = fi[(ti >= tk + 0.1) & (ti <= tk + 0.35)]
         if before.size < 2 or after.size < 2:
             continue
-        b = float(np.median(before))
-        spike = float(fi[k]) - max(b, float(np.median(after)))
-        own = ratio * float(np.interp(tk, t, s)) ** 2
-        if spike >= cfg.deploy_g and b <= own + SNATCH_BEFORE_G:
+        spike = float(fi[k]) - max(float(np.median(before)), float(np.median(after)))
+        if spike >= cfg.deploy_g:
             best.append((int(k), spike))
     if not best:
         return None
