@@ -3,6 +3,7 @@ data, and the shared samples (deployment inside the opening visible in the data,
 agreement, fitted line stretch vs the IMU snatch spike, CLI JSON)."""
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -338,3 +339,103 @@ def test_an_unsteady_longer_delay_is_a_free_fall_with_a_note():
     notes = []
     assert _jump_kind(3.0, 0.4, False, cfg=DetectionSettings(), notes=notes) == "hop_and_pop"
     assert any("hop-and-pop" in n for n in notes)
+
+
+# --- line stretch of a short delay is the snatch, not an exit blip (issue 30, item 6) ------------
+
+
+@pytest.mark.parametrize(
+    "seed,population", [(50, "real"), (131, "default"), (170, "default"), (123, "default")]
+)
+def test_short_delay_line_stretch_is_the_snatch_not_an_earlier_blip(seed, population):
+    # Synthetic hop-and-pops (3.3-4.6 s delays) made with a known line stretch. Before the
+    # snatch search the IMU looked for the step of |f| only up to 0.8 s after the GNSS onset,
+    # which the pilot chute's drag and the noise put 1-1.4 s early here: line stretch went to
+    # a pilot-chute jerk or a body-motion bump 0.8-2.1 s early. The tolerance is the one of the
+    # test above (half an IMU period is the spike's own resolution, plus the jitter).
+    from chute.flysight.stages import measure_stages
+
+    cfg, truth, track, imu = _synthetic_jump(seed, "hop_and_pop", population)
+    op = detect_opening(track, imu=imu)
+    st = measure_stages(track, imu, op, weight=cfg.weight)
+    assert abs(st.t_line_stretch - truth.t_line_stretch) < 0.15
+    assert op.kind == "hop_and_pop"
+
+
+def _hand_built_flight(t_ls: float, cda_pc: float):
+    """A short delay integrated by hand (1 ms Euler steps, vertical plane): a level aircraft at
+    40 m/s, exit at t = 0, the jumper's drag area 0.56 m^2 (terminal 52 m/s at 86 kg), a pilot
+    chute and bag of ``cda_pc`` [m^2] (reached over 0.3 s) for the last 1 s before line stretch
+    ``t_ls`` [s], then early pressurization at 0.6 m^2 for 1.2 s and the canopy growing to
+    20 m^2 over 1.5 s. Returns (t [s], horizontal and down velocity [m/s], height [m], |f| [g])."""
+    from chute.core.constants import G0
+
+    mass, rho, dt = 86.0, 1.1, 1e-3
+    ts = np.arange(-5.0, 25.0, dt)
+    u, w, h = 40.0, 0.0, 1500.0
+    out = np.empty((4, ts.size))
+    for i, t in enumerate(ts):
+        if t < 0.0:  # in the aircraft: level flight, the IMU reads 1 g
+            out[:, i] = u, 0.0, h, 1.0
+            continue
+        area = 0.56
+        if t_ls - 1.0 <= t < t_ls:
+            area += cda_pc * min(1.0, (t - t_ls + 1.0) / 0.3)
+        if t >= t_ls:
+            x = min(1.0, max(0.0, (t - t_ls - 1.2) / 1.5))
+            area += 0.6 + (20.0 - 0.6) * x * x
+        v = math.hypot(u, w)
+        a = 0.5 * rho * area * v / mass  # drag per unit speed [1/s]
+        out[:, i] = u, w, h, a * v / G0
+        u, w, h = u - a * u * dt, w + (G0 - a * w) * dt, h - w * dt
+    return ts, out
+
+
+def _hand_built_short_delay(seed: int, *, blip_g=1.4, t_blip=1.4, snatch_g=2.5, t_ls=4.1):
+    """The issue's real short delay, built by hand: a ``blip_g`` blip ``t_blip`` s after exit and
+    a ``snatch_g`` snatch at ``t_ls`` (2.7 s later), each one 13 Hz IMU sample (a jerk and a
+    snatch shorter than the 77 ms period); GNSS at 5 Hz behind a 0.1 s receiver lag with the
+    noise of sAcc 0.5 m/s (per axis sAcc / sqrt(3)). Returns (track, imu, t_ls on the clock)."""
+    from chute.io.flysight_records import ImuRecord
+
+    ts, (u, w, h, f) = _hand_built_flight(t_ls, cda_pc=0.5)
+    rng = np.random.default_rng(seed)
+    t0 = 1.7e9
+    tg = np.arange(-5.0, 25.0, 0.2)
+    k = np.searchsorted(ts, tg)
+    kl = np.maximum(k - 100, 0)  # the receiver's 0.1 s lag
+    n, s_acc = tg.size, 0.5
+    track = GnssTrack(
+        path="<hand-built>", format="FlySight 2", firmware="test", t=t0 + tg,
+        lat=np.full(n, 45.0), lon=np.full(n, 7.0), h_msl=h[k],
+        vel_n=u[kl] + s_acc / math.sqrt(3) * rng.standard_normal(n), vel_e=np.zeros(n),
+        vel_d=w[kl] + s_acc / math.sqrt(3) * rng.standard_normal(n), h_acc=np.full(n, 2.0),
+        v_acc=np.full(n, 3.0), s_acc=np.full(n, s_acc), num_sv=np.full(n, 12.0), n_rows=n,
+    )  # fmt: skip
+    ti = np.arange(-5.0, 24.9, 0.0769) + 0.01
+    fi = f[np.searchsorted(ts, ti)] + 0.05 * rng.standard_normal(ti.size)
+    fi[np.argmin(np.abs(ti - t_blip))] = blip_g
+    fi[np.flatnonzero(ti >= t_ls)[0]] = snatch_g
+    zero = np.zeros(ti.size)
+    imu = ImuRecord(
+        path="<hand-built>", t=t0 + ti, t_sensor=ti, ax=fi, ay=zero, az=zero, clock_offset=t0,
+        clock_drift_ppm=0.0, clock_residual_max=0.0, n_time_rows=30, leap_seconds=0.0,
+        n_rows=ti.size,
+    )  # fmt: skip
+    return track, imu, t0 + t_ls
+
+
+def test_hand_built_short_delay_line_stretch_is_the_snatch_not_the_exit_blip():
+    # The issue's real jump: a 1.4 g blip 1.4 s after exit, the 2.5 g snatch 2.7 s later. With
+    # the GNSS noise of sAcc 0.5 m/s the pilot chute's drag puts the GNSS onset up to 1 s early;
+    # before the snatch search 4 of these 20 noise draws put line stretch on the blip (2.75 s
+    # early). Line stretch must be at the snatch sample, within half an IMU period plus jitter.
+    from chute.flysight.stages import measure_stages
+
+    for seed in range(20):
+        track, imu, t_ls = _hand_built_short_delay(seed)
+        op = detect_opening(track, imu=imu)
+        st = measure_stages(track, imu, op)
+        assert abs(st.t_line_stretch - t_ls) < 0.15, seed
+        assert st.line_stretch_spike_g == pytest.approx(2.5), seed
+        assert op.kind == "hop_and_pop"

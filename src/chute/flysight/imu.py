@@ -161,13 +161,14 @@ def imu_snatch(
     least SNATCH_FRACTION of the largest, the last one is the snatch: the pilot chute's jerks
     and an exit blip precede it, and ``t_to`` is the start of the main rise (or just after:
     after a short early pressurization the snatch itself starts it). Searched over
-    [``t_from``, ``t_to``] [s]; the result is half a sample before the spike's sample (inside
-    the snatch). None when there is no spike.
+    [``t_from``, ``t_to``] [s]; the result is half a sample before the spike's first sample
+    half way up from the level before it (a snatch can last 2-3 samples). None when there is
+    no spike.
     """
     ti, fi = imu.t, imu.specific_force_g
     cand = np.flatnonzero((ti >= t_from) & (ti <= t_to))
     cand = cand[(cand > 0) & (cand < ti.size - 1)]
-    best: list[tuple[int, float]] = []
+    best: list[tuple[int, float, float]] = []
     for k in cand:
         if fi[k] < fi[k - 1] or fi[k] < fi[k + 1]:
             continue
@@ -176,11 +177,16 @@ def imu_snatch(
         after = fi[(ti >= tk + 0.1) & (ti <= tk + 0.35)]
         if before.size < 2 or after.size < 2:
             continue
-        spike = float(fi[k]) - max(float(np.median(before)), float(np.median(after)))
+        b = float(np.median(before))
+        spike = float(fi[k]) - max(b, float(np.median(after)))
         if spike >= cfg.deploy_g:
-            best.append((int(k), spike))
+            best.append((int(k), spike, b))
     if not best:
         return None
-    top = max(sp for _, sp in best)
-    k = [k for k, sp in best if sp >= SNATCH_FRACTION * top][-1]
+    top = max(sp for _, sp, _ in best)
+    k, _, b = [c for c in best if c[1] >= SNATCH_FRACTION * top][-1]
+    # a snatch longer than the sample period: it starts at its first sample half way up
+    half = 0.5 * (b + float(fi[k]))
+    while k > 1 and fi[k - 1] >= half:
+        k -= 1
     return float(0.5 * (ti[k - 1] + ti[k]))
