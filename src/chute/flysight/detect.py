@@ -35,11 +35,17 @@ Detection (every threshold is a physical statement, not tuned to a file)
    IMU the onset is refined by the IMU's step (:func:`.flysight_imu.imu_onset`: the largest
    rise of |f|, 3 samples after minus 3 before): within -0.3/+0.4 s of the GNSS onset for a
    steady fall (STEADY_AFTER 8 s with an RMS slope of the speed and velD under ``steady_g``
-   0.25 g over the 2 s before, or STEADY_ANYWAY 12 s), and from up to 2.5 s before it
-   otherwise, after a fall whose weak early pressurization the GNSS sees late (there the
-   earliest rise of at least 70 % of the largest:
-   slider descent's rise after a short t_ep is often larger than line stretch's). ``v_ff`` is
-   the speed of a line through the 0.6 s before the deployment.
+   0.25 g over the 2 s before, or STEADY_ANYWAY 12 s). Otherwise (a short delay) the GNSS
+   onset can be a second off either way (the pilot chute's drag and the noise put it early, a
+   weak early pressurization late), and line stretch is the IMU's snatch spike
+   (:func:`.flysight_imu.imu_snatch`) between IMU_AFTER_EXIT after exit and the start of the
+   main rise (:func:`.flysight_imu.imu_main_rise`, + SNATCH_AFTER_RISE): the last spike of at
+   least half the largest, a spike standing ``deploy_g`` above both the 0.7 s before it and
+   the 0.25 s after it (the pilot chute's jerks and an exit blip come before the snatch; a
+   step onto the main rise is not a spike). With no spike there, the IMU's step from up to
+   2.5 s before the GNSS onset (the earliest rise of at least 70 % of the largest: slider
+   descent's rise after a short t_ep is often larger than line stretch's). ``v_ff`` is the
+   speed of a line through the 0.6 s before the deployment.
 5. **Kind**, from the free-fall time ``free_fall_s`` (exit to deployment): ``"hop_and_pop"``
    when it is under ``min_free_fall`` (5.8 s: deployed before the vertical speed could reach
    80 % of terminal, ``(v_t / g) atanh(0.8)`` at v_t = 52 m/s), otherwise ``"free_fall"``.
