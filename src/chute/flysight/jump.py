@@ -23,6 +23,7 @@ from chute.flysight.fit import (
     fit_opening,
 )
 from chute.flysight.imu import imu_gnss_lag, imu_peak_g
+from chute.flysight.opening_g import SamplingError
 from chute.flysight.selection import CanopyContext, FitWindows, ModelFailure, ModelSelection
 from chute.flysight.signals import (
     gnss_specific_force_g,
@@ -200,11 +201,19 @@ class OpeningG(Record):
     Attributes
     ----------
     g : float  The opening g [g] (1 g included).
-    utc_s : float  Its time, UTC POSIX [s] (nan: none).
+    utc_s : float  Its time, UTC POSIX [s] (nan: none): the low-pass window's centre.
     model_g : float  The model's on the same basis [g].
-    basis : str  ``"imu_raw_main_peak"`` or ``"gnss_specific_force"``.
+    basis : str  ``"imu_lowpass_0.25s"`` (:mod:`chute.flysight.opening_g`) or
+        ``"gnss_specific_force"``.
     gnss_g, gnss_model_g : float  The data's and the model's on the GNSS basis [g] (every jump
         has it).
+    raw_g : float  The largest raw IMU |f| sample after the spike window [g] (the basis
+        ``"imu_raw_main_peak"`` before; nan without an IMU).
+    sd_g : float  The opening g's sampling uncertainty at the log's IMU rate [g] (nan: not
+        estimated, GNSS basis).
+    sampling : SamplingError or None  How ``sd_g`` was drawn, its bias (subtracted from ``g``)
+        and the raw maximum's error distribution (:func:`chute.flysight.opening_g.sampling_error`).
+    estimate_g : float  The low-pass of the samples before the bias is subtracted [g].
     """
 
     g: float
@@ -213,6 +222,10 @@ class OpeningG(Record):
     basis: str
     gnss_g: float
     gnss_model_g: float
+    raw_g: float = math.nan
+    sd_g: float = math.nan
+    sampling: SamplingError | None = None
+    estimate_g: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -809,28 +822,42 @@ def opening_g(
 ) -> OpeningG:
     """The jump's one "opening g" (docs/flysight.md, "Opening g"), the model's on its basis.
 
-    With an IMU: the largest raw |f| sample after the line-stretch spike window (0.35 s after
-    line stretch) to the end of the opening, 1 g included: what a g-meter on the jumper shows
-    for the main (slider-descent) load. Without (FlySight 1): the largest GNSS |dV/dt - g|
-    (slope over +/- half-width) over the opening, the quantity its plot shows. ``gnss_g`` and
-    ``gnss_model_g`` are the GNSS basis's on every jump, so that a population of jumps with and
-    without an IMU can be compared on one basis.
+    With an IMU (basis :data:`chute.flysight.opening_g.LOWPASS_BASIS`): the largest moving mean
+    of |f| over 0.25 s, exactly on the linear interpolant of the samples, centred from the end
+    of the line-stretch spike window (0.35 s after line stretch) to the end of the opening,
+    1 g included, less its sampling bias at the log's IMU rate; ``sd_g`` its sampling
+    uncertainty; the model's continuous |f| through the same low-pass; ``raw_g`` the largest
+    raw sample (:mod:`chute.flysight.opening_g`). Without (FlySight 1): the largest GNSS
+    |dV/dt - g| (slope over +/- half-width) over the opening, the quantity its plot shows.
+    ``gnss_g`` and ``gnss_model_g`` are the GNSS basis's on every jump, so that a population of
+    jumps with and without an IMU can be compared on one basis.
     """
+    from chute.flysight import opening_g as og_
+
     gnss = _gnss_opening_g(good, op, fit, half_width)
-    if imu is not None and math.isfinite(pk.imu_main_peak_g):
-        sel = (imu.t >= fit.t_ls + SPIKE_WINDOW) & (imu.t <= op.t_end)
-        ti = imu.t[sel]
-        fm = model_on_sensor_basis(fit, ti, imu_period(imu.t)) if ti.size else np.array([nan])
-        i = int(np.argmax(imu.specific_force_g[sel])) if ti.size else 0
-        return OpeningG(
-            g=float(pk.imu_main_peak_g),
-            utc_s=float(ti[i]) if ti.size else math.nan,
-            model_g=float(np.max(fm)),
-            basis="imu_raw_main_peak",
-            gnss_g=gnss.g,
-            gnss_model_g=gnss.model_g,
-        )
-    return gnss
+    if imu is None or not math.isfinite(pk.imu_main_peak_g):
+        return gnss
+    lo, hi = fit.t_ls + SPIKE_WINDOW, op.t_end
+    t, f = imu.t, imu.specific_force_g
+    est, t_c = og_.window_mean_max(t, f, og_.LOWPASS_WINDOW, lo, hi)
+    model_g, t_m, _, _ = og_.model_lowpass(fit.specific_force_g, lo, hi)
+    if not (math.isfinite(est) and math.isfinite(model_g)):
+        return gnss
+    scale = (est - 1.0) / (model_g - 1.0) if model_g != 1.0 else 1.0
+
+    def shape(tt):  # the model's peak shape at the data's height
+        return 1.0 + (fit.specific_force_g(tt) - 1.0) * scale
+
+    noise = og_.free_fall_noise(t, f, op.t_deploy)
+    near = (max(lo, t_m - og_.MC_SPAN), min(hi, t_m + og_.MC_SPAN))
+    osc = og_.oscillation_rel(t, f, shape(t), near[0], near[1], noise)
+    se = og_.sampling_error(shape, t, lo, hi, noise, osc_rel=osc)
+    bias = se.bias_g if math.isfinite(se.bias_g) else 0.0
+    return OpeningG(
+        g=float(est - bias), utc_s=float(t_c), model_g=float(model_g), basis=og_.LOWPASS_BASIS,
+        gnss_g=gnss.g, gnss_model_g=gnss.model_g, raw_g=float(pk.imu_main_peak_g),
+        sd_g=float(se.sd_g), sampling=se, estimate_g=float(est),
+    )  # fmt: skip
 
 
 def _gnss_opening_g(good: GnssTrack, op: Opening, fit: OpeningFit, half_width: float) -> OpeningG:

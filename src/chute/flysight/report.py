@@ -250,6 +250,11 @@ class FlysightReport(Result):
             "model_opening_g": og.model_g,
             "opening_g_gnss": og.gnss_g,
             "model_opening_g_gnss": og.gnss_model_g,
+            "opening_g_raw": og.raw_g if math.isfinite(og.raw_g) else None,
+            "opening_g_sd": og.sd_g if math.isfinite(og.sd_g) else None,
+            "opening_g_sampling": None
+            if og.sampling is None
+            else {**og.sampling.to_dict(), "estimate_g": og.estimate_g, "bias_subtracted": True},
             "main_peak_error_basis": "smoothed: IMU |f| and the model at the IMU times, both "
             "averaged over +/- half-width"
             if j.imu is not None

@@ -48,7 +48,7 @@ from numba import njit
 
 from chute.core.constants import G0
 from chute.flysight.fit import SPIKE_WINDOW, FitSamples, fit_samples
-from chute.flysight.signals import imu_period, smoothed_derivative
+from chute.flysight.signals import smoothed_derivative
 from chute.flysight.types import HALF_WIDTH, Record
 
 if TYPE_CHECKING:
@@ -330,17 +330,12 @@ def model_peak(
 ) -> tuple[float, float]:
     """(opening g [g], its time UTC [s]) of a model on the jump's opening-g basis."""
     if imu is not None:
-        sel = (imu.t >= t_ls + SPIKE_WINDOW) & (imu.t <= op.t_end)
-        ti = imu.t[sel]
-        if not ti.size:
+        from chute.flysight.opening_g import model_lowpass
+
+        if not np.any((imu.t >= t_ls + SPIKE_WINDOW) & (imu.t <= op.t_end)):
             return math.nan, math.nan
-        per = imu_period(imu.t)
-        sub = np.linspace(-0.5, 0.5, 5) * per
-        fm = force_utc((ti[:, None] + sub[None, :]).ravel()).reshape(-1, sub.size).mean(axis=1)
-        i = int(np.argmax(fm))
-        # the time on a fine grid about the sample of the maximum (the sample period is ~0.08 s)
-        tt = np.arange(ti[i] - per, ti[i] + per, 0.005)
-        return float(fm[i]), float(tt[int(np.argmax(force_utc(tt)))])
+        g, t_c, _, _ = model_lowpass(force_utc, t_ls + SPIKE_WINDOW, op.t_end)
+        return g, t_c
     t = good.t
     win = (t >= op.t_deploy - 0.5) & (t <= op.t_end)
     tw = t[win]
