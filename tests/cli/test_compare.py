@@ -142,9 +142,9 @@ def test_compare_flysight_measured_peak_is_opening_g(capsys):
     m = _json(capsys, [*argv, "--json"])["measured"]
     og = api.flysight(track=str(FS2 / "TRACK.CSV"), compare_models="none").to_dict()
     assert m["opening_g"] == pytest.approx(og["opening_g"])
-    assert m["opening_g_basis"] == og["opening_g_basis"] == "imu_raw_main_peak"
+    assert m["opening_g_basis"] == og["opening_g_basis"] == "imu_lowpass_0.25s"  # issue 30 item 5
     assert m["a_max_g"] == pytest.approx(og["opening_g"] - 1.0)
-    assert "opening g - 1 g (raw IMU main peak" in m["a_max_g_basis"]
+    assert "opening g - 1 g (IMU |f| 0.25 s moving-mean peak" in m["a_max_g_basis"]
     assert m["a_max_g_incl_line_stretch_spike"] >= m["a_max_g"]
     assert main(argv) == 0
     assert "a_max: opening g - 1 g" in capsys.readouterr().out

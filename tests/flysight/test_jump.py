@@ -199,8 +199,10 @@ def test_jump_records_are_typed_and_their_json_is_the_reports(fs2):
         og.model_g,
         og.basis,
     )
-    # the IMU opening g is the raw main peak (1 g included)
-    assert og.basis == "imu_raw_main_peak" and og.g == j.peaks.imu_main_peak_g
+    # the IMU opening g is the 0.25 s low-pass peak less its sampling bias (issue 30 item 5; the
+    # raw main peak, 1 g included, was it before and is raw_g now)
+    assert og.basis == "imu_lowpass_0.25s" and og.raw_g == j.peaks.imu_main_peak_g
+    assert og.g == og.estimate_g - og.sampling.bias_g
     # every Peaks attribute that is a key of the jump's JSON has its value there
     shared = [k for k in j.peaks.to_dict() if k in d]
     assert len(shared) == 9
@@ -230,5 +232,7 @@ def test_fs1_opening_g_is_on_the_gnss_basis():
     )  # fmt: skip
     assert og.to_dict() == {
         "g": og.g, "utc_s": og.utc_s, "model_g": og.model_g, "basis": og.basis,
-        "gnss_g": og.g, "gnss_model_g": og.model_g,
+        "gnss_g": og.g, "gnss_model_g": og.model_g, "raw_g": og.raw_g, "sd_g": og.sd_g,
+        "sampling": None, "estimate_g": og.estimate_g,
     }  # fmt: skip
+    assert math.isnan(og.raw_g) and math.isnan(og.sd_g) and math.isnan(og.estimate_g)

@@ -29,8 +29,13 @@ def test_fs2_json_keys():
                 "stages", "plausible", "plausibility", "main_peak_error_sensor",
                 "main_peak_error", "imu_main_peak_g_smoothed"):  # fmt: skip
         assert key in d
-    assert d["opening_g_basis"] == "imu_raw_main_peak"
-    assert d["opening_g"] == pytest.approx(d["imu_main_peak_g"])
+    # issue 30 item 5: the basis is the 0.25 s low-pass (the raw main peak was it before); the
+    # raw maximum keeps its own key, the low-pass less its sampling bias is the opening g
+    assert d["opening_g_basis"] == "imu_lowpass_0.25s"
+    assert d["opening_g_raw"] == pytest.approx(d["imu_main_peak_g"])
+    smp = d["opening_g_sampling"]
+    assert d["opening_g"] == pytest.approx(smp["estimate_g"] - smp["bias_g"])
+    assert d["opening_g_sd"] == smp["sd_g"] and d["opening_g_sd"] > 0.0
     assert d["stages"]["basis"] == "imu"
     assert abs(d["main_peak_time_error_s"]) < 0.6
 

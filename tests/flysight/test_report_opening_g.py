@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[2]
 @pytest.mark.parametrize(
     "track, words",
     [
-        (DATA / "ssscoring-fs2" / "TRACK.CSV", "raw IMU main peak"),
+        (DATA / "ssscoring-fs2" / "TRACK.CSV", "IMU |f| 0.25 s mean peak"),
         (DATA / "ssscoring-fs1" / "test-data-01.CSV", "GNSS |dV/dt - g| peak"),
     ],
 )

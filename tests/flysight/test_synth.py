@@ -246,7 +246,7 @@ def test_prediction_skill_on_one_synthetic_canopy(tmp_path, capsys):
         sk = json.loads(capsys.readouterr().out)["skill"]
         assert sk["model"]["n"] == 15 and sk["n_imu_basis"] == 15
         assert sk["opening_g"]["n"] == 15
-        assert sk["opening_g"]["opening_g_basis"] == "imu_raw_main_peak"
+        assert sk["opening_g"]["opening_g_basis"] == "imu_lowpass_0.25s"  # issue 30 item 5
         errs.append(
             [
                 sk[k]["median_abs_error_g"]

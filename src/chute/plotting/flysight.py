@@ -32,6 +32,7 @@ def _stages(ax, j, t0: float) -> None:
 
 #: What each opening-g basis is, in the plot's words (docs/flysight.md, "Opening g").
 OPENING_G_BASIS = {
+    "imu_lowpass_0.25s": "IMU |f| 0.25 s mean peak",
     "imu_raw_main_peak": "raw IMU main peak",
     "gnss_specific_force": "GNSS |dV/dt - g| peak",
 }

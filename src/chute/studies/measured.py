@@ -147,8 +147,9 @@ def flysight_opening(
     smoothed derivative of the GNSS speed; time zero at the fitted start of slider descent
     (t_ls + t_ep); opening from the fitted line stretch t_ls to the detected onset of glide;
     altitude loss from hMSL. The measured peak ``a_max_g`` (and its ``t_max_s``) is the jump's
-    one opening g minus 1 g, on its basis (:func:`chute.flysight.jump.opening_g`: the raw IMU
-    main peak after the line-stretch spike, or the GNSS |dV/dt - g| peak without an IMU); the
+    one opening g minus 1 g, on its basis (:func:`chute.flysight.jump.opening_g`: the IMU |f|'s
+    0.25 s moving-mean peak after the line-stretch spike, or the GNSS |dV/dt - g| peak without
+    an IMU); the
     largest deceleration including the spike is kept as ``a_max_g_incl_line_stretch_spike``.
     ``human_settings`` as :func:`riser_opening`.
     """
@@ -169,6 +170,7 @@ def flysight_opening(
     i_pk = int(np.argmax(a))
     og = j.opening_g
     basis = {
+        "imu_lowpass_0.25s": "IMU |f| 0.25 s moving-mean peak (after the line-stretch spike)",
         "imu_raw_main_peak": "raw IMU main peak (after the line-stretch spike)",
         "gnss_specific_force": "GNSS |dV/dt - g| peak",
     }.get(og.basis, og.basis)

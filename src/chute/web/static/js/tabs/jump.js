@@ -98,6 +98,7 @@ function pmq(si, sd, dim) {
 
 // what each opening-g basis is (the same words as the text output and the plot)
 const OPENING_G_BASIS = {
+  "imu_lowpass_0.25s": "IMU |f| 0.25 s moving-mean peak, after the line-stretch spike",
   imu_raw_main_peak: "raw IMU main peak, after the line-stretch spike",
   gnss_specific_force: "GNSS |dV/dt − g| peak",
 };
@@ -127,8 +128,12 @@ function show(d, png, text, series) {
   if (d.opening_g !== undefined && d.opening_g !== null) {
     // the jump's one opening g (docs/flysight.md, "Opening g"), first among the peaks
     const basis = OPENING_G_BASIS[d.opening_g_basis] ?? d.opening_g_basis;
-    rows.splice(6, 0, ["opening g", `${fmt(d.opening_g, 3)} g (${basis}; model `
-      + `${fmt(d.model_opening_g, 3)} g on the same basis)`]);
+    const sd = d.opening_g_sd === null || d.opening_g_sd === undefined ? ""
+      : ` ± ${fmt(d.opening_g_sd, 2)}`;
+    const raw = d.opening_g_raw === null || d.opening_g_raw === undefined ? ""
+      : `; raw IMU max ${fmt(d.opening_g_raw, 3)} g`;
+    rows.splice(6, 0, ["opening g", `${fmt(d.opening_g, 3)}${sd} g (${basis}; model `
+      + `${fmt(d.model_opening_g, 3)} g on the same basis${raw})`]);
   }
   if (d.imu_peak_g !== undefined && d.imu_peak_g !== null && Number.isFinite(d.imu_peak_g)) {
     rows.push(["raw IMU max incl. line-stretch spike", `${fmt(d.imu_peak_g, 3)} g (spike `
