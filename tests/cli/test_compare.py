@@ -141,9 +141,11 @@ def test_compare_flysight_measured_peak_is_opening_g(capsys):
     argv = ["compare", "--flysight", str(FS2 / "TRACK.CSV"), "--sensor", str(FS2 / "SENSOR.CSV")]
     m = _json(capsys, [*argv, "--json"])["measured"]
     og = api.flysight(track=str(FS2 / "TRACK.CSV"), compare_models="none").to_dict()
-    assert m["opening_g"] == pytest.approx(og["opening_g"])
+    # the low-pass of the samples is the same; the sampling bias subtracted from it is drawn on
+    # each analysis' own fit (compare's canopy inputs are not flysight's), a small part of the sd
+    assert m["opening_g"] == pytest.approx(og["opening_g"], abs=0.1 * og["opening_g_sd"])
     assert m["opening_g_basis"] == og["opening_g_basis"] == "imu_lowpass_0.25s"  # issue 30 item 5
-    assert m["a_max_g"] == pytest.approx(og["opening_g"] - 1.0)
+    assert m["a_max_g"] == pytest.approx(m["opening_g"] - 1.0)
     assert "opening g - 1 g (IMU |f| 0.25 s moving-mean peak" in m["a_max_g_basis"]
     assert m["a_max_g_incl_line_stretch_spike"] >= m["a_max_g"]
     assert main(argv) == 0
