@@ -86,8 +86,14 @@ def test_sampling_error_shrinks_at_416_hz_and_the_raw_maximum_under_reads_at_13_
     assert slow.raw_bias_g == pytest.approx(-2.5 * p**2 / (24 * 0.1**2), rel=0.15)
     assert slow.raw_q95_g <= 1e-9
     assert fast.model_lowpass_g == pytest.approx(_gauss_lowpass(), abs=1e-4)
-    # the low-pass is much less rate-dependent than the raw maximum
-    assert slow.sd_g < 0.5 * slow.raw_sd_g and abs(slow.bias_g) < 0.5 * abs(slow.raw_bias_g)
+    # the low-pass's error at 13 Hz is almost all bias, the interpolant's (trapezoid rule's)
+    # under-reading of a concave peak: (P^2 / 12) times the mean of f'' over the window,
+    # (f'(h) - f'(-h)) / W = -114.5 g/s^2 here, -0.056 g; the phase moves it by < 0.01 g while
+    # the raw maximum's sd is 0.06 g. The bias is what opening_g subtracts.
+    h = 0.5 * W
+    fp = -2.5 * h / 0.1**2 * math.exp(-0.5 * (h / 0.1) ** 2)
+    assert slow.bias_g == pytest.approx(p**2 / 12 * 2 * fp / W, rel=0.1)
+    assert slow.sd_g < 0.01 < slow.raw_sd_g
 
 
 def test_sampling_error_is_reproducible():
