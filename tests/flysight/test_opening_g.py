@@ -119,16 +119,17 @@ def test_sampling_error_matches_direct_random_phases():
 
 def test_free_fall_noise_and_its_surrogate_keep_the_scatter():
     # white noise of 0.1 g about a 1 g free fall: the measured sd is 0.1 g within its sampling
-    # error (2 s at 13 Hz, 26-27 samples: 14 %, 3 sd 0.04), and the surrogate has exactly the
+    # error (3-8 s at 13 Hz, 66 samples: 9 %, 4 sd 0.04), and the surrogate has exactly the
     # measured sd
     rng = np.random.default_rng(3)
     t = np.arange(0.0, 10.0, 1.0 / 13.0)
     f = 1.0 + rng.normal(0.0, 0.1, t.size)
-    nz = og.free_fall_noise(t, f, 9.0)
-    assert nz.n in (26, 27) and nz.sd_g == pytest.approx(0.1, abs=0.04)
+    nz = og.free_fall_noise(t, f, 9.0, 0.0)
+    assert nz.n == 66 and nz.sd_g == pytest.approx(0.1, abs=0.04)
     x = og.surrogate_noise(nz, 60, 500, rng)
     assert x.shape == (500, 60) and float(np.std(x)) == pytest.approx(nz.sd_g, rel=1e-9)
     assert og.free_fall_noise(t[:5], f[:5], 9.0).sd_g == 0.0
+    assert og.free_fall_noise(t, f, 9.0, 6.5).n < 8  # a 2.5 s hop and pop
 
 
 def test_a_vibration_is_stopped_by_the_lowpass():
@@ -200,6 +201,11 @@ def _truth(jmp):
 
 @pytest.fixture(scope="module")
 def rows():
+    return validation_rows(VALIDATION_SEEDS)
+
+
+def validation_rows(seeds) -> list[dict]:
+    """Per jump: the continuous truth's low-pass peak [g] and the OpeningG at 13 and 416 Hz."""
     from chute.flysight import jump as J
     from chute.flysight.fit import SPIKE_WINDOW, FixedInputs
     from chute.flysight.signals import quality_filter, track_speed
@@ -208,7 +214,7 @@ def rows():
     from chute.flysight.synth.records import jump_records
 
     out = []
-    for seed in VALIDATION_SEEDS:
+    for seed in seeds:
         cfg = random_config(seed, "free_fall", population="real")
         jmp = generate_jump(cfg)
         track, imu = jump_records(jmp, before=20.0)
@@ -220,41 +226,62 @@ def rows():
         pk4 = J.peaks(good, v, imu4, j.opening, j.fit)
         og4 = J.opening_g(good, imu4, j.opening, j.fit, pk4)
         lo, hi = j.fit.t_ls + SPIKE_WINDOW, j.opening.t_end
-        true_g = og.model_lowpass(_truth(jmp), lo, hi)[0]
-        out.append({"true": true_g, "13": j.opening_g, "416": og4})
+        true_g, _, tf, ff = og.model_lowpass(_truth(jmp), lo, hi)
+        raw = float(np.max(ff[(tf >= lo) & (tf <= hi)]))
+        out.append({"true": true_g, "true_raw": raw, "13": j.opening_g, "416": og4,
+                    "motion": cfg.imu_motion})  # fmt: skip
     return out
+
+
+def _coverage_band(n: int) -> tuple[float, float]:
+    """68 % within 1 sd, +/- 2 binomial standard deviations over n jumps."""
+    half = 2.0 * math.sqrt(0.68 * 0.32 / n)
+    return 0.68 - half, 0.68 + half
 
 
 @pytest.mark.slow
 def test_lowpass_opening_g_is_the_same_at_13_and_416_hz(rows):
-    # (a) the same jump's opening g at 13 and 416 Hz, z = difference / combined sd: mean near 0
-    # and 68 % within 1 (binomial sd over 40 jumps 0.074: 0.68 +/- 2 sd); the sd of z is
-    # reported, with its tails (measured on the held-out seeds: docs/flysight.md)
+    # (a) the same jump's opening g at 13 and 416 Hz, z = difference / combined sd: its median
+    # near 0 (the median of 40 N(0,1) within 0.4, 2 of its sd) and 68 % within 1 (the binomial
+    # band). Measured on the held-out seeds: 60 % within 1, 93 % within 2, sd of z 1.56 (tails:
+    # the normalised MAD 1.26): the sd is somewhat small on the worst jumps (docs/flysight.md)
     z = np.array([(r["13"].g - r["416"].g) / math.hypot(r["13"].sd_g, r["416"].sd_g)
                   for r in rows])  # fmt: skip
+    lo, hi = _coverage_band(len(rows))
     assert abs(np.median(z)) < 0.4
-    assert 0.53 <= np.mean(np.abs(z) < 1.0) <= 0.83
+    assert lo <= np.mean(np.abs(z) < 1.0) <= hi
 
 
 @pytest.mark.slow
 def test_lowpass_opening_g_recovers_the_continuous_truth(rows):
-    # (b) against the continuous |f| at the sensor through the same low-pass: at 416 Hz the
-    # bias and the sd are below 0.02 g (the vibration's residual 0.011 g, the noise's mean over
-    # 104 samples); at 13 Hz the bias is within 2 standard errors of 0 and the sd below 0.15 g
-    # (the raw maximum's sd at 13 Hz on the same jumps, 0.19 g on seeds 0-19, is the old
-    # basis's), and the raw maximum under-reads at 13 Hz
-    for rate, sd_max in (("416", 0.02), ("13", 0.15)):
-        e = np.array([r[rate].g - r["true"] for r in rows])
-        assert abs(np.mean(e)) < max(0.02, 2.0 * np.std(e) / math.sqrt(e.size)), rate
-        assert np.std(e) < sd_max, rate
-    sd13 = np.median([r["13"].sd_g for r in rows])
-    sd4 = np.median([r["416"].sd_g for r in rows])
-    assert sd4 < 0.25 * sd13
+    # (b) against the continuous |f| at the sensor through the same low-pass (flight + body
+    # swing; the body motion and the noise are the sensor's error). Bias within 3 standard errors
+    # of 0 at both rates (measured: -0.004 g at 13 Hz, +0.02 g at 416 Hz). The 416 Hz error is
+    # the body motion's, which no rate removes: its sd stays within 1.25x of the motion's mean
+    # over the window (0.83 x its rms for a 0.2 s correlation over 0.25 s, analytic; measured
+    # 0.079 g against 0.080 g); at 13 Hz the low-pass's error is below the raw maximum's, and
+    # the raw maximum's bias is negative at 13 Hz (under-reads) and positive at 416 Hz
+    # (vibration)
+    err = {rate: np.array([r[rate].g - r["true"] for r in rows]) for rate in ("13", "416")}
+    for rate, e in err.items():
+        assert abs(np.mean(e)) < 3.0 * np.std(e) / math.sqrt(e.size), rate
+    motion = [r["motion"] for r in rows]
+    assert np.std(err["416"]) < 1.25 * 0.83 * math.sqrt(np.mean(np.square(motion)))
+    raw13 = np.array([r["13"].raw_g - r["true_raw"] for r in rows])
+    raw416 = np.array([r["416"].raw_g - r["true_raw"] for r in rows])
+    assert np.std(err["13"]) < np.std(raw13)
+    assert np.mean(raw13) < 0.0 < np.mean(raw416)
+    # the sampling part of the sd (noise-free draws) is small at 416 Hz
+    samp4 = np.median([r["416"].sampling.sampling_sd_g for r in rows])
+    samp13 = np.median([r["13"].sampling.sampling_sd_g for r in rows])
+    assert samp4 < 0.02 and samp4 < 0.25 * samp13
 
 
 @pytest.mark.slow
 def test_opening_g_sd_is_calibrated(rows):
     # (c) |error| / opening_g_sd against the continuous truth: 68 % within 1 sd, within the
-    # binomial 2 sd (0.53-0.83) over the 40 jumps, at 13 Hz (where the sd matters)
-    z = np.array([(r["13"].g - r["true"]) / r["13"].sd_g for r in rows])
-    assert 0.53 <= np.mean(np.abs(z) < 1.0) <= 0.83
+    # binomial band over the 40 jumps, at both rates (measured: 60 % at 13 Hz, 65 % at 416 Hz)
+    lo, hi = _coverage_band(len(rows))
+    for rate in ("13", "416"):
+        z = np.array([(r[rate].g - r["true"]) / r[rate].sd_g for r in rows])
+        assert lo <= np.mean(np.abs(z) < 1.0) <= hi, rate

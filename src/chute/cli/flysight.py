@@ -171,10 +171,11 @@ def _row(d: dict) -> str:
             "imu_lowpass_0.25s": "IMU |f| 0.25 s mean peak",
             "imu_raw_main_peak": "raw IMU main peak",
         }.get(d["opening_g_basis"], "GNSS |f|")
-        if d.get("opening_g_sd") is not None:
-            what += f" +/- {d['opening_g_sd']:.2f} g, raw max {d['opening_g_raw']:.2f} g"
+        sd = "" if d.get("opening_g_sd") is None else f" +/- {d['opening_g_sd']:.2f}"
+        if d.get("opening_g_raw") is not None:
+            what += f", raw max {d['opening_g_raw']:.2f} g"
         imu = (
-            f"opening g {og:.2f} g ({what}; model {d['model_opening_g']:.2f} g); other peaks: "
+            f"opening g {og:.2f}{sd} g ({what}; model {d['model_opening_g']:.2f} g); other peaks: "
             + imu.replace("IMU peak", "raw IMU max incl. spike")
             .replace("main", "smoothed main")
             .replace("GNSS peak", "GNSS -d|V|/dt peak")

@@ -848,7 +848,7 @@ def opening_g(
     def shape(tt):  # the model's peak shape at the data's height
         return 1.0 + (fit.specific_force_g(tt) - 1.0) * scale
 
-    noise = og_.free_fall_noise(t, f, op.t_deploy)
+    noise = og_.free_fall_noise(t, f, op.t_deploy, op.t_exit)
     near = (max(lo, t_m - og_.MC_SPAN), min(hi, t_m + og_.MC_SPAN))
     osc = og_.oscillation_rel(t, f, shape(t), near[0], near[1], noise)
     se = og_.sampling_error(shape, t, lo, hi, noise, osc_rel=osc)

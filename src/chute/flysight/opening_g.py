@@ -44,9 +44,13 @@ RAW_BASIS = "imu_raw_main_peak"
 N_DRAWS = 200
 SEED = 30
 #: The free fall whose |f| scatter is the noise: this long before deployment to FREE_FALL_END [s]
-#: (the pilot chute is thrown up to 1 s before line stretch).
-FREE_FALL_START = 3.0
+#: (the pilot chute is thrown up to 1 s before line stretch), from EXIT_SETTLE after exit. 5 s:
+#: a straight line fitted over L seconds removes about 4 tau / L of the variance of motion
+#: correlated over tau (the body's, ~0.2 s), 16 % here (over 2 s, 40 %: the sd 1.7x too small
+#: on the synthetic validation).
+FREE_FALL_START = 6.0
 FREE_FALL_END = 1.0
+EXIT_SETTLE = 2.0
 #: The model's continuous |f| is evaluated on this grid [s] (its linear interpolant is the truth:
 #: an 8 Hz oscillation's interpolant is within 1e-3 of it).
 MODEL_STEP = 2e-3
@@ -124,11 +128,15 @@ class Scatter(Record):
     residuals: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
 
 
-def free_fall_noise(t: np.ndarray, f: np.ndarray, t_deploy: float) -> Scatter:
-    """The IMU |f| scatter from FREE_FALL_START to FREE_FALL_END s before deployment: the
-    sensor's noise and the jumper's own motion (the residuals about a straight line). Fewer
-    than 8 samples: zero noise (``n`` says how many)."""
-    sel = (t >= t_deploy - FREE_FALL_START) & (t <= t_deploy - FREE_FALL_END)
+def free_fall_noise(
+    t: np.ndarray, f: np.ndarray, t_deploy: float, t_exit: float = -math.inf
+) -> Scatter:
+    """The IMU |f| scatter from FREE_FALL_START to FREE_FALL_END s before deployment ``t_deploy``
+    and from EXIT_SETTLE s after exit ``t_exit`` [s]: the sensor's noise and the jumper's own
+    motion (the residuals about a straight line). Fewer than 8 samples: zero noise (``n`` says
+    how many)."""
+    start = max(t_deploy - FREE_FALL_START, t_exit + EXIT_SETTLE)
+    sel = (t >= start) & (t <= t_deploy - FREE_FALL_END)
     n = int(np.count_nonzero(sel))
     if n < 8:
         return Scatter(0.0, n, "free_fall")
@@ -217,6 +225,8 @@ class SamplingError(Record):
     osc_rel : float  The line oscillation's relative amplitude in the draws [-].
     model_lowpass_g : float  The model's continuous |f| through the low-pass, its largest [g].
     bias_g, sd_g : float  The low-pass estimator's mean error and its standard deviation [g].
+    sampling_sd_g : float  The same draws' sd without the noise: the sample times' (and the
+        oscillation's) part alone [g].
     raw_model_g : float  The model's continuous largest |f| in the same range [g].
     raw_bias_g, raw_sd_g : float  The raw sampled maximum's mean error and sd [g].
     raw_q05_g, raw_q50_g, raw_q95_g : float  Its 5, 50 and 95 % quantiles [g].
@@ -231,6 +241,7 @@ class SamplingError(Record):
     model_lowpass_g: float
     bias_g: float
     sd_g: float
+    sampling_sd_g: float
     raw_model_g: float
     raw_bias_g: float
     raw_sd_g: float
@@ -287,7 +298,7 @@ def sampling_error(
     nan = math.nan
     if not math.isfinite(g_lp):
         return SamplingError(period, 0, seed, noise.sd_g, noise.source, osc_rel, g_lp, nan,
-                             nan, nan, nan, nan, nan, nan, nan)  # fmt: skip
+                             nan, nan, nan, nan, nan, nan, nan, nan)  # fmt: skip
     lo, hi = max(lo, tc - MC_SPAN), min(hi, tc + MC_SPAN)
     _, _, tf, ff = model_lowpass(model_f, lo, hi)
     in_range = (tf >= lo) & (tf <= hi)
@@ -295,20 +306,23 @@ def sampling_error(
     pat = t_imu[(t_imu >= lo - h - 2.0 * period) & (t_imu <= hi + h + period)]
     if pat.size < 3:
         return SamplingError(period, 0, seed, noise.sd_g, noise.source, osc_rel, g_lp, nan,
-                             nan, nan, nan, nan, nan, nan, nan)  # fmt: skip
+                             nan, nan, nan, nan, nan, nan, nan, nan)  # fmt: skip
     rng = np.random.default_rng(seed)
     phases = rng.uniform(0.0, period, n_draws)
     freq = rng.uniform(*OSC_BAND, n_draws)
     phi = rng.uniform(0.0, 2.0 * math.pi, n_draws)
     e = surrogate_noise(noise, pat.size, n_draws, rng)
     err = np.full(n_draws, nan)
+    clean = np.full(n_draws, nan)
     raw_err = np.full(n_draws, nan)
     for d in range(n_draws):
         fd = ff * (1.0 + osc_rel * np.sin(2.0 * math.pi * freq[d] * tf + phi[d]))
         truth = window_mean_max(tf, fd, LOWPASS_WINDOW, lo, hi)[0]
         ts = pat + phases[d]
-        ys = np.interp(ts, tf, fd) + e[d]
+        y0 = np.interp(ts, tf, fd)
+        ys = y0 + e[d]
         err[d] = window_mean_max(ts, ys, LOWPASS_WINDOW, lo, hi)[0] - truth
+        clean[d] = window_mean_max(ts, y0, LOWPASS_WINDOW, lo, hi)[0] - truth
         sel = (ts >= lo) & (ts <= hi)
         if np.any(sel):
             raw_err[d] = float(np.max(ys[sel])) - float(np.max(fd[in_range]))
@@ -318,6 +332,7 @@ def sampling_error(
         imu_period_s=period, n_draws=n_draws, seed=seed, noise_sd_g=noise.sd_g,
         noise_source=noise.source, osc_rel=osc_rel, model_lowpass_g=g_lp,
         bias_g=float(np.mean(err[ok])), sd_g=float(np.std(err[ok], ddof=1)),
+        sampling_sd_g=float(np.nanstd(clean, ddof=1)),
         raw_model_g=float(np.max(ff[in_range])), raw_bias_g=float(np.nanmean(raw_err)),
         raw_sd_g=float(np.nanstd(raw_err, ddof=1)), raw_q05_g=float(rq[0]),
         raw_q50_g=float(rq[1]), raw_q95_g=float(rq[2]),
