@@ -262,6 +262,17 @@ def model_lowpass(
     return g, tc, tf, ff
 
 
+def _no_draws(period: float, seed: int, noise: Scatter, osc_rel: float, g_lp: float):
+    """A :class:`SamplingError` without draws (too few samples, or no model peak): nan."""
+    nan = math.nan
+    return SamplingError(
+        imu_period_s=period, n_draws=0, seed=seed, noise_sd_g=noise.sd_g,
+        noise_source=noise.source, osc_rel=osc_rel, model_lowpass_g=g_lp, bias_g=nan, sd_g=nan,
+        sampling_sd_g=nan, raw_model_g=nan, raw_bias_g=nan, raw_sd_g=nan, raw_q05_g=nan,
+        raw_q50_g=nan, raw_q95_g=nan,
+    )  # fmt: skip
+
+
 def sampling_error(
     model_f: Callable[[np.ndarray], np.ndarray],
     t_imu: np.ndarray,
@@ -297,16 +308,14 @@ def sampling_error(
     g_lp, tc, _, _ = model_lowpass(model_f, lo, hi)
     nan = math.nan
     if not math.isfinite(g_lp):
-        return SamplingError(period, 0, seed, noise.sd_g, noise.source, osc_rel, g_lp, nan,
-                             nan, nan, nan, nan, nan, nan, nan, nan)  # fmt: skip
+        return _no_draws(period, seed, noise, osc_rel, g_lp)
     lo, hi = max(lo, tc - MC_SPAN), min(hi, tc + MC_SPAN)
     _, _, tf, ff = model_lowpass(model_f, lo, hi)
     in_range = (tf >= lo) & (tf <= hi)
     h = 0.5 * LOWPASS_WINDOW
     pat = t_imu[(t_imu >= lo - h - 2.0 * period) & (t_imu <= hi + h + period)]
     if pat.size < 3:
-        return SamplingError(period, 0, seed, noise.sd_g, noise.source, osc_rel, g_lp, nan,
-                             nan, nan, nan, nan, nan, nan, nan, nan)  # fmt: skip
+        return _no_draws(period, seed, noise, osc_rel, g_lp)
     rng = np.random.default_rng(seed)
     phases = rng.uniform(0.0, period, n_draws)
     freq = rng.uniform(*OSC_BAND, n_draws)
