@@ -195,17 +195,20 @@ def oscillation_rel(
 
 
 def surrogate_noise(scatter: Scatter, n: int, draws: int, rng: np.random.Generator) -> np.ndarray:
-    """``draws`` series of ``n`` samples [g] with the residuals' periodogram (Hann-tapered,
-    interpolated to the series' frequencies) and their standard deviation, random phases."""
+    """``draws`` series of ``n`` samples [g] with the residuals' periodogram (Hann-tapered) and
+    their standard deviation, random phases: drawn on the residuals' own frequency grid and cut
+    to ``n`` (a coarser grid would sample a narrow vibration line off its share of the power),
+    on a finer one (interpolated) when ``n`` is the longer."""
     r = scatter.residuals
     if r.size < 8 or scatter.sd_g <= 0.0:
         return np.zeros((draws, n))
+    m = max(n, r.size)
     w = np.hanning(r.size)
     p = np.abs(np.fft.rfft((r - r.mean()) * w)) ** 2
-    amp = np.sqrt(np.interp(np.fft.rfftfreq(n), np.fft.rfftfreq(r.size), p))
+    amp = np.sqrt(np.interp(np.fft.rfftfreq(m), np.fft.rfftfreq(r.size), p))
     amp[0] = 0.0
     z = rng.standard_normal((draws, amp.size)) + 1j * rng.standard_normal((draws, amp.size))
-    x = np.fft.irfft(amp * z, n, axis=1)
+    x = np.fft.irfft(amp * z, m, axis=1)[:, :n]
     sd = float(np.std(x))
     return x * (scatter.sd_g / sd) if sd > 0.0 else x
 
