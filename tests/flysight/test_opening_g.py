@@ -54,6 +54,17 @@ def test_window_mean_max_is_the_maximum_over_every_centre():
     assert t[3] <= tc <= t[-4]
 
 
+def test_the_batched_estimator_is_the_one_by_one():
+    # window_mean_max_shifted (the Monte Carlo's) against window_mean_max row by row
+    rng = np.random.default_rng(2)
+    pat = np.cumsum(rng.uniform(0.07, 0.085, 30))
+    phases = rng.uniform(0.0, 0.077, 25)
+    y = rng.normal(2.0, 0.5, (25, pat.size))
+    got = og.window_mean_max_shifted(pat, phases, y, pat[4], pat[-5])
+    want = [og.window_mean_max(pat + p, y[i], W, pat[4], pat[-5])[0] for i, p in enumerate(phases)]
+    assert np.allclose(got, want, rtol=0.0, atol=1e-12)
+
+
 def test_model_lowpass_matches_the_gaussian_analytic_value():
     # the continuous model's low-pass (its linear interpolant on the 2 ms grid) against the
     # closed form: the grid's error on a 0.1 s Gaussian is below 1e-4 g

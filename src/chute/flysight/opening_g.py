@@ -265,6 +265,57 @@ def model_lowpass(
     return g, tc, tf, ff
 
 
+def window_mean_max_shifted(
+    pat: np.ndarray, phases: np.ndarray, y: np.ndarray, lo: float, hi: float
+) -> np.ndarray:
+    """:func:`window_mean_max` of many series at once: row ``d`` of ``y`` sampled at the times
+    ``pat + phases[d]`` [s] (one pattern, shifted), the window's centre within [lo, hi] [s].
+    Returns the largest mean of each row [unit of y] (nan where no window fits)."""
+    h = 0.5 * LOWPASS_WINDOW
+    ph = np.asarray(phases, float)[:, None]
+    lo_d = np.maximum(lo, pat[0] + ph + h)
+    hi_d = np.minimum(hi, pat[-1] + ph - h)
+    base = np.sort(np.concatenate([pat - h, pat + h]))[None, :] + ph
+    b = np.concatenate([lo_d, np.clip(base, lo_d, hi_d), hi_d], axis=1)
+    dt = np.diff(pat)
+    cum = np.concatenate(
+        [np.zeros((y.shape[0], 1)), np.cumsum(0.5 * (y[:, 1:] + y[:, :-1]) * dt, axis=1)], axis=1
+    )
+
+    def at(x):  # (value, integral from the first sample) of each row's interpolant at x [s]
+        u = x - ph
+        k = np.clip(np.searchsorted(pat, u, side="right") - 1, 0, pat.size - 2)
+        t0 = pat[k]
+        y0 = np.take_along_axis(y, k, axis=1)
+        y1 = np.take_along_axis(y, k + 1, axis=1)
+        v = y0 + np.clip((u - t0) / (pat[k + 1] - t0), 0.0, 1.0) * (y1 - y0)
+        return v, np.take_along_axis(cum, k, axis=1) + 0.5 * (u - t0) * (y0 + v)
+
+    slope = at(b + h)[0] - at(b - h)[0]
+    up, down = slope[:, :-1], slope[:, 1:]
+    cross = (up > 0.0) & (down < 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = b[:, :-1] + np.where(cross, up / (up - down), 0.0) * np.diff(b, axis=1)
+    c = np.concatenate([b, r], axis=1)
+    m = (at(c + h)[1] - at(c - h)[1]) / LOWPASS_WINDOW
+    return np.where((hi_d >= lo_d)[:, 0], np.max(m, axis=1), np.nan)
+
+
+def _grid_window_max(tf: np.ndarray, fds: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """Per row of ``fds`` (values on the uniform grid ``tf`` [s]), the largest LOWPASS_WINDOW
+    mean of its linear interpolant over the windows that start at a grid point and are centred
+    within [lo, hi] [s]: :func:`window_mean_max` on a grid of centres one step apart (the
+    maximum between them differs by below 1e-4 g on a 2 ms grid)."""
+    step = float(tf[1] - tf[0])
+    n = int(round(LOWPASS_WINDOW / step))
+    trap = 0.5 * (fds[:, 1:] + fds[:, :-1]) * step
+    c = np.concatenate([np.zeros((fds.shape[0], 1)), np.cumsum(trap, axis=1)], axis=1)
+    means = (c[:, n:] - c[:, :-n]) / (n * step)
+    centre = tf[: means.shape[1]] + 0.5 * n * step
+    ok = (centre >= lo) & (centre <= hi)
+    return np.max(means[:, ok], axis=1)
+
+
 def _no_draws(period: float, seed: int, noise: Scatter, osc_rel: float, g_lp: float):
     """A :class:`SamplingError` without draws (too few samples, or no model peak): nan."""
     nan = math.nan
@@ -324,20 +375,19 @@ def sampling_error(
     freq = rng.uniform(*OSC_BAND, n_draws)
     phi = rng.uniform(0.0, 2.0 * math.pi, n_draws)
     e = surrogate_noise(noise, pat.size, n_draws, rng)
-    err = np.full(n_draws, nan)
-    clean = np.full(n_draws, nan)
-    raw_err = np.full(n_draws, nan)
+    fds = ff[None, :] * (1.0 + osc_rel * np.sin(2.0 * math.pi * freq[:, None] * tf[None, :]
+                                                 + phi[:, None]))  # fmt: skip
+    truths = _grid_window_max(tf, fds, lo, hi)
+    y0 = np.empty((n_draws, pat.size))
     for d in range(n_draws):
-        fd = ff * (1.0 + osc_rel * np.sin(2.0 * math.pi * freq[d] * tf + phi[d]))
-        truth = window_mean_max(tf, fd, LOWPASS_WINDOW, lo, hi)[0]
-        ts = pat + phases[d]
-        y0 = np.interp(ts, tf, fd)
-        ys = y0 + e[d]
-        err[d] = window_mean_max(ts, ys, LOWPASS_WINDOW, lo, hi)[0] - truth
-        clean[d] = window_mean_max(ts, y0, LOWPASS_WINDOW, lo, hi)[0] - truth
-        sel = (ts >= lo) & (ts <= hi)
-        if np.any(sel):
-            raw_err[d] = float(np.max(ys[sel])) - float(np.max(fd[in_range]))
+        y0[d] = np.interp(pat + phases[d], tf, fds[d])
+    ys = y0 + e
+    err = window_mean_max_shifted(pat, phases, ys, lo, hi) - truths
+    clean = window_mean_max_shifted(pat, phases, y0, lo, hi) - truths
+    ts = pat[None, :] + phases[:, None]
+    sel = (ts >= lo) & (ts <= hi)
+    raw_err = np.where(sel, ys, -np.inf).max(axis=1) - np.max(fds[:, in_range], axis=1)
+    raw_err[~sel.any(axis=1)] = nan
     ok = np.isfinite(err)
     rq = np.nanquantile(raw_err, [0.05, 0.5, 0.95])
     return SamplingError(
