@@ -141,6 +141,9 @@ def test_free_fall_noise_and_its_surrogate_keep_the_scatter():
     assert x.shape == (500, 60) and float(np.std(x)) == pytest.approx(nz.sd_g, rel=1e-9)
     assert og.free_fall_noise(t[:5], f[:5], 9.0).sd_g == 0.0
     assert og.free_fall_noise(t, f, 9.0, 6.5).n < 8  # a 2.5 s hop and pop
+    # which then takes the canopy's flight after the opening (ending at 3 s: 4-8 s)
+    cf = og.free_fall_noise(t, f, 9.0, 6.5, t_end=3.0)
+    assert cf.source == "canopy_flight" and cf.n >= 50 and cf.sd_g == pytest.approx(0.1, abs=0.04)
 
 
 def test_a_vibration_is_stopped_by_the_lowpass():

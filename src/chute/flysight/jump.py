@@ -843,12 +843,13 @@ def opening_g(
     model_g, t_m, _, _ = og_.model_lowpass(fit.specific_force_g, lo, hi)
     if not (math.isfinite(est) and math.isfinite(model_g)):
         return gnss
-    scale = (est - 1.0) / (model_g - 1.0) if model_g != 1.0 else 1.0
+    # the model's excess over 1 g at the data's height (a model barely above 1 g: as it is)
+    scale = (est - 1.0) / (model_g - 1.0) if model_g - 1.0 > 0.05 else 1.0
 
     def shape(tt):  # the model's peak shape at the data's height
         return 1.0 + (fit.specific_force_g(tt) - 1.0) * scale
 
-    noise = og_.free_fall_noise(t, f, op.t_deploy, op.t_exit)
+    noise = og_.free_fall_noise(t, f, op.t_deploy, op.t_exit, op.t_end)
     near = (max(lo, t_m - og_.MC_SPAN), min(hi, t_m + og_.MC_SPAN))
     osc = og_.oscillation_rel(t, f, shape(t), near[0], near[1], noise)
     se = og_.sampling_error(shape, t, lo, hi, noise, osc_rel=osc)

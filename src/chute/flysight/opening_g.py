@@ -51,6 +51,9 @@ SEED = 30
 FREE_FALL_START = 6.0
 FREE_FALL_END = 1.0
 EXIT_SETTLE = 2.0
+#: Without such a free fall (a hop and pop), the canopy's flight from this long after the end
+#: of the opening [s] (the surge to glide settled).
+CANOPY_START = 1.0
 #: The model's continuous |f| is evaluated on this grid [s] (its linear interpolant is the truth:
 #: an 8 Hz oscillation's interpolant is within 1e-3 of it).
 MODEL_STEP = 2e-3
@@ -111,13 +114,13 @@ def window_mean_max(
 @dataclass(frozen=True)
 class Scatter(Record):
     """What the IMU |f| carries that the model has not, as noise for :func:`sampling_error`
-    (:func:`free_fall_noise`, :func:`opening_scatter`).
+    (:func:`free_fall_noise`).
 
     Attributes
     ----------
     sd_g : float  Standard deviation of the residuals [g] (0: not measured).
     n : int  Samples used.
-    source : str  ``"free_fall"`` or ``"opening"``.
+    source : str  ``"free_fall"`` or ``"canopy_flight"``.
     residuals : ndarray  The residuals [g], at the log's IMU rate (their periodogram is the
         noise's spectrum); not in the JSON.
     """
@@ -129,20 +132,31 @@ class Scatter(Record):
 
 
 def free_fall_noise(
-    t: np.ndarray, f: np.ndarray, t_deploy: float, t_exit: float = -math.inf
+    t: np.ndarray,
+    f: np.ndarray,
+    t_deploy: float,
+    t_exit: float = -math.inf,
+    t_end: float | None = None,
 ) -> Scatter:
     """The IMU |f| scatter from FREE_FALL_START to FREE_FALL_END s before deployment ``t_deploy``
     and from EXIT_SETTLE s after exit ``t_exit`` [s]: the sensor's noise and the jumper's own
-    motion (the residuals about a straight line). Fewer than 8 samples: zero noise (``n`` says
-    how many)."""
+    motion (the residuals about a straight line). Fewer than 8 samples there (a hop and pop)
+    and ``t_end`` given: the canopy's steady flight from CANOPY_START to CANOPY_START +
+    FREE_FALL_START - FREE_FALL_END s after the end of the opening ``t_end`` instead (``source``
+    ``"canopy_flight"``). Fewer than 8 samples still: zero noise (``n`` says how many)."""
     start = max(t_deploy - FREE_FALL_START, t_exit + EXIT_SETTLE)
     sel = (t >= start) & (t <= t_deploy - FREE_FALL_END)
+    source = "free_fall"
+    if np.count_nonzero(sel) < 8 and t_end is not None:
+        a = t_end + CANOPY_START
+        sel = (t >= a) & (t <= a + FREE_FALL_START - FREE_FALL_END)
+        source = "canopy_flight"
     n = int(np.count_nonzero(sel))
     if n < 8:
-        return Scatter(0.0, n, "free_fall")
+        return Scatter(0.0, n, source)
     ts, fs = t[sel], f[sel]
     r = fs - np.polyval(np.polyfit(ts - ts[0], fs, 1), ts - ts[0])
-    return Scatter(float(np.std(r, ddof=2)), n, "free_fall", r)
+    return Scatter(float(np.std(r, ddof=2)), n, source, r)
 
 
 #: The line and riser oscillation's band [Hz] (the canopy's drag modulated at 4-8 Hz from line
@@ -224,7 +238,7 @@ class SamplingError(Record):
     n_draws : int  Random phases drawn.
     seed : int  The Generator's seed.
     noise_sd_g : float  The scatter added as noise (:class:`Scatter`) [g].
-    noise_source : str  Where it was measured (``"free_fall"``).
+    noise_source : str  Where it was measured (``"free_fall"``, ``"canopy_flight"``).
     osc_rel : float  The line oscillation's relative amplitude in the draws [-].
     model_lowpass_g : float  The model's continuous |f| through the low-pass, its largest [g].
     bias_g, sd_g : float  The low-pass estimator's mean error and its standard deviation [g].
