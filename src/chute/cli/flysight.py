@@ -182,13 +182,32 @@ def _row(d: dict) -> str:
         )
         if d.get("plausible") is False:
             imu += f"; NOT PLAUSIBLE ({', '.join(d['plausibility']['failed'])})"
-    return (
+    head = (
         f"{d['file']} [{d['kind']}]\n  deployment {d['deployment_utc']}, opening "
         f"{d['opening_duration_s']:.2f} s, v_ff {d['v_ff_m_s']:.1f} m/s\n"
-        f"  t_ep {d['t_ep_s']:.2f} s, v0 {d['v0_m_s']:.1f} m/s, K {d['k']:.3g}{kf}, R_p "
+    )
+    if d.get("described") is False:
+        # issue 30: a fit that does not describe the main peak is no result: no K, no model peak
+        what = (
+            "raw IMU main peak" if d.get("opening_g_basis") == "imu_raw_main_peak" else "GNSS |f|"
+        )
+        og = d.get("opening_g")
+        measured = f"opening g {og:.2f} g ({what}); " if og is not None else ""
+        return (
+            head + f"  {measured}NOT DESCRIBED by the model: {d.get('not_described')}\n"
+            "  (no K or model peak reported for this jump; left out of predictions)"
+        )
+    return (
+        head + f"  t_ep {d['t_ep_s']:.2f} s, v0 {d['v0_m_s']:.1f} m/s, K {d['k']:.3g}{kf}, R_p "
         f"{d['r_p']:.3g}, fit to {d['fitted_to']}\n  {imu}; model peak at {d['model_peak_at']}"
+        + _attribution_line(d.get("attribution"))
         + _selection_line(d.get("model_selection"))
     )
+
+
+def _attribution_line(att: dict | None) -> str:
+    """The text line of a jump's attribution (why its opening g; empty without one)."""
+    return f"\n  why this opening g: {att['text']}" if att else ""
 
 
 def _selection_line(ms: dict | None) -> str:
@@ -209,11 +228,30 @@ def _selection_line(ms: dict | None) -> str:
     return f"\n  model selection: winner {ms['winner'] or 'none'}; " + "; ".join(parts)
 
 
+def _print_prediction(p: dict) -> None:
+    """The leave-one-out prediction's lines (scores against the jumper's own climatology)."""
+    if not p.get("scores"):
+        return
+    m, c = p["scores"]["model"], p["scores"]["climatology"]
+    sh, v0 = p["shrinkage"], p["v0_model"]
+    print(
+        f"prediction (leave-one-out, {p['n']} jumps): CRPS {m['crps_g']:.3f} g against "
+        f"{c['crps_g']:.3f} g for the average of the other jumps (skill "
+        f"{100 * p['crps_skill_vs_climatology']:+.1f} %); coverage of the 50 % and 90 % "
+        f"intervals {m['coverage_50']:.2f} and {m['coverage_90']:.2f}; physics carried with "
+        f"exponent {sh['beta_median']:.1f} (0: none, 1: all)"
+    )
+    print(f"  v0 model: {v0['chosen']}: {v0['supported']}")
+
+
 def _print_text(out: dict) -> None:
     if "deployment_utc" in out:
         rows = [out]
     else:
-        rows = out["jumps"]
+        # a folder's own population, when it has one, says why each opening g
+        own = {a["file"]: a for a in (out.get("attribution") or {}).get("jumps", [])}
+        rows = [{**d, "attribution": own[d["file"]]} if d["file"] in own else d
+                for d in out["jumps"]]  # fmt: skip
     for d in rows:
         print(_row(d))
         for n in d.get("notes", []):
@@ -225,6 +263,11 @@ def _print_text(out: dict) -> None:
             f"summary: {s['n_analysed']} of {s['n_files']} analysed ({s['kinds']['free_fall']} "
             f"free fall, {s['kinds']['hop_and_pop']} hop-and-pop, {s['n_errors']} errors)"
         )
+        if "n_described" in s:
+            print(
+                f"  described by the model {s['n_described']}, plausible {s['n_plausible']}, "
+                f"usable for prediction {s['n_usable_for_prediction']} of {s['n_analysed']}"
+            )
         if k.get("n"):
             print(
                 f"  K median {k['median']:.3g} (IQR {k['p25']:.3g}-{k['p75']:.3g}, geometric sd "
@@ -246,6 +289,21 @@ def _print_text(out: dict) -> None:
             )
         for n in s.get("notes", []):
             print(f"  note: {n}")
+    att = (out.get("attribution") or {}).get("reference")
+    if att:
+        who = (
+            f"your {att['n']} usable jumps"
+            if att["compared_with"] == "own"
+            else "the " + att["description"].format(n=att["n"])
+        )
+        print(f"  why each opening g: against {who} (their medians; Shapley values of the IPM)")
+    _print_prediction(out.get("prediction") or {})
+    rc = out.get("reference_check")
+    if rc:
+        how = f" (chosen: {rc['why']})" if rc["mode"] == "auto" else ""
+        print(f"reference: {rc['file']}{how}, opening g at the {rc['percentile']:.0f}th percentile")
+        for w in rc["warnings"]:
+            print(f"  warning: {w}; the intervals are widened to the population's")
     if "skill" in out:
         sk = out["skill"]
         print("  skill on the smoothed main peak (|f| - 1 g, mean over +/- half-width):")

@@ -118,6 +118,12 @@ class FlysightReport(Result):
         """The ``chute flysight --json`` object of one jump (SI units in the key names)."""
         t0 = _stage_clock()
         d = self._to_dict()
+        from chute.flysight.attribution import jump_attribution
+
+        # why this opening g (issue 30, item 4): against the packaged reference population (a
+        # folder's own population replaces it, chute.flysight.population)
+        att = jump_attribution(d)
+        d["attribution"] = None if att is None else att.to_dict()
         # per-stage times (issue 20): read, detect, fit (with the peaks), report (this method)
         t1 = _stage_clock()
         d["stage_times_s"] = {**self.stage_times.get("cpu", {}), "report": t1[0] - t0[0]}
@@ -143,6 +149,7 @@ class FlysightReport(Result):
             "format": j.track.format,
             "firmware": j.track.firmware,
             "kind": op.kind,
+            "free_fall_s": op.free_fall_s,
             "exit_utc": utc_iso(op.t_exit),
             "deployment_utc": utc_iso(op.t_deploy),
             "line_stretch_utc": utc_iso(f.t_ls),
@@ -217,7 +224,7 @@ class FlysightReport(Result):
             },
             "human": jump_human(j).to_dict(),
             **self._stage_keys(j, main_err),
-            "notes": list(j.notes) + list(self._plaus(j).notes),
+            "notes": list(j.notes) + list(self._plaus(j).notes) + _model_peak_notes(j),
         }
 
     def _plaus(self, j):
@@ -283,6 +290,7 @@ class FlysightReport(Result):
             else "given (inputs) + the jumper's drag area",
             "plausible": pl.plausible,
             "plausibility": pl.to_dict(),
+            **_description_keys(j, pl.plausible),
             "model_selection": None if j.model_selection is None else j.model_selection.to_dict(),
         }
 
@@ -302,14 +310,64 @@ class FlysightReport(Result):
         from chute.plotting.flysight import plot_jump
 
         axes, out = panel_axes(ax, self.PANELS, figsize=(7.5, 6.5), rows=2)
-        plot_jump(self.jump, axes)
+        plot_jump(self.jump, axes, self.attribution_text())
         return out
+
+    def attribution_text(self) -> str | None:
+        """Why this opening g, in words, against the packaged reference population
+        (:func:`chute.flysight.attribution.jump_attribution`; None without one)."""
+        from chute.flysight.attribution import jump_attribution
+
+        att = jump_attribution(self._to_dict())
+        return None if att is None else att.text
 
     def figure(self):
         """What ``chute flysight --plot`` writes (:func:`chute.plotting.flysight.plot_jumps`)."""
         from chute.plotting.flysight import plot_jumps
 
-        return plot_jumps([self.jump])
+        return plot_jumps([self.jump], [self.attribution_text()])
+
+
+#: ``a_max_g_model`` this many times the model's opening g (1 g off) gets a note [-].
+MODEL_PEAK_RATIO_NOTE = 1.5
+
+
+def _model_peak_notes(j) -> list[str]:
+    """A note when ``a_max_g_model`` (instantaneous a/g of the fitted history) exceeds
+    MODEL_PEAK_RATIO_NOTE x (``model_opening_g`` - 1 g): two model peaks on different bases."""
+    og = j.opening_g
+    a_max = float(np.max(j.fit.history.a_g))
+    if og is None or not math.isfinite(og.model_g) or og.model_g <= 1.0:
+        return []
+    if a_max <= MODEL_PEAK_RATIO_NOTE * (og.model_g - 1.0):
+        return []
+    basis = {
+        "imu_lowpass_0.25s": "the 0.25 s moving mean of the IMU |f|",
+        "imu_raw_main_peak": "the IMU's sampling",
+    }.get(og.basis, f"the GNSS slope over +/- {j.opening.half_width:g} s")
+    return [
+        f"a_max_g_model {a_max:.2f} g is the model's instantaneous peak a/g; model_opening_g "
+        f"{og.model_g:.2f} g is its |f| (1 g included) on the opening g's basis ({basis}), "
+        "which flattens a model peak narrower than it: compare the measured opening g with "
+        "model_opening_g"
+    ]
+
+
+def _description_keys(j, plausible: bool) -> dict:
+    """Issue 30's keys: whether the model describes the main peak, why not, and whether the jump
+    is usable for prediction (plausible and described)."""
+    desc = j.description
+    if desc is None:
+        described, why, method = False, "no opening g measured: nothing to describe", "none"
+    else:
+        described, why, method = desc.described, desc.not_described, desc.method
+    return {
+        "described": described,
+        "not_described": why,
+        "described_by": method,
+        "k_full_fit": None if desc is None else desc.k_full_fit,
+        "usable_for_prediction": bool(described and plausible),
+    }
 
 
 def scalar_items(d: dict) -> dict:
