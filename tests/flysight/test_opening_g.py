@@ -257,8 +257,8 @@ def _coverage_band(n: int) -> tuple[float, float]:
 def test_lowpass_opening_g_is_the_same_at_13_and_416_hz(rows):
     # (a) the same jump's opening g at 13 and 416 Hz, z = difference / combined sd: its median
     # near 0 (the median of 40 N(0,1) within 0.4, 2 of its sd) and 68 % within 1 (the binomial
-    # band). Measured on the held-out seeds: 57 % within 1, 93 % within 2, median -0.16, sd of z
-    # 1.47 (tails: the normalised MAD 1.24): the sd is too small on the worst jumps
+    # band). Measured on the held-out seeds: 55 % within 1, 93 % within 2, median -0.15, sd of z
+    # 1.48 (tails: the normalised MAD 1.25): the sd is too small on the worst jumps
     # (docs/flysight.md)
     z = np.array([(r["13"].g - r["416"].g) / math.hypot(r["13"].sd_g, r["416"].sd_g)
                   for r in rows])  # fmt: skip
@@ -271,11 +271,11 @@ def test_lowpass_opening_g_is_the_same_at_13_and_416_hz(rows):
 def test_lowpass_opening_g_recovers_the_continuous_truth(rows):
     # (b) against the continuous |f| at the sensor through the same low-pass (flight + body
     # swing; the body motion and the noise are the sensor's error). Bias within 3 standard errors
-    # of 0 at both rates (measured: -0.008 g at 13 Hz, +0.021 g at 416 Hz, se 0.016 and 0.012).
+    # of 0 at both rates (measured: -0.011 g at 13 Hz, +0.020 g at 416 Hz, se 0.016 and 0.012).
     # The 416 Hz error is the body motion's, which no rate removes: its sd stays within 1.25x of
     # the motion's mean over the window (0.83 x its rms for a 0.2 s correlation over 0.25 s,
-    # analytic: 0.079 g over these seeds; measured 0.078 g); at 13 Hz the low-pass's error (sd
-    # 0.103 g) is below the raw maximum's (0.26 g), and
+    # analytic: 0.079 g over these seeds; measured 0.077 g); at 13 Hz the low-pass's error (sd
+    # 0.100 g) is below the raw maximum's (0.26 g), and
     # the raw maximum's bias is negative at 13 Hz (under-reads) and positive at 416 Hz
     # (vibration)
     err = {rate: np.array([r[rate].g - r["true"] for r in rows]) for rate in ("13", "416")}
