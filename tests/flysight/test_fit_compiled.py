@@ -24,6 +24,11 @@ def _reference_fit(*args, model=None, **kw):
 
 
 def _both(monkeypatch, track, sensor, **options):
+    # the fits are compared, without the description's refit (issue 30 item 1): a threshold
+    # on each fit's opening g (+/- DESCRIBED_WITHIN), which two fits equal within their errors
+    # can straddle (the FS2 sample on the 0.25 s low-pass basis: K 0.016 and 0.020, sd 0.02,
+    # model opening g -21 % and -17 %), so that one is refitted and the other not
+    monkeypatch.setattr(jump_module, "DESCRIBED_WITHIN", math.inf)
     new = analyse_flysight(track, sensor, **options).jump.fit
     with monkeypatch.context() as m:
         m.setattr(jump_module, "fit_opening", _reference_fit)

@@ -591,7 +591,7 @@ def describe(
 
     def og_at(log_k: float) -> OpeningG:
         model = held.at(math.exp(log_k), rtol=SEARCH_RTOL)
-        return opening_g(good, imu_peaks, op, model, pk_h, half_width)
+        return opening_g(good, imu_peaks, op, model, pk_h, half_width, sampling=False)
 
     try:
         g_lo, g_hi = og_at(lo), og_at(hi)
@@ -609,7 +609,8 @@ def describe(
         return fit, pk, og, Description(False, why, "none", k_range, err, fit.k)
     k_new = math.exp(log_k)
     k_sd = _held_k_sd(held, log_k, target, og_at, lambda hh, k: opening_g(
-        good, imu_peaks, op, hh.at(k, rtol=SEARCH_RTOL), pk_h, half_width).model_g)  # fmt: skip
+        good, imu_peaks, op, hh.at(k, rtol=SEARCH_RTOL), pk_h, half_width,
+        sampling=False).model_g)  # fmt: skip
     at = " (at a bound of its physical range)" if "k" in fit.at_bound else ""
     note = (
         f"K fitted to the main peak's height alone ({k_new:.3g}; the full fit's {fit.k:.3g}"
@@ -1056,6 +1057,8 @@ def opening_g(
     fit: OpeningFit,
     pk: Peaks,
     half_width: float = HALF_WIDTH,
+    *,
+    sampling: bool = True,
 ) -> OpeningG:
     """The jump's one "opening g" (docs/flysight.md, "Opening g"), the model's on its basis.
 
@@ -1067,7 +1070,9 @@ def opening_g(
     raw sample (:mod:`chute.flysight.opening_g`). Without (FlySight 1): the largest GNSS
     |dV/dt - g| (slope over +/- half-width) over the opening, the quantity its plot shows.
     ``gnss_g`` and ``gnss_model_g`` are the GNSS basis's on every jump, so that a population of
-    jumps with and without an IMU can be compared on one basis.
+    jumps with and without an IMU can be compared on one basis. ``sampling`` False: no
+    sampling error drawn (``g`` the low-pass of the samples, ``sd_g`` nan; for a search over
+    models that needs only ``model_g``).
     """
     from chute.flysight import opening_g as og_
 
@@ -1081,6 +1086,12 @@ def opening_g(
     if not (math.isfinite(est) and math.isfinite(model_g)):
         return gnss
     # the model's excess over 1 g at the data's height (a model barely above 1 g: as it is)
+    if not sampling:
+        return OpeningG(
+            g=float(est), utc_s=float(t_c), model_g=float(model_g), basis=og_.LOWPASS_BASIS,
+            gnss_g=gnss.g, gnss_model_g=gnss.model_g, raw_g=float(pk.imu_main_peak_g),
+            estimate_g=float(est),
+        )  # fmt: skip
     scale = (est - 1.0) / (model_g - 1.0) if model_g - 1.0 > 0.05 else 1.0
 
     def shape(tt):  # the model's peak shape at the data's height
