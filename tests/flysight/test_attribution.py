@@ -39,7 +39,7 @@ def _jump(**kw) -> dict:
         "t_ep_s": 1.8,
         "inputs": {"density_kg_m3": 1.06, "weight_n": 845.0, "sigma_f_m2": 25.0},
         "opening_g": 3.6,
-        "opening_g_basis": "imu_raw_main_peak",
+        "opening_g_basis": "imu_lowpass_0.25s",
         "model_opening_g": 3.5,
         "plausible": True,
         "at_bound": [],
@@ -105,14 +105,14 @@ def test_attribution_record_adds_up_and_scales_to_the_opening_g_basis():
     assert all(c.delta_g > 0 for c in a.contributions[:2])
     # the reference's K is the median of log K, the others the medians
     ks = np.array([j["k"] for j in pop])
-    med = ref.medians_for("imu_raw_main_peak")
+    med = ref.medians_for("imu_lowpass_0.25s")
     assert med["k"] == pytest.approx(np.exp(np.median(np.log(ks))))
     assert med["v0"] == pytest.approx(np.median([j["v0_m_s"] for j in pop]))
     # medians are taken on the jump's basis: a GNSS-only jump is compared with GNSS-only fits
     gnss = [{**j, "opening_g_basis": "gnss_specific_force", "k": 0.01} for j in pop[:3]]
     both = own_reference(pop + gnss)
     assert both.medians_for("gnss_specific_force")["k"] == pytest.approx(0.01)
-    assert both.medians_for("imu_raw_main_peak") == med and both.count("imu_raw_main_peak") == 11
+    assert both.medians_for("imu_lowpass_0.25s") == med and both.count("imu_lowpass_0.25s") == 11
     d = a.to_dict()
     assert json.loads(json.dumps(d))["contributions"][0]["name"] == "v0"
     keys = {"name", "value", "population_median", "unit", "delta_g", "delta_sd_g"}
@@ -155,9 +155,9 @@ def test_text_is_one_line_naming_the_percentile():
 def test_single_jump_against_the_packaged_reference_population():
     ref = reference_population()
     assert ref is not None and ref.kind == "reference" and ref.n >= 100
-    assert set(ref.medians) == {"imu_raw_main_peak", "gnss_specific_force"}
+    assert set(ref.medians) == {"imu_lowpass_0.25s", "gnss_specific_force"}
     assert all(set(m) == set(NAMES) for m in ref.medians.values())
-    q = np.asarray(ref.opening_g["imu_raw_main_peak"])
+    q = np.asarray(ref.opening_g["imu_lowpass_0.25s"])
     assert q.size == 101 and np.all(np.diff(q) >= 0)
     a = jump_attribution(_jump(opening_g=float(q[50])))
     assert a.percentile == pytest.approx(50.0)

@@ -257,6 +257,11 @@ class FlysightReport(Result):
             "model_opening_g": og.model_g,
             "opening_g_gnss": og.gnss_g,
             "model_opening_g_gnss": og.gnss_model_g,
+            "opening_g_raw": og.raw_g if math.isfinite(og.raw_g) else None,
+            "opening_g_sd": og.sd_g if math.isfinite(og.sd_g) else None,
+            "opening_g_sampling": None
+            if og.sampling is None
+            else {**og.sampling.to_dict(), "estimate_g": og.estimate_g, "bias_subtracted": True},
             "main_peak_error_basis": "smoothed: IMU |f| and the model at the IMU times, both "
             "averaged over +/- half-width"
             if j.imu is not None
@@ -336,11 +341,10 @@ def _model_peak_notes(j) -> list[str]:
         return []
     if a_max <= MODEL_PEAK_RATIO_NOTE * (og.model_g - 1.0):
         return []
-    basis = (
-        "the IMU's sampling"
-        if og.basis == "imu_raw_main_peak"
-        else f"the GNSS slope over +/- {j.opening.half_width:g} s"
-    )
+    basis = {
+        "imu_lowpass_0.25s": "the 0.25 s moving mean of the IMU |f|",
+        "imu_raw_main_peak": "the IMU's sampling",
+    }.get(og.basis, f"the GNSS slope over +/- {j.opening.half_width:g} s")
     return [
         f"a_max_g_model {a_max:.2f} g is the model's instantaneous peak a/g; model_opening_g "
         f"{og.model_g:.2f} g is its |f| (1 g included) on the opening g's basis ({basis}), "
