@@ -408,11 +408,14 @@ def attribute(
         med = reference.medians_for(j["opening_g_basis"]) or {}
         ref_x = [med.get(n) for n in NAMES]
         ref_ok = all(v is not None and math.isfinite(v) for v in ref_x)
-        f = factors(j)
+        undescribed = j.get("described") is False
+        f = None if undescribed else factors(j)
         bound = "k" in (j.get("at_bound") or ())
         if f is None or bound or not ref_ok:
             why = (
-                "K at a bound of its fit"
+                "the model does not describe this opening (described: false)"
+                if undescribed
+                else "K at a bound of its fit"
                 if bound
                 else "no jump of the population on its opening-g basis"
                 if not ref_ok

@@ -926,6 +926,13 @@ def _reference_result(
             ref = analyse_flysight(ref_path, sensor, **options).to_dict()
         except ChuteError as exc:
             raise InputError("reference", str(exc)) from None
+    if ref.get("k") is None:
+        raise InputError(
+            "reference",
+            "the model does not describe the reference's opening (described: false: "
+            f"{ref.get('not_described')}), so it has no K to predict from: choose another "
+            "reference jump, or --reference auto",
+        )
     if "k" in ref["at_bound"]:
         raise InputError(
             "reference",

@@ -183,7 +183,7 @@ def _inputs(d: dict, basis: str | None) -> JumpInputs | None:
         t_ep=float(d["t_ep_s"]),
         t_ep_measured=t_ep_meas,
         v0_measured=(st.get("v0_m_s") if t_ep_meas is not None else None),
-        k=float(d["k"]),
+        k=float(d["k"]) if d.get("k") is not None else math.nan,
         sigma0=float(d.get("sigma0_model_m2") or d["inputs"]["sigma0_m2"]),
         sigma0_canopy=(st.get("sigma0_m2") if t_ep_meas is not None else None),
         path_angle=d.get("path_angle_deg"),
@@ -236,6 +236,8 @@ def ensembles(jumps: list[dict]) -> tuple[list[JumpInputs], dict[str, np.ndarray
     )
     v0m = np.array([np.nan if x.v0_measured is None else x.v0_measured for x in xs], float)
     t_m = np.array([np.nan if x.t_ep_measured is None else x.t_ep_measured for x in xs], float)
+    ok_k = np.isfinite(k) & (k > 0)  # a jump the model does not describe has no K
+    k = np.where(ok_k, k, math.exp(np.mean(np.log(k[ok_k]))) if ok_k.any() else 0.0786)
     own = _peak_law_array(_v0_eq8(v_ff, t_ep, s0, w, rho), w, rho, k)
     # [i, j]: jump i's conditions, jump j's parameters
     k_i = k[None, :] * rho[:, None] / rho[None, :]

@@ -118,6 +118,10 @@ class FlysightReport(Result):
         """The ``chute flysight --json`` object of one jump (SI units in the key names)."""
         t0 = _stage_clock()
         d = self._to_dict()
+        if d["described"] is False and not d["k_fixed"]:
+            # issue 30: a fit that does not describe the opening gives no K (its full fit's K,
+            # often at a bound of the search, stays in k_full_fit)
+            d.update(k=None, k_sigma=None, k_sd=None, corr_t_ep_k=None)
         from chute.flysight.attribution import jump_attribution
 
         # why this opening g (issue 30, item 4): against the packaged reference population (a

@@ -134,7 +134,7 @@ def fit_errors(seed: int) -> dict:
         "main_peak_error": rep["main_peak_error"],
         "line_stretch_error_s": parse_utc(rep["line_stretch_utc"]) - tr.t_line_stretch,
         "t_ep_error_s": rep["t_ep_s"] - cfg.t_ep,
-        "k_ratio": rep["k"] / cfg.k,
+        "k_ratio": None if rep["k"] is None else rep["k"] / cfg.k,
         "at_bound": rep["at_bound"],
     }
 
@@ -151,6 +151,7 @@ def fit_accuracy(seeds, workers: int = 2) -> dict:
 
     mpe = col("main_peak_error")
     k = col("k_ratio")
+    k = k[np.isfinite(k)]  # no K where the model does not describe the opening
     return {
         "n": len(rows),
         "n_failed": len(rows) - len(ok),
@@ -160,8 +161,8 @@ def fit_accuracy(seeds, workers: int = 2) -> dict:
         "line_stretch_within_0.3_s": _share(col("line_stretch_error_s"), 0.3),
         "line_stretch_error_s": _dist(col("line_stretch_error_s")),
         "t_ep_error_s": _dist(col("t_ep_error_s")),
-        "k_ratio_median": float(np.median(k)) if ok else math.nan,
-        "k_ratio_p25_p75": [float(x) for x in np.percentile(k, [25, 75])] if ok else [],
+        "k_ratio_median": float(np.median(k)) if k.size else math.nan,
+        "k_ratio_p25_p75": [float(x) for x in np.percentile(k, [25, 75])] if k.size else [],
         "n_at_bound": sum(1 for r in ok if r["at_bound"]),
         "failures": [r for r in rows if "error" in r],
     }
