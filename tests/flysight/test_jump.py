@@ -3,6 +3,7 @@ HeldStages, StageUse, JumpAnalysis) and the stage functions (what a fit held to 
 stages takes, the early pressurization read from the main rise, the sensor basis, the jumper's
 drag area) against inputs whose answer is known by hand or by a separate method."""
 
+import dataclasses
 import math
 import warnings
 from pathlib import Path
@@ -241,7 +242,13 @@ def test_fs1_opening_g_is_on_the_gnss_basis():
 # issue 30: a description of the main peak, or an honest "not described" ---------------------
 
 
-def _write_synthetic(tmp_path: Path, seed: int, canopy_seed: int, main_peak_factor: float = 1.0):
+def _write_synthetic(
+    tmp_path: Path,
+    seed: int,
+    canopy_seed: int,
+    main_peak_factor: float = 1.0,
+    imu_rate: float | None = None,
+):
     """Write the real-like synthetic jump ``seed`` (canopy of ``canopy_seed``, as ``chute synth
     --population real --same-canopy --seed canopy_seed``) to ``tmp_path``; its IMU |f| from the
     true start of slider descent to 0.8 s after it times ``main_peak_factor``. Returns its
@@ -251,6 +258,8 @@ def _write_synthetic(tmp_path: Path, seed: int, canopy_seed: int, main_peak_fact
     from chute.io.flysight_write import write_fs2_sensor, write_fs2_track
 
     cfg = random_config(seed, None, canopy_seed, "real")
+    if imu_rate is not None:
+        cfg = dataclasses.replace(cfg, imu_rate=imu_rate)
     jmp = generate_jump(cfg)
     imu = dict(jmp.imu)
     c = jmp.truth.config
@@ -267,19 +276,22 @@ def _write_synthetic(tmp_path: Path, seed: int, canopy_seed: int, main_peak_fact
 def test_a_fit_run_to_k_bound_is_refitted_to_the_main_peak_and_recovers_the_true_k(tmp_path):
     from chute.flysight.report import analyse_flysight
 
-    # jump_002 of `chute synth --flysight DIR --n 60 --seed 100 --population real
-    # --same-canopy`: before issue 30 its fit ended at K's bound (10, model opening g 10.3 g
-    # against 3.50 g measured), K and t_ep trading off against the measured timings
-    cfg = _write_synthetic(tmp_path, 102, 100)
-    rep = analyse_flysight(tmp_path / "TRACK.CSV", tmp_path / "SENSOR.CSV")
+    # jump_024 of `chute synth --flysight DIR --n 30 --seed 20100 --population real
+    # --same-canopy` (the first such jump, in seed order, of issue 30's measured populations
+    # 20000-20700 whose fit is plausible): its full fit ends at K's upper bound, K and t_ep
+    # trading off against the measured timings
+    cfg = _write_synthetic(tmp_path, 20124, 20100, imu_rate=13.0)  # as --imu-rate "13 Hz"
+    rep = analyse_flysight(
+        tmp_path / "TRACK.CSV", tmp_path / "SENSOR.CSV", weight="190 lbf", area="150 ft^2"
+    )
     d, desc = rep.to_dict(), rep.jump.description
     lo, hi = desc.k_range
     assert desc.k_full_fit == pytest.approx(hi, rel=1e-3)  # the full fit still runs to the bound
     assert d["described"] and d["described_by"] == "stage_held_k_to_main_peak"
     assert d["not_described"] is None and d["usable_for_prediction"] == d["plausible"]
     assert d["at_bound"] == [] and lo < d["k"] < hi and d["k_sd"] > 0
-    # recovery of the known K within x/÷ 2: on issue 30's three real-like populations (3 x 60
-    # jumps) the stage-held K was within x/÷ 2 of the truth on 60-70 % of the jumps
+    # recovery of the known K within x/÷ 2: of the ten jumps of those eight populations whose
+    # full fit ran to the bound, the stage-held K was within x/÷ 2 of the truth on five
     assert 0.5 < d["k"] / cfg.k < 2.0
     # the main peak reproduced within +/- 20 % on the opening g's basis (the description's test)
     assert abs(d["model_opening_g"] / d["opening_g"] - 1.0) <= jump.DESCRIBED_WITHIN
