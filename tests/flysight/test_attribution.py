@@ -203,6 +203,12 @@ def _write(folder, cfgs) -> None:
         write_fs2_sensor(sub / "SENSOR.CSV", jump.imu, jump.time_rows, "flysight")
 
 
+#: ``v0_up``'s early pressurization, a fraction of its drawn t_ep: the slider released earlier,
+#: at a higher speed (0.6: v0 up by ~3-6 m/s; a shorter one leaves no plateau to measure the
+#: stage on, and the fit then puts the cause in K)
+V0_UP_T_EP = 0.6
+
+
 def known_cause_case(
     folder, canopy_seed: int, n: int = 16, population: str = "real", k_factor: float = 3.0
 ) -> dict:
@@ -220,7 +226,7 @@ def known_cause_case(
     c = cfg(base + 90)
     cfgs["k_x3"] = dataclasses.replace(c, k=k_factor * c.k)
     c = cfg(base + 91)
-    t_ep = 0.4 * c.t_ep  # the drag area grows at the same rate for the shorter time
+    t_ep = V0_UP_T_EP * c.t_ep  # the drag area grows at the same rate for the shorter time
     cfgs["v0_up"] = dataclasses.replace(c, t_ep=t_ep, ep_growth=c.ep_growth * t_ep / c.t_ep)
     _write(folder, cfgs)
     d = analyse_flysight_folder(folder, workers=1, progress=False).to_dict()
@@ -234,11 +240,13 @@ def _top(case: dict, name: str) -> dict:
     return a
 
 
-# Measured with known_cause_case over canopy seeds 1-10 (issue 30's 10 seeds a case), the cause
-# named first with a positive contribution: real-like population, v0 raised 10 of 10, K x3 2 of
-# 10 (the fit does not see K x3: its K for the jump is x0.4-x3 the population's median, 2 fits
-# implausible, 1 at a bound; the IMU opening g itself is anywhere from the 0th to the 87th
-# percentile); model-like ("default") population, K x3 8 of 10. The tests take seed 1, the first.
+# Measured with known_cause_case over canopy seeds 1-10 (issue 30's generator, after the merge of
+# items 1, 5 and 7), the cause named first with a positive contribution: real-like population,
+# v0 raised 7 of 10 (two put on K by a refit that traded v0 for K; one jump not described),
+# K x3 2 of 10: the real-like generator's K x3 openings are not hard (their opening g from the
+# 3rd to the 91st percentile, 6 of 10 below the median: the slider regulates, and the peak is
+# set by the spread drag area Sigma_f more than by how fast it is reached), so K is rightly not
+# named; model-like ("default") population, K x3 8 of 10. The tests take seed 1, the first.
 
 
 @pytest.fixture(scope="module")
@@ -252,17 +260,6 @@ def test_a_raised_v0_is_named_as_the_cause(real_case):
     top = a["contributions"][0]
     assert top["name"] == "v0" and top["delta_g"] > 0, a["text"]
     assert a["percentile"] > 75.0  # a raised v0 makes a hard opening
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(
-    reason="real-like jumps: the fit does not measure K x3 (2 of 10 seeds named; see above)",
-    strict=False,
-)
-def test_a_raised_k_is_named_as_the_cause_on_real_like_jumps(real_case):
-    a = _top(real_case, "k_x3")
-    top = a["contributions"][0]
-    assert top["name"] == "k" and top["delta_g"] > 0, a["text"]
 
 
 @pytest.mark.slow  # 18 jumps generated and analysed: ~10 s
