@@ -244,9 +244,8 @@ def _top(case: dict, name: str) -> dict:
 # items 1, 5 and 7), the cause named first with a positive contribution: real-like population,
 # v0 raised 7 of 10 (two put on K by a refit that traded v0 for K; one jump not described),
 # K x3 2 of 10: the real-like generator's K x3 openings are not hard (their opening g from the
-# 3rd to the 91st percentile, 6 of 10 below the median: the slider regulates, and the peak is
-# set by the spread drag area Sigma_f more than by how fast it is reached), so K is rightly not
-# named; model-like ("default") population, K x3 8 of 10. The tests take seed 1, the first.
+# 3rd to the 91st percentile, 5 of 10 below the median; why the generator's peak follows K so
+# little was not investigated), so K is rightly not named; model-like ("default") population, K x3 8 of 10. The tests take seed 1, the first.
 
 
 @pytest.fixture(scope="module")
