@@ -209,3 +209,23 @@ def test_crps_with_observation_sd_is_the_integrated_squared_distance():
     )
     assert crps_with_observation_sd(m, y, sd) == pytest.approx(ref, abs=1e-9)
     assert crps_with_observation_sd(m, y, 0.0) == pytest.approx(crps_ensemble(m, y))
+
+
+def test_the_plateau_carry_is_chosen_where_the_plateau_level_carries_the_peak():
+    # Opening g made as 3.5 g x (plateau level / 1.7 g)^0.8 with 5 % scatter, v_ff unrelated:
+    # the nested leave-one-out picks the plateau carry with beta near 0.8 and beats the
+    # jumper's climatology; with the levels shuffled (no relation) beta stays near 0.
+    rng = np.random.default_rng(5)
+    n = 30
+    level = rng.uniform(1.4, 2.1, n)
+    g = 3.5 * (level / 1.7) ** 0.8 * np.exp(rng.normal(0.0, 0.05, n))
+    rows = _rows(g, rng.uniform(40.0, 55.0, n), v0=np.full(n, 31.0))
+    for d, z in zip(rows, level, strict=True):
+        d["stages"]["plateau_level_g"] = float(z)
+    p = prediction(rows)
+    assert p["shrinkage"]["carries_used"]["plateau"] >= 25
+    assert 0.6 <= p["shrinkage"]["beta_median"] <= 1.0
+    assert p["scores"]["model"]["crps_g"] < 0.7 * p["scores"]["climatology"]["crps_g"]
+    for d, z in zip(rows, rng.permutation(level), strict=True):
+        d["stages"]["plateau_level_g"] = float(z)
+    assert prediction(rows)["shrinkage"]["beta_median"] <= 0.2

@@ -17,7 +17,7 @@ main peak) and what the *other* jumps measured:
    from v_ff over the median measured t_ep under the median model Sigma0, and
    ``"linear_v_ff"``, a least-squares line v0 = a + b v_ff (between the two). The one with the
    smallest leave-one-out error on the measured v0 is used and reported (``v0_model``).
-2. **Physics carry** ``D_ij = log P(i; j) - log P(j; j)``, with ``P(i; j) = 1 + 0.360
+2. **Two carries.** The **physics carry** ``D_ij = log P(i; j) - log P(j; j)``, with ``P(i; j) = 1 + 0.360
    R_p^0.332`` (Eq. 11 with Eq. 10's R_p) at jump *i*'s v0, density and weight and jump *j*'s
    K / rho (Eq. 7: K is proportional to rho). Jump *i*'s v0 is its own measured one when it
    has one (the GNSS speed at the start of its slider descent, measured before its main peak,
@@ -25,14 +25,22 @@ main peak) and what the *other* jumps measured:
    jump that is not usable (below) carries with K pooled over the usable ones (the geometric
    mean of K / rho). Jump *i*'s own fitted K is never used for its own prediction: it is
    fitted to the peak being predicted.
+   The **plateau carry** (:func:`plateau_carry`) is the other candidate: ``D_ij = log(Z_i /
+   Z_j)`` with ``Z`` the measured early-pressurization plateau's |f| level, the canopy's drag
+   over the weight as slider descent starts (the IPM's Z0, measured before the main peak): a
+   canopy that pulls harder through early pressurization pulls harder at the main peak (on
+   issue 30's real-like populations r(log opening g, plateau level) = 0.45, against 0.33 for
+   v_ff and 0.25 for v0). A jump without a plateau carries nothing by it.
 3. **Members**: every other jump's measured opening g carried to jump *i* with a shrunk
-   exponent, ``g_ij = g_j exp(beta D_ij)``. ``beta = 1`` is the full physics carry, ``beta =
-   0`` the jumper's own climatology (the other jumps' opening g as measured).
-4. **beta is learned from the other jumps** by nested leave-one-out: on the n - 1 jumps other
-   than *i*, each is predicted from the rest for every beta of :data:`BETA_GRID`, and the beta
-   of the smallest mean CRPS is kept, unless a beta nearer 0 scores within one standard error
-   of it (the one-standard-error rule: a weak signal is not taken). Jump *i*'s own opening g
-   never enters its own prediction (``beta`` per jump in ``jumps``).
+   exponent, ``g_ij = g_j exp(beta D_ij)``. ``beta = 1`` is the full carry, ``beta = 0`` the
+   jumper's own climatology (the other jumps' opening g as measured).
+4. **beta and the carry are learned from the other jumps** by nested leave-one-out: on the
+   n - 1 jumps other than *i*, each is predicted from the rest for every beta of
+   :data:`BETA_GRID` and both carries; for each carry the beta of the smallest mean CRPS is
+   kept, unless a beta nearer 0 scores within one standard error of it (the one-standard-error
+   rule: a weak signal is not taken), and the carry whose kept beta scores better is used. Jump
+   *i*'s own opening g never enters its own prediction (``beta`` and ``carry`` per jump in
+   ``jumps``).
 
 When the members are exchangeable (the model carries the conditions right, or beta = 0), their
 quantiles are calibrated intervals (:func:`interval`).
@@ -106,6 +114,8 @@ class JumpInputs:
     path_angle : float or None  Path angle at deployment [deg].
     usable : bool  Its fitted K and measured stages may enter the pooled models (plausible,
         described, K not at a bound).
+    plateau_level : float or None  The measured early-pressurization plateau's |f| level (IMU)
+        [g].
     """
 
     file: str
@@ -123,6 +133,7 @@ class JumpInputs:
     sigma0_canopy: float | None
     path_angle: float | None
     usable: bool
+    plateau_level: float | None = None
 
     def to_dict(self) -> dict:
         """JSON object (SI, unit-suffixed keys)."""
@@ -132,6 +143,7 @@ class JumpInputs:
             "weight_n": self.weight, "t_ep_s": self.t_ep,
             "t_ep_measured_s": self.t_ep_measured, "v0_measured_m_s": self.v0_measured,
             "k": self.k, "sigma0_m2": self.sigma0, "usable_for_prediction": self.usable,
+            "plateau_level_g": self.plateau_level,
         }  # fmt: skip
 
 
@@ -188,6 +200,7 @@ def _inputs(d: dict, basis: str | None) -> JumpInputs | None:
         sigma0_canopy=(st.get("sigma0_m2") if t_ep_meas is not None else None),
         path_angle=d.get("path_angle_deg"),
         usable=usable_for_prediction(d),
+        plateau_level=st.get("plateau_level_g") if st.get("plateau_found") else None,
     )
 
 
@@ -481,14 +494,36 @@ NESTED_MAX = 120
 FOLDS = 10
 
 
-def shrunk_ensembles(xs: list[JumpInputs]) -> tuple[np.ndarray, np.ndarray, V0Model]:
+def plateau_carry(xs: list[JumpInputs], train: list[JumpInputs]) -> np.ndarray:
+    """The log carries by the measured early-pressurization plateau, ``D[i, j] = log(Z_i /
+    Z_j)`` (module docstring, step 2): ``Z`` the plateau's |f| level [g], the canopy's drag over
+    the weight as slider descent starts (the IPM's Z0); a jump without a measured plateau takes
+    the median of ``train``'s (it carries nothing of its own)."""
+    lv = [x.plateau_level for x in train if x.plateau_level is not None and x.plateau_level > 0]
+    fill = float(np.median(lv)) if lv else 1.0
+    z = np.log(
+        [x.plateau_level if x.plateau_level is not None and x.plateau_level > 0 else fill
+         for x in xs]
+    )  # fmt: skip
+    return z[:, None] - z[None, :]
+
+
+#: The carries the nested leave-one-out chooses from (module docstring, steps 2 and 4).
+CARRIES = ("physics", "plateau")
+
+
+def shrunk_ensembles(
+    xs: list[JumpInputs],
+) -> tuple[np.ndarray, np.ndarray, list[str], V0Model]:
     """The prediction's ensembles (module docstring): (n x (n-1) members [g], beta of each
-    jump, the v0 model fitted to all the jumps). Above :data:`NESTED_MAX` jumps, beta and the
-    pooled models are learned per fold of :data:`FOLDS` on the other folds."""
+    jump, the carry used for each (``"climatology"`` where beta is 0), the v0 model fitted to
+    all the jumps). Above :data:`NESTED_MAX` jumps, beta, the carry and the pooled models are
+    learned per fold of :data:`FOLDS` on the other folds."""
     n = len(xs)
     logg = np.log(np.array([x.g for x in xs]))
     out = np.full((n, max(n - 1, 0)), np.nan)
     beta = np.zeros(n)
+    used = ["climatology"] * n
     if n <= NESTED_MAX:
         groups = [np.array([i]) for i in range(n)]
     else:
@@ -497,16 +532,24 @@ def shrunk_ensembles(xs: list[JumpInputs]) -> tuple[np.ndarray, np.ndarray, V0Mo
     rng = np.random.default_rng(1)
     for group in groups:
         train_idx = np.setdiff1d(np.arange(n), group)
-        carry, _ = carries(xs, [xs[j] for j in train_idx])
+        train = [xs[j] for j in train_idx]
+        cands = {"physics": carries(xs, train)[0], "plateau": plateau_carry(xs, train)}
         inner = train_idx
         if inner.size > NESTED_MAX:
             inner = np.sort(rng.choice(train_idx, NESTED_MAX, replace=False))
-        b, _ = choose_beta(logg[inner], carry[np.ix_(inner, inner)])
+        best = None
+        for name in CARRIES:
+            b, crps = choose_beta(logg[inner], cands[name][np.ix_(inner, inner)])
+            score = float(crps[BETA_GRID.index(b)])
+            if best is None or score < best[0]:
+                best = (score, name, b)
+        _, name, b = best  # type: ignore[misc]
         for i in group:
             keep = np.arange(n) != i
             beta[i] = b
-            out[i] = np.exp(logg[keep] + b * carry[i, keep])
-    return out, beta, fit_v0_model(xs)
+            used[i] = name if b > 0 else "climatology"
+            out[i] = np.exp(logg[keep] + b * cands[name][i, keep])
+    return out, beta, used, fit_v0_model(xs)
 
 
 def crps_ensemble(members: np.ndarray, y: float) -> float:
@@ -589,7 +632,7 @@ def prediction(jumps: list[dict]) -> dict:
     y = np.array([x.g for x in xs])
     sd = np.array([x.g_sd for x in xs])
     ens.pop("carry")
-    model, beta, v0m = shrunk_ensembles(xs)
+    model, beta, used, v0m = shrunk_ensembles(xs)
     named = {
         "model": model,
         "climatology": ens["climatology"],
@@ -619,6 +662,7 @@ def prediction(jumps: list[dict]) -> dict:
             "beta_min": float(beta.min()),
             "beta_max": float(beta.max()),
             "n_left_out_of_fits": n_unusable,
+            "carries_used": {c: used.count(c) for c in (*CARRIES, "climatology")},
             "note": "beta 1: the full physics carry; 0: the other jumps' opening g as measured",
         },
         "v0_model": v0m.to_dict(),
@@ -645,6 +689,7 @@ def prediction(jumps: list[dict]) -> dict:
                 "interval_50_g": list(interval(model[i], 0.5)),
                 "interval_90_g": list(interval(model[i], 0.9)),
                 "beta": float(beta[i]),
+                "carry": used[i],
                 "usable_for_prediction": x.usable,
             }
             for i, x in enumerate(xs)
