@@ -87,8 +87,8 @@ def test_sampling_error_shrinks_at_416_hz_and_the_raw_maximum_under_reads_at_13_
     # generator's) it scatters, and the raw sampled maximum is below the continuous one on
     # average (it can never exceed it without noise)
     f = _gauss()
-    fast = og.sampling_error(f, _times(416.0, 0.0), 9.0, 11.0, QUIET)
-    slow = og.sampling_error(f, _times(13.0, 0.003), 9.0, 11.0, QUIET)
+    fast = og.sampling_error(f, _times(416.0, 0.0), (9.0, 11.0), QUIET)
+    slow = og.sampling_error(f, _times(13.0, 0.003), (9.0, 11.0), QUIET)
     assert fast.sd_g < 1e-3 and abs(fast.bias_g) < 1e-3
     assert slow.sd_g > 10 * fast.sd_g
     # the raw maximum's mean error: the nearest sample sits uniformly within half a period P of
@@ -109,8 +109,8 @@ def test_sampling_error_shrinks_at_416_hz_and_the_raw_maximum_under_reads_at_13_
 
 def test_sampling_error_is_reproducible():
     f, t = _gauss(), _times(13.0, 0.003)
-    a = og.sampling_error(f, t, 9.0, 11.0, QUIET)
-    b = og.sampling_error(f, t, 9.0, 11.0, QUIET)
+    a = og.sampling_error(f, t, (9.0, 11.0), QUIET)
+    b = og.sampling_error(f, t, (9.0, 11.0), QUIET)
     assert a == b and a.seed == og.SEED and a.n_draws == og.N_DRAWS
 
 
@@ -119,7 +119,7 @@ def test_sampling_error_matches_direct_random_phases():
     # analytic peak at 13 Hz: two 200-draw sd estimates agree within their sampling error (5 %
     # of an sd each, 4 of them: 20 %)
     f, t = _gauss(), _times(13.0, 0.0)
-    a = og.sampling_error(f, t, 9.0, 11.0, QUIET)
+    a = og.sampling_error(f, t, (9.0, 11.0), QUIET)
     rng = np.random.default_rng(99)
     errs = []
     for ph in rng.uniform(0.0, 1.0 / 13.0, 200):
@@ -160,7 +160,7 @@ def test_a_vibration_is_stopped_by_the_lowpass():
     assert np.max((f(t) + vib)[sel]) - np.max(f(t)[sel]) > 0.25
     # the surrogate of that vibration, measured in free fall, keeps the estimator's sd small
     nz = og.free_fall_noise(t, 1.0 + vib, 9.0)
-    se = og.sampling_error(f, t, 9.0, 11.0, nz, n_draws=50)
+    se = og.sampling_error(f, t, (9.0, 11.0), nz, n_draws=50)
     assert nz.sd_g == pytest.approx(0.3 / math.sqrt(2.0), rel=0.05) and se.sd_g < 0.03
 
 

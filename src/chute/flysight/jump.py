@@ -1100,7 +1100,7 @@ def opening_g(
     noise = og_.free_fall_noise(t, f, op.t_deploy, op.t_exit, op.t_end)
     near = (max(lo, t_m - og_.MC_SPAN), min(hi, t_m + og_.MC_SPAN))
     osc = og_.oscillation_rel(t, f, shape(t), near[0], near[1], noise)
-    se = og_.sampling_error(shape, t, lo, hi, noise, osc_rel=osc)
+    se = og_.sampling_error(shape, t, (lo, hi), noise, osc_rel=osc)
     bias = se.bias_g if math.isfinite(se.bias_g) else 0.0
     return OpeningG(
         g=float(est - bias), utc_s=float(t_c), model_g=float(model_g), basis=og_.LOWPASS_BASIS,

@@ -344,8 +344,7 @@ def _no_draws(period: float, seed: int, noise: Scatter, osc_rel: float, g_lp: fl
 def sampling_error(
     model_f: Callable[[np.ndarray], np.ndarray],
     t_imu: np.ndarray,
-    lo: float,
-    hi: float,
+    window: tuple[float, float],
     noise: Scatter,
     *,
     osc_rel: float = 0.0,
@@ -365,12 +364,14 @@ def sampling_error(
     ----------
     model_f : callable  The model's continuous |f| at UTC times [s] -> [g].
     t_imu : ndarray  The log's IMU sample times [s] (their pattern, jitter included, is shifted).
-    lo, hi : float  Range of the low-pass window's centre and of the raw maximum [s].
+    window : (float, float)  Range (lo, hi) of the low-pass window's centre and of the raw
+        maximum [s].
     noise : Scatter  The noise's spectrum and sd.
     osc_rel : float  The line oscillation's relative amplitude (:func:`oscillation_rel`) [-].
     n_draws : int  Draws.
     seed : int  Seed of the ``numpy.random.Generator``.
     """
+    lo, hi = window
     t_imu = np.asarray(t_imu, float)
     period = float(np.median(np.diff(t_imu))) if t_imu.size > 1 else math.nan
     g_lp, tc, _, _ = model_lowpass(model_f, lo, hi)
