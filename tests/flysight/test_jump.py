@@ -344,7 +344,10 @@ def test_real_like_jumps_are_described_with_k_inside_its_range():
     err = [a.opening_g.model_g / a.opening_g.g - 1.0 for _, a in rows]
     assert np.median(np.abs(err)) <= 0.15
     # K recovered within x/÷ 3 on most jumps (the real-like generator's slider descent is not
-    # exactly the IPM's: on issue 30's three populations of 60, 82-95 % were within x/÷ 3; on
-    # these 30 seeds 23, 77 %: a regression guard, set from that measurement)
+    # exactly the IPM's). With issue 30's generator (release speed, slider regulation): on its
+    # eight measured populations of 30 (scripts/round3_figures.py) 70 % of the described jumps
+    # at 13 Hz, 77 % at 416 Hz, K/K_true median 0.51 and 0.68 (biased low); on these 30 seeds
+    # 21, 70 %: a regression guard, set from that measurement (before the generator changed:
+    # 82-95 %)
     ratio = np.array([a.fit.k / cfg.k for cfg, a in rows])
-    assert np.mean(np.abs(np.log(ratio)) < np.log(3.0)) >= 0.75, np.sort(ratio)
+    assert np.mean(np.abs(np.log(ratio)) < np.log(3.0)) >= 0.65, np.sort(ratio)

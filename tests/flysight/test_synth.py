@@ -230,10 +230,11 @@ def test_prediction_skill_on_one_synthetic_canopy(tmp_path, capsys):
     # areas from a reference, each jump's own v0) must beat "the mean of the other jumps" and
     # the v_ff^2 scaling of the reference's peak over the populations (median of their median
     # |error|), and beat the mean on most of them. One reference carries its own fit's errors,
-    # so one population alone says little: seed 100 alone, 0.25 g against 0.35 g and 0.22 g
-    # (a reference whose plateau holds the start of its slow rise); the six, 0.19 g against
-    # 0.36 g and 0.28 g, beating the mean on 5 (seeds 100-107: 6 of 8 beat the v_ff^2 scaling;
-    # docs/flysight.md has the 30-jump figures).
+    # so one population alone says little. The reference is --reference auto (issue 30): the
+    # reference before, jump_001, is not described on seed 100 (its K below the physical range
+    # the refit searches; this population's K runs down to 0.005, 1/16 of the Sabre's).
+    # Measured: the six, 0.18 g against 0.40 g and 0.31 g, beating the mean on 6 (seed 100
+    # alone 0.31 g against 0.34 g and 0.19 g).
     errs = []
     for seed in range(100, 106):
         pop = tmp_path / f"pop{seed}"
@@ -241,7 +242,7 @@ def test_prediction_skill_on_one_synthetic_canopy(tmp_path, capsys):
         c = truths[0]["config"]
         argv = ["flysight", str(pop), "--json", "--weight", f"{c['weight']!r} N"]
         argv += ["--sigma0", f"{c['sigma0']!r} m^2", "--sigma-f", f"{c['sigma_f']!r} m^2"]
-        argv += ["--reference", str(pop / "jump_001" / "TRACK.CSV")]
+        argv += ["--reference", "auto"]
         assert main(argv) == 0
         sk = json.loads(capsys.readouterr().out)["skill"]
         assert sk["model"]["n"] == 15 and sk["n_imu_basis"] == 15
