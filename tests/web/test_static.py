@@ -279,9 +279,18 @@ def test_flysight_upload_shows_the_fit(server, browser):
     assert float(k_shown) == pytest.approx(api.json()["k"], rel=1e-12)
     table = browser.find_element(By.ID, "fs-table").text
     assert "t_ep" in table and "K" in table and "a_max measured" in table
-    # why this opening g (issue 30, item 4): the API's attribution line, as the page shows it
-    assert "why this opening g" in table and api.json()["attribution"]["text"] in table
-    assert "percentile of the reference population" in table
+    # why this opening g (issue 30, item 4): the API's attribution, in the page's units (the
+    # default imperial: v0 in ft/s), each contribution with its delta in g
+    att = api.json()["attribution"]
+    assert "why this opening g" in table
+    assert f"{round(att['percentile'])}th percentile of {att['n']}" in table
+    assert "the reference population, not your own" in table
+    v0 = next(c for c in att["contributions"] if c["name"] == "v0")
+    v0_ft_s = float(format(v0["value"] / 0.3048, ".3g"))  # as the page's toPrecision(3)
+    assert f"v0 {v0_ft_s:g} ft/s" in table
+    for c in att["contributions"]:
+        if abs(c["delta_g"]) >= 1e-3:
+            assert f"{float(format(c['delta_g'], '.2g')):+g}" in table
     wait_for(
         lambda: browser.execute_script(
             "return ['fs-speed', 'fs-force'].every(i => "

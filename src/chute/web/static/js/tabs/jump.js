@@ -103,6 +103,11 @@ const OPENING_G_BASIS = {
   gnss_specific_force: "GNSS |dV/dt − g| peak",
 };
 
+// the attribution's factors (chute.flysight.attribution) shown in the page's units
+const FACTOR_DIM = { v0: "speed", sigma0: "area", density: "density", weight: "force" };
+const FACTOR_LABEL = { v0: "v0", k: "K", sigma0: "Σ0", t_ep: "t_ep", density: "density",
+  weight: "weight" };
+
 let lastFs = null;
 let lastRl = null;
 export function unitsChanged() {
@@ -137,18 +142,27 @@ function show(d, png, text, series) {
   }
   const att = d.attribution;
   if (att) {
-    // why this opening g (issue 30, item 4): its percentile and what the model attributes it to
+    // why this opening g (issue 30, item 4): its percentile and what the model attributes it
+    // to, each factor in the page's units (the JSON's text is SI)
     const idx = rows.findIndex(([k]) => k === "opening g");
-    rows.splice(idx < 0 ? rows.length : idx + 1, 0, ["why this opening g", att.text]);
-    if (att.contributions && att.contributions.length) {
+    const sign = (x) => `${x >= 0 ? "+" : ""}${fmt(x, 2)}`;
+    const value = (c, v) => (FACTOR_DIM[c.name] === undefined
+      ? `${fmt(v, 3)}${c.unit === "-" ? "" : ` ${c.unit}`}` : shown(v, FACTOR_DIM[c.name], 3));
+    const pct = att.percentile === null || att.percentile === undefined ? ""
+      : `${Math.round(att.percentile)}th percentile of ${att.n} (${att.compared_with === "own"
+        ? "your jumps" : "the reference population, not your own"})`;
+    const parts = (att.contributions || []).map((c) => `${FACTOR_LABEL[c.name] ?? c.name} `
+      + `${value(c, c.value)} (median ${value(c, c.population_median)}) ${sign(c.delta_g)}`
+      + (c.delta_sd_g === null || c.delta_sd_g === undefined ? "" : ` ± ${fmt(c.delta_sd_g, 2)}`)
+      + " g");
+    if (att.unexplained_g !== null && att.unexplained_g !== undefined) {
+      parts.push(`unexplained ${sign(att.unexplained_g)} g`);
+    }
+    const why = parts.length ? `${fmt(att.opening_g, 2)} g, ${pct}` : att.text;
+    rows.splice(idx < 0 ? rows.length : idx + 1, 0, ["why this opening g", why]);
+    if (parts.length) {
       rows.splice(idx < 0 ? rows.length : idx + 2, 0, ["attribution (model sensitivities)",
-        att.contributions.map((c) => `${c.name} ${fmt(c.value, 3)}${c.unit === "-" ? "" : ` ${c.unit}`} (median `
-          + `${fmt(c.population_median, 3)}) ${c.delta_g >= 0 ? "+" : ""}${fmt(c.delta_g, 2)}`
-          + (c.delta_sd_g === null || c.delta_sd_g === undefined ? "" : ` ± ${fmt(c.delta_sd_g, 2)}`)
-          + " g")
-          .join("; ")
-        + (att.unexplained_g === null ? "" : `; unexplained ${att.unexplained_g >= 0 ? "+" : ""}`
-          + `${fmt(att.unexplained_g, 2)} g`)]);
+        parts.join("; ")]);
     }
   }
   if (d.imu_peak_g !== undefined && d.imu_peak_g !== null && Number.isFinite(d.imu_peak_g)) {
