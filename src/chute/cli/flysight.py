@@ -238,8 +238,9 @@ def _print_prediction(p: dict) -> None:
         f"prediction (leave-one-out, {p['n']} jumps): CRPS {m['crps_g']:.3f} g against "
         f"{c['crps_g']:.3f} g for the average of the other jumps (skill "
         f"{100 * p['crps_skill_vs_climatology']:+.1f} %); coverage of the 50 % and 90 % "
-        f"intervals {m['coverage_50']:.2f} and {m['coverage_90']:.2f}; physics carried with "
-        f"exponent {sh['beta_median']:.1f} (0: none, 1: all)"
+        f"intervals {m['coverage_50']:.2f} and {m['coverage_90']:.2f}; carried with exponent "
+        f"{sh['beta_median']:.1f} (0: the average, 1: all of the carry) by "
+        + ", ".join(f"{name} {n}" for name, n in sh.get("carries_used", {}).items() if n)
     )
     print(f"  v0 model: {v0['chosen']}: {v0['supported']}")
 
