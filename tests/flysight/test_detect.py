@@ -284,24 +284,6 @@ def _synthetic_jump(seed: int, kind: str, population: str):
 
 
 @pytest.mark.parametrize(
-    "seed,population", [(12, "default"), (174, "default"), (77, "real"), (152, "real")]
-)
-def test_short_delay_line_stretch_is_the_snatch_not_slider_descent(seed, population):
-    # Synthetic hop-and-pops with 1.5-1.9 s delays, made with a known line stretch. Before
-    # round 3 the exit was taken where velD passed 10 m/s, ~1.3 s after leaving the aircraft,
-    # i.e. at line stretch itself on these delays: the IMU search, which starts after exit,
-    # missed the snatch and put line stretch 1.3-2.5 s late, on slider descent's rise. Half an
-    # IMU period (0.04 s) is the spike's own resolution; 0.15 s leaves room for the jitter.
-    from chute.flysight.stages import measure_stages
-
-    cfg, truth, track, imu = _synthetic_jump(seed, "hop_and_pop", population)
-    op = detect_opening(track, imu=imu)
-    st = measure_stages(track, imu, op, weight=cfg.weight)
-    assert abs(op.t_exit - truth.t_exit) < 0.3
-    assert abs(st.t_line_stretch - truth.t_line_stretch) < 0.15
-
-
-@pytest.mark.parametrize(
     "seed,kind,population",
     [(3, "hop_and_pop", "real"), (21, "hop_and_pop", "default"), (5, "free_fall", "real")],
 )
@@ -344,20 +326,27 @@ def test_an_unsteady_longer_delay_is_a_free_fall_with_a_note():
 # --- line stretch of a short delay is the snatch, not an exit blip (issue 30, item 6) ------------
 
 
-@pytest.mark.parametrize(
-    "seed,population", [(50, "real"), (131, "default"), (170, "default"), (123, "default")]
-)
-def test_short_delay_line_stretch_is_the_snatch_not_an_earlier_blip(seed, population):
-    # Synthetic hop-and-pops (3.3-4.6 s delays) made with a known line stretch. Before the
-    # snatch search the IMU looked for the step of |f| only up to 0.8 s after the GNSS onset,
-    # which the pilot chute's drag and the noise put 1-1.4 s early here: line stretch went to
-    # a pilot-chute jerk or a body-motion bump 0.8-2.1 s early. The tolerance is the one of the
-    # test above (half an IMU period is the spike's own resolution, plus the jitter).
+#: Synthetic hop-and-pops whose line stretch was misplaced before round 3 (issue 30, item 6):
+#: LATE, 1.5-1.9 s delays: the exit was taken where velD passed 10 m/s, ~1.3 s after leaving the
+#: aircraft, i.e. at line stretch itself, so the IMU search, which starts after exit, missed the
+#: snatch and put line stretch 1.3-2.5 s late, on slider descent's rise; EARLY, 3.3-4.6 s
+#: delays: the IMU looked for the step of |f| only up to 0.8 s after the GNSS onset, which the
+#: pilot chute's drag and the noise put 1-1.4 s early, and line stretch went to a pilot-chute
+#: jerk or a body-motion bump 0.8-2.1 s early.
+LATE = [(12, "default"), (174, "default"), (77, "real"), (152, "real")]
+EARLY = [(50, "real"), (131, "default"), (170, "default"), (123, "default")]
+
+
+@pytest.mark.parametrize("seed,population", LATE + EARLY)
+def test_short_delay_line_stretch_is_the_snatch(seed, population):
+    # Made with a known line stretch and exit. Half an IMU period (0.04 s) is the spike's own
+    # resolution; 0.15 s leaves room for the jitter.
     from chute.flysight.stages import measure_stages
 
     cfg, truth, track, imu = _synthetic_jump(seed, "hop_and_pop", population)
     op = detect_opening(track, imu=imu)
     st = measure_stages(track, imu, op, weight=cfg.weight)
+    assert abs(op.t_exit - truth.t_exit) < 0.3
     assert abs(st.t_line_stretch - truth.t_line_stretch) < 0.15
     assert op.kind == "hop_and_pop"
 
