@@ -204,15 +204,10 @@ def _inputs(d: dict, basis: str | None) -> JumpInputs | None:
     )
 
 
-def _peak_law(v0, weight, rho, k) -> float:
-    """1 + Eq. 11's a_max/g at the start-of-slider-descent speed ``v0`` [m/s] [g]."""
+def _peak_law(v0, weight, rho, k):
+    """1 + Eq. 11's a_max/g at the start-of-slider-descent speed ``v0`` [m/s] [g] (floats or
+    arrays)."""
     return 1.0 + 0.360 * r_p(rho, k, v0, weight, G0) ** 0.332
-
-
-def _peak_g(v_ff, t_ep, sigma0, weight, rho, k) -> float:
-    """:func:`_peak_law` with Eq. 8's v0 for these inputs [g]."""
-    v0 = v0_from_early_pressurization(v_ff, max(t_ep, 0.0), sigma0, weight, rho, None)
-    return _peak_law(v0, weight, rho, k)
 
 
 def _v0_eq8(v_ff, t_ep, sigma0, weight, rho) -> np.ndarray:
@@ -225,15 +220,9 @@ def _v0_eq8(v_ff, t_ep, sigma0, weight, rho) -> np.ndarray:
     return v_t * (1.0 + a * e) / (1.0 - a * e)
 
 
-def _peak_law_array(v0, weight, rho, k) -> np.ndarray:
-    """:func:`_peak_law` on arrays [g]."""
-    return 1.0 + 0.360 * (rho * k * v0**6 / (2.0 * weight * G0 * G0)) ** 0.332
-
-
 def ensembles(jumps: list[dict]) -> tuple[list[JumpInputs], dict[str, np.ndarray]]:
     """Issue 21's unshrunk physics carry and the baselines: (inputs of the jumps used,
-    {"model", "climatology", "v_ff_squared"}: n x (n-1) arrays, and "carry": the n x n log
-    carries ``log(g_ij / g_j)``), ``model`` being the carry of each other jump's opening g by
+    {"model", "climatology", "v_ff_squared"}: n x (n-1) arrays), ``model`` being the carry of each other jump's opening g by
     Eq. 11 with its own K, Sigma0 and W (``physics_carry`` in the scores): with both jumps'
     v0 measured, Eq. 11 between them; else Eq. 8's v0 from jump *i*'s v_ff over its measured
     t_ep (else jump *j*'s t_ep) under jump *j*'s Sigma0."""
@@ -251,21 +240,19 @@ def ensembles(jumps: list[dict]) -> tuple[list[JumpInputs], dict[str, np.ndarray
     t_m = np.array([np.nan if x.t_ep_measured is None else x.t_ep_measured for x in xs], float)
     ok_k = np.isfinite(k) & (k > 0)  # a jump the model does not describe has no K
     k = np.where(ok_k, k, math.exp(np.mean(np.log(k[ok_k]))) if ok_k.any() else 0.0786)
-    own = _peak_law_array(_v0_eq8(v_ff, t_ep, s0, w, rho), w, rho, k)
+    own = _peak_law(_v0_eq8(v_ff, t_ep, s0, w, rho), w, rho, k)
     # [i, j]: jump i's conditions, jump j's parameters
     k_i = k[None, :] * rho[:, None] / rho[None, :]
     rho_i = np.broadcast_to(rho[:, None], (n, n))
     t_ij = np.where(np.isfinite(t_m)[:, None], t_m[:, None], t_ep[None, :])
-    g_eq8 = _peak_law_array(_v0_eq8(v_ff[:, None], t_ij, s0[None, :], w[None, :], rho_i),
+    g_eq8 = _peak_law(_v0_eq8(v_ff[:, None], t_ij, s0[None, :], w[None, :], rho_i),
                             w[None, :], rho_i, k_i) / own[None, :]  # fmt: skip
     both = np.isfinite(v0m)[:, None] & np.isfinite(v0m)[None, :]
     with np.errstate(invalid="ignore"):
-        g_meas = _peak_law_array(v0m[:, None], w[None, :], rho_i, k_i) / _peak_law_array(
+        g_meas = _peak_law(v0m[:, None], w[None, :], rho_i, k_i) / _peak_law(
             v0m[None, :], w[None, :], rho[None, :], k[None, :]
         )
     ratio = np.where(both, g_meas, g_eq8)
-    carry = np.log(ratio)
-    np.fill_diagonal(carry, 0.0)
     off = ~np.eye(n, dtype=bool)
     out = {
         "model": (g[None, :] * ratio)[off].reshape(n, max(n - 1, 0)),
@@ -273,7 +260,6 @@ def ensembles(jumps: list[dict]) -> tuple[list[JumpInputs], dict[str, np.ndarray
         "v_ff_squared": (1.0 + (g[None, :] - 1.0) * (v_ff[:, None] / v_ff[None, :]) ** 2)[
             off
         ].reshape(n, max(n - 1, 0)),
-        "carry": carry,
     }
     return xs, out
 
@@ -441,13 +427,7 @@ def carries(xs: list[JumpInputs], train: list[JumpInputs]) -> tuple[np.ndarray, 
     w = np.array([x.weight for x in xs])
     k_rho = np.array([x.k / x.rho if x.usable and x.k > 0 else kr for x in xs])
     # P[i, j]: jump i's conditions, jump j's K / rho
-    rp = (
-        rho[:, None]
-        * (k_rho[None, :] * rho[:, None])
-        * v0[:, None] ** 6
-        / (2.0 * w[:, None] * G0 * G0)
-    )
-    logp = np.log1p(0.360 * rp**0.332)
+    logp = np.log(_peak_law(v0[:, None], w[:, None], rho[:, None], k_rho[None, :] * rho[:, None]))
     return logp - np.diag(logp)[None, :], v0m
 
 
@@ -631,7 +611,6 @@ def prediction(jumps: list[dict]) -> dict:
         return {"n": n, "note": "fewer than 5 jumps with an opening g: no prediction"}
     y = np.array([x.g for x in xs])
     sd = np.array([x.g_sd for x in xs])
-    ens.pop("carry")
     model, beta, used, v0m = shrunk_ensembles(xs)
     named = {
         "model": model,
