@@ -118,6 +118,15 @@ class Contribution(Record):
     delta_sd_g: float | None = None
 
 
+def mid_rank_percentile(value: float, values: np.ndarray) -> float:
+    """Mid-rank percentile of ``value`` among ``values``: 100 (below + equal / 2) / n [%] (nan
+    when there are none)."""
+    x = np.asarray(values, float)
+    if x.size == 0:
+        return math.nan
+    return float(100.0 * (np.sum(x < value) + 0.5 * np.sum(x == value)) / x.size)
+
+
 @dataclass(frozen=True)
 class Reference(Record):
     """The population a jump is compared with.
@@ -149,7 +158,7 @@ class Reference(Record):
             return None
         if self.kind == "reference":
             return float(np.interp(g, x, np.linspace(0.0, 100.0, x.size)))
-        return float(100.0 * (np.sum(x < g) + 0.5 * np.sum(x == g)) / x.size)
+        return mid_rank_percentile(g, x)
 
     def medians_for(self, basis: str) -> dict | None:
         """The factors' medians on ``basis`` (None without a jump on it)."""
@@ -266,10 +275,12 @@ def factor_sds(jump: dict) -> dict:
 def usable(jump: dict) -> bool:
     """The jump belongs to a population: analysed, plausible, not flagged
     ``usable_for_prediction`` false, K not at a bound, its factors and opening g known."""
+    from chute.flysight.prediction import usable_for_prediction
+
     return (
         "error" not in jump
         and jump.get("plausible") is True
-        and jump.get("usable_for_prediction", True) is not False
+        and usable_for_prediction(jump)
         and "k" not in (jump.get("at_bound") or ())
         and _get(jump, "opening_g") is not None
         and bool(jump.get("opening_g_basis"))

@@ -396,25 +396,18 @@ def _population_g(jumps: list[dict], basis: str | None) -> np.ndarray:
     )
 
 
-def percentile_of(value: float, values: np.ndarray) -> float:
-    """Mid-rank percentile of ``value`` among ``values``: 100 (below + equal / 2) / n [%]."""
-    if values.size == 0:
-        return math.nan
-    below = float(np.sum(values < value))
-    equal = float(np.sum(values == value))
-    return 100.0 * (below + 0.5 * equal) / values.size
-
-
 def check_reference(
     ref: dict, jumps: list[dict], choice: ReferenceCheck | None = None
 ) -> ReferenceCheck:
     """Warnings on a reference jump: its fit not plausible or not described, its opening g
     outside the population's 10-90 % (:data:`TYPICAL_RANGE`)."""
+    from chute.flysight.attribution import mid_rank_percentile
+
     basis = ref.get("opening_g_basis")
     pop = _population_g(jumps, basis)
     g = float(ref.get("opening_g") or math.nan)
     lo, hi = (float(x) for x in np.percentile(pop, TYPICAL_RANGE)) if pop.size else (math.nan,) * 2
-    pct = percentile_of(g, pop)
+    pct = mid_rank_percentile(g, pop)
     warnings = []
     plausible = bool(ref.get("plausible", True))
     described = bool(ref.get("described", True))
