@@ -134,3 +134,18 @@ def test_a_warned_reference_widens_the_intervals_to_the_populations():
         m = p["model_opening_g"]
         assert m / 1.3 / 1.0201 - 1e-9 <= p["interval_90_g"][0] <= p["interval_90_g"][1]
         assert p["interval_90_g"][1] <= m / 1.3 + 1e-9
+
+
+def test_a_warned_references_climatology_is_on_its_basis():
+    # a GNSS-basis jump of 9 g in the folder (a FlySight 1 log beside the IMU ones) is not a
+    # member of the IMU-basis climatology the warned intervals are widened to
+    from chute.flysight.population import check_reference, with_intervals
+
+    rows = _pop_rows()
+    preds = [{**r, "model_opening_g": 1.3 * r["opening_g"]} for r in rows[:-1]]
+    gnss = {"file": "fs1", "opening_g": 9.0, "opening_g_basis": "gnss_specific_force"}
+    check = check_reference(rows[-1], rows)
+    a = with_intervals(preds, rows, check)
+    b = with_intervals(preds, [*rows, gnss], check)
+    assert [p["interval_90_g"] for p in a] == [p["interval_90_g"] for p in b]
+    assert max(p["interval_90_g"][1] for p in b) < 9.0

@@ -496,7 +496,11 @@ def with_intervals(preds: list[dict], jumps: list[dict], check: ReferenceCheck) 
         and p.get("opening_g") and p.get("opening_g_basis") == check.basis
     ]  # fmt: skip
     ratio = {i: math.log(p["opening_g"] / p["model_opening_g"]) for i, p in ok}
-    pop = {j["file"]: j["opening_g"] for j in jumps if "error" not in j and j.get("opening_g")}
+    pop = {
+        j["file"]: j["opening_g"]
+        for j in jumps
+        if "error" not in j and j.get("opening_g") and j.get("opening_g_basis") == check.basis
+    }  # the climatology on the intervals' basis
     out = list(preds)
     for i, p in ok:
         others = np.array([r for k, r in ratio.items() if k != i])
