@@ -82,9 +82,10 @@ GNSS_BASIS = "gnss_specific_force"
 #: The shrinkage exponents tried (0: climatology; 1: the full physics carry) [-].
 BETA_GRID = tuple(round(0.1 * i, 1) for i in range(16))
 #: A beta nearer 0 is kept when its mean CRPS is within this many standard errors (of the
-#: paired differences) of the best one's: the one-standard-error rule (on ten real-like
-#: populations of 30-60 jumps: pooled CRPS skill +6.0 %, the worst population +0.7 % worse than
-#: its climatology; with 0.5: +8.3 % and +2.3 %; with 0: noise chose beta up to 1 where it hurt).
+#: paired differences) of the best one's: the one-standard-error rule (chosen with the round-2
+#: real-like generator and the physics carry alone, on ten populations of 30-60 jumps: pooled
+#: CRPS skill +6.0 %, the worst population +0.7 % worse than its climatology; with 0.5: +8.3 %
+#: and +2.3 %; with 0: noise chose beta up to 1 where it hurt; not re-tuned since).
 SE_RULE = 1.0
 #: The v0 models compared (module docstring, step 1).
 V0_MODELS = ("canopy_release", "eq8", "linear_v_ff")
