@@ -102,10 +102,9 @@ def main(argv: list[str] | None = None) -> int:
         for rate in rates:
             folder = a.out / f"s{seed}_{rate:g}hz"
             if not folder.exists():
-                kw = {} if rate == rates[0] and len(rates) == 1 else {"imu_rate": f"{rate} Hz"}
                 api.synth(
                     output=str(folder), format="flysight", n=a.n, population="real",
-                    same_canopy=True, seed=seed, **kw,
+                    same_canopy=True, seed=seed, imu_rate=f"{rate} Hz",
                 )  # fmt: skip
             d = api.flysight(
                 track=str(folder), weight="190 lbf", area="150 ft^2", workers=a.workers
